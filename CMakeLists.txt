@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.18)
+project(affordance VERSION 0.1.0 LANGUAGES CXX)
+
+# Release with warnings by default; never force a build type on a consumer that chose one.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(AFFORDANCE_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(AFFORDANCE_BUILD_SERVER "Build the daemon, store and gRPC client" ON)
+option(AFFORDANCE_BUILD_BENCH "Build the benchmarks (bench/)" ON)
+option(AFFORDANCE_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(AFFORDANCE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+# PCL's VTK config wants MPI headers; nothing here uses PCL's visualisation (platform notes).
+set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io filters search kdtree segmentation
+             sample_consensus surface registration features)
+find_package(Threads REQUIRED)
+
+add_library(affordance_warnings INTERFACE)
+target_compile_options(affordance_warnings INTERFACE -Wall -Wextra)
+if(AFFORDANCE_SANITIZE)
+  target_compile_options(affordance_warnings INTERFACE -fsanitize=address,undefined
+                                                       -fno-omit-frame-pointer)
+  target_link_options(affordance_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+if(AFFORDANCE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  set(AFFORDANCE_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/tests/data)
+  get_filename_component(AFFORDANCE_SHARED_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared/data
+                         ABSOLUTE)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(client)
+if(AFFORDANCE_BUILD_SERVER)
+  add_subdirectory(proto)
+  add_subdirectory(config)
+  add_subdirectory(storage)
+  add_subdirectory(server)
+endif()
+if(AFFORDANCE_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(AFFORDANCE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(AFFORDANCE_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,19 @@
+#pragma once
+// A global shape descriptor: fast similarity and shortlist prefilter for the expensive ones.
+#include <vector>
+
+#include "core/cloud.h"
+
+namespace affordance::core {
+
+struct DescriptorConfig {
+  int pair_samples = 20000;  // random point pairs/triples sampled for the distributions
+  unsigned random_seed = 7;
+};
+
+// Fixed-length vector; see shape_descriptor.cc for the layout. Empty input -> empty vector.
+std::vector<float> ComputeShapeDescriptor(const Points& points, const DescriptorConfig& config);
+// Distance >= 0 between two descriptors of equal length (infinity if lengths differ).
+float DescriptorDistance(const std::vector<float>& a, const std::vector<float>& b);
+
+}  // namespace affordance::core

@@ -1,0 +1,120 @@
+#pragma once
+// Instance-based learners of Section 3.1 over an in-memory knowledge base: IB1, IB2 (the study's),
+// IB3 (Aha et al. 1991) and distance-weighted k-NN.
+//
+// Teaching is two-phase so that an adapter can make it durable: PlanTeach decides (const), the
+// caller persists the plan, then Apply commits it to memory. Thread-safety: const methods may run
+// concurrently with each other; PlanTeach/Apply/Remove/Add need external exclusive locking
+// against everything else (the server holds a shared_mutex).
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/learning/instance.h"
+#include "core/similarity/similarity.h"
+#include "core/status.h"
+
+namespace affordance::core {
+
+enum class LearnerKind { kIb1, kIb2, kIb3, kKnn };
+const char* LearnerKindName(LearnerKind kind);
+std::optional<LearnerKind> ParseLearnerKind(const std::string& name);
+
+struct LearnerConfig {
+  LearnerKind learner = LearnerKind::kKnn;
+  SimilarityKind similarity = SimilarityKind::kCascade;
+  SimilarityKind rerank = SimilarityKind::kIcp;  // kCascade: exact similarity on the shortlist
+  int shortlist = 16;                            // kCascade: descriptor nearest kept
+  int k = 1;                                     // neighbours that vote
+  bool distance_weighted = true;                 // votes weighted by similarity
+  // IB3 confidence levels (Wilson score interval, the convention of Aha et al. 1991):
+  double ib3_accept_z = 1.645;  // 90%: accept when accuracy interval is above class frequency
+  double ib3_drop_z = 1.150;    // 75%: drop when accuracy interval is below class frequency
+  unsigned random_seed = 1;     // IB3's random neighbour when no instance is acceptable
+  int threads = 1;              // similarities over the knowledge base in parallel
+  SimilarityConfig similarity_config;
+};
+
+struct LabelScore {
+  std::string label;
+  double score = 0;  // in [0, 1]: similarity-weighted share of the voting neighbours
+};
+
+struct Neighbour {
+  InstanceId id = 0;
+  std::vector<std::string> labels;
+  double similarity = 0;
+};
+
+struct Classification {
+  std::vector<LabelScore> labels;    // best first
+  std::vector<Neighbour> nearest;    // most similar first (at most max(k, 5))
+};
+
+struct TeachPlan {
+  bool store = false;                // add the new instance
+  bool correct = false;              // the knowledge base already classified it right
+  std::vector<std::pair<InstanceId, ClassificationRecord>> record_updates;  // IB3
+  std::vector<InstanceId> drops;     // IB3: instances whose record is significantly poor
+  ClassificationRecord new_record;   // record the new instance starts with
+};
+
+using CancelFn = std::function<bool()>;  // returns true when the caller has given up
+
+class Learner {
+ public:
+  explicit Learner(LearnerConfig config);
+
+  const LearnerConfig& config() const { return config_; }
+  // Replaces the learner configuration (similarity, k, ...) for later calls.
+  void set_config(LearnerConfig config) { config_ = std::move(config); }
+
+  // Decides what teaching (representation, labels) does. force_store stores it regardless.
+  StatusOr<TeachPlan> PlanTeach(const Representation& representation,
+                                const std::vector<std::string>& labels, bool force_store,
+                                const CancelFn& cancelled = {}) const;
+  // Commits a plan; `instance` (with its final id) is added when plan.store.
+  void Apply(const TeachPlan& plan, Instance instance);
+  // Plan + Apply with the next free id; returns the plan.
+  StatusOr<TeachPlan> Teach(const Representation& representation, std::vector<std::string> labels,
+                            bool force_store = false);
+
+  // Adds a stored instance as it is (loading a knowledge base). Builds its index if missing.
+  void Add(Instance instance);
+  // Removes by id; false if unknown.
+  bool Remove(InstanceId id);
+  // Ids of the instances carrying the label.
+  std::vector<InstanceId> IdsWithLabel(const std::string& label) const;
+
+  // FailedPrecondition on an empty knowledge base; Cancelled when cancelled() turns true.
+  // `override_config` (if given) replaces similarity/k/learner for this call only.
+  StatusOr<Classification> Classify(const Representation& query, const CancelFn& cancelled = {},
+                                    const LearnerConfig* override_config = nullptr) const;
+
+  std::size_t size() const { return instances_.size(); }
+  const std::vector<std::shared_ptr<const Instance>>& instances() const { return instances_; }
+  std::map<std::string, int> LabelCounts() const;
+  InstanceId next_id() const { return next_id_; }
+
+ private:
+  struct Scored {
+    double similarity;
+    std::size_t index;
+  };
+  StatusOr<std::vector<Scored>> ScoreAll(const Representation& query, const LearnerConfig& config,
+                                         const CancelFn& cancelled) const;
+  bool Acceptable(const Instance& instance) const;
+  bool SignificantlyPoor(const Instance& instance) const;
+  double ClassFrequency(const std::vector<std::string>& labels) const;
+
+  LearnerConfig config_;
+  std::vector<std::shared_ptr<const Instance>> instances_;
+  std::map<std::vector<std::string>, int> class_counts_;  // IB3: label sets seen while teaching
+  int taught_ = 0;
+  InstanceId next_id_ = 1;
+};
+
+}  // namespace affordance::core

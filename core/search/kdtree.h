@@ -1,0 +1,46 @@
+#pragma once
+// A static 3-D kd-tree over a copy of the points (exact nearest, k-nearest and radius queries).
+// Built once, then read-only: const queries are safe from any number of threads.
+// PCL's KdTreeFLANN costs ~2.8 us per nearest query on these clouds (platform notes); this one
+// is measured against it in bench/.
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "core/cloud.h"
+
+namespace affordance::core {
+
+class KdTree {
+ public:
+  KdTree() = default;
+  explicit KdTree(Points points);
+
+  // Index of the nearest point and its squared distance; -1 if the tree is empty or no point
+  // lies within max_distance.
+  int Nearest(const Point& query, float* squared_distance,
+              float max_distance = std::numeric_limits<float>::infinity()) const;
+  // Up to k nearest, sorted by distance.
+  void KNearest(const Point& query, int k, std::vector<int>* indices,
+                std::vector<float>* squared_distances) const;
+  // All points within radius (unsorted).
+  void Radius(const Point& query, float radius, std::vector<int>* indices) const;
+
+  const Points& points() const { return points_; }
+  std::size_t size() const { return points_.size(); }
+
+ private:
+  struct Node {
+    float split = 0;
+    std::int32_t begin = 0, end = 0;  // leaf range in order_ when axis < 0
+    std::int32_t left = -1, right = -1;
+    std::int8_t axis = -1;
+  };
+  std::int32_t Build(std::int32_t begin, std::int32_t end, int depth);
+
+  Points points_;                 // in leaf order
+  std::vector<std::int32_t> order_;  // order_[i] = original index of points_[i]
+  std::vector<Node> nodes_;
+};
+
+}  // namespace affordance::core

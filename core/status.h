@@ -1,0 +1,89 @@
+#pragma once
+// Errors as values at the core boundary (leveldb-style). The core never logs and never exits;
+// adapters map StatusCode to their wire codes in one place (server/status_mapping.cc).
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+
+namespace affordance::core {
+
+enum class StatusCode {
+  kOk = 0,
+  kInvalidArgument,     // malformed or degenerate input, bad options
+  kNotFound,            // unknown id / label / file
+  kResourceExhausted,   // limits exceeded (points, bytes, work in flight)
+  kFailedPrecondition,  // the system is not in a state to do it (e.g. no Kinect)
+  kUnavailable,         // transient: device lost, shutting down
+  kCancelled,           // the caller gave up
+  kDeadlineExceeded,    // ran out of time
+  kDataLoss,            // stored data is corrupt (checksum)
+  kInternal,            // a bug
+};
+
+const char* StatusCodeName(StatusCode code);
+
+class [[nodiscard]] Status {
+ public:
+  Status() = default;  // OK
+  Status(StatusCode code, std::string message) : code_(code), message_(std::move(message)) {}
+
+  static Status Ok() { return Status(); }
+  bool ok() const { return code_ == StatusCode::kOk; }
+  StatusCode code() const { return code_; }
+  const std::string& message() const { return message_; }
+  // "INVALID_ARGUMENT: message"
+  std::string ToString() const;
+
+ private:
+  StatusCode code_ = StatusCode::kOk;
+  std::string message_;
+};
+
+inline Status InvalidArgument(std::string m) { return {StatusCode::kInvalidArgument, std::move(m)}; }
+inline Status NotFound(std::string m) { return {StatusCode::kNotFound, std::move(m)}; }
+inline Status ResourceExhausted(std::string m) {
+  return {StatusCode::kResourceExhausted, std::move(m)};
+}
+inline Status FailedPrecondition(std::string m) {
+  return {StatusCode::kFailedPrecondition, std::move(m)};
+}
+inline Status Unavailable(std::string m) { return {StatusCode::kUnavailable, std::move(m)}; }
+inline Status Cancelled(std::string m) { return {StatusCode::kCancelled, std::move(m)}; }
+inline Status DeadlineExceeded(std::string m) {
+  return {StatusCode::kDeadlineExceeded, std::move(m)};
+}
+inline Status DataLoss(std::string m) { return {StatusCode::kDataLoss, std::move(m)}; }
+inline Status Internal(std::string m) { return {StatusCode::kInternal, std::move(m)}; }
+
+// A value or the Status that explains why there is none. Constructing from an OK Status is a bug
+// and yields kInternal.
+template <typename T>
+class [[nodiscard]] StatusOr {
+ public:
+  StatusOr(T value) : value_(std::move(value)) {}  // NOLINT: implicit by design
+  StatusOr(Status status) : status_(std::move(status)) {  // NOLINT
+    if (status_.ok()) status_ = Internal("StatusOr constructed from OK status without a value");
+  }
+  bool ok() const { return value_.has_value(); }
+  const Status& status() const { return status_; }
+  const T& value() const& { return *value_; }
+  T& value() & { return *value_; }
+  T&& value() && { return std::move(*value_); }
+  const T& operator*() const& { return *value_; }
+  T& operator*() & { return *value_; }
+  const T* operator->() const { return &*value_; }
+  T* operator->() { return &*value_; }
+
+ private:
+  Status status_;
+  std::optional<T> value_;
+};
+
+}  // namespace affordance::core
+
+#define AFF_RETURN_IF_ERROR(expr)              \
+  do {                                         \
+    ::affordance::core::Status _st = (expr);   \
+    if (!_st.ok()) return _st;                 \
+  } while (0)

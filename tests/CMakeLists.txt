@@ -1,0 +1,30 @@
+# Test suites, one folder per area. Test data is found through compile definitions, never the
+# working directory: TEST_DATA_DIR (tests/data, in the repository) and SHARED_DATA_DIR
+# (../shared/data, optional: suites that need it skip with a message when it is absent).
+include(GoogleTest)
+
+function(affordance_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main
+                                        affordance_warnings)
+  target_compile_definitions(${name} PRIVATE TEST_DATA_DIR="${AFFORDANCE_TEST_DATA_DIR}"
+                             SHARED_DATA_DIR="${AFFORDANCE_SHARED_DATA_DIR}"
+                             BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+endfunction()
+
+# Links the core plus PCL, for tests that compare against PCL as the reference.
+set(AFFORDANCE_PCL_TEST_LIBS affordance_core ${PCL_LIBRARIES})
+
+foreach(area core)
+  add_subdirectory(${area})
+endforeach()
+if(AFFORDANCE_BUILD_SERVER)
+  foreach(area storage server)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+      add_subdirectory(${area})
+    endif()
+  endforeach()
+endif()

@@ -1,0 +1,70 @@
+// KdTree against brute force on random and duplicate-heavy clouds.
+#include "core/search/kdtree.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+namespace affordance::core {
+namespace {
+
+Points RandomPoints(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  Points points(n);
+  for (auto& p : points) p = Point(u(rng), u(rng), u(rng));
+  return points;
+}
+
+TEST(KdTree, NearestMatchesBruteForce) {
+  const Points points = RandomPoints(5000, 1);
+  const KdTree tree(points);
+  const Points queries = RandomPoints(500, 2);
+  for (const Point& q : queries) {
+    float best = 1e30f;
+    int best_i = -1;
+    for (int i = 0; i < static_cast<int>(points.size()); ++i) {
+      const float d = (points[i] - q).squaredNorm();
+      if (d < best) best = d, best_i = i;
+    }
+    float d = 0;
+    const int got = tree.Nearest(q, &d);
+    EXPECT_FLOAT_EQ(d, best);
+    EXPECT_FLOAT_EQ((points[got] - q).squaredNorm(), best);
+    (void)best_i;
+  }
+}
+
+TEST(KdTree, KNearestAndRadiusMatchBruteForce) {
+  const Points points = RandomPoints(3000, 3);
+  const KdTree tree(points);
+  for (const Point& q : RandomPoints(100, 4)) {
+    std::vector<float> all;
+    for (const auto& p : points) all.push_back((p - q).squaredNorm());
+    std::vector<float> sorted = all;
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<int> idx;
+    std::vector<float> d2;
+    tree.KNearest(q, 7, &idx, &d2);
+    ASSERT_EQ(idx.size(), 7u);
+    for (int i = 0; i < 7; ++i) EXPECT_FLOAT_EQ(d2[i], sorted[i]);
+    std::vector<int> in;
+    tree.Radius(q, 0.3f, &in);
+    const auto expected = std::count_if(all.begin(), all.end(), [](float d) { return d <= 0.09f; });
+    EXPECT_EQ(static_cast<long>(in.size()), expected);
+  }
+}
+
+TEST(KdTree, EmptyTreeAndMaxDistance) {
+  const KdTree empty;
+  float d = 0;
+  EXPECT_EQ(empty.Nearest(Point::Zero(), &d), -1);
+  const KdTree tree(Points(100, Point(1, 1, 1)));  // all equal points
+  EXPECT_EQ(tree.Nearest(Point::Zero(), &d, 0.5f), -1);
+  EXPECT_GE(tree.Nearest(Point(1, 1, 1), &d), 0);
+  EXPECT_FLOAT_EQ(d, 0.f);
+}
+
+}  // namespace
+}  // namespace affordance::core
