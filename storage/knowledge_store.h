@@ -1,0 +1,85 @@
+#pragma once
+// The IB knowledge base on disk: one SQLite file (WAL, synchronous=FULL, busy timeout,
+// BEGIN IMMEDIATE writes, migrations by PRAGMA user_version). Representations are stored as
+// versioned, checksummed blobs so any configured similarity works without the original cloud.
+//
+// Thread-safety: one KnowledgeStore is used by one writer at a time (the server serialises
+// Teach/Forget); Backup may run concurrently with writes (it uses its own connection).
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/cloud.h"
+#include "core/learning/instance.h"
+#include "core/learning/learner.h"
+#include "core/status.h"
+
+namespace affordance::storage {
+
+struct InstanceMetadata {
+  std::string name;
+  std::string source;
+  std::string note;
+  std::int64_t created_unix_ms = 0;  // set by the store when 0
+};
+
+struct StoredInstance {
+  core::Instance instance;   // id, labels, representation (index not built), IB3 record
+  InstanceMetadata metadata;
+  std::size_t stored_cloud_points = 0;
+};
+
+// Learner state that must survive restarts (IB3 class frequencies, instances taught).
+struct LearnerState {
+  std::map<std::vector<std::string>, int> class_counts;
+  int taught = 0;
+};
+
+struct StoreOptions {
+  int busy_timeout_ms = 5000;
+  bool quick_check_on_open = true;
+  bool create_if_missing = true;
+};
+
+class KnowledgeStore {
+ public:
+  // Opens or creates the database, applies migrations, runs quick_check. FailedPrecondition for
+  // a schema newer than this binary knows; DataLoss when quick_check fails.
+  static core::StatusOr<std::unique_ptr<KnowledgeStore>> Open(const std::string& path,
+                                                              const StoreOptions& options = {});
+  ~KnowledgeStore();
+  KnowledgeStore(const KnowledgeStore&) = delete;
+  KnowledgeStore& operator=(const KnowledgeStore&) = delete;
+
+  // Every instance, ordered by id. DataLoss names the instance whose blob fails its checksum.
+  core::StatusOr<std::vector<StoredInstance>> LoadAll() const;
+  core::StatusOr<LearnerState> LoadLearnerState() const;
+
+  // One transaction: inserts `candidate` when plan.store (the returned id is the new one, else 0),
+  // applies plan.record_updates and plan.drops, saves `state`. Durable when it returns OK.
+  core::StatusOr<core::InstanceId> CommitTeach(const core::TeachPlan& plan,
+                                               const core::Instance& candidate,
+                                               const InstanceMetadata& metadata,
+                                               const LearnerState& state);
+  // Deletes the given ids in one transaction; returns how many existed.
+  core::StatusOr<int> Remove(const std::vector<core::InstanceId>& ids);
+  core::StatusOr<std::optional<StoredInstance>> Get(core::InstanceId id) const;
+
+  // Online backup to a new file (VACUUM INTO); does not block readers or the writer for long.
+  core::Status Backup(const std::string& destination_path) const;
+
+  const std::string& path() const { return path_; }
+  std::int64_t SizeBytes() const;  // database + WAL
+  static int SchemaVersion();      // the version this binary writes
+
+ private:
+  KnowledgeStore() = default;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::string path_;
+};
+
+}  // namespace affordance::storage
