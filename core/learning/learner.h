@@ -99,6 +99,14 @@ class Learner {
   std::map<std::string, int> LabelCounts() const;
   InstanceId next_id() const { return next_id_; }
 
+  // IB3 state that must survive restarts: label sets seen while teaching and their counts.
+  const std::map<std::vector<std::string>, int>& class_counts() const { return class_counts_; }
+  int taught() const { return taught_; }
+  void RestoreState(std::map<std::vector<std::string>, int> class_counts, int taught) {
+    class_counts_ = std::move(class_counts);
+    taught_ = taught;
+  }
+
  private:
   struct Scored {
     double similarity;
