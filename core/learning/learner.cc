@@ -1,1 +1,305 @@
-// Placeholder: implementation pending.
+#include "core/learning/learner.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <random>
+
+#include "core/util/parallel_for.h"
+
+namespace affordance::core {
+namespace {
+
+struct LearnerName {
+  LearnerKind kind;
+  const char* name;
+};
+constexpr LearnerName kLearnerNames[] = {
+    {LearnerKind::kIb1, "ib1"},
+    {LearnerKind::kIb2, "ib2"},
+    {LearnerKind::kIb3, "ib3"},
+    {LearnerKind::kKnn, "knn"},
+};
+
+std::vector<std::string> Normalised(std::vector<std::string> labels) {
+  std::sort(labels.begin(), labels.end());
+  labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+  return labels;
+}
+
+// Confidence interval of a proportion p observed over n trials at z (Aha et al. 1991 use this
+// Wilson-style interval for both an instance's accuracy and its class frequency).
+struct Interval {
+  double low, high;
+};
+Interval ConfidenceInterval(double p, double n, double z) {
+  if (n <= 0) return {0.0, 1.0};
+  const double z2 = z * z;
+  const double centre = p + z2 / (2 * n);
+  const double spread = z * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n));
+  const double denom = 1 + z2 / n;
+  return {(centre - spread) / denom, (centre + spread) / denom};
+}
+
+}  // namespace
+
+const char* LearnerKindName(LearnerKind kind) {
+  for (const auto& k : kLearnerNames)
+    if (k.kind == kind) return k.name;
+  return "unknown";
+}
+
+std::optional<LearnerKind> ParseLearnerKind(const std::string& name) {
+  for (const auto& k : kLearnerNames)
+    if (name == k.name) return k.kind;
+  return std::nullopt;
+}
+
+Learner::Learner(LearnerConfig config) : config_(std::move(config)) {}
+
+ClassificationRecord Learner::RecordOf(InstanceId id) const {
+  for (std::size_t i = 0; i < instances_.size(); ++i)
+    if (instances_[i]->id == id) return records_[i];
+  return {};
+}
+
+double Learner::ClassFrequency(const std::vector<std::string>& labels) const {
+  if (taught_ <= 0) return 0;
+  const auto it = class_counts_.find(labels);
+  return it == class_counts_.end() ? 0.0 : double(it->second) / taught_;
+}
+
+bool Learner::Acceptable(std::size_t index) const {
+  // IB3: accuracy interval entirely above the class-frequency interval (accept level).
+  const ClassificationRecord& r = records_[index];
+  if (r.attempts <= 0) return false;
+  const double z = config_.ib3_accept_z;
+  const Interval accuracy = ConfidenceInterval(double(r.successes) / r.attempts, r.attempts, z);
+  const Interval frequency =
+      ConfidenceInterval(ClassFrequency(instances_[index]->labels), taught_, z);
+  return accuracy.low > frequency.high;
+}
+
+bool Learner::SignificantlyPoor(const std::vector<std::string>& labels,
+                                const ClassificationRecord& r) const {
+  // IB3: accuracy interval entirely below the class-frequency interval (drop level).
+  if (r.attempts <= 0) return false;
+  const double z = config_.ib3_drop_z;
+  const Interval accuracy = ConfidenceInterval(double(r.successes) / r.attempts, r.attempts, z);
+  const Interval frequency = ConfidenceInterval(ClassFrequency(labels), taught_, z);
+  return accuracy.high < frequency.low;
+}
+
+StatusOr<std::vector<Learner::Scored>> Learner::ScoreAll(const Representation& query,
+                                                         const LearnerConfig& config,
+                                                         const CancelFn& cancelled) const {
+  std::vector<Scored> scored;
+  const std::size_t n = instances_.size();
+  std::atomic<bool> gave_up{false};
+  auto score_indices = [&](const std::vector<std::size_t>& indices, SimilarityKind kind) {
+    std::vector<Scored> out(indices.size());
+    ParallelFor(indices.size(), config.threads, [&](std::size_t i) {
+      if (gave_up.load(std::memory_order_relaxed)) return;
+      if (cancelled && (i % 8 == 0) && cancelled()) {
+        gave_up = true;
+        return;
+      }
+      out[i] = {Similarity(kind, query, instances_[indices[i]]->representation,
+                           config.similarity_config),
+                indices[i]};
+    });
+    return out;
+  };
+  std::vector<std::size_t> all(n);
+  for (std::size_t i = 0; i < n; ++i) all[i] = i;
+  if (config.similarity == SimilarityKind::kCascade) {
+    // Descriptor shortlist, then the exact similarity on it.
+    std::vector<Scored> coarse = score_indices(all, SimilarityKind::kDescriptor);
+    if (gave_up) return Cancelled("classification cancelled");
+    const std::size_t keep = std::min<std::size_t>(n, std::max(1, config.shortlist));
+    std::partial_sort(coarse.begin(), coarse.begin() + keep, coarse.end(),
+                      [](const Scored& a, const Scored& b) { return a.similarity > b.similarity; });
+    std::vector<std::size_t> shortlist;
+    for (std::size_t i = 0; i < keep; ++i) shortlist.push_back(coarse[i].index);
+    scored = config.rerank == SimilarityKind::kCascade || config.rerank == SimilarityKind::kDescriptor
+                 ? std::vector<Scored>(coarse.begin(), coarse.begin() + keep)
+                 : score_indices(shortlist, config.rerank);
+  } else {
+    scored = score_indices(all, config.similarity);
+  }
+  if (gave_up) return Cancelled("classification cancelled");
+  std::stable_sort(scored.begin(), scored.end(), [&](const Scored& a, const Scored& b) {
+    if (a.similarity != b.similarity) return a.similarity > b.similarity;
+    return instances_[a.index]->id < instances_[b.index]->id;
+  });
+  return scored;
+}
+
+Classification Learner::Vote(const std::vector<Scored>& scored, const LearnerConfig& config) const {
+  Classification result;
+  std::vector<Scored> voters;
+  if (config.learner == LearnerKind::kIb3) {
+    // IB3 classifies with acceptable instances only; all of them if none is acceptable yet.
+    for (const Scored& s : scored)
+      if (Acceptable(s.index)) voters.push_back(s);
+    if (voters.empty()) voters = scored;
+  } else {
+    voters = scored;
+  }
+  const std::size_t k = std::min<std::size_t>(voters.size(), std::max(1, config.k));
+  std::map<std::string, double> votes;
+  double total = 0;
+  for (std::size_t i = 0; i < k; ++i) {
+    const double w = config.distance_weighted ? std::max(voters[i].similarity, 1e-12) : 1.0;
+    total += w;
+    for (const std::string& label : instances_[voters[i].index]->labels) votes[label] += w;
+  }
+  for (const auto& [label, w] : votes) result.labels.push_back({label, total > 0 ? w / total : 0});
+  std::stable_sort(result.labels.begin(), result.labels.end(),
+                   [](const LabelScore& a, const LabelScore& b) { return a.score > b.score; });
+  const std::size_t shown = std::min<std::size_t>(scored.size(), std::max<std::size_t>(k, 5));
+  for (std::size_t i = 0; i < shown; ++i) {
+    const Instance& inst = *instances_[scored[i].index];
+    result.nearest.push_back({inst.id, inst.labels, scored[i].similarity});
+  }
+  return result;
+}
+
+std::vector<std::string> PredictedLabels(const Classification& c) {
+  std::vector<std::string> out;
+  for (const LabelScore& l : c.labels)
+    if (l.score >= 0.5) out.push_back(l.label);
+  if (out.empty() && !c.labels.empty()) out.push_back(c.labels.front().label);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+StatusOr<Classification> Learner::Classify(const Representation& query, const CancelFn& cancelled,
+                                           const LearnerConfig* override_config) const {
+  const LearnerConfig& config = override_config ? *override_config : config_;
+  if (instances_.empty()) return FailedPrecondition("the knowledge base is empty: teach first");
+  StatusOr<std::vector<Scored>> scored = ScoreAll(query, config, cancelled);
+  if (!scored.ok()) return scored.status();
+  return Vote(*scored, config);
+}
+
+StatusOr<TeachPlan> Learner::PlanTeach(const Representation& representation,
+                                       const std::vector<std::string>& raw_labels,
+                                       bool force_store, const CancelFn& cancelled) const {
+  const std::vector<std::string> labels = Normalised(raw_labels);
+  if (labels.empty()) return InvalidArgument("an instance needs at least one label");
+  for (const std::string& l : labels)
+    if (l.empty()) return InvalidArgument("labels must not be empty strings");
+  TeachPlan plan;
+  if (instances_.empty() || config_.learner == LearnerKind::kIb1 ||
+      config_.learner == LearnerKind::kKnn) {
+    // The first instance is always kept; IB1 (Algorithm 3.1) and k-NN keep every instance, so
+    // no similarity is computed (plan.correct stays false: not evaluated).
+    plan.store = true;
+    return plan;
+  }
+  StatusOr<std::vector<Scored>> scored_or = ScoreAll(representation, config_, cancelled);
+  if (!scored_or.ok()) return scored_or.status();
+  const std::vector<Scored>& scored = *scored_or;
+
+  switch (config_.learner) {
+    case LearnerKind::kIb1:
+    case LearnerKind::kKnn:
+      break;  // handled above
+    case LearnerKind::kIb2:  // Algorithm 3.2: store the misclassified only
+      plan.correct = instances_[scored.front().index]->labels == labels;
+      plan.store = !plan.correct;
+      break;
+    case LearnerKind::kIb3: {  // Algorithm 3.3
+      std::size_t chosen = scored.size();
+      for (std::size_t i = 0; i < scored.size(); ++i)
+        if (Acceptable(scored[i].index)) {
+          chosen = i;
+          break;
+        }
+      if (chosen == scored.size()) {
+        // No acceptable instance: the i-th most similar, i random (seeded, reproducible).
+        std::mt19937 rng(config_.random_seed + static_cast<unsigned>(taught_));
+        chosen = std::uniform_int_distribution<std::size_t>(0, scored.size() - 1)(rng);
+      }
+      const double chosen_similarity = scored[chosen].similarity;
+      plan.correct = instances_[scored[chosen].index]->labels == labels;
+      plan.store = !plan.correct;
+      // Records of all instances at least as similar as the chosen one are updated; those
+      // significantly poor are dropped. Class frequencies include the new instance.
+      for (const Scored& s : scored) {
+        if (s.similarity < chosen_similarity) continue;
+        const Instance& y = *instances_[s.index];
+        ClassificationRecord r = records_[s.index];
+        ++r.attempts;
+        if (y.labels == labels) ++r.successes;
+        plan.record_updates.emplace_back(y.id, r);
+        if (SignificantlyPoor(y.labels, r)) plan.drops.push_back(y.id);
+      }
+      break;
+    }
+  }
+  if (force_store) plan.store = true;
+  return plan;
+}
+
+void Learner::Apply(const TeachPlan& plan, Instance instance) {
+  instance.labels = Normalised(std::move(instance.labels));
+  ++taught_;
+  ++class_counts_[instance.labels];
+  for (const auto& [id, record] : plan.record_updates)
+    for (std::size_t i = 0; i < instances_.size(); ++i)
+      if (instances_[i]->id == id) records_[i] = record;
+  for (InstanceId id : plan.drops) Remove(id);
+  if (plan.store) {
+    instance.record = plan.new_record;
+    Add(std::move(instance));
+  }
+}
+
+StatusOr<TeachPlan> Learner::Teach(const Representation& representation,
+                                   std::vector<std::string> labels, bool force_store) {
+  StatusOr<TeachPlan> plan = PlanTeach(representation, labels, force_store);
+  if (!plan.ok()) return plan;
+  Instance instance;
+  instance.id = next_id_;
+  instance.labels = std::move(labels);
+  instance.representation = representation;
+  Apply(*plan, std::move(instance));
+  return plan;
+}
+
+void Learner::Add(Instance instance) {
+  instance.labels = Normalised(std::move(instance.labels));
+  if (!instance.representation.tree) instance.representation.BuildIndex();
+  next_id_ = std::max(next_id_, instance.id + 1);
+  records_.push_back(instance.record);
+  instances_.push_back(std::make_shared<const Instance>(std::move(instance)));
+}
+
+bool Learner::Remove(InstanceId id) {
+  for (std::size_t i = 0; i < instances_.size(); ++i) {
+    if (instances_[i]->id != id) continue;
+    instances_.erase(instances_.begin() + static_cast<std::ptrdiff_t>(i));
+    records_.erase(records_.begin() + static_cast<std::ptrdiff_t>(i));
+    return true;
+  }
+  return false;
+}
+
+std::vector<InstanceId> Learner::IdsWithLabel(const std::string& label) const {
+  std::vector<InstanceId> ids;
+  for (const auto& inst : instances_)
+    if (std::find(inst->labels.begin(), inst->labels.end(), label) != inst->labels.end())
+      ids.push_back(inst->id);
+  return ids;
+}
+
+std::map<std::string, int> Learner::LabelCounts() const {
+  std::map<std::string, int> counts;
+  for (const auto& inst : instances_)
+    for (const std::string& l : inst->labels) ++counts[l];
+  return counts;
+}
+
+}  // namespace affordance::core

@@ -54,6 +54,10 @@ struct Classification {
   std::vector<Neighbour> nearest;    // most similar first (at most max(k, 5))
 };
 
+// The predicted label set of a classification: every label with at least half the vote, or the
+// best one when none has (so single-label problems predict their top label). Sorted.
+std::vector<std::string> PredictedLabels(const Classification& classification);
+
 struct TeachPlan {
   bool store = false;                // add the new instance
   bool correct = false;              // the knowledge base already classified it right
@@ -96,6 +100,8 @@ class Learner {
 
   std::size_t size() const { return instances_.size(); }
   const std::vector<std::shared_ptr<const Instance>>& instances() const { return instances_; }
+  // The current IB3 record of an instance (attempts 0 if unknown).
+  ClassificationRecord RecordOf(InstanceId id) const;
   std::map<std::string, int> LabelCounts() const;
   InstanceId next_id() const { return next_id_; }
 
@@ -114,12 +120,15 @@ class Learner {
   };
   StatusOr<std::vector<Scored>> ScoreAll(const Representation& query, const LearnerConfig& config,
                                          const CancelFn& cancelled) const;
-  bool Acceptable(const Instance& instance) const;
-  bool SignificantlyPoor(const Instance& instance) const;
+  bool Acceptable(std::size_t index) const;
+  bool SignificantlyPoor(const std::vector<std::string>& labels,
+                         const ClassificationRecord& record) const;
+  Classification Vote(const std::vector<Scored>& scored, const LearnerConfig& config) const;
   double ClassFrequency(const std::vector<std::string>& labels) const;
 
   LearnerConfig config_;
   std::vector<std::shared_ptr<const Instance>> instances_;
+  std::vector<ClassificationRecord> records_;  // IB3 records, parallel to instances_
   std::map<std::vector<std::string>, int> class_counts_;  // IB3: label sets seen while teaching
   int taught_ = 0;
   InstanceId next_id_ = 1;

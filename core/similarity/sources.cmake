@@ -1,1 +1,1 @@
-list(APPEND AFFORDANCE_CORE_SOURCES similarity/similarity.cc)
+list(APPEND AFFORDANCE_CORE_SOURCES similarity/similarity.cc similarity/primgeom_score.cc)

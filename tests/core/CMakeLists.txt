@@ -1,6 +1,11 @@
 # One fragment per core module, each owned with its module: <module>.cmake calls affordance_add_test.
-foreach(module io search preprocess primgeom registration descriptor similarity learning
+set(AFFORDANCE_TEST_MODULES "" CACHE STRING
+    "Restrict the core test modules built (empty = all), e.g. \"learning;similarity\"")
+foreach(module io search preprocess primgeom registration descriptor similarity learning scene
                pipeline eval)
+  if(AFFORDANCE_TEST_MODULES AND NOT module IN_LIST AFFORDANCE_TEST_MODULES)
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${module}.cmake)
   endif()

@@ -1,0 +1,218 @@
+#include "client/eval_command.h"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "client/eval_report.h"
+#include "core/eval/evaluation.h"
+
+namespace affordance::client {
+namespace {
+
+using core::EvalOptions;
+using core::EvalReport;
+
+struct EvalArgs {
+  std::string train, test, report_dir;
+  int cv = 0;
+  bool split = false;
+  bool json = false;
+  bool all_methods = false;
+  std::string similarity = "cascade";
+  std::string rerank = "icp";
+  std::string learner = "knn";
+  int k = 3;
+  int shortlist = 16;
+  float voxel = 0.01f;
+  int threads = 2;
+  unsigned seed = 1;
+  bool optimal_pairing = false;
+  int max_primitives = -1;
+};
+
+nlohmann::json ToJson(const EvalReport& r) {
+  nlohmann::json j;
+  j["similarity"] = r.similarity;
+  j["learner"] = r.learner;
+  j["folds"] = r.folds;
+  j["accuracy"] = r.accuracy;
+  j["n_train"] = r.n_train;
+  j["n_test"] = r.n_test;
+  j["stored"] = r.stored;
+  j["stored_fraction"] = r.n_train ? double(r.stored) / r.n_train : 0.0;
+  j["describe_s"] = r.describe_s;
+  j["train_s"] = r.train_s;
+  j["test_s"] = r.test_s;
+  j["ms_per_query"] = r.ms_per_query;
+  j["per_label"] = nlohmann::json::object();
+  for (const auto& [label, s] : r.per_label)
+    j["per_label"][label] = {{"precision", s.precision}, {"recall", s.recall},
+                             {"support", s.support}};
+  j["confusion"] = nlohmann::json::object();
+  for (const auto& [truth, row] : r.confusion)
+    for (const auto& [pred, count] : row) j["confusion"][truth][pred] = count;
+  j["skipped"] = r.skipped;
+  return j;
+}
+
+void PrintHuman(const EvalReport& r, std::ostream& out) {
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "similarity %s, learner %s, %s\naccuracy %.2f%% (%d/%d)  stored %d of %d "
+                "(%.0f%%)\ndescribe %.2f s  train %.2f s  test %.2f s  %.2f ms/query\n",
+                r.similarity.c_str(), r.learner.c_str(),
+                r.folds > 1 ? (std::to_string(r.folds) + "-fold CV").c_str() : "train/test",
+                100 * r.accuracy, r.correct, r.n_test, r.stored, r.n_train,
+                r.n_train ? 100.0 * r.stored / r.n_train : 0.0, r.describe_s, r.train_s, r.test_s,
+                r.ms_per_query);
+  out << line << "\nlabel            precision  recall  support\n";
+  for (const auto& [label, s] : r.per_label) {
+    std::snprintf(line, sizeof line, "%-16s %9.3f  %6.3f  %7d\n", label.c_str(), s.precision,
+                  s.recall, s.support);
+    out << line;
+  }
+  out << "\n" << ConfusionMarkdown(r);
+  for (const auto& s : r.skipped) out << "skipped: " << s << "\n";
+}
+
+int Run(const EvalArgs& args) {
+  EvalOptions options;
+  options.pipeline.preprocess.voxel_leaf_m = args.voxel;
+  if (args.max_primitives > 0) options.pipeline.primgeom.max_primitives_per_cluster = args.max_primitives;
+  const auto similarity = core::ParseSimilarityKind(args.similarity);
+  const auto rerank = core::ParseSimilarityKind(args.rerank);
+  const auto learner = core::ParseLearnerKind(args.learner);
+  if (!similarity || !rerank || !learner) {
+    std::cerr << "eval: unknown --similarity, --rerank or --learner\n";
+    return 2;
+  }
+  options.learner.similarity = *similarity;
+  options.learner.rerank = *rerank;
+  options.learner.learner = *learner;
+  options.learner.k = args.k;
+  options.learner.shortlist = args.shortlist;
+  options.learner.threads = args.threads;
+  options.learner.similarity_config.optimal_pairing = args.optimal_pairing;
+  options.seed = args.seed;
+  options.threads = args.threads;
+
+  auto fail = [&](const core::Status& st) {
+    const int code = st.code() == core::StatusCode::kNotFound ? 5 : 3;
+    if (args.json) {
+      std::cout << nlohmann::json{{"error",
+                                   {{"code", core::StatusCodeName(st.code())},
+                                    {"message", st.message()}}}}
+                       .dump()
+                << "\n";
+    } else {
+      std::cerr << "eval: " << st.ToString() << "\n";
+    }
+    return code;
+  };
+  auto train_entries = core::ReadManifest(args.train);
+  if (!train_entries.ok()) return fail(train_entries.status());
+  std::vector<std::string> skipped;
+  const auto describe_start = std::chrono::steady_clock::now();
+  std::vector<core::Sample> train = core::DescribeAll(*train_entries, options, &skipped);
+  std::vector<core::Sample> test;
+  if (!args.test.empty()) {
+    auto test_entries = core::ReadManifest(args.test);
+    if (!test_entries.ok()) return fail(test_entries.status());
+    test = core::DescribeAll(*test_entries, options, &skipped);
+  }
+  const double describe_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - describe_start).count();
+  if (train.empty()) return fail(core::InvalidArgument("no usable training cloud in " + args.train));
+
+  auto evaluate = [&](const EvalOptions& o) -> core::StatusOr<EvalReport> {
+    if (args.cv > 0) return core::CrossValidate(train, args.cv, o);
+    if (args.split) return core::StudySplit(train, o);
+    std::vector<const core::Sample*> tr, te;
+    for (const auto& s : train) tr.push_back(&s);
+    for (const auto& s : test) te.push_back(&s);
+    return core::EvaluateSplit(tr, te, o);
+  };
+  if (args.cv == 0 && !args.split && test.empty())
+    return fail(core::InvalidArgument("give --test, --cv K or --split"));
+
+  std::vector<EvalReport> reports;
+  std::vector<EvalOptions> runs;
+  if (args.all_methods) {
+    for (const auto& m : AllMethods()) {
+      EvalOptions o = options;
+      o.learner.similarity = m.similarity;
+      o.learner.rerank = m.rerank;
+      o.learner.learner = m.learner;
+      o.learner.k = m.learner == core::LearnerKind::kKnn ? args.k : 1;
+      runs.push_back(o);
+    }
+  } else {
+    runs.push_back(options);
+  }
+  for (const EvalOptions& o : runs) {
+    auto report = evaluate(o);
+    if (!report.ok()) return fail(report.status());
+    report->describe_s = describe_s;
+    report->skipped = skipped;
+    if (!args.json && args.all_methods)
+      std::cerr << "  " << report->similarity << " x " << report->learner << ": "
+                << 100 * report->accuracy << "%\n";
+    reports.push_back(std::move(report).value());
+  }
+
+  if (!args.report_dir.empty()) {
+    const core::Status st = WriteReport(args.report_dir, reports, args.voxel);
+    if (!st.ok()) return fail(st);
+  }
+  if (args.json) {
+    if (reports.size() == 1) {
+      std::cout << ToJson(reports.front()).dump() << "\n";
+    } else {
+      nlohmann::json all = nlohmann::json::array();
+      for (const auto& r : reports) all.push_back(ToJson(r));
+      std::cout << nlohmann::json{{"runs", all}}.dump() << "\n";
+    }
+  } else if (reports.size() == 1) {
+    PrintHuman(reports.front(), std::cout);
+  } else {
+    std::cout << ComparisonMarkdown(reports, args.voxel);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void RegisterEvalCommand(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<EvalArgs>();
+  CLI::App* eval = app.add_subcommand("eval", "Evaluate the learning pipeline locally (no server)");
+  eval->add_option("--train", args->train, "Training manifest (CSV with file,label)")->required();
+  eval->add_option("--test", args->test, "Test manifest");
+  eval->add_option("--cv", args->cv, "k-fold stratified cross-validation on --train");
+  eval->add_flag("--split", args->split, "The study's protocol: per label half train, half test");
+  eval->add_option("--similarity", args->similarity,
+                   "icp | primgeom-count | primgeom-types | primgeom-heuristic | descriptor | "
+                   "cascade")
+      ->capture_default_str();
+  eval->add_option("--rerank", args->rerank, "Cascade's exact similarity on the shortlist")
+      ->capture_default_str();
+  eval->add_option("--learner", args->learner, "ib1 | ib2 | ib3 | knn")->capture_default_str();
+  eval->add_option("--k", args->k, "Voting neighbours")->capture_default_str();
+  eval->add_option("--shortlist", args->shortlist, "Cascade shortlist size")->capture_default_str();
+  eval->add_option("--voxel", args->voxel, "Voxel leaf in metres (0 = no downsampling)")
+      ->capture_default_str();
+  eval->add_option("--threads", args->threads, "Worker threads")->capture_default_str();
+  eval->add_option("--seed", args->seed, "Seed of folds, split and teaching order");
+  eval->add_option("--max-primitives", args->max_primitives,
+                   "PrimGeom primitives per cluster (1 = the study)");
+  eval->add_flag("--optimal-pairing", args->optimal_pairing, "eq. 4.6 instead of greedy eq. 4.7");
+  eval->add_flag("--all-methods", args->all_methods, "Every similarity x learner, one table");
+  eval->add_option("--report", args->report_dir, "Write report.md, confusion.svg, methods.svg");
+  eval->add_flag("--json", args->json, "One JSON object on stdout");
+  eval->callback([args, exit_code]() { *exit_code = Run(*args); });
+}
+
+}  // namespace affordance::client

@@ -1,0 +1,183 @@
+#include "core/eval/evaluation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+#include <random>
+
+#include "core/util/parallel_for.h"
+
+namespace affordance::core {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+void Merge(EvalReport& into, const EvalReport& part) {
+  into.n_train += part.n_train;
+  into.n_test += part.n_test;
+  into.stored += part.stored;
+  into.correct += part.correct;
+  into.train_s += part.train_s;
+  into.test_s += part.test_s;
+  for (const auto& [truth, row] : part.confusion)
+    for (const auto& [predicted, count] : row) into.confusion[truth][predicted] += count;
+}
+
+// Per-label precision/recall from the confusion matrix of label sets.
+void Finish(EvalReport& report) {
+  report.accuracy = report.n_test ? double(report.correct) / report.n_test : 0.0;
+  report.ms_per_query = report.n_test ? 1000.0 * report.test_s / report.n_test : 0.0;
+  std::map<std::string, int> tp, fp, fn;
+  auto split = [](const std::string& key) {
+    std::vector<std::string> out;
+    std::size_t start = 0;
+    while (start <= key.size()) {
+      const std::size_t end = std::min(key.find(';', start), key.size());
+      if (end > start) out.push_back(key.substr(start, end - start));
+      start = end + 1;
+    }
+    return out;
+  };
+  for (const auto& [truth_key, row] : report.confusion) {
+    const auto truth = split(truth_key);
+    for (const auto& [pred_key, count] : row) {
+      const auto pred = split(pred_key);
+      for (const auto& l : truth) {
+        report.per_label[l].support += count;
+        if (std::find(pred.begin(), pred.end(), l) != pred.end()) tp[l] += count;
+        else fn[l] += count;
+      }
+      for (const auto& l : pred)
+        if (std::find(truth.begin(), truth.end(), l) == truth.end()) fp[l] += count;
+    }
+  }
+  for (auto& [label, stats] : report.per_label) {
+    const int p = tp[label] + fp[label], r = tp[label] + fn[label];
+    stats.precision = p ? double(tp[label]) / p : 0.0;
+    stats.recall = r ? double(tp[label]) / r : 0.0;
+  }
+  for (const auto& [label, count] : fp)
+    if (!report.per_label.count(label)) report.per_label[label] = {0.0, 0.0, 0};
+}
+
+EvalReport EmptyReport(const EvalOptions& options) {
+  EvalReport report;
+  report.similarity = SimilarityKindName(options.learner.similarity);
+  if (options.learner.similarity == SimilarityKind::kCascade)
+    report.similarity += std::string("+") + SimilarityKindName(options.learner.rerank);
+  report.learner = LearnerKindName(options.learner.learner);
+  return report;
+}
+
+}  // namespace
+
+std::string LabelSetKey(const std::vector<std::string>& labels) {
+  std::string key;
+  for (const auto& l : labels) key += (key.empty() ? "" : ";") + l;
+  return key.empty() ? "(none)" : key;
+}
+
+std::vector<Sample> DescribeAll(const std::vector<ManifestEntry>& entries,
+                                const EvalOptions& options, std::vector<std::string>* skipped) {
+  std::vector<std::optional<Sample>> described(entries.size());
+  std::vector<std::string> errors(entries.size());
+  ParallelFor(entries.size(), options.threads, [&](std::size_t i) {
+    StatusOr<Cloud> cloud = ReadCloudFile(entries[i].path, options.read_limits);
+    if (!cloud.ok()) {
+      errors[i] = entries[i].path + ": " + cloud.status().ToString();
+      return;
+    }
+    StatusOr<Representation> rep = Describe(*cloud, options.pipeline);
+    if (!rep.ok()) {
+      errors[i] = entries[i].path + ": " + rep.status().ToString();
+      return;
+    }
+    described[i] = Sample{entries[i].path, entries[i].labels, std::move(rep).value()};
+  });
+  std::vector<Sample> samples;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    if (described[i]) samples.push_back(std::move(*described[i]));
+    else if (skipped) skipped->push_back(errors[i]);
+  }
+  return samples;
+}
+
+EvalReport EvaluateSplit(const std::vector<const Sample*>& train,
+                         const std::vector<const Sample*>& test, const EvalOptions& options) {
+  EvalReport report = EmptyReport(options);
+  Learner learner(options.learner);
+  std::vector<const Sample*> order = train;
+  std::mt19937 rng(options.seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  const auto train_start = Clock::now();
+  for (const Sample* s : order) {
+    // Teach cannot fail on a described sample with labels.
+    (void)learner.Teach(s->representation, s->labels);
+  }
+  report.train_s = SecondsSince(train_start);
+  report.n_train = static_cast<int>(train.size());
+  report.stored = static_cast<int>(learner.size());
+  const auto test_start = Clock::now();
+  for (const Sample* s : test) {
+    StatusOr<Classification> c = learner.Classify(s->representation);
+    const std::vector<std::string> predicted =
+        c.ok() ? PredictedLabels(*c) : std::vector<std::string>{};
+    ++report.confusion[LabelSetKey(s->labels)][LabelSetKey(predicted)];
+    if (predicted == s->labels) ++report.correct;
+  }
+  report.test_s = SecondsSince(test_start);
+  report.n_test = static_cast<int>(test.size());
+  Finish(report);
+  return report;
+}
+
+StatusOr<EvalReport> CrossValidate(const std::vector<Sample>& samples, int folds,
+                                   const EvalOptions& options) {
+  if (folds < 2) return InvalidArgument("cross-validation needs at least 2 folds");
+  if (static_cast<int>(samples.size()) < folds)
+    return InvalidArgument("fewer samples (" + std::to_string(samples.size()) + ") than folds");
+  // Stratified: per label set, shuffled, dealt round-robin.
+  std::map<std::string, std::vector<std::size_t>> by_class;
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    by_class[LabelSetKey(samples[i].labels)].push_back(i);
+  std::vector<int> fold_of(samples.size());
+  std::mt19937 rng(options.seed);
+  int next = 0;
+  for (auto& [key, indices] : by_class) {
+    std::shuffle(indices.begin(), indices.end(), rng);
+    for (std::size_t i : indices) fold_of[i] = next++ % folds;
+  }
+  EvalReport report = EmptyReport(options);
+  report.folds = folds;
+  for (int f = 0; f < folds; ++f) {
+    std::vector<const Sample*> train, test;
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      (fold_of[i] == f ? test : train).push_back(&samples[i]);
+    EvalOptions fold_options = options;
+    fold_options.seed = options.seed + static_cast<unsigned>(f);
+    Merge(report, EvaluateSplit(train, test, fold_options));
+  }
+  Finish(report);
+  return report;
+}
+
+EvalReport StudySplit(const std::vector<Sample>& samples, const EvalOptions& options) {
+  std::map<std::string, std::vector<std::size_t>> by_class;
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    by_class[LabelSetKey(samples[i].labels)].push_back(i);
+  std::mt19937 rng(options.seed);
+  std::vector<const Sample*> train, test;
+  for (auto& [key, indices] : by_class) {
+    std::shuffle(indices.begin(), indices.end(), rng);
+    const std::size_t half = indices.size() / 2;
+    for (std::size_t i = 0; i < indices.size(); ++i)
+      (i < half ? train : test).push_back(&samples[indices[i]]);
+  }
+  return EvaluateSplit(train, test, options);
+}
+
+}  // namespace affordance::core

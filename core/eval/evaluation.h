@@ -1,0 +1,68 @@
+#pragma once
+// `affordance eval`: describe every labelled cloud once, then teach incrementally (in a seeded
+// random order, as a service sees them) and classify the held-out ones.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/eval/manifest.h"
+#include "core/io/cloud_reader.h"
+#include "core/learning/learner.h"
+#include "core/pipeline/pipeline.h"
+#include "core/status.h"
+
+namespace affordance::core {
+
+struct EvalOptions {
+  PipelineConfig pipeline;
+  LearnerConfig learner;
+  ReadLimits read_limits;
+  unsigned seed = 1;    // fold assignment, the study's split and the teaching order
+  int threads = 1;      // describing clouds in parallel (similarities use learner.threads)
+};
+
+struct LabelStats {
+  double precision = 0;
+  double recall = 0;
+  int support = 0;  // test instances carrying the label
+};
+
+struct EvalReport {
+  std::string similarity, learner;
+  int folds = 1;                // 1 for a train/test run
+  int n_train = 0, n_test = 0;  // summed over folds
+  int stored = 0;               // instances kept by the learner, summed over folds
+  int correct = 0;
+  double accuracy = 0;          // predicted label set == true label set
+  double describe_s = 0;        // reading + preprocessing + representations
+  double train_s = 0, test_s = 0;
+  double ms_per_query = 0;
+  std::map<std::string, LabelStats> per_label;
+  std::map<std::string, std::map<std::string, int>> confusion;  // true set -> predicted set
+  std::vector<std::string> skipped;  // files that could not be described, with the reason
+};
+
+// A described labelled cloud.
+struct Sample {
+  std::string path;
+  std::vector<std::string> labels;
+  Representation representation;
+};
+
+// Reads and describes every entry (in parallel); entries that fail are reported in `skipped`.
+std::vector<Sample> DescribeAll(const std::vector<ManifestEntry>& entries,
+                                const EvalOptions& options, std::vector<std::string>* skipped);
+
+// One teach/test run over already described samples.
+EvalReport EvaluateSplit(const std::vector<const Sample*>& train,
+                         const std::vector<const Sample*>& test, const EvalOptions& options);
+// Stratified k-fold cross-validation (k >= 2), folds merged into one report.
+StatusOr<EvalReport> CrossValidate(const std::vector<Sample>& samples, int folds,
+                                   const EvalOptions& options);
+// The study's protocol: per label set a seeded random half for training, the rest for testing.
+EvalReport StudySplit(const std::vector<Sample>& samples, const EvalOptions& options);
+
+// Label-set key used in the confusion matrix ("a;b").
+std::string LabelSetKey(const std::vector<std::string>& labels);
+
+}  // namespace affordance::core

@@ -1,0 +1,1 @@
+list(APPEND AFFORDANCE_CORE_SOURCES geometry/local_surface.cc)
