@@ -1,1 +1,29 @@
-# fuzz: pending
+# libFuzzer targets. Configure a separate build with clang:
+#   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DAFFORDANCE_BUILD_FUZZERS=ON \
+#         -DAFFORDANCE_BUILD_SERVER=OFF -DAFFORDANCE_BUILD_TESTS=OFF -DAFFORDANCE_BUILD_BENCH=OFF
+# or run scripts/fuzz, which does that and runs every target for a bounded time.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "AFFORDANCE_BUILD_FUZZERS=ON needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+endif()
+
+# The code under test is compiled into each fuzzer with coverage instrumentation and sanitizers;
+# linking the ordinary (uninstrumented) affordance_core would leave libFuzzer blind to its
+# branches and ASan blind to its memory accesses. core/io needs only core/status from the rest.
+set(AFFORDANCE_CORE_SOURCES "")
+include(${PROJECT_SOURCE_DIR}/core/io/sources.cmake)
+list(TRANSFORM AFFORDANCE_CORE_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/core/)
+set(AFFORDANCE_FUZZ_IO_SOURCES ${AFFORDANCE_CORE_SOURCES} ${PROJECT_SOURCE_DIR}/core/status.cc)
+
+set(AFFORDANCE_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+                          -fno-omit-frame-pointer -g)
+
+function(affordance_add_fuzzer name)
+  add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cc ${AFFORDANCE_FUZZ_IO_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE Eigen3::Eigen affordance_warnings)
+  target_compile_options(${name} PRIVATE ${AFFORDANCE_FUZZ_FLAGS})
+  target_link_options(${name} PRIVATE ${AFFORDANCE_FUZZ_FLAGS})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+endfunction()
+
+affordance_add_fuzzer(fuzz_cloud_reader)

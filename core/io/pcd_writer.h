@@ -1,5 +1,9 @@
 #pragma once
 // PCD v0.7 writer (x y z, plus rgb and label when the cloud has them).
+// rgb is written as PCL does (F 4, float-packed; in ascii as the uint32 of its bits), label as U 4.
+// rgb/label are written only when they hold one entry per point. WritePcd writes a cloud whose
+// width*height != size() unorganized (WIDTH = size, HEIGHT = 1); WritePcdFile rejects such a cloud
+// (InvalidArgument) and writes through "<path>.tmp" renamed into place.
 #include <string>
 
 #include "core/cloud.h"
