@@ -4,7 +4,9 @@
 // versioned, checksummed blobs so any configured similarity works without the original cloud.
 //
 // Thread-safety: one KnowledgeStore is used by one writer at a time (the server serialises
-// Teach/Forget); Backup may run concurrently with writes (it uses its own connection).
+// Teach/Forget); Backup may run concurrently with writes (it uses its own connection). Every
+// other method takes an internal mutex around the store's single connection, so concurrent
+// calls are safe but do not run in parallel.
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -27,7 +29,7 @@ struct InstanceMetadata {
 };
 
 struct StoredInstance {
-  core::Instance instance;   // id, labels, representation (index not built), IB3 record
+  core::Instance instance;  // id, labels, representation (index not built), IB3 record
   InstanceMetadata metadata;
   std::size_t stored_cloud_points = 0;
 };
@@ -42,6 +44,16 @@ struct StoreOptions {
   int busy_timeout_ms = 5000;
   bool quick_check_on_open = true;
   bool create_if_missing = true;
+  // Opens the file read-only (inspection tools): writes fail with FailedPrecondition, and a
+  // schema older than this binary's is refused since it cannot be migrated.
+  bool read_only = false;
+};
+
+// A page of ids for ListIds (keyset paging: pass the last id of a page as `after_id`).
+struct ListQuery {
+  std::string label;              // only instances carrying it; empty = all
+  core::InstanceId after_id = 0;  // ids strictly greater
+  int limit = 100;                // at most this many (<= 0: no limit)
 };
 
 class KnowledgeStore {
@@ -60,6 +72,9 @@ class KnowledgeStore {
 
   // One transaction: inserts `candidate` when plan.store (the returned id is the new one, else 0),
   // applies plan.record_updates and plan.drops, saves `state`. Durable when it returns OK.
+  // The store assigns ids (never reused): candidate.id is ignored, candidate.record is ignored in
+  // favour of plan.new_record. Updates and drops of ids not stored are skipped. On error nothing
+  // of the transaction is kept.
   core::StatusOr<core::InstanceId> CommitTeach(const core::TeachPlan& plan,
                                                const core::Instance& candidate,
                                                const InstanceMetadata& metadata,
@@ -67,6 +82,13 @@ class KnowledgeStore {
   // Deletes the given ids in one transaction; returns how many existed.
   core::StatusOr<int> Remove(const std::vector<core::InstanceId>& ids);
   core::StatusOr<std::optional<StoredInstance>> Get(core::InstanceId id) const;
+
+  // Listing without decoding any blob: ids in ascending order, instance count, label counts.
+  core::StatusOr<std::vector<core::InstanceId>> ListIds(const ListQuery& query) const;
+  core::StatusOr<std::int64_t> Count() const;
+  core::StatusOr<std::map<std::string, int>> CountByLabel() const;
+  // Full PRAGMA integrity_check (slow on a large file); DataLoss with its first findings.
+  core::Status IntegrityCheck() const;
 
   // Online backup to a new file (VACUUM INTO); does not block readers or the writer for long.
   core::Status Backup(const std::string& destination_path) const;

@@ -1,0 +1,505 @@
+#include "storage/knowledge_store.h"
+
+#include <fcntl.h>
+#include <sqlite3.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <mutex>
+
+#include "storage/crc32.h"
+#include "storage/representation_codec.h"
+#include "storage/schema.h"
+#include "storage/sqlite_handle.h"
+
+namespace affordance::storage {
+namespace {
+
+using core::Status;
+using core::StatusOr;
+using sqlite::Database;
+using sqlite::ScopedReset;
+using sqlite::Statement;
+using sqlite::Transaction;
+
+constexpr const char* kLearnerStateKey = "learner";
+
+std::int64_t NowUnixMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+bool FileExists(const std::string& path) {
+  struct stat info;
+  return ::lstat(path.c_str(), &info) == 0;
+}
+
+std::int64_t FileSize(const std::string& path) {
+  struct stat info;
+  return ::stat(path.c_str(), &info) == 0 ? static_cast<std::int64_t>(info.st_size) : 0;
+}
+
+Status ErrnoStatus(const std::string& context) {
+  return core::Unavailable(context + ": " + std::strerror(errno));
+}
+
+Status FsyncPath(const std::string& path, int flags) {
+  const int fd = ::open(path.c_str(), flags | O_CLOEXEC);
+  if (fd < 0) return ErrnoStatus("open " + path);
+  const int rc = ::fsync(fd);
+  const int saved = errno;
+  ::close(fd);
+  errno = saved;
+  return rc == 0 ? Status::Ok() : ErrnoStatus("fsync " + path);
+}
+
+std::string DirectoryOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  return slash == 0 ? "/" : path.substr(0, slash);
+}
+
+// Per connection, every time (platform notes): a busy timeout, WAL, durable commits, and
+// foreign keys (ON DELETE CASCADE of labels and blobs).
+Status ConfigureConnection(Database& db, const StoreOptions& options) {
+  const int rc = sqlite3_busy_timeout(db.get(), options.busy_timeout_ms);
+  if (rc != SQLITE_OK) return sqlite::ToStatus(rc, db.get(), "busy_timeout");
+  if (!options.read_only) {
+    auto mode = db.QueryText("PRAGMA journal_mode = WAL");
+    if (!mode.ok()) return mode.status();
+    if (*mode != "wal")
+      return core::FailedPrecondition("cannot enable WAL (journal_mode " + *mode + ")");
+  }
+  AFF_RETURN_IF_ERROR(db.Exec("PRAGMA synchronous = FULL"));
+  AFF_RETURN_IF_ERROR(db.Exec("PRAGMA foreign_keys = ON"));
+  auto foreign_keys = db.QueryInt("PRAGMA foreign_keys");
+  if (!foreign_keys.ok()) return foreign_keys.status();
+  if (*foreign_keys != 1) return core::FailedPrecondition("SQLite without foreign key support");
+  return Status::Ok();
+}
+
+// Runs an integrity pragma; DataLoss with its first findings unless it answers "ok".
+Status RunCheck(Database& db, const std::string& pragma) {
+  auto statement = Statement::Prepare(db.get(), pragma);
+  if (!statement.ok()) return statement.status();
+  std::string findings;
+  int rows = 0;
+  for (;;) {
+    auto row = statement->Step();
+    if (!row.ok()) return row.status();
+    if (!*row) break;
+    const std::string_view text = statement->ColumnText(0);
+    if (rows++ == 0 && text == "ok") continue;
+    if (rows <= 5) findings += (findings.empty() ? "" : "; ") + std::string(text);
+  }
+  if (rows == 1 && findings.empty()) return Status::Ok();
+  return core::DataLoss(pragma + " failed: " + findings);
+}
+
+Status InstanceError(core::InstanceId id, const Status& status) {
+  return Status(status.code(), "instance " + std::to_string(id) + ": " + status.message());
+}
+
+}  // namespace
+
+struct KnowledgeStore::Impl {
+  StoreOptions options;
+  Database db;            // declared first: destroyed after the statements
+  mutable std::mutex mu;  // one user of the connection and its statements at a time
+  Statement insert_instance, insert_label, insert_representation, update_record, delete_instance,
+      upsert_state;
+
+  Status Prepare() {
+    struct Spec {
+      Statement* statement;
+      const char* sql;
+    };
+    const Spec specs[] = {
+        {&insert_instance,
+         "INSERT INTO instances(created_ms, name, source, note, attempts, successes) "
+         "VALUES(?1, ?2, ?3, ?4, ?5, ?6)"},
+        {&insert_label, "INSERT OR IGNORE INTO instance_labels(instance_id, label) VALUES(?1, ?2)"},
+        {&insert_representation,
+         "INSERT INTO representations(instance_id, kind, format_version, crc32, data) "
+         "VALUES(?1, ?2, ?3, ?4, ?5)"},
+        {&update_record, "UPDATE instances SET attempts = ?2, successes = ?3 WHERE id = ?1"},
+        {&delete_instance, "DELETE FROM instances WHERE id = ?1"},
+        {&upsert_state, "INSERT OR REPLACE INTO learner_state(key, value) VALUES(?1, ?2)"},
+    };
+    for (const Spec& spec : specs) {
+      auto statement = Statement::Prepare(db.get(), spec.sql);
+      if (!statement.ok()) return statement.status();
+      *spec.statement = std::move(statement).value();
+    }
+    return Status::Ok();
+  }
+
+  StatusOr<core::InstanceId> InsertInstance(const core::Instance& candidate,
+                                            const InstanceMetadata& metadata,
+                                            const core::ClassificationRecord& record,
+                                            const std::vector<EncodedBlob>& blobs) {
+    {
+      ScopedReset reset(insert_instance);
+      const std::int64_t created =
+          metadata.created_unix_ms != 0 ? metadata.created_unix_ms : NowUnixMs();
+      AFF_RETURN_IF_ERROR(insert_instance.BindInt64(1, created));
+      AFF_RETURN_IF_ERROR(insert_instance.BindText(2, metadata.name));
+      AFF_RETURN_IF_ERROR(insert_instance.BindText(3, metadata.source));
+      AFF_RETURN_IF_ERROR(insert_instance.BindText(4, metadata.note));
+      AFF_RETURN_IF_ERROR(insert_instance.BindInt64(5, record.attempts));
+      AFF_RETURN_IF_ERROR(insert_instance.BindInt64(6, record.successes));
+      AFF_RETURN_IF_ERROR(insert_instance.Run());
+    }
+    const core::InstanceId id = sqlite3_last_insert_rowid(db.get());
+    for (const auto& label : candidate.labels) {
+      AFF_RETURN_IF_ERROR(insert_label.BindInt64(1, id));
+      AFF_RETURN_IF_ERROR(insert_label.BindText(2, label));
+      AFF_RETURN_IF_ERROR(insert_label.Run());
+    }
+    for (const auto& blob : blobs) {
+      AFF_RETURN_IF_ERROR(insert_representation.BindInt64(1, id));
+      AFF_RETURN_IF_ERROR(insert_representation.BindText(2, BlobKindName(blob.kind)));
+      AFF_RETURN_IF_ERROR(insert_representation.BindInt64(3, blob.format_version));
+      AFF_RETURN_IF_ERROR(insert_representation.BindInt64(4, Crc32(blob.bytes)));
+      AFF_RETURN_IF_ERROR(insert_representation.BindBlob(5, blob.bytes));
+      AFF_RETURN_IF_ERROR(insert_representation.Run());
+    }
+    return id;
+  }
+
+  // Loads the instances matching `where` (an SQL condition on the instance id named `id`, with
+  // ?1 bound to `bound_id` when it is non-zero), ordered by id, in one read transaction.
+  StatusOr<std::vector<StoredInstance>> Load(const std::string& where, core::InstanceId bound_id) {
+    auto transaction = Transaction::BeginRead(db);
+    if (!transaction.ok()) return transaction.status();
+    auto prepare = [&](const std::string& sql) -> StatusOr<Statement> {
+      auto statement = Statement::Prepare(db.get(), sql);
+      if (statement.ok() && bound_id != 0) {
+        Status bound = statement->BindInt64(1, bound_id);
+        if (!bound.ok()) return bound;
+      }
+      return statement;
+    };
+
+    std::vector<StoredInstance> result;
+    auto instances = prepare(
+        "SELECT id, created_ms, name, source, note, attempts, successes FROM instances WHERE " +
+        where + " ORDER BY id");
+    if (!instances.ok()) return instances.status();
+    for (;;) {
+      auto row = instances->Step();
+      if (!row.ok()) return row.status();
+      if (!*row) break;
+      StoredInstance stored;
+      stored.instance.id = instances->ColumnInt64(0);
+      stored.metadata.created_unix_ms = instances->ColumnInt64(1);
+      stored.metadata.name = std::string(instances->ColumnText(2));
+      stored.metadata.source = std::string(instances->ColumnText(3));
+      stored.metadata.note = std::string(instances->ColumnText(4));
+      stored.instance.record.attempts = static_cast<int>(instances->ColumnInt64(5));
+      stored.instance.record.successes = static_cast<int>(instances->ColumnInt64(6));
+      result.push_back(std::move(stored));
+    }
+    auto find = [&result](core::InstanceId id) -> StoredInstance* {
+      auto it = std::lower_bound(
+          result.begin(), result.end(), id,
+          [](const StoredInstance& s, core::InstanceId value) { return s.instance.id < value; });
+      return it != result.end() && it->instance.id == id ? &*it : nullptr;
+    };
+
+    auto labels = prepare("SELECT instance_id, label FROM instance_labels WHERE " +
+                          RenameId(where, "instance_id") + " ORDER BY instance_id, label");
+    if (!labels.ok()) return labels.status();
+    for (;;) {
+      auto row = labels->Step();
+      if (!row.ok()) return row.status();
+      if (!*row) break;
+      if (StoredInstance* stored = find(labels->ColumnInt64(0))) {
+        stored->instance.labels.emplace_back(labels->ColumnText(1));
+      }
+    }
+
+    auto blobs = prepare(
+        "SELECT instance_id, kind, format_version, crc32, data FROM representations WHERE " +
+        RenameId(where, "instance_id") + " ORDER BY instance_id");
+    if (!blobs.ok()) return blobs.status();
+    std::vector<unsigned> kinds_seen(result.size(), 0);
+    for (;;) {
+      auto row = blobs->Step();
+      if (!row.ok()) return row.status();
+      if (!*row) break;
+      const core::InstanceId id = blobs->ColumnInt64(0);
+      StoredInstance* stored = find(id);
+      if (stored == nullptr) continue;
+      BlobKind kind;
+      if (!ParseBlobKind(blobs->ColumnText(1), &kind)) {
+        return InstanceError(id, core::DataLoss("unknown representation kind '" +
+                                                std::string(blobs->ColumnText(1)) + "'"));
+      }
+      const std::string_view data = blobs->ColumnBlob(4);
+      const auto stored_crc = static_cast<std::uint32_t>(blobs->ColumnInt64(3));
+      const std::uint32_t crc = Crc32(data);
+      if (crc != stored_crc || blobs->ColumnInt64(3) != static_cast<std::int64_t>(stored_crc)) {
+        char detail[96];
+        std::snprintf(detail, sizeof detail, " (stored 0x%08x, computed 0x%08x)", stored_crc, crc);
+        return InstanceError(id, core::DataLoss(std::string("'") + BlobKindName(kind) +
+                                                "' blob fails its CRC32 check" + detail));
+      }
+      const auto version = blobs->ColumnInt64(2);
+      const int clamped = static_cast<int>(std::clamp<std::int64_t>(version, -1, 1 << 30));
+      Status decoded = DecodeInto(kind, data, clamped, &stored->instance.representation);
+      if (!decoded.ok()) return InstanceError(id, decoded);
+      kinds_seen[stored - result.data()] |= 1u << static_cast<unsigned>(kind);
+    }
+    for (std::size_t i = 0; i < result.size(); ++i) {
+      for (BlobKind kind : kAllBlobKinds) {
+        if (!(kinds_seen[i] & (1u << static_cast<unsigned>(kind)))) {
+          return InstanceError(
+              result[i].instance.id,
+              core::DataLoss(std::string("no '") + BlobKindName(kind) + "' representation stored"));
+        }
+      }
+      if (result[i].instance.labels.empty()) {
+        return InstanceError(result[i].instance.id, core::DataLoss("no labels stored"));
+      }
+      result[i].stored_cloud_points = result[i].instance.representation.cloud.size();
+    }
+    return result;  // the read transaction ends (rolled back: nothing was written)
+  }
+
+  // The condition on instances.id rewritten for a table whose id column is `column`.
+  static std::string RenameId(const std::string& where, const std::string& column) {
+    return where == "1" ? where : column + " = ?1";
+  }
+};
+
+StatusOr<std::unique_ptr<KnowledgeStore>> KnowledgeStore::Open(const std::string& path,
+                                                               const StoreOptions& options) {
+  if (path.empty()) return core::InvalidArgument("empty knowledge base path");
+  if (!options.create_if_missing && !FileExists(path)) {
+    return core::NotFound("no knowledge base at " + path);
+  }
+  int flags = options.read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
+  if (!options.read_only && options.create_if_missing) flags |= SQLITE_OPEN_CREATE;
+  flags |= SQLITE_OPEN_NOMUTEX;  // Impl::mu serialises the connection's users
+
+  auto db = Database::Open(path, flags);
+  if (!db.ok()) return db.status();
+  const int rc = sqlite3_busy_timeout(db->get(), options.busy_timeout_ms);
+  if (rc != SQLITE_OK) return sqlite::ToStatus(rc, db->get(), "busy_timeout");
+  // Refuse a newer (or foreign) schema before changing anything in the file.
+  auto version = CheckSchema(*db);
+  if (!version.ok())
+    return Status(version.status().code(), path + ": " + version.status().message());
+  AFF_RETURN_IF_ERROR(ConfigureConnection(*db, options));
+  if (options.quick_check_on_open) {
+    Status check = RunCheck(*db, "PRAGMA quick_check");
+    if (!check.ok()) return Status(check.code(), path + ": " + check.message());
+  }
+  if (*version < CurrentSchemaVersion()) {
+    if (options.read_only) {
+      return core::FailedPrecondition(
+          path + ": database schema v" + std::to_string(*version) + " needs migrating to v" +
+          std::to_string(CurrentSchemaVersion()) + "; open it read-write once");
+    }
+    Status migrated = Migrate(*db);
+    if (!migrated.ok()) return Status(migrated.code(), path + ": " + migrated.message());
+  }
+
+  std::unique_ptr<KnowledgeStore> store(new KnowledgeStore());
+  store->path_ = path;
+  store->impl_ = std::make_unique<Impl>();
+  store->impl_->options = options;
+  store->impl_->db = std::move(db).value();
+  AFF_RETURN_IF_ERROR(store->impl_->Prepare());
+  return store;
+}
+
+KnowledgeStore::~KnowledgeStore() = default;
+
+int KnowledgeStore::SchemaVersion() { return CurrentSchemaVersion(); }
+
+StatusOr<std::vector<StoredInstance>> KnowledgeStore::LoadAll() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  return impl_->Load("1", 0);
+}
+
+StatusOr<std::optional<StoredInstance>> KnowledgeStore::Get(core::InstanceId id) const {
+  if (id <= 0) return std::optional<StoredInstance>();
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  auto loaded = impl_->Load("id = ?1", id);
+  if (!loaded.ok()) return loaded.status();
+  if (loaded->empty()) return std::optional<StoredInstance>();
+  return std::optional<StoredInstance>(std::move(loaded->front()));
+}
+
+StatusOr<LearnerState> KnowledgeStore::LoadLearnerState() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  auto statement =
+      Statement::Prepare(impl_->db.get(), "SELECT value FROM learner_state WHERE key = ?1");
+  if (!statement.ok()) return statement.status();
+  AFF_RETURN_IF_ERROR(statement->BindText(1, kLearnerStateKey));
+  auto row = statement->Step();
+  if (!row.ok()) return row.status();
+  if (!*row) return LearnerState{};
+  return DecodeLearnerState(statement->ColumnBlob(0));
+}
+
+StatusOr<core::InstanceId> KnowledgeStore::CommitTeach(const core::TeachPlan& plan,
+                                                       const core::Instance& candidate,
+                                                       const InstanceMetadata& metadata,
+                                                       const LearnerState& state) {
+  core::Instance labelled;  // only the labels are needed, sorted and unique
+  std::vector<EncodedBlob> blobs;
+  if (plan.store) {
+    if (candidate.labels.empty()) return core::InvalidArgument("an instance needs a label");
+    for (const auto& label : candidate.labels) {
+      if (label.empty()) return core::InvalidArgument("empty label");
+    }
+    labelled.labels = candidate.labels;
+    std::sort(labelled.labels.begin(), labelled.labels.end());
+    labelled.labels.erase(std::unique(labelled.labels.begin(), labelled.labels.end()),
+                          labelled.labels.end());
+    blobs = EncodeRepresentation(candidate.representation);  // before taking the lock
+  }
+  const std::string encoded_state = EncodeLearnerState(state);
+
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  auto transaction = Transaction::BeginImmediate(impl_->db);
+  if (!transaction.ok()) return transaction.status();
+  core::InstanceId id = 0;
+  if (plan.store) {
+    auto inserted = impl_->InsertInstance(labelled, metadata, plan.new_record, blobs);
+    if (!inserted.ok()) return inserted.status();
+    id = *inserted;
+  }
+  for (const auto& [update_id, record] : plan.record_updates) {
+    AFF_RETURN_IF_ERROR(impl_->update_record.BindInt64(1, update_id));
+    AFF_RETURN_IF_ERROR(impl_->update_record.BindInt64(2, record.attempts));
+    AFF_RETURN_IF_ERROR(impl_->update_record.BindInt64(3, record.successes));
+    AFF_RETURN_IF_ERROR(impl_->update_record.Run());
+  }
+  for (core::InstanceId drop : plan.drops) {
+    AFF_RETURN_IF_ERROR(impl_->delete_instance.BindInt64(1, drop));
+    AFF_RETURN_IF_ERROR(impl_->delete_instance.Run());
+  }
+  AFF_RETURN_IF_ERROR(impl_->upsert_state.BindText(1, kLearnerStateKey));
+  AFF_RETURN_IF_ERROR(impl_->upsert_state.BindBlob(2, encoded_state));
+  AFF_RETURN_IF_ERROR(impl_->upsert_state.Run());
+  AFF_RETURN_IF_ERROR(transaction->Commit());
+  return id;
+}
+
+StatusOr<int> KnowledgeStore::Remove(const std::vector<core::InstanceId>& ids) {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  auto transaction = Transaction::BeginImmediate(impl_->db);
+  if (!transaction.ok()) return transaction.status();
+  int removed = 0;
+  for (core::InstanceId id : ids) {
+    AFF_RETURN_IF_ERROR(impl_->delete_instance.BindInt64(1, id));
+    AFF_RETURN_IF_ERROR(impl_->delete_instance.Run());
+    removed += sqlite3_changes(impl_->db.get());
+  }
+  AFF_RETURN_IF_ERROR(transaction->Commit());
+  return removed;
+}
+
+StatusOr<std::vector<core::InstanceId>> KnowledgeStore::ListIds(const ListQuery& query) const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  const char* sql =
+      query.label.empty()
+          ? "SELECT id FROM instances WHERE id > ?1 ORDER BY id LIMIT ?2"
+          : "SELECT instance_id FROM instance_labels WHERE label = ?3 AND instance_id > ?1 "
+            "ORDER BY instance_id LIMIT ?2";
+  auto statement = Statement::Prepare(impl_->db.get(), sql);
+  if (!statement.ok()) return statement.status();
+  AFF_RETURN_IF_ERROR(statement->BindInt64(1, query.after_id));
+  AFF_RETURN_IF_ERROR(statement->BindInt64(2, query.limit > 0 ? query.limit : -1));
+  if (!query.label.empty()) AFF_RETURN_IF_ERROR(statement->BindText(3, query.label));
+  std::vector<core::InstanceId> ids;
+  for (;;) {
+    auto row = statement->Step();
+    if (!row.ok()) return row.status();
+    if (!*row) return ids;
+    ids.push_back(statement->ColumnInt64(0));
+  }
+}
+
+StatusOr<std::int64_t> KnowledgeStore::Count() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  return impl_->db.QueryInt("SELECT count(*) FROM instances");
+}
+
+StatusOr<std::map<std::string, int>> KnowledgeStore::CountByLabel() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  auto statement = Statement::Prepare(impl_->db.get(),
+                                      "SELECT label, count(*) FROM instance_labels GROUP BY label");
+  if (!statement.ok()) return statement.status();
+  std::map<std::string, int> counts;
+  for (;;) {
+    auto row = statement->Step();
+    if (!row.ok()) return row.status();
+    if (!*row) return counts;
+    counts[std::string(statement->ColumnText(0))] = static_cast<int>(statement->ColumnInt64(1));
+  }
+}
+
+Status KnowledgeStore::IntegrityCheck() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_RETURN_IF_ERROR(RunCheck(impl_->db, "PRAGMA integrity_check"));
+  // foreign_key_check answers one row per orphan and nothing when all is well.
+  auto orphans = impl_->db.QueryInt("SELECT count(*) FROM pragma_foreign_key_check");
+  if (!orphans.ok()) return orphans.status();
+  if (*orphans != 0) {
+    return core::DataLoss(std::to_string(*orphans) + " rows reference missing instances");
+  }
+  return Status::Ok();
+}
+
+Status KnowledgeStore::Backup(const std::string& destination_path) const {
+  if (destination_path.empty()) return core::InvalidArgument("empty backup path");
+  if (FileExists(destination_path)) {
+    return core::FailedPrecondition("backup destination " + destination_path + " already exists");
+  }
+  // VACUUM INTO a private temporary name, make it durable, then link it into place: the
+  // destination is never a partial file, and link() refuses to replace one created meanwhile.
+  static std::atomic<unsigned> counter{0};
+  const std::string partial =
+      destination_path + ".partial-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  {
+    // Its own read-only connection: a WAL reader, so the writer is never blocked by the copy.
+    auto db = Database::Open(path_, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
+    if (!db.ok()) return db.status();
+    sqlite3_busy_timeout(db->get(), impl_->options.busy_timeout_ms);
+    auto vacuum = Statement::Prepare(db->get(), "VACUUM INTO ?1");
+    if (!vacuum.ok()) return vacuum.status();
+    AFF_RETURN_IF_ERROR(vacuum->BindText(1, partial));
+    Status copied = vacuum->Run();
+    if (!copied.ok()) {
+      ::unlink(partial.c_str());
+      return copied;
+    }
+  }
+  Status synced = FsyncPath(partial, O_RDONLY);
+  if (synced.ok() && ::link(partial.c_str(), destination_path.c_str()) != 0) {
+    synced =
+        errno == EEXIST
+            ? core::FailedPrecondition("backup destination " + destination_path + " already exists")
+            : ErrnoStatus("link " + destination_path);
+  }
+  ::unlink(partial.c_str());
+  if (!synced.ok()) return synced;
+  return FsyncPath(DirectoryOf(destination_path), O_RDONLY | O_DIRECTORY);
+}
+
+std::int64_t KnowledgeStore::SizeBytes() const {
+  return FileSize(path_) + FileSize(path_ + "-wal");
+}
+
+}  // namespace affordance::storage

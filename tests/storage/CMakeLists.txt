@@ -1,0 +1,19 @@
+# Storage suites: real SQLite files in a temporary directory.
+find_package(SQLite3 REQUIRED)
+find_package(ZLIB REQUIRED)  # zlib's crc32 is the reference for storage/crc32
+
+affordance_add_test(storage_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/crc32_test.cc
+          ${CMAKE_CURRENT_SOURCE_DIR}/representation_codec_test.cc
+          ${CMAKE_CURRENT_SOURCE_DIR}/knowledge_store_test.cc
+          ${CMAKE_CURRENT_SOURCE_DIR}/knowledge_store_corruption_test.cc
+          ${CMAKE_CURRENT_SOURCE_DIR}/knowledge_store_failure_test.cc
+          ${CMAKE_CURRENT_SOURCE_DIR}/knowledge_store_backup_test.cc
+          ${CMAKE_CURRENT_SOURCE_DIR}/knowledge_store_crash_test.cc
+  LIBS affordance_storage SQLite::SQLite3 ZLIB::ZLIB)
+
+# Not a test: prints commit latency and LoadAll time (see its --help).
+add_executable(knowledge_store_measure ${CMAKE_CURRENT_SOURCE_DIR}/knowledge_store_measure.cc)
+target_link_libraries(knowledge_store_measure PRIVATE affordance_storage affordance_warnings)
+set_target_properties(knowledge_store_measure PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                         ${CMAKE_BINARY_DIR}/tests)
