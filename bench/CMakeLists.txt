@@ -1,1 +1,30 @@
-# bench: pending
+# affordance_bench: each core algorithm timed beside its PCL baseline on the same real inputs
+# (scripts/bench builds and runs it). Timing is our own loop with medians, so Google Benchmark
+# is not required; nlohmann-json writes the report. PCL headers appear only in bench/*.cc.
+find_package(nlohmann_json 3 QUIET)
+if(NOT nlohmann_json_FOUND)
+  message(STATUS "bench: nlohmann_json not found, affordance_bench is not built")
+  return()
+endif()
+
+add_executable(affordance_bench main.cc bench_util.cc clouds.cc icp_pair_bench.cc
+                                kdtree_bench.cc voxel_grid_bench.cc primgeom_bench.cc)
+target_include_directories(affordance_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(affordance_bench PRIVATE ${PCL_DEFINITIONS}
+                           AFFORDANCE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+target_link_libraries(affordance_bench PRIVATE affordance_core ${PCL_LIBRARIES}
+                      nlohmann_json::nlohmann_json affordance_warnings)
+# GCC 12 reports a false -Warray-bounds inside PCL's TransformationEstimationSVD (Eigen umeyama).
+target_compile_options(affordance_bench PRIVATE -Wno-array-bounds)
+
+# Modules still being written are placeholders that do not link: leave their case out until
+# they land (the case then reports itself as skipped).
+foreach(module preprocess primgeom)
+  file(READ ${PROJECT_SOURCE_DIR}/core/${module}/${module}.cc content LIMIT 200)
+  string(TOUPPER ${module} upper)
+  if(content MATCHES "Placeholder: implementation pending")
+    message(STATUS "bench: core/${module} is a placeholder, its case is skipped")
+  else()
+    target_compile_definitions(affordance_bench PRIVATE AFFORDANCE_BENCH_HAVE_${upper}=1)
+  endif()
+endforeach()

@@ -23,9 +23,8 @@ KdTree::KdTree(Points points) : points_(std::move(points)) {
   if (!points_.empty()) {
     nodes_.reserve(2 * points_.size() / kLeafSize + 2);
     Build(0, static_cast<std::int32_t>(points_.size()), 0);
-    Points reordered(points_.size());
-    for (std::size_t i = 0; i < order_.size(); ++i) reordered[i] = points_[order_[i]];
-    points_.swap(reordered);
+    leaf_points_.resize(points_.size());
+    for (std::size_t i = 0; i < order_.size(); ++i) leaf_points_[i] = points_[order_[i]];
   }
 }
 
@@ -45,10 +44,9 @@ std::int32_t KdTree::Build(std::int32_t begin, std::int32_t end, int depth) {
   int axis = 0;
   (hi - lo).maxCoeff(&axis);
   const std::int32_t mid = begin + (end - begin) / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
-                   [&](std::int32_t a, std::int32_t b) {
-                     return points_[a][axis] < points_[b][axis];
-                   });
+  std::nth_element(
+      order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+      [&](std::int32_t a, std::int32_t b) { return points_[a][axis] < points_[b][axis]; });
   const float split = points_[order_[mid]][axis];
   const std::int32_t left = Build(begin, mid, depth + 1);
   const std::int32_t right = Build(mid, end, depth + 1);
@@ -83,7 +81,7 @@ int KdTree::Nearest(const Point& query, float* squared_distance, float max_dista
       const Node& node = nodes_[id];
       if (node.axis < 0) {
         for (std::int32_t i = node.begin; i < node.end; ++i) {
-          const float d = (points_[i] - query).squaredNorm();
+          const float d = (leaf_points_[i] - query).squaredNorm();
           if (d < best) {
             best = d;
             best_index = i;
@@ -126,7 +124,7 @@ void KdTree::KNearest(const Point& query, int k, std::vector<int>* indices,
       const Node& node = nodes_[id];
       if (node.axis < 0) {
         for (std::int32_t i = node.begin; i < node.end; ++i) {
-          const float d = (points_[i] - query).squaredNorm();
+          const float d = (leaf_points_[i] - query).squaredNorm();
           if (d < worst()) {
             heap.push({d, i});
             if (static_cast<int>(heap.size()) > k) heap.pop();
@@ -161,7 +159,7 @@ void KdTree::Radius(const Point& query, float radius, std::vector<int>* indices)
     stack.pop_back();
     if (node.axis < 0) {
       for (std::int32_t i = node.begin; i < node.end; ++i)
-        if ((points_[i] - query).squaredNorm() <= r2) indices->push_back(order_[i]);
+        if ((leaf_points_[i] - query).squaredNorm() <= r2) indices->push_back(order_[i]);
       continue;
     }
     const float diff = query[node.axis] - node.split;

@@ -24,8 +24,10 @@ class KdTree {
   void KNearest(const Point& query, int k, std::vector<int>* indices,
                 std::vector<float>* squared_distances) const;
   // All points within radius (unsorted).
+  // Every index returned refers to the order of the points given to the constructor.
   void Radius(const Point& query, float radius, std::vector<int>* indices) const;
 
+  // The points in their original order: points()[i] is the point whose index queries return.
   const Points& points() const { return points_; }
   std::size_t size() const { return points_.size(); }
 
@@ -38,8 +40,9 @@ class KdTree {
   };
   std::int32_t Build(std::int32_t begin, std::int32_t end, int depth);
 
-  Points points_;                 // in leaf order
-  std::vector<std::int32_t> order_;  // order_[i] = original index of points_[i]
+  Points points_;                    // original order (what points() returns)
+  Points leaf_points_;               // the same points in leaf order, for cache-friendly search
+  std::vector<std::int32_t> order_;  // order_[i] = original index of leaf_points_[i]
   std::vector<Node> nodes_;
 };
 

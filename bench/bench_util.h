@@ -1,0 +1,36 @@
+#pragma once
+// Shared by the bench cases: a case record, medians of repeated timings, options.
+#include <chrono>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace affordance::bench {
+
+struct Options {
+  bool quick = false;
+  std::string data_dir;  // ../shared/data
+  int repeats() const { return quick ? 3 : 7; }
+};
+
+// One row of the report: ours beside the baseline measured in the same run on the same input.
+struct CaseResult {
+  std::string name;
+  double ours_ms = 0;
+  double baseline_ms = 0;
+  nlohmann::json extra = nlohmann::json::object();  // case-specific figures (errors, counts)
+};
+
+// Median wall time in ms of `repeats` calls of fn.
+double MedianMs(int repeats, const std::function<void()>& fn);
+double Median(std::vector<double> values);
+
+// Each case appends its rows, or a note when its input or module is absent.
+using CaseFn = void (*)(const Options&, std::vector<CaseResult>*, std::vector<std::string>*);
+void IcpPairCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
+void KdTreeNearestCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
+void VoxelGridCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
+void PrimGeomObjectCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
+
+}  // namespace affordance::bench

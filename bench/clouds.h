@@ -1,0 +1,14 @@
+#pragma once
+// Loading and converting the real clouds of ../shared/data for the bench (PCL-free header).
+#include <string>
+
+#include "core/cloud.h"
+
+namespace affordance::bench {
+
+// Finite points of a PCD file; empty when it cannot be read.
+core::Points LoadPcdPoints(const std::string& path);
+// pcl::VoxelGrid centroids (leaf in metres): the bench's common input preparation.
+core::Points PclVoxelized(const core::Points& points, float leaf_m);
+
+}  // namespace affordance::bench

@@ -1,0 +1,65 @@
+// affordance_bench [--quick] [--json FILE] [--data DIR]: every core algorithm beside its PCL
+// baseline, same run, same inputs; medians over repeated runs. Prints a table; writes JSON
+// {"cases":[{"name","ours_ms","baseline_ms","ratio"(=baseline/ours), ...extra}], "notes":[...]}.
+#include <pcl/console/print.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "bench/bench_util.h"
+
+using affordance::bench::CaseResult;
+using affordance::bench::Options;
+
+int main(int argc, char** argv) {
+  Options options;
+  options.data_dir = AFFORDANCE_SHARED_DATA_DIR;
+  std::string json_path;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--quick") {
+      options.quick = true;
+    } else if (arg == "--json" && i + 1 < argc) {
+      json_path = argv[++i];
+    } else if (arg == "--data" && i + 1 < argc) {
+      options.data_dir = argv[++i];
+    } else {
+      std::fprintf(stderr, "usage: %s [--quick] [--json FILE] [--data DIR]\n", argv[0]);
+      return 2;
+    }
+  }
+  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
+
+  std::vector<CaseResult> results;
+  std::vector<std::string> notes;
+  for (auto run : {affordance::bench::IcpPairCase, affordance::bench::KdTreeNearestCase,
+                   affordance::bench::VoxelGridCase, affordance::bench::PrimGeomObjectCase}) {
+    run(options, &results, &notes);
+  }
+
+  nlohmann::json report{
+      {"quick", options.quick}, {"cases", nlohmann::json::array()}, {"notes", notes}};
+  std::printf("%-44s %12s %12s %9s  %s\n", "case", "ours_ms", "baseline_ms", "ratio", "extra");
+  for (const CaseResult& r : results) {
+    const double ratio = r.ours_ms > 0 ? r.baseline_ms / r.ours_ms : 0;
+    std::printf("%-44s %12.4f %12.4f %9.2f  %s\n", r.name.c_str(), r.ours_ms, r.baseline_ms, ratio,
+                r.extra.dump().c_str());
+    nlohmann::json row{
+        {"name", r.name}, {"ours_ms", r.ours_ms}, {"baseline_ms", r.baseline_ms}, {"ratio", ratio}};
+    row.update(r.extra);
+    report["cases"].push_back(row);
+  }
+  for (const std::string& note : notes) std::printf("note: %s\n", note.c_str());
+  if (!json_path.empty()) {
+    std::ofstream out(json_path);
+    out << report.dump(2) << "\n";
+    if (!out) {
+      std::fprintf(stderr, "cannot write %s\n", json_path.c_str());
+      return 1;
+    }
+  }
+  return 0;
+}

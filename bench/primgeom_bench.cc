@@ -1,0 +1,148 @@
+// (d) primgeom_object: core ComputePrimGeom against the study's PCL chain on the same 1 cm
+// voxelised mOSD objects: pcl::EuclideanClusterExtraction (2 cm, >= 300 points), then per cluster
+// pcl::SACSegmentation (plane, sphere) and pcl::SACSegmentationFromNormals (cylinder, cone),
+// RANSAC 200 iterations, 1 cm threshold; the model with most inliers is the cluster's type.
+#include <pcl/features/normal_3d.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include <map>
+
+#include "bench/bench_util.h"
+#include "bench/clouds.h"
+#ifdef AFFORDANCE_BENCH_HAVE_PRIMGEOM
+#include "core/primgeom/primgeom.h"
+#endif
+
+namespace affordance::bench {
+namespace {
+
+using PclCloud = pcl::PointCloud<pcl::PointXYZ>;
+const char* const kTypeNames[] = {"plane", "sphere", "cylinder", "cone"};
+
+// Type index (as core::PrimitiveType) of each cluster's best model.
+std::vector<int> PclPrimGeom(const PclCloud::Ptr& cloud, int iterations) {
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(cloud);
+  std::vector<pcl::PointIndices> clusters;
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> extraction;
+  extraction.setClusterTolerance(0.02);
+  extraction.setMinClusterSize(300);
+  extraction.setMaxClusterSize(1'000'000);
+  extraction.setSearchMethod(tree);
+  extraction.setInputCloud(cloud);
+  extraction.extract(clusters);
+  std::vector<int> types;
+  for (const auto& indices : clusters) {
+    PclCloud::Ptr cluster(new PclCloud);
+    for (int i : indices.indices) cluster->push_back((*cloud)[i]);
+    pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
+    pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> estimation;
+    pcl::search::KdTree<pcl::PointXYZ>::Ptr cluster_tree(new pcl::search::KdTree<pcl::PointXYZ>);
+    estimation.setSearchMethod(cluster_tree);
+    estimation.setInputCloud(cluster);
+    estimation.setKSearch(10);
+    estimation.compute(*normals);
+    std::size_t best = 0;
+    int best_type = -1;
+    for (int type = 0; type < 4; ++type) {
+      pcl::PointIndices inliers;
+      pcl::ModelCoefficients coefficients;
+      const int model = type == 0   ? pcl::SACMODEL_PLANE
+                        : type == 1 ? pcl::SACMODEL_SPHERE
+                        : type == 2 ? pcl::SACMODEL_CYLINDER
+                                    : pcl::SACMODEL_CONE;
+      if (type < 2) {
+        pcl::SACSegmentation<pcl::PointXYZ> seg;
+        seg.setOptimizeCoefficients(true);
+        seg.setModelType(model);
+        seg.setMethodType(pcl::SAC_RANSAC);
+        seg.setMaxIterations(iterations);
+        seg.setDistanceThreshold(0.01);
+        if (type == 1) seg.setRadiusLimits(0, 4.0);
+        seg.setInputCloud(cluster);
+        seg.segment(inliers, coefficients);
+      } else {
+        pcl::SACSegmentationFromNormals<pcl::PointXYZ, pcl::Normal> seg;
+        seg.setOptimizeCoefficients(true);
+        seg.setModelType(model);
+        seg.setMethodType(pcl::SAC_RANSAC);
+        seg.setMaxIterations(iterations);
+        seg.setDistanceThreshold(0.01);
+        seg.setNormalDistanceWeight(0.1);
+        seg.setRadiusLimits(0, 4.0);
+        seg.setInputCloud(cluster);
+        seg.setInputNormals(normals);
+        seg.segment(inliers, coefficients);
+      }
+      if (inliers.indices.size() > best) {
+        best = inliers.indices.size();
+        best_type = type;
+      }
+    }
+    types.push_back(best_type);
+  }
+  return types;
+}
+
+nlohmann::json TypeCounts(const std::vector<int>& types) {
+  std::map<std::string, int> counts;
+  for (int t : types) ++counts[t >= 0 ? kTypeNames[t] : "none"];
+  return counts;
+}
+
+}  // namespace
+
+void PrimGeomObjectCase(const Options& options, std::vector<CaseResult>* results,
+                        std::vector<std::string>* notes) {
+#ifndef AFFORDANCE_BENCH_HAVE_PRIMGEOM
+  (void)options;
+  (void)results;
+  (void)TypeCounts;
+  (void)PclPrimGeom;
+  notes->push_back("primgeom_object: skipped (core/primgeom not implemented yet)");
+#else
+  const std::string dir = options.data_dir + "/osd/learn/objects/";
+  std::vector<std::string> objects{"learn0_obj1", "learn35_obj2", "learn24_obj2", "learn40_obj3"};
+  if (options.quick) objects.resize(2);
+  for (const std::string& name : objects) {
+    const core::Points raw = LoadPcdPoints(dir + name + ".pcd");
+    if (raw.empty()) {
+      notes->push_back("primgeom_object: skipped " + name + " (absent in " + dir + ")");
+      continue;
+    }
+    const core::Points points = PclVoxelized(raw, 0.01f);
+    PclCloud::Ptr cloud(new PclCloud);
+    for (const auto& p : points) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+    const core::PrimGeomConfig config;  // 2 cm, 300 points, RANSAC 200 iterations, 1 cm
+    std::vector<int> ours_types, pcl_types;
+    bool ours_ok = true;
+    const double ours_ms = MedianMs(options.repeats(), [&] {
+      auto primitives = core::ComputePrimGeom(points, config);
+      ours_ok = primitives.ok();
+      ours_types.clear();
+      if (ours_ok)
+        for (const auto& p : *primitives) ours_types.push_back(static_cast<int>(p.type));
+    });
+    const double pcl_ms = MedianMs(
+        options.repeats(), [&] { pcl_types = PclPrimGeom(cloud, config.ransac_iterations); });
+    CaseResult row;
+    row.name = "primgeom_object/" + name;
+    row.ours_ms = ours_ms;
+    row.baseline_ms = pcl_ms;
+    row.extra = {{"points", points.size()},
+                 {"ours_ok", ours_ok},
+                 {"ours_clusters", ours_types.size()},
+                 {"baseline_clusters", pcl_types.size()},
+                 {"ours_types", TypeCounts(ours_types)},
+                 {"baseline_types", TypeCounts(pcl_types)}};
+    results->push_back(row);
+  }
+#endif
+}
+
+}  // namespace affordance::bench

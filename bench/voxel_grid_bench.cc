@@ -1,0 +1,55 @@
+// (c) voxel_grid: core VoxelDownsample against pcl::VoxelGrid, 1 cm leaf, on full 640x480 mOSD
+// frames (finite points only, for both).
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_types.h>
+
+#include "bench/bench_util.h"
+#include "bench/clouds.h"
+#ifdef AFFORDANCE_BENCH_HAVE_PREPROCESS
+#include "core/preprocess/preprocess.h"
+#endif
+
+namespace affordance::bench {
+
+void VoxelGridCase(const Options& options, std::vector<CaseResult>* results,
+                   std::vector<std::string>* notes) {
+#ifndef AFFORDANCE_BENCH_HAVE_PREPROCESS
+  (void)options;
+  (void)results;
+  notes->push_back("voxel_grid: skipped (core/preprocess not implemented yet)");
+#else
+  const std::string dir = options.data_dir + "/osd/learn/frames/";
+  std::vector<std::string> frames{"learn0", "learn20", "learn40"};
+  if (options.quick) frames.resize(1);
+  for (const std::string& frame : frames) {
+    const core::Points points = LoadPcdPoints(dir + frame + ".pcd");
+    if (points.empty()) {
+      notes->push_back("voxel_grid: skipped " + frame + " (absent in " + dir + ")");
+      continue;
+    }
+    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+    for (const auto& p : points) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+    std::size_t ours_count = 0, pcl_count = 0;
+    const double ours_ms = MedianMs(
+        options.repeats(), [&] { ours_count = core::VoxelDownsample(points, 0.01f).size(); });
+    const double pcl_ms = MedianMs(options.repeats(), [&] {
+      pcl::VoxelGrid<pcl::PointXYZ> grid;
+      grid.setInputCloud(cloud);
+      grid.setLeafSize(0.01f, 0.01f, 0.01f);
+      pcl::PointCloud<pcl::PointXYZ> out;
+      grid.filter(out);
+      pcl_count = out.size();
+    });
+    CaseResult row;
+    row.name = "voxel_grid/" + frame;
+    row.ours_ms = ours_ms;
+    row.baseline_ms = pcl_ms;
+    row.extra = {{"input_points", points.size()},
+                 {"ours_points", ours_count},
+                 {"baseline_points", pcl_count}};
+    results->push_back(row);
+  }
+#endif
+}
+
+}  // namespace affordance::bench

@@ -1,0 +1,201 @@
+#include "core/scene/scene.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/scene/euclidean_clusters.h"
+#include "core/scene/plane_ransac.h"
+#include "core/scene/support_hull.h"
+#include "core/scene/voxel_grid.h"
+
+namespace affordance::core {
+namespace {
+
+using scene_internal::PlaneFit;
+using scene_internal::VoxelGrid;
+
+Status CheckConfig(const SceneConfig& c) {
+  if (!(c.max_depth > 0)) return InvalidArgument("max_depth must be > 0");
+  if (!(c.voxel_size >= 0)) return InvalidArgument("voxel_size must be >= 0");
+  if (!(c.plane_distance > 0) || c.plane_iterations <= 0 || c.max_plane_candidates <= 0) {
+    return InvalidArgument("plane search needs distance > 0, iterations > 0, candidates > 0");
+  }
+  if (!(c.min_plane_fraction > 0 && c.min_plane_fraction <= 1)) {
+    return InvalidArgument("min_plane_fraction must be in (0, 1]");
+  }
+  if (!(c.min_height < c.max_height)) return InvalidArgument("min_height must be < max_height");
+  if (!(c.cluster_tolerance > 0)) return InvalidArgument("cluster_tolerance must be > 0");
+  if (c.min_object_points < 1 || c.max_object_points < c.min_object_points) {
+    return InvalidArgument("need 1 <= min_object_points <= max_object_points");
+  }
+  if (!(c.max_colour_distance >= 0)) return InvalidArgument("max_colour_distance must be >= 0");
+  if (!c.up_hint.allFinite()) return InvalidArgument("up_hint must be finite");
+  return Status::Ok();
+}
+
+// Support plane: the largest of up to max_plane_candidates RANSAC planes that satisfies the
+// up_hint (any, without a hint). Normal oriented to the sensor (origin) side.
+std::optional<PlaneFit> FindSupport(const Points& centroids, const SceneConfig& c) {
+  std::vector<std::uint32_t> remaining(centroids.size());
+  for (std::uint32_t i = 0; i < remaining.size(); ++i) remaining[i] = i;
+  const auto min_inliers =
+      static_cast<std::size_t>(std::ceil(c.min_plane_fraction * centroids.size()));
+  const bool hinted = c.up_hint.norm() > 0;
+  const float min_cos = std::cos(c.max_support_tilt_deg * static_cast<float>(M_PI) / 180.0f);
+  scene_internal::PlaneRansacOptions options;
+  options.distance = c.plane_distance;
+  options.iterations = c.plane_iterations;
+  options.seed = c.seed;
+  for (int k = 0; k < c.max_plane_candidates; ++k) {
+    std::optional<PlaneFit> fit = scene_internal::FitPlaneRansac(centroids, remaining, options);
+    if (!fit || fit->inliers.size() < std::max<std::size_t>(min_inliers, 3)) return std::nullopt;
+    if (fit->plane.offset < 0) {  // the sensor at the origin is on the positive side
+      fit->plane.normal = -fit->plane.normal;
+      fit->plane.offset = -fit->plane.offset;
+    }
+    if (!hinted || fit->plane.normal.dot(c.up_hint.normalized()) >= min_cos) return fit;
+    std::vector<bool> is_inlier(centroids.size(), false);
+    for (std::uint32_t i : fit->inliers) is_inlier[i] = true;
+    remaining.erase(std::remove_if(remaining.begin(), remaining.end(),
+                                   [&](std::uint32_t i) { return is_inlier[i]; }),
+                    remaining.end());
+    options.seed += 1;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+OrientedBox FitOrientedBox(const Points& points, const std::vector<std::uint32_t>& indices,
+                           Eigen::Vector3f* centroid) {
+  OrientedBox box;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::uint32_t i : indices) mean += points[i].cast<double>();
+  if (!indices.empty()) mean /= static_cast<double>(indices.size());
+  if (centroid != nullptr) *centroid = mean.cast<float>();
+  if (indices.empty()) return box;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::uint32_t i : indices) {
+    const Eigen::Vector3d d = points[i].cast<double>() - mean;
+    cov += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov);
+  Eigen::Matrix3f axes = Eigen::Matrix3f::Identity();
+  if (solver.info() == Eigen::Success) {
+    // Eigen sorts eigenvalues ascending: major axis first means reversed columns.
+    for (int c = 0; c < 3; ++c) axes.col(c) = solver.eigenvectors().col(2 - c).cast<float>();
+    axes.col(2) = axes.col(0).cross(axes.col(1));  // right-handed
+  }
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(INFINITY), hi = -lo;
+  for (std::uint32_t i : indices) {
+    const Eigen::Vector3f local = axes.transpose() * (points[i] - mean.cast<float>());
+    lo = lo.cwiseMin(local);
+    hi = hi.cwiseMax(local);
+  }
+  box.axes = axes;
+  box.extents = hi - lo;
+  box.centre = mean.cast<float>() + axes * (0.5f * (lo + hi));
+  return box;
+}
+
+StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& config) {
+  AFF_RETURN_IF_ERROR(CheckConfig(config));
+  if (cloud.organized() && cloud.points.size() != std::size_t{cloud.width} * cloud.height) {
+    return InvalidArgument("organized cloud holds " + std::to_string(cloud.points.size()) +
+                           " points for " + std::to_string(cloud.width) + "x" +
+                           std::to_string(cloud.height));
+  }
+  if (cloud.points.size() > 0xffffffffu) return ResourceExhausted("cloud too large");
+  const Points& points = cloud.points;
+  std::vector<std::uint32_t> valid;
+  valid.reserve(points.size());
+  for (std::uint32_t i = 0; i < points.size(); ++i) {
+    if (points[i].allFinite() && points[i].z() <= config.max_depth) valid.push_back(i);
+  }
+  if (valid.empty()) return InvalidArgument("cloud has no finite point within max_depth");
+
+  StatusOr<VoxelGrid> grid_or = scene_internal::BuildVoxelGrid(points, valid, config.voxel_size);
+  if (!grid_or.ok()) return grid_or.status();
+  const VoxelGrid& grid = *grid_or;
+  const std::size_t voxels = grid.centroids.size();
+
+  SceneSegmentation result;
+  std::vector<bool> keep(voxels, true);
+  std::optional<PlaneFit> support = FindSupport(grid.centroids, config);
+  if (support) {
+    result.has_support = true;
+    result.support.normal = support->plane.normal;
+    result.support.offset = support->plane.offset;
+    for (std::uint32_t v : support->inliers) {
+      result.support.inlier_points += grid.offsets[v + 1] - grid.offsets[v];
+    }
+    const scene_internal::SupportHull hull(grid.centroids, support->inliers, support->plane.normal);
+    for (std::size_t v = 0; v < voxels; ++v) {
+      const float h = support->plane.Distance(grid.centroids[v]);
+      keep[v] = h > config.min_height && h <= config.max_height &&
+                (!config.restrict_to_support_hull ||
+                 hull.Contains(grid.centroids[v], config.hull_margin));
+    }
+  }
+
+  Points kept;
+  std::vector<std::uint32_t> kept_voxel;
+  for (std::uint32_t v = 0; v < voxels; ++v) {
+    if (keep[v]) {
+      kept.push_back(grid.centroids[v]);
+      kept_voxel.push_back(v);
+    }
+  }
+  std::vector<Eigen::Vector3f> colour;  // mean RGB per kept voxel
+  const bool use_colour = config.max_colour_distance > 0 && cloud.rgb.size() == points.size();
+  if (use_colour) {
+    colour.reserve(kept_voxel.size());
+    for (std::uint32_t v : kept_voxel) {
+      Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+      for (std::uint32_t m = grid.offsets[v]; m < grid.offsets[v + 1]; ++m) {
+        const std::uint32_t c = cloud.rgb[grid.members[m]];
+        sum += Eigen::Vector3f(static_cast<float>((c >> 16) & 0xff),
+                               static_cast<float>((c >> 8) & 0xff), static_cast<float>(c & 0xff));
+      }
+      colour.push_back(sum / static_cast<float>(grid.offsets[v + 1] - grid.offsets[v]));
+    }
+  }
+  const float max_colour_sq = config.max_colour_distance * config.max_colour_distance;
+  std::function<bool(std::uint32_t, std::uint32_t)> linkable;
+  if (use_colour) {
+    linkable = [&](std::uint32_t a, std::uint32_t b) {
+      return (colour[a] - colour[b]).squaredNorm() <= max_colour_sq;
+    };
+  }
+  std::vector<std::vector<std::uint32_t>> clusters =
+      scene_internal::EuclideanClusters(kept, config.cluster_tolerance, linkable);
+  for (const auto& cluster : clusters) {
+    SceneObject object;
+    for (std::uint32_t k : cluster) {
+      const std::uint32_t v = kept_voxel[k];
+      object.indices.insert(object.indices.end(), grid.members.begin() + grid.offsets[v],
+                            grid.members.begin() + grid.offsets[v + 1]);
+    }
+    const auto n = static_cast<long>(object.indices.size());
+    if (n < config.min_object_points || n > config.max_object_points) continue;
+    std::sort(object.indices.begin(), object.indices.end());
+    object.box = FitOrientedBox(points, object.indices, &object.centroid);
+    result.objects.push_back(std::move(object));
+  }
+  std::stable_sort(result.objects.begin(), result.objects.end(),
+                   [](const SceneObject& a, const SceneObject& b) {
+                     return a.indices.size() > b.indices.size();
+                   });
+  return result;
+}
+
+StatusOr<std::vector<SceneObject>> ExtractObjects(const Cloud& cloud, const SceneConfig& config) {
+  StatusOr<SceneSegmentation> scene = SegmentScene(cloud, config);
+  if (!scene.ok()) return scene.status();
+  return std::move(scene).value().objects;
+}
+
+}  // namespace affordance::core

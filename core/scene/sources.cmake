@@ -1,0 +1,2 @@
+list(APPEND AFFORDANCE_CORE_SOURCES scene/scene.cc scene/voxel_grid.cc scene/plane_ransac.cc
+     scene/support_hull.cc scene/euclidean_clusters.cc scene/segmentation_metrics.cc)
