@@ -121,9 +121,13 @@ StatusOr<std::vector<Learner::Scored>> Learner::ScoreAll(const Representation& q
                       [](const Scored& a, const Scored& b) { return a.similarity > b.similarity; });
     std::vector<std::size_t> shortlist;
     for (std::size_t i = 0; i < keep; ++i) shortlist.push_back(coarse[i].index);
-    scored = config.rerank == SimilarityKind::kCascade || config.rerank == SimilarityKind::kDescriptor
-                 ? std::vector<Scored>(coarse.begin(), coarse.begin() + keep)
-                 : score_indices(shortlist, config.rerank);
+    if (config.rerank == SimilarityKind::kCascade || config.rerank == SimilarityKind::kDescriptor) {
+      scored.assign(coarse.begin(), coarse.begin() + keep);
+    } else {
+      scored = score_indices(shortlist, config.rerank);
+      if (config.fuse_descriptor)
+        for (std::size_t i = 0; i < scored.size(); ++i) scored[i].similarity *= coarse[i].similarity;
+    }
   } else {
     scored = score_indices(all, config.similarity);
   }

@@ -28,6 +28,7 @@ struct LearnerConfig {
   SimilarityKind similarity = SimilarityKind::kCascade;
   SimilarityKind rerank = SimilarityKind::kIcp;  // kCascade: exact similarity on the shortlist
   int shortlist = 16;                            // kCascade: descriptor nearest kept
+  bool fuse_descriptor = true;  // kCascade: final similarity = descriptor x rerank (else rerank)
   int k = 1;                                     // neighbours that vote
   bool distance_weighted = true;                 // votes weighted by similarity
   // IB3 confidence levels (Wilson score interval, the convention of Aha et al. 1991):
