@@ -1,1 +1,14 @@
-list(APPEND AFFORDANCE_CORE_SOURCES primgeom/primitive.cc primgeom/primgeom.cc)
+list(APPEND AFFORDANCE_CORE_SOURCES
+     primgeom/primitive.cc
+     primgeom/primgeom.cc
+     primgeom/normals.cc
+     primgeom/euclidean_clusters.cc
+     primgeom/shape_model.cc
+     primgeom/plane_model.cc
+     primgeom/sphere_model.cc
+     primgeom/cylinder_model.cc
+     primgeom/cone_model.cc
+     primgeom/ransac.cc
+     primgeom/shape_stats.cc
+     primgeom/type_selection.cc
+     primgeom/convex_hull.cc)

@@ -1,0 +1,146 @@
+// Cone: hypothesis from 3 points + normals (as pcl::SampleConsensusModelCone): the apex is the
+// intersection of the three tangent planes, the axis the normal of the plane through the unit
+// directions apex->p_i (oriented into the cone), the opening half-angle the mean angle between
+// those directions and the axis. Distance |w * angle + (1 - w) * euclidean| with the orthogonal
+// distance to the nappe and the angle between the point normal and the surface normal.
+// Refinement: apex by least squares over all inlier tangent planes, then axis and angle from the
+// inlier directions. Coefficients (apex xyz, axis xyz, half-angle rad).
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "core/primgeom/shape_model.h"
+
+namespace affordance::core::primgeom {
+namespace {
+
+// Axis and half-angle from the unit directions apex->p_i: the directions end on a circle whose
+// plane is orthogonal to the axis.
+bool AxisFromDirections(const std::vector<Eigen::Vector3d>& directions, Eigen::Vector3d* axis,
+                        double* half_angle) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& d : directions) mean += d;
+  mean /= static_cast<double>(directions.size());
+  Eigen::Vector3d a;
+  if (directions.size() == 3) {
+    a = (directions[1] - directions[0]).cross(directions[2] - directions[0]);
+  } else {
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+    for (const auto& d : directions) covariance += (d - mean) * (d - mean).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+    if (solver.info() != Eigen::Success) return false;
+    a = solver.eigenvectors().col(0);
+  }
+  const double norm = a.norm();
+  if (!(norm > 1e-9) || !std::isfinite(norm)) return false;
+  a /= norm;
+  if (a.dot(mean) < 0) a = -a;
+  double angle = 0;
+  for (const auto& d : directions) angle += std::acos(std::clamp(d.dot(a), -1.0, 1.0));
+  *axis = a;
+  *half_angle = angle / static_cast<double>(directions.size());
+  return std::isfinite(*half_angle);
+}
+
+Coefficients ToCoefficients(const Eigen::Vector3d& apex, const Eigen::Vector3d& axis,
+                            double half_angle) {
+  return {static_cast<float>(apex.x()),  static_cast<float>(apex.y()), static_cast<float>(apex.z()),
+          static_cast<float>(axis.x()),  static_cast<float>(axis.y()), static_cast<float>(axis.z()),
+          static_cast<float>(half_angle)};
+}
+
+bool ApexAndAxis(const OrientedPoints& cloud, const int* indices, std::size_t count,
+                 const Eigen::Vector3d& origin, Coefficients* coefficients) {
+  // Apex x: n_i . (x - p_i) = 0 for every tangent plane, in least squares.
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < count; ++k) {
+    const Eigen::Vector3d n = cloud.normals[indices[k]].cast<double>();
+    const Eigen::Vector3d p = cloud.points[indices[k]].cast<double>() - origin;
+    ata += n * n.transpose();
+    atb += n * n.dot(p);
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(ata);
+  if (solver.info() != Eigen::Success) return false;
+  const Eigen::Vector3d ev = solver.eigenvalues();
+  if (!(ev(0) > 1e-6 * ev(2))) return false;  // normals (nearly) coplanar: cylinder or plane
+  const Eigen::Vector3d apex =
+      solver.eigenvectors() * (solver.eigenvectors().transpose() * atb).cwiseQuotient(ev);
+  std::vector<Eigen::Vector3d> directions;
+  directions.reserve(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    const Eigen::Vector3d d = cloud.points[indices[k]].cast<double>() - origin - apex;
+    const double norm = d.norm();
+    if (!(norm > 1e-9)) return false;
+    directions.push_back(d / norm);
+  }
+  Eigen::Vector3d axis;
+  double half_angle = 0;
+  if (!AxisFromDirections(directions, &axis, &half_angle)) return false;
+  if (!(half_angle > 0 && half_angle < 1.5707963267948966)) return false;
+  *coefficients = ToCoefficients(apex + origin, axis, half_angle);
+  return apex.allFinite();
+}
+
+class ConeModel final : public ShapeModel {
+ public:
+  explicit ConeModel(float weight) : weight_(weight) {}
+  PrimitiveType type() const override { return PrimitiveType::kCone; }
+  int sample_size() const override { return 3; }
+
+  bool FromSample(const OrientedPoints& cloud, const int* sample,
+                  Coefficients* coefficients) const override {
+    return ApexAndAxis(cloud, sample, 3, cloud.points[sample[0]].cast<double>(), coefficients);
+  }
+
+  float Distance(const Coefficients& c, const Point& p, const Point& n) const override {
+    const Point axis(c[3], c[4], c[5]);
+    const Point v = p - Point(c[0], c[1], c[2]);
+    const Point radial = v - axis * axis.dot(v);
+    const float rho = radial.norm();
+    const float cos_a = std::cos(c[6]), sin_a = std::sin(c[6]);
+    const float euclidean = Distance0(c, p);
+    if (weight_ <= 0 || !(rho > 0)) return euclidean;
+    const Point surface_normal = radial / rho * cos_a - axis * sin_a;
+    return std::abs(weight_ * LineAngle(n, surface_normal) + (1 - weight_) * euclidean);
+  }
+
+  bool Refine(const OrientedPoints& cloud, const std::vector<int>& inliers,
+              Coefficients* coefficients) const override {
+    if (inliers.size() < 6) return false;
+    const Eigen::Vector3d origin((*coefficients)[0], (*coefficients)[1], (*coefficients)[2]);
+    Coefficients refined;
+    if (!ApexAndAxis(cloud, inliers.data(), inliers.size(), origin, &refined)) return false;
+    *coefficients = refined;
+    return true;
+  }
+
+  bool IsInlier(const Coefficients& c, const Point& p, const Point& n,
+                float threshold) const override {
+    // |w a + (1 - w) e| >= (1 - w) e since a >= 0: no angle needed when that already fails.
+    if ((1 - weight_) * Distance0(c, p) >= threshold) return false;
+    return Distance(c, p, n) < threshold;
+  }
+
+ private:
+  // The Euclidean part of Distance.
+  // Orthogonal distance to the nappe; behind the apex the apex is the nearest surface point.
+  float Distance0(const Coefficients& c, const Point& p) const {
+    const Point axis(c[3], c[4], c[5]);
+    const Point v = p - Point(c[0], c[1], c[2]);
+    const float h = axis.dot(v);
+    const float rho = (v - axis * h).norm();
+    const float cos_a = std::cos(c[6]), sin_a = std::sin(c[6]);
+    const float along = h * cos_a + rho * sin_a;
+    return along >= 0 ? std::abs(rho * cos_a - h * sin_a) : v.norm();
+  }
+  float weight_;
+};
+
+}  // namespace
+
+std::unique_ptr<ShapeModel> MakeConeModel(float normal_distance_weight) {
+  return std::make_unique<ConeModel>(normal_distance_weight);
+}
+
+}  // namespace affordance::core::primgeom
