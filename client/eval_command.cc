@@ -31,6 +31,7 @@ struct EvalArgs {
   int threads = 2;
   unsigned seed = 1;
   bool optimal_pairing = false;
+  bool study_primgeom = false;
   int max_primitives = -1;
 };
 
@@ -82,6 +83,10 @@ void PrintHuman(const EvalReport& r, std::ostream& out) {
 int Run(const EvalArgs& args) {
   EvalOptions options;
   options.pipeline.preprocess.voxel_leaf_m = args.voxel;
+  if (args.study_primgeom) {
+    options.pipeline.primgeom = core::StudyPrimGeomConfig();
+    options.learner.similarity_config.size_weighted_pairing = false;
+  }
   if (args.max_primitives > 0) options.pipeline.primgeom.max_primitives_per_cluster = args.max_primitives;
   const auto similarity = core::ParseSimilarityKind(args.similarity);
   const auto rerank = core::ParseSimilarityKind(args.rerank);
@@ -209,6 +214,9 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
   eval->add_option("--max-primitives", args->max_primitives,
                    "PrimGeom primitives per cluster (1 = the study)");
   eval->add_flag("--optimal-pairing", args->optimal_pairing, "eq. 4.6 instead of greedy eq. 4.7");
+  eval->add_flag("--study-primgeom", args->study_primgeom,
+                 "The study's PrimGeom: one primitive per cluster, 300-point clusters, most "
+                 "inliers wins, unweighted pairing");
   eval->add_flag("--all-methods", args->all_methods, "Every similarity x learner, one table");
   eval->add_option("--report", args->report_dir, "Write report.md, confusion.svg, methods.svg");
   eval->add_flag("--json", args->json, "One JSON object on stdout");

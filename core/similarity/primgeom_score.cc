@@ -135,11 +135,23 @@ double PairingScore(const std::vector<std::vector<double>>& s, bool optimal) {
 
 double PrimGeomHeuristicScore(const std::vector<Primitive>& a, const std::vector<Primitive>& b,
                               const IcpConfig& icp, bool optimal_pairing,
-                              float match_distance_m) {
+                              float match_distance_m, bool size_weighted) {
   std::vector<std::vector<double>> scores(a.size(), std::vector<double>(b.size(), 0.0));
+  auto shares = [](const std::vector<Primitive>& clusters) {
+    double total = 0;
+    for (const Primitive& p : clusters) total += std::max(1, p.inliers);
+    std::vector<double> out;
+    for (const Primitive& p : clusters) out.push_back(std::max(1, p.inliers) / total);
+    return out;
+  };
+  const std::vector<double> share_a = shares(a), share_b = shares(b);
+  const double larger = static_cast<double>(std::max(a.size(), b.size()));
   for (std::size_t i = 0; i < a.size(); ++i)
-    for (std::size_t j = 0; j < b.size(); ++j)
+    for (std::size_t j = 0; j < b.size(); ++j) {
       scores[i][j] = ClusterPairScore(a[i], b[j], icp, match_distance_m);
+      // PairingScore divides by max(n, m): pre-multiplying by it leaves sum(weight * score).
+      if (size_weighted) scores[i][j] *= larger * 0.5 * (share_a[i] + share_b[j]);
+    }
   return PairingScore(scores, optimal_pairing);
 }
 

@@ -27,8 +27,11 @@ double TypeFactor(PrimitiveType a, PrimitiveType b);
 // positive score 1 / (1 + max(n, m)) * 0.1.
 double PairingScore(const std::vector<std::vector<double>>& pair_scores, bool optimal);
 
+// size_weighted (our extension, off = the study): each pair score is weighted by the mean share
+// of its two clusters' points in their objects, instead of every cluster counting 1/max(n, m), so
+// a leftover fragment weighs little and the dominant primitive decides. Still in (0, 1].
 double PrimGeomHeuristicScore(const std::vector<Primitive>& a, const std::vector<Primitive>& b,
                               const IcpConfig& icp, bool optimal_pairing,
-                              float match_distance_m = 0.02f);
+                              float match_distance_m = 0.02f, bool size_weighted = false);
 
 }  // namespace affordance::core

@@ -51,7 +51,8 @@ double Similarity(SimilarityKind kind, const Representation& query,
       return PrimGeomTypesScore(query.primitives, instance.primitives);
     case SimilarityKind::kPrimGeomHeuristic:
       return PrimGeomHeuristicScore(query.primitives, instance.primitives, config.icp,
-                                    config.optimal_pairing);
+                                    config.optimal_pairing, config.primgeom_match_distance_m,
+                                    config.size_weighted_pairing);
     case SimilarityKind::kDescriptor:
     case SimilarityKind::kCascade: {
       const float d = DescriptorDistance(query.descriptor, instance.descriptor);
