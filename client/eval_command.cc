@@ -23,7 +23,7 @@ struct EvalArgs {
   bool json = false;
   bool all_methods = false;
   std::string similarity = "cascade";
-  std::string rerank = "icp";
+  std::string rerank = "primgeom-heuristic";
   std::string learner = "knn";
   int k = 3;
   int shortlist = 16;

@@ -1,1 +1,1 @@
-list(APPEND AFFORDANCE_CORE_SOURCES eval/manifest.cc eval/evaluation.cc)
+list(APPEND AFFORDANCE_CORE_SOURCES eval/manifest.cc eval/evaluation.cc eval/scene_evaluation.cc)

@@ -26,10 +26,10 @@ std::optional<LearnerKind> ParseLearnerKind(const std::string& name);
 struct LearnerConfig {
   LearnerKind learner = LearnerKind::kKnn;
   SimilarityKind similarity = SimilarityKind::kCascade;
-  SimilarityKind rerank = SimilarityKind::kIcp;  // kCascade: exact similarity on the shortlist
+  SimilarityKind rerank = SimilarityKind::kPrimGeomHeuristic;  // kCascade: exact rerank
   int shortlist = 16;                            // kCascade: descriptor nearest kept
   bool fuse_descriptor = true;  // kCascade: final similarity = descriptor x rerank (else rerank)
-  int k = 1;                                     // neighbours that vote
+  int k = 3;                                     // neighbours that vote
   bool distance_weighted = true;                 // votes weighted by similarity
   // IB3 confidence levels (Wilson score interval, the convention of Aha et al. 1991):
   double ib3_accept_z = 1.645;  // 90%: accept when accuracy interval is above class frequency

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <string>
 
+#include "core/scene/convex_segments.h"
 #include "core/scene/euclidean_clusters.h"
+#include "core/scene/occlusion_merge.h"
 #include "core/scene/plane_ransac.h"
 #include "core/scene/support_hull.h"
 #include "core/scene/voxel_grid.h"
@@ -33,6 +35,20 @@ Status CheckConfig(const SceneConfig& c) {
   }
   if (!(c.max_colour_distance >= 0)) return InvalidArgument("max_colour_distance must be >= 0");
   if (!c.up_hint.allFinite()) return InvalidArgument("up_hint must be finite");
+  if (c.split_concave &&
+      (!(c.normal_radius > 0) || !(c.smooth_angle_deg > 0) || !(c.concave_angle_deg >= 0) ||
+       c.junction_strip_hops < 0 || c.min_segment_voxels < 0)) {
+    return InvalidArgument(
+        "split_concave needs normal_radius > 0, smooth_angle_deg > 0, concave_angle_deg >= 0, "
+        "junction_strip_hops >= 0, min_segment_voxels >= 0");
+  }
+  if (c.merge_occluded && (!(c.occluder_margin >= 0) || !(c.occlusion_depth_step >= 0) ||
+                           !(c.occlusion_depth_slope >= 0) || c.occlusion_max_gap_pixels < 1 ||
+                           c.occlusion_min_votes < 1)) {
+    return InvalidArgument(
+        "merge_occluded needs margins >= 0, occlusion_max_gap_pixels >= 1, "
+        "occlusion_min_votes >= 1");
+  }
   return Status::Ok();
 }
 
@@ -170,15 +186,51 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
       return (colour[a] - colour[b]).squaredNorm() <= max_colour_sq;
     };
   }
-  std::vector<std::vector<std::uint32_t>> clusters =
-      scene_internal::EuclideanClusters(kept, config.cluster_tolerance, linkable);
+  std::vector<std::vector<std::uint32_t>> clusters;
+  if (config.split_concave) {
+    scene_internal::ConvexSegmentOptions options;
+    options.neighbour_radius = config.cluster_tolerance;
+    options.normal_radius = config.normal_radius;
+    options.smooth_angle_deg = config.smooth_angle_deg;
+    options.curvature_threshold = config.curvature_threshold;
+    options.concave_angle_deg = config.concave_angle_deg;
+    options.strip_hops = config.junction_strip_hops;
+    options.min_segment_voxels = config.min_segment_voxels;
+    clusters = scene_internal::ConvexSegments(kept, Eigen::Vector3f::Zero(), options);
+  } else {
+    clusters = scene_internal::EuclideanClusters(kept, config.cluster_tolerance, linkable);
+  }
+  std::vector<std::vector<std::uint32_t>> segments;  // input indices per cluster
+  segments.reserve(clusters.size());
   for (const auto& cluster : clusters) {
-    SceneObject object;
+    std::vector<std::uint32_t> indices;
     for (std::uint32_t k : cluster) {
       const std::uint32_t v = kept_voxel[k];
-      object.indices.insert(object.indices.end(), grid.members.begin() + grid.offsets[v],
-                            grid.members.begin() + grid.offsets[v + 1]);
+      indices.insert(indices.end(), grid.members.begin() + grid.offsets[v],
+                     grid.members.begin() + grid.offsets[v + 1]);
     }
+    segments.push_back(std::move(indices));
+  }
+  if (config.merge_occluded && cloud.organized()) {
+    scene_internal::OcclusionMergeOptions options;
+    options.occluder_margin = config.occluder_margin;
+    options.depth_step = config.occlusion_depth_step;
+    options.depth_slope = config.occlusion_depth_slope;
+    options.max_gap_pixels = config.occlusion_max_gap_pixels;
+    options.min_votes = config.occlusion_min_votes;
+    const std::vector<std::uint32_t> group =
+        scene_internal::OcclusionGroups(cloud, segments, options);
+    for (std::size_t s = 0; s < segments.size(); ++s) {
+      if (group[s] == s) continue;
+      auto& target = segments[group[s]];
+      target.insert(target.end(), segments[s].begin(), segments[s].end());
+      segments[s].clear();
+    }
+  }
+  for (auto& indices : segments) {
+    if (indices.empty()) continue;
+    SceneObject object;
+    object.indices = std::move(indices);
     const auto n = static_cast<long>(object.indices.size());
     if (n < config.min_object_points || n > config.max_object_points) continue;
     std::sort(object.indices.begin(), object.indices.end());

@@ -5,8 +5,10 @@
 //
 // Method: drop non-finite points and points deeper than max_depth (background); voxelise (keeping
 // the map back to input indices); RANSAC the dominant plane (the support); keep voxels in a
-// height band above it and over its 2-D convex hull; Euclidean clustering with size limits; map
-// every cluster voxel back to all input points inside it.
+// height band above it and over its 2-D convex hull; cluster the kept voxels (Euclidean, or split
+// at concave junctions, split_concave); on an organized cloud re-join the parts of an object that
+// an occluder cuts in two (merge_occluded); map every voxel back to all input points inside it;
+// keep objects within the size limits.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -38,6 +40,23 @@ struct SceneConfig {
   // If > 0 and the cloud has colour: neighbours are linked only when their mean voxel colours
   // differ by at most this (Euclidean distance in 0..255 RGB) -- separates touching objects.
   float max_colour_distance = 0.0f;
+  // Splitting clusters at concave junctions (touching and stacked objects; see
+  // core/scene/convex_segments.h). Off: plain Euclidean clusters.
+  bool split_concave = true;
+  float normal_radius = 0.015f;       // (m) PCA neighbourhood of a voxel normal
+  float smooth_angle_deg = 8.0f;      // patch growing: max normal change between neighbours
+  float curvature_threshold = 0.04f;  // voxels curvier than this do not grow a patch further
+  float concave_angle_deg = 10.0f;    // concave junctions whose normals differ more are cut
+  int junction_strip_hops = 2;        // depth of the strips along a junction (adjacency hops)
+  int min_segment_voxels = 30;        // smaller pieces are absorbed by their best neighbour
+  // Re-joining parts of an object cut by an occluder in front of it, on the organized image
+  // (see core/scene/occlusion_merge.h). Ignored for unorganized clouds.
+  bool merge_occluded = true;
+  float occluder_margin = 0.02f;       // (m) occluder pixels are at least this much nearer
+  float occlusion_depth_step = 0.02f;  // (m) depth difference allowed across the occluded gap
+  float occlusion_depth_slope = 0.5f;  // ... plus this times the lateral 3-D gap
+  int occlusion_max_gap_pixels = 120;
+  int occlusion_min_votes = 6;  // image rows/columns that must support a merge
   int min_object_points = 300;  // full-resolution input points per object
   int max_object_points = 200000;
   std::uint32_t seed = 42;  // RANSAC: the result is deterministic for a given seed

@@ -1,10 +1,7 @@
 // Whole-frame evaluation of ExtractObjects on the 45 labelled mOSD "learn" frames (real Kinect
 // data, per-point ground truth: object k = label / 10, see core/scene/segmentation_metrics.h).
 // Prints per-frame and total figures; asserts recall at IoU >= 0.5 of at least 90%.
-// Frames are read with PCL here (test only) until core/io's reader links.
 #include <gtest/gtest.h>
-#include <pcl/io/pcd_io.h>
-#include <pcl/point_types.h>
 
 #include <algorithm>
 #include <chrono>
@@ -14,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/io/cloud_reader.h"
 #include "core/scene/scene.h"
 #include "core/scene/segmentation_metrics.h"
 
@@ -23,18 +21,13 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kFrames = std::string(SHARED_DATA_DIR) + "/osd/learn/frames";
 
+// The frame with ground truth only where the sensor saw something.
 bool LoadFrame(const std::string& path, Cloud* cloud) {
-  pcl::PointCloud<pcl::PointXYZRGBL> pcl_cloud;
-  if (pcl::io::loadPCDFile(path, pcl_cloud) != 0) return false;
-  cloud->width = pcl_cloud.width;
-  cloud->height = pcl_cloud.height;
-  cloud->points.reserve(pcl_cloud.size());
-  for (const auto& p : pcl_cloud.points) {
-    cloud->points.emplace_back(p.x, p.y, p.z);
-    cloud->rgb.push_back(p.rgba & 0xffffffu);
-    // Ground truth only where the sensor saw something.
-    cloud->label.push_back(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) ? p.label
-                                                                                          : 0u);
+  StatusOr<Cloud> read = ReadCloudFile(path);
+  if (!read.ok() || read->label.size() != read->points.size()) return false;
+  *cloud = std::move(read).value();
+  for (std::size_t i = 0; i < cloud->points.size(); ++i) {
+    if (!cloud->points[i].allFinite()) cloud->label[i] = 0;
   }
   return true;
 }
@@ -81,10 +74,9 @@ TEST(SceneOsdEvaluation, RecoversAtLeastNinetyPercentOfLabelledObjects) {
       paths.size(), total.gt_objects, total.predicted, total.recovered, total.recall(),
       total.over_segmented, total.under_segmented, total.false_positives,
       1000.0 * seconds / static_cast<double>(paths.size()));
-  // Goal (task brief): recall >= 0.9. Measured 0.848 with the defaults: objects touching each
-  // other (stacked boxes, learn17-25, 41-42) merge, and objects cut in two by an occluder in
-  // front (learn27-39) split. This floor guards against regressions until that is solved.
-  EXPECT_GE(total.recall(), 0.8);
+  // Concave-junction splitting separates stacked and touching objects; occlusion merging
+  // re-joins objects cut by an occluder (see core/scene/scene.h).
+  EXPECT_GE(total.recall(), 0.9);
 }
 
 }  // namespace

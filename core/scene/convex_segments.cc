@@ -1,0 +1,249 @@
+#include "core/scene/convex_segments.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <unordered_map>
+
+#include "core/search/kdtree.h"
+
+namespace affordance::core::scene_internal {
+namespace {
+
+// Compressed adjacency lists: the neighbours of i are nbr[off[i] .. off[i+1]).
+struct Adjacency {
+  std::vector<std::uint32_t> off, nbr;
+  auto begin(std::uint32_t i) const { return nbr.begin() + off[i]; }
+  auto end(std::uint32_t i) const { return nbr.begin() + off[i + 1]; }
+};
+
+Adjacency BuildAdjacency(const KdTree& tree, const Points& points, float radius) {
+  Adjacency adj;
+  adj.off.reserve(points.size() + 1);
+  adj.off.push_back(0);
+  std::vector<int> found;
+  for (const Point& p : points) {
+    tree.Radius(p, radius, &found);
+    for (int j : found) {
+      if (&points[static_cast<std::size_t>(j)] != &p)
+        adj.nbr.push_back(static_cast<std::uint32_t>(j));
+    }
+    adj.off.push_back(static_cast<std::uint32_t>(adj.nbr.size()));
+  }
+  return adj;
+}
+
+struct SurfaceFrame {
+  std::vector<Eigen::Vector3f> normal;  // unit, towards the viewpoint; zero if undefined
+  std::vector<float> curvature;         // lambda_min / trace; 1 if undefined
+};
+
+SurfaceFrame EstimateNormals(const KdTree& tree, const Points& points,
+                             const Eigen::Vector3f& viewpoint, float radius) {
+  SurfaceFrame f;
+  f.normal.assign(points.size(), Eigen::Vector3f::Zero());
+  f.curvature.assign(points.size(), 1.0f);
+  std::vector<int> found;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    tree.Radius(points[i], radius, &found);
+    if (found.size() < 3) continue;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int j : found) mean += points[static_cast<std::size_t>(j)].cast<double>();
+    mean /= static_cast<double>(found.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (int j : found) {
+      const Eigen::Vector3d d = points[static_cast<std::size_t>(j)].cast<double>() - mean;
+      cov += d * d.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov);
+    const double trace = solver.eigenvalues().sum();
+    if (solver.info() != Eigen::Success || !(trace > 0) || solver.eigenvalues()(1) <= 0) continue;
+    Eigen::Vector3f n = solver.eigenvectors().col(0).cast<float>().normalized();
+    if (n.dot(viewpoint - points[i]) < 0) n = -n;
+    f.normal[i] = n;
+    f.curvature[i] = static_cast<float>(solver.eigenvalues()(0) / trace);
+  }
+  return f;
+}
+
+// Smooth patches by region growing (see the header); returns the patch of every point.
+std::vector<std::uint32_t> GrowPatches(const Adjacency& adj, const SurfaceFrame& f,
+                                       const ConvexSegmentOptions& o, std::uint32_t* patches) {
+  const std::size_t n = f.normal.size();
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return f.curvature[a] < f.curvature[b];
+  });
+  constexpr std::uint32_t kNone = 0xffffffffu;
+  const float min_cos = std::cos(o.smooth_angle_deg * static_cast<float>(M_PI) / 180.0f);
+  std::vector<std::uint32_t> patch(n, kNone);
+  std::vector<std::uint32_t> queue;
+  std::uint32_t next = 0;
+  for (std::uint32_t seed : order) {
+    if (patch[seed] != kNone) continue;
+    patch[seed] = next;
+    queue.assign(1, seed);
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const std::uint32_t a = queue[head];
+      for (auto it = adj.begin(a); it != adj.end(a); ++it) {
+        const std::uint32_t b = *it;
+        if (patch[b] != kNone || f.normal[a].dot(f.normal[b]) < min_cos) continue;
+        patch[b] = next;
+        if (f.curvature[b] < o.curvature_threshold) queue.push_back(b);
+      }
+    }
+    ++next;
+  }
+  *patches = next;
+  return patch;
+}
+
+class UnionFind {
+ public:
+  explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0u); }
+  std::uint32_t Find(std::uint32_t a) {
+    while (parent_[a] != a) a = parent_[a] = parent_[parent_[a]];
+    return a;
+  }
+  void Union(std::uint32_t a, std::uint32_t b) {
+    a = Find(a);
+    b = Find(b);
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+  }
+
+ private:
+  std::vector<std::uint32_t> parent_;
+};
+
+struct Strip {
+  Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();
+};
+
+// The points of `patch` within `hops` adjacency steps of the seeds, summarised.
+Strip MeasureStrip(const std::vector<std::uint32_t>& seeds, std::uint32_t patch_id,
+                   const std::vector<std::uint32_t>& patch, const Adjacency& adj,
+                   const Points& points, const SurfaceFrame& f, int hops,
+                   std::vector<std::uint32_t>* stamp, std::uint32_t stamp_value) {
+  std::vector<std::uint32_t> frontier, members;
+  for (std::uint32_t s : seeds) {
+    if ((*stamp)[s] == stamp_value) continue;
+    (*stamp)[s] = stamp_value;
+    frontier.push_back(s);
+  }
+  members = frontier;
+  for (int h = 0; h < hops && !frontier.empty(); ++h) {
+    std::vector<std::uint32_t> next;
+    for (std::uint32_t a : frontier) {
+      for (auto it = adj.begin(a); it != adj.end(a); ++it) {
+        const std::uint32_t b = *it;
+        if (patch[b] != patch_id || (*stamp)[b] == stamp_value) continue;
+        (*stamp)[b] = stamp_value;
+        next.push_back(b);
+      }
+    }
+    members.insert(members.end(), next.begin(), next.end());
+    frontier.swap(next);
+  }
+  Strip s;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::uint32_t m : members) {
+    sum += points[m].cast<double>();
+    s.normal += f.normal[m];
+  }
+  s.centroid = (sum / static_cast<double>(std::max<std::size_t>(members.size(), 1))).cast<float>();
+  if (s.normal.norm() > 0) s.normal.normalize();
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::vector<std::uint32_t>> ConvexSegments(const Points& points,
+                                                       const Eigen::Vector3f& viewpoint,
+                                                       const ConvexSegmentOptions& o) {
+  std::vector<std::vector<std::uint32_t>> groups;
+  if (points.empty()) return groups;
+  const std::size_t n = points.size();
+  const KdTree tree(points);
+  const Adjacency adj = BuildAdjacency(tree, points, o.neighbour_radius);
+  const SurfaceFrame frame = EstimateNormals(tree, points, viewpoint, o.normal_radius);
+  std::uint32_t patches = 0;
+  const std::vector<std::uint32_t> patch = GrowPatches(adj, frame, o, &patches);
+
+  // Boundary points of every pair of adjacent patches (a < b): first[k] in a, second in b.
+  struct Junction {
+    std::vector<std::uint32_t> in_a, in_b;
+  };
+  std::unordered_map<std::uint64_t, Junction> junctions;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (auto it = adj.begin(i); it != adj.end(i); ++it) {
+      const std::uint32_t j = *it;
+      const std::uint32_t pi = patch[i], pj = patch[j];
+      if (pi >= pj) continue;  // each unordered pair once, from the lower patch's side
+      Junction& junction = junctions[(std::uint64_t{pi} << 32) | pj];
+      junction.in_a.push_back(i);
+      junction.in_b.push_back(j);
+    }
+  }
+
+  UnionFind components(patches);
+  const float concave_cos = std::cos(o.concave_angle_deg * static_cast<float>(M_PI) / 180.0f);
+  std::vector<std::uint32_t> stamp(n, 0);
+  std::uint32_t stamp_value = 0;
+  for (const auto& [key, junction] : junctions) {
+    const auto pa = static_cast<std::uint32_t>(key >> 32);
+    const auto pb = static_cast<std::uint32_t>(key & 0xffffffffu);
+    const Strip a = MeasureStrip(junction.in_a, pa, patch, adj, points, frame, o.strip_hops, &stamp,
+                                 ++stamp_value);
+    const Strip b = MeasureStrip(junction.in_b, pb, patch, adj, points, frame, o.strip_hops, &stamp,
+                                 ++stamp_value);
+    const bool smooth = a.normal.dot(b.normal) >= concave_cos;
+    const bool convex = (a.normal - b.normal).dot(a.centroid - b.centroid) >= 0;
+    if (smooth || convex) components.Union(pa, pb);
+  }
+
+  // Components and their sizes, then absorb the small ones into their best-linked neighbour.
+  std::vector<std::uint32_t> size(patches, 0);
+  for (std::uint32_t i = 0; i < n; ++i) ++size[components.Find(patch[i])];
+  std::vector<std::uint32_t> small;
+  for (std::uint32_t p = 0; p < patches; ++p) {
+    if (components.Find(p) == p && size[p] > 0 &&
+        size[p] < static_cast<std::uint32_t>(o.min_segment_voxels)) {
+      small.push_back(p);
+    }
+  }
+  std::sort(small.begin(), small.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return size[a] < size[b]; });
+  std::vector<std::vector<std::uint32_t>> members_of(patches);
+  for (std::uint32_t i = 0; i < n; ++i) members_of[components.Find(patch[i])].push_back(i);
+  for (std::uint32_t c : small) {
+    std::unordered_map<std::uint32_t, std::uint32_t> links;
+    for (std::uint32_t i : members_of[c]) {
+      for (auto it = adj.begin(i); it != adj.end(i); ++it) {
+        const std::uint32_t other = components.Find(patch[*it]);
+        if (other != components.Find(c)) ++links[other];
+      }
+    }
+    std::uint32_t best = c, best_links = 0;
+    for (const auto& [other, count] : links) {
+      if (count > best_links || (count == best_links && other < best)) {
+        best = other;
+        best_links = count;
+      }
+    }
+    if (best_links > 0) components.Union(c, best);
+  }
+
+  std::unordered_map<std::uint32_t, std::size_t> slot;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t root = components.Find(patch[i]);
+    auto [it, inserted] = slot.emplace(root, groups.size());
+    if (inserted) groups.emplace_back();
+    groups[it->second].push_back(i);
+  }
+  return groups;
+}
+
+}  // namespace affordance::core::scene_internal

@@ -1,0 +1,93 @@
+#include "core/scene/occlusion_merge.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+namespace affordance::core::scene_internal {
+namespace {
+
+constexpr std::int32_t kNoSegment = -1;
+
+// Walks one scan line (pixel i = first + k * stride, k < count) and adds its votes.
+void ScanLine(const Cloud& cloud, const std::vector<std::int32_t>& label, std::size_t first,
+              std::size_t stride, std::size_t count, const OcclusionMergeOptions& o,
+              std::map<std::pair<std::int32_t, std::int32_t>, int>* line_votes) {
+  auto at = [&](std::size_t k) { return first + k * stride; };
+  for (std::size_t k = 0; k + 1 < count; ++k) {
+    const std::int32_t a = label[at(k)];
+    if (a == kNoSegment || label[at(k + 1)] == a) continue;  // not the end of a run of A
+    const Point& end = cloud.points[at(k)];
+    int nearer = 0, invalid = 0, gap = 0;
+    std::size_t gap_begin = k + 1;
+    for (std::size_t m = gap_begin; m < count && gap <= o.max_gap_pixels; ++m, ++gap) {
+      const Point& q = cloud.points[at(m)];
+      if (!q.allFinite()) {
+        ++invalid;
+        continue;
+      }
+      if (q.z() < end.z() - o.occluder_margin) {
+        ++nearer;
+        continue;
+      }
+      const std::int32_t b = label[at(m)];
+      // The occluder must be something else than A and B themselves (a segment's own nearer
+      // part, e.g. the front edge of a box, is no occluder of it).
+      bool self_occluded = false;
+      for (std::size_t g = gap_begin; g < m && !self_occluded; ++g) {
+        self_occluded = label[at(g)] == b;
+      }
+      if (b != kNoSegment && b != a && nearer > 0 && !self_occluded &&
+          static_cast<float>(invalid) <= o.max_invalid_fraction * static_cast<float>(gap)) {
+        const Eigen::Vector3f d = q - end;
+        const float lateral = Eigen::Vector2f(d.x(), d.y()).norm();
+        if (std::abs(d.z()) <= o.depth_step + o.depth_slope * lateral) {
+          (*line_votes)[{std::min(a, b), std::max(a, b)}] = 1;
+        }
+      }
+      break;
+    }
+  }
+}
+
+std::uint32_t Find(std::vector<std::uint32_t>& parent, std::uint32_t a) {
+  while (parent[a] != a) a = parent[a] = parent[parent[a]];
+  return a;
+}
+
+}  // namespace
+
+std::vector<std::uint32_t> OcclusionGroups(const Cloud& cloud,
+                                           const std::vector<std::vector<std::uint32_t>>& segments,
+                                           const OcclusionMergeOptions& o) {
+  std::vector<std::uint32_t> parent(segments.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  const std::size_t w = cloud.width, h = cloud.height;
+  if (!cloud.organized() || cloud.points.size() != w * h || segments.size() < 2) return parent;
+  std::vector<std::int32_t> label(cloud.points.size(), kNoSegment);
+  for (std::size_t s = 0; s < segments.size(); ++s) {
+    for (std::uint32_t i : segments[s]) {
+      if (i < label.size()) label[i] = static_cast<std::int32_t>(s);
+    }
+  }
+  std::map<std::pair<std::int32_t, std::int32_t>, int> votes;
+  std::map<std::pair<std::int32_t, std::int32_t>, int> line_votes;
+  auto scan = [&](std::size_t first, std::size_t stride, std::size_t count) {
+    line_votes.clear();
+    ScanLine(cloud, label, first, stride, count, o, &line_votes);
+    for (const auto& [pair, one] : line_votes) votes[pair] += one;
+  };
+  for (std::size_t r = 0; r < h; ++r) scan(r * w, 1, w);
+  for (std::size_t c = 0; c < w; ++c) scan(c, w, h);
+  for (const auto& [pair, count] : votes) {
+    if (count < o.min_votes) continue;
+    const std::uint32_t a = Find(parent, static_cast<std::uint32_t>(pair.first));
+    const std::uint32_t b = Find(parent, static_cast<std::uint32_t>(pair.second));
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+  for (std::uint32_t s = 0; s < parent.size(); ++s) parent[s] = Find(parent, s);
+  return parent;
+}
+
+}  // namespace affordance::core::scene_internal
