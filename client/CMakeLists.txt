@@ -1,1 +1,22 @@
-# client: pending
+# affordance: the command-line client of affordanced (needs the generated gRPC stubs, so it is
+# built with AFFORDANCE_BUILD_SERVER). The `eval` subcommand comes from eval_command.cc when it
+# exists (see eval_command.h).
+if(NOT AFFORDANCE_BUILD_SERVER)
+  message(STATUS "affordance CLI skipped (needs AFFORDANCE_BUILD_SERVER)")
+  return()
+endif()
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+add_executable(affordance main.cc connection.cc teach_commands.cc admin_commands.cc)
+target_link_libraries(affordance PRIVATE affordance_proto affordance_grpc_health_proto
+                      affordance_manifest CLI11::CLI11 nlohmann_json::nlohmann_json
+                      affordance_warnings)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_command.cc)
+  target_sources(affordance PRIVATE eval_command.cc)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_report.cc)
+    target_sources(affordance PRIVATE eval_report.cc)
+  endif()
+  target_compile_definitions(affordance PRIVATE AFFORDANCE_HAVE_EVAL_COMMAND)
+  target_link_libraries(affordance PRIVATE affordance_core)
+endif()

@@ -4,11 +4,14 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "client/eval_report.h"
 #include "core/eval/evaluation.h"
+#include "core/eval/scene_evaluation.h"
 
 namespace affordance::client {
 namespace {
@@ -17,7 +20,7 @@ using core::EvalOptions;
 using core::EvalReport;
 
 struct EvalArgs {
-  std::string train, test, report_dir;
+  std::string train, test, report_dir, scenes, object_labels;
   int cv = 0;
   bool split = false;
   bool json = false;
@@ -80,6 +83,74 @@ void PrintHuman(const EvalReport& r, std::ostream& out) {
   for (const auto& s : r.skipped) out << "skipped: " << s << "\n";
 }
 
+nlohmann::json SceneJson(const core::SceneEvalReport& r) {
+  nlohmann::json j = {{"frames", r.frames},
+                      {"objects", r.objects},
+                      {"predicted", r.predicted},
+                      {"recovered", r.recovered},
+                      {"recall_iou50", r.recall_iou50},
+                      {"over_segmented", r.over_segmented},
+                      {"under_segmented", r.under_segmented},
+                      {"false_positives", r.false_positives},
+                      {"segment_ms_p50", r.segment_ms_p50},
+                      {"segment_ms_p99", r.segment_ms_p99},
+                      {"skipped", r.skipped}};
+  if (r.classified) {
+    j["labelled_objects"] = r.labelled_objects;
+    j["labelled_recovered"] = r.labelled_recovered;
+    j["correct"] = r.correct;
+    j["accuracy"] = r.accuracy;
+    j["end_to_end_accuracy"] = r.end_to_end_accuracy;
+    j["classify_ms_p50"] = r.classify_ms_p50;
+    j["classify_ms_p99"] = r.classify_ms_p99;
+    for (const auto& [truth, row] : r.confusion)
+      for (const auto& [pred, count] : row) j["confusion"][truth][pred] = count;
+  }
+  return j;
+}
+
+// `eval --scenes FRAMES.csv [--train OBJECTS.csv --object-labels INDEX.csv]`.
+int RunScenes(const EvalArgs& args, const EvalOptions& options) {
+  auto fail = [&](const core::Status& st) {
+    if (args.json)
+      std::cout << nlohmann::json{{"error",
+                                   {{"code", core::StatusCodeName(st.code())},
+                                    {"message", st.message()}}}}
+                       .dump()
+                << "\n";
+    else
+      std::cerr << "eval: " << st.ToString() << "\n";
+    return st.code() == core::StatusCode::kNotFound ? 5 : 3;
+  };
+  auto frames = core::ReadSceneManifest(args.scenes);
+  if (!frames.ok()) return fail(frames.status());
+  core::SceneEvalOptions scene_options;
+  scene_options.pipeline = options.pipeline;
+  std::unique_ptr<core::Learner> learner;
+  std::optional<core::ObjectLabels> labels;
+  if (!args.train.empty()) {
+    auto entries = core::ReadManifest(args.train);
+    if (!entries.ok()) return fail(entries.status());
+    learner = std::make_unique<core::Learner>(options.learner);
+    for (const core::Sample& s : core::DescribeAll(*entries, options, nullptr))
+      (void)learner->Teach(s.representation, s.labels);
+    if (!args.object_labels.empty()) {
+      auto read = core::ReadObjectLabels(args.object_labels);
+      if (!read.ok()) return fail(read.status());
+      labels = std::move(read).value();
+    }
+  }
+  auto report = core::EvaluateScenes(*frames, scene_options, learner.get(),
+                                     labels ? &*labels : nullptr);
+  if (!report.ok()) return fail(report.status());
+  if (args.json) {
+    std::cout << SceneJson(*report).dump() << "\n";
+  } else {
+    std::cout << SceneJson(*report).dump(2) << "\n";
+  }
+  return 0;
+}
+
 int Run(const EvalArgs& args) {
   EvalOptions options;
   options.pipeline.preprocess.voxel_leaf_m = args.voxel;
@@ -104,6 +175,11 @@ int Run(const EvalArgs& args) {
   options.learner.similarity_config.optimal_pairing = args.optimal_pairing;
   options.seed = args.seed;
   options.threads = args.threads;
+  if (!args.scenes.empty()) return RunScenes(args, options);
+  if (args.train.empty()) {
+    std::cerr << "eval: --train is required (or --scenes)\n";
+    return 2;
+  }
 
   auto fail = [&](const core::Status& st) {
     const int code = st.code() == core::StatusCode::kNotFound ? 5 : 3;
@@ -194,7 +270,12 @@ int Run(const EvalArgs& args) {
 void RegisterEvalCommand(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<EvalArgs>();
   CLI::App* eval = app.add_subcommand("eval", "Evaluate the learning pipeline locally (no server)");
-  eval->add_option("--train", args->train, "Training manifest (CSV with file,label)")->required();
+  eval->add_option("--train", args->train, "Training manifest (CSV with file,label)");
+  eval->add_option("--scenes", args->scenes,
+                   "Raw frames manifest (CSV with `file`): segmentation against per-point labels; "
+                   "with --train, end-to-end classification");
+  eval->add_option("--object-labels", args->object_labels,
+                   "With --scenes: CSV with frame,object,label (mOSD index.csv)");
   eval->add_option("--test", args->test, "Test manifest");
   eval->add_option("--cv", args->cv, "k-fold stratified cross-validation on --train");
   eval->add_flag("--split", args->split, "The study's protocol: per label half train, half test");

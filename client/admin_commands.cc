@@ -1,0 +1,274 @@
+// forget, list, show, status, health, export, backup.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "client/commands.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+
+namespace affordance::client {
+namespace {
+
+using nlohmann::json;
+
+std::string JoinLabels(const google::protobuf::RepeatedPtrField<std::string>& labels) {
+  std::string joined;
+  for (const auto& l : labels) joined += (joined.empty() ? "" : ";") + l;
+  return joined;
+}
+
+json SummaryJson(const v1::InstanceSummary& s) {
+  return {{"id", s.id()},
+          {"labels", std::vector<std::string>(s.labels().begin(), s.labels().end())},
+          {"name", s.name()},
+          {"source", s.source()},
+          {"note", s.note()},
+          {"created_unix_ms", s.created_unix_ms()},
+          {"primitives", s.primitives()},
+          {"points", s.points()},
+          {"attempts", s.attempts()},
+          {"successes", s.successes()}};
+}
+
+// Fetches one page, or all of them; stops at the first error.
+grpc::Status FetchInstances(v1::Affordance::Stub& stub, const GlobalOptions& global,
+                            const std::string& label, bool all, int page_size,
+                            std::vector<v1::InstanceSummary>* out, std::int64_t* total) {
+  std::string token;
+  do {
+    v1::ListInstancesRequest request;
+    request.set_label(label);
+    request.set_page_size(page_size);
+    request.set_page_token(token);
+    v1::ListInstancesResponse response;
+    auto context = MakeContext(global);
+    grpc::Status status = stub.ListInstances(context.get(), request, &response);
+    if (!status.ok()) return status;
+    for (const auto& s : response.instances()) out->push_back(s);
+    *total = response.total();
+    token = response.next_page_token();
+  } while (all && !token.empty());
+  return grpc::Status::OK;
+}
+
+}  // namespace
+
+int RunForget(const GlobalOptions& global, const ForgetOptions& options) {
+  v1::ForgetRequest request;
+  if (!options.label.empty()) {
+    request.set_label(options.label);
+  } else {
+    request.set_id(options.id);
+  }
+  v1::ForgetResponse response;
+  auto context = MakeContext(global);
+  grpc::Status status = MakeStub(global)->Forget(context.get(), request, &response);
+  if (!status.ok()) return ReportError(status);
+  std::vector<std::int64_t> removed(response.removed().begin(), response.removed().end());
+  if (global.json) {
+    std::cout << json{{"removed", removed}}.dump() << "\n";
+  } else {
+    std::printf("forgot %zu instance(s)\n", removed.size());
+  }
+  return kExitOk;
+}
+
+int RunList(const GlobalOptions& global, const ListOptions& options) {
+  std::vector<v1::InstanceSummary> instances;
+  std::int64_t total = 0;
+  grpc::Status status = FetchInstances(*MakeStub(global), global, options.label, options.all,
+                                       options.page_size, &instances, &total);
+  if (!status.ok()) return ReportError(status);
+  if (global.json) {
+    json list = json::array();
+    for (const auto& s : instances) list.push_back(SummaryJson(s));
+    std::cout << json{{"instances", list}, {"total", total}}.dump() << "\n";
+    return kExitOk;
+  }
+  std::printf("%-8s %-24s %-8s %-5s %s\n", "ID", "LABELS", "POINTS", "PRIMS", "NAME");
+  for (const auto& s : instances) {
+    std::printf("%-8lld %-24s %-8llu %-5d %s\n", static_cast<long long>(s.id()),
+                JoinLabels(s.labels()).c_str(), static_cast<unsigned long long>(s.points()),
+                s.primitives(), s.name().c_str());
+  }
+  if (static_cast<std::int64_t>(instances.size()) < total) {
+    std::printf("(%zu of %lld shown; --all for every instance)\n", instances.size(),
+                static_cast<long long>(total));
+  }
+  return kExitOk;
+}
+
+int RunShow(const GlobalOptions& global, std::int64_t id) {
+  v1::GetInstanceRequest request;
+  request.set_id(id);
+  v1::GetInstanceResponse response;
+  auto context = MakeContext(global);
+  grpc::Status status = MakeStub(global)->GetInstance(context.get(), request, &response);
+  if (!status.ok()) return ReportError(status);
+  if (global.json) {
+    json primitives = json::array();
+    for (const auto& p : response.primitives()) {
+      primitives.push_back(
+          {{"type", p.type()},
+           {"inliers", p.inliers()},
+           {"points", p.points()},
+           {"area_m2", p.area_m2()},
+           {"volume_m3", p.volume_m3()},
+           {"radius_m", p.radius_m()},
+           {"coefficients", std::vector<float>(p.coefficients().begin(), p.coefficients().end())}});
+    }
+    json out = SummaryJson(response.instance());
+    out["primitive_list"] = primitives;
+    out["descriptor"] =
+        std::vector<float>(response.shape_descriptor().begin(), response.shape_descriptor().end());
+    std::cout << out.dump() << "\n";
+    return kExitOk;
+  }
+  const auto& s = response.instance();
+  std::printf(
+      "instance %lld\n  labels: %s\n  name: %s\n  source: %s\n  note: %s\n"
+      "  created: %lld (unix ms)\n  points: %llu\n  IB3 record: %d/%d\n"
+      "  descriptor: %d values\n  primitives:\n",
+      static_cast<long long>(s.id()), JoinLabels(s.labels()).c_str(), s.name().c_str(),
+      s.source().c_str(), s.note().c_str(), static_cast<long long>(s.created_unix_ms()),
+      static_cast<unsigned long long>(s.points()), s.successes(), s.attempts(),
+      response.shape_descriptor_size());
+  for (const auto& p : response.primitives()) {
+    std::printf("    %-8s inliers %-6d area %.4f m2  volume %.5f m3  radius %.3f m\n",
+                p.type().c_str(), p.inliers(), p.area_m2(), p.volume_m3(), p.radius_m());
+  }
+  return kExitOk;
+}
+
+int RunStatus(const GlobalOptions& global) {
+  v1::GetStatusResponse r;
+  auto context = MakeContext(global);
+  grpc::Status status = MakeStub(global)->GetStatus(context.get(), {}, &r);
+  if (!status.ok()) return ReportError(status);
+  if (global.json) {
+    json labels = json::object();
+    for (const auto& [label, count] : r.labels()) labels[label] = count;
+    const auto& l = r.limits();
+    std::cout << json{{"version", r.version()},
+                      {"serving", r.serving()},
+                      {"uptime_s", r.uptime_s()},
+                      {"instances", r.instances()},
+                      {"labels", labels},
+                      {"similarity", r.similarity()},
+                      {"learner", r.learner()},
+                      {"k", r.k()},
+                      {"store_path", r.store_path()},
+                      {"store_size_bytes", r.store_size_bytes()},
+                      {"schema_version", r.schema_version()},
+                      {"in_flight", r.in_flight()},
+                      {"limits",
+                       {{"max_cloud_bytes", l.max_cloud_bytes()},
+                        {"max_points", l.max_points()},
+                        {"max_concurrent_requests", l.max_concurrent_requests()},
+                        {"max_labels", l.max_labels()},
+                        {"max_label_length", l.max_label_length()}}}}
+                     .dump()
+              << "\n";
+    return kExitOk;
+  }
+  std::printf("affordanced %s, %s, up %.0f s\n", r.version().c_str(),
+              r.serving() ? "serving" : "not serving", r.uptime_s());
+  std::printf("learner %s, similarity %s, k %d\n", r.learner().c_str(), r.similarity().c_str(),
+              r.k());
+  std::printf("store %s (%lld bytes, schema %d)\n", r.store_path().c_str(),
+              static_cast<long long>(r.store_size_bytes()), r.schema_version());
+  std::printf("limits: %llu bytes, %llu points, %d in flight (now %d)\n",
+              static_cast<unsigned long long>(r.limits().max_cloud_bytes()),
+              static_cast<unsigned long long>(r.limits().max_points()),
+              r.limits().max_concurrent_requests(), r.in_flight());
+  std::printf("%lld instances\n", static_cast<long long>(r.instances()));
+  std::map<std::string, std::int64_t> sorted(r.labels().begin(), r.labels().end());
+  for (const auto& [label, count] : sorted) {
+    std::printf("  %-24s %lld\n", label.c_str(), static_cast<long long>(count));
+  }
+  return kExitOk;
+}
+
+int RunHealth(const GlobalOptions& global, const std::string& service) {
+  auto stub = grpc::health::v1::Health::NewStub(MakeChannel(global));
+  grpc::health::v1::HealthCheckRequest request;
+  request.set_service(service);
+  grpc::health::v1::HealthCheckResponse response;
+  auto context = MakeContext(global);
+  grpc::Status status = stub->Check(context.get(), request, &response);
+  if (!status.ok()) return ReportError(status);
+  const std::string state =
+      grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
+  if (global.json) {
+    std::cout << json{{"status", state}}.dump() << "\n";
+  } else {
+    std::printf("%s\n", state.c_str());
+  }
+  return response.status() == grpc::health::v1::HealthCheckResponse::SERVING ? kExitOk : kExitOther;
+}
+
+int RunExport(const GlobalOptions& global, const std::string& directory) {
+  auto stub = MakeStub(global);
+  std::vector<v1::InstanceSummary> instances;
+  std::int64_t total = 0;
+  grpc::Status status = FetchInstances(*stub, global, "", true, 1000, &instances, &total);
+  if (!status.ok()) return ReportError(status);
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  if (error) {
+    return ReportError(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                                    "cannot create " + directory + ": " + error.message()));
+  }
+  std::ofstream manifest(std::filesystem::path(directory) / "manifest.csv");
+  manifest << "file,label\n";
+  int written = 0;
+  for (const auto& summary : instances) {
+    v1::GetInstanceRequest request;
+    request.set_id(summary.id());
+    request.set_include_cloud(true);
+    v1::GetInstanceResponse response;
+    auto context = MakeContext(global);
+    status = stub->GetInstance(context.get(), request, &response);
+    if (status.error_code() == grpc::StatusCode::NOT_FOUND) continue;  // forgotten meanwhile
+    if (!status.ok()) return ReportError(status);
+    const std::string file = "instance_" + std::to_string(summary.id()) + ".pcd";
+    std::ofstream out(std::filesystem::path(directory) / file, std::ios::binary);
+    out << response.cloud_pcd();
+    if (!out) {
+      return ReportError(grpc::Status(grpc::StatusCode::INTERNAL, "cannot write " + file));
+    }
+    manifest << file << "," << JoinLabels(response.instance().labels()) << "\n";
+    ++written;
+  }
+  manifest.flush();
+  if (!manifest) {
+    return ReportError(grpc::Status(grpc::StatusCode::INTERNAL, "cannot write manifest.csv"));
+  }
+  if (global.json) {
+    std::cout << json{{"exported", written}, {"directory", directory}}.dump() << "\n";
+  } else {
+    std::printf("exported %d instance(s) to %s\n", written, directory.c_str());
+  }
+  return kExitOk;
+}
+
+int RunBackup(const GlobalOptions& global, const std::string& destination) {
+  v1::BackupRequest request;
+  request.set_destination_path(std::filesystem::absolute(destination).lexically_normal().string());
+  v1::BackupResponse response;
+  auto context = MakeContext(global);
+  grpc::Status status = MakeStub(global)->Backup(context.get(), request, &response);
+  if (!status.ok()) return ReportError(status);
+  if (global.json) {
+    std::cout << json{{"path", response.path()}, {"size_bytes", response.size_bytes()}}.dump()
+              << "\n";
+  } else {
+    std::printf("backed up to %s (%lld bytes)\n", response.path().c_str(),
+                static_cast<long long>(response.size_bytes()));
+  }
+  return kExitOk;
+}
+
+}  // namespace affordance::client

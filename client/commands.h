@@ -1,0 +1,59 @@
+#pragma once
+// The subcommands of `affordance`. Each returns the process exit code (connection.h) and prints
+// a human-readable table, or JSON with --json.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "client/connection.h"
+
+namespace affordance::client {
+
+struct ClassifyOptions {
+  std::vector<std::string> files;
+  std::string similarity;  // empty = the daemon's
+  int k = 0;               // 0 = the daemon's
+};
+// {"results":[{"file":F,"labels":[{"label":L,"score":S}],"nearest":[{"id":I,"labels":[..],
+//  "similarity":X}], ...}]}; a failing file has "error":{"code":C,"message":M} instead.
+// Exit code: 0 when every file was classified, else that of the first failure.
+int RunClassify(const GlobalOptions& global, const ClassifyOptions& options);
+
+struct TeachOptions {
+  std::string file;
+  std::vector<std::string> labels;
+  bool force_store = false;
+  std::string name, source, note;
+};
+int RunTeach(const GlobalOptions& global, const TeachOptions& options);  // {"id":I,"stored":B}
+
+struct ImportOptions {
+  std::string manifest;
+  bool force_store = false;
+};
+// Teaches every manifest entry (progress on a TTY); continues past failures, which it lists.
+int RunImport(const GlobalOptions& global, const ImportOptions& options);
+
+struct ForgetOptions {
+  std::int64_t id = 0;
+  std::string label;
+};
+int RunForget(const GlobalOptions& global, const ForgetOptions& options);
+
+struct ListOptions {
+  std::string label;
+  bool all = false;  // page through everything (else the first page)
+  int page_size = 100;
+};
+int RunList(const GlobalOptions& global, const ListOptions& options);  // {"instances":[..]}
+
+int RunShow(const GlobalOptions& global, std::int64_t id);
+int RunStatus(const GlobalOptions& global);  // {"instances":N,"labels":{L:N},...}
+// Standard grpc.health.v1 check; exit 0 only when SERVING.
+int RunHealth(const GlobalOptions& global, const std::string& service);
+// Writes every instance's stored cloud to DIR/instance_<id>.pcd plus DIR/manifest.csv.
+int RunExport(const GlobalOptions& global, const std::string& directory);
+// Destination is resolved to an absolute path here (the daemon writes it).
+int RunBackup(const GlobalOptions& global, const std::string& destination);
+
+}  // namespace affordance::client

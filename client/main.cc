@@ -1,0 +1,99 @@
+// affordance: command-line client of affordanced (see client/commands.h for the subcommands).
+#include <CLI/CLI.hpp>
+
+#include "client/commands.h"
+#ifdef AFFORDANCE_HAVE_EVAL_COMMAND
+#include "client/eval_command.h"
+#endif
+
+namespace ac = affordance::client;
+
+int main(int argc, char** argv) {
+  CLI::App app("affordance: client of the affordance daemon (affordanced)");
+  app.require_subcommand(1);
+  app.fallthrough();  // global options are accepted after the subcommand too
+  ac::GlobalOptions global;
+  app.add_option("--server", global.server, "daemon address HOST:PORT")->capture_default_str();
+  app.add_option("--timeout", global.timeout_s, "per-request deadline in seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_flag("--json", global.json, "machine-readable output");
+
+  ac::ClassifyOptions classify;
+  auto* c = app.add_subcommand("classify", "affordances of one or more object clouds");
+  c->add_option("files", classify.files, "PCD or PLY files")->required();
+  c->add_option("--similarity", classify.similarity, "override the daemon's similarity");
+  c->add_option("--k", classify.k, "override the number of voting neighbours")
+      ->check(CLI::NonNegativeNumber);
+
+  ac::TeachOptions teach;
+  auto* t = app.add_subcommand("teach", "teach one labelled object cloud");
+  t->add_option("file", teach.file, "PCD or PLY file")->required();
+  t->add_option("--label", teach.labels, "affordance label (repeatable)")->required();
+  t->add_flag("--force-store", teach.force_store, "store even if the learner would not");
+  t->add_option("--name", teach.name, "instance name");
+  t->add_option("--source", teach.source, "where the cloud comes from");
+  t->add_option("--note", teach.note, "free text");
+
+  ac::ForgetOptions forget;
+  auto* f = app.add_subcommand("forget", "remove instances by id or label");
+  auto* forget_id = f->add_option("--id", forget.id, "instance id");
+  auto* forget_label = f->add_option("--label", forget.label, "every instance with the label");
+  forget_id->excludes(forget_label);
+  f->require_option(1);
+
+  ac::ListOptions list;
+  auto* l = app.add_subcommand("list", "list instances");
+  l->add_option("--label", list.label, "only instances with this label");
+  l->add_flag("--all", list.all, "every page (default: the first)");
+  l->add_option("--page-size", list.page_size, "instances per request")->check(CLI::Range(1, 1000));
+
+  std::int64_t show_id = 0;
+  auto* s = app.add_subcommand("show", "one instance in detail");
+  s->add_option("id", show_id, "instance id")->required();
+
+  auto* st = app.add_subcommand("status", "daemon status and knowledge base summary");
+  std::string health_service;
+  auto* h = app.add_subcommand("health", "standard health check; exit 0 only when SERVING");
+  h->add_option("--service", health_service, "service name (default: the whole server)");
+
+  ac::ImportOptions import;
+  auto* i = app.add_subcommand("import", "teach every object of a file,label manifest");
+  i->add_option("manifest", import.manifest, "CSV manifest")->required();
+  i->add_flag("--force-store", import.force_store, "store every object");
+
+  std::string export_dir;
+  auto* e = app.add_subcommand("export", "write stored clouds as PCD + manifest.csv");
+  e->add_option("dir", export_dir, "output directory (created)")->required();
+
+  std::string backup_dest;
+  auto* b = app.add_subcommand("backup", "online copy of the knowledge base (daemon side)");
+  b->add_option("dest", backup_dest, "destination file (must not exist)")->required();
+
+#ifdef AFFORDANCE_HAVE_EVAL_COMMAND
+  int eval_exit_code = ac::kExitOk;
+  ac::RegisterEvalCommand(app, &eval_exit_code);
+#endif
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);
+    return code == 0 ? ac::kExitOk : ac::kExitUsage;  // CLI11's 105/106 are usage errors
+  }
+
+  if (c->parsed()) return ac::RunClassify(global, classify);
+  if (t->parsed()) return ac::RunTeach(global, teach);
+  if (f->parsed()) return ac::RunForget(global, forget);
+  if (l->parsed()) return ac::RunList(global, list);
+  if (s->parsed()) return ac::RunShow(global, show_id);
+  if (st->parsed()) return ac::RunStatus(global);
+  if (h->parsed()) return ac::RunHealth(global, health_service);
+  if (i->parsed()) return ac::RunImport(global, import);
+  if (e->parsed()) return ac::RunExport(global, export_dir);
+  if (b->parsed()) return ac::RunBackup(global, backup_dest);
+#ifdef AFFORDANCE_HAVE_EVAL_COMMAND
+  if (app.got_subcommand("eval")) return eval_exit_code;
+#endif
+  return ac::kExitUsage;
+}

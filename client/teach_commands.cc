@@ -1,0 +1,190 @@
+// classify, teach, import: the commands that upload clouds.
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "client/commands.h"
+#include "config/manifest.h"
+
+namespace affordance::client {
+namespace {
+
+using nlohmann::json;
+
+json ErrorJson(const grpc::Status& status) {
+  return {{"code", CodeName(status.error_code())}, {"message", status.error_message()}};
+}
+
+json ClassifyJson(const std::string& file, const v1::ClassifyResponse& r) {
+  json labels = json::array();
+  for (const auto& l : r.labels()) labels.push_back({{"label", l.label()}, {"score", l.score()}});
+  json nearest = json::array();
+  for (const auto& n : r.nearest()) {
+    nearest.push_back({{"id", n.id()},
+                       {"labels", std::vector<std::string>(n.labels().begin(), n.labels().end())},
+                       {"similarity", n.similarity()}});
+  }
+  json primitives = json::array();
+  for (const auto& p : r.primitives()) {
+    primitives.push_back({{"type", p.type()},
+                          {"inliers", p.inliers()},
+                          {"area_m2", p.area_m2()},
+                          {"volume_m3", p.volume_m3()},
+                          {"radius_m", p.radius_m()}});
+  }
+  const auto& t = r.timing();
+  return {{"file", file},
+          {"labels", labels},
+          {"nearest", nearest},
+          {"primitives", primitives},
+          {"input_points", r.input_points()},
+          {"preprocessed_points", r.preprocessed_points()},
+          {"timing_ms",
+           {{"decode", t.decode_ms()},
+            {"preprocess", t.preprocess_ms()},
+            {"describe", t.describe_ms()},
+            {"classify", t.classify_ms()},
+            {"total", t.total_ms()}}}};
+}
+
+void PrintClassify(const std::string& file, const v1::ClassifyResponse& r) {
+  std::printf("%s\n", file.c_str());
+  std::printf("  %-24s %s\n", "LABEL", "SCORE");
+  for (const auto& l : r.labels()) std::printf("  %-24s %.3f\n", l.label().c_str(), l.score());
+  std::printf("  nearest:");
+  for (const auto& n : r.nearest()) {
+    std::string labels;
+    for (const auto& l : n.labels()) labels += (labels.empty() ? "" : ";") + l;
+    std::printf(" #%lld %s (%.3f)", static_cast<long long>(n.id()), labels.c_str(), n.similarity());
+  }
+  std::printf("\n  primitives:");
+  for (const auto& p : r.primitives()) {
+    std::printf(" %s(%d pts, %.3f m2)", p.type().c_str(), p.inliers(), p.area_m2());
+  }
+  const auto& t = r.timing();
+  std::printf(
+      "\n  points %llu -> %llu; ms: decode %.1f, preprocess %.1f, describe %.1f, "
+      "classify %.1f\n",
+      static_cast<unsigned long long>(r.input_points()),
+      static_cast<unsigned long long>(r.preprocessed_points()), t.decode_ms(), t.preprocess_ms(),
+      t.describe_ms(), t.classify_ms());
+}
+
+grpc::Status TeachOne(v1::Affordance::Stub& stub, const GlobalOptions& global,
+                      const std::string& file, const std::vector<std::string>& labels,
+                      bool force_store, const std::string& name, const std::string& source,
+                      const std::string& note, v1::TeachResponse* response) {
+  v1::TeachRequest request;
+  grpc::Status read = ReadFileBytes(file, request.mutable_cloud()->mutable_file());
+  if (!read.ok()) return read;
+  for (const std::string& label : labels) request.add_labels(label);
+  request.set_force_store(force_store);
+  request.set_name(name);
+  request.set_source(source);
+  request.set_note(note);
+  auto context = MakeContext(global);
+  return stub.Teach(context.get(), request, response);
+}
+
+}  // namespace
+
+int RunClassify(const GlobalOptions& global, const ClassifyOptions& options) {
+  auto stub = MakeStub(global);
+  json results = json::array();
+  int exit_code = kExitOk;
+  for (const std::string& file : options.files) {
+    v1::ClassifyRequest request;
+    v1::ClassifyResponse response;
+    grpc::Status status = ReadFileBytes(file, request.mutable_cloud()->mutable_file());
+    if (status.ok()) {
+      request.mutable_options()->set_similarity(options.similarity);
+      request.mutable_options()->set_k(options.k);
+      auto context = MakeContext(global);
+      status = stub->Classify(context.get(), request, &response);
+    }
+    if (!status.ok()) {
+      if (exit_code == kExitOk) exit_code = ExitCodeFor(status.error_code());
+      if (global.json) {
+        results.push_back({{"file", file}, {"error", ErrorJson(status)}});
+      } else {
+        std::cerr << file << ": ";
+        ReportError(status);
+      }
+      continue;
+    }
+    if (global.json) {
+      results.push_back(ClassifyJson(file, response));
+    } else {
+      PrintClassify(file, response);
+    }
+  }
+  if (global.json) std::cout << json{{"results", results}}.dump() << "\n";
+  return exit_code;
+}
+
+int RunTeach(const GlobalOptions& global, const TeachOptions& options) {
+  auto stub = MakeStub(global);
+  v1::TeachResponse response;
+  grpc::Status status = TeachOne(*stub, global, options.file, options.labels, options.force_store,
+                                 options.name, options.source, options.note, &response);
+  if (!status.ok()) return ReportError(status);
+  if (global.json) {
+    std::cout << json{{"id", response.id()},
+                      {"stored", response.stored()},
+                      {"correct", response.correct()},
+                      {"dropped", std::vector<std::int64_t>(response.dropped().begin(),
+                                                            response.dropped().end())}}
+                     .dump()
+              << "\n";
+  } else if (response.stored()) {
+    std::printf("stored as instance %lld\n", static_cast<long long>(response.id()));
+  } else {
+    std::printf("not stored (the learner already classifies it %s)\n",
+                response.correct() ? "correctly" : "this way");
+  }
+  return kExitOk;
+}
+
+int RunImport(const GlobalOptions& global, const ImportOptions& options) {
+  auto entries = config::ReadManifestFile(options.manifest);
+  if (!entries.ok()) {
+    const auto code = entries.status().code() == core::StatusCode::kNotFound
+                          ? grpc::StatusCode::NOT_FOUND
+                          : grpc::StatusCode::INVALID_ARGUMENT;
+    return ReportError(grpc::Status(code, entries.status().message()));
+  }
+  auto stub = MakeStub(global);
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  int stored = 0, taught = 0, exit_code = kExitOk;
+  json failed = json::array();
+  const std::size_t total = entries->size();
+  for (std::size_t i = 0; i < total; ++i) {
+    const config::ManifestEntry& entry = (*entries)[i];
+    if (tty) std::fprintf(stderr, "\r[%zu/%zu] %s\033[K", i + 1, total, entry.file.c_str());
+    v1::TeachResponse response;
+    grpc::Status status = TeachOne(*stub, global, entry.file, entry.labels, options.force_store, "",
+                                   "import:" + options.manifest, "", &response);
+    if (!status.ok()) {
+      if (exit_code == kExitOk) exit_code = ExitCodeFor(status.error_code());
+      if (tty) std::fprintf(stderr, "\n");
+      std::cerr << entry.file << ": ";
+      ReportError(status);
+      failed.push_back({{"file", entry.file}, {"error", ErrorJson(status)}});
+      if (status.error_code() == grpc::StatusCode::UNAVAILABLE) break;  // no point going on
+      continue;
+    }
+    ++taught;
+    stored += response.stored() ? 1 : 0;
+  }
+  if (tty) std::fprintf(stderr, "\n");
+  if (global.json) {
+    std::cout << json{{"taught", taught}, {"stored", stored}, {"failed", failed}}.dump() << "\n";
+  } else {
+    std::printf("taught %d of %zu, stored %d\n", taught, total, stored);
+  }
+  return exit_code;
+}
+
+}  // namespace affordance::client

@@ -1,0 +1,341 @@
+#include "config/config_loader.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace affordance::config {
+namespace {
+
+using core::Status;
+using core::StatusOr;
+
+// Reads one YAML mapping, remembering which keys were consumed so that the rest can be reported
+// as unknown. The first error wins; later reads become no-ops.
+class MapReader {
+ public:
+  MapReader(YAML::Node node, std::string path, Status* error)
+      : node_(std::move(node)), path_(std::move(path)), error_(error) {
+    if (node_ && !node_.IsNull() && !node_.IsMap()) Fail(path_, "expected a mapping");
+  }
+
+  template <typename T>
+  void Read(const char* key, T* out, const char* expected) {
+    YAML::Node value = Take(key);
+    if (!value) return;
+    try {
+      if (!value.IsScalar()) throw YAML::Exception(YAML::Mark::null_mark(), "not a scalar");
+      if constexpr (std::is_unsigned_v<T> && !std::is_same_v<T, bool>) {
+        if (!value.Scalar().empty() && value.Scalar()[0] == '-') {
+          throw YAML::Exception(YAML::Mark::null_mark(), "negative");
+        }
+      }
+      *out = value.as<T>();
+    } catch (const YAML::Exception&) {
+      Fail(Path(key), std::string("expected ") + expected);
+    }
+  }
+  void Int(const char* key, int* out) { Read(key, out, "an integer"); }
+  void Unsigned(const char* key, unsigned* out) { Read(key, out, "a non-negative integer"); }
+  void Size(const char* key, std::size_t* out) { Read(key, out, "a non-negative integer"); }
+  void Float(const char* key, float* out) { Read(key, out, "a number"); }
+  void Double(const char* key, double* out) { Read(key, out, "a number"); }
+  void Bool(const char* key, bool* out) { Read(key, out, "true or false"); }
+  void String(const char* key, std::string* out) { Read(key, out, "a string"); }
+
+  void Vector3(const char* key, Eigen::Vector3f* out) {
+    YAML::Node value = Take(key);
+    if (!value) return;
+    if (!value.IsSequence() || value.size() != 3) {
+      Fail(Path(key), "expected a list of 3 numbers");
+      return;
+    }
+    try {
+      for (int i = 0; i < 3; ++i) (*out)[i] = value[i].as<float>();
+    } catch (const YAML::Exception&) {
+      Fail(Path(key), "expected a list of 3 numbers");
+    }
+  }
+
+  // A nested mapping; absent -> a reader over nothing (all reads keep defaults).
+  MapReader Child(const char* key) { return MapReader(Take(key), Path(key), error_); }
+  bool Has(const char* key) const { return node_ && node_.IsMap() && node_[key]; }
+
+  // Reports the first key that was never read.
+  void Finish() {
+    if (!error_->ok() || !node_ || !node_.IsMap()) return;
+    for (const auto& entry : node_) {
+      const std::string key = entry.first.Scalar();
+      if (!consumed_.count(key)) {
+        Fail(Path(key.c_str()), "unknown key");
+        return;
+      }
+    }
+  }
+
+  const std::string& path() const { return path_; }
+  void Fail(const std::string& path, const std::string& message) {
+    if (error_->ok()) *error_ = core::InvalidArgument((path.empty() ? "" : path + ": ") + message);
+  }
+
+ private:
+  YAML::Node Take(const char* key) {
+    if (!error_->ok() || !node_ || !node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    consumed_.insert(key);
+    YAML::Node value = node_[key];
+    if (!value || value.IsNull()) return YAML::Node(YAML::NodeType::Undefined);
+    return value;
+  }
+  std::string Path(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  YAML::Node node_;
+  std::string path_;
+  Status* error_;
+  std::set<std::string> consumed_;
+};
+
+void ReadLimits(MapReader m, server::Limits* l) {
+  m.Size("max_cloud_bytes", &l->max_cloud_bytes);
+  m.Size("max_points", &l->max_points);
+  m.Int("max_concurrent_requests", &l->max_concurrent_requests);
+  m.Int("max_labels", &l->max_labels);
+  m.Int("max_label_length", &l->max_label_length);
+  m.Int("shutdown_grace_s", &l->shutdown_grace_s);
+  m.Finish();
+}
+
+void ReadPreprocess(MapReader m, core::PreprocessConfig* p) {
+  m.Float("voxel_leaf_m", &p->voxel_leaf_m);
+  m.Bool("remove_outliers", &p->remove_outliers);
+  m.Int("outlier_neighbours", &p->outlier_neighbours);
+  m.Float("outlier_stddev", &p->outlier_stddev);
+  if (m.Has("crop")) {
+    core::CropBox box;
+    MapReader crop = m.Child("crop");
+    crop.Vector3("min_m", &box.min_m);
+    crop.Vector3("max_m", &box.max_m);
+    crop.Finish();
+    p->crop = box;
+  }
+  m.Float("max_abs_coordinate_m", &p->max_abs_coordinate_m);
+  m.Float("max_extent_m", &p->max_extent_m);
+  m.Size("min_points", &p->min_points);
+  m.Size("max_points", &p->max_points);
+  m.Finish();
+}
+
+void ReadPrimGeom(MapReader m, core::PrimGeomConfig* p) {
+  // `preset: study` starts from the study's settings (Section 4.2.2); keys below override.
+  std::string preset;
+  m.String("preset", &preset);
+  if (preset == "study") {
+    *p = core::StudyPrimGeomConfig();
+  } else if (!preset.empty() && preset != "default") {
+    m.Fail(m.path() + ".preset", "expected default or study");
+  }
+  m.Float("cluster_tolerance_m", &p->cluster_tolerance_m);
+  m.Int("min_cluster_points", &p->min_cluster_points);
+  m.Int("max_cluster_points", &p->max_cluster_points);
+  m.Int("max_primitives_per_cluster", &p->max_primitives_per_cluster);
+  m.Int("min_primitive_points", &p->min_primitive_points);
+  m.Int("ransac_iterations", &p->ransac_iterations);
+  m.Float("distance_threshold_m", &p->distance_threshold_m);
+  m.Float("normal_distance_weight", &p->normal_distance_weight);
+  m.Bool("plane_uses_normals", &p->plane_uses_normals);
+  m.Bool("sphere_uses_normals", &p->sphere_uses_normals);
+  m.Int("normal_neighbours", &p->normal_neighbours);
+  m.Unsigned("random_seed", &p->random_seed);
+  m.Int("ransac_preview_points", &p->ransac_preview_points);
+  m.Float("max_plane_area_m2", &p->max_plane_area_m2);
+  m.Float("max_radius_m", &p->max_radius_m);
+  m.Float("max_cone_volume_m3", &p->max_cone_volume_m3);
+  m.Float("simpler_model_margin", &p->simpler_model_margin);
+  m.Bool("reject_implausible_shapes", &p->reject_implausible_shapes);
+  m.Float("max_radius_to_extent", &p->max_radius_to_extent);
+  m.Float("min_cone_half_angle_rad", &p->min_cone_half_angle_rad);
+  m.Float("max_cone_half_angle_rad", &p->max_cone_half_angle_rad);
+  m.Float("max_apex_to_extent", &p->max_apex_to_extent);
+  m.Finish();
+}
+
+void ReadDescriptor(MapReader m, core::DescriptorConfig* d) {
+  m.Int("pair_samples", &d->pair_samples);
+  m.Unsigned("random_seed", &d->random_seed);
+  m.Finish();
+}
+
+void ReadIcp(MapReader m, core::IcpConfig* c) {
+  m.Int("max_iterations", &c->max_iterations);
+  m.Float("max_correspondence_distance_m", &c->max_correspondence_distance_m);
+  m.Float("transformation_epsilon", &c->transformation_epsilon);
+  m.Float("inlier_distance_m", &c->inlier_distance_m);
+  m.Bool("principal_axes_start", &c->principal_axes_start);
+  m.Int("max_source_points", &c->max_source_points);
+  m.Finish();
+}
+
+void ReadSimilarityKind(MapReader& m, const char* key, core::SimilarityKind* out) {
+  std::string name;
+  m.String(key, &name);
+  if (name.empty()) return;
+  auto kind = core::ParseSimilarityKind(name);
+  if (!kind) {
+    m.Fail(m.path() + "." + key, "unknown similarity '" + name +
+                                     "' (icp, primgeom-count, primgeom-types, "
+                                     "primgeom-heuristic, descriptor, cascade)");
+    return;
+  }
+  *out = *kind;
+}
+
+void ReadLearner(MapReader m, core::LearnerConfig* l) {
+  std::string learner;
+  m.String("learner", &learner);
+  if (!learner.empty()) {
+    auto kind = core::ParseLearnerKind(learner);
+    if (!kind) {
+      m.Fail(m.path() + ".learner", "unknown learner '" + learner + "' (ib1, ib2, ib3, knn)");
+    } else {
+      l->learner = *kind;
+    }
+  }
+  ReadSimilarityKind(m, "similarity", &l->similarity);
+  ReadSimilarityKind(m, "rerank", &l->rerank);
+  m.Int("shortlist", &l->shortlist);
+  m.Bool("fuse_descriptor", &l->fuse_descriptor);
+  m.Int("k", &l->k);
+  m.Bool("distance_weighted", &l->distance_weighted);
+  m.Double("ib3_accept_z", &l->ib3_accept_z);
+  m.Double("ib3_drop_z", &l->ib3_drop_z);
+  m.Unsigned("random_seed", &l->random_seed);
+  m.Int("threads", &l->threads);
+  MapReader s = m.Child("similarity_config");
+  ReadIcp(s.Child("icp"), &l->similarity_config.icp);
+  s.Float("icp_error_scale_m", &l->similarity_config.icp_error_scale_m);
+  s.Bool("optimal_pairing", &l->similarity_config.optimal_pairing);
+  s.Float("descriptor_scale", &l->similarity_config.descriptor_scale);
+  s.Finish();
+  m.Finish();
+}
+
+std::string Resolve(const std::string& base_dir, const std::string& path) {
+  if (path.empty() || base_dir.empty() || std::filesystem::path(path).is_absolute()) return path;
+  return (std::filesystem::path(base_dir) / path).lexically_normal().string();
+}
+
+}  // namespace
+
+StatusOr<server::DaemonConfig> ParseDaemonConfig(const std::string& yaml_text,
+                                                 const std::string& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    return core::InvalidArgument(std::string("YAML syntax: ") + e.what());
+  }
+  server::DaemonConfig config;
+  Status error;
+  MapReader top(root, "", &error);
+  top.String("listen", &config.listen);
+  top.String("store", &config.store_path);
+  top.String("seed_manifest", &config.seed_manifest);
+  top.Int("server_threads", &config.server_threads);
+  top.String("log_level", &config.log_level);
+  ReadLimits(top.Child("limits"), &config.limits);
+  MapReader pipeline = top.Child("pipeline");
+  ReadPreprocess(pipeline.Child("preprocess"), &config.pipeline.preprocess);
+  ReadPrimGeom(pipeline.Child("primgeom"), &config.pipeline.primgeom);
+  ReadDescriptor(pipeline.Child("descriptor"), &config.pipeline.descriptor);
+  pipeline.Finish();
+  ReadLearner(top.Child("learner"), &config.learner);
+  top.Finish();
+  if (!error.ok()) return error;
+  config.store_path = Resolve(base_dir, config.store_path);
+  config.seed_manifest = Resolve(base_dir, config.seed_manifest);
+  return config;
+}
+
+StatusOr<server::DaemonConfig> LoadDaemonConfigFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return core::NotFound("cannot read config file " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string base = std::filesystem::path(path).parent_path().string();
+  if (base.empty()) base = ".";
+  StatusOr<server::DaemonConfig> config = ParseDaemonConfig(text.str(), base);
+  if (!config.ok()) {
+    return Status(config.status().code(), path + ": " + config.status().message());
+  }
+  return config;
+}
+
+Status ValidateDaemonConfig(const server::DaemonConfig& c) {
+  auto fail = [](const std::string& key, const std::string& why) {
+    return core::InvalidArgument(key + ": " + why);
+  };
+  const auto colon = c.listen.rfind(':');
+  if (c.listen.empty() || colon == std::string::npos || colon + 1 >= c.listen.size()) {
+    return fail("listen", "expected HOST:PORT (or unix:PATH), got '" + c.listen + "'");
+  }
+  if (c.store_path.empty()) return fail("store", "must not be empty");
+  if (c.server_threads < 2) return fail("server_threads", "must be at least 2");
+  static const std::set<std::string> kLevels = {"trace", "debug",    "info", "warn",
+                                                "error", "critical", "off"};
+  if (!kLevels.count(c.log_level)) {
+    return fail("log_level", "expected trace|debug|info|warn|error|critical|off");
+  }
+  const server::Limits& l = c.limits;
+  if (l.max_cloud_bytes < 1024 || l.max_cloud_bytes > (1u << 30)) {
+    return fail("limits.max_cloud_bytes", "must be within [1 KiB, 1 GiB]");
+  }
+  if (l.max_points == 0) return fail("limits.max_points", "must be positive");
+  if (l.max_concurrent_requests < 1) return fail("limits.max_concurrent_requests", "must be >= 1");
+  if (l.max_labels < 1) return fail("limits.max_labels", "must be >= 1");
+  if (l.max_label_length < 1) return fail("limits.max_label_length", "must be >= 1");
+  if (l.shutdown_grace_s < 0) return fail("limits.shutdown_grace_s", "must be >= 0");
+  const core::PreprocessConfig& p = c.pipeline.preprocess;
+  if (p.voxel_leaf_m < 0) return fail("pipeline.preprocess.voxel_leaf_m", "must be >= 0");
+  if (p.outlier_neighbours < 1) {
+    return fail("pipeline.preprocess.outlier_neighbours", "must be >= 1");
+  }
+  if (p.crop && (p.crop->min_m.array() >= p.crop->max_m.array()).any()) {
+    return fail("pipeline.preprocess.crop", "min_m must be below max_m on every axis");
+  }
+  if (p.max_extent_m <= 0) return fail("pipeline.preprocess.max_extent_m", "must be positive");
+  const core::PrimGeomConfig& g = c.pipeline.primgeom;
+  if (g.cluster_tolerance_m <= 0) {
+    return fail("pipeline.primgeom.cluster_tolerance_m", "must be positive");
+  }
+  if (g.min_cluster_points < 1 || g.max_cluster_points < g.min_cluster_points) {
+    return fail("pipeline.primgeom.min_cluster_points", "must be >= 1 and <= max_cluster_points");
+  }
+  if (g.ransac_iterations < 1) return fail("pipeline.primgeom.ransac_iterations", "must be >= 1");
+  if (g.distance_threshold_m <= 0) {
+    return fail("pipeline.primgeom.distance_threshold_m", "must be positive");
+  }
+  if (c.pipeline.descriptor.pair_samples < 1) {
+    return fail("pipeline.descriptor.pair_samples", "must be >= 1");
+  }
+  const core::LearnerConfig& n = c.learner;
+  if (n.k < 1) return fail("learner.k", "must be >= 1");
+  if (n.shortlist < 1) return fail("learner.shortlist", "must be >= 1");
+  if (n.threads < 1) return fail("learner.threads", "must be >= 1");
+  if (n.rerank == core::SimilarityKind::kCascade) {
+    return fail("learner.rerank", "cannot itself be cascade");
+  }
+  if (n.similarity_config.icp.max_iterations < 1) {
+    return fail("learner.similarity_config.icp.max_iterations", "must be >= 1");
+  }
+  if (n.similarity_config.icp_error_scale_m <= 0) {
+    return fail("learner.similarity_config.icp_error_scale_m", "must be positive");
+  }
+  if (n.similarity_config.descriptor_scale <= 0) {
+    return fail("learner.similarity_config.descriptor_scale", "must be positive");
+  }
+  return Status::Ok();
+}
+
+}  // namespace affordance::config

@@ -1,0 +1,574 @@
+#include "server/affordance_service.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include "config/manifest.h"
+#include "core/io/cloud_reader.h"
+#include "core/io/pcd_writer.h"
+#include "server/cloud_decode.h"
+#include "server/describe_timed.h"
+#include "server/proto_convert.h"
+#include "server/request_log.h"
+#include "server/status_mapping.h"
+
+#ifndef AFFORDANCE_VERSION
+#define AFFORDANCE_VERSION "unknown"
+#endif
+
+namespace affordance::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+std::int64_t NowUnixMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+bool LabelCharOk(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+         c == '-' || c == '.' || c == ':';
+}
+
+const grpc::Status kBusy(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                         "too many requests in flight; retry later");
+
+}  // namespace
+
+AffordanceService::AffordanceService(DaemonConfig config,
+                                     std::unique_ptr<storage::KnowledgeStore> store)
+    : config_(std::move(config)),
+      admission_(config_.limits.max_concurrent_requests),
+      store_(std::move(store)),
+      learner_(config_.learner) {}
+
+AffordanceService::~AffordanceService() = default;
+
+core::Status AffordanceService::Load() {
+  auto stored = store_->LoadAll();
+  if (!stored.ok()) return stored.status();
+  auto state = store_->LoadLearnerState();
+  if (!state.ok()) return state.status();
+  std::unique_lock lock(mutex_);
+  for (storage::StoredInstance& s : stored.value()) {
+    metadata_[s.instance.id] = s.metadata;
+    learner_.Add(std::move(s.instance));
+  }
+  learner_.RestoreState(state->class_counts, state->taught);
+  ++generation_;
+  return core::Status::Ok();
+}
+
+core::Status AffordanceService::SeedIfEmpty(const std::string& manifest_path,
+                                            const std::atomic<bool>& stop) {
+  if (manifest_path.empty() || size() > 0) return core::Status::Ok();
+  auto entries = config::ReadManifestFile(manifest_path);
+  if (!entries.ok()) return entries.status();
+  core::ReadLimits read_limits;
+  read_limits.max_points = config_.limits.max_points;
+  read_limits.max_bytes = config_.limits.max_cloud_bytes;
+  const core::CancelFn cancelled = [&stop] { return stop.load(); };
+  int stored = 0;
+  for (const config::ManifestEntry& entry : *entries) {
+    if (stop) return core::Cancelled("seeding interrupted");
+    auto cloud = core::ReadCloudFile(entry.file, read_limits);
+    if (!cloud.ok()) {
+      return core::Status(cloud.status().code(), entry.file + ": " + cloud.status().message());
+    }
+    storage::InstanceMetadata metadata;
+    metadata.name = std::filesystem::path(entry.file).filename().string();
+    metadata.source = "seed:" + manifest_path;
+    auto outcome = TeachCloud(*cloud, entry.labels, metadata, /*force_store=*/true, cancelled);
+    if (!outcome.ok()) {
+      return core::Status(outcome.status().code(), entry.file + ": " + outcome.status().message());
+    }
+    stored += outcome->stored ? 1 : 0;
+  }
+  spdlog::info("seeded {} instances from {}", stored, manifest_path);
+  return core::Status::Ok();
+}
+
+bool AffordanceService::WaitIdle(Clock::time_point deadline) const {
+  while (admission_.in_flight() > 0) {
+    if (Clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+void AffordanceService::Close() {
+  std::unique_lock lock(mutex_);
+  store_.reset();
+}
+
+std::size_t AffordanceService::size() const {
+  std::shared_lock lock(mutex_);
+  return learner_.size();
+}
+
+core::Status AffordanceService::CheckServing() const {
+  switch (state_.load()) {
+    case State::kServing:
+      return core::Status::Ok();
+    case State::kLoading:
+      return core::Unavailable("the knowledge base is still loading");
+    case State::kStopping:
+      break;
+  }
+  return core::Unavailable("the daemon is shutting down");
+}
+
+core::CancelFn AffordanceService::CancelFor(grpc::ServerContext* context) const {
+  return [this, context] { return context->IsCancelled() || state_ == State::kStopping; };
+}
+
+core::Status AffordanceService::ValidateLabels(std::vector<std::string>* labels) const {
+  if (labels->empty()) return core::InvalidArgument("at least one label is required");
+  if (static_cast<int>(labels->size()) > config_.limits.max_labels) {
+    return core::InvalidArgument("at most " + std::to_string(config_.limits.max_labels) +
+                                 " labels per instance");
+  }
+  for (const std::string& label : *labels) {
+    if (label.empty()) return core::InvalidArgument("labels must not be empty");
+    if (static_cast<int>(label.size()) > config_.limits.max_label_length) {
+      return core::InvalidArgument("label longer than " +
+                                   std::to_string(config_.limits.max_label_length) + " bytes");
+    }
+    if (!std::all_of(label.begin(), label.end(), LabelCharOk)) {
+      return core::InvalidArgument("label '" + label + "' has characters outside [A-Za-z0-9_.:-]");
+    }
+  }
+  std::sort(labels->begin(), labels->end());
+  labels->erase(std::unique(labels->begin(), labels->end()), labels->end());
+  return core::Status::Ok();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Teach
+
+core::StatusOr<TeachOutcome> AffordanceService::TeachCloud(
+    const core::Cloud& cloud, std::vector<std::string> labels,
+    const storage::InstanceMetadata& metadata, bool force_store, const core::CancelFn& cancelled) {
+  AFF_RETURN_IF_ERROR(ValidateLabels(&labels));
+  DescribeTiming timing;
+  auto representation = DescribeTimed(cloud, config_.pipeline, &timing);
+  if (!representation.ok()) return representation.status();
+
+  // Plan under the shared lock (IB2/IB3 classify the candidate first, which takes as long as a
+  // Classify); re-plan under the exclusive lock only if the knowledge base changed meanwhile.
+  std::uint64_t planned_generation = 0;
+  core::StatusOr<core::TeachPlan> plan = core::Internal("not planned");
+  {
+    std::shared_lock lock(mutex_);
+    planned_generation = generation_;
+    plan = learner_.PlanTeach(*representation, labels, force_store, cancelled);
+  }
+  if (!plan.ok()) return plan.status();
+
+  const auto commit_start = Clock::now();
+  std::unique_lock lock(mutex_);
+  if (!store_) return core::Unavailable("the daemon is shutting down");
+  if (generation_ != planned_generation) {
+    plan = learner_.PlanTeach(*representation, labels, force_store, cancelled);
+    if (!plan.ok()) return plan.status();
+  }
+  storage::InstanceMetadata stamped = metadata;
+  if (stamped.created_unix_ms == 0) stamped.created_unix_ms = NowUnixMs();
+  auto outcome = CommitLocked(*plan, std::move(representation).value(), labels, stamped);
+  if (!outcome.ok()) return outcome.status();
+  outcome->preprocess_ms = timing.preprocess_ms;
+  outcome->describe_ms = timing.describe_ms;
+  outcome->commit_ms = MsSince(commit_start);
+  return outcome;
+}
+
+core::StatusOr<TeachOutcome> AffordanceService::CommitLocked(
+    const core::TeachPlan& plan, core::Representation representation,
+    const std::vector<std::string>& labels, const storage::InstanceMetadata& metadata) {
+  core::Instance candidate;
+  candidate.labels = labels;
+  candidate.record = plan.new_record;
+  candidate.representation = std::move(representation);
+  const std::size_t points = candidate.representation.cloud.size();
+
+  // The learner state to persist is the one after Apply; compute it on a copy so that a failed
+  // commit leaves memory untouched (copying shares the instances, it does not copy them).
+  core::Learner trial = learner_;
+  core::Instance trial_instance = candidate;
+  trial_instance.id = learner_.next_id();
+  trial.Apply(plan, std::move(trial_instance));
+  const storage::LearnerState state{trial.class_counts(), trial.taught()};
+
+  auto id = store_->CommitTeach(plan, candidate, metadata, state);
+  if (!id.ok()) return id.status();
+
+  TeachOutcome outcome;
+  outcome.stored = plan.store;
+  outcome.correct = plan.correct;
+  outcome.dropped = plan.drops;
+  outcome.preprocessed_points = points;
+  if (plan.store) {
+    outcome.id = *id;
+    candidate.id = *id;
+    metadata_[*id] = metadata;
+  }
+  for (core::InstanceId dropped : plan.drops) metadata_.erase(dropped);
+  learner_.Apply(plan, std::move(candidate));
+  ++generation_;
+  return outcome;
+}
+
+grpc::Status AffordanceService::Teach(grpc::ServerContext* context, const v1::TeachRequest* request,
+                                      v1::TeachResponse* response) {
+  RequestLog log("Teach", context);
+  auto ticket = admission_.TryEnter();
+  if (!ticket) return log.Done(kBusy);
+  core::Status status = CheckServing();
+  if (status.ok()) {
+    const auto start = Clock::now();
+    auto cloud = DecodeCloud(request->cloud(), config_.limits);
+    const double decode_ms = MsSince(start);
+    if (!cloud.ok()) {
+      status = cloud.status();
+    } else {
+      log.set_points(cloud->size());
+      storage::InstanceMetadata metadata;
+      metadata.name = request->name();
+      metadata.source = request->source();
+      metadata.note = request->note();
+      std::vector<std::string> labels(request->labels().begin(), request->labels().end());
+      auto outcome = TeachCloud(*cloud, std::move(labels), metadata, request->force_store(),
+                                CancelFor(context));
+      if (!outcome.ok()) {
+        status = outcome.status();
+      } else {
+        response->set_id(outcome->id);
+        response->set_stored(outcome->stored);
+        response->set_correct(outcome->correct);
+        for (core::InstanceId id : outcome->dropped) response->add_dropped(id);
+        v1::Timing* t = response->mutable_timing();
+        t->set_decode_ms(decode_ms);
+        t->set_preprocess_ms(outcome->preprocess_ms);
+        t->set_describe_ms(outcome->describe_ms);
+        t->set_classify_ms(outcome->commit_ms);
+        t->set_total_ms(MsSince(start));
+      }
+    }
+  }
+  if (status.code() == core::StatusCode::kCancelled && state_ == State::kStopping) {
+    status = core::Unavailable("the daemon is shutting down");
+  }
+  return log.Done(ToGrpcStatus(status));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Classify
+
+core::StatusOr<v1::ClassifyResponse> AffordanceService::DoClassify(
+    const v1::ClassifyRequest& request, const core::CancelFn& cancelled, std::size_t* points) {
+  const v1::ClassifyOptions& options = request.options();
+  std::optional<core::SimilarityKind> similarity;
+  if (!options.similarity().empty()) {
+    similarity = core::ParseSimilarityKind(options.similarity());
+    if (!similarity) {
+      return core::InvalidArgument("unknown similarity '" + options.similarity() + "'");
+    }
+  }
+  if (options.k() < 0 || options.k() > 1000) {
+    return core::InvalidArgument("k must be within [0, 1000] (0 = configured)");
+  }
+
+  const auto start = Clock::now();
+  auto cloud = DecodeCloud(request.cloud(), config_.limits);
+  if (!cloud.ok()) return cloud.status();
+  *points = cloud->size();
+  v1::ClassifyResponse response;
+  v1::Timing* timing = response.mutable_timing();
+  timing->set_decode_ms(MsSince(start));
+  response.set_input_points(cloud->size());
+
+  DescribeTiming describe_timing;
+  auto query = DescribeTimed(*cloud, config_.pipeline, &describe_timing);
+  if (!query.ok()) return query.status();
+  timing->set_preprocess_ms(describe_timing.preprocess_ms);
+  timing->set_describe_ms(describe_timing.describe_ms);
+  response.set_preprocessed_points(query->cloud.size());
+  for (const core::Primitive& p : query->primitives) ToProto(p, response.add_primitives());
+
+  const auto classify_start = Clock::now();
+  core::StatusOr<core::Classification> classification = core::Internal("not classified");
+  {
+    std::shared_lock lock(mutex_);
+    if (similarity || options.k() > 0) {
+      core::LearnerConfig override_config = learner_.config();
+      if (similarity) override_config.similarity = *similarity;
+      if (options.k() > 0) override_config.k = options.k();
+      classification = learner_.Classify(*query, cancelled, &override_config);
+    } else {
+      classification = learner_.Classify(*query, cancelled);
+    }
+  }
+  if (!classification.ok()) return classification.status();
+  timing->set_classify_ms(MsSince(classify_start));
+  ToProto(*classification, &response);
+  timing->set_total_ms(MsSince(start));
+  return response;
+}
+
+grpc::Status AffordanceService::Classify(grpc::ServerContext* context,
+                                         const v1::ClassifyRequest* request,
+                                         v1::ClassifyResponse* response) {
+  RequestLog log("Classify", context);
+  auto ticket = admission_.TryEnter();
+  if (!ticket) return log.Done(kBusy);
+  core::Status status = CheckServing();
+  if (status.ok()) {
+    std::size_t points = 0;
+    auto result = DoClassify(*request, CancelFor(context), &points);
+    log.set_points(points);
+    if (result.ok()) {
+      *response = std::move(result).value();
+    } else {
+      status = result.status();
+    }
+  }
+  if (status.code() == core::StatusCode::kCancelled) {
+    if (state_ == State::kStopping) {
+      status = core::Unavailable("the daemon is shutting down");
+    } else if (context->deadline() <= std::chrono::system_clock::now()) {
+      status = core::DeadlineExceeded("deadline exceeded while classifying");
+    }
+  }
+  return log.Done(ToGrpcStatus(status));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Forget
+
+core::StatusOr<std::vector<core::InstanceId>> AffordanceService::DoForget(
+    const v1::ForgetRequest& request) {
+  std::unique_lock lock(mutex_);
+  if (!store_) return core::Unavailable("the daemon is shutting down");
+  std::vector<core::InstanceId> ids;
+  switch (request.target_case()) {
+    case v1::ForgetRequest::kId: {
+      const auto& all = learner_.instances();
+      const bool known =
+          std::any_of(all.begin(), all.end(), [&](const auto& i) { return i->id == request.id(); });
+      if (!known) return core::NotFound("no instance with id " + std::to_string(request.id()));
+      ids.push_back(request.id());
+      break;
+    }
+    case v1::ForgetRequest::kLabel:
+      if (request.label().empty()) return core::InvalidArgument("label must not be empty");
+      ids = learner_.IdsWithLabel(request.label());
+      if (ids.empty()) return core::NotFound("no instance carries label '" + request.label() + "'");
+      break;
+    case v1::ForgetRequest::TARGET_NOT_SET:
+      return core::InvalidArgument("give an id or a label to forget");
+  }
+  auto removed = store_->Remove(ids);
+  if (!removed.ok()) return removed.status();
+  for (core::InstanceId id : ids) {
+    learner_.Remove(id);
+    metadata_.erase(id);
+  }
+  ++generation_;
+  return ids;
+}
+
+grpc::Status AffordanceService::Forget(grpc::ServerContext* context,
+                                       const v1::ForgetRequest* request,
+                                       v1::ForgetResponse* response) {
+  RequestLog log("Forget", context);
+  auto ticket = admission_.TryEnter();
+  if (!ticket) return log.Done(kBusy);
+  core::Status status = CheckServing();
+  if (status.ok()) {
+    auto removed = DoForget(*request);
+    if (removed.ok()) {
+      for (core::InstanceId id : *removed) response->add_removed(id);
+    } else {
+      status = removed.status();
+    }
+  }
+  return log.Done(ToGrpcStatus(status));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Inspection
+
+core::StatusOr<v1::ListInstancesResponse> AffordanceService::DoList(
+    const v1::ListInstancesRequest& request) {
+  if (request.page_size() < 0) return core::InvalidArgument("page_size must be >= 0");
+  const int page_size = request.page_size() == 0 ? 100 : std::min(request.page_size(), 1000);
+  core::InstanceId after = 0;
+  if (!request.page_token().empty()) {
+    try {
+      std::size_t used = 0;
+      after = std::stoll(request.page_token(), &used);
+      if (used != request.page_token().size()) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      return core::InvalidArgument("malformed page_token");
+    }
+  }
+  std::vector<const core::Instance*> matching;
+  v1::ListInstancesResponse response;
+  std::shared_lock lock(mutex_);
+  for (const auto& instance : learner_.instances()) {
+    const auto& labels = instance->labels;
+    if (!request.label().empty() &&
+        std::find(labels.begin(), labels.end(), request.label()) == labels.end()) {
+      continue;
+    }
+    matching.push_back(instance.get());
+  }
+  std::sort(matching.begin(), matching.end(),
+            [](const core::Instance* a, const core::Instance* b) { return a->id < b->id; });
+  response.set_total(static_cast<std::int64_t>(matching.size()));
+  auto it =
+      std::upper_bound(matching.begin(), matching.end(), after,
+                       [](core::InstanceId id, const core::Instance* i) { return id < i->id; });
+  for (int n = 0; it != matching.end() && n < page_size; ++it, ++n) {
+    const auto meta = metadata_.find((*it)->id);
+    ToProto(**it, meta == metadata_.end() ? storage::InstanceMetadata{} : meta->second,
+            learner_.RecordOf((*it)->id), response.add_instances());
+  }
+  if (it != matching.end()) response.set_next_page_token(std::to_string((*(it - 1))->id));
+  return response;
+}
+
+grpc::Status AffordanceService::ListInstances(grpc::ServerContext* context,
+                                              const v1::ListInstancesRequest* request,
+                                              v1::ListInstancesResponse* response) {
+  RequestLog log("ListInstances", context);
+  auto ticket = admission_.TryEnter();
+  if (!ticket) return log.Done(kBusy);
+  core::Status status = CheckServing();
+  if (status.ok()) {
+    auto list = DoList(*request);
+    if (list.ok()) {
+      *response = std::move(list).value();
+    } else {
+      status = list.status();
+    }
+  }
+  return log.Done(ToGrpcStatus(status));
+}
+
+core::StatusOr<v1::GetInstanceResponse> AffordanceService::DoGetInstance(
+    const v1::GetInstanceRequest& request) {
+  std::shared_ptr<const core::Instance> instance;
+  v1::GetInstanceResponse response;
+  {
+    std::shared_lock lock(mutex_);
+    for (const auto& i : learner_.instances()) {
+      if (i->id == request.id()) instance = i;
+    }
+    if (!instance) return core::NotFound("no instance with id " + std::to_string(request.id()));
+    const auto meta = metadata_.find(instance->id);
+    ToProto(*instance, meta == metadata_.end() ? storage::InstanceMetadata{} : meta->second,
+            learner_.RecordOf(instance->id), response.mutable_instance());
+  }
+  // The instance is immutable and shared: the rest needs no lock.
+  const core::Representation& rep = instance->representation;
+  for (const core::Primitive& p : rep.primitives) ToProto(p, response.add_primitives());
+  for (float d : rep.descriptor) response.add_shape_descriptor(d);
+  if (request.include_cloud()) {
+    core::Cloud cloud;
+    cloud.points = rep.cloud;
+    cloud.width = static_cast<std::uint32_t>(rep.cloud.size());
+    response.set_cloud_pcd(core::WritePcd(cloud, core::PcdEncoding::kBinary));
+  }
+  return response;
+}
+
+grpc::Status AffordanceService::GetInstance(grpc::ServerContext* context,
+                                            const v1::GetInstanceRequest* request,
+                                            v1::GetInstanceResponse* response) {
+  RequestLog log("GetInstance", context);
+  auto ticket = admission_.TryEnter();
+  if (!ticket) return log.Done(kBusy);
+  core::Status status = CheckServing();
+  if (status.ok()) {
+    auto got = DoGetInstance(*request);
+    if (got.ok()) {
+      *response = std::move(got).value();
+      log.set_points(response->instance().points());
+    } else {
+      status = got.status();
+    }
+  }
+  return log.Done(ToGrpcStatus(status));
+}
+
+grpc::Status AffordanceService::GetStatus(grpc::ServerContext* context,
+                                          const v1::GetStatusRequest* /*request*/,
+                                          v1::GetStatusResponse* response) {
+  // Not admission-controlled: monitoring must work under load. Answers while loading too.
+  RequestLog log("GetStatus", context);
+  response->set_version(AFFORDANCE_VERSION);
+  response->set_uptime_s(MsSince(started_) / 1000.0);
+  response->set_serving(state_ == State::kServing);
+  response->set_in_flight(admission_.in_flight());
+  ToProto(config_.limits, response->mutable_limits());
+  response->set_schema_version(storage::KnowledgeStore::SchemaVersion());
+  std::shared_lock lock(mutex_);
+  const core::LearnerConfig& lc = learner_.config();
+  response->set_similarity(core::SimilarityKindName(lc.similarity));
+  response->set_learner(core::LearnerKindName(lc.learner));
+  response->set_k(lc.k);
+  response->set_instances(static_cast<std::int64_t>(learner_.size()));
+  for (const auto& [label, count] : learner_.LabelCounts()) {
+    (*response->mutable_labels())[label] = count;
+  }
+  if (store_) {
+    response->set_store_path(store_->path());
+    response->set_store_size_bytes(store_->SizeBytes());
+  }
+  return log.Done(grpc::Status::OK);
+}
+
+grpc::Status AffordanceService::Backup(grpc::ServerContext* context,
+                                       const v1::BackupRequest* request,
+                                       v1::BackupResponse* response) {
+  RequestLog log("Backup", context);
+  auto ticket = admission_.TryEnter();
+  if (!ticket) return log.Done(kBusy);
+  core::Status status = CheckServing();
+  const std::string& destination = request->destination_path();
+  if (status.ok()) {
+    std::error_code error;
+    if (destination.empty() || !std::filesystem::path(destination).is_absolute()) {
+      status = core::InvalidArgument("destination_path must be an absolute path");
+    } else if (std::filesystem::exists(destination, error)) {
+      status = core::InvalidArgument("destination " + destination + " already exists");
+    }
+  }
+  if (status.ok()) {
+    const auto start = Clock::now();
+    // No lock: the store's backup uses its own connection and may run beside writes; the store
+    // stays open until the gRPC server has finished every handler (Close).
+    status = store_->Backup(destination);
+    if (status.ok()) {
+      std::error_code error;
+      response->set_path(destination);
+      response->set_size_bytes(
+          static_cast<std::int64_t>(std::filesystem::file_size(destination, error)));
+      response->set_duration_ms(MsSince(start));
+    }
+  }
+  return log.Done(ToGrpcStatus(status));
+}
+
+}  // namespace affordance::server

@@ -1,0 +1,107 @@
+#pragma once
+// The affordance.v1.Affordance service. Owns the in-memory learner (loaded from the store at
+// start-up; Classify never touches the disk) and the knowledge store.
+//
+// Locking: one std::shared_mutex. Classify, List, Get and Status take it shared. Teach describes
+// the cloud and plans without the exclusive lock, then under it re-plans if the knowledge base
+// changed meanwhile, commits to the store and applies to the learner, so that an acknowledged
+// Teach is durable and visible. Forget is exclusive.
+//
+// Lifecycle: kLoading (calls get UNAVAILABLE) -> Load() -> kServing -> BeginShutdown() ->
+// kStopping (new calls UNAVAILABLE, running similarity loops see cancellation) -> Close().
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <shared_mutex>
+#include <string>
+#include <vector>
+
+#include "affordance/v1/affordance.grpc.pb.h"
+#include "config/daemon_config.h"
+#include "core/learning/learner.h"
+#include "server/admission.h"
+#include "storage/knowledge_store.h"
+
+namespace affordance::server {
+
+struct TeachOutcome {
+  core::InstanceId id = 0;  // 0 when not stored
+  bool stored = false;
+  bool correct = false;
+  std::vector<core::InstanceId> dropped;
+  double preprocess_ms = 0, describe_ms = 0, commit_ms = 0;
+  std::size_t preprocessed_points = 0;
+};
+
+class AffordanceService final : public v1::Affordance::Service {
+ public:
+  AffordanceService(DaemonConfig config, std::unique_ptr<storage::KnowledgeStore> store);
+  ~AffordanceService() override;
+
+  // Loads every stored instance and the learner state into memory.
+  core::Status Load();
+  // Teaches the manifest's objects (force_store) when the knowledge base is empty; stops early
+  // (Cancelled) when `stop` turns true.
+  core::Status SeedIfEmpty(const std::string& manifest_path, const std::atomic<bool>& stop);
+  void SetServing() { state_ = State::kServing; }
+  void BeginShutdown() { state_ = State::kStopping; }
+  // Waits until no admitted call is in flight, or the deadline; true when idle.
+  bool WaitIdle(std::chrono::steady_clock::time_point deadline) const;
+  // Closes the store; call after the gRPC server has shut down.
+  void Close();
+
+  // The Teach path without gRPC (used by seeding): describe, plan, commit, apply.
+  core::StatusOr<TeachOutcome> TeachCloud(const core::Cloud& cloud, std::vector<std::string> labels,
+                                          const storage::InstanceMetadata& metadata,
+                                          bool force_store, const core::CancelFn& cancelled);
+
+  std::size_t size() const;
+
+  grpc::Status Classify(grpc::ServerContext* context, const v1::ClassifyRequest* request,
+                        v1::ClassifyResponse* response) override;
+  grpc::Status Teach(grpc::ServerContext* context, const v1::TeachRequest* request,
+                     v1::TeachResponse* response) override;
+  grpc::Status Forget(grpc::ServerContext* context, const v1::ForgetRequest* request,
+                      v1::ForgetResponse* response) override;
+  grpc::Status ListInstances(grpc::ServerContext* context, const v1::ListInstancesRequest* request,
+                             v1::ListInstancesResponse* response) override;
+  grpc::Status GetInstance(grpc::ServerContext* context, const v1::GetInstanceRequest* request,
+                           v1::GetInstanceResponse* response) override;
+  grpc::Status GetStatus(grpc::ServerContext* context, const v1::GetStatusRequest* request,
+                         v1::GetStatusResponse* response) override;
+  grpc::Status Backup(grpc::ServerContext* context, const v1::BackupRequest* request,
+                      v1::BackupResponse* response) override;
+
+ private:
+  enum class State { kLoading, kServing, kStopping };
+
+  // UNAVAILABLE unless serving.
+  core::Status CheckServing() const;
+  core::Status ValidateLabels(std::vector<std::string>* labels) const;
+  core::CancelFn CancelFor(grpc::ServerContext* context) const;
+  core::StatusOr<v1::ClassifyResponse> DoClassify(const v1::ClassifyRequest& request,
+                                                  const core::CancelFn& cancelled,
+                                                  std::size_t* points);
+  core::StatusOr<std::vector<core::InstanceId>> DoForget(const v1::ForgetRequest& request);
+  core::StatusOr<v1::GetInstanceResponse> DoGetInstance(const v1::GetInstanceRequest& request);
+  core::StatusOr<v1::ListInstancesResponse> DoList(const v1::ListInstancesRequest& request);
+  // Plans and commits under the exclusive lock (caller holds it).
+  core::StatusOr<TeachOutcome> CommitLocked(const core::TeachPlan& plan,
+                                            core::Representation representation,
+                                            const std::vector<std::string>& labels,
+                                            const storage::InstanceMetadata& metadata);
+
+  const DaemonConfig config_;
+  const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  std::atomic<State> state_{State::kLoading};
+  Admission admission_;
+
+  mutable std::shared_mutex mutex_;
+  std::unique_ptr<storage::KnowledgeStore> store_;                  // guarded for writes
+  core::Learner learner_;                                           // guarded
+  std::map<core::InstanceId, storage::InstanceMetadata> metadata_;  // guarded
+  std::uint64_t generation_ = 0;  // guarded; bumped by every knowledge base change
+};
+
+}  // namespace affordance::server

@@ -1,0 +1,37 @@
+#include "server/describe_timed.h"
+
+#include <chrono>
+
+namespace affordance::server {
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+}  // namespace
+
+core::StatusOr<core::Representation> DescribeTimed(const core::Cloud& cloud,
+                                                   const core::PipelineConfig& config,
+                                                   DescribeTiming* timing) {
+  auto start = std::chrono::steady_clock::now();
+  core::StatusOr<core::Points> points = core::Preprocess(cloud, config.preprocess);
+  timing->preprocess_ms = MsSince(start);
+  if (!points.ok()) return points.status();
+
+  core::Cloud preprocessed;
+  preprocessed.points = std::move(points).value();
+  preprocessed.width = static_cast<std::uint32_t>(preprocessed.points.size());
+  // Already filtered, downsampled and cropped: only the validity checks run again.
+  core::PipelineConfig rest = config;
+  rest.preprocess.voxel_leaf_m = 0;
+  rest.preprocess.remove_outliers = false;
+  rest.preprocess.crop.reset();
+  start = std::chrono::steady_clock::now();
+  core::StatusOr<core::Representation> representation = core::Describe(preprocessed, rest);
+  timing->describe_ms = MsSince(start);
+  return representation;
+}
+
+}  // namespace affordance::server

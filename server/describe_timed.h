@@ -1,0 +1,18 @@
+#pragma once
+// core::Describe with the time of its two stages measured separately: preprocessing, then the
+// rest (PrimGeom, descriptor, index) on the preprocessed points. The result equals
+// core::Describe(cloud, config): preprocessing is idempotent once downsampled (tested).
+#include "core/pipeline/pipeline.h"
+
+namespace affordance::server {
+
+struct DescribeTiming {
+  double preprocess_ms = 0;
+  double describe_ms = 0;
+};
+
+core::StatusOr<core::Representation> DescribeTimed(const core::Cloud& cloud,
+                                                   const core::PipelineConfig& config,
+                                                   DescribeTiming* timing);
+
+}  // namespace affordance::server

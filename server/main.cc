@@ -1,0 +1,61 @@
+// affordanced: the affordance daemon. See server/daemon.h and config/affordanced.yaml.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "config/config_loader.h"
+#include "server/daemon.h"
+
+int main(int argc, char** argv) {
+  // Before any thread exists, so that only the signal thread receives SIGTERM/SIGINT.
+  affordance::server::BlockTerminationSignals();
+
+  CLI::App app("affordanced: instance-based affordance learning daemon (gRPC)");
+  std::string config_path, listen, store, seed_manifest, log_level;
+  bool check_config = false;
+  app.add_option("--config", config_path, "YAML configuration file")->check(CLI::ExistingFile);
+  app.add_option("--listen", listen, "HOST:PORT to listen on (overrides the file)");
+  app.add_option("--store", store, "knowledge base file (overrides the file)");
+  app.add_option("--seed-manifest", seed_manifest,
+                 "CSV file,label taught when the store is empty (overrides the file)");
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|critical|off");
+  app.add_flag("--check-config", check_config, "validate the configuration and exit 0/1");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+
+  auto logger = spdlog::stderr_color_mt("affordanced");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("[%Y-%m-%d %H:%M:%S.%e] [%l] %v");
+
+  affordance::server::DaemonConfig config;
+  if (!config_path.empty()) {
+    auto loaded = affordance::config::LoadDaemonConfigFile(config_path);
+    if (!loaded.ok()) {
+      std::cerr << "affordanced: " << loaded.status().message() << "\n";
+      return 1;
+    }
+    config = std::move(loaded).value();
+  }
+  if (!listen.empty()) config.listen = listen;
+  if (!store.empty()) config.store_path = store;
+  if (!seed_manifest.empty()) config.seed_manifest = seed_manifest;
+  if (!log_level.empty()) config.log_level = log_level;
+  affordance::core::Status valid = affordance::config::ValidateDaemonConfig(config);
+  if (!valid.ok()) {
+    std::cerr << "affordanced: " << (config_path.empty() ? "" : config_path + ": ")
+              << valid.message() << "\n";
+    return 1;
+  }
+  if (check_config) {
+    std::cout << "configuration OK\n";
+    return 0;
+  }
+  spdlog::set_level(spdlog::level::from_str(config.log_level));
+  return affordance::server::RunDaemon(config);
+}

@@ -1,0 +1,37 @@
+#include "server/status_mapping.h"
+
+namespace affordance::server {
+
+grpc::StatusCode ToGrpcCode(core::StatusCode code) {
+  using C = core::StatusCode;
+  switch (code) {
+    case C::kOk:
+      return grpc::StatusCode::OK;
+    case C::kInvalidArgument:
+      return grpc::StatusCode::INVALID_ARGUMENT;
+    case C::kNotFound:
+      return grpc::StatusCode::NOT_FOUND;
+    case C::kResourceExhausted:
+      return grpc::StatusCode::RESOURCE_EXHAUSTED;
+    case C::kFailedPrecondition:
+      return grpc::StatusCode::FAILED_PRECONDITION;
+    case C::kUnavailable:
+      return grpc::StatusCode::UNAVAILABLE;
+    case C::kCancelled:
+      return grpc::StatusCode::CANCELLED;
+    case C::kDeadlineExceeded:
+      return grpc::StatusCode::DEADLINE_EXCEEDED;
+    case C::kDataLoss:
+      return grpc::StatusCode::DATA_LOSS;
+    case C::kInternal:
+      return grpc::StatusCode::INTERNAL;
+  }
+  return grpc::StatusCode::INTERNAL;  // an unknown code is a bug
+}
+
+grpc::Status ToGrpcStatus(const core::Status& status) {
+  if (status.ok()) return grpc::Status::OK;
+  return grpc::Status(ToGrpcCode(status.code()), status.message());
+}
+
+}  // namespace affordance::server

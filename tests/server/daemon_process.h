@@ -1,0 +1,81 @@
+#pragma once
+// Test helper: runs the real affordanced binary (BIN_DIR) as a child process on a free loopback
+// port with its own temporary directory, store and config, and the real `affordance` CLI.
+#include <grpcpp/grpcpp.h>
+#include <sys/types.h>
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "affordance/v1/affordance.grpc.pb.h"
+
+namespace affordance::testing {
+
+// A fresh directory under the system temp dir, removed with the object.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  const std::string& path() const { return path_; }
+  std::string File(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+int FreeLoopbackPort();
+std::string ReadFile(const std::string& path);
+void WriteFile(const std::string& path, const std::string& bytes);
+std::string SampleDir();  // tests/data/osd_sample
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+// Runs BIN_DIR/affordance with `args` (no shell); bounded by `timeout`.
+CommandResult RunCli(const std::vector<std::string>& args,
+                     std::chrono::seconds timeout = std::chrono::seconds(120));
+
+class Daemon {
+ public:
+  // `config_yaml` is written to <dir>/affordanced.yaml; listen and store are passed as flags.
+  Daemon(const std::string& dir, const std::string& config_yaml);
+  ~Daemon();  // SIGKILLs a daemon still running
+
+  // Starts the process; does not wait.
+  void Start(const std::vector<std::string>& extra_args = {});
+  // Waits until the standard health check answers SERVING; false on timeout or exit.
+  bool WaitServing(std::chrono::seconds timeout = std::chrono::seconds(60));
+  // SIGTERM, then waits for the exit; returns the exit code (-1: had to be killed / by signal).
+  int Stop(std::chrono::seconds timeout = std::chrono::seconds(30));
+  // Waits for the process to end by itself; exit code or -1.
+  int WaitExit(std::chrono::seconds timeout);
+  bool running() const { return pid_ > 0; }
+
+  std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
+  int port() const { return port_; }
+  void set_port(int port) { port_ = port; }
+  const std::string& store_path() const { return store_path_; }
+  std::string log() const;  // the daemon's stderr so far
+
+  std::shared_ptr<grpc::Channel> Channel() const;
+  std::unique_ptr<v1::Affordance::Stub> Stub() const;
+  // "SERVING", "NOT_SERVING", or the gRPC error code name.
+  std::string Health() const;
+  // CLI against this daemon: `affordance --server ADDR args...`.
+  CommandResult Cli(const std::vector<std::string>& args) const;
+
+ private:
+  std::string dir_;
+  std::string config_path_;
+  std::string store_path_;
+  std::string log_path_;
+  int port_ = 0;
+  pid_t pid_ = -1;
+};
+
+}  // namespace affordance::testing
