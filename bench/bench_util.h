@@ -32,5 +32,6 @@ void IcpPairCase(const Options&, std::vector<CaseResult>*, std::vector<std::stri
 void KdTreeNearestCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void VoxelGridCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void PrimGeomObjectCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
+void ClassifyGrowthCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 
 }  // namespace affordance::bench

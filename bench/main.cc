@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   std::vector<CaseResult> results;
   std::vector<std::string> notes;
   for (auto run : {affordance::bench::IcpPairCase, affordance::bench::KdTreeNearestCase,
-                   affordance::bench::VoxelGridCase, affordance::bench::PrimGeomObjectCase}) {
+                   affordance::bench::VoxelGridCase, affordance::bench::PrimGeomObjectCase,
+                   affordance::bench::ClassifyGrowthCase}) {
     run(options, &results, &notes);
   }
 

@@ -1,9 +1,15 @@
-// Point-to-point ICP (Section 4.2.1) with the closed-form rigid fit of Umeyama/Arun per
-// iteration, and a multi-start wrapper that picks the start by a cheap coarse run.
+// ICP of Section 4.2.1 and its multi-start wrapper.
+//
+// Each iteration pairs every source point with its nearest target point over unlimited range,
+// which gives the error the result reports (mean squared NN distance, PCL's getFitnessScore) for
+// the current pose: the best pose seen is kept, so a run never ends worse than it started. The
+// fit uses the pairs within max_correspondence_distance_m, point-to-plane (target normals cached
+// in the kd-tree) while the pose is far from converged, which slides along flat faces in a few
+// iterations where point-to-point creeps, then point-to-point over all pairs, which minimises
+// the reported error itself.
 #include "core/registration/icp.h"
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -11,19 +17,27 @@
 #include <utility>
 #include <vector>
 
+#include "core/registration/rigid_fit.h"
+
 namespace affordance::core {
 namespace {
 
-// Relative change of the correspondence MSE below which ICP has converged (as PCL's default
-// DefaultConvergenceCriteria::mse_threshold_relative_).
+using registration::PointToPlaneFit;
+using registration::PointToPointFit;
+using registration::SmallUpdate;
+
+// Relative change of the error below which a stage has converged (PCL's default
+// DefaultConvergenceCriteria::mse_threshold_relative_ is 1e-5).
 constexpr double kRelativeMseEpsilon = 1e-5;
+// Point-to-plane stage ends when the error improves by less than this fraction per iteration.
+constexpr double kPlaneStageEpsilon = 1e-3;
 // Coarse runs of AlignIcpRobust: points and iterations per start candidate.
-constexpr int kCoarsePoints = 150;
-constexpr int kCoarseIterations = 12;
+constexpr int kCoarsePoints = 60;
+constexpr int kCoarseIterations = 5;
 // Starts refined fully: those whose coarse error is within this factor of the best, at most
 // kMaxFullRuns.
-constexpr float kRunnerUpRatio = 2.0f;
-constexpr int kMaxFullRuns = 3;
+constexpr float kRunnerUpRatio = 1.5f;
+constexpr int kMaxFullRuns = 2;
 
 // Every k-th point so that at most max_points remain, deterministic; max_points <= 0 keeps all.
 Points Subsample(const Points& points, int max_points) {
@@ -40,116 +54,89 @@ Eigen::Vector3d Centroid(const Points& points) {
   return sum / static_cast<double>(std::max<std::size_t>(points.size(), 1));
 }
 
-// Sums for the closed-form fit over one iteration's correspondences (source s, target t).
-struct PairSums {
-  Eigen::Vector3d sum_s = Eigen::Vector3d::Zero();
-  Eigen::Vector3d sum_t = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d sum_st = Eigen::Matrix3d::Zero();  // sum of s t^T
-  double sum_squared = 0;
-  int count = 0;
-};
-
-// Least-squares rigid motion mapping the sources onto the targets (Arun/Umeyama: H = U S V^T,
-// R = V diag(1, 1, det(V U^T)) U^T, t = c_t - R c_s).
-Eigen::Matrix4f RigidFit(const PairSums& sums) {
-  const double n = sums.count;
-  const Eigen::Vector3d cs = sums.sum_s / n, ct = sums.sum_t / n;
-  const Eigen::Matrix3d h = sums.sum_st - n * cs * ct.transpose();
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  const Eigen::Matrix3d r = svd.matrixV() * d * svd.matrixU().transpose();
-  Eigen::Matrix4f out = Eigen::Matrix4f::Identity();
-  out.topLeftCorner<3, 3>() = r.cast<float>();
-  out.topRightCorner<3, 1>() = (ct - r * cs).cast<float>();
-  return out;
-}
-
-// Convergence on the size of one update, as PCL: squared translation <= epsilon and
-// cos(rotation angle) >= 1 - epsilon.
-bool SmallUpdate(const Eigen::Matrix4f& delta, float epsilon) {
-  const float cos_angle = 0.5f * (delta.topLeftCorner<3, 3>().trace() - 1.f);
-  return delta.topRightCorner<3, 1>().squaredNorm() <= epsilon && cos_angle >= 1.f - epsilon;
-}
-
 struct RunResult {
-  Eigen::Matrix4f T = Eigen::Matrix4f::Identity();
+  Eigen::Matrix4f T = Eigen::Matrix4f::Identity();       // the best pose evaluated
+  double mse = std::numeric_limits<double>::infinity();  // its unlimited-range error
+  std::size_t inliers = 0;                               // its points within inlier distance
   int iterations = 0;
   bool converged = false;
 };
 
-// The ICP iterations over `source` (already subsampled). Each point remembers its last
+enum class Stage { kPlane, kPoint };
+
+// ICP over `source` (already subsampled) from `initial`. Each point remembers its last
 // neighbour: the distance to it under the new pose bounds the next search, which prunes most
 // of the tree once the motion has become small.
 RunResult RunIcp(const KdTree& target, const Points& source, const IcpConfig& config,
                  int max_iterations, const Eigen::Matrix4f& initial) {
   RunResult run;
-  run.T = initial;
   const Points& target_points = target.points();
-  const float max_distance = config.max_correspondence_distance_m;
+  const std::vector<Eigen::Vector3f>& normals = target.normals();
+  const float max_squared =
+      config.max_correspondence_distance_m * config.max_correspondence_distance_m;
+  const float inlier_squared = config.inlier_distance_m * config.inlier_distance_m;
+  const Eigen::Vector3f pivot = Centroid(source).cast<float>();
   std::vector<int> last_neighbour(source.size(), -1);
+  Stage stage = Stage::kPlane;
+  bool plane_step = false;  // the last update was point-to-plane
+  Eigen::Matrix4f pose = initial;
   double previous_mse = -1;
-  for (int iteration = 0; iteration < max_iterations; ++iteration) {
-    const Eigen::Matrix3f r = run.T.topLeftCorner<3, 3>();
-    const Eigen::Vector3f t = run.T.topRightCorner<3, 1>();
-    PairSums sums;
+  for (int iteration = 0; iteration <= max_iterations; ++iteration) {
+    const Eigen::Matrix3f r = pose.topLeftCorner<3, 3>();
+    const Eigen::Vector3f t = pose.topRightCorner<3, 1>();
+    PointToPlaneFit plane_fit(r * pivot + t);
+    PointToPointFit point_fit;
+    double sum_squared = 0;
+    std::size_t inliers = 0;
     for (std::size_t i = 0; i < source.size(); ++i) {
       const Point moved = r * source[i] + t;
-      float bound = max_distance;
+      float bound = std::numeric_limits<float>::infinity();
       const int last = last_neighbour[i];
-      if (last >= 0) {
-        const float d = (target_points[last] - moved).norm();
-        if (d < bound) bound = d * (1.f + 1e-5f) + 1e-9f;
-      }
+      if (last >= 0) bound = (target_points[last] - moved).norm() * (1.f + 1e-5f) + 1e-9f;
       float squared = 0;
       int nearest = target.Nearest(moved, &squared, bound);
-      if (nearest < 0 && bound < max_distance) {  // rounding: keep the last neighbour
+      if (nearest < 0) {  // rounding at the bound: keep the last neighbour
         nearest = last;
         squared = (target_points[last] - moved).squaredNorm();
       }
       last_neighbour[i] = nearest;
-      if (nearest < 0) continue;
-      const Eigen::Vector3d s = moved.cast<double>(), p = target_points[nearest].cast<double>();
-      sums.sum_s += s;
-      sums.sum_t += p;
-      sums.sum_st += s * p.transpose();
-      sums.sum_squared += squared;
-      ++sums.count;
+      sum_squared += squared;
+      if (squared <= inlier_squared) ++inliers;
+      if (squared > max_squared) continue;
+      point_fit.Add(moved, target_points[nearest]);  // cheap: kept for a switch of stage
+      if (stage == Stage::kPlane && normals[nearest].squaredNorm() > 0)
+        plane_fit.Add(moved, target_points[nearest], normals[nearest]);
     }
-    if (sums.count < 3) break;  // too few pairs for a rigid fit: keep the pose, not converged
-    const Eigen::Matrix4f delta = RigidFit(sums);
-    run.T = delta * run.T;
-    run.iterations = iteration + 1;
-    const double mse = sums.sum_squared / sums.count;
-    const bool mse_settled =
-        previous_mse >= 0 && std::abs(mse - previous_mse) <= kRelativeMseEpsilon * previous_mse;
+    const double mse = sum_squared / static_cast<double>(source.size());
+    if (mse < run.mse) {
+      run.mse = mse;
+      run.T = pose;
+      run.inliers = inliers;
+    }
+    if (iteration == max_iterations) break;  // the last pose is evaluated, not refined
+    const double change = previous_mse < 0 ? 1.0 : (previous_mse - mse) / previous_mse;
     previous_mse = mse;
-    if (SmallUpdate(delta, config.transformation_epsilon) || mse_settled) {
+    // Planes have done their part (or overshot, linearising a large rotation) when a plane step
+    // gains less than kPlaneStageEpsilon: point-to-point finishes on the reported error.
+    if (plane_step && change <= kPlaneStageEpsilon) stage = Stage::kPoint;
+    if (stage == Stage::kPoint && std::abs(change) <= kRelativeMseEpsilon) {
       run.converged = true;
       break;
     }
+    plane_step = stage == Stage::kPlane && plane_fit.count() >= 6;
+    if (!plane_step && point_fit.count() < 3) break;  // too few pairs: best pose, not converged
+    const Eigen::Matrix4f delta = plane_step ? plane_fit.Solve() : point_fit.Solve();
+    pose = delta * pose;
+    run.iterations = iteration + 1;
+    if (SmallUpdate(delta, config.transformation_epsilon)) {
+      if (!plane_step) {
+        run.converged = true;  // a negligible update: the evaluated pose is as good
+        break;
+      }
+      stage = Stage::kPoint;
+    }
   }
   return run;
-}
-
-// Mean squared NN distance over all points (unlimited range, as PCL's getFitnessScore) and the
-// fraction within inlier_distance.
-void Score(const KdTree& target, const Points& source, const Eigen::Matrix4f& T,
-           float inlier_distance, float* mse, float* inlier_fraction) {
-  const Eigen::Matrix3f r = T.topLeftCorner<3, 3>();
-  const Eigen::Vector3f t = T.topRightCorner<3, 1>();
-  const float inlier_squared = inlier_distance * inlier_distance;
-  double sum = 0;
-  std::size_t inliers = 0;
-  for (const Point& p : source) {
-    float squared = 0;
-    target.Nearest(r * p + t, &squared);
-    sum += squared;
-    if (squared <= inlier_squared) ++inliers;
-  }
-  const double n = static_cast<double>(std::max<std::size_t>(source.size(), 1));
-  *mse = static_cast<float>(sum / n);
-  if (inlier_fraction) *inlier_fraction = static_cast<float>(inliers / n);
 }
 
 // Principal axes (columns, major first) of the points about their centroid, as a rotation.
@@ -189,51 +176,75 @@ std::vector<Eigen::Matrix4f> StartCandidates(const KdTree& target, const Points&
   return starts;
 }
 
+// The result of a run over the whole source: its error is over every source point (the run's
+// own figure when no point was left out by subsampling).
+IcpResult Finish(const KdTree& target, const Points& source, const Points& used,
+                 const RunResult& run, const IcpConfig& config) {
+  IcpResult result;
+  result.T_target_source = run.T;
+  result.iterations = run.iterations;
+  result.converged = run.converged;
+  double mse = run.mse;
+  std::size_t inliers = run.inliers;
+  if (used.size() != source.size()) {
+    const Eigen::Matrix3f r = run.T.topLeftCorner<3, 3>();
+    const Eigen::Vector3f t = run.T.topRightCorner<3, 1>();
+    const float inlier_squared = config.inlier_distance_m * config.inlier_distance_m;
+    double sum = 0;
+    inliers = 0;
+    for (const Point& p : source) {
+      float squared = 0;
+      target.Nearest(r * p + t, &squared);
+      sum += squared;
+      if (squared <= inlier_squared) ++inliers;
+    }
+    mse = sum / static_cast<double>(source.size());
+  }
+  result.mean_squared_error_m2 = static_cast<float>(mse);
+  result.inlier_fraction = static_cast<float>(static_cast<double>(inliers) / source.size());
+  return result;
+}
+
 }  // namespace
 
 IcpResult AlignIcp(const KdTree& target, const Points& source, const IcpConfig& config,
                    const Eigen::Matrix4f& initial) {
-  IcpResult result;
-  result.T_target_source = initial;
-  if (target.size() == 0 || source.empty()) return result;
-  const Points subsampled = Subsample(source, config.max_source_points);
-  const RunResult run = RunIcp(target, subsampled, config, config.max_iterations, initial);
-  result.T_target_source = run.T;
-  result.iterations = run.iterations;
-  result.converged = run.converged;
-  Score(target, source, run.T, config.inlier_distance_m, &result.mean_squared_error_m2,
-        &result.inlier_fraction);
-  return result;
+  if (target.size() == 0 || source.empty()) {
+    IcpResult result;
+    result.T_target_source = initial;
+    return result;
+  }
+  const Points used = Subsample(source, config.max_source_points);
+  const RunResult run = RunIcp(target, used, config, config.max_iterations, initial);
+  return Finish(target, source, used, run, config);
 }
 
 IcpResult AlignIcpRobust(const KdTree& target, const Points& source, const IcpConfig& config) {
   if (target.size() == 0 || source.empty()) return AlignIcp(target, source, config);
-  const Points coarse = Subsample(source, kCoarsePoints);
-  std::vector<Eigen::Matrix4f> starts = StartCandidates(
-      target, Subsample(source, config.max_source_points), config.principal_axes_start);
+  const Points used = Subsample(source, config.max_source_points);
+  std::vector<Eigen::Matrix4f> starts = StartCandidates(target, used, config.principal_axes_start);
   if (config.principal_axes_start) starts.push_back(Eigen::Matrix4f::Identity());  // as given
   if (starts.size() == 1) return AlignIcp(target, source, config, starts.front());
   // Coarse run per start, ranked by the coarse subsample's error.
-  std::vector<std::pair<float, Eigen::Matrix4f>> ranked;
+  const Points coarse = Subsample(used, kCoarsePoints);
+  std::vector<std::pair<double, Eigen::Matrix4f>> ranked;
   for (const Eigen::Matrix4f& start : starts) {
     const RunResult run =
         RunIcp(target, coarse, config, std::min(kCoarseIterations, config.max_iterations), start);
-    float mse = 0;
-    Score(target, coarse, run.T, config.inlier_distance_m, &mse, nullptr);
-    ranked.emplace_back(mse, run.T);
+    ranked.emplace_back(run.mse, run.T);
   }
-  std::sort(ranked.begin(), ranked.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   // Full ICP from the best start, and from the next ones while the coarse run cannot tell them
   // apart (coarse error within kRunnerUpRatio of the best, at most kMaxFullRuns); the lowest
   // final error wins.
-  IcpResult best = AlignIcp(target, source, config, ranked[0].second);
+  RunResult best = RunIcp(target, used, config, config.max_iterations, ranked[0].second);
   for (std::size_t i = 1; i < ranked.size() && static_cast<int>(i) < kMaxFullRuns; ++i) {
     if (ranked[i].first > kRunnerUpRatio * ranked[0].first) break;
-    IcpResult other = AlignIcp(target, source, config, ranked[i].second);
-    if (other.mean_squared_error_m2 < best.mean_squared_error_m2) best = other;
+    RunResult other = RunIcp(target, used, config, config.max_iterations, ranked[i].second);
+    if (other.mse < best.mse) best = other;
   }
-  return best;
+  return Finish(target, source, used, best, config);
 }
 
 }  // namespace affordance::core

@@ -1,1 +1,1 @@
-list(APPEND AFFORDANCE_CORE_SOURCES registration/icp.cc)
+list(APPEND AFFORDANCE_CORE_SOURCES registration/icp.cc registration/rigid_fit.cc)

@@ -5,6 +5,8 @@
 // is measured against it in bench/.
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "core/cloud.h"
@@ -31,6 +33,14 @@ class KdTree {
   const Points& points() const { return points_; }
   std::size_t size() const { return points_.size(); }
 
+  // Unit surface normal of every point (same order as points()): the least-variance axis of its
+  // kNormalNeighbours nearest points (PCA, as pcl::NormalEstimation with k neighbours), sign
+  // unspecified; zero where fewer than 3 points exist. Estimated once, on the first call, and
+  // cached: point-to-plane ICP against a stored instance pays for it once per instance.
+  // Thread-safe; copies of a tree share the cache (their points are the same).
+  static constexpr int kNormalNeighbours = 10;
+  const std::vector<Eigen::Vector3f>& normals() const;
+
  private:
   struct Node {
     float split = 0;
@@ -40,10 +50,16 @@ class KdTree {
   };
   std::int32_t Build(std::int32_t begin, std::int32_t end, int depth);
 
+  struct NormalCache {
+    std::once_flag once;
+    std::vector<Eigen::Vector3f> normals;
+  };
+
   Points points_;                    // original order (what points() returns)
   Points leaf_points_;               // the same points in leaf order, for cache-friendly search
   std::vector<std::int32_t> order_;  // order_[i] = original index of leaf_points_[i]
   std::vector<Node> nodes_;
+  std::shared_ptr<NormalCache> normal_cache_ = std::make_shared<NormalCache>();
 };
 
 }  // namespace affordance::core

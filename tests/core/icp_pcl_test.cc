@@ -55,9 +55,8 @@ struct Pair {
   const char* target;
 };
 
-// Same-shape and cross-shape pairs. On a single pair either may find the deeper local minimum
-// (learn14_obj3 -> learn33_obj5: PCL's identity start wins by 14 %), so each pair must stay
-// within 25 % and the total error over all pairs within 5 % of PCL's.
+// Same-shape and cross-shape pairs: on every pair ours must end within 5 % of PCL's error or
+// below it (issue 5's per-pair target), and so must the total.
 TEST(IcpVersusPcl, ErrorWithinFivePercentOfPclOverRealPairs) {
   const Pair pairs[] = {{"learn7_obj2.pcd", "learn14_obj3.pcd"},
                         {"learn33_obj5.pcd", "learn39_obj3.pcd"},
@@ -84,7 +83,7 @@ TEST(IcpVersusPcl, ErrorWithinFivePercentOfPclOverRealPairs) {
     const IcpResult ours = AlignIcpRobust(tree, ToPoints(*source), IcpConfig{});
     const double ours_mse = ReferenceMse(target, *source, ours.T_target_source);
 
-    EXPECT_LE(ours_mse, pcl_mse * 1.25) << "pcl " << pcl_mse << " ours " << ours_mse;
+    EXPECT_LE(ours_mse, pcl_mse * 1.05) << "pcl " << pcl_mse << " ours " << ours_mse;
     EXPECT_NEAR(ours.mean_squared_error_m2, ours_mse, 1e-6 * ours_mse + 1e-12);
     EXPECT_NEAR(icp.getFitnessScore(), pcl_mse, 1e-6 * pcl_mse + 1e-12);  // same error measure
     ours_total += ours_mse;

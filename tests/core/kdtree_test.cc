@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 namespace affordance::core {
@@ -64,6 +66,34 @@ TEST(KdTree, EmptyTreeAndMaxDistance) {
   EXPECT_EQ(tree.Nearest(Point::Zero(), &d, 0.5f), -1);
   EXPECT_GE(tree.Nearest(Point(1, 1, 1), &d), 0);
   EXPECT_FLOAT_EQ(d, 0.f);
+}
+
+// Normals against known surfaces: a tilted plane (the plane's normal, either sign) and a sphere
+// (the radial direction); a copy shares the cache; fewer than 3 points give zero normals.
+TEST(KdTreeNormals, MatchKnownSurfaces) {
+  const Eigen::Vector3f plane_normal = Eigen::Vector3f(1, 2, 3).normalized();
+  const Eigen::Vector3f u = plane_normal.unitOrthogonal(), v = plane_normal.cross(u);
+  Points plane;
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 30; ++j) plane.push_back(0.01f * i * u + 0.01f * j * v);
+  const KdTree plane_tree(plane);
+  ASSERT_EQ(plane_tree.normals().size(), plane.size());
+  for (const Eigen::Vector3f& n : plane_tree.normals())
+    EXPECT_GT(std::abs(n.dot(plane_normal)), 0.999f);
+
+  Points sphere;
+  std::mt19937 rng(3);
+  std::normal_distribution<float> g;
+  for (int i = 0; i < 3000; ++i) sphere.push_back(Point(g(rng), g(rng), g(rng)).normalized());
+  const KdTree sphere_tree(sphere);
+  const KdTree copy = sphere_tree;
+  EXPECT_EQ(&copy.normals(), &sphere_tree.normals());  // computed once, shared
+  for (std::size_t i = 0; i < sphere.size(); ++i)
+    EXPECT_GT(std::abs(sphere_tree.normals()[i].dot(sphere[i])), 0.98f) << i;
+
+  const KdTree two(Points{Point(0, 0, 0), Point(1, 0, 0)});
+  for (const Eigen::Vector3f& n : two.normals()) EXPECT_EQ(n, Eigen::Vector3f::Zero());
+  EXPECT_TRUE(KdTree().normals().empty());
 }
 
 }  // namespace
