@@ -8,10 +8,12 @@ endif()
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
-add_executable(affordance main.cc connection.cc teach_commands.cc admin_commands.cc)
+add_executable(affordance main.cc connection.cc teach_commands.cc admin_commands.cc
+                          scene_commands.cc)
+# affordance_core: reading clouds and rendering scenes client-side (classify --scene --render).
 target_link_libraries(affordance PRIVATE affordance_proto affordance_grpc_health_proto
-                      affordance_manifest CLI11::CLI11 nlohmann_json::nlohmann_json
-                      affordance_warnings)
+                      affordance_manifest affordance_core CLI11::CLI11
+                      nlohmann_json::nlohmann_json affordance_warnings)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_command.cc)
   target_sources(affordance PRIVATE eval_command.cc)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_report.cc)

@@ -13,11 +13,37 @@ struct ClassifyOptions {
   std::vector<std::string> files;
   std::string similarity;  // empty = the daemon's
   int k = 0;               // 0 = the daemon's
+  bool kinect = false;     // classify a frame the daemon captures instead of files
+  int frames = 0;          // Kinect: frames averaged, 0 = the daemon's
+  bool scene = false;      // the input is a whole scene: segment, then classify every object
+  std::string render;      // scene: also write a PNG of the segmented scene here
 };
 // {"results":[{"file":F,"labels":[{"label":L,"score":S}],"nearest":[{"id":I,"labels":[..],
 //  "similarity":X}], ...}]}; a failing file has "error":{"code":C,"message":M} instead.
 // Exit code: 0 when every file was classified, else that of the first failure.
 int RunClassify(const GlobalOptions& global, const ClassifyOptions& options);
+// classify --scene (one FILE, or --kinect): {"source":S,"objects":[{"labels":[{"label","score"}],
+//  "predicted":[..],"nearest":[..],"centroid":[x,y,z],"box":{"centre","axes","extents_m"},
+//  "points":N,"indices_count":N,...}],"support":{..},"timing_ms":{..}}. With --render the PNG
+// is drawn here (core::RenderScene) from the reply and the cloud (the file, or for --kinect the
+// cloud the daemon returns).
+int RunClassifyScene(const GlobalOptions& global, const ClassifyOptions& options);
+
+struct CaptureOptions {
+  std::string out;  // PCD file written (binary, organized)
+  int frames = 0;   // averaged; 0 = the daemon's
+  bool scene = false;
+};
+// {"file":F,"width":W,"height":H,"valid_points":N,"frames":K,"capture_ms":T}
+int RunCapture(const GlobalOptions& global, const CaptureOptions& options);
+
+struct RecordOptions {
+  std::string directory;  // created; frame_NNNN.pcd + manifest.csv (columns file,...)
+  int count = 1;          // frames recorded
+  int average = 0;        // Kinect frames averaged into each recorded frame; 0 = the daemon's
+  double interval_s = 0;  // pause between recorded frames
+};
+int RunRecord(const GlobalOptions& global, const RecordOptions& options);
 
 struct TeachOptions {
   std::string file;

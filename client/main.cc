@@ -21,9 +21,34 @@ int main(int argc, char** argv) {
 
   ac::ClassifyOptions classify;
   auto* c = app.add_subcommand("classify", "affordances of one or more object clouds");
-  c->add_option("files", classify.files, "PCD or PLY files")->required();
+  c->add_option("files", classify.files, "PCD or PLY files (or --kinect)");
   c->add_option("--similarity", classify.similarity, "override the daemon's similarity");
   c->add_option("--k", classify.k, "override the number of voting neighbours")
+      ->check(CLI::NonNegativeNumber);
+  c->add_flag("--kinect", classify.kinect, "classify a frame from the daemon's Kinect");
+  c->add_option("--frames", classify.frames, "Kinect: frames averaged (default: the daemon's)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_flag("--scene", classify.scene,
+              "the input is a whole scene: find the objects on the support plane, classify each");
+  c->add_option("--render", classify.render, "with --scene: write a PNG of the segmented scene")
+      ->needs("--scene");
+
+  ac::CaptureOptions capture;
+  auto* cap = app.add_subcommand("capture", "save a frame from the daemon's Kinect as PCD");
+  cap->add_option("--out", capture.out, "PCD file to write")->required();
+  cap->add_option("--frames", capture.frames, "frames averaged (default: the daemon's)")
+      ->check(CLI::NonNegativeNumber);
+  cap->add_flag("--scene", capture.scene, "also classify the frame as a scene");
+
+  ac::RecordOptions record;
+  auto* rec = app.add_subcommand("record", "capture frames into DIR (PCD + manifest.csv)");
+  rec->add_option("dir", record.directory, "output directory (created)")->required();
+  rec->add_option("--frames", record.count, "frames to record")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  rec->add_option("--average", record.average, "Kinect frames averaged into each recorded frame")
+      ->check(CLI::NonNegativeNumber);
+  rec->add_option("--interval", record.interval_s, "seconds between recorded frames")
       ->check(CLI::NonNegativeNumber);
 
   ac::TeachOptions teach;
@@ -82,7 +107,12 @@ int main(int argc, char** argv) {
     return code == 0 ? ac::kExitOk : ac::kExitUsage;  // CLI11's 105/106 are usage errors
   }
 
-  if (c->parsed()) return ac::RunClassify(global, classify);
+  if (c->parsed()) {
+    return classify.scene ? ac::RunClassifyScene(global, classify)
+                          : ac::RunClassify(global, classify);
+  }
+  if (cap->parsed()) return ac::RunCapture(global, capture);
+  if (rec->parsed()) return ac::RunRecord(global, record);
   if (t->parsed()) return ac::RunTeach(global, teach);
   if (f->parsed()) return ac::RunForget(global, forget);
   if (l->parsed()) return ac::RunList(global, list);

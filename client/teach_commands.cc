@@ -94,10 +94,22 @@ int RunClassify(const GlobalOptions& global, const ClassifyOptions& options) {
   auto stub = MakeStub(global);
   json results = json::array();
   int exit_code = kExitOk;
-  for (const std::string& file : options.files) {
+  if (options.kinect == !options.files.empty()) {
+    return ReportError(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                                    "classify takes FILE... or --kinect, not both"));
+  }
+  const std::vector<std::string> inputs =
+      options.kinect ? std::vector<std::string>{"kinect"} : options.files;
+  for (const std::string& file : inputs) {
     v1::ClassifyRequest request;
     v1::ClassifyResponse response;
-    grpc::Status status = ReadFileBytes(file, request.mutable_cloud()->mutable_file());
+    grpc::Status status;
+    if (options.kinect) {
+      request.set_source(v1::CLOUD_SOURCE_KINECT);
+      request.mutable_kinect()->set_frames(options.frames);
+    } else {
+      status = ReadFileBytes(file, request.mutable_cloud()->mutable_file());
+    }
     if (status.ok()) {
       request.mutable_options()->set_similarity(options.similarity);
       request.mutable_options()->set_k(options.k);

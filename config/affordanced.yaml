@@ -18,6 +18,21 @@ limits:
   max_labels: 16              # per Teach
   max_label_length: 64        # bytes, characters [A-Za-z0-9_.:-]
   shutdown_grace_s: 5         # SIGTERM: time in-flight calls get before they are cancelled
+  max_concurrent_per_peer: 0  # admitted calls per client host (0 = no per-peer limit)
+
+# Tokens are read from files only, never from the command line. Empty: systemd's
+# $CREDENTIALS_DIRECTORY/write_token and read_token (LoadCredential=) when present; none at all
+# leaves the service open (keep `listen` on loopback then). Clients send
+# `authorization: Bearer <token>`; the write token also grants read. SIGHUP re-reads the files.
+security:
+  write_token_file: ''        # Teach, Forget, Backup and other mutating/admin calls
+  read_token_file: ''         # Classify*, ListInstances, GetInstance, GetStatus
+  tls_cert_file: ''           # PEM certificate chain; empty = plaintext gRPC
+  tls_key_file: ''            # PEM private key
+  tls_client_ca_file: ''      # PEM CA for mutual TLS (clients must present a certificate)
+
+metrics:
+  listen: 127.0.0.1:9464      # Prometheus text format at http://HOST:PORT/metrics; '' disables
 
 pipeline:
   preprocess:                 # Section 5.1
@@ -63,10 +78,10 @@ learner:                      # Section 3.1
   learner: knn                # ib1 | ib2 | ib3 | knn
   similarity: cascade         # icp | primgeom-count | primgeom-types | primgeom-heuristic |
                               # descriptor | cascade (descriptor shortlist, then rerank)
-  rerank: icp                 # cascade: the exact similarity applied to the shortlist
+  rerank: primgeom-heuristic  # cascade: the exact similarity applied to the shortlist
   shortlist: 16
   fuse_descriptor: true       # cascade: similarity = descriptor x rerank (false: rerank only)
-  k: 1
+  k: 3
   distance_weighted: true
   ib3_accept_z: 1.645
   ib3_drop_z: 1.15
@@ -82,4 +97,56 @@ learner:                      # Section 3.1
       max_source_points: 2000
     icp_error_scale_m: 0.01
     optimal_pairing: false    # primgeom-heuristic: eq. 4.6 exactly instead of greedy eq. 4.7
+    size_weighted_pairing: true   # primgeom-heuristic: pair scores weighted by cluster size
+    primgeom_match_distance_m: 0.02   # eq. 4.5: farther points count as spatially different
     descriptor_scale: 1.0
+
+scene:                        # ClassifyScene: a whole frame -> the objects on the support plane
+  max_depth_m: 2.0            # points farther along the optical axis are background
+  voxel_size_m: 0.005         # leaf for plane search and clustering; 0 = none
+  support:                    # the dominant plane (table), RANSAC on voxel centroids
+    distance_m: 0.012         # inlier distance
+    iterations: 300
+    min_fraction: 0.10        # of the valid voxels; below it there is no support plane
+    up_hint: [0, 0, 0]        # non-zero: the support's normal must be near it, e.g. [0, -1, 0]
+    max_tilt_deg: 60.0
+    max_candidates: 3
+    min_height_m: 0.015       # height band above the support that holds objects
+    max_height_m: 0.50
+    restrict_to_hull: true    # only what stands over the support's convex hull
+    hull_margin_m: 0.02
+  clustering:
+    tolerance_m: 0.012        # Euclidean neighbour distance between voxel centroids
+    max_colour_distance: 0.0  # > 0: neighbours must have similar colour (0..255 RGB distance)
+    split_concave: true       # cut clusters at concave junctions (touching, stacked objects)
+    normal_radius_m: 0.015
+    smooth_angle_deg: 8.0
+    curvature_threshold: 0.04
+    concave_angle_deg: 10.0
+    junction_strip_hops: 2
+    min_segment_voxels: 30
+  occlusion:                  # re-join parts of an object cut by an occluder (organized clouds)
+    merge: true
+    occluder_margin_m: 0.02
+    depth_step_m: 0.02
+    depth_slope: 0.5
+    max_gap_pixels: 120
+    min_votes: 6
+  min_object_points: 300      # full-resolution input points per object
+  max_object_points: 200000
+  random_seed: 42
+
+capture:                      # the daemon's Kinect v1 (libfreenect), opened on first use
+  enabled: true               # false: Kinect requests get FAILED_PRECONDITION, USB untouched
+  device_index: 0
+  with_rgb: true              # also stream colour (captured PCDs carry rgb)
+  frames: 1                   # frames averaged per capture (requests may ask for more)
+  max_frames: 30
+  frame_timeout_ms: 2000      # per frame; then UNAVAILABLE (the next call reopens the device)
+  max_wait_ms: 10000          # waiting for another capture to finish; then RESOURCE_EXHAUSTED
+  min_valid_fraction: 0.5     # averaging: a pixel needs a reading in this share of the frames
+  intrinsics:                 # depth camera pinhole model (pixels, 640x480)
+    fx: 575.8
+    fy: 575.8
+    cx: 319.5
+    cy: 239.5

@@ -104,6 +104,21 @@ void ReadLimits(MapReader m, server::Limits* l) {
   m.Int("max_labels", &l->max_labels);
   m.Int("max_label_length", &l->max_label_length);
   m.Int("shutdown_grace_s", &l->shutdown_grace_s);
+  m.Int("max_concurrent_per_peer", &l->max_concurrent_per_peer);
+  m.Finish();
+}
+
+void ReadSecurity(MapReader m, server::SecurityConfig* s) {
+  m.String("write_token_file", &s->write_token_file);
+  m.String("read_token_file", &s->read_token_file);
+  m.String("tls_cert_file", &s->tls_cert_file);
+  m.String("tls_key_file", &s->tls_key_file);
+  m.String("tls_client_ca_file", &s->tls_client_ca_file);
+  m.Finish();
+}
+
+void ReadMetrics(MapReader m, server::MetricsConfig* c) {
+  m.String("listen", &c->listen);
   m.Finish();
 }
 
@@ -216,8 +231,68 @@ void ReadLearner(MapReader m, core::LearnerConfig* l) {
   ReadIcp(s.Child("icp"), &l->similarity_config.icp);
   s.Float("icp_error_scale_m", &l->similarity_config.icp_error_scale_m);
   s.Bool("optimal_pairing", &l->similarity_config.optimal_pairing);
+  s.Bool("size_weighted_pairing", &l->similarity_config.size_weighted_pairing);
+  s.Float("primgeom_match_distance_m", &l->similarity_config.primgeom_match_distance_m);
   s.Float("descriptor_scale", &l->similarity_config.descriptor_scale);
   s.Finish();
+  m.Finish();
+}
+
+void ReadScene(MapReader m, core::SceneConfig* s) {
+  m.Float("max_depth_m", &s->max_depth);
+  m.Float("voxel_size_m", &s->voxel_size);
+  MapReader support = m.Child("support");
+  support.Float("distance_m", &s->plane_distance);
+  support.Int("iterations", &s->plane_iterations);
+  support.Float("min_fraction", &s->min_plane_fraction);
+  support.Vector3("up_hint", &s->up_hint);
+  support.Float("max_tilt_deg", &s->max_support_tilt_deg);
+  support.Int("max_candidates", &s->max_plane_candidates);
+  support.Float("min_height_m", &s->min_height);
+  support.Float("max_height_m", &s->max_height);
+  support.Bool("restrict_to_hull", &s->restrict_to_support_hull);
+  support.Float("hull_margin_m", &s->hull_margin);
+  support.Finish();
+  MapReader cluster = m.Child("clustering");
+  cluster.Float("tolerance_m", &s->cluster_tolerance);
+  cluster.Float("max_colour_distance", &s->max_colour_distance);
+  cluster.Bool("split_concave", &s->split_concave);
+  cluster.Float("normal_radius_m", &s->normal_radius);
+  cluster.Float("smooth_angle_deg", &s->smooth_angle_deg);
+  cluster.Float("curvature_threshold", &s->curvature_threshold);
+  cluster.Float("concave_angle_deg", &s->concave_angle_deg);
+  cluster.Int("junction_strip_hops", &s->junction_strip_hops);
+  cluster.Int("min_segment_voxels", &s->min_segment_voxels);
+  cluster.Finish();
+  MapReader occlusion = m.Child("occlusion");
+  occlusion.Bool("merge", &s->merge_occluded);
+  occlusion.Float("occluder_margin_m", &s->occluder_margin);
+  occlusion.Float("depth_step_m", &s->occlusion_depth_step);
+  occlusion.Float("depth_slope", &s->occlusion_depth_slope);
+  occlusion.Int("max_gap_pixels", &s->occlusion_max_gap_pixels);
+  occlusion.Int("min_votes", &s->occlusion_min_votes);
+  occlusion.Finish();
+  m.Int("min_object_points", &s->min_object_points);
+  m.Int("max_object_points", &s->max_object_points);
+  m.Unsigned("random_seed", &s->seed);
+  m.Finish();
+}
+
+void ReadCapture(MapReader m, server::CaptureConfig* c) {
+  m.Bool("enabled", &c->enabled);
+  m.Int("device_index", &c->device_index);
+  m.Bool("with_rgb", &c->with_rgb);
+  m.Int("frames", &c->frames);
+  m.Int("max_frames", &c->max_frames);
+  m.Int("frame_timeout_ms", &c->frame_timeout_ms);
+  m.Int("max_wait_ms", &c->max_wait_ms);
+  m.Float("min_valid_fraction", &c->min_valid_fraction);
+  MapReader k = m.Child("intrinsics");
+  k.Float("fx", &c->intrinsics.fx);
+  k.Float("fy", &c->intrinsics.fy);
+  k.Float("cx", &c->intrinsics.cx);
+  k.Float("cy", &c->intrinsics.cy);
+  k.Finish();
   m.Finish();
 }
 
@@ -245,16 +320,25 @@ StatusOr<server::DaemonConfig> ParseDaemonConfig(const std::string& yaml_text,
   top.Int("server_threads", &config.server_threads);
   top.String("log_level", &config.log_level);
   ReadLimits(top.Child("limits"), &config.limits);
+  ReadSecurity(top.Child("security"), &config.security);
+  ReadMetrics(top.Child("metrics"), &config.metrics);
   MapReader pipeline = top.Child("pipeline");
   ReadPreprocess(pipeline.Child("preprocess"), &config.pipeline.preprocess);
   ReadPrimGeom(pipeline.Child("primgeom"), &config.pipeline.primgeom);
   ReadDescriptor(pipeline.Child("descriptor"), &config.pipeline.descriptor);
   pipeline.Finish();
   ReadLearner(top.Child("learner"), &config.learner);
+  ReadScene(top.Child("scene"), &config.scene);
+  ReadCapture(top.Child("capture"), &config.capture);
   top.Finish();
   if (!error.ok()) return error;
   config.store_path = Resolve(base_dir, config.store_path);
   config.seed_manifest = Resolve(base_dir, config.seed_manifest);
+  server::SecurityConfig& sec = config.security;
+  for (std::string* file : {&sec.write_token_file, &sec.read_token_file, &sec.tls_cert_file,
+                            &sec.tls_key_file, &sec.tls_client_ca_file}) {
+    *file = Resolve(base_dir, *file);
+  }
   return config;
 }
 
@@ -296,6 +380,22 @@ Status ValidateDaemonConfig(const server::DaemonConfig& c) {
   if (l.max_labels < 1) return fail("limits.max_labels", "must be >= 1");
   if (l.max_label_length < 1) return fail("limits.max_label_length", "must be >= 1");
   if (l.shutdown_grace_s < 0) return fail("limits.shutdown_grace_s", "must be >= 0");
+  if (l.max_concurrent_per_peer < 0) {
+    return fail("limits.max_concurrent_per_peer", "must be >= 0 (0 = no per-peer limit)");
+  }
+  const server::SecurityConfig& sec = c.security;
+  if (sec.tls_cert_file.empty() != sec.tls_key_file.empty()) {
+    return fail("security.tls_cert_file", "tls_cert_file and tls_key_file go together");
+  }
+  if (!sec.tls_client_ca_file.empty() && sec.tls_cert_file.empty()) {
+    return fail("security.tls_client_ca_file", "mutual TLS needs tls_cert_file and tls_key_file");
+  }
+  if (!c.metrics.listen.empty()) {
+    const auto mcolon = c.metrics.listen.rfind(':');
+    if (mcolon == std::string::npos || mcolon == 0 || mcolon + 1 >= c.metrics.listen.size()) {
+      return fail("metrics.listen", "expected HOST:PORT or empty, got '" + c.metrics.listen + "'");
+    }
+  }
   const core::PreprocessConfig& p = c.pipeline.preprocess;
   if (p.voxel_leaf_m < 0) return fail("pipeline.preprocess.voxel_leaf_m", "must be >= 0");
   if (p.outlier_neighbours < 1) {
@@ -334,6 +434,32 @@ Status ValidateDaemonConfig(const server::DaemonConfig& c) {
   }
   if (n.similarity_config.descriptor_scale <= 0) {
     return fail("learner.similarity_config.descriptor_scale", "must be positive");
+  }
+  const core::SceneConfig& sc = c.scene;
+  if (!(sc.max_depth > 0)) return fail("scene.max_depth_m", "must be positive");
+  if (sc.voxel_size < 0) return fail("scene.voxel_size_m", "must be >= 0");
+  if (!(sc.plane_distance > 0)) return fail("scene.support.distance_m", "must be positive");
+  if (sc.plane_iterations < 1) return fail("scene.support.iterations", "must be >= 1");
+  if (sc.min_height < 0 || sc.max_height <= sc.min_height) {
+    return fail("scene.support.min_height_m", "must be >= 0 and below max_height_m");
+  }
+  if (!(sc.cluster_tolerance > 0)) return fail("scene.clustering.tolerance_m", "must be positive");
+  if (sc.min_object_points < 1 || sc.max_object_points < sc.min_object_points) {
+    return fail("scene.min_object_points", "must be >= 1 and <= max_object_points");
+  }
+  const server::CaptureConfig& cap = c.capture;
+  if (cap.device_index < 0) return fail("capture.device_index", "must be >= 0");
+  if (cap.max_frames < 1) return fail("capture.max_frames", "must be >= 1");
+  if (cap.frames < 1 || cap.frames > cap.max_frames) {
+    return fail("capture.frames", "must be within [1, max_frames]");
+  }
+  if (cap.frame_timeout_ms < 1) return fail("capture.frame_timeout_ms", "must be >= 1");
+  if (cap.max_wait_ms < 0) return fail("capture.max_wait_ms", "must be >= 0");
+  if (!(cap.min_valid_fraction > 0) || cap.min_valid_fraction > 1) {
+    return fail("capture.min_valid_fraction", "must be within (0, 1]");
+  }
+  if (!(cap.intrinsics.fx > 0) || !(cap.intrinsics.fy > 0)) {
+    return fail("capture.intrinsics", "focal lengths must be positive");
   }
   return Status::Ok();
 }

@@ -5,8 +5,10 @@
 #include <cstdint>
 #include <string>
 
+#include "core/capture/frame_source.h"
 #include "core/learning/learner.h"
 #include "core/pipeline/pipeline.h"
+#include "core/scene/scene.h"
 
 namespace affordance::server {
 
@@ -19,6 +21,37 @@ struct Limits {
   int max_labels = 16;                 // per Teach
   int max_label_length = 64;           // bytes; labels are [A-Za-z0-9_.:-]+
   int shutdown_grace_s = 5;            // SIGTERM: in-flight calls get this long, then cancelled
+  int max_concurrent_per_peer = 0;  // admitted calls per client host; beyond -> RESOURCE_EXHAUSTED
+                                    // (0 = no per-peer limit; GetStatus is never counted)
+};
+
+// Authentication and transport security. Tokens are read from files only (never flags): the keys
+// below, else systemd's $CREDENTIALS_DIRECTORY/{write_token,read_token} (LoadCredential=).
+// SIGHUP re-reads the token files.
+struct SecurityConfig {
+  std::string write_token_file;    // Teach, Forget, Backup, other mutating/admin calls
+  std::string read_token_file;     // Classify*, List*, Get*; the write token also grants read
+  std::string tls_cert_file;       // PEM server certificate chain; empty = plaintext
+  std::string tls_key_file;        // PEM private key of tls_cert_file
+  std::string tls_client_ca_file;  // PEM CA: clients must present a certificate it signed (mTLS)
+};
+
+// Prometheus text exposition over HTTP/1.0 (GET /metrics).
+struct MetricsConfig {
+  std::string listen = "127.0.0.1:9464";  // HOST:PORT; empty disables
+};
+
+// The daemon's Kinect (capture::FreenectSource), opened on first use.
+struct CaptureConfig {
+  bool enabled = true;  // false: Kinect requests get FAILED_PRECONDITION without touching USB
+  int device_index = 0;
+  bool with_rgb = true;             // also stream colour (the PCD then carries rgb)
+  int frames = 1;                   // frames averaged per capture unless the request says otherwise
+  int max_frames = 30;              // requests asking for more get INVALID_ARGUMENT
+  int frame_timeout_ms = 2000;      // per frame; then UNAVAILABLE
+  int max_wait_ms = 10000;          // waiting for another capture; then RESOURCE_EXHAUSTED
+  float min_valid_fraction = 0.5f;  // averaging: a pixel needs a reading in this share of frames
+  core::CameraIntrinsics intrinsics = core::CameraIntrinsics::KinectV1();
 };
 
 struct DaemonConfig {
@@ -28,8 +61,12 @@ struct DaemonConfig {
   int server_threads = 8;          // gRPC sync server thread cap (ResourceQuota)
   std::string log_level = "info";  // trace | debug | info | warn | error | critical | off
   Limits limits;
+  SecurityConfig security;
+  MetricsConfig metrics;
   core::PipelineConfig pipeline;
   core::LearnerConfig learner;
+  core::SceneConfig scene;  // ClassifyScene's segmentation
+  CaptureConfig capture;
 };
 
 }  // namespace affordance::server

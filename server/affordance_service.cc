@@ -14,6 +14,7 @@
 #include "server/describe_timed.h"
 #include "server/proto_convert.h"
 #include "server/request_log.h"
+#include "server/scene_handlers.h"
 #include "server/status_mapping.h"
 
 #ifndef AFFORDANCE_VERSION
@@ -46,11 +47,14 @@ const grpc::Status kBusy(grpc::StatusCode::RESOURCE_EXHAUSTED,
 }  // namespace
 
 AffordanceService::AffordanceService(DaemonConfig config,
-                                     std::unique_ptr<storage::KnowledgeStore> store)
+                                     std::unique_ptr<storage::KnowledgeStore> store,
+                                     FrameSourceFactory frame_source)
     : config_(std::move(config)),
       admission_(config_.limits.max_concurrent_requests),
       store_(std::move(store)),
-      learner_(config_.learner) {}
+      learner_(config_.learner),
+      camera_(config_.capture,
+              frame_source ? std::move(frame_source) : FreenectSourceFactory(config_.capture)) {}
 
 AffordanceService::~AffordanceService() = default;
 
@@ -231,6 +235,8 @@ core::StatusOr<TeachOutcome> AffordanceService::CommitLocked(
 grpc::Status AffordanceService::Teach(grpc::ServerContext* context, const v1::TeachRequest* request,
                                       v1::TeachResponse* response) {
   RequestLog log("Teach", context);
+  const CallPermit permit = EnterCall(guard_, context, "Teach");
+  if (!permit.ok()) return log.Done(permit.status());
   auto ticket = admission_.TryEnter();
   if (!ticket) return log.Done(kBusy);
   core::Status status = CheckServing();
@@ -274,9 +280,8 @@ grpc::Status AffordanceService::Teach(grpc::ServerContext* context, const v1::Te
 // ---------------------------------------------------------------------------------------------
 // Classify
 
-core::StatusOr<v1::ClassifyResponse> AffordanceService::DoClassify(
-    const v1::ClassifyRequest& request, const core::CancelFn& cancelled, std::size_t* points) {
-  const v1::ClassifyOptions& options = request.options();
+core::StatusOr<std::optional<core::LearnerConfig>> AffordanceService::OverrideFor(
+    const v1::ClassifyOptions& options) const {
   std::optional<core::SimilarityKind> similarity;
   if (!options.similarity().empty()) {
     similarity = core::ParseSimilarityKind(options.similarity());
@@ -287,14 +292,67 @@ core::StatusOr<v1::ClassifyResponse> AffordanceService::DoClassify(
   if (options.k() < 0 || options.k() > 1000) {
     return core::InvalidArgument("k must be within [0, 1000] (0 = configured)");
   }
+  if (!similarity && options.k() == 0) return std::optional<core::LearnerConfig>();
+  std::shared_lock lock(mutex_);
+  core::LearnerConfig override_config = learner_.config();
+  if (similarity) override_config.similarity = *similarity;
+  if (options.k() > 0) override_config.k = options.k();
+  return std::optional<core::LearnerConfig>(override_config);
+}
+
+core::StatusOr<core::Classification> AffordanceService::ClassifyShared(
+    const core::Representation& query, const std::optional<core::LearnerConfig>& override_config,
+    const core::CancelFn& cancelled) const {
+  std::shared_lock lock(mutex_);
+  return override_config ? learner_.Classify(query, cancelled, &*override_config)
+                         : learner_.Classify(query, cancelled);
+}
+
+core::StatusOr<core::Cloud> AffordanceService::AcquireCloud(
+    v1::CloudSource source, const v1::Cloud& upload, const v1::KinectOptions& kinect,
+    grpc::ServerContext* context, double* capture_ms, CapturedCloud* captured) {
+  switch (source) {
+    case v1::CLOUD_SOURCE_UPLOAD:
+      return DecodeCloud(upload, config_.limits);
+    case v1::CLOUD_SOURCE_KINECT: {
+      auto frame = camera_.Capture(kinect.frames(), kinect.frame_timeout_ms(), context->deadline(),
+                                   CancelFor(context));
+      if (!frame.ok()) return frame.status();
+      *capture_ms = frame->capture_ms;
+      core::Cloud cloud = std::move(frame->cloud);
+      if (captured != nullptr) *captured = std::move(frame).value();  // without its cloud
+      return cloud;
+    }
+    default:
+      break;
+  }
+  return core::InvalidArgument("unknown cloud source " + std::to_string(source));
+}
+
+core::Status AffordanceService::ExplainCancelled(core::Status status,
+                                                 const grpc::ServerContext* context) const {
+  if (status.code() != core::StatusCode::kCancelled) return status;
+  if (state_ == State::kStopping) return core::Unavailable("the daemon is shutting down");
+  if (context->deadline() <= std::chrono::system_clock::now()) {
+    return core::DeadlineExceeded("deadline exceeded: " + status.message());
+  }
+  return status;
+}
+
+core::StatusOr<v1::ClassifyResponse> AffordanceService::DoClassify(
+    const v1::ClassifyRequest& request, grpc::ServerContext* context, std::size_t* points) {
+  auto override_config = OverrideFor(request.options());
+  if (!override_config.ok()) return override_config.status();
 
   const auto start = Clock::now();
-  auto cloud = DecodeCloud(request.cloud(), config_.limits);
+  double capture_ms = 0;
+  auto cloud =
+      AcquireCloud(request.source(), request.cloud(), request.kinect(), context, &capture_ms);
   if (!cloud.ok()) return cloud.status();
   *points = cloud->size();
   v1::ClassifyResponse response;
   v1::Timing* timing = response.mutable_timing();
-  timing->set_decode_ms(MsSince(start));
+  timing->set_decode_ms(MsSince(start));  // includes the capture for Kinect frames
   response.set_input_points(cloud->size());
 
   DescribeTiming describe_timing;
@@ -306,18 +364,7 @@ core::StatusOr<v1::ClassifyResponse> AffordanceService::DoClassify(
   for (const core::Primitive& p : query->primitives) ToProto(p, response.add_primitives());
 
   const auto classify_start = Clock::now();
-  core::StatusOr<core::Classification> classification = core::Internal("not classified");
-  {
-    std::shared_lock lock(mutex_);
-    if (similarity || options.k() > 0) {
-      core::LearnerConfig override_config = learner_.config();
-      if (similarity) override_config.similarity = *similarity;
-      if (options.k() > 0) override_config.k = options.k();
-      classification = learner_.Classify(*query, cancelled, &override_config);
-    } else {
-      classification = learner_.Classify(*query, cancelled);
-    }
-  }
+  auto classification = ClassifyShared(*query, *override_config, CancelFor(context));
   if (!classification.ok()) return classification.status();
   timing->set_classify_ms(MsSince(classify_start));
   ToProto(*classification, &response);
@@ -329,12 +376,14 @@ grpc::Status AffordanceService::Classify(grpc::ServerContext* context,
                                          const v1::ClassifyRequest* request,
                                          v1::ClassifyResponse* response) {
   RequestLog log("Classify", context);
+  const CallPermit permit = EnterCall(guard_, context, "Classify");
+  if (!permit.ok()) return log.Done(permit.status());
   auto ticket = admission_.TryEnter();
   if (!ticket) return log.Done(kBusy);
   core::Status status = CheckServing();
   if (status.ok()) {
     std::size_t points = 0;
-    auto result = DoClassify(*request, CancelFor(context), &points);
+    auto result = DoClassify(*request, context, &points);
     log.set_points(points);
     if (result.ok()) {
       *response = std::move(result).value();
@@ -342,14 +391,7 @@ grpc::Status AffordanceService::Classify(grpc::ServerContext* context,
       status = result.status();
     }
   }
-  if (status.code() == core::StatusCode::kCancelled) {
-    if (state_ == State::kStopping) {
-      status = core::Unavailable("the daemon is shutting down");
-    } else if (context->deadline() <= std::chrono::system_clock::now()) {
-      status = core::DeadlineExceeded("deadline exceeded while classifying");
-    }
-  }
-  return log.Done(ToGrpcStatus(status));
+  return log.Done(ToGrpcStatus(ExplainCancelled(status, context)));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -391,6 +433,8 @@ grpc::Status AffordanceService::Forget(grpc::ServerContext* context,
                                        const v1::ForgetRequest* request,
                                        v1::ForgetResponse* response) {
   RequestLog log("Forget", context);
+  const CallPermit permit = EnterCall(guard_, context, "Forget");
+  if (!permit.ok()) return log.Done(permit.status());
   auto ticket = admission_.TryEnter();
   if (!ticket) return log.Done(kBusy);
   core::Status status = CheckServing();
@@ -452,6 +496,8 @@ grpc::Status AffordanceService::ListInstances(grpc::ServerContext* context,
                                               const v1::ListInstancesRequest* request,
                                               v1::ListInstancesResponse* response) {
   RequestLog log("ListInstances", context);
+  const CallPermit permit = EnterCall(guard_, context, "ListInstances");
+  if (!permit.ok()) return log.Done(permit.status());
   auto ticket = admission_.TryEnter();
   if (!ticket) return log.Done(kBusy);
   core::Status status = CheckServing();
@@ -497,6 +543,8 @@ grpc::Status AffordanceService::GetInstance(grpc::ServerContext* context,
                                             const v1::GetInstanceRequest* request,
                                             v1::GetInstanceResponse* response) {
   RequestLog log("GetInstance", context);
+  const CallPermit permit = EnterCall(guard_, context, "GetInstance");
+  if (!permit.ok()) return log.Done(permit.status());
   auto ticket = admission_.TryEnter();
   if (!ticket) return log.Done(kBusy);
   core::Status status = CheckServing();
@@ -517,6 +565,8 @@ grpc::Status AffordanceService::GetStatus(grpc::ServerContext* context,
                                           v1::GetStatusResponse* response) {
   // Not admission-controlled: monitoring must work under load. Answers while loading too.
   RequestLog log("GetStatus", context);
+  const CallPermit permit = EnterCall(guard_, context, "GetStatus");
+  if (!permit.ok()) return log.Done(permit.status());
   response->set_version(AFFORDANCE_VERSION);
   response->set_uptime_s(MsSince(started_) / 1000.0);
   response->set_serving(state_ == State::kServing);
@@ -543,6 +593,8 @@ grpc::Status AffordanceService::Backup(grpc::ServerContext* context,
                                        const v1::BackupRequest* request,
                                        v1::BackupResponse* response) {
   RequestLog log("Backup", context);
+  const CallPermit permit = EnterCall(guard_, context, "Backup");
+  if (!permit.ok()) return log.Done(permit.status());
   auto ticket = admission_.TryEnter();
   if (!ticket) return log.Done(kBusy);
   core::Status status = CheckServing();
@@ -569,6 +621,119 @@ grpc::Status AffordanceService::Backup(grpc::ServerContext* context,
     }
   }
   return log.Done(ToGrpcStatus(status));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scenes and the Kinect
+
+core::StatusOr<v1::ClassifySceneResponse> AffordanceService::DoClassifyScene(
+    const v1::ClassifySceneRequest& request, grpc::ServerContext* context, std::size_t* points) {
+  auto override_config = OverrideFor(request.options());
+  if (!override_config.ok()) return override_config.status();
+  if (size() == 0) return core::FailedPrecondition("the knowledge base is empty: teach first");
+
+  const auto start = Clock::now();
+  double capture_ms = 0;
+  auto cloud =
+      AcquireCloud(request.source(), request.cloud(), request.kinect(), context, &capture_ms);
+  if (!cloud.ok()) return cloud.status();
+  *points = cloud->size();
+  v1::ClassifySceneResponse response;
+  response.mutable_timing()->set_capture_ms(capture_ms);
+  response.mutable_timing()->set_decode_ms(MsSince(start) - capture_ms);
+
+  const core::CancelFn cancelled = CancelFor(context);
+  auto classify = [&](const core::Representation& query) {
+    return ClassifyShared(query, *override_config, cancelled);
+  };
+  AFF_RETURN_IF_ERROR(
+      ClassifySceneCloud(*cloud, config_.scene, config_.pipeline, classify, cancelled, &response));
+  if (request.include_cloud()) {
+    response.set_cloud_pcd(core::WritePcd(*cloud, core::PcdEncoding::kBinary));
+  }
+  response.mutable_timing()->set_total_ms(MsSince(start));
+  return response;
+}
+
+grpc::Status AffordanceService::ClassifyScene(grpc::ServerContext* context,
+                                              const v1::ClassifySceneRequest* request,
+                                              v1::ClassifySceneResponse* response) {
+  RequestLog log("ClassifyScene", context);
+  const CallPermit permit = EnterCall(guard_, context, "ClassifyScene");
+  if (!permit.ok()) return log.Done(permit.status());
+  auto ticket = admission_.TryEnter();
+  if (!ticket) return log.Done(kBusy);
+  core::Status status = CheckServing();
+  if (status.ok()) {
+    std::size_t points = 0;
+    auto result = DoClassifyScene(*request, context, &points);
+    log.set_points(points);
+    if (result.ok()) {
+      *response = std::move(result).value();
+    } else {
+      status = result.status();
+    }
+  }
+  return log.Done(ToGrpcStatus(ExplainCancelled(status, context)));
+}
+
+core::StatusOr<v1::CaptureResponse> AffordanceService::DoCapture(const v1::CaptureRequest& request,
+                                                                 grpc::ServerContext* context) {
+  std::optional<core::LearnerConfig> override_config;
+  if (request.classify_scene()) {
+    auto resolved = OverrideFor(request.options());
+    if (!resolved.ok()) return resolved.status();
+    override_config = *resolved;
+    if (size() == 0) return core::FailedPrecondition("the knowledge base is empty: teach first");
+  }
+  double capture_ms = 0;
+  CapturedCloud meta;
+  auto cloud = AcquireCloud(v1::CLOUD_SOURCE_KINECT, v1::Cloud(), request.kinect(), context,
+                            &capture_ms, &meta);
+  if (!cloud.ok()) return cloud.status();
+  v1::CaptureResponse response;
+  response.set_cloud_pcd(core::WritePcd(*cloud, core::PcdEncoding::kBinary));
+  response.set_width(cloud->width);
+  response.set_height(cloud->height);
+  response.set_valid_points(meta.valid_points);
+  response.set_frames(meta.frames);
+  response.set_timestamp_us(meta.timestamp_us);
+  response.set_device_timestamp(meta.device_timestamp);
+  response.set_capture_ms(capture_ms);
+  if (request.classify_scene()) {
+    const auto start = Clock::now();
+    const core::CancelFn cancelled = CancelFor(context);
+    auto classify = [&](const core::Representation& query) {
+      return ClassifyShared(query, override_config, cancelled);
+    };
+    v1::ClassifySceneResponse* scene = response.mutable_scene();
+    AFF_RETURN_IF_ERROR(
+        ClassifySceneCloud(*cloud, config_.scene, config_.pipeline, classify, cancelled, scene));
+    scene->mutable_timing()->set_capture_ms(capture_ms);
+    scene->mutable_timing()->set_total_ms(capture_ms + MsSince(start));
+  }
+  return response;
+}
+
+grpc::Status AffordanceService::Capture(grpc::ServerContext* context,
+                                        const v1::CaptureRequest* request,
+                                        v1::CaptureResponse* response) {
+  RequestLog log("Capture", context);
+  const CallPermit permit = EnterCall(guard_, context, "Capture");
+  if (!permit.ok()) return log.Done(permit.status());
+  auto ticket = admission_.TryEnter();
+  if (!ticket) return log.Done(kBusy);
+  core::Status status = CheckServing();
+  if (status.ok()) {
+    auto result = DoCapture(*request, context);
+    if (result.ok()) {
+      *response = std::move(result).value();
+      log.set_points(response->valid_points());
+    } else {
+      status = result.status();
+    }
+  }
+  return log.Done(ToGrpcStatus(ExplainCancelled(status, context)));
 }
 
 }  // namespace affordance::server

@@ -7,12 +7,17 @@
 // changed meanwhile, commits to the store and applies to the learner, so that an acknowledged
 // Teach is durable and visible. Forget is exclusive.
 //
+// ClassifyScene describes objects outside the lock and classifies one object at a time under the
+// shared lock (server/scene_handlers.h). Kinect frames come from a KinectCamera (opened lazily,
+// one capture at a time; see server/kinect_camera.h for its error codes).
+//
 // Lifecycle: kLoading (calls get UNAVAILABLE) -> Load() -> kServing -> BeginShutdown() ->
 // kStopping (new calls UNAVAILABLE, running similarity loops see cancellation) -> Close().
 #include <atomic>
 #include <chrono>
 #include <map>
 #include <memory>
+#include <optional>
 #include <shared_mutex>
 #include <string>
 #include <vector>
@@ -21,6 +26,8 @@
 #include "config/daemon_config.h"
 #include "core/learning/learner.h"
 #include "server/admission.h"
+#include "server/auth.h"
+#include "server/kinect_camera.h"
 #include "storage/knowledge_store.h"
 
 namespace affordance::server {
@@ -36,7 +43,9 @@ struct TeachOutcome {
 
 class AffordanceService final : public v1::Affordance::Service {
  public:
-  AffordanceService(DaemonConfig config, std::unique_ptr<storage::KnowledgeStore> store);
+  // Kinect frames come from `frame_source` (default: capture::FreenectSource per config.capture).
+  AffordanceService(DaemonConfig config, std::unique_ptr<storage::KnowledgeStore> store,
+                    FrameSourceFactory frame_source = {});
   ~AffordanceService() override;
 
   // Loads every stored instance and the learner state into memory.
@@ -57,6 +66,9 @@ class AffordanceService final : public v1::Affordance::Service {
                                           bool force_store, const core::CancelFn& cancelled);
 
   std::size_t size() const;
+  // Authorization and per-peer limits asked first by every handler; set before serving (null:
+  // none). Not owned.
+  void set_call_guard(CallGuard* guard) { guard_ = guard; }
 
   grpc::Status Classify(grpc::ServerContext* context, const v1::ClassifyRequest* request,
                         v1::ClassifyResponse* response) override;
@@ -72,6 +84,10 @@ class AffordanceService final : public v1::Affordance::Service {
                          v1::GetStatusResponse* response) override;
   grpc::Status Backup(grpc::ServerContext* context, const v1::BackupRequest* request,
                       v1::BackupResponse* response) override;
+  grpc::Status ClassifyScene(grpc::ServerContext* context, const v1::ClassifySceneRequest* request,
+                             v1::ClassifySceneResponse* response) override;
+  grpc::Status Capture(grpc::ServerContext* context, const v1::CaptureRequest* request,
+                       v1::CaptureResponse* response) override;
 
  private:
   enum class State { kLoading, kServing, kStopping };
@@ -81,8 +97,28 @@ class AffordanceService final : public v1::Affordance::Service {
   core::Status ValidateLabels(std::vector<std::string>* labels) const;
   core::CancelFn CancelFor(grpc::ServerContext* context) const;
   core::StatusOr<v1::ClassifyResponse> DoClassify(const v1::ClassifyRequest& request,
-                                                  const core::CancelFn& cancelled,
+                                                  grpc::ServerContext* context,
                                                   std::size_t* points);
+  // The learner configuration a call's options ask for (nullopt: the configured one);
+  // InvalidArgument for an unknown similarity or k out of range.
+  core::StatusOr<std::optional<core::LearnerConfig>> OverrideFor(
+      const v1::ClassifyOptions& options) const;
+  // Learner::Classify under the shared lock.
+  core::StatusOr<core::Classification> ClassifyShared(
+      const core::Representation& query, const std::optional<core::LearnerConfig>& override_config,
+      const core::CancelFn& cancelled) const;
+  // The request's cloud: decoded from the upload, or captured by the Kinect (capture_ms set).
+  core::StatusOr<core::Cloud> AcquireCloud(v1::CloudSource source, const v1::Cloud& upload,
+                                           const v1::KinectOptions& kinect,
+                                           grpc::ServerContext* context, double* capture_ms,
+                                           CapturedCloud* captured = nullptr);
+  core::StatusOr<v1::ClassifySceneResponse> DoClassifyScene(const v1::ClassifySceneRequest& request,
+                                                            grpc::ServerContext* context,
+                                                            std::size_t* points);
+  core::StatusOr<v1::CaptureResponse> DoCapture(const v1::CaptureRequest& request,
+                                                grpc::ServerContext* context);
+  // Cancelled -> UNAVAILABLE while stopping, DEADLINE_EXCEEDED past the deadline.
+  core::Status ExplainCancelled(core::Status status, const grpc::ServerContext* context) const;
   core::StatusOr<std::vector<core::InstanceId>> DoForget(const v1::ForgetRequest& request);
   core::StatusOr<v1::GetInstanceResponse> DoGetInstance(const v1::GetInstanceRequest& request);
   core::StatusOr<v1::ListInstancesResponse> DoList(const v1::ListInstancesRequest& request);
@@ -96,12 +132,15 @@ class AffordanceService final : public v1::Affordance::Service {
   const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::atomic<State> state_{State::kLoading};
   Admission admission_;
+  CallGuard* guard_ = nullptr;
 
   mutable std::shared_mutex mutex_;
   std::unique_ptr<storage::KnowledgeStore> store_;                  // guarded for writes
   core::Learner learner_;                                           // guarded
   std::map<core::InstanceId, storage::InstanceMetadata> metadata_;  // guarded
   std::uint64_t generation_ = 0;  // guarded; bumped by every knowledge base change
+
+  KinectCamera camera_;  // its own mutex; never taken while holding mutex_
 };
 
 }  // namespace affordance::server

@@ -11,3 +11,18 @@ affordance_add_test(daemon_test SOURCES daemon_test.cc daemon_process.cc
                          affordance_grpc_reflection_proto affordance_manifest affordance_core
                          nlohmann_json::nlohmann_json)
 add_dependencies(daemon_test affordanced affordance)
+
+# ClassifyScene and Capture on the real daemon (fakenect replay for the Kinect path).
+if(NOT DEFINED AFFORDANCE_FAKENECT_LIB_DIR)
+  set(AFFORDANCE_FAKENECT_LIB_DIR /usr/lib/x86_64-linux-gnu/fakenect)
+endif()
+affordance_add_test(scene_daemon_test SOURCES scene_daemon_test.cc daemon_process.cc
+                    LIBS affordance_proto affordance_grpc_health_proto affordance_manifest
+                         affordance_core nlohmann_json::nlohmann_json)
+target_compile_definitions(scene_daemon_test PRIVATE
+                           FAKENECT_LIB_DIR="${AFFORDANCE_FAKENECT_LIB_DIR}")
+add_dependencies(scene_daemon_test affordanced affordance)
+
+# KinectCamera (lazy open, retry, serialisation, averaging) and the scene/capture config.
+affordance_add_test(scene_server_unit_test SOURCES kinect_camera_test.cc scene_config_test.cc
+                    LIBS affordance_server affordance_config)
