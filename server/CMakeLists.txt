@@ -1,18 +1,30 @@
 # affordance_server: the affordance.v1 service over core + storage (library, for tests);
-# affordanced: the daemon binary.
+# affordanced: the daemon binary. systemd integration (sd_notify, watchdog, journal) needs
+# libsystemd.
 find_package(gRPC CONFIG REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+
+# Authorization, metrics and systemd pieces: small and free of the service, for unit tests.
+add_library(affordance_daemon_support STATIC auth.cc metrics.cc metrics_http.cc
+                                             metrics_interceptor.cc notify.cc tls_credentials.cc)
+target_link_libraries(affordance_daemon_support
+                      PUBLIC affordance_config affordance_core gRPC::grpc++ PkgConfig::LIBSYSTEMD
+                      PRIVATE affordance_warnings)
 
 add_library(affordance_server STATIC status_mapping.cc cloud_decode.cc describe_timed.cc
                                      proto_convert.cc request_log.cc affordance_service.cc
-                                     daemon.cc)
+                                     scene_handlers.cc kinect_camera.cc daemon.cc)
 target_link_libraries(affordance_server
                       PUBLIC affordance_proto affordance_config affordance_storage affordance_core
+                             affordance_daemon_support affordance_grpc_health_proto
+                             affordance_capture
                              gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog
                       PRIVATE affordance_warnings)
 target_compile_definitions(affordance_server PRIVATE AFFORDANCE_VERSION="${PROJECT_VERSION}")
 
 add_executable(affordanced main.cc)
 target_link_libraries(affordanced PRIVATE affordance_server affordance_config CLI11::CLI11
-                      affordance_warnings)
+                      PkgConfig::LIBSYSTEMD affordance_warnings)

@@ -6,62 +6,129 @@
 #include <signal.h>
 #include <spdlog/spdlog.h>
 
-#include <atomic>
 #include <condition_variable>
+#include <cstdlib>
 #include <mutex>
 #include <thread>
 
+#include "grpc/health/v1/health.grpc.pb.h"
 #include "server/affordance_service.h"
+#include "server/auth.h"
+#include "server/metrics.h"
+#include "server/metrics_http.h"
+#include "server/metrics_interceptor.h"
+#include "server/notify.h"
+#include "server/tls_credentials.h"
 
 namespace affordance::server {
 namespace {
 
 // Set by the signal thread; the main thread waits on it.
-struct StopSignal {
-  std::atomic<bool> requested{false};
+struct SignalEvents {
+  std::atomic<bool> stop{false};
+  int reloads = 0;  // SIGHUPs not yet handled; guarded by mutex
   std::mutex mutex;
   std::condition_variable cv;
 
-  void Request() {
+  void Post(int signal) {
     {
       std::lock_guard lock(mutex);
-      requested = true;
+      if (signal == SIGHUP) {
+        ++reloads;
+      } else {
+        stop = true;
+      }
     }
     cv.notify_all();
   }
-  void Wait() {
+  // Waits for a signal; true for stop, false for a reload.
+  bool Wait() {
     std::unique_lock lock(mutex);
-    cv.wait(lock, [this] { return requested.load(); });
+    cv.wait(lock, [this] { return stop.load() || reloads > 0; });
+    if (stop) return true;
+    --reloads;
+    return false;
   }
 };
 
-void StartSignalThread(StopSignal* stop) {
-  std::thread([stop] {
-    sigset_t set;
-    sigemptyset(&set);
-    sigaddset(&set, SIGTERM);
-    sigaddset(&set, SIGINT);
-    int signal = 0;
-    if (sigwait(&set, &signal) == 0) {
-      spdlog::info("received {}, shutting down", signal == SIGTERM ? "SIGTERM" : "SIGINT");
+sigset_t HandledSignals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGHUP);
+  return set;
+}
+
+void StartSignalThread(SignalEvents* events) {
+  std::thread([events] {
+    const sigset_t set = HandledSignals();
+    while (true) {
+      int signal = 0;
+      if (sigwait(&set, &signal) != 0) continue;
+      if (signal == SIGHUP) {
+        spdlog::info("received SIGHUP, re-reading the token files");
+      } else {
+        spdlog::info("received {}, shutting down", signal == SIGTERM ? "SIGTERM" : "SIGINT");
+      }
+      events->Post(signal);
+      if (signal != SIGHUP) return;
     }
-    stop->Request();
-  }).detach();  // lives until a signal; the process may end first on a start-up failure
+  }).detach();  // lives until a stop signal; the process may end first on a start-up failure
+}
+
+const char* CredentialsDirectory() { return std::getenv("CREDENTIALS_DIRECTORY"); }
+
+void LogTokens(const Tokens& tokens) {
+  spdlog::info("authorization: read {}, write {}", tokens.read ? "token" : "open",
+               tokens.write ? "token" : (tokens.read ? "read token" : "open"));
+}
+
+// Watchdog probe: the gRPC server answers a health call in-process and the knowledge base can be
+// read (its lock is not wedged). Any answer but a timeout counts: RESOURCE_EXHAUSTED under load
+// still proves the server is alive.
+bool SelfCheck(const std::shared_ptr<grpc::Channel>& channel, const AffordanceService& service) {
+  auto stub = grpc::health::v1::Health::NewStub(channel);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+  grpc::health::v1::HealthCheckResponse response;
+  const grpc::Status status = stub->Check(&context, {}, &response);
+  if (status.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) return false;
+  (void)service.size();  // blocks if the knowledge base lock is wedged
+  return true;
 }
 
 }  // namespace
 
 void BlockTerminationSignals() {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGTERM);
-  sigaddset(&set, SIGINT);
+  const sigset_t set = HandledSignals();
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
 }
 
 int RunDaemon(const DaemonConfig& config) {
-  static StopSignal stop;  // outlives the detached signal thread
-  StartSignalThread(&stop);
+  static SignalEvents events;  // outlives the detached signal thread
+  StartSignalThread(&events);
+  NotifySystemd("STATUS=starting");
+
+  auto tokens = LoadTokens(config.security, CredentialsDirectory());
+  if (!tokens.ok()) {
+    spdlog::critical("cannot load tokens: {}", tokens.status().message());
+    return 1;
+  }
+  LogTokens(*tokens);
+  const bool authenticated = tokens->read || tokens->write;
+  auto credentials = MakeServerCredentials(config.security);
+  if (!credentials.ok()) {
+    spdlog::critical("cannot set up TLS: {}", credentials.status().message());
+    return 1;
+  }
+  if (authenticated && config.security.tls_cert_file.empty() &&
+      config.listen.rfind("127.", 0) != 0 && config.listen.rfind("localhost:", 0) != 0 &&
+      config.listen.rfind("[::1]:", 0) != 0 && config.listen.rfind("unix:", 0) != 0) {
+    spdlog::warn("tokens travel in plaintext on {}: configure security.tls_cert_file",
+                 config.listen);
+  }
+  CallGuard guard(std::move(tokens).value(), config.limits.max_concurrent_per_peer);
 
   auto store = storage::KnowledgeStore::Open(config.store_path);
   if (!store.ok()) {
@@ -70,12 +137,15 @@ int RunDaemon(const DaemonConfig& config) {
     return 1;
   }
   AffordanceService service(config, std::move(store).value());
+  service.set_call_guard(&guard);
+  Metrics metrics;
+  auto heartbeat = std::make_shared<Heartbeat>();
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   int selected_port = 0;
-  builder.AddListeningPort(config.listen, grpc::InsecureServerCredentials(), &selected_port);
+  builder.AddListeningPort(config.listen, *credentials, &selected_port);
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   // A little above the cloud limit, so that an oversize upload reaches the handler and gets a
   // clear RESOURCE_EXHAUSTED; far larger messages are refused by gRPC (also RESOURCE_EXHAUSTED).
@@ -86,6 +156,9 @@ int RunDaemon(const DaemonConfig& config) {
   quota.SetMaxThreads(config.server_threads);
   builder.SetResourceQuota(quota);
   builder.RegisterService(&service);
+  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
+  interceptors.push_back(std::make_unique<MetricsInterceptorFactory>(&metrics, heartbeat));
+  builder.experimental().SetInterceptorCreators(std::move(interceptors));
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (!server || selected_port == 0) {
     spdlog::critical("cannot listen on {} (address in use or invalid)", config.listen);
@@ -93,29 +166,78 @@ int RunDaemon(const DaemonConfig& config) {
   }
   grpc::HealthCheckServiceInterface* health = server->GetHealthCheckService();
   health->SetServingStatus(false);
-  spdlog::info("affordanced listening on {} (port {}), store {}", config.listen, selected_port,
-               config.store_path);
+  spdlog::info("affordanced listening on {} (port {}, {}), store {}", config.listen, selected_port,
+               config.security.tls_cert_file.empty() ? "plaintext" : "TLS", config.store_path);
 
+  std::atomic<bool> serving{false};
+  metrics.AddGauge("affordanced_knowledge_base_instances", "Instances in the knowledge base.",
+                   [&service] { return static_cast<double>(service.size()); });
+  metrics.AddGauge("affordanced_serving", "1 while the daemon serves (health SERVING).",
+                   [&serving] { return serving ? 1.0 : 0.0; });
+  std::unique_ptr<MetricsHttpServer> metrics_http;
+  if (!config.metrics.listen.empty()) {
+    auto started =
+        MetricsHttpServer::Start(config.metrics.listen, [&metrics] { return metrics.Render(); });
+    if (!started.ok()) {
+      // Observability must not take the robot's service down (nor trap Restart= in a loop on a
+      // port conflict): serve without the endpoint and say so loudly.
+      spdlog::error("{}; serving without the metrics endpoint", started.status().message());
+    } else {
+      metrics_http = std::move(started).value();
+      spdlog::info("metrics on http://{}/metrics (port {})", config.metrics.listen,
+                   metrics_http->port());
+    }
+  }
+
+  NotifySystemd("STATUS=loading the knowledge base");
   core::Status ready = service.Load();
   if (ready.ok()) {
     spdlog::info("loaded {} instances", service.size());
-    ready = service.SeedIfEmpty(config.seed_manifest, stop.requested);
+    if (service.size() == 0 && !config.seed_manifest.empty()) {
+      NotifySystemd("STATUS=seeding from " + config.seed_manifest);
+    }
+    ready = service.SeedIfEmpty(config.seed_manifest, events.stop);
   }
-  if (!ready.ok() && !stop.requested) {
+  if (!ready.ok() && !events.stop) {
     spdlog::critical("start-up failed: {}", ready.ToString());
+    metrics_http.reset();
     server->Shutdown(std::chrono::system_clock::now());
     service.Close();
     return 1;
   }
-  if (!stop.requested) {
+  std::unique_ptr<Watchdog> watchdog;
+  if (!events.stop) {
     service.SetServing();
     health->SetServingStatus(true);
+    serving = true;
     spdlog::info("SERVING with {} instances ({} / {})", service.size(),
                  core::LearnerKindName(config.learner.learner),
                  core::SimilarityKindName(config.learner.similarity));
+    NotifySystemd("READY=1\nSTATUS=serving " + std::to_string(service.size()) + " instances");
+    const auto interval = SystemdWatchdogInterval();
+    if (interval.count() > 0) {
+      spdlog::info("systemd watchdog every {} ms", interval.count() / 1000);
+      auto channel = server->InProcessChannel(grpc::ChannelArguments());
+      watchdog = std::make_unique<Watchdog>(
+          interval, heartbeat, [channel, &service] { return SelfCheck(channel, service); },
+          [](const std::string& state) { NotifySystemd(state); });
+    }
   }
 
-  stop.Wait();
+  while (!events.Wait()) {  // SIGHUP: rotate tokens without a restart
+    NotifySystemd("RELOADING=1");
+    auto reloaded = LoadTokens(config.security, CredentialsDirectory());
+    if (reloaded.ok()) {
+      LogTokens(*reloaded);
+      guard.ReplaceTokens(std::move(reloaded).value());
+    } else {
+      spdlog::error("token reload failed, keeping the previous tokens: {}",
+                    reloaded.status().message());
+    }
+    NotifySystemd("READY=1");
+  }
+  NotifySystemd("STOPPING=1\nSTATUS=shutting down");
+  serving = false;
   health->SetServingStatus(false);
   service.BeginShutdown();
   // In-flight calls get the grace period to finish (their similarity loops see the shutdown
@@ -124,7 +246,9 @@ int RunDaemon(const DaemonConfig& config) {
   const bool idle = service.WaitIdle(std::chrono::steady_clock::now() +
                                      std::chrono::seconds(config.limits.shutdown_grace_s));
   if (!idle) spdlog::warn("grace period over; cancelling the calls still running");
+  watchdog.reset();
   server->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(200));
+  metrics_http.reset();
   service.Close();
   spdlog::info("stopped");
   return 0;

@@ -1,13 +1,15 @@
 #pragma once
-// affordanced's life: open the store, start the gRPC server (health NOT_SERVING), load the
-// knowledge base, seed it if empty, SERVING; on SIGTERM/SIGINT: NOT_SERVING, refuse new calls,
-// Shutdown with a grace deadline, close the store.
+// affordanced's life: read tokens and TLS material, open the store, start the gRPC server (health
+// NOT_SERVING) and the metrics endpoint, load the knowledge base, seed it if empty, SERVING and
+// sd_notify READY=1 (plus a progress-gated watchdog when systemd asks for one). SIGHUP re-reads
+// the token files. On SIGTERM/SIGINT: STOPPING=1, NOT_SERVING, refuse new calls, let in-flight
+// calls finish within the grace period, shut down, close the store.
 #include "config/daemon_config.h"
 
 namespace affordance::server {
 
 // Blocks until a termination signal; returns the process exit code (0 after a clean shutdown,
-// 1 when start-up fails). SIGTERM and SIGINT must already be blocked in every thread
+// 1 when start-up fails). SIGTERM, SIGINT and SIGHUP must already be blocked in every thread
 // (BlockTerminationSignals, before any thread is created).
 int RunDaemon(const DaemonConfig& config);
 void BlockTerminationSignals();

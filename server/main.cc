@@ -1,12 +1,30 @@
 // affordanced: the affordance daemon. See server/daemon.h and config/affordanced.yaml.
 #include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/sinks/systemd_sink.h>
 #include <spdlog/spdlog.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <iostream>
 
 #include "config/config_loader.h"
 #include "server/daemon.h"
+
+namespace {
+
+// True when stderr is the journal stream systemd connected ($JOURNAL_STREAM = "DEV:INODE" of
+// stderr), so that structured journal entries replace the plain stderr lines.
+bool StderrIsJournal() {
+  const char* stream = std::getenv("JOURNAL_STREAM");
+  struct stat st;
+  if (!stream || fstat(STDERR_FILENO, &st) != 0) return false;
+  return std::string(stream) == std::to_string(static_cast<unsigned long long>(st.st_dev)) + ":" +
+                                    std::to_string(static_cast<unsigned long long>(st.st_ino));
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // Before any thread exists, so that only the signal thread receives SIGTERM/SIGINT.
@@ -29,9 +47,14 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
 
-  auto logger = spdlog::stderr_color_mt("affordanced");
-  spdlog::set_default_logger(logger);
-  spdlog::set_pattern("[%Y-%m-%d %H:%M:%S.%e] [%l] %v");
+  if (StderrIsJournal()) {
+    // The journal stamps time, priority and unit itself; one sink only, no stderr duplicate.
+    spdlog::set_default_logger(spdlog::systemd_logger_mt("affordanced", "affordanced"));
+    spdlog::set_pattern("%v");
+  } else {
+    spdlog::set_default_logger(spdlog::stderr_color_mt("affordanced"));
+    spdlog::set_pattern("[%Y-%m-%d %H:%M:%S.%e] [%l] %v");
+  }
 
   affordance::server::DaemonConfig config;
   if (!config_path.empty()) {

@@ -1,0 +1,174 @@
+#include "server/auth.h"
+
+#include <sys/stat.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace affordance::server {
+namespace {
+
+const grpc::Status kUnauthenticated(grpc::StatusCode::UNAUTHENTICATED, "authentication required");
+const grpc::Status kDenied(grpc::StatusCode::PERMISSION_DENIED, "permission denied");
+const grpc::Status kPeerBusy(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                             "too many requests in flight from this client; retry later");
+
+std::string_view ShortName(std::string_view method) {
+  const auto slash = method.rfind('/');
+  return slash == std::string_view::npos ? method : method.substr(slash + 1);
+}
+
+bool StartsWith(std::string_view s, std::string_view prefix) {
+  return s.substr(0, prefix.size()) == prefix;
+}
+
+core::StatusOr<std::string> ReadToken(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return core::NotFound("cannot read token file " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string token = text.str();
+  while (!token.empty() && (token.back() == '\n' || token.back() == '\r' || token.back() == ' ' ||
+                            token.back() == '\t')) {
+    token.pop_back();
+  }
+  if (token.empty()) return core::InvalidArgument("token file " + path + " is empty");
+  for (char c : token) {
+    // Metadata values must be printable ASCII; a token with anything else can never match.
+    if (c < 0x21 || c > 0x7e) {
+      return core::InvalidArgument("token file " + path + " has non-printable characters");
+    }
+  }
+  return token;
+}
+
+// A configured file wins; else the systemd credential when it exists; else none.
+core::Status LoadOne(const std::string& configured, const char* credentials_dir,
+                     const char* credential, std::optional<std::string>* out) {
+  std::string path = configured;
+  if (path.empty() && credentials_dir && *credentials_dir) {
+    const std::string candidate = std::string(credentials_dir) + "/" + credential;
+    struct stat st;
+    if (stat(candidate.c_str(), &st) == 0) path = candidate;
+  }
+  if (path.empty()) return core::Status::Ok();
+  auto token = ReadToken(path);
+  if (!token.ok()) return token.status();
+  *out = std::move(token).value();
+  return core::Status::Ok();
+}
+
+}  // namespace
+
+Access RequiredAccess(std::string_view method) {
+  const std::string_view name = ShortName(method);
+  if (StartsWith(name, "Classify") || StartsWith(name, "List") || StartsWith(name, "Get")) {
+    return Access::kRead;
+  }
+  return Access::kWrite;
+}
+
+bool ConstantTimeEquals(std::string_view a, std::string_view b) {
+  // Walks the whole of `b` (the presented value) whatever the contents; differences accumulate.
+  volatile unsigned char diff = a.size() == b.size() ? 0 : 1;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const unsigned char x = i < a.size() ? static_cast<unsigned char>(a[i]) : 0;
+    diff = diff | static_cast<unsigned char>(x ^ static_cast<unsigned char>(b[i]));
+  }
+  return diff == 0;
+}
+
+core::StatusOr<Tokens> LoadTokens(const SecurityConfig& security, const char* credentials_dir) {
+  Tokens tokens;
+  AFF_RETURN_IF_ERROR(
+      LoadOne(security.write_token_file, credentials_dir, "write_token", &tokens.write));
+  AFF_RETURN_IF_ERROR(
+      LoadOne(security.read_token_file, credentials_dir, "read_token", &tokens.read));
+  return tokens;
+}
+
+std::string PeerHost(std::string_view peer) {
+  if (!StartsWith(peer, "ipv4:") && !StartsWith(peer, "ipv6:")) return std::string(peer);
+  const auto colon = peer.rfind(':');
+  return std::string(colon > 4 ? peer.substr(0, colon) : peer);
+}
+
+CallPermit::CallPermit(CallPermit&& other) noexcept
+    : status_(std::move(other.status_)), release_(std::move(other.release_)) {
+  other.release_ = nullptr;
+}
+
+CallPermit::~CallPermit() {
+  if (release_) release_();
+}
+
+CallGuard::CallGuard(Tokens tokens, int max_concurrent_per_peer)
+    : tokens_(std::move(tokens)), max_per_peer_(max_concurrent_per_peer) {}
+
+void CallGuard::ReplaceTokens(Tokens tokens) {
+  std::unique_lock lock(tokens_mutex_);
+  tokens_ = std::move(tokens);
+}
+
+grpc::Status CallGuard::Authorize(std::string_view method,
+                                  std::optional<std::string_view> authorization) const {
+  std::shared_lock lock(tokens_mutex_);
+  const std::string* accepted[2] = {nullptr, nullptr};
+  if (RequiredAccess(method) == Access::kRead) {
+    if (tokens_.read) {  // no read token: reads are open
+      accepted[0] = &*tokens_.read;
+      if (tokens_.write) accepted[1] = &*tokens_.write;
+    }
+  } else if (tokens_.write) {
+    accepted[0] = &*tokens_.write;
+  } else if (tokens_.read) {
+    accepted[0] = &*tokens_.read;  // never more open than reads
+  }
+  if (!accepted[0] && !accepted[1]) return grpc::Status::OK;  // open level
+
+  constexpr std::string_view kBearer = "Bearer ";
+  if (!authorization || !StartsWith(*authorization, kBearer) ||
+      authorization->size() == kBearer.size()) {
+    return kUnauthenticated;
+  }
+  const std::string_view presented = authorization->substr(kBearer.size());
+  bool match = false;
+  for (const std::string* token : accepted) {
+    if (token) match = ConstantTimeEquals(*token, presented) || match;  // no short cut
+  }
+  return match ? grpc::Status::OK : kDenied;
+}
+
+CallPermit CallGuard::Enter(const grpc::ServerContext* context, std::string_view method) {
+  std::optional<std::string_view> authorization;
+  const auto& metadata = context->client_metadata();
+  const auto found = metadata.find("authorization");
+  if (found != metadata.end()) {
+    authorization = std::string_view(found->second.data(), found->second.size());
+  }
+  grpc::Status status = Authorize(method, authorization);
+  if (!status.ok()) return CallPermit(std::move(status));
+  if (max_per_peer_ <= 0 || ShortName(method) == "GetStatus") return CallPermit();
+
+  std::string host = PeerHost(context->peer());
+  std::lock_guard lock(peers_mutex_);
+  int& count = peers_[host];
+  if (count >= max_per_peer_) {
+    if (count == 0) peers_.erase(host);
+    return CallPermit(kPeerBusy);
+  }
+  ++count;
+  return CallPermit([this, host = std::move(host)] {
+    std::lock_guard release_lock(peers_mutex_);
+    const auto it = peers_.find(host);
+    if (it != peers_.end() && --it->second <= 0) peers_.erase(it);
+  });
+}
+
+int CallGuard::in_flight(const std::string& host) const {
+  std::lock_guard lock(peers_mutex_);
+  const auto it = peers_.find(host);
+  return it == peers_.end() ? 0 : it->second;
+}
+
+}  // namespace affordance::server

@@ -1,0 +1,262 @@
+// Unit tests of the daemon's support pieces: authorization, metrics rendering, the metrics HTTP
+// endpoint (over loopback), the progress-gated watchdog and the security/metrics config keys.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "../server/daemon_process.h"
+#include "config/config_loader.h"
+#include "server/auth.h"
+#include "server/metrics.h"
+#include "server/metrics_http.h"
+#include "server/notify.h"
+
+namespace affordance::server {
+namespace {
+
+using affordance::testing::TempDir;
+using affordance::testing::WriteFile;
+
+TEST(Auth, MethodsNeedTheirLevelAndUnknownOnesNeedWrite) {
+  EXPECT_EQ(RequiredAccess("Classify"), Access::kRead);
+  EXPECT_EQ(RequiredAccess("/affordance.v1.Affordance/ClassifyScene"), Access::kRead);
+  EXPECT_EQ(RequiredAccess("ListInstances"), Access::kRead);
+  EXPECT_EQ(RequiredAccess("GetInstance"), Access::kRead);
+  EXPECT_EQ(RequiredAccess("GetStatus"), Access::kRead);
+  EXPECT_EQ(RequiredAccess("Teach"), Access::kWrite);
+  EXPECT_EQ(RequiredAccess("Forget"), Access::kWrite);
+  EXPECT_EQ(RequiredAccess("/affordance.v1.Affordance/Backup"), Access::kWrite);
+  EXPECT_EQ(RequiredAccess("Capture"), Access::kWrite);
+  EXPECT_EQ(RequiredAccess("SomethingNew"), Access::kWrite);
+}
+
+TEST(Auth, ConstantTimeEqualsIsEquality) {
+  EXPECT_TRUE(ConstantTimeEquals("secret", "secret"));
+  EXPECT_FALSE(ConstantTimeEquals("secret", "secreT"));
+  EXPECT_FALSE(ConstantTimeEquals("secret", "secret2"));
+  EXPECT_FALSE(ConstantTimeEquals("secret", "secre"));
+  EXPECT_FALSE(ConstantTimeEquals("secret", ""));
+  EXPECT_TRUE(ConstantTimeEquals("", ""));
+}
+
+TEST(Auth, PeerHostDropsThePort) {
+  EXPECT_EQ(PeerHost("ipv4:127.0.0.1:5555"), "ipv4:127.0.0.1");
+  EXPECT_EQ(PeerHost("ipv6:[::1]:5555"), "ipv6:[::1]");
+  EXPECT_EQ(PeerHost("unix:/run/a.sock"), "unix:/run/a.sock");
+}
+
+TEST(Auth, TokensComeFromFilesOrTheCredentialsDirectory) {
+  TempDir dir;
+  WriteFile(dir.File("w"), "write-secret\n");
+  WriteFile(dir.File("write_token"), "from-systemd");
+  WriteFile(dir.File("read_token"), "read-from-systemd\r\n");
+  SecurityConfig security;
+  security.write_token_file = dir.File("w");
+  auto tokens = LoadTokens(security, dir.path().c_str());
+  ASSERT_TRUE(tokens.ok()) << tokens.status().message();
+  EXPECT_EQ(tokens->write, "write-secret");  // the configured file wins
+  EXPECT_EQ(tokens->read, "read-from-systemd");
+
+  auto none = LoadTokens(SecurityConfig{}, nullptr);
+  ASSERT_TRUE(none.ok());
+  EXPECT_FALSE(none->read || none->write);
+
+  WriteFile(dir.File("empty"), " \n");
+  security.write_token_file = dir.File("empty");
+  EXPECT_EQ(LoadTokens(security, nullptr).status().code(), core::StatusCode::kInvalidArgument);
+  security.write_token_file = dir.File("missing");
+  EXPECT_EQ(LoadTokens(security, nullptr).status().code(), core::StatusCode::kNotFound);
+}
+
+TEST(Auth, DecisionsFollowTheLevels) {
+  Tokens tokens;
+  tokens.read = "r-token";
+  tokens.write = "w-token";
+  CallGuard guard(tokens, 0);
+  using Code = grpc::StatusCode;
+  auto code = [&](const char* method, std::optional<std::string_view> header) {
+    return guard.Authorize(method, header).error_code();
+  };
+  EXPECT_EQ(code("Teach", std::nullopt), Code::UNAUTHENTICATED);
+  EXPECT_EQ(code("Teach", "Basic w-token"), Code::UNAUTHENTICATED);
+  EXPECT_EQ(code("Teach", "Bearer "), Code::UNAUTHENTICATED);
+  EXPECT_EQ(code("Teach", "Bearer r-token"), Code::PERMISSION_DENIED);  // insufficient
+  EXPECT_EQ(code("Teach", "Bearer w-token2"), Code::PERMISSION_DENIED);
+  EXPECT_EQ(code("Teach", "Bearer w-token"), Code::OK);
+  EXPECT_EQ(code("Classify", "Bearer r-token"), Code::OK);
+  EXPECT_EQ(code("Classify", "Bearer w-token"), Code::OK);  // write implies read
+  EXPECT_EQ(code("Classify", std::nullopt), Code::UNAUTHENTICATED);
+  EXPECT_EQ(code("GetStatus", "Bearer nope"), Code::PERMISSION_DENIED);
+  // No detail leaks into the message.
+  const grpc::Status denied = guard.Authorize("Teach", "Bearer r-token");
+  EXPECT_EQ(denied.error_message().find("r-token"), std::string::npos);
+  EXPECT_EQ(denied.error_message().find("w-token"), std::string::npos);
+
+  // Only a write token: reads are open.
+  CallGuard write_only(Tokens{std::nullopt, "w"}, 0);
+  EXPECT_TRUE(write_only.Authorize("Classify", std::nullopt).ok());
+  EXPECT_EQ(write_only.Authorize("Forget", std::nullopt).error_code(), Code::UNAUTHENTICATED);
+  // Only a read token: writes are never more open than reads.
+  CallGuard read_only(Tokens{"r", std::nullopt}, 0);
+  EXPECT_EQ(read_only.Authorize("Teach", std::nullopt).error_code(), Code::UNAUTHENTICATED);
+  EXPECT_TRUE(read_only.Authorize("Teach", "Bearer r").ok());
+  // Nothing configured: open; rotation takes effect for later calls.
+  CallGuard open(Tokens{}, 0);
+  EXPECT_TRUE(open.Authorize("Teach", std::nullopt).ok());
+  open.ReplaceTokens(Tokens{std::nullopt, "new"});
+  EXPECT_EQ(open.Authorize("Teach", std::nullopt).error_code(), Code::UNAUTHENTICATED);
+  EXPECT_TRUE(open.Authorize("Teach", "Bearer new").ok());
+}
+
+TEST(Metrics, RendersCountersCumulativeHistogramsAndGauges) {
+  Metrics metrics;
+  for (double s : {0.0005, 0.003, 0.2, 100.0}) {
+    metrics.CallStarted();
+    metrics.CallFinished("/affordance.v1.Affordance/Teach", grpc::StatusCode::OK, s);
+  }
+  metrics.CallStarted();
+  metrics.CallFinished("/affordance.v1.Affordance/Teach", grpc::StatusCode::RESOURCE_EXHAUSTED,
+                       0.001);
+  metrics.CallStarted();  // one still in flight
+  metrics.AddGauge("affordanced_knowledge_base_instances", "Instances.", [] { return 42.0; });
+  const std::string text = metrics.Render();
+  const std::string m = "method=\"affordance.v1.Affordance/Teach\"";
+  EXPECT_NE(text.find("affordanced_requests_total{" + m + ",code=\"OK\"} 4\n"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("affordanced_requests_total{" + m + ",code=\"RESOURCE_EXHAUSTED\"} 1\n"),
+            std::string::npos);
+  EXPECT_NE(text.find("affordanced_rejected_total 1\n"), std::string::npos);
+  // Buckets are cumulative: 0.001 holds 0.0005 and the 0.001 call; 0.005 adds 0.003; 30 adds 0.2.
+  EXPECT_NE(text.find("_bucket{" + m + ",le=\"0.001\"} 2\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("_bucket{" + m + ",le=\"0.005\"} 3\n"), std::string::npos);
+  EXPECT_NE(text.find("_bucket{" + m + ",le=\"30\"} 4\n"), std::string::npos);
+  EXPECT_NE(text.find("_bucket{" + m + ",le=\"+Inf\"} 5\n"), std::string::npos);
+  EXPECT_NE(text.find("affordanced_request_duration_seconds_count{" + m + "} 5\n"),
+            std::string::npos);
+  EXPECT_NE(text.find("affordanced_requests_in_flight 1\n"), std::string::npos);
+  EXPECT_NE(text.find("affordanced_knowledge_base_instances 42\n"), std::string::npos);
+  EXPECT_EQ(metrics.CountWithCode(grpc::StatusCode::RESOURCE_EXHAUSTED), 1u);
+}
+
+// One HTTP exchange with 127.0.0.1:port; returns the whole response.
+std::string HttpExchange(int port, const std::string& request) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
+    close(fd);
+    return "connect failed";
+  }
+  if (!request.empty()) (void)!send(fd, request.data(), request.size(), MSG_NOSIGNAL);
+  shutdown(fd, SHUT_WR);
+  std::string response;
+  char buffer[4096];
+  ssize_t n;
+  while ((n = recv(fd, buffer, sizeof(buffer), 0)) > 0) response.append(buffer, n);
+  close(fd);
+  return response;
+}
+
+TEST(MetricsHttp, ServesMetricsAndRefusesEverythingElse) {
+  auto server = MetricsHttpServer::Start("127.0.0.1:0", [] { return std::string("up 1\n"); });
+  ASSERT_TRUE(server.ok()) << server.status().message();
+  const int port = (*server)->port();
+  ASSERT_GT(port, 0);
+  const std::string ok = HttpExchange(port, "GET /metrics HTTP/1.0\r\n\r\n");
+  EXPECT_EQ(ok.rfind("HTTP/1.0 200 OK\r\n", 0), 0u) << ok;
+  EXPECT_NE(ok.find("Content-Type: text/plain; version=0.0.4"), std::string::npos);
+  EXPECT_NE(ok.find("Content-Length: 5\r\n"), std::string::npos);
+  EXPECT_EQ(ok.substr(ok.size() - 5), "up 1\n");
+  EXPECT_EQ(
+      HttpExchange(port, "GET /metrics?x=1 HTTP/1.1\r\nHost: a\r\n\r\n").rfind("HTTP/1.0 200", 0),
+      0u);
+  EXPECT_EQ(HttpExchange(port, "GET / HTTP/1.0\r\n\r\n").rfind("HTTP/1.0 404", 0), 0u);
+  EXPECT_EQ(HttpExchange(port, "POST /metrics HTTP/1.0\r\n\r\n").rfind("HTTP/1.0 405", 0), 0u);
+  EXPECT_EQ(HttpExchange(port, "garbage\r\n\r\n").rfind("HTTP/1.0 400", 0), 0u);
+  EXPECT_EQ(HttpExchange(port, "").rfind("HTTP/1.0 400", 0), 0u);
+  EXPECT_EQ(HttpExchange(port, std::string(20000, 'A')).rfind("HTTP/1.0 400", 0), 0u);
+  const std::string head = HttpExchange(port, "HEAD /metrics HTTP/1.0\r\n\r\n");
+  EXPECT_EQ(head.find("up 1"), std::string::npos);
+  // Still serving after the abuse; a taken port is a clear error.
+  EXPECT_EQ(HttpExchange(port, "GET /metrics HTTP/1.0\r\n\r\n").rfind("HTTP/1.0 200", 0), 0u);
+  auto second = MetricsHttpServer::Start("127.0.0.1:" + std::to_string(port), [] { return ""; });
+  EXPECT_FALSE(second.ok());
+  EXPECT_FALSE(MetricsHttpServer::Start("nonsense", [] { return ""; }).ok());
+}
+
+TEST(Watchdog, PingsOnlyWhileTheCheckMakesProgress) {
+  std::atomic<bool> healthy{true};
+  std::atomic<int> pings{0};
+  auto heartbeat = std::make_shared<Heartbeat>();
+  {
+    Watchdog watchdog(
+        std::chrono::milliseconds(200), heartbeat,
+        [&healthy] {
+          while (!healthy) std::this_thread::sleep_for(std::chrono::milliseconds(5));  // wedged
+          return true;
+        },
+        [&pings](const std::string& state) {
+          if (state == "WATCHDOG=1") ++pings;
+        });
+    std::this_thread::sleep_for(std::chrono::milliseconds(600));
+    EXPECT_GE(pings.load(), 2);  // every 50 ms while healthy
+    healthy = false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // > interval/2: stale
+    const int wedged = pings.load();
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    EXPECT_EQ(pings.load(), wedged);  // no pings while no progress
+    healthy = true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    EXPECT_GT(pings.load(), wedged);  // progress again: pings resume
+  }
+}
+
+TEST(ConfigSecurity, KeysParseResolveAndValidate) {
+  auto config = config::ParseDaemonConfig(
+      "security: {write_token_file: w, tls_cert_file: c.pem, tls_key_file: /k.pem}\n"
+      "metrics: {listen: ''}\nlimits: {max_concurrent_per_peer: 3}\n",
+      "/etc/aff");
+  ASSERT_TRUE(config.ok()) << config.status().message();
+  EXPECT_EQ(config->security.write_token_file, "/etc/aff/w");
+  EXPECT_EQ(config->security.tls_cert_file, "/etc/aff/c.pem");
+  EXPECT_EQ(config->security.tls_key_file, "/k.pem");
+  EXPECT_EQ(config->metrics.listen, "");
+  EXPECT_EQ(config->limits.max_concurrent_per_peer, 3);
+  EXPECT_TRUE(config::ValidateDaemonConfig(*config).ok());
+
+  DaemonConfig defaults;
+  EXPECT_EQ(defaults.metrics.listen, "127.0.0.1:9464");
+  DaemonConfig bad = defaults;
+  bad.security.tls_cert_file = "c.pem";  // no key
+  EXPECT_FALSE(config::ValidateDaemonConfig(bad).ok());
+  bad = defaults;
+  bad.security.tls_client_ca_file = "ca.pem";  // mTLS without a server certificate
+  EXPECT_FALSE(config::ValidateDaemonConfig(bad).ok());
+  bad = defaults;
+  bad.metrics.listen = "9464";
+  EXPECT_FALSE(config::ValidateDaemonConfig(bad).ok());
+  bad = defaults;
+  bad.limits.max_concurrent_per_peer = -1;
+  EXPECT_FALSE(config::ValidateDaemonConfig(bad).ok());
+  EXPECT_FALSE(config::ParseDaemonConfig("security: {token: x}\n", "").ok());  // unknown key
+
+  // The shipped file states the defaults of the new sections.
+  auto shipped =
+      config::LoadDaemonConfigFile(std::string(TEST_DATA_DIR) + "/../../config/affordanced.yaml");
+  ASSERT_TRUE(shipped.ok()) << shipped.status().message();
+  EXPECT_EQ(shipped->metrics.listen, defaults.metrics.listen);
+  EXPECT_EQ(shipped->limits.max_concurrent_per_peer, defaults.limits.max_concurrent_per_peer);
+  EXPECT_TRUE(shipped->security.write_token_file.empty());
+  EXPECT_TRUE(shipped->security.tls_cert_file.empty());
+}
+
+}  // namespace
+}  // namespace affordance::server

@@ -1,0 +1,170 @@
+#include "reliable_daemon.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <thread>
+
+#include "config/manifest.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+
+namespace affordance::testing {
+
+using Clock = std::chrono::steady_clock;
+
+ReliableDaemon::ReliableDaemon(const std::string& dir, const std::string& config_yaml)
+    : dir_(dir),
+      config_path_(dir + "/affordanced.yaml"),
+      store_path_(dir + "/knowledge.db"),
+      log_path_(dir + "/affordanced.log"),
+      port_(FreeLoopbackPort()) {
+  WriteFile(config_path_, config_yaml);
+}
+
+ReliableDaemon::~ReliableDaemon() {
+  if (pid_ > 0) Kill();
+}
+
+void ReliableDaemon::Start(const std::vector<std::pair<std::string, std::string>>& env) {
+  std::vector<std::string> argv = prefix_;
+  for (const std::string& a :
+       {std::string(BIN_DIR) + "/affordanced", std::string("--config"), config_path_,
+        std::string("--listen"), address(), std::string("--store"), store_path_}) {
+    argv.push_back(a);
+  }
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    const int out = open((dir_ + "/affordanced.out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = open(log_path_.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (out >= 0) dup2(out, STDOUT_FILENO);
+    if (err >= 0) dup2(err, STDERR_FILENO);
+    unsetenv("NOTIFY_SOCKET");  // only what the test asks for
+    unsetenv("WATCHDOG_USEC");
+    unsetenv("WATCHDOG_PID");
+    unsetenv("JOURNAL_STREAM");
+    unsetenv("CREDENTIALS_DIRECTORY");
+    for (const auto& [key, value] : env) setenv(key.c_str(), value.c_str(), 1);
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execvp(args[0], args.data());
+    _exit(127);
+  }
+  pid_ = pid;
+}
+
+bool ReliableDaemon::WaitServing(std::chrono::seconds timeout) {
+  const auto end = Clock::now() + timeout;
+  while (Clock::now() < end) {
+    if (Health() == "SERVING") return true;
+    if (pid_ > 0 && WaitExit(std::chrono::milliseconds(0)) != -2) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+void ReliableDaemon::Signal(int signal) const {
+  if (pid_ > 0) kill(pid_, signal);
+}
+
+int ReliableDaemon::WaitExit(std::chrono::milliseconds timeout) {
+  if (pid_ <= 0) return -1;
+  const auto end = Clock::now() + timeout;
+  while (true) {
+    int status = 0;
+    const pid_t r = waitpid(pid_, &status, WNOHANG);
+    if (r == pid_) {
+      pid_ = -1;
+      return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    }
+    if (r < 0) {
+      pid_ = -1;
+      return -1;
+    }
+    if (Clock::now() >= end) return -2;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+void ReliableDaemon::Kill() {
+  if (pid_ <= 0) return;
+  kill(pid_, SIGKILL);
+  waitpid(pid_, nullptr, 0);
+  pid_ = -1;
+}
+
+long ReliableDaemon::RssKb() const {
+  std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  }
+  return -1;
+}
+
+std::string ReliableDaemon::log() const { return ReadFile(log_path_); }
+
+std::shared_ptr<grpc::Channel> ReliableDaemon::Channel(
+    const client::CredentialOptions& options) const {
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(-1);
+  std::string error;
+  auto channel = client::CreateChannel(address(), options, args, &error);
+  if (!channel) throw std::runtime_error(error);
+  return channel;
+}
+
+std::string ReliableDaemon::Health() const {
+  auto stub = grpc::health::v1::Health::NewStub(Channel());
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(2));
+  grpc::health::v1::HealthCheckResponse response;
+  const grpc::Status status = stub->Check(&context, {}, &response);
+  if (!status.ok()) return "ERROR_" + std::to_string(status.error_code());
+  return grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
+}
+
+std::unique_ptr<grpc::ClientContext> Deadline(int seconds) {
+  auto context = std::make_unique<grpc::ClientContext>();
+  context->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(seconds));
+  return context;
+}
+
+std::vector<std::string> SampleClouds() {
+  std::vector<std::string> clouds;
+  auto entries = config::ReadManifestFile(SampleDir() + "/manifest.csv");
+  if (!entries.ok()) return clouds;
+  for (const auto& e : *entries) clouds.push_back(ReadFile(e.file));
+  return clouds;
+}
+
+grpc::Status TeachBytes(v1::Affordance::Stub& stub, const std::string& bytes,
+                        const std::string& label, v1::TeachResponse* response) {
+  v1::TeachRequest request;
+  request.mutable_cloud()->set_file(bytes);
+  request.add_labels(label);
+  request.set_force_store(true);
+  return stub.Teach(Deadline().get(), request, response);
+}
+
+std::vector<std::int64_t> ListIds(v1::Affordance::Stub& stub, grpc::Status* status) {
+  std::vector<std::int64_t> ids;
+  v1::ListInstancesRequest request;
+  request.set_page_size(1000);
+  while (true) {
+    v1::ListInstancesResponse response;
+    *status = stub.ListInstances(Deadline().get(), request, &response);
+    if (!status->ok()) return ids;
+    for (const auto& i : response.instances()) ids.push_back(i.id());
+    if (response.next_page_token().empty()) return ids;
+    request.set_page_token(response.next_page_token());
+  }
+}
+
+}  // namespace affordance::testing
