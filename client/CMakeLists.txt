@@ -8,7 +8,7 @@ endif()
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
-add_executable(affordance main.cc connection.cc teach_commands.cc admin_commands.cc
+add_executable(affordance main.cc connection.cc credentials.cc teach_commands.cc admin_commands.cc
                           scene_commands.cc)
 # affordance_core: reading clouds and rendering scenes client-side (classify --scene --render).
 target_link_libraries(affordance PRIVATE affordance_proto affordance_grpc_health_proto

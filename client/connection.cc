@@ -1,5 +1,7 @@
 #include "client/connection.h"
 
+#include "client/credentials.h"
+
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -65,7 +67,18 @@ std::shared_ptr<grpc::Channel> MakeChannel(const GlobalOptions& options) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(-1);  // GetInstance with a stored cloud may exceed 4 MiB
   args.SetMaxSendMessageSize(-1);     // the daemon enforces its own upload limit
-  return grpc::CreateCustomChannel(options.server, grpc::InsecureChannelCredentials(), args);
+  client::CredentialOptions credentials;
+  credentials.token_file = options.token_file;
+  credentials.tls_ca_file = options.tls_ca;
+  credentials.tls_cert_file = options.tls_cert;
+  credentials.tls_key_file = options.tls_key;
+  std::string error;
+  auto channel = client::CreateChannel(options.server, credentials, args, &error);
+  if (!channel) {
+    std::cerr << "affordance: " << error << "\n";
+    std::exit(kExitBadInput);
+  }
+  return channel;
 }
 
 std::unique_ptr<v1::Affordance::Stub> MakeStub(const GlobalOptions& options) {

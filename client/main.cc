@@ -14,6 +14,10 @@ int main(int argc, char** argv) {
   app.fallthrough();  // global options are accepted after the subcommand too
   ac::GlobalOptions global;
   app.add_option("--server", global.server, "daemon address HOST:PORT")->capture_default_str();
+  app.add_option("--token-file", global.token_file, "file holding the bearer token");
+  app.add_option("--tls-ca", global.tls_ca, "PEM CA of the daemon's certificate (enables TLS)");
+  app.add_option("--tls-cert", global.tls_cert, "client certificate for mTLS (PEM)");
+  app.add_option("--tls-key", global.tls_key, "client key for mTLS (PEM)");
   app.add_option("--timeout", global.timeout_s, "per-request deadline in seconds")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
