@@ -25,6 +25,7 @@ struct EvalArgs {
   bool split = false;
   bool json = false;
   bool all_methods = false;
+  bool skip_icp = false;
   std::string similarity = "cascade";
   std::string rerank = "primgeom-heuristic";
   std::string learner = "knn";
@@ -224,6 +225,9 @@ int Run(const EvalArgs& args) {
   std::vector<EvalOptions> runs;
   if (args.all_methods) {
     for (const auto& m : AllMethods()) {
+      if (args.skip_icp &&
+          (m.similarity == core::SimilarityKind::kIcp || m.rerank == core::SimilarityKind::kIcp))
+        continue;
       EvalOptions o = options;
       o.learner.similarity = m.similarity;
       o.learner.rerank = m.rerank;
@@ -299,6 +303,7 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
                  "The study's PrimGeom: one primitive per cluster, 300-point clusters, most "
                  "inliers wins, unweighted pairing");
   eval->add_flag("--all-methods", args->all_methods, "Every similarity x learner, one table");
+  eval->add_flag("--skip-icp", args->skip_icp, "With --all-methods: leave out the ICP rows");
   eval->add_option("--report", args->report_dir, "Write report.md, confusion.svg, methods.svg");
   eval->add_flag("--json", args->json, "One JSON object on stdout");
   eval->callback([args, exit_code]() { *exit_code = Run(*args); });

@@ -372,18 +372,18 @@ core::StatusOr<v1::ClassifyResponse> AffordanceService::DoClassify(
   return response;
 }
 
-grpc::Status AffordanceService::Classify(grpc::ServerContext* context,
-                                         const v1::ClassifyRequest* request,
-                                         v1::ClassifyResponse* response) {
-  RequestLog log("Classify", context);
-  const CallPermit permit = EnterCall(guard_, context, "Classify");
+template <typename Response, typename Work>
+grpc::Status AffordanceService::RunAdmitted(const char* method, grpc::ServerContext* context,
+                                            Response* response, Work&& work) {
+  RequestLog log(method, context);
+  const CallPermit permit = EnterCall(guard_, context, method);
   if (!permit.ok()) return log.Done(permit.status());
   auto ticket = admission_.TryEnter();
   if (!ticket) return log.Done(kBusy);
   core::Status status = CheckServing();
   if (status.ok()) {
     std::size_t points = 0;
-    auto result = DoClassify(*request, context, &points);
+    auto result = work(&points);
     log.set_points(points);
     if (result.ok()) {
       *response = std::move(result).value();
@@ -392,6 +392,13 @@ grpc::Status AffordanceService::Classify(grpc::ServerContext* context,
     }
   }
   return log.Done(ToGrpcStatus(ExplainCancelled(status, context)));
+}
+
+grpc::Status AffordanceService::Classify(grpc::ServerContext* context,
+                                         const v1::ClassifyRequest* request,
+                                         v1::ClassifyResponse* response) {
+  return RunAdmitted("Classify", context, response,
+                     [&](std::size_t* points) { return DoClassify(*request, context, points); });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -658,23 +665,9 @@ core::StatusOr<v1::ClassifySceneResponse> AffordanceService::DoClassifyScene(
 grpc::Status AffordanceService::ClassifyScene(grpc::ServerContext* context,
                                               const v1::ClassifySceneRequest* request,
                                               v1::ClassifySceneResponse* response) {
-  RequestLog log("ClassifyScene", context);
-  const CallPermit permit = EnterCall(guard_, context, "ClassifyScene");
-  if (!permit.ok()) return log.Done(permit.status());
-  auto ticket = admission_.TryEnter();
-  if (!ticket) return log.Done(kBusy);
-  core::Status status = CheckServing();
-  if (status.ok()) {
-    std::size_t points = 0;
-    auto result = DoClassifyScene(*request, context, &points);
-    log.set_points(points);
-    if (result.ok()) {
-      *response = std::move(result).value();
-    } else {
-      status = result.status();
-    }
-  }
-  return log.Done(ToGrpcStatus(ExplainCancelled(status, context)));
+  return RunAdmitted("ClassifyScene", context, response, [&](std::size_t* points) {
+    return DoClassifyScene(*request, context, points);
+  });
 }
 
 core::StatusOr<v1::CaptureResponse> AffordanceService::DoCapture(const v1::CaptureRequest& request,
@@ -718,22 +711,11 @@ core::StatusOr<v1::CaptureResponse> AffordanceService::DoCapture(const v1::Captu
 grpc::Status AffordanceService::Capture(grpc::ServerContext* context,
                                         const v1::CaptureRequest* request,
                                         v1::CaptureResponse* response) {
-  RequestLog log("Capture", context);
-  const CallPermit permit = EnterCall(guard_, context, "Capture");
-  if (!permit.ok()) return log.Done(permit.status());
-  auto ticket = admission_.TryEnter();
-  if (!ticket) return log.Done(kBusy);
-  core::Status status = CheckServing();
-  if (status.ok()) {
+  return RunAdmitted("Capture", context, response, [&](std::size_t* points) {
     auto result = DoCapture(*request, context);
-    if (result.ok()) {
-      *response = std::move(result).value();
-      log.set_points(response->valid_points());
-    } else {
-      status = result.status();
-    }
-  }
-  return log.Done(ToGrpcStatus(ExplainCancelled(status, context)));
+    if (result.ok()) *points = static_cast<std::size_t>(result->valid_points());
+    return result;
+  });
 }
 
 }  // namespace affordance::server

@@ -94,6 +94,11 @@ class AffordanceService final : public v1::Affordance::Service {
 
   // UNAVAILABLE unless serving.
   core::Status CheckServing() const;
+  // The common path of the admission-controlled calls: log, authorise, admit, check serving,
+  // run `work(&points)` (a StatusOr<Response>) and map its status once.
+  template <typename Response, typename Work>
+  grpc::Status RunAdmitted(const char* method, grpc::ServerContext* context, Response* response,
+                           Work&& work);
   core::Status ValidateLabels(std::vector<std::string>* labels) const;
   core::CancelFn CancelFor(grpc::ServerContext* context) const;
   core::StatusOr<v1::ClassifyResponse> DoClassify(const v1::ClassifyRequest& request,
