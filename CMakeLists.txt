@@ -37,6 +37,7 @@ if(AFFORDANCE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   set(AFFORDANCE_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/tests/data)
+  # Optional larger data set: suites that need it skip when it does not exist.
   get_filename_component(AFFORDANCE_SHARED_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared/data
                          ABSOLUTE)
 endif()

@@ -10,7 +10,7 @@ namespace affordance::bench {
 
 struct Options {
   bool quick = false;
-  std::string data_dir;  // ../shared/data
+  std::string data_dir;  // ../shared/data by default; cases skip when it does not exist
   int repeats() const { return quick ? 3 : 7; }
 };
 

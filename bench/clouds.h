@@ -1,5 +1,6 @@
 #pragma once
 // Loading and converting the real clouds of ../shared/data for the bench (PCL-free header).
+// Cases whose inputs do not exist are skipped with a note.
 #include <string>
 
 #include "core/cloud.h"

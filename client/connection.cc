@@ -1,11 +1,11 @@
 #include "client/connection.h"
 
-#include "client/credentials.h"
-
 #include <chrono>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+
+#include "client/credentials.h"
 
 namespace affordance::client {
 

@@ -24,8 +24,8 @@ struct GlobalOptions {
   std::string server = "127.0.0.1:50051";
   double timeout_s = 60;
   bool json = false;
-  std::string token_file;      // bearer token file (never the token itself on the command line)
-  std::string tls_ca;          // PEM CA of the daemon's certificate: TLS when set
+  std::string token_file;         // bearer token file (never the token itself on the command line)
+  std::string tls_ca;             // PEM CA of the daemon's certificate: TLS when set
   std::string tls_cert, tls_key;  // client certificate and key (mTLS)
 };
 

@@ -5,8 +5,8 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "client/eval_report.h"
@@ -55,8 +55,8 @@ nlohmann::json ToJson(const EvalReport& r) {
   j["ms_per_query"] = r.ms_per_query;
   j["per_label"] = nlohmann::json::object();
   for (const auto& [label, s] : r.per_label)
-    j["per_label"][label] = {{"precision", s.precision}, {"recall", s.recall},
-                             {"support", s.support}};
+    j["per_label"][label] = {
+        {"precision", s.precision}, {"recall", s.recall}, {"support", s.support}};
   j["confusion"] = nlohmann::json::object();
   for (const auto& [truth, row] : r.confusion)
     for (const auto& [pred, count] : row) j["confusion"][truth][pred] = count;
@@ -141,8 +141,8 @@ int RunScenes(const EvalArgs& args, const EvalOptions& options) {
       labels = std::move(read).value();
     }
   }
-  auto report = core::EvaluateScenes(*frames, scene_options, learner.get(),
-                                     labels ? &*labels : nullptr);
+  auto report =
+      core::EvaluateScenes(*frames, scene_options, learner.get(), labels ? &*labels : nullptr);
   if (!report.ok()) return fail(report.status());
   if (args.json) {
     std::cout << SceneJson(*report).dump() << "\n";
@@ -159,7 +159,8 @@ int Run(const EvalArgs& args) {
     options.pipeline.primgeom = core::StudyPrimGeomConfig();
     options.learner.similarity_config.size_weighted_pairing = false;
   }
-  if (args.max_primitives > 0) options.pipeline.primgeom.max_primitives_per_cluster = args.max_primitives;
+  if (args.max_primitives > 0)
+    options.pipeline.primgeom.max_primitives_per_cluster = args.max_primitives;
   const auto similarity = core::ParseSimilarityKind(args.similarity);
   const auto rerank = core::ParseSimilarityKind(args.rerank);
   const auto learner = core::ParseLearnerKind(args.learner);
@@ -208,7 +209,8 @@ int Run(const EvalArgs& args) {
   }
   const double describe_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - describe_start).count();
-  if (train.empty()) return fail(core::InvalidArgument("no usable training cloud in " + args.train));
+  if (train.empty())
+    return fail(core::InvalidArgument("no usable training cloud in " + args.train));
 
   auto evaluate = [&](const EvalOptions& o) -> core::StatusOr<EvalReport> {
     if (args.cv > 0) return core::CrossValidate(train, args.cv, o);

@@ -21,10 +21,14 @@ std::string Fixed(double v, int digits) {
 std::string Escape(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out += c;
   }
   return out;
 }
@@ -121,14 +125,13 @@ std::string ConfusionSvg(const EvalReport& r) {
         if (row.count(classes[j])) count = row.at(classes[j]);
       }
       const int shade = 255 - (200 * count) / max_count;
-      const std::string fill = i == j ? "rgb(" + std::to_string(shade) + ",255," +
-                                            std::to_string(shade) + ")"
-                                      : "rgb(255," + std::to_string(shade) + "," +
-                                            std::to_string(shade) + ")";
-      svg << "<rect x='" << margin + j * cell << "' y='" << margin + i * cell << "' width='"
-          << cell << "' height='" << cell << "' fill='" << fill << "' stroke='#888'/>\n<text x='"
-          << margin + j * cell + cell / 2 - 8 << "' y='" << margin + i * cell + cell / 2 + 5
-          << "'>" << count << "</text>\n";
+      const std::string fill =
+          i == j ? "rgb(" + std::to_string(shade) + ",255," + std::to_string(shade) + ")"
+                 : "rgb(255," + std::to_string(shade) + "," + std::to_string(shade) + ")";
+      svg << "<rect x='" << margin + j * cell << "' y='" << margin + i * cell << "' width='" << cell
+          << "' height='" << cell << "' fill='" << fill << "' stroke='#888'/>\n<text x='"
+          << margin + j * cell + cell / 2 - 8 << "' y='" << margin + i * cell + cell / 2 + 5 << "'>"
+          << count << "</text>\n";
     }
   }
   svg << "</svg>\n";
@@ -140,9 +143,10 @@ std::string AccuracySvg(const std::vector<EvalReport>& reports, float voxel_m) {
   const int height = 50 + static_cast<int>(reports.size()) * (bar + gap);
   std::ostringstream svg;
   svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << left + width + 80 << "' height='"
-      << height << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' "
-                   "height='100%' fill='white'/>\n<text x='10' y='20' font-size='15'>Accuracy "
-                   "per method (voxel "
+      << height
+      << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' "
+         "height='100%' fill='white'/>\n<text x='10' y='20' font-size='15'>Accuracy "
+         "per method (voxel "
       << (voxel_m > 0 ? Fixed(voxel_m * 100, 1) + " cm" : std::string("none")) << ")</text>\n";
   for (std::size_t i = 0; i < reports.size(); ++i) {
     const int y = 35 + static_cast<int>(i) * (bar + gap);
@@ -150,9 +154,11 @@ std::string AccuracySvg(const std::vector<EvalReport>& reports, float voxel_m) {
     svg << "<text x='10' y='" << y + 13 << "'>" << Escape(MethodName(reports[i]))
         << "</text>\n<rect x='" << left << "' y='" << y << "' width='"
         << static_cast<int>(a * width) << "' height='" << bar << "' fill='"
-        << (a >= 0.97 ? "#2a7" : a >= 0.9 ? "#7b4" : "#d84") << "'/>\n<text x='"
-        << left + static_cast<int>(a * width) + 5 << "' y='" << y + 13 << "'>" << Fixed(100 * a, 1)
-        << "%</text>\n";
+        << (a >= 0.97  ? "#2a7"
+            : a >= 0.9 ? "#7b4"
+                       : "#d84")
+        << "'/>\n<text x='" << left + static_cast<int>(a * width) + 5 << "' y='" << y + 13 << "'>"
+        << Fixed(100 * a, 1) << "%</text>\n";
   }
   svg << "</svg>\n";
   return svg.str();
@@ -173,8 +179,8 @@ core::Status WriteReport(const std::string& directory, const std::vector<EvalRep
   const auto best = std::max_element(
       reports.begin(), reports.end(),
       [](const EvalReport& a, const EvalReport& b) { return a.accuracy < b.accuracy; });
-  std::string md = "# Evaluation\n\n" + ComparisonMarkdown(reports, voxel_m) +
-                   "\n## Confusion (" + MethodName(*best) + ")\n\n" + ConfusionMarkdown(*best);
+  std::string md = "# Evaluation\n\n" + ComparisonMarkdown(reports, voxel_m) + "\n## Confusion (" +
+                   MethodName(*best) + ")\n\n" + ConfusionMarkdown(*best);
   AFF_RETURN_IF_ERROR(write("report.md", md));
   AFF_RETURN_IF_ERROR(write("confusion.svg", ConfusionSvg(*best)));
   return write("methods.svg", AccuracySvg(reports, voxel_m));

@@ -73,8 +73,7 @@ std::vector<float> ComputeShapeDescriptor(const Points& input, const DescriptorC
   std::vector<float> projection(n);
   for (int a = 0; a < 3; ++a) {
     const Eigen::Vector3f axis = axes.col(2 - a);  // descending extent
-    for (std::size_t i = 0; i < n; ++i)
-      projection[i] = axis.dot(points[i] - mean.cast<float>());
+    for (std::size_t i = 0; i < n; ++i) projection[i] = axis.dot(points[i] - mean.cast<float>());
     extents[a] = Percentile(projection, 0.95f) - Percentile(projection, 0.05f);
     d[kScaleBegin + a] = std::log(std::max(extents[a], 1e-3f));
   }

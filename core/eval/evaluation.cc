@@ -48,8 +48,10 @@ void Finish(EvalReport& report) {
       const auto pred = split(pred_key);
       for (const auto& l : truth) {
         report.per_label[l].support += count;
-        if (std::find(pred.begin(), pred.end(), l) != pred.end()) tp[l] += count;
-        else fn[l] += count;
+        if (std::find(pred.begin(), pred.end(), l) != pred.end())
+          tp[l] += count;
+        else
+          fn[l] += count;
       }
       for (const auto& l : pred)
         if (std::find(truth.begin(), truth.end(), l) == truth.end()) fp[l] += count;
@@ -100,8 +102,10 @@ std::vector<Sample> DescribeAll(const std::vector<ManifestEntry>& entries,
   });
   std::vector<Sample> samples;
   for (std::size_t i = 0; i < entries.size(); ++i) {
-    if (described[i]) samples.push_back(std::move(*described[i]));
-    else if (skipped) skipped->push_back(errors[i]);
+    if (described[i])
+      samples.push_back(std::move(*described[i]));
+    else if (skipped)
+      skipped->push_back(errors[i]);
   }
   return samples;
 }

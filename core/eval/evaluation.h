@@ -17,8 +17,8 @@ struct EvalOptions {
   PipelineConfig pipeline;
   LearnerConfig learner;
   ReadLimits read_limits;
-  unsigned seed = 1;    // fold assignment, the study's split and the teaching order
-  int threads = 1;      // describing clouds in parallel (similarities use learner.threads)
+  unsigned seed = 1;  // fold assignment, the study's split and the teaching order
+  int threads = 1;    // describing clouds in parallel (similarities use learner.threads)
 };
 
 struct LabelStats {
@@ -33,8 +33,8 @@ struct EvalReport {
   int n_train = 0, n_test = 0;  // summed over folds
   int stored = 0;               // instances kept by the learner, summed over folds
   int correct = 0;
-  double accuracy = 0;          // predicted label set == true label set
-  double describe_s = 0;        // reading + preprocessing + representations
+  double accuracy = 0;    // predicted label set == true label set
+  double describe_s = 0;  // reading + preprocessing + representations
   double train_s = 0, test_s = 0;
   double ms_per_query = 0;
   std::map<std::string, LabelStats> per_label;

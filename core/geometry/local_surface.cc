@@ -4,8 +4,8 @@
 
 namespace affordance::core {
 
-std::vector<LocalSurface> EstimateLocalSurfaces(const KdTree& tree, const Points& at, int neighbours,
-                                                const Point& viewpoint) {
+std::vector<LocalSurface> EstimateLocalSurfaces(const KdTree& tree, const Points& at,
+                                                int neighbours, const Point& viewpoint) {
   std::vector<LocalSurface> out(at.size());
   std::vector<int> idx;
   std::vector<float> d2;

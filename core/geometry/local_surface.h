@@ -14,7 +14,8 @@ struct LocalSurface {
   float surface_variation = 0;
 };
 
-std::vector<LocalSurface> EstimateLocalSurfaces(const KdTree& tree, const Points& at, int neighbours,
+std::vector<LocalSurface> EstimateLocalSurfaces(const KdTree& tree, const Points& at,
+                                                int neighbours,
                                                 const Point& viewpoint = Point::Zero());
 
 }  // namespace affordance::core

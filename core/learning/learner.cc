@@ -104,9 +104,9 @@ StatusOr<std::vector<Learner::Scored>> Learner::ScoreAll(const Representation& q
         gave_up = true;
         return;
       }
-      out[i] = {Similarity(kind, query, instances_[indices[i]]->representation,
-                           config.similarity_config),
-                indices[i]};
+      out[i] = {
+          Similarity(kind, query, instances_[indices[i]]->representation, config.similarity_config),
+          indices[i]};
     });
     return out;
   };
@@ -126,7 +126,8 @@ StatusOr<std::vector<Learner::Scored>> Learner::ScoreAll(const Representation& q
     } else {
       scored = score_indices(shortlist, config.rerank);
       if (config.fuse_descriptor)
-        for (std::size_t i = 0; i < scored.size(); ++i) scored[i].similarity *= coarse[i].similarity;
+        for (std::size_t i = 0; i < scored.size(); ++i)
+          scored[i].similarity *= coarse[i].similarity;
     }
   } else {
     scored = score_indices(all, config.similarity);
@@ -188,8 +189,8 @@ StatusOr<Classification> Learner::Classify(const Representation& query, const Ca
 }
 
 StatusOr<TeachPlan> Learner::PlanTeach(const Representation& representation,
-                                       const std::vector<std::string>& raw_labels,
-                                       bool force_store, const CancelFn& cancelled) const {
+                                       const std::vector<std::string>& raw_labels, bool force_store,
+                                       const CancelFn& cancelled) const {
   const std::vector<std::string> labels = Normalised(raw_labels);
   if (labels.empty()) return InvalidArgument("an instance needs at least one label");
   for (const std::string& l : labels)
@@ -209,7 +210,7 @@ StatusOr<TeachPlan> Learner::PlanTeach(const Representation& representation,
   switch (config_.learner) {
     case LearnerKind::kIb1:
     case LearnerKind::kKnn:
-      break;  // handled above
+      break;                 // handled above
     case LearnerKind::kIb2:  // Algorithm 3.2: store the misclassified only
       plan.correct = instances_[scored.front().index]->labels == labels;
       plan.store = !plan.correct;

@@ -27,10 +27,10 @@ struct LearnerConfig {
   LearnerKind learner = LearnerKind::kKnn;
   SimilarityKind similarity = SimilarityKind::kCascade;
   SimilarityKind rerank = SimilarityKind::kPrimGeomHeuristic;  // kCascade: exact rerank
-  int shortlist = 16;                            // kCascade: descriptor nearest kept
-  bool fuse_descriptor = true;  // kCascade: final similarity = descriptor x rerank (else rerank)
-  int k = 3;                                     // neighbours that vote
-  bool distance_weighted = true;                 // votes weighted by similarity
+  int shortlist = 16;                                          // kCascade: descriptor nearest kept
+  bool fuse_descriptor = true;    // kCascade: final similarity = descriptor x rerank (else rerank)
+  int k = 3;                      // neighbours that vote
+  bool distance_weighted = true;  // votes weighted by similarity
   // IB3 confidence levels (Wilson score interval, the convention of Aha et al. 1991):
   double ib3_accept_z = 1.645;  // 90%: accept when accuracy interval is above class frequency
   double ib3_drop_z = 1.150;    // 75%: drop when accuracy interval is below class frequency
@@ -51,8 +51,8 @@ struct Neighbour {
 };
 
 struct Classification {
-  std::vector<LabelScore> labels;    // best first
-  std::vector<Neighbour> nearest;    // most similar first (at most max(k, 5))
+  std::vector<LabelScore> labels;  // best first
+  std::vector<Neighbour> nearest;  // most similar first (at most max(k, 5))
 };
 
 // The predicted label set of a classification: every label with at least half the vote, or the
@@ -60,11 +60,11 @@ struct Classification {
 std::vector<std::string> PredictedLabels(const Classification& classification);
 
 struct TeachPlan {
-  bool store = false;                // add the new instance
-  bool correct = false;              // the knowledge base already classified it right
+  bool store = false;    // add the new instance
+  bool correct = false;  // the knowledge base already classified it right
   std::vector<std::pair<InstanceId, ClassificationRecord>> record_updates;  // IB3
-  std::vector<InstanceId> drops;     // IB3: instances whose record is significantly poor
-  ClassificationRecord new_record;   // record the new instance starts with
+  std::vector<InstanceId> drops;    // IB3: instances whose record is significantly poor
+  ClassificationRecord new_record;  // record the new instance starts with
 };
 
 using CancelFn = std::function<bool()>;  // returns true when the caller has given up
@@ -129,7 +129,7 @@ class Learner {
 
   LearnerConfig config_;
   std::vector<std::shared_ptr<const Instance>> instances_;
-  std::vector<ClassificationRecord> records_;  // IB3 records, parallel to instances_
+  std::vector<ClassificationRecord> records_;             // IB3 records, parallel to instances_
   std::map<std::vector<std::string>, int> class_counts_;  // IB3: label sets seen while teaching
   int taught_ = 0;
   InstanceId next_id_ = 1;

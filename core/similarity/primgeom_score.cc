@@ -65,10 +65,14 @@ double ClusterPairScore(const Primitive& a, const Primitive& b, const IcpConfig&
                         float match_distance_m) {
   if (a.type == b.type) {
     switch (a.type) {
-      case PrimitiveType::kPlane: return Ratio(a.area_m2, b.area_m2);        // eq. 4.1
-      case PrimitiveType::kSphere: return Ratio(a.radius(), b.radius());     // eq. 4.2
-      case PrimitiveType::kCylinder: return Ratio(a.radius(), b.radius());   // eq. 4.3
-      case PrimitiveType::kCone: return Ratio(a.volume_m3, b.volume_m3);     // eq. 4.4
+      case PrimitiveType::kPlane:
+        return Ratio(a.area_m2, b.area_m2);  // eq. 4.1
+      case PrimitiveType::kSphere:
+        return Ratio(a.radius(), b.radius());  // eq. 4.2
+      case PrimitiveType::kCylinder:
+        return Ratio(a.radius(), b.radius());  // eq. 4.3
+      case PrimitiveType::kCone:
+        return Ratio(a.volume_m3, b.volume_m3);  // eq. 4.4
     }
   }
   // eq. 4.5: spatial difference after centroid alignment and ICP.
@@ -134,8 +138,8 @@ double PairingScore(const std::vector<std::vector<double>>& s, bool optimal) {
 }
 
 double PrimGeomHeuristicScore(const std::vector<Primitive>& a, const std::vector<Primitive>& b,
-                              const IcpConfig& icp, bool optimal_pairing,
-                              float match_distance_m, bool size_weighted) {
+                              const IcpConfig& icp, bool optimal_pairing, float match_distance_m,
+                              bool size_weighted) {
   std::vector<std::vector<double>> scores(a.size(), std::vector<double>(b.size(), 0.0));
   auto shares = [](const std::vector<Primitive>& clusters) {
     double total = 0;

@@ -35,8 +35,8 @@ std::optional<SimilarityKind> ParseSimilarityKind(const std::string& name) {
   return std::nullopt;
 }
 
-double Similarity(SimilarityKind kind, const Representation& query,
-                  const Representation& instance, const SimilarityConfig& config) {
+double Similarity(SimilarityKind kind, const Representation& query, const Representation& instance,
+                  const SimilarityConfig& config) {
   switch (kind) {
     case SimilarityKind::kIcp: {
       // Section 4.2.1: align the query onto the instance; the error becomes a similarity.

@@ -22,15 +22,15 @@ std::optional<SimilarityKind> ParseSimilarityKind(const std::string& name);
 
 struct SimilarityConfig {
   IcpConfig icp;
-  float icp_error_scale_m = 0.01f;   // kIcp: similarity 1/(1 + mse/scale^2)
-  bool optimal_pairing = false;      // kPrimGeomHeuristic: eq. 4.6 exactly instead of greedy 4.7
+  float icp_error_scale_m = 0.01f;    // kIcp: similarity 1/(1 + mse/scale^2)
+  bool optimal_pairing = false;       // kPrimGeomHeuristic: eq. 4.6 exactly instead of greedy 4.7
   bool size_weighted_pairing = true;  // kPrimGeomHeuristic: pairs weighted by cluster size
   float primgeom_match_distance_m = 0.02f;  // eq. 4.5: points farther apart count as different
-  float descriptor_scale = 1.0f;     // kDescriptor: similarity exp(-distance/scale)
+  float descriptor_scale = 1.0f;            // kDescriptor: similarity exp(-distance/scale)
 };
 
 // Not kCascade (the learner handles it). Thread-safe; query and instance need their index built.
-double Similarity(SimilarityKind kind, const Representation& query,
-                  const Representation& instance, const SimilarityConfig& config);
+double Similarity(SimilarityKind kind, const Representation& query, const Representation& instance,
+                  const SimilarityConfig& config);
 
 }  // namespace affordance::core

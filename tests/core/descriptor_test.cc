@@ -1,11 +1,11 @@
 // The global shape descriptor: invariant to pose and density, discriminative between shapes.
-#include "core/descriptor/shape_descriptor.h"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 #include <random>
+
+#include "core/descriptor/shape_descriptor.h"
 
 namespace affordance::core {
 namespace {
@@ -24,8 +24,10 @@ Points BoxFaces(float w, float h, int n, std::mt19937& rng) {
   std::uniform_real_distribution<float> u(0.f, 1.f);
   Points points;
   for (int i = 0; i < n; ++i) {
-    if (i % 2) points.emplace_back(w * u(rng), h * u(rng), 1.0f);
-    else points.emplace_back(0.f, h * u(rng), 1.0f + w * u(rng));
+    if (i % 2)
+      points.emplace_back(w * u(rng), h * u(rng), 1.0f);
+    else
+      points.emplace_back(0.f, h * u(rng), 1.0f + w * u(rng));
   }
   return points;
 }

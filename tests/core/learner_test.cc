@@ -50,8 +50,8 @@ std::vector<Example> Problem(int n, double noise, unsigned seed) {
     const float width = 0.08f + 0.04f * u(rng);
     const float length = width * (is_long ? 3.5f + 2.f * u(rng) : 1.0f + 0.6f * u(rng));
     Example e;
-    e.rep = Describe(BoxSurface(Eigen::Vector3f(length, width, width * (0.8f + 0.4f * u(rng))),
-                                600, rng));
+    e.rep = Describe(
+        BoxSurface(Eigen::Vector3f(length, width, width * (0.8f + 0.4f * u(rng))), 600, rng));
     e.noisy = u(rng) < noise;
     e.labels = {(is_long != e.noisy) ? "long" : "short"};
     out.push_back(std::move(e));
@@ -134,8 +134,8 @@ TEST(Learner, MultiLabelInstancesVoteForEveryLabel) {
   const Points cube = BoxSurface(Eigen::Vector3f(0.3f, 0.3f, 0.3f), 800, rng);
   ASSERT_TRUE(learner.Teach(Describe(door), {"grab_push", "rigid"}).ok());
   ASSERT_TRUE(learner.Teach(Describe(cube), {"rigid"}).ok());
-  const auto c = learner.Classify(Describe(BoxSurface(Eigen::Vector3f(0.85f, 0.05f, 1.9f), 800,
-                                                      rng)));
+  const auto c =
+      learner.Classify(Describe(BoxSurface(Eigen::Vector3f(0.85f, 0.05f, 1.9f), 800, rng)));
   ASSERT_TRUE(c.ok());
   EXPECT_EQ(PredictedLabels(*c), (std::vector<std::string>{"grab_push", "rigid"}));
   ASSERT_EQ(c->nearest.size(), 2u);
@@ -176,8 +176,8 @@ TEST(Learner, ClassifyHonoursCancellation) {
   std::mt19937 rng(8);
   Learner learner(ConfigFor(LearnerKind::kKnn, 3));
   for (int i = 0; i < 20; ++i)
-    learner.Add(Instance{i + 1, {"rigid"},
-                         Describe(BoxSurface(Eigen::Vector3f(0.2f, 0.2f, 0.2f), 200, rng)), {}});
+    learner.Add(Instance{
+        i + 1, {"rigid"}, Describe(BoxSurface(Eigen::Vector3f(0.2f, 0.2f, 0.2f), 200, rng)), {}});
   const auto rep = Describe(BoxSurface(Eigen::Vector3f(0.2f, 0.2f, 0.2f), 200, rng));
   const auto c = learner.Classify(rep, [] { return true; });
   EXPECT_EQ(c.status().code(), StatusCode::kCancelled);

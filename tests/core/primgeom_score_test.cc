@@ -14,10 +14,18 @@ Primitive Make(PrimitiveType type, float area, float radius, float volume) {
   p.area_m2 = area;
   p.volume_m3 = volume;
   switch (type) {
-    case PrimitiveType::kPlane: p.coefficients = {0, 0, 1, 0}; break;
-    case PrimitiveType::kSphere: p.coefficients = {0, 0, 0, radius}; break;
-    case PrimitiveType::kCylinder: p.coefficients = {0, 0, 0, 0, 0, 1, radius}; break;
-    case PrimitiveType::kCone: p.coefficients = {0, 0, 0, 0, 0, 1, 0.3f}; break;
+    case PrimitiveType::kPlane:
+      p.coefficients = {0, 0, 1, 0};
+      break;
+    case PrimitiveType::kSphere:
+      p.coefficients = {0, 0, 0, radius};
+      break;
+    case PrimitiveType::kCylinder:
+      p.coefficients = {0, 0, 0, 0, 0, 1, radius};
+      break;
+    case PrimitiveType::kCone:
+      p.coefficients = {0, 0, 0, 0, 0, 1, 0.3f};
+      break;
   }
   return p;
 }
@@ -28,8 +36,9 @@ TEST(PrimGeomScore, SameTypeRatiosAreSmallerOverLarger) {
   using T = PrimitiveType;
   EXPECT_DOUBLE_EQ(ClusterPairScore(Make(T::kPlane, 1, 0, 0), Make(T::kPlane, 2, 0, 0), kIcp, .02f),
                    0.5);  // eq. 4.1
-  EXPECT_NEAR(ClusterPairScore(Make(T::kSphere, 0, .2f, 0), Make(T::kSphere, 0, .1f, 0), kIcp, .02f),
-              0.5, 1e-6);  // eq. 4.2
+  EXPECT_NEAR(
+      ClusterPairScore(Make(T::kSphere, 0, .2f, 0), Make(T::kSphere, 0, .1f, 0), kIcp, .02f), 0.5,
+      1e-6);  // eq. 4.2
   EXPECT_NEAR(
       ClusterPairScore(Make(T::kCylinder, 0, .05f, 0), Make(T::kCylinder, 0, .1f, 0), kIcp, .02f),
       0.5, 1e-6);  // eq. 4.3
