@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "config/manifest.h"
+#include "core/eval/evaluation.h"
 #include "core/io/cloud_reader.h"
 #include "core/io/pcd_writer.h"
 #include "daemon_process.h"
@@ -450,6 +451,57 @@ TEST_F(DaemonTest, CheckConfigValidates) {
   checker_bad.Start({"--check-config"});
   EXPECT_EQ(checker_bad.WaitExit(std::chrono::seconds(30)), 1);
   EXPECT_NE(checker_bad.log().find("learner.kk"), std::string::npos) << checker_bad.log();
+}
+
+}  // namespace
+}  // namespace affordance::testing
+
+namespace affordance::testing {
+namespace {
+
+// The daemon answers what `affordance eval` computes on the same split: the same labels and
+// scores as the core pipeline taught with the same instances (default configuration, k-NN keeps
+// them all, so teaching order does not matter), and the same confusion as the eval command.
+TEST_F(DaemonTest, AnswersMatchAffordanceEvalOnTheSameSplit) {
+  Daemon daemon(dir_.path(), kNoSeedConfig);
+  daemon.Start();
+  ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
+  auto stub = daemon.Stub();
+  for (const auto& entry : Manifest("manifest.csv")) {
+    v1::TeachResponse response;
+    ASSERT_TRUE(Teach(*stub, ReadFile(entry.file), entry.labels, &response).ok());
+  }
+
+  core::EvalOptions options;  // eval's defaults = the daemon's defaults
+  const auto train = core::ReadManifest(SampleDir() + "/manifest.csv");
+  const auto test = core::ReadManifest(SampleDir() + "/heldout.csv");
+  ASSERT_TRUE(train.ok() && test.ok());
+  core::Learner learner(options.learner);
+  for (const core::Sample& s : core::DescribeAll(*train, options, nullptr))
+    ASSERT_TRUE(learner.Teach(s.representation, s.labels).ok());
+  std::map<std::string, std::map<std::string, int>> confusion;
+  for (const core::Sample& s : core::DescribeAll(*test, options, nullptr)) {
+    const auto expected = learner.Classify(s.representation);
+    ASSERT_TRUE(expected.ok());
+    v1::ClassifyResponse got;
+    ASSERT_TRUE(Classify(*stub, ReadFile(s.path), &got).ok()) << s.path;
+    ASSERT_EQ(got.labels_size(), static_cast<int>(expected->labels.size())) << s.path;
+    for (int i = 0; i < got.labels_size(); ++i) {
+      EXPECT_EQ(got.labels(i).label(), expected->labels[i].label) << s.path;
+      EXPECT_NEAR(got.labels(i).score(), expected->labels[i].score, 1e-9) << s.path;
+    }
+    ++confusion[core::LabelSetKey(s.labels)][core::LabelSetKey(core::PredictedLabels(*expected))];
+  }
+
+  const CommandResult eval = RunCli({"eval", "--train", SampleDir() + "/manifest.csv", "--test",
+                                     SampleDir() + "/heldout.csv", "--json"});
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  const auto report = nlohmann::json::parse(eval.out);
+  for (const auto& [truth, row] : confusion)
+    for (const auto& [predicted, count] : row)
+      EXPECT_EQ(report["confusion"][truth][predicted].get<int>(), count)
+          << truth << "->" << predicted;
+  EXPECT_EQ(daemon.Stop(), 0);
 }
 
 }  // namespace
