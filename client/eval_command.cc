@@ -110,19 +110,24 @@ nlohmann::json SceneJson(const core::SceneEvalReport& r) {
   return j;
 }
 
+// Reports a failure (one JSON document with --json) and returns the exit code: 5 when a file or
+// manifest was not found, 3 for bad input.
+int Fail(const EvalArgs& args, const core::Status& st) {
+  if (args.json) {
+    std::cout << nlohmann::json{{"error",
+                                 {{"code", core::StatusCodeName(st.code())},
+                                  {"message", st.message()}}}}
+                     .dump()
+              << "\n";
+  } else {
+    std::cerr << "eval: " << st.ToString() << "\n";
+  }
+  return st.code() == core::StatusCode::kNotFound ? 5 : 3;
+}
+
 // `eval --scenes FRAMES.csv [--train OBJECTS.csv --object-labels INDEX.csv]`.
 int RunScenes(const EvalArgs& args, const EvalOptions& options) {
-  auto fail = [&](const core::Status& st) {
-    if (args.json)
-      std::cout << nlohmann::json{{"error",
-                                   {{"code", core::StatusCodeName(st.code())},
-                                    {"message", st.message()}}}}
-                       .dump()
-                << "\n";
-    else
-      std::cerr << "eval: " << st.ToString() << "\n";
-    return st.code() == core::StatusCode::kNotFound ? 5 : 3;
-  };
+  auto fail = [&](const core::Status& st) { return Fail(args, st); };
   auto frames = core::ReadSceneManifest(args.scenes);
   if (!frames.ok()) return fail(frames.status());
   core::SceneEvalOptions scene_options;
@@ -183,19 +188,7 @@ int Run(const EvalArgs& args) {
     return 2;
   }
 
-  auto fail = [&](const core::Status& st) {
-    const int code = st.code() == core::StatusCode::kNotFound ? 5 : 3;
-    if (args.json) {
-      std::cout << nlohmann::json{{"error",
-                                   {{"code", core::StatusCodeName(st.code())},
-                                    {"message", st.message()}}}}
-                       .dump()
-                << "\n";
-    } else {
-      std::cerr << "eval: " << st.ToString() << "\n";
-    }
-    return code;
-  };
+  auto fail = [&](const core::Status& st) { return Fail(args, st); };
   auto train_entries = core::ReadManifest(args.train);
   if (!train_entries.ok()) return fail(train_entries.status());
   std::vector<std::string> skipped;
