@@ -1,5 +1,6 @@
 #include "client/eval_command.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include "client/eval_report.h"
 #include "core/eval/evaluation.h"
 #include "core/eval/scene_evaluation.h"
+#include "core/eval/view_fusion_evaluation.h"
 
 namespace affordance::client {
 namespace {
@@ -26,6 +28,9 @@ struct EvalArgs {
   bool json = false;
   bool all_methods = false;
   bool skip_icp = false;
+  bool views = false;
+  float view_max_rotation_deg = 5.f;
+  float view_max_shift_m = 0.02f;
   std::string similarity = "cascade";
   std::string rerank = "primgeom-heuristic";
   std::string learner = "knn";
@@ -157,6 +162,61 @@ int RunScenes(const EvalArgs& args, const EvalOptions& options) {
   return 0;
 }
 
+nlohmann::json ViewFusionJson(const core::ViewFusionEvalReport& r) {
+  nlohmann::json j;
+  j["objects"] = r.objects;
+  j["folds"] = r.folds;
+  j["fused"] = r.fused;
+  j["refused"] = r.refused;
+  j["improved"] = r.improved;
+  j["given_error_m"] = {{"p50", r.given_error_m_p50}, {"p90", r.given_error_m_p90}};
+  j["registered_error_m"] = {{"p50", r.registered_error_m_p50},
+                             {"p90", r.registered_error_m_p90},
+                             {"max", r.registered_error_m_max}};
+  j["fuse_ms_p50"] = r.fuse_ms_p50;
+  j["cells"] = nlohmann::json::array();
+  for (const auto& c : r.cells)
+    j["cells"].push_back({{"taught", c.taught},
+                          {"queried", c.queried},
+                          {"correct", c.correct},
+                          {"n", c.n},
+                          {"accuracy", c.accuracy}});
+  j["skipped"] = r.skipped;
+  return j;
+}
+
+// `eval --views --train OBJECTS.csv [--cv K]`: partial views of every object, fused or not.
+int RunViews(const EvalArgs& args, const EvalOptions& options) {
+  auto entries = core::ReadManifest(args.train);
+  if (!entries.ok()) return Fail(args, entries.status());
+  core::ViewFusionEvalOptions view_options;
+  view_options.eval = options;
+  if (args.cv > 0) view_options.folds = args.cv;
+  view_options.max_rotation_deg = args.view_max_rotation_deg;
+  view_options.min_rotation_deg =
+      std::min(view_options.min_rotation_deg, args.view_max_rotation_deg);
+  view_options.max_translation_m = args.view_max_shift_m;
+  auto report = core::EvaluateViewFusion(*entries, view_options);
+  if (!report.ok()) return Fail(args, report.status());
+  if (args.json) {
+    std::cout << ViewFusionJson(*report).dump() << "\n";
+    return 0;
+  }
+  std::printf("%d objects, %d-fold CV; second view registered for %d, refused for %d\n",
+              report->objects, report->folds, report->fused, report->refused);
+  std::printf(
+      "second view off by p50 %.1f mm (p90 %.1f) as given, %.1f mm (p90 %.1f, max %.1f) "
+      "registered; closer for %d; fusion p50 %.1f ms\n",
+      1000 * report->given_error_m_p50, 1000 * report->given_error_m_p90,
+      1000 * report->registered_error_m_p50, 1000 * report->registered_error_m_p90,
+      1000 * report->registered_error_m_max, report->improved, report->fuse_ms_p50);
+  std::printf("%-14s %-14s %9s\n", "taught", "queried", "accuracy");
+  for (const auto& c : report->cells)
+    std::printf("%-14s %-14s %8.1f%% (%d/%d)\n", c.taught.c_str(), c.queried.c_str(),
+                100 * c.accuracy, c.correct, c.n);
+  return 0;
+}
+
 int Run(const EvalArgs& args) {
   EvalOptions options;
   options.pipeline.preprocess.voxel_leaf_m = args.voxel;
@@ -183,6 +243,11 @@ int Run(const EvalArgs& args) {
   options.seed = args.seed;
   options.threads = args.threads;
   if (!args.scenes.empty()) return RunScenes(args, options);
+  if (args.views && args.train.empty()) {
+    std::cerr << "eval: --views needs --train\n";
+    return 2;
+  }
+  if (args.views) return RunViews(args, options);
   if (args.train.empty()) {
     std::cerr << "eval: --train is required (or --scenes)\n";
     return 2;
@@ -299,6 +364,14 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
                  "inliers wins, unweighted pairing");
   eval->add_flag("--all-methods", args->all_methods, "Every similarity x learner, one table");
   eval->add_flag("--skip-icp", args->skip_icp, "With --all-methods: leave out the ICP rows");
+  eval->add_flag("--views", args->views,
+                 "Multi-view fusion: two partial views per --train object, fused or not (--cv K)");
+  eval->add_option("--view-max-rotation", args->view_max_rotation_deg,
+                   "With --views: the second view's pose error, degrees")
+      ->capture_default_str();
+  eval->add_option("--view-max-shift", args->view_max_shift_m,
+                   "With --views: the second view's pose error, metres")
+      ->capture_default_str();
   eval->add_option("--report", args->report_dir, "Write report.md, confusion.svg, methods.svg");
   eval->add_flag("--json", args->json, "One JSON object on stdout");
   eval->callback([args, exit_code]() { *exit_code = Run(*args); });

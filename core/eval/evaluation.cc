@@ -139,22 +139,29 @@ EvalReport EvaluateSplit(const std::vector<const Sample*>& train,
   return report;
 }
 
-StatusOr<EvalReport> CrossValidate(const std::vector<Sample>& samples, int folds,
-                                   const EvalOptions& options) {
-  if (folds < 2) return InvalidArgument("cross-validation needs at least 2 folds");
-  if (static_cast<int>(samples.size()) < folds)
-    return InvalidArgument("fewer samples (" + std::to_string(samples.size()) + ") than folds");
-  // Stratified: per label set, shuffled, dealt round-robin.
+std::vector<int> StratifiedFolds(const std::vector<std::vector<std::string>>& label_sets, int folds,
+                                 unsigned seed) {
   std::map<std::string, std::vector<std::size_t>> by_class;
-  for (std::size_t i = 0; i < samples.size(); ++i)
-    by_class[LabelSetKey(samples[i].labels)].push_back(i);
-  std::vector<int> fold_of(samples.size());
-  std::mt19937 rng(options.seed);
+  for (std::size_t i = 0; i < label_sets.size(); ++i)
+    by_class[LabelSetKey(label_sets[i])].push_back(i);
+  std::vector<int> fold_of(label_sets.size());
+  std::mt19937 rng(seed);
   int next = 0;
   for (auto& [key, indices] : by_class) {
     std::shuffle(indices.begin(), indices.end(), rng);
     for (std::size_t i : indices) fold_of[i] = next++ % folds;
   }
+  return fold_of;
+}
+
+StatusOr<EvalReport> CrossValidate(const std::vector<Sample>& samples, int folds,
+                                   const EvalOptions& options) {
+  if (folds < 2) return InvalidArgument("cross-validation needs at least 2 folds");
+  if (static_cast<int>(samples.size()) < folds)
+    return InvalidArgument("fewer samples (" + std::to_string(samples.size()) + ") than folds");
+  std::vector<std::vector<std::string>> label_sets;
+  for (const Sample& s : samples) label_sets.push_back(s.labels);
+  const std::vector<int> fold_of = StratifiedFolds(label_sets, folds, options.seed);
   EvalReport report = EmptyReport(options);
   report.folds = folds;
   for (int f = 0; f < folds; ++f) {

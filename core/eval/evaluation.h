@@ -56,6 +56,9 @@ std::vector<Sample> DescribeAll(const std::vector<ManifestEntry>& entries,
 // One teach/test run over already described samples.
 EvalReport EvaluateSplit(const std::vector<const Sample*>& train,
                          const std::vector<const Sample*>& test, const EvalOptions& options);
+// Stratified fold of every sample (per label set, shuffled with `seed`, dealt round-robin).
+std::vector<int> StratifiedFolds(const std::vector<std::vector<std::string>>& label_sets, int folds,
+                                 unsigned seed);
 // Stratified k-fold cross-validation (k >= 2), folds merged into one report.
 StatusOr<EvalReport> CrossValidate(const std::vector<Sample>& samples, int folds,
                                    const EvalOptions& options);

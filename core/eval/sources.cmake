@@ -1,1 +1,2 @@
-list(APPEND AFFORDANCE_CORE_SOURCES eval/manifest.cc eval/evaluation.cc eval/scene_evaluation.cc)
+list(APPEND AFFORDANCE_CORE_SOURCES eval/manifest.cc eval/evaluation.cc eval/scene_evaluation.cc
+     eval/view_fusion_evaluation.cc)

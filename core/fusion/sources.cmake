@@ -1,0 +1,1 @@
+list(APPEND AFFORDANCE_CORE_SOURCES fusion/view_fusion.cc)
