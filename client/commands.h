@@ -17,6 +17,7 @@ struct ClassifyOptions {
   int frames = 0;          // Kinect: frames averaged, 0 = the daemon's
   bool scene = false;      // the input is a whole scene: segment, then classify every object
   std::string render;      // scene: also write a PNG of the segmented scene here
+  std::vector<std::string> views;  // further views of the one FILE, fused by the daemon
 };
 // {"results":[{"file":F,"labels":[{"label":L,"score":S}],"nearest":[{"id":I,"labels":[..],
 //  "similarity":X}], ...}]}; a failing file has "error":{"code":C,"message":M} instead.
@@ -50,6 +51,7 @@ struct TeachOptions {
   std::vector<std::string> labels;
   bool force_store = false;
   std::string name, source, note;
+  std::vector<std::string> views;  // further views of the same object, fused by the daemon
 };
 int RunTeach(const GlobalOptions& global, const TeachOptions& options);  // {"id":I,"stored":B}
 

@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   c->add_option("--k", classify.k, "override the number of voting neighbours")
       ->check(CLI::NonNegativeNumber);
   c->add_flag("--kinect", classify.kinect, "classify a frame from the daemon's Kinect");
+  c->add_option("--view", classify.views,
+                "a further view of the object in FILE (repeatable; fused by registration)");
   c->add_option("--frames", classify.frames, "Kinect: frames averaged (default: the daemon's)")
       ->check(CLI::NonNegativeNumber);
   c->add_flag("--scene", classify.scene,
@@ -60,6 +62,8 @@ int main(int argc, char** argv) {
   t->add_option("file", teach.file, "PCD or PLY file")->required();
   t->add_option("--label", teach.labels, "affordance label (repeatable)")->required();
   t->add_flag("--force-store", teach.force_store, "store even if the learner would not");
+  t->add_option("--view", teach.views,
+                "a further view of the same object (repeatable; fused by registration)");
   t->add_option("--name", teach.name, "instance name");
   t->add_option("--source", teach.source, "where the cloud comes from");
   t->add_option("--note", teach.note, "free text");

@@ -34,8 +34,11 @@ json ClassifyJson(const std::string& file, const v1::ClassifyResponse& r) {
                           {"volume_m3", p.volume_m3()},
                           {"radius_m", p.radius_m()}});
   }
+  json views = json::array();
+  for (const auto& v : r.views()) views.push_back({{"overlap", v.overlap()}, {"rms_m", v.rms_m()}});
   const auto& t = r.timing();
   return {{"file", file},
+          {"views", views},
           {"labels", labels},
           {"nearest", nearest},
           {"primitives", primitives},
@@ -72,12 +75,25 @@ void PrintClassify(const std::string& file, const v1::ClassifyResponse& r) {
       t.describe_ms(), t.classify_ms());
 }
 
+// Further views of one object (`--view FILE`), read into the request's `views`.
+grpc::Status AddViews(const std::vector<std::string>& files,
+                      google::protobuf::RepeatedPtrField<v1::Cloud>* views) {
+  for (const std::string& file : files) {
+    grpc::Status read = ReadFileBytes(file, views->Add()->mutable_file());
+    if (!read.ok()) return read;
+  }
+  return grpc::Status::OK;
+}
+
 grpc::Status TeachOne(v1::Affordance::Stub& stub, const GlobalOptions& global,
                       const std::string& file, const std::vector<std::string>& labels,
                       bool force_store, const std::string& name, const std::string& source,
-                      const std::string& note, v1::TeachResponse* response) {
+                      const std::string& note, v1::TeachResponse* response,
+                      const std::vector<std::string>& views = {}) {
   v1::TeachRequest request;
   grpc::Status read = ReadFileBytes(file, request.mutable_cloud()->mutable_file());
+  if (!read.ok()) return read;
+  read = AddViews(views, request.mutable_views());
   if (!read.ok()) return read;
   for (const std::string& label : labels) request.add_labels(label);
   request.set_force_store(force_store);
@@ -98,6 +114,10 @@ int RunClassify(const GlobalOptions& global, const ClassifyOptions& options) {
     return ReportError(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                                     "classify takes FILE... or --kinect, not both"));
   }
+  if (!options.views.empty() && options.files.size() != 1) {
+    return ReportError(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                                    "--view needs exactly one FILE (the first view)"));
+  }
   const std::vector<std::string> inputs =
       options.kinect ? std::vector<std::string>{"kinect"} : options.files;
   for (const std::string& file : inputs) {
@@ -109,6 +129,7 @@ int RunClassify(const GlobalOptions& global, const ClassifyOptions& options) {
       request.mutable_kinect()->set_frames(options.frames);
     } else {
       status = ReadFileBytes(file, request.mutable_cloud()->mutable_file());
+      if (status.ok()) status = AddViews(options.views, request.mutable_views());
     }
     if (status.ok()) {
       request.mutable_options()->set_similarity(options.similarity);
@@ -139,8 +160,9 @@ int RunClassify(const GlobalOptions& global, const ClassifyOptions& options) {
 int RunTeach(const GlobalOptions& global, const TeachOptions& options) {
   auto stub = MakeStub(global);
   v1::TeachResponse response;
-  grpc::Status status = TeachOne(*stub, global, options.file, options.labels, options.force_store,
-                                 options.name, options.source, options.note, &response);
+  grpc::Status status =
+      TeachOne(*stub, global, options.file, options.labels, options.force_store, options.name,
+               options.source, options.note, &response, options.views);
   if (!status.ok()) return ReportError(status);
   if (global.json) {
     std::cout << json{{"id", response.id()},

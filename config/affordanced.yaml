@@ -136,6 +136,13 @@ scene:                        # ClassifyScene: a whole frame -> the objects on t
   max_object_points: 200000
   random_seed: 42
 
+fusion:                       # Classify/Teach with `views`: several views of one object, fused
+  max_views: 8                # per request, the first included
+  registration_leaf_m: 0.01   # views are aligned on copies downsampled to this leaf
+  merge_leaf_m: 0.003         # fused points merged per voxel (overlaps average out); 0 = keep all
+  min_overlap: 0.3            # share of an aligned view within inlier_distance_m of the others;
+  inlier_distance_m: 0.01     #   below it the request is refused (INVALID_ARGUMENT)
+
 capture:                      # the daemon's Kinect v1 (libfreenect), opened on first use
   enabled: true               # false: Kinect requests get FAILED_PRECONDITION, USB untouched
   device_index: 0

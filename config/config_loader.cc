@@ -278,6 +278,15 @@ void ReadScene(MapReader m, core::SceneConfig* s) {
   m.Finish();
 }
 
+void ReadFusion(MapReader m, core::ViewFusionConfig* f) {
+  m.Size("max_views", &f->max_views);
+  m.Float("registration_leaf_m", &f->registration_leaf_m);
+  m.Float("merge_leaf_m", &f->merge_leaf_m);
+  m.Float("min_overlap", &f->min_overlap);
+  m.Float("inlier_distance_m", &f->overlap.inlier_distance_m);
+  m.Finish();
+}
+
 void ReadCapture(MapReader m, server::CaptureConfig* c) {
   m.Bool("enabled", &c->enabled);
   m.Int("device_index", &c->device_index);
@@ -329,6 +338,7 @@ StatusOr<server::DaemonConfig> ParseDaemonConfig(const std::string& yaml_text,
   pipeline.Finish();
   ReadLearner(top.Child("learner"), &config.learner);
   ReadScene(top.Child("scene"), &config.scene);
+  ReadFusion(top.Child("fusion"), &config.fusion);
   ReadCapture(top.Child("capture"), &config.capture);
   top.Finish();
   if (!error.ok()) return error;
@@ -432,6 +442,14 @@ Status ValidateDaemonConfig(const server::DaemonConfig& c) {
   if (n.similarity_config.icp_error_scale_m <= 0) {
     return fail("learner.similarity_config.icp_error_scale_m", "must be positive");
   }
+  const core::ViewFusionConfig& f = c.fusion;
+  if (f.max_views < 1 || f.max_views > 64) return fail("fusion.max_views", "must be in [1, 64]");
+  if (!(f.registration_leaf_m >= 0)) return fail("fusion.registration_leaf_m", "must be >= 0");
+  if (!(f.merge_leaf_m >= 0)) return fail("fusion.merge_leaf_m", "must be >= 0");
+  if (!(f.min_overlap >= 0 && f.min_overlap <= 1))
+    return fail("fusion.min_overlap", "must be in [0, 1]");
+  if (!(f.overlap.inlier_distance_m > 0))
+    return fail("fusion.inlier_distance_m", "must be positive");
   if (n.similarity_config.descriptor_scale <= 0) {
     return fail("learner.similarity_config.descriptor_scale", "must be positive");
   }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/capture/frame_source.h"
+#include "core/fusion/view_fusion.h"
 #include "core/learning/learner.h"
 #include "core/pipeline/pipeline.h"
 #include "core/scene/scene.h"
@@ -65,7 +66,8 @@ struct DaemonConfig {
   MetricsConfig metrics;
   core::PipelineConfig pipeline;
   core::LearnerConfig learner;
-  core::SceneConfig scene;  // ClassifyScene's segmentation
+  core::SceneConfig scene;        // ClassifyScene's segmentation
+  core::ViewFusionConfig fusion;  // Classify/Teach with several views of one object
   CaptureConfig capture;
 };
 

@@ -16,6 +16,7 @@
 #include "server/request_log.h"
 #include "server/scene_handlers.h"
 #include "server/status_mapping.h"
+#include "server/view_upload.h"
 
 #ifndef AFFORDANCE_VERSION
 #define AFFORDANCE_VERSION "unknown"
@@ -243,7 +244,19 @@ grpc::Status AffordanceService::Teach(grpc::ServerContext* context, const v1::Te
   if (status.ok()) {
     const auto start = Clock::now();
     auto cloud = DecodeCloud(request->cloud(), config_.limits);
-    const double decode_ms = MsSince(start);
+    double fuse_ms = 0;
+    if (cloud.ok() && request->views_size() > 0) {
+      auto fused = FuseUploadedViews(std::move(cloud).value(), request->views(), config_.limits,
+                                     config_.fusion);
+      if (fused.ok()) {
+        fuse_ms = fused->fuse_ms;
+        for (const core::ViewAlignment& a : fused->alignments) ToProto(a, response->add_views());
+        cloud = std::move(fused->cloud);
+      } else {
+        cloud = fused.status();
+      }
+    }
+    const double decode_ms = MsSince(start) - fuse_ms;
     if (!cloud.ok()) {
       status = cloud.status();
     } else {
@@ -264,6 +277,7 @@ grpc::Status AffordanceService::Teach(grpc::ServerContext* context, const v1::Te
         for (core::InstanceId id : outcome->dropped) response->add_dropped(id);
         v1::Timing* t = response->mutable_timing();
         t->set_decode_ms(decode_ms);
+        t->set_fuse_ms(fuse_ms);
         t->set_preprocess_ms(outcome->preprocess_ms);
         t->set_describe_ms(outcome->describe_ms);
         t->set_classify_ms(outcome->commit_ms);
@@ -344,6 +358,9 @@ core::StatusOr<v1::ClassifyResponse> AffordanceService::DoClassify(
   auto override_config = OverrideFor(request.options());
   if (!override_config.ok()) return override_config.status();
 
+  if (request.views_size() > 0 && request.source() != v1::CLOUD_SOURCE_UPLOAD) {
+    return core::InvalidArgument("views need an uploaded first cloud (source UPLOAD)");
+  }
   const auto start = Clock::now();
   double capture_ms = 0;
   auto cloud =
@@ -352,8 +369,18 @@ core::StatusOr<v1::ClassifyResponse> AffordanceService::DoClassify(
   *points = cloud->size();
   v1::ClassifyResponse response;
   v1::Timing* timing = response.mutable_timing();
-  timing->set_decode_ms(MsSince(start));  // includes the capture for Kinect frames
   response.set_input_points(cloud->size());
+  if (request.views_size() > 0) {
+    auto fused = FuseUploadedViews(std::move(cloud).value(), request.views(), config_.limits,
+                                   config_.fusion);
+    if (!fused.ok()) return fused.status();
+    *points = fused->input_points;
+    response.set_input_points(fused->input_points);
+    timing->set_fuse_ms(fused->fuse_ms);
+    for (const core::ViewAlignment& a : fused->alignments) ToProto(a, response.add_views());
+    cloud = std::move(fused->cloud);
+  }
+  timing->set_decode_ms(MsSince(start) - timing->fuse_ms());  // with a Kinect frame's capture
 
   DescribeTiming describe_timing;
   auto query = DescribeTimed(*cloud, config_.pipeline, &describe_timing);

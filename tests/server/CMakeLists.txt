@@ -26,3 +26,9 @@ add_dependencies(scene_daemon_test affordanced affordance)
 # KinectCamera (lazy open, retry, serialisation, averaging) and the scene/capture config.
 affordance_add_test(scene_server_unit_test SOURCES kinect_camera_test.cc scene_config_test.cc
                     LIBS affordance_server affordance_config)
+
+# Classify / Teach with several views of one object (fused by registration) on the real daemon.
+affordance_add_test(view_daemon_test SOURCES view_daemon_test.cc daemon_process.cc
+                    LIBS affordance_proto affordance_grpc_health_proto affordance_manifest
+                         affordance_core nlohmann_json::nlohmann_json)
+add_dependencies(view_daemon_test affordanced affordance)

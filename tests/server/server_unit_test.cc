@@ -135,6 +135,12 @@ TEST(ConfigLoader, ShippedDefaultFileMatchesTheDefaults) {
   EXPECT_EQ(p.primgeom.max_cone_half_angle_rad, q.primgeom.max_cone_half_angle_rad);
   EXPECT_EQ(p.primgeom.max_apex_to_extent, q.primgeom.max_apex_to_extent);
   EXPECT_EQ(p.descriptor.pair_samples, q.descriptor.pair_samples);
+  const auto &f = config->fusion, &g = defaults.fusion;
+  EXPECT_EQ(f.max_views, g.max_views);
+  EXPECT_EQ(f.registration_leaf_m, g.registration_leaf_m);
+  EXPECT_EQ(f.merge_leaf_m, g.merge_leaf_m);
+  EXPECT_EQ(f.min_overlap, g.min_overlap);
+  EXPECT_EQ(f.overlap.inlier_distance_m, g.overlap.inlier_distance_m);
   const auto &l = config->learner, &m = defaults.learner;
   EXPECT_EQ(l.learner, m.learner);
   EXPECT_EQ(l.similarity, m.similarity);
