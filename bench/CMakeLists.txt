@@ -9,12 +9,18 @@ endif()
 
 add_executable(affordance_bench main.cc bench_util.cc clouds.cc icp_pair_bench.cc
                                 kdtree_bench.cc voxel_grid_bench.cc primgeom_bench.cc
-                                growth_bench.cc)
+                                knowledge_base.cc growth_bench.cc)
 target_include_directories(affordance_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(affordance_bench PRIVATE ${PCL_DEFINITIONS}
                            AFFORDANCE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 target_link_libraries(affordance_bench PRIVATE affordance_core ${PCL_LIBRARIES}
                       nlohmann_json::nlohmann_json affordance_warnings)
+# The daemon's start-up case needs the store (built with AFFORDANCE_BUILD_SERVER).
+if(TARGET affordance_storage)
+  target_sources(affordance_bench PRIVATE startup_bench.cc)
+  target_link_libraries(affordance_bench PRIVATE affordance_storage)
+  target_compile_definitions(affordance_bench PRIVATE AFFORDANCE_BENCH_HAVE_STORAGE=1)
+endif()
 # GCC 12 reports a false -Warray-bounds inside PCL's TransformationEstimationSVD (Eigen umeyama).
 target_compile_options(affordance_bench PRIVATE -Wno-array-bounds)
 

@@ -11,6 +11,9 @@ namespace affordance::bench {
 struct Options {
   bool quick = false;
   std::string data_dir;  // ../shared/data by default; cases skip when it does not exist
+  std::string only;      // --only: run the cases whose name contains it (all when empty)
+  std::size_t max_instances =
+      0;  // --max-instances: knowledge-base sizes above are skipped (0: none)
   int repeats() const { return quick ? 3 : 7; }
 };
 
@@ -33,5 +36,7 @@ void KdTreeNearestCase(const Options&, std::vector<CaseResult>*, std::vector<std
 void VoxelGridCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void PrimGeomObjectCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void ClassifyGrowthCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
+// Needs storage/ (built with AFFORDANCE_BUILD_SERVER); absent otherwise.
+void StartupStoreCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 
 }  // namespace affordance::bench

@@ -1,5 +1,8 @@
-// affordance_bench [--quick] [--json FILE] [--data DIR]: every core algorithm beside its PCL
-// baseline, same run, same inputs; medians over repeated runs. Prints a table; writes JSON
+// affordance_bench [--quick] [--json FILE] [--data DIR] [--only NAME] [--max-instances N]: every
+// core algorithm beside its PCL baseline, same run, same inputs; medians over repeated runs.
+// --only runs the cases whose name contains NAME, or any of NAME,NAME2 (icp_pair, kdtree,
+// voxel_grid, primgeom, classify_growth, startup_store); --max-instances skips the knowledge-base
+// sizes above N (classify_growth, startup_store). Prints a table; writes JSON
 // {"cases":[{"name","ours_ms","baseline_ms","ratio"(=baseline/ours), ...extra}], "notes":[...]}.
 #include <pcl/console/print.h>
 
@@ -26,8 +29,15 @@ int main(int argc, char** argv) {
       json_path = argv[++i];
     } else if (arg == "--data" && i + 1 < argc) {
       options.data_dir = argv[++i];
+    } else if (arg == "--only" && i + 1 < argc) {
+      options.only = argv[++i];
+    } else if (arg == "--max-instances" && i + 1 < argc) {
+      options.max_instances = std::stoul(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: %s [--quick] [--json FILE] [--data DIR]\n", argv[0]);
+      std::fprintf(
+          stderr,
+          "usage: %s [--quick] [--json FILE] [--data DIR] [--only NAME] [--max-instances N]\n",
+          argv[0]);
       return 2;
     }
   }
@@ -35,11 +45,36 @@ int main(int argc, char** argv) {
 
   std::vector<CaseResult> results;
   std::vector<std::string> notes;
-  for (auto run : {affordance::bench::IcpPairCase, affordance::bench::KdTreeNearestCase,
-                   affordance::bench::VoxelGridCase, affordance::bench::PrimGeomObjectCase,
-                   affordance::bench::ClassifyGrowthCase}) {
-    run(options, &results, &notes);
-  }
+  struct NamedCase {
+    const char* name;
+    affordance::bench::CaseFn run;
+  };
+  const NamedCase cases[] = {
+      {"icp_pair", affordance::bench::IcpPairCase},
+      {"kdtree", affordance::bench::KdTreeNearestCase},
+      {"voxel_grid", affordance::bench::VoxelGridCase},
+      {"primgeom", affordance::bench::PrimGeomObjectCase},
+      {"classify_growth", affordance::bench::ClassifyGrowthCase},
+#ifdef AFFORDANCE_BENCH_HAVE_STORAGE
+      {"startup_store", affordance::bench::StartupStoreCase},
+#endif
+  };
+  // --only a,b: the cases whose name contains any of the comma-separated parts.
+  auto selected = [&](const std::string& name) {
+    std::size_t begin = 0;
+    for (;;) {
+      const std::size_t end = options.only.find(',', begin);
+      if (name.find(options.only.substr(begin, end - begin)) != std::string::npos) return true;
+      if (end == std::string::npos) return false;
+      begin = end + 1;
+    }
+  };
+  for (const NamedCase& c : cases)
+    if (selected(c.name)) c.run(options, &results, &notes);
+#ifndef AFFORDANCE_BENCH_HAVE_STORAGE
+  if (selected("startup_store"))
+    notes.push_back("startup_store: skipped (built without storage: AFFORDANCE_BUILD_SERVER=OFF)");
+#endif
 
   nlohmann::json report{
       {"quick", options.quick}, {"cases", nlohmann::json::array()}, {"notes", notes}};

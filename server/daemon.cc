@@ -6,6 +6,7 @@
 #include <signal.h>
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdlib>
 #include <mutex>
@@ -130,7 +131,12 @@ int RunDaemon(const DaemonConfig& config) {
   }
   CallGuard guard(std::move(tokens).value(), config.limits.max_concurrent_per_peer);
 
+  // Start-up timing (issue 5): opening (quick_check) and loading are logged separately.
+  const auto open_start = std::chrono::steady_clock::now();
   auto store = storage::KnowledgeStore::Open(config.store_path);
+  const auto open_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - open_start)
+          .count();
   if (!store.ok()) {
     spdlog::critical("cannot open knowledge store {}: {}", config.store_path,
                      store.status().ToString());
@@ -190,9 +196,14 @@ int RunDaemon(const DaemonConfig& config) {
   }
 
   NotifySystemd("STATUS=loading the knowledge base");
+  const auto load_start = std::chrono::steady_clock::now();
   core::Status ready = service.Load();
   if (ready.ok()) {
-    spdlog::info("loaded {} instances", service.size());
+    spdlog::info(
+        "loaded {} instances in {:.0f} ms (store opened and checked in {:.0f} ms)", service.size(),
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - load_start)
+            .count(),
+        open_ms);
     if (service.size() == 0 && !config.seed_manifest.empty()) {
       NotifySystemd("STATUS=seeding from " + config.seed_manifest);
     }

@@ -71,12 +71,19 @@ Status ConfigureConnection(Database& db, const StoreOptions& options) {
   const int rc = sqlite3_busy_timeout(db.get(), options.busy_timeout_ms);
   if (rc != SQLITE_OK) return sqlite::ToStatus(rc, db.get(), "busy_timeout");
   if (!options.read_only) {
+    // Takes effect only on a new, empty file (before WAL writes its first page); an existing
+    // file keeps its page size. Large pages hold a whole cloud blob (~7-15 KB) instead of
+    // chaining it over 4 KiB overflow pages (see StoreOptions). A file made with 4 KiB pages
+    // gets them by VACUUM in rollback-journal mode (WAL cannot change the page size).
+    AFF_RETURN_IF_ERROR(
+        db.Exec("PRAGMA page_size = " + std::to_string(options.new_file_page_size)));
     auto mode = db.QueryText("PRAGMA journal_mode = WAL");
     if (!mode.ok()) return mode.status();
     if (*mode != "wal")
       return core::FailedPrecondition("cannot enable WAL (journal_mode " + *mode + ")");
   }
-  AFF_RETURN_IF_ERROR(db.Exec("PRAGMA synchronous = FULL"));
+  AFF_RETURN_IF_ERROR(
+      db.Exec(options.durable ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = OFF"));
   AFF_RETURN_IF_ERROR(db.Exec("PRAGMA foreign_keys = ON"));
   auto foreign_keys = db.QueryInt("PRAGMA foreign_keys");
   if (!foreign_keys.ok()) return foreign_keys.status();

@@ -47,6 +47,14 @@ struct StoreOptions {
   // Opens the file read-only (inspection tools): writes fail with FailedPrecondition, and a
   // schema older than this binary's is refused since it cannot be migrated.
   bool read_only = false;
+  // synchronous=FULL: a commit that returned OK survives power loss. false (bulk imports and
+  // benchmarks only) = synchronous=OFF: much faster writes, but a crash of the OS may lose or
+  // corrupt recent commits. The daemon never sets it.
+  bool durable = true;
+  // Page size of a file this call creates (a power of two, 512..65536); an existing file keeps
+  // its own. 32 KiB holds a whole cloud blob in one page: quick_check and LoadAll, which read
+  // every page at start-up, run ~3x faster than with SQLite's default 4 KiB (bench/startup).
+  int new_file_page_size = 32768;
 };
 
 // A page of ids for ListIds (keyset paging: pass the last id of a page as `after_id`).

@@ -9,7 +9,8 @@
 // Descriptor v1:  u32 n, then n x f32.
 // Learner state:  u32 format version (1), u32 CRC32 of the payload, payload = u32 n, then
 //                 n x { u32 l, l x (u32 length, bytes) label, i32 count }, i32 taught.
-// The kd-tree is not stored: Representation::BuildIndex rebuilds it after loading.
+// The kd-tree is not stored: Representation::BuildIndex rebuilds it (core::Learner does so
+// lazily, on the instance's first use by a similarity that reads it).
 //
 // Decoders never trust a stored count: every count is checked against the bytes left before
 // anything is allocated, trailing bytes are an error, and any malformed input yields DataLoss

@@ -98,15 +98,16 @@ StatusOr<std::vector<Learner::Scored>> Learner::ScoreAll(const Representation& q
   std::atomic<bool> gave_up{false};
   auto score_indices = [&](const std::vector<std::size_t>& indices, SimilarityKind kind) {
     std::vector<Scored> out(indices.size());
+    const bool indexed = SimilarityIndexed(kind);
     ParallelFor(indices.size(), config.threads, [&](std::size_t i) {
       if (gave_up.load(std::memory_order_relaxed)) return;
       if (cancelled && (i % 8 == 0) && cancelled()) {
         gave_up = true;
         return;
       }
-      out[i] = {
-          Similarity(kind, query, instances_[indices[i]]->representation, config.similarity_config),
-          indices[i]};
+      const std::size_t index = indices[i];
+      const Instance& instance = indexed ? IndexedInstance(index) : *instances_[index];
+      out[i] = {Similarity(kind, query, instance.representation, config.similarity_config), index};
     });
     return out;
   };
@@ -274,19 +275,48 @@ StatusOr<TeachPlan> Learner::Teach(const Representation& representation,
   return plan;
 }
 
-void Learner::Add(Instance instance) {
+bool Learner::SimilarityIndexed(SimilarityKind kind) { return kind == SimilarityKind::kIcp; }
+
+const Instance& Learner::IndexedInstance(std::size_t index) const {
+  const Instance& instance = *instances_[index];
+  IndexState& state = *index_[index];
+  std::call_once(state.once, [&instance, &state] {
+    // Legal: the object was created non-const (Add); nobody else writes it (header contract).
+    Representation& rep = const_cast<Representation&>(instance.representation);
+    if (!rep.tree) rep.BuildIndex();
+    state.built.store(true, std::memory_order_release);
+  });
+  return instance;
+}
+
+std::size_t Learner::IndexedCount() const {
+  std::size_t built = 0;
+  for (const auto& state : index_) built += state->built.load(std::memory_order_acquire);
+  return built;
+}
+
+void Learner::Add(Instance instance, IndexBuild build) {
   instance.labels = Normalised(std::move(instance.labels));
-  if (!instance.representation.tree) instance.representation.BuildIndex();
+  if (build == IndexBuild::kEager && !instance.representation.tree)
+    instance.representation.BuildIndex();
+  auto state = std::make_shared<IndexState>();
+  if (instance.representation.tree) {  // nothing left to build: mark the once-flag done
+    std::call_once(state->once, [] {});
+    state->built = true;
+  }
   next_id_ = std::max(next_id_, instance.id + 1);
   records_.push_back(instance.record);
-  instances_.push_back(std::make_shared<const Instance>(std::move(instance)));
+  instances_.push_back(std::make_shared<Instance>(std::move(instance)));
+  index_.push_back(std::move(state));
 }
 
 bool Learner::Remove(InstanceId id) {
   for (std::size_t i = 0; i < instances_.size(); ++i) {
     if (instances_[i]->id != id) continue;
-    instances_.erase(instances_.begin() + static_cast<std::ptrdiff_t>(i));
-    records_.erase(records_.begin() + static_cast<std::ptrdiff_t>(i));
+    const auto at = static_cast<std::ptrdiff_t>(i);
+    instances_.erase(instances_.begin() + at);
+    records_.erase(records_.begin() + at);
+    index_.erase(index_.begin() + at);
     return true;
   }
   return false;

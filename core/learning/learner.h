@@ -6,9 +6,20 @@
 // caller persists the plan, then Apply commits it to memory. Thread-safety: const methods may run
 // concurrently with each other; PlanTeach/Apply/Remove/Add need external exclusive locking
 // against everything else (the server holds a shared_mutex).
+//
+// Index on demand: a stored instance's kd-tree (Representation::tree, over its cloud) is only
+// read by the similarities that align a query onto the instance (ICP, SimilarityIndexed). Add
+// therefore leaves it unbuilt by default and the learner builds it, once, the first time such a
+// similarity scores that instance (std::call_once per instance: concurrent classifications build
+// it once and all see the finished tree). Loading a knowledge base then costs no kd-tree builds
+// and instances never aligned keep no tree in memory. Answers are those of eager building: the
+// tree is a pure function of the cloud. Outside the learner, read a stored instance's tree only
+// through IndexedInstance (the learner writes it at most once, guarded by its once-flag).
+#include <atomic>
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -87,8 +98,11 @@ class Learner {
   StatusOr<TeachPlan> Teach(const Representation& representation, std::vector<std::string> labels,
                             bool force_store = false);
 
-  // Adds a stored instance as it is (loading a knowledge base). Builds its index if missing.
-  void Add(Instance instance);
+  // Adds a stored instance as it is (loading a knowledge base). kLazy: its kd-tree, if missing,
+  // is built on first use by an indexed similarity; kEager: built now (the former behaviour,
+  // kept as the baseline of bench/startup and for callers that want the cost paid up front).
+  enum class IndexBuild { kLazy, kEager };
+  void Add(Instance instance, IndexBuild build = IndexBuild::kLazy);
   // Removes by id; false if unknown.
   bool Remove(InstanceId id);
   // Ids of the instances carrying the label.
@@ -100,7 +114,12 @@ class Learner {
                                     const LearnerConfig* override_config = nullptr) const;
 
   std::size_t size() const { return instances_.size(); }
+  // The stored instances; their representation.tree may still be unbuilt (see the header note).
   const std::vector<std::shared_ptr<const Instance>>& instances() const { return instances_; }
+  // instances()[index] with its kd-tree built (building it now if needed). Thread-safe.
+  const Instance& IndexedInstance(std::size_t index) const;
+  // Instances whose kd-tree is built (diagnostics: memory grows with it).
+  std::size_t IndexedCount() const;
   // The current IB3 record of an instance (attempts 0 if unknown).
   ClassificationRecord RecordOf(InstanceId id) const;
   std::map<std::string, int> LabelCounts() const;
@@ -127,8 +146,20 @@ class Learner {
   Classification Vote(const std::vector<Scored>& scored, const LearnerConfig& config) const;
   double ClassFrequency(const std::vector<std::string>& labels) const;
 
+  // The similarities that read the instance's kd-tree (core/similarity/similarity.cc: ICP).
+  static bool SimilarityIndexed(SimilarityKind kind);
+
   LearnerConfig config_;
+  // Each instance is allocated non-const (make_shared<Instance>) and published as const; the
+  // only later write is its representation.tree, once, under its IndexState (IndexedInstance).
+  // A copy of the learner shares both (the server's trial copy): a tree is built once per
+  // instance, whichever learner asks first.
+  struct IndexState {
+    std::once_flag once;
+    std::atomic<bool> built{false};
+  };
   std::vector<std::shared_ptr<const Instance>> instances_;
+  std::vector<std::shared_ptr<IndexState>> index_;        // parallel to instances_
   std::vector<ClassificationRecord> records_;             // IB3 records, parallel to instances_
   std::map<std::vector<std::string>, int> class_counts_;  // IB3: label sets seen while teaching
   int taught_ = 0;

@@ -11,10 +11,12 @@
 namespace affordance::core {
 
 struct Representation {
-  Points cloud;                         // preprocessed (downsampled) points, the ICP input
-  std::vector<Primitive> primitives;    // PrimGeom clusters
-  std::vector<float> descriptor;        // global shape descriptor
-  std::shared_ptr<const KdTree> tree;   // over `cloud`; rebuilt by BuildIndex after loading
+  Points cloud;                       // preprocessed (downsampled) points, the ICP input
+  std::vector<Primitive> primitives;  // PrimGeom clusters
+  std::vector<float> descriptor;      // global shape descriptor
+  // Over `cloud`. Never stored: a loaded instance has none until BuildIndex, which the learner
+  // calls on the instance's first use by a similarity that reads it (Learner::IndexedInstance).
+  std::shared_ptr<const KdTree> tree;
 
   void BuildIndex() { tree = std::make_shared<const KdTree>(cloud); }
 };
