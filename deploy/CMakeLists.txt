@@ -4,8 +4,26 @@ include(GNUInstallDirs)
 if(TARGET affordanced)
   install(TARGETS affordanced affordance RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+# The packaged configuration: config/affordanced.yaml with the paths of an installed system (the
+# repository's copy names a store and a seed manifest relative to the source tree, which do not
+# exist under /etc). The Debian layout (prefix /usr) is the one the unit below assumes.
+set(AFFORDANCE_PACKAGED_SEED /usr/share/affordance/seed/manifest.csv)
+set(AFFORDANCE_PACKAGED_STORE /var/lib/affordanced/affordance.db)
+file(READ ${PROJECT_SOURCE_DIR}/config/affordanced.yaml AFFORDANCE_YAML)
+string(REGEX REPLACE "\nseed_manifest: [^ \n]*" "\nseed_manifest: ${AFFORDANCE_PACKAGED_SEED}"
+                     AFFORDANCE_YAML "${AFFORDANCE_YAML}")
+string(REGEX REPLACE "\nstore: [^ \n]*" "\nstore: ${AFFORDANCE_PACKAGED_STORE}" AFFORDANCE_YAML
+                     "${AFFORDANCE_YAML}")
+if(NOT AFFORDANCE_YAML MATCHES "\nseed_manifest: ${AFFORDANCE_PACKAGED_SEED}"
+   OR NOT AFFORDANCE_YAML MATCHES "\nstore: ${AFFORDANCE_PACKAGED_STORE}")
+  message(FATAL_ERROR "deploy: config/affordanced.yaml has no top-level store:/seed_manifest: line")
+endif()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/affordanced.yaml "${AFFORDANCE_YAML}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+                                       ${PROJECT_SOURCE_DIR}/config/affordanced.yaml)
+
 # Absolute /etc and /lib paths: that is where systemd and udev look, whatever the prefix.
-install(FILES ${PROJECT_SOURCE_DIR}/config/affordanced.yaml DESTINATION /etc/affordanced)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/affordanced.yaml DESTINATION /etc/affordanced)
 install(FILES affordanced.service DESTINATION /lib/systemd/system)
 install(FILES 60-affordance-kinect.rules DESTINATION /lib/udev/rules.d)
 install(FILES sysusers-affordance.conf DESTINATION /usr/lib/sysusers.d RENAME affordance.conf)

@@ -1,6 +1,7 @@
 # libFuzzer targets. Configure a separate build with clang:
 #   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DAFFORDANCE_BUILD_FUZZERS=ON \
-#         -DAFFORDANCE_BUILD_SERVER=OFF -DAFFORDANCE_BUILD_TESTS=OFF -DAFFORDANCE_BUILD_BENCH=OFF
+#         -DAFFORDANCE_BUILD_TESTS=OFF -DAFFORDANCE_BUILD_BENCH=OFF
+# (fuzz_request_decode needs the generated affordance.v1 messages: AFFORDANCE_BUILD_SERVER=ON)
 # or run scripts/fuzz, which does that and runs every target for a bounded time.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "AFFORDANCE_BUILD_FUZZERS=ON needs clang (-DCMAKE_CXX_COMPILER=clang++)")
@@ -17,8 +18,10 @@ set(AFFORDANCE_FUZZ_IO_SOURCES ${AFFORDANCE_CORE_SOURCES} ${PROJECT_SOURCE_DIR}/
 set(AFFORDANCE_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
                           -fno-omit-frame-pointer -g)
 
+# affordance_add_fuzzer(name [extra sources...]): name.cc + the readers + extra sources.
 function(affordance_add_fuzzer name)
-  add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cc ${AFFORDANCE_FUZZ_IO_SOURCES})
+  add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cc ${ARGN}
+                         ${AFFORDANCE_FUZZ_IO_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE Eigen3::Eigen affordance_warnings)
   target_compile_options(${name} PRIVATE ${AFFORDANCE_FUZZ_FLAGS})
@@ -27,3 +30,14 @@ function(affordance_add_fuzzer name)
 endfunction()
 
 affordance_add_fuzzer(fuzz_cloud_reader)
+
+# A Classify/Teach request: Protobuf parsing (libprotobuf, not instrumented), then the daemon's
+# cloud decoding and core preprocessing (instrumented, compiled in like the readers above).
+if(TARGET affordance_proto)
+  affordance_add_fuzzer(fuzz_request_decode ${PROJECT_SOURCE_DIR}/server/cloud_decode.cc
+                        ${PROJECT_SOURCE_DIR}/core/preprocess/preprocess.cc
+                        ${PROJECT_SOURCE_DIR}/core/search/kdtree.cc)
+  target_link_libraries(fuzz_request_decode PRIVATE affordance_proto)
+else()
+  message(STATUS "fuzz_request_decode needs AFFORDANCE_BUILD_SERVER=ON (affordance.v1 messages)")
+endif()

@@ -55,7 +55,13 @@ core::StatusOr<core::Cloud> DecodeCloud(const v1::Cloud& upload, const Limits& l
       read_limits.max_points = limits.max_points;
       // Decompressed payloads may legitimately exceed the upload size.
       read_limits.max_bytes = std::max(read_limits.max_bytes, limits.max_cloud_bytes);
-      return core::ReadCloud(bytes, read_limits);
+      auto cloud = core::ReadCloud(bytes, read_limits);
+      // A well-formed file may declare no points (PLY "element vertex 0", PCD "POINTS 0"); the
+      // contract is InvalidArgument for an empty cloud, whatever the encoding (fuzz finding).
+      if (cloud.ok() && cloud->points.empty()) {
+        return core::InvalidArgument("cloud file has no points");
+      }
+      return cloud;
     }
     case v1::Cloud::kRaw:
       return DecodeRaw(upload.raw(), limits);

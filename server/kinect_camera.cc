@@ -6,6 +6,7 @@
 
 #include "capture/freenect_source.h"
 #include "core/capture/depth_to_cloud.h"
+#include "server/metrics.h"
 
 namespace affordance::server {
 namespace {
@@ -31,7 +32,9 @@ FrameSourceFactory FreenectSourceFactory(const CaptureConfig& config) {
 KinectCamera::KinectCamera(CaptureConfig config, FrameSourceFactory factory)
     : config_(std::move(config)), factory_(std::move(factory)) {}
 
-KinectCamera::~KinectCamera() = default;
+KinectCamera::~KinectCamera() {
+  if (source_) SetKinectConnected(false);
+}
 
 core::Status KinectCamera::Lock(std::chrono::system_clock::time_point deadline,
                                 const core::CancelFn& cancelled) {
@@ -66,13 +69,20 @@ core::StatusOr<CapturedCloud> KinectCamera::Capture(int frames, int frame_timeou
   const auto start = Clock::now();
   if (!source_) {
     auto opened = factory_();
-    if (!opened.ok()) return opened.status();
+    if (!opened.ok()) {
+      SetKinectConnected(false);
+      return opened.status();
+    }
     source_ = std::move(opened).value();
+    SetKinectConnected(true);
   }
   auto grabbed = core::GrabFrames(*source_, frames, std::chrono::milliseconds(frame_timeout_ms));
   if (!grabbed.ok()) {
     // A stream that stopped delivering is not trusted again: reopen on the next call.
-    if (grabbed.status().code() == core::StatusCode::kUnavailable) source_.reset();
+    if (grabbed.status().code() == core::StatusCode::kUnavailable) {
+      source_.reset();
+      SetKinectConnected(false);
+    }
     return grabbed.status();
   }
   core::AveragingOptions averaging;

@@ -35,7 +35,13 @@ std::string_view MethodLabel(std::string_view method) {
   return !method.empty() && method[0] == '/' ? method.substr(1) : method;
 }
 
+std::atomic<bool> kinect_connected{false};
+
 }  // namespace
+
+void SetKinectConnected(bool connected) { kinect_connected.store(connected); }
+
+bool KinectConnected() { return kinect_connected.load(); }
 
 const char* StatusCodeName(grpc::StatusCode code) {
   static const char* const kNames[] = {"OK",
@@ -123,7 +129,10 @@ std::string Metrics::Render() const {
   }
   out << "# HELP affordanced_requests_in_flight gRPC calls being handled now.\n"
       << "# TYPE affordanced_requests_in_flight gauge\n"
-      << "affordanced_requests_in_flight " << in_flight() << "\n";
+      << "affordanced_requests_in_flight " << in_flight() << "\n"
+      << "# HELP affordance_kinect_connected 1 while a Kinect is open for capture, else 0.\n"
+      << "# TYPE affordance_kinect_connected gauge\n"
+      << "affordance_kinect_connected " << (KinectConnected() ? 1 : 0) << "\n";
   for (const Gauge& g : gauges) {  // read outside our lock: a gauge may take the service's
     out << "# HELP " << g.name << " " << g.help << "\n# TYPE " << g.name << " gauge\n"
         << g.name << " " << Number(g.read()) << "\n";

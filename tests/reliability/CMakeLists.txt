@@ -1,7 +1,8 @@
 # Reliability suites: the real affordanced (BIN_DIR) on loopback. reliability_unit_test covers
 # the pieces (authorization, metrics, HTTP endpoint, watchdog, config); the others start daemons:
 # systemd notification and unit checks, security (tokens, TLS, mTLS, per-peer limits), metrics
-# scrape, crash safety (>= 50 SIGKILLs), load (16 clients), graceful shutdown under load.
+# scrape, crash safety (>= 50 SIGKILLs), load (16 clients), graceful shutdown under load; and
+# the install/package layout (install_test.sh).
 find_package(SQLite3 REQUIRED)
 
 affordance_add_test(reliability_unit_test SOURCES reliability_unit_test.cc
@@ -25,3 +26,15 @@ foreach(suite systemd security metrics crash load shutdown fiu)
                       LIBS affordance_reliability_harness SQLite::SQLite3)
   add_dependencies(reliability_${suite}_test affordanced)
 endforeach()
+# The Kinect gauge after a capture replayed by Debian's fakenect (skips when it is absent).
+if(NOT DEFINED AFFORDANCE_FAKENECT_LIB_DIR)
+  set(AFFORDANCE_FAKENECT_LIB_DIR /usr/lib/x86_64-linux-gnu/fakenect)
+endif()
+target_compile_definitions(reliability_metrics_test
+                           PRIVATE FAKENECT_LIB_DIR="${AFFORDANCE_FAKENECT_LIB_DIR}")
+
+# Packaging: cmake --install into a DESTDIR, then cpack -G DEB and dpkg-deb -c (install_test.sh).
+add_test(NAME reliability_install_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(reliability_install_test PROPERTIES TIMEOUT 600)

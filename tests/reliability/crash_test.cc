@@ -1,10 +1,13 @@
 // Crash safety: a client teaches in a loop while the daemon is SIGKILLed at random moments, at
-// least 50 times. After every kill: PRAGMA integrity_check is ok, the restarted daemon lists every
-// acknowledged Teach, and an instance nobody saw acknowledged is either absent or whole.
+// least 50 times (AFFORDANCE_CRASH_KILLS overrides: the sanitizer suite uses fewer, see
+// docs/RELIABILITY.md). After every kill: PRAGMA integrity_check is ok, the restarted daemon lists
+// every acknowledged Teach, and an instance nobody saw acknowledged is either absent or whole.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cstdlib>
 #include <mutex>
 #include <random>
 #include <set>
@@ -34,7 +37,8 @@ std::string IntegrityCheck(const std::string& path) {
 }
 
 TEST(CrashSafety, AcknowledgedTeachesSurviveFiftySigkills) {
-  constexpr int kKills = 50;
+  const char* env = std::getenv("AFFORDANCE_CRASH_KILLS");
+  const int kKills = env ? std::max(5, std::atoi(env)) : 50;
   constexpr int kClients = 2;
   TempDir dir;
   // Small clouds: a 2 cm voxel keeps each Teach short, so kills land in every phase of it.

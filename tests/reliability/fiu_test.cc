@@ -27,6 +27,12 @@ int FiuCtrl(pid_t pid, const std::string& command) {
 
 TEST(FaultInjection, FailedWritesAreRefusedAndNothingAcknowledgedIsLost) {
   if (!Have("fiu-run") || !Have("fiu-ctrl")) GTEST_SKIP() << "fiu-utils not installed";
+  if (kAddressSanitizer) {
+    // fiu-run sets LD_PRELOAD to libfiu alone: libfiu then interposes libc ahead of the ASan
+    // runtime, which refuses to start (or, told to ignore the order, fails to intercept and
+    // crashes). Fault injection runs in the release suite (docs/RELIABILITY.md).
+    GTEST_SKIP() << "fiu-run's LD_PRELOAD cannot run an AddressSanitizer build";
+  }
   TempDir dir;
   ReliableDaemon daemon(dir.path(),
                         "seed_manifest: ''\nmetrics: {listen: ''}\n"

@@ -1,6 +1,8 @@
 // Load: 16 concurrent clients mix Classify with Teach+Forget cycles for AFFORDANCE_LOAD_SECONDS
 // (default 20). No call fails except the deliberate ones (Forget of an unknown id); p50/p99 per
-// method are printed; the daemon's RSS after warm-up stays flat across the teach/forget cycles.
+// method are printed; the daemon's RSS after warm-up stays flat across the teach/forget cycles
+// (not asserted under AddressSanitizer: its quarantine and shadow memory grow with every
+// allocation by design; LeakSanitizer at the daemon's exit checks for leaks there instead).
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -128,7 +130,11 @@ TEST(Load, SixteenClientsNoFailuresFlatMemory) {
   EXPECT_GT(latency_ms["Teach"].size(), 0u);
   EXPECT_GT(latency_ms["Classify"].size(), 0u);
   ASSERT_GT(warm_kb, 0);
-  EXPECT_LT(end_kb, warm_kb * 12 / 10) << "RSS grew more than 20% across teach/forget cycles";
+  if (kAddressSanitizer) {
+    std::printf("  (RSS growth not asserted: AddressSanitizer build)\n");
+  } else {
+    EXPECT_LT(end_kb, warm_kb * 12 / 10) << "RSS grew more than 20% across teach/forget cycles";
+  }
 
   // Every Teach was forgotten: the knowledge base is as it was.
   v1::GetStatusResponse after;

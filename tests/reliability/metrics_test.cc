@@ -1,4 +1,6 @@
-// The daemon's Prometheus endpoint, scraped over loopback after a few calls.
+// The daemon's Prometheus endpoint, scraped over loopback after a few calls; the Kinect gauge
+// without a device (0) and, when Debian's fakenect and the shared recording exist, after a
+// replayed capture (1).
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -6,6 +8,8 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
 #include <regex>
 
 #include "reliable_daemon.h"
@@ -79,6 +83,7 @@ TEST(Metrics, ScrapeReflectsTheCalls) {
   EXPECT_EQ(Sample(text, "affordanced_requests_in_flight"), 0);
   EXPECT_EQ(Sample(text, "affordanced_rejected_total"), 0);
   EXPECT_EQ(Sample(text, "affordanced_serving"), 1);
+  EXPECT_EQ(Sample(text, "affordance_kinect_connected"), 0);  // no capture asked, no device
   // Health checks are counted too; no instance ids or labels appear as label values.
   EXPECT_GT(Sample(text,
                    "affordanced_requests_total{method=\"grpc.health.v1.Health/Check\","
@@ -115,6 +120,76 @@ TEST(Metrics, TakenMetricsPortIsReportedAndTheDaemonStillServes) {
   EXPECT_EQ(Scrape(metrics_port).rfind("HTTP/1.0 200 OK", 0), 0u);
   second.Signal(SIGTERM);
   EXPECT_EQ(second.WaitExit(std::chrono::seconds(30)), 0);
+}
+
+TEST(Metrics, KinectConnectedIsZeroWhenNoDeviceOpens) {
+  TempDir dir;
+  const int metrics_port = FreeLoopbackPort();
+  ReliableDaemon daemon(dir.path(), "seed_manifest: ''\nmetrics: {listen: 127.0.0.1:" +
+                                        std::to_string(metrics_port) + "}\n");
+  // The system libfreenect and no Kinect (none here, none in CI): the capture fails to open the
+  // device and the gauge stays 0.
+  daemon.Start();
+  ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
+  auto scraped = [&] {
+    const std::string response = Scrape(metrics_port);
+    return response.substr(std::min(response.size(), response.find("\r\n\r\n") + 4));
+  };
+  const std::string before = scraped();
+  EXPECT_NE(before.find("# TYPE affordance_kinect_connected gauge"), std::string::npos) << before;
+  EXPECT_EQ(Sample(before, "affordance_kinect_connected"), 0) << before;
+  auto stub = daemon.Stub();
+  v1::CaptureRequest request;
+  request.mutable_kinect()->set_frames(1);
+  request.mutable_kinect()->set_frame_timeout_ms(500);
+  v1::CaptureResponse response;
+  const grpc::Status status = stub->Capture(Deadline().get(), request, &response);
+  if (status.ok()) GTEST_SKIP() << "a real Kinect is attached to this machine";
+  EXPECT_EQ(Sample(scraped(), "affordance_kinect_connected"), 0);
+  daemon.Signal(SIGTERM);
+  EXPECT_EQ(daemon.WaitExit(std::chrono::seconds(30)), 0);
+}
+
+// fakenect (libfreenect's replay library) in place of libfreenect, replaying the shared
+// recording from a private copy: the capture opens the "device" and the gauge reads 1.
+TEST(Metrics, KinectConnectedIsOneAfterAFakenectCapture) {
+  namespace fs = std::filesystem;
+  const std::string recording = std::string(SHARED_DATA_DIR) + "/kinect/fakenect-nyu-replay";
+  if (!fs::exists(recording + "/INDEX.txt")) {
+    GTEST_SKIP() << "shared recording " << recording << " absent";
+  }
+  if (!fs::exists(std::string(FAKENECT_LIB_DIR) + "/libfreenect.so.0.5")) {
+    GTEST_SKIP() << "fakenect library not installed in " << FAKENECT_LIB_DIR;
+  }
+  TempDir dir;
+  const std::string copy = dir.path() + "/recording";
+  fs::create_directories(copy);
+  fs::copy_file(recording + "/INDEX.txt", copy + "/INDEX.txt");
+  std::ifstream index(recording + "/INDEX.txt");
+  for (std::string line; std::getline(index, line);) {
+    if (!line.empty()) fs::copy_file(recording + "/" + line, copy + "/" + line);
+  }
+  const int metrics_port = FreeLoopbackPort();
+  ReliableDaemon daemon(dir.path(), "seed_manifest: ''\nmetrics: {listen: 127.0.0.1:" +
+                                        std::to_string(metrics_port) + "}\n");
+  daemon.Start(
+      {{"LD_LIBRARY_PATH", FAKENECT_LIB_DIR}, {"FAKENECT_PATH", copy}, {"FAKENECT_LOOP", "0"}});
+  ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
+  auto scraped = [&] {
+    const std::string response = Scrape(metrics_port);
+    return response.substr(std::min(response.size(), response.find("\r\n\r\n") + 4));
+  };
+  EXPECT_EQ(Sample(scraped(), "affordance_kinect_connected"), 0);  // opened lazily
+  auto stub = daemon.Stub();
+  v1::CaptureRequest request;
+  request.mutable_kinect()->set_frames(1);
+  v1::CaptureResponse response;
+  const grpc::Status status = stub->Capture(Deadline().get(), request, &response);
+  ASSERT_TRUE(status.ok()) << status.error_message() << daemon.log();
+  EXPECT_EQ(response.width(), 640u);
+  EXPECT_EQ(Sample(scraped(), "affordance_kinect_connected"), 1);
+  daemon.Signal(SIGTERM);
+  EXPECT_EQ(daemon.WaitExit(std::chrono::seconds(30)), 0);
 }
 
 }  // namespace

@@ -16,6 +16,20 @@
 
 namespace affordance::testing {
 
+// True in an AddressSanitizer build (-DAFFORDANCE_SANITIZE=ON, GCC or clang): suites whose
+// measurement or tooling ASan changes (RSS, LD_PRELOAD wrappers) adapt (docs/RELIABILITY.md).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 class ReliableDaemon {
  public:
   // Writes `config_yaml` to <dir>/affordanced.yaml; --listen and --store are passed as flags.
