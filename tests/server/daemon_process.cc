@@ -90,6 +90,14 @@ void WriteFile(const std::string& path, const std::string& bytes) {
   out << bytes;
 }
 
+std::string Answer(const v1::ClassifyResponse& response) {
+  std::string s;
+  for (const auto& l : response.labels()) s += l.label() + "=" + std::to_string(l.score()) + " ";
+  for (const auto& n : response.nearest())
+    s += "#" + std::to_string(n.id()) + "=" + std::to_string(n.similarity()) + " ";
+  return s;
+}
+
 std::string SampleDir() { return std::string(TEST_DATA_DIR) + "/osd_sample"; }
 
 CommandResult RunCli(const std::vector<std::string>& args, std::chrono::seconds timeout) {

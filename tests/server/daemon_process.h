@@ -30,6 +30,8 @@ int FreeLoopbackPort();
 std::string ReadFile(const std::string& path);
 void WriteFile(const std::string& path, const std::string& bytes);
 std::string SampleDir();  // tests/data/osd_sample
+// A Classify answer (ranked labels and neighbours with their scores) as a comparable string.
+std::string Answer(const v1::ClassifyResponse& response);
 
 struct CommandResult {
   int exit_code = -1;

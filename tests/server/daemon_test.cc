@@ -62,15 +62,6 @@ std::int64_t CountInstances(v1::Affordance::Stub& stub) {
   return status.instances();
 }
 
-// Ranked labels and neighbours, as comparable values.
-std::string Answer(const v1::ClassifyResponse& r) {
-  std::string s;
-  for (const auto& l : r.labels()) s += l.label() + "=" + std::to_string(l.score()) + " ";
-  for (const auto& n : r.nearest())
-    s += "#" + std::to_string(n.id()) + "=" + std::to_string(n.similarity()) + " ";
-  return s;
-}
-
 class DaemonTest : public ::testing::Test {
  protected:
   TempDir dir_;

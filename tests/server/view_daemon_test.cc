@@ -29,15 +29,6 @@ std::string Pcd(const core::Points& points) {
   return core::WritePcd(cloud);
 }
 
-// Ranked labels and neighbours, as comparable values.
-std::string Answer(const v1::ClassifyResponse& r) {
-  std::string s;
-  for (const auto& l : r.labels()) s += l.label() + "=" + std::to_string(l.score()) + " ";
-  for (const auto& n : r.nearest())
-    s += "#" + std::to_string(n.id()) + "=" + std::to_string(n.similarity()) + " ";
-  return s;
-}
-
 struct TwoViews {
   core::Points first, second;  // the second a few degrees and a centimetre off
   std::string label;
