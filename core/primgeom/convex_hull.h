@@ -1,8 +1,8 @@
 #pragma once
-// Convex hull measures by Qhull through pcl::ConvexHull (what the study used). The only file of
-// the module that includes PCL. Degenerate input (too few points, collinear, flat) is detected
-// before Qhull sees it, so Qhull never fails or prints; the measures are then 0 (or the flat
-// limit, see below).
+// Convex hull measures by our own exact hulls (hull_2d.h, hull_3d.h; the study used Qhull through
+// pcl::ConvexHull, which tests/core/primgeom_pcl_test.cc keeps as the reference). Degenerate
+// input (too few points, collinear, flat) is detected first; the measures are then 0 (or the
+// flat limit, see below).
 #include "core/cloud.h"
 
 namespace affordance::core::primgeom {

@@ -58,6 +58,11 @@ class PlaneModel final : public ShapeModel {
     return true;
   }
 
+  int CountInliers(const Coefficients& c, const OrientedPoints& cloud,
+                   const std::vector<int>& indices, float threshold, int at_least) const override {
+    return CountInliersOf(*this, c, cloud, indices, threshold, at_least);
+  }
+
   bool IsInlier(const Coefficients& c, const Point& p, const Point& n,
                 float threshold) const override {
     // |w a + (1 - w) e| >= (1 - w) e since a >= 0: no angle needed when that already fails.

@@ -14,13 +14,6 @@ std::uint32_t Uniform(std::mt19937& engine, std::uint32_t n) {
   return static_cast<std::uint32_t>((static_cast<std::uint64_t>(engine()) * n) >> 32);
 }
 
-int CountInliers(const ShapeModel& model, const OrientedPoints& cloud,
-                 const std::vector<int>& indices, const Coefficients& c, float threshold) {
-  int count = 0;
-  for (int i : indices) count += model.IsInlier(c, cloud.points[i], cloud.normals[i], threshold);
-  return count;
-}
-
 struct Hypothesis {
   int score;
   Coefficients coefficients;
@@ -75,8 +68,11 @@ std::optional<RansacFit> FitRansac(const ShapeModel& model, const OrientedPoints
     }
     Coefficients coefficients;
     if (!model.FromSample(cloud, sample, &coefficients)) continue;
-    const int score = CountInliers(model, cloud, preview, coefficients, options.distance_threshold);
-    if (static_cast<int>(kept.size()) == keep && score <= kept.back().score) continue;
+    // Only a score above the last kept one matters: counting stops once it cannot get there.
+    const bool full = static_cast<int>(kept.size()) == keep;
+    const int score = model.CountInliers(coefficients, cloud, preview, options.distance_threshold,
+                                         full ? kept.back().score + 1 : 0);
+    if (full && score <= kept.back().score) continue;
     auto at = std::upper_bound(kept.begin(), kept.end(), score,
                                [](int s, const Hypothesis& h) { return s > h.score; });
     kept.insert(at, Hypothesis{score, std::move(coefficients)});
@@ -96,9 +92,9 @@ std::optional<RansacFit> FitRansac(const ShapeModel& model, const OrientedPoints
   RansacFit best;
   int best_count = -1;
   for (const Hypothesis& h : kept) {
-    const int count =
-        use_preview ? CountInliers(model, cloud, subset, h.coefficients, options.distance_threshold)
-                    : h.score;
+    const int count = use_preview ? model.CountInliers(h.coefficients, cloud, subset,
+                                                       options.distance_threshold, best_count + 1)
+                                  : h.score;
     if (count > best_count) {
       best_count = count;
       best.coefficients = h.coefficients;

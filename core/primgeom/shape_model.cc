@@ -5,11 +5,15 @@
 
 namespace affordance::core::primgeom {
 
-float LineAngle(const Point& a, const Point& b) {
-  // acos(x) for x in [0, 1] by Abramowitz & Stegun 4.4.45 (|error| <= 7e-5 rad, i.e. below
-  // 1e-5 m after the normal weight): the inlier test's hot spot, ~4x cheaper than std::acos.
-  const float x = std::min(1.f, std::abs(a.dot(b)));
-  return std::sqrt(1.f - x) * (1.5707288f + x * (-0.2121144f + x * (0.0742610f - 0.0187293f * x)));
+int ShapeModel::CountInliers(const Coefficients& coefficients, const OrientedPoints& cloud,
+                             const std::vector<int>& indices, float threshold, int at_least) const {
+  int count = 0;
+  const int n = static_cast<int>(indices.size());
+  for (int k = 0; k < n && count + n - k >= at_least; ++k) {
+    const int i = indices[k];
+    count += IsInlier(coefficients, cloud.points[i], cloud.normals[i], threshold);
+  }
+  return count;
 }
 
 }  // namespace affordance::core::primgeom

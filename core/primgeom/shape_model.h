@@ -3,6 +3,8 @@
 // hypothesis, a point-to-model distance and a least-squares refinement on the inliers.
 // Coefficients use PCL's layouts (see primitive.h).
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -38,10 +40,30 @@ class ShapeModel {
                         float threshold) const {
     return Distance(coefficients, point, normal) < threshold;
   }
+  // Number of `indices` that are inliers; once that number cannot reach `at_least` any more the
+  // count stops and returns what it has (then < at_least). The hot loop of RANSAC: models
+  // override it with CountInliersOf so that IsInlier is not a virtual call per point.
+  virtual int CountInliers(const Coefficients& coefficients, const OrientedPoints& cloud,
+                           const std::vector<int>& indices, float threshold, int at_least) const;
   // Least-squares refit on the inliers; false (coefficients untouched) when it fails.
   virtual bool Refine(const OrientedPoints& cloud, const std::vector<int>& inliers,
                       Coefficients* coefficients) const = 0;
 };
+
+// ShapeModel::CountInliers for a final model class: its IsInlier inlined.
+template <class Model>
+int CountInliersOf(const Model& model, const Coefficients& c, const OrientedPoints& cloud,
+                   const std::vector<int>& indices, float threshold, int at_least) {
+  int count = 0;
+  const int n = static_cast<int>(indices.size());
+  for (int k = 0; k < n; ++k) {
+    const int i = indices[k];
+    count += model.Model::IsInlier(c, cloud.points[i], cloud.normals[i], threshold);
+    // (k + 1) points seen: at most count + n - k - 1 inliers in all.
+    if (((k + 1) & 15) == 0 && count + n - k - 1 < at_least) break;
+  }
+  return count;
+}
 
 // normal_distance_weight 0 gives the Euclidean distances of pcl::SampleConsensusModelPlane and
 // pcl::SampleConsensusModelSphere (> 0: their Normal* variants).
@@ -51,7 +73,12 @@ std::unique_ptr<ShapeModel> MakeCylinderModel(float normal_distance_weight);
 std::unique_ptr<ShapeModel> MakeConeModel(float normal_distance_weight);
 
 // Angle in [0, pi/2] between two lines with unit directions a and b (orientation ignored), as PCL
-// uses for normal deviations.
-float LineAngle(const Point& a, const Point& b);
+// uses for normal deviations. Inline: the inlier test's hot spot.
+inline float LineAngle(const Point& a, const Point& b) {
+  // acos(x) for x in [0, 1] by Abramowitz & Stegun 4.4.45 (|error| <= 7e-5 rad, i.e. below
+  // 1e-5 m after the normal weight), ~4x cheaper than std::acos.
+  const float x = std::min(1.f, std::abs(a.dot(b)));
+  return std::sqrt(1.f - x) * (1.5707288f + x * (-0.2121144f + x * (0.0742610f - 0.0187293f * x)));
+}
 
 }  // namespace affordance::core::primgeom

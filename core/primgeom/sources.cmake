@@ -11,4 +11,6 @@ list(APPEND AFFORDANCE_CORE_SOURCES
      primgeom/ransac.cc
      primgeom/shape_stats.cc
      primgeom/type_selection.cc
-     primgeom/convex_hull.cc)
+     primgeom/convex_hull.cc
+     primgeom/hull_2d.cc
+     primgeom/hull_3d.cc)

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
-#include <queue>
+#include <tuple>
 
 namespace affordance::core {
 namespace {
@@ -109,43 +109,70 @@ void KdTree::KNearest(const Point& query, int k, std::vector<int>* indices,
   indices->clear();
   if (squared_distances) squared_distances->clear();
   if (nodes_.empty() || k <= 0) return;
-  std::priority_queue<Candidate> heap;  // max-heap of the current k best
+  // The k best so far, ascending (insertion into a short array beats a heap for small k).
+  std::vector<Candidate> best_large;
+  Candidate best_small[32];
+  Candidate* best = best_small;
+  if (k > 32) {
+    best_large.resize(static_cast<std::size_t>(k));
+    best = best_large.data();
+  }
+  int count = 0;
   auto worst = [&]() {
-    return static_cast<int>(heap.size()) < k ? std::numeric_limits<float>::infinity()
-                                             : heap.top().squared_distance;
+    return count < k ? std::numeric_limits<float>::infinity() : best[count - 1].squared_distance;
   };
-  std::vector<std::pair<std::int32_t, float>> stack;
-  stack.emplace_back(0, 0.f);
-  while (!stack.empty()) {
-    auto [id, bound] = stack.back();
-    stack.pop_back();
+  std::int32_t stack_nodes[128];
+  float stack_bounds[128];
+  std::vector<std::pair<std::int32_t, float>> overflow;  // only for degenerate deep trees
+  int top = 0;
+  stack_nodes[top] = 0;
+  stack_bounds[top++] = 0.f;
+  while (top > 0 || !overflow.empty()) {
+    std::int32_t id;
+    float bound;
+    if (!overflow.empty()) {
+      std::tie(id, bound) = overflow.back();
+      overflow.pop_back();
+    } else {
+      --top;
+      id = stack_nodes[top];
+      bound = stack_bounds[top];
+    }
     if (bound >= worst()) continue;
     for (;;) {
       const Node& node = nodes_[id];
       if (node.axis < 0) {
         for (std::int32_t i = node.begin; i < node.end; ++i) {
           const float d = (leaf_points_[i] - query).squaredNorm();
-          if (d < worst()) {
-            heap.push({d, i});
-            if (static_cast<int>(heap.size()) > k) heap.pop();
+          if (!(d < worst())) continue;
+          int at = count < k ? count++ : k - 1;  // the last one drops out when full
+          while (at > 0 && best[at - 1].squared_distance > d) {
+            best[at] = best[at - 1];
+            --at;
           }
+          best[at] = Candidate{d, i};
         }
         break;
       }
       const float diff = query[node.axis] - node.split;
       const std::int32_t near = diff < 0 ? node.left : node.right;
       const std::int32_t far = diff < 0 ? node.right : node.left;
-      if (diff * diff < worst()) stack.emplace_back(far, diff * diff);
+      if (diff * diff < worst()) {
+        if (top < 128) {
+          stack_nodes[top] = far;
+          stack_bounds[top++] = diff * diff;
+        } else {
+          overflow.emplace_back(far, diff * diff);
+        }
+      }
       id = near;
     }
   }
-  const std::size_t n = heap.size();
-  indices->resize(n);
-  if (squared_distances) squared_distances->resize(n);
-  for (std::size_t i = n; i-- > 0;) {
-    (*indices)[i] = order_[heap.top().index];
-    if (squared_distances) (*squared_distances)[i] = heap.top().squared_distance;
-    heap.pop();
+  indices->resize(static_cast<std::size_t>(count));
+  if (squared_distances) squared_distances->resize(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    (*indices)[i] = order_[best[i].index];
+    if (squared_distances) (*squared_distances)[i] = best[i].squared_distance;
   }
 }
 

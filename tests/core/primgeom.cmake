@@ -6,6 +6,8 @@ affordance_add_test(primgeom_selection_test
 affordance_add_test(primgeom_degenerate_test
                     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/primgeom_degenerate_test.cc
                     LIBS affordance_core)
+affordance_add_test(primgeom_hull_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/primgeom_hull_test.cc
+                    LIBS affordance_core)
 # Compared with PCL as the reference (EuclideanClusterExtraction, NormalEstimation, ConvexHull).
 affordance_add_test(primgeom_pcl_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/primgeom_pcl_test.cc
                     LIBS ${AFFORDANCE_PCL_TEST_LIBS})

@@ -1,6 +1,6 @@
 // The PrimGeom building blocks against PCL on real Kinect data (mOSD learn0, 1 cm voxels):
 // Euclidean clusters identical to pcl::EuclideanClusterExtraction, normals as
-// pcl::NormalEstimation, hull measures as pcl::ConvexHull's own.
+// pcl::NormalEstimation, our 3-D and 2-D hull measures as Qhull's through pcl::ConvexHull.
 #include <gtest/gtest.h>
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/voxel_grid.h>
@@ -103,17 +103,62 @@ TEST(PrimGeomVsPcl, NormalsMatchPclNormalEstimation) {
   EXPECT_GE(same_side, static_cast<int>(0.99 * ours.size()));
 }
 
-TEST(PrimGeomVsPcl, HullMeasuresMatchPclConvexHull) {
-  LOAD_OR_SKIP(cloud, "osd/learn/objects/learn0_obj2.pcd", 0.01f);
+// Qhull's measures through pcl::ConvexHull. Under AddressSanitizer Eigen's aligned allocator
+// (which pcl::PointCloud uses) differs between this code and the prebuilt PCL (Eigen assumes
+// malloc alignment only without the sanitizer), and pcl::ConvexHull frees point buffers
+// allocated by the other one: the reference cannot run there, these tests skip.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kPclHullUsable = false;
+#else
+constexpr bool kPclHullUsable = true;
+#endif
+struct QhullMeasures {
+  double area = 0, volume = 0;
+};
+QhullMeasures Qhull3D(const CloudXYZ::Ptr& cloud) {
   pcl::ConvexHull<pcl::PointXYZ> hull;
   hull.setInputCloud(cloud);
   hull.setDimension(3);
   hull.setComputeAreaVolume(true);
-  CloudXYZ vertices;
-  hull.reconstruct(vertices);
-  const HullMeasures ours = ConvexHull3D(ToPoints(*cloud));
-  EXPECT_NEAR(ours.area_m2, hull.getTotalArea(), 1e-3 * hull.getTotalArea());
-  EXPECT_NEAR(ours.volume_m3, hull.getTotalVolume(), 1e-3 * hull.getTotalVolume());
+  pcl::PolygonMesh mesh;
+  hull.reconstruct(mesh);
+  return {hull.getTotalArea(), hull.getTotalVolume()};
+}
+
+TEST(PrimGeomVsPcl, HullMeasuresMatchPclConvexHull) {
+  if (!kPclHullUsable) GTEST_SKIP() << "pcl::ConvexHull is unusable under AddressSanitizer";
+  int compared = 0;
+  for (const char* name : {"learn0_obj2", "learn0_obj1", "learn5_obj2", "learn11_obj2",
+                           "learn24_obj2", "learn35_obj2", "learn40_obj3"}) {
+    const auto cloud = LoadVoxelised(std::string("osd/learn/objects/") + name + ".pcd", 0.01f);
+    if (!cloud) continue;
+    const QhullMeasures reference = Qhull3D(cloud);
+    const HullMeasures ours = ConvexHull3D(ToPoints(*cloud));
+    EXPECT_NEAR(ours.area_m2, reference.area, 1e-3 * reference.area) << name;
+    EXPECT_NEAR(ours.volume_m3, reference.volume, 1e-3 * reference.volume) << name;
+    ++compared;
+  }
+  if (compared == 0) GTEST_SKIP() << "shared data absent: " << SHARED_DATA_DIR;
+}
+
+// Our 2-D hull against Qhull's 3-D one: the points projected onto a plane and copied at a
+// thickness h span a prism whose hull volume is the planar hull area times h.
+TEST(PrimGeomVsPcl, PlanarHullAreaMatchesQhullPrism) {
+  if (!kPclHullUsable) GTEST_SKIP() << "pcl::ConvexHull is unusable under AddressSanitizer";
+  LOAD_OR_SKIP(cloud, "osd/learn/objects/learn0_obj2.pcd", 0.01f);
+  const Points points = ToPoints(*cloud);
+  for (const Point& direction : {Point(0, 0, 1), Point(1, 0.5f, -0.2f), Point(0.1f, -1, 0.3f)}) {
+    const Eigen::Vector3f n = direction.normalized();
+    const Eigen::Vector3f u = n.unitOrthogonal(), v = n.cross(u);
+    const float h = 0.05f;
+    CloudXYZ::Ptr prism(new CloudXYZ);
+    for (const Point& p : points) {
+      prism->push_back(pcl::PointXYZ(p.dot(u), p.dot(v), 0));
+      prism->push_back(pcl::PointXYZ(p.dot(u), p.dot(v), h));
+    }
+    const double reference = Qhull3D(prism).volume / h;
+    EXPECT_NEAR(PlanarHullArea(points, direction), reference, 1e-3 * reference);
+  }
 }
 
 }  // namespace
