@@ -28,6 +28,10 @@ find_package(Threads REQUIRED)
 add_library(affordance_warnings INTERFACE)
 target_compile_options(affordance_warnings INTERFACE -Wall -Wextra)
 if(AFFORDANCE_SANITIZE)
+  # Under ASan, Eigen stops trusting malloc's 16-byte alignment and over-allocates with its own
+  # header, while the prebuilt PCL does not: buffers crossing the boundary (pcl::PointCloud) are
+  # then read or freed 8 bytes off. glibc's malloc is 16-byte aligned, so say so to Eigen.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   target_compile_options(affordance_warnings INTERFACE -fsanitize=address,undefined
                                                        -fno-omit-frame-pointer)
   target_link_options(affordance_warnings INTERFACE -fsanitize=address,undefined)
