@@ -51,6 +51,7 @@ class Reader {
  public:
   explicit Reader(std::string bytes) : bytes_(std::move(bytes)) {}
   bool Get(void* out, std::size_t n) {
+    if (n == 0) return true;  // `out` may be an empty vector's null data()
     if (bytes_.size() - pos_ < n) return false;
     std::memcpy(out, bytes_.data() + pos_, n);
     pos_ += n;
