@@ -20,15 +20,6 @@ Points Transformed(const Points& points, const Eigen::Matrix4f& T) {
   return out;
 }
 
-// Trimmed ICP from the pose the views were given in, coarse to fine (overlap_icp.h). No global
-// search: two partial views of a box or a can overlap in flat or rotationally symmetric patches,
-// where sliding one view onto the other overlaps as well as the true pose, so only a start near
-// the truth (the sensor's own pose, e.g. from the robot's odometry) can be refined reliably.
-OverlapIcpResult Register(const KdTree& target, const Points& source,
-                          const ViewFusionConfig& config) {
-  return AlignOverlap(target, source, config.overlap);
-}
-
 std::string ViewName(std::size_t index) { return "view " + std::to_string(index + 1); }
 
 }  // namespace
@@ -62,7 +53,11 @@ StatusOr<FusedViews> FuseViews(const std::vector<Points>& views, const ViewFusio
   for (std::size_t i = 1; i < valid.size(); ++i) {
     const KdTree target(target_points);
     const Points source = coarse(valid[i]);
-    const OverlapIcpResult fit = Register(target, source, config);
+    // Trimmed ICP from the pose the views were given in, coarse to fine (overlap_icp.h). No global
+    // search: two partial views of a box or a can overlap in flat or rotationally symmetric
+    // patches, where sliding one view onto the other overlaps as well as the true pose, so only a
+    // start near the truth (the sensor's own pose, e.g. the robot's odometry) refines reliably.
+    const OverlapIcpResult fit = AlignOverlap(target, source, config.overlap);
     if (fit.overlap < config.min_overlap) {
       return InvalidArgument(
           ViewName(i) + " does not overlap the views before it: " +
