@@ -32,6 +32,7 @@ double Median(std::vector<double> values);
 // Each case appends its rows, or a note when its input or module is absent.
 using CaseFn = void (*)(const Options&, std::vector<CaseResult>*, std::vector<std::string>*);
 void IcpPairCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
+void IcpPairSampleCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void KdTreeNearestCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void VoxelGridCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void PrimGeomObjectCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);

@@ -1,12 +1,16 @@
 // (a) icp_pair: AlignIcpRobust (the ICP similarity, default IcpConfig) against stock
 // pcl::IterativeClosestPoint (default settings, 50 iterations) on 1 cm voxelised pairs of real
-// mOSD objects. Both alignments are scored by the same function: mean squared NN distance of all
+// OSD objects. Both alignments are scored by the same function: mean squared NN distance of all
 // source points after the transform (getFitnessScore with unlimited range).
+// icp_pair_sample: the same on pairs drawn at random (fixed seed) from every OSD object, so the
+// six named pairs are not the only evidence; it reports the spread over the sample.
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <random>
 #include <utility>
 
 #include "bench/bench_util.h"
@@ -39,6 +43,52 @@ double AlignmentMse(const PclCloud::Ptr& target, const core::Points& source,
   return sum / source.size();
 }
 
+struct PairFigures {
+  std::size_t source_points = 0, target_points = 0;
+  double ours_ms = 0, pcl_ms = 0, ours_mse = 0, pcl_mse = 0;
+  int ours_iterations = 0;
+  float ours_reported_mse = 0;
+  double speedup() const { return pcl_ms / ours_ms; }
+  double mse_ratio() const { return pcl_mse > 0 ? ours_mse / pcl_mse : 0.0; }
+};
+
+// Both ICPs on one pair of raw clouds, voxelised to 1 cm; repeats timings of each.
+PairFigures MeasurePair(const core::Points& source_raw, const core::Points& target_raw,
+                        int repeats) {
+  const core::Points source = PclVoxelized(source_raw, 0.01f);
+  const core::Points target = PclVoxelized(target_raw, 0.01f);
+  const PclCloud::Ptr pcl_source = ToPcl(source), pcl_target = ToPcl(target);
+  PairFigures f;
+  f.source_points = source.size();
+  f.target_points = target.size();
+  const core::IcpConfig config;
+  core::IcpResult ours;
+  f.ours_ms = MedianMs(repeats, [&] {
+    const core::KdTree tree(target);  // the tree build (and its normals) is part of our time
+    ours = core::AlignIcpRobust(tree, source, config);
+  });
+  Eigen::Matrix4f pcl_T = Eigen::Matrix4f::Identity();
+  f.pcl_ms = MedianMs(repeats, [&] {
+    pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+    icp.setMaximumIterations(50);
+    icp.setInputSource(pcl_source);
+    icp.setInputTarget(pcl_target);
+    PclCloud aligned;
+    icp.align(aligned);
+    pcl_T = icp.getFinalTransformation();
+  });
+  f.ours_mse = AlignmentMse(pcl_target, source, ours.T_target_source);
+  f.pcl_mse = AlignmentMse(pcl_target, source, pcl_T);
+  f.ours_iterations = ours.iterations;
+  f.ours_reported_mse = ours.mean_squared_error_m2;
+  return f;
+}
+
+double Quantile(std::vector<double> values, double q) {
+  std::sort(values.begin(), values.end());
+  return values[static_cast<std::size_t>(q * (values.size() - 1) + 0.5)];
+}
+
 }  // namespace
 
 void IcpPairCase(const Options& options, std::vector<CaseResult>* results,
@@ -59,44 +109,23 @@ void IcpPairCase(const Options& options, std::vector<CaseResult>* results,
                        dir + ")");
       continue;
     }
-    const core::Points source = PclVoxelized(source_raw, 0.01f);
-    const core::Points target = PclVoxelized(target_raw, 0.01f);
-    const PclCloud::Ptr pcl_source = ToPcl(source), pcl_target = ToPcl(target);
-
-    const core::IcpConfig config;
-    core::IcpResult ours;
-    const double ours_ms = MedianMs(options.repeats(), [&] {
-      const core::KdTree tree(target);  // the tree build is part of our time
-      ours = core::AlignIcpRobust(tree, source, config);
-    });
-    Eigen::Matrix4f pcl_T = Eigen::Matrix4f::Identity();
-    const double pcl_ms = MedianMs(options.repeats(), [&] {
-      pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-      icp.setMaximumIterations(50);
-      icp.setInputSource(pcl_source);
-      icp.setInputTarget(pcl_target);
-      PclCloud aligned;
-      icp.align(aligned);
-      pcl_T = icp.getFinalTransformation();
-    });
-    const double ours_mse = AlignmentMse(pcl_target, source, ours.T_target_source);
-    const double pcl_mse = AlignmentMse(pcl_target, source, pcl_T);
+    const PairFigures f = MeasurePair(source_raw, target_raw, options.repeats());
     CaseResult row;
     row.name = "icp_pair/" + source_name + "->" + target_name;
-    row.ours_ms = ours_ms;
-    row.baseline_ms = pcl_ms;
-    row.extra = {{"source_points", source.size()},
-                 {"target_points", target.size()},
-                 {"ours_mse", ours_mse},
-                 {"baseline_mse", pcl_mse},
-                 {"mse_ratio", pcl_mse > 0 ? ours_mse / pcl_mse : 0.0},
-                 {"ours_iterations", ours.iterations},
-                 {"ours_reported_mse", ours.mean_squared_error_m2}};
+    row.ours_ms = f.ours_ms;
+    row.baseline_ms = f.pcl_ms;
+    row.extra = {{"source_points", f.source_points},
+                 {"target_points", f.target_points},
+                 {"ours_mse", f.ours_mse},
+                 {"baseline_mse", f.pcl_mse},
+                 {"mse_ratio", f.mse_ratio()},
+                 {"ours_iterations", f.ours_iterations},
+                 {"ours_reported_mse", f.ours_reported_mse}};
     results->push_back(row);
-    ours_all.push_back(ours_ms);
-    pcl_all.push_back(pcl_ms);
-    ratio_all.push_back(pcl_ms / ours_ms);
-    error_ratio_all.push_back(pcl_mse > 0 ? ours_mse / pcl_mse : 0.0);
+    ours_all.push_back(f.ours_ms);
+    pcl_all.push_back(f.pcl_ms);
+    ratio_all.push_back(f.speedup());
+    error_ratio_all.push_back(f.mse_ratio());
   }
   if (!ours_all.empty()) {
     CaseResult summary;
@@ -106,10 +135,56 @@ void IcpPairCase(const Options& options, std::vector<CaseResult>* results,
     summary.extra = {
         {"pairs", ours_all.size()},
         {"median_speedup", Median(ratio_all)},
+        {"min_speedup", *std::min_element(ratio_all.begin(), ratio_all.end())},
         {"median_mse_ratio", Median(error_ratio_all)},
         {"max_mse_ratio", *std::max_element(error_ratio_all.begin(), error_ratio_all.end())}};
     results->push_back(summary);
   }
+}
+
+void IcpPairSampleCase(const Options& options, std::vector<CaseResult>* results,
+                       std::vector<std::string>* notes) {
+  const std::string dir = options.data_dir + "/osd/learn/objects";
+  std::vector<std::string> files;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, error))
+    if (entry.path().extension() == ".pcd") files.push_back(entry.path().string());
+  if (files.size() < 2) {
+    notes->push_back("icp_pair_sample: skipped (no OSD objects in " + dir + ")");
+    return;
+  }
+  std::sort(files.begin(), files.end());
+  const int pair_count = options.quick ? 8 : 40;
+  std::mt19937 rng(20261213);
+  std::uniform_int_distribution<std::size_t> pick(0, files.size() - 1);
+  std::vector<double> ours_all, pcl_all, speedups, error_ratios;
+  int within_five_percent = 0, at_least_20x = 0;
+  for (int k = 0; k < pair_count; ++k) {
+    const std::size_t a = pick(rng);
+    std::size_t b = pick(rng);
+    while (b == a) b = pick(rng);
+    const PairFigures f = MeasurePair(LoadPcdPoints(files[a]), LoadPcdPoints(files[b]), 3);
+    ours_all.push_back(f.ours_ms);
+    pcl_all.push_back(f.pcl_ms);
+    speedups.push_back(f.speedup());
+    error_ratios.push_back(f.mse_ratio());
+    if (f.mse_ratio() <= 1.05) ++within_five_percent;
+    if (f.speedup() >= 20) ++at_least_20x;
+  }
+  CaseResult row;
+  row.name = "icp_pair_sample (" + std::to_string(pair_count) + " random pairs, median)";
+  row.ours_ms = Median(ours_all);
+  row.baseline_ms = Median(pcl_all);
+  row.extra = {{"pairs", pair_count},
+               {"min_speedup", Quantile(speedups, 0)},
+               {"p10_speedup", Quantile(speedups, 0.1)},
+               {"median_speedup", Quantile(speedups, 0.5)},
+               {"pairs_at_least_20x", at_least_20x},
+               {"median_mse_ratio", Quantile(error_ratios, 0.5)},
+               {"p90_mse_ratio", Quantile(error_ratios, 0.9)},
+               {"max_mse_ratio", Quantile(error_ratios, 1)},
+               {"pairs_mse_within_5_percent", within_five_percent}};
+  results->push_back(row);
 }
 
 }  // namespace affordance::bench

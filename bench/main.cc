@@ -1,8 +1,8 @@
 // affordance_bench [--quick] [--json FILE] [--data DIR] [--only NAME] [--max-instances N]: every
 // core algorithm beside its PCL baseline, same run, same inputs; medians over repeated runs.
-// --only runs the cases whose name contains NAME, or any of NAME,NAME2 (icp_pair, kdtree,
-// voxel_grid, primgeom, classify_growth, startup_store); --max-instances skips the knowledge-base
-// sizes above N (classify_growth, startup_store). Prints a table; writes JSON
+// --only runs the cases whose name contains NAME, or any of NAME,NAME2 (icp_pair, icp_pair_sample,
+// kdtree, voxel_grid, primgeom, classify_growth, startup_store); --max-instances skips the
+// knowledge-base sizes above N (classify_growth, startup_store). Prints a table; writes JSON
 // {"cases":[{"name","ours_ms","baseline_ms","ratio"(=baseline/ours), ...extra}], "notes":[...]}.
 #include <pcl/console/print.h>
 
@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   };
   const NamedCase cases[] = {
       {"icp_pair", affordance::bench::IcpPairCase},
+      {"icp_pair_sample", affordance::bench::IcpPairSampleCase},
       {"kdtree", affordance::bench::KdTreeNearestCase},
       {"voxel_grid", affordance::bench::VoxelGridCase},
       {"primgeom", affordance::bench::PrimGeomObjectCase},

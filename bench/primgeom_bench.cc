@@ -118,29 +118,40 @@ void PrimGeomObjectCase(const Options& options, std::vector<CaseResult>* results
     const core::Points points = PclVoxelized(raw, 0.01f);
     PclCloud::Ptr cloud(new PclCloud);
     for (const auto& p : points) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-    const core::PrimGeomConfig config;  // 2 cm, 300 points, RANSAC 200 iterations, 1 cm
-    std::vector<int> ours_types, pcl_types;
-    bool ours_ok = true;
-    const double ours_ms = MedianMs(options.repeats(), [&] {
-      auto primitives = core::ComputePrimGeom(points, config);
-      ours_ok = primitives.ok();
-      ours_types.clear();
-      if (ours_ok)
-        for (const auto& p : *primitives) ours_types.push_back(static_cast<int>(p.type));
+    // The study's configuration does what the PCL chain does (one primitive per cluster of >= 300
+    // points, Euclidean plane and sphere, most inliers wins): its cluster counts and types are
+    // comparable. The product default extracts up to 3 primitives per cluster of >= 100 points
+    // and checks their plausibility, more work with a different answer.
+    const std::pair<const char*, core::PrimGeomConfig> configs[] = {
+        {"primgeom_object_study/", core::StudyPrimGeomConfig()},
+        {"primgeom_object_default/", core::PrimGeomConfig()}};
+    std::vector<int> pcl_types;
+    const double pcl_ms = MedianMs(options.repeats(), [&] {
+      pcl_types = PclPrimGeom(cloud, configs[0].second.ransac_iterations);
     });
-    const double pcl_ms = MedianMs(
-        options.repeats(), [&] { pcl_types = PclPrimGeom(cloud, config.ransac_iterations); });
-    CaseResult row;
-    row.name = "primgeom_object/" + name;
-    row.ours_ms = ours_ms;
-    row.baseline_ms = pcl_ms;
-    row.extra = {{"points", points.size()},
-                 {"ours_ok", ours_ok},
-                 {"ours_clusters", ours_types.size()},
-                 {"baseline_clusters", pcl_types.size()},
-                 {"ours_types", TypeCounts(ours_types)},
-                 {"baseline_types", TypeCounts(pcl_types)}};
-    results->push_back(row);
+    for (const auto& [prefix, config] : configs) {
+      std::vector<int> ours_types;
+      bool ours_ok = true;
+      const double ours_ms = MedianMs(options.repeats(), [&] {
+        auto primitives = core::ComputePrimGeom(points, config);
+        ours_ok = primitives.ok();
+        ours_types.clear();
+        if (ours_ok)
+          for (const auto& p : *primitives) ours_types.push_back(static_cast<int>(p.type));
+      });
+      CaseResult row;
+      row.name = prefix + name;
+      row.ours_ms = ours_ms;
+      row.baseline_ms = pcl_ms;
+      row.extra = {{"points", points.size()},
+                   {"ours_ok", ours_ok},
+                   {"ours_clusters", ours_types.size()},
+                   {"baseline_clusters", pcl_types.size()},
+                   {"ours_types", TypeCounts(ours_types)},
+                   {"baseline_types", TypeCounts(pcl_types)},
+                   {"same_clusters_and_types", TypeCounts(ours_types) == TypeCounts(pcl_types)}};
+      results->push_back(row);
+    }
   }
 #endif
 }

@@ -130,9 +130,9 @@ std::string Metrics::Render() const {
   out << "# HELP affordanced_requests_in_flight gRPC calls being handled now.\n"
       << "# TYPE affordanced_requests_in_flight gauge\n"
       << "affordanced_requests_in_flight " << in_flight() << "\n"
-      << "# HELP affordance_kinect_connected 1 while a Kinect is open for capture, else 0.\n"
-      << "# TYPE affordance_kinect_connected gauge\n"
-      << "affordance_kinect_connected " << (KinectConnected() ? 1 : 0) << "\n";
+      << "# HELP affordanced_kinect_connected 1 while a Kinect is open for capture, else 0.\n"
+      << "# TYPE affordanced_kinect_connected gauge\n"
+      << "affordanced_kinect_connected " << (KinectConnected() ? 1 : 0) << "\n";
   for (const Gauge& g : gauges) {  // read outside our lock: a gauge may take the service's
     out << "# HELP " << g.name << " " << g.help << "\n# TYPE " << g.name << " gauge\n"
         << g.name << " " << Number(g.read()) << "\n";

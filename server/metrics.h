@@ -52,7 +52,7 @@ class Metrics {
   std::vector<Gauge> gauges_;
 };
 
-// affordance_kinect_connected: 1 while the daemon holds an open Kinect, else 0. Process-wide (one
+// affordanced_kinect_connected: 1 while the daemon holds an open Kinect, else 0. Process-wide (one
 // daemon, one camera per process): server::KinectCamera sets it when it opens the device, when
 // opening fails and when it drops a lost stream or is destroyed; every Metrics renders it.
 void SetKinectConnected(bool connected);

@@ -82,9 +82,9 @@ bool ApexAndAxis(const OrientedPoints& cloud, const int* indices, std::size_t co
   return apex.allFinite();
 }
 
-class ConeModel final : public ShapeModel {
+class ConeModel final : public ModelWithInlierTest<ConeModel> {
  public:
-  explicit ConeModel(float weight) : weight_(weight) {}
+  explicit ConeModel(float weight) : ModelWithInlierTest(weight) {}
   PrimitiveType type() const override { return PrimitiveType::kCone; }
   int sample_size() const override { return 3; }
 
@@ -94,16 +94,57 @@ class ConeModel final : public ShapeModel {
   }
 
   float Distance(const Coefficients& c, const Point& p, const Point& n) const override {
-    const Point axis(c[3], c[4], c[5]);
-    const Point v = p - Point(c[0], c[1], c[2]);
-    const Point radial = v - axis * axis.dot(v);
-    const float rho = radial.norm();
-    const float cos_a = std::cos(c[6]), sin_a = std::sin(c[6]);
-    const float euclidean = Distance0(c, p);
-    if (weight_ <= 0 || !(rho > 0)) return euclidean;
-    const Point surface_normal = radial / rho * cos_a - axis * sin_a;
-    return std::abs(weight_ * LineAngle(n, surface_normal) + (1 - weight_) * euclidean);
+    return InlierTest(c, weight_, 0).Distance(p, n);
   }
+
+  // Distance(...) < threshold: Euclidean(...) gates, since |w a + (1 - w) e| >= (1 - w) e for
+  // a >= 0; Accept finishes with the normal's angle where the gate passes.
+  class InlierTest {
+   public:
+    InlierTest(const Coefficients& c, float weight, float threshold)
+        : apex_(c[0], c[1], c[2]),
+          axis_(c[3], c[4], c[5]),
+          cos_(std::cos(c[6])),
+          sin_(std::sin(c[6])),
+          weight_(weight),
+          threshold_(threshold) {}
+    // Orthogonal distance to the nappe; behind the apex the apex is the nearest surface point.
+    template <class T>
+    T Euclidean(const T& x, const T& y, const T& z) const {
+      const T vx = x - apex_.x(), vy = y - apex_.y(), vz = z - apex_.z();
+      const T h = axis_.x() * vx + axis_.y() * vy + axis_.z() * vz;
+      const T rx = vx - axis_.x() * h, ry = vy - axis_.y() * h, rz = vz - axis_.z() * h;
+      const T rho = Sqrt(T(rx * rx + ry * ry + rz * rz));
+      const T along = h * cos_ + rho * sin_;
+      return Select(along >= 0.f, T(Abs(T(rho * cos_ - h * sin_))),
+                    T(Sqrt(T(vx * vx + vy * vy + vz * vz))));
+    }
+    bool Accept(const Point& p, const Point& n, float euclidean) const {
+      return Combined(p, n, euclidean) < threshold_;
+    }
+    float Distance(const Point& p, const Point& n) const {
+      return Combined(p, n, Euclidean(p.x(), p.y(), p.z()));
+    }
+    bool operator()(const Point& p, const Point& n) const {
+      const float euclidean = Euclidean(p.x(), p.y(), p.z());
+      if (!(gate_factor() * euclidean < threshold_)) return false;
+      return Accept(p, n, euclidean);
+    }
+    float gate_factor() const { return 1 - weight_; }
+    float threshold() const { return threshold_; }
+
+   private:
+    float Combined(const Point& p, const Point& n, float euclidean) const {
+      const Point v = p - apex_;
+      const Point radial = v - axis_ * axis_.dot(v);
+      const float rho = radial.norm();
+      if (weight_ <= 0 || !(rho > 0)) return euclidean;
+      const Point surface_normal = radial / rho * cos_ - axis_ * sin_;
+      return std::abs(weight_ * LineAngle(n, surface_normal) + (1 - weight_) * euclidean);
+    }
+    Point apex_, axis_;
+    float cos_, sin_, weight_, threshold_;
+  };
 
   bool Refine(const OrientedPoints& cloud, const std::vector<int>& inliers,
               Coefficients* coefficients) const override {
@@ -114,32 +155,6 @@ class ConeModel final : public ShapeModel {
     *coefficients = refined;
     return true;
   }
-
-  int CountInliers(const Coefficients& c, const OrientedPoints& cloud,
-                   const std::vector<int>& indices, float threshold, int at_least) const override {
-    return CountInliersOf(*this, c, cloud, indices, threshold, at_least);
-  }
-
-  bool IsInlier(const Coefficients& c, const Point& p, const Point& n,
-                float threshold) const override {
-    // |w a + (1 - w) e| >= (1 - w) e since a >= 0: no angle needed when that already fails.
-    if ((1 - weight_) * Distance0(c, p) >= threshold) return false;
-    return Distance(c, p, n) < threshold;
-  }
-
- private:
-  // The Euclidean part of Distance.
-  // Orthogonal distance to the nappe; behind the apex the apex is the nearest surface point.
-  float Distance0(const Coefficients& c, const Point& p) const {
-    const Point axis(c[3], c[4], c[5]);
-    const Point v = p - Point(c[0], c[1], c[2]);
-    const float h = axis.dot(v);
-    const float rho = (v - axis * h).norm();
-    const float cos_a = std::cos(c[6]), sin_a = std::sin(c[6]);
-    const float along = h * cos_a + rho * sin_a;
-    return along >= 0 ? std::abs(rho * cos_a - h * sin_a) : v.norm();
-  }
-  float weight_;
 };
 
 }  // namespace

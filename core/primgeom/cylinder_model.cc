@@ -13,9 +13,9 @@
 namespace affordance::core::primgeom {
 namespace {
 
-class CylinderModel final : public ShapeModel {
+class CylinderModel final : public ModelWithInlierTest<CylinderModel> {
  public:
-  explicit CylinderModel(float weight) : weight_(weight) {}
+  explicit CylinderModel(float weight) : ModelWithInlierTest(weight) {}
   PrimitiveType type() const override { return PrimitiveType::kCylinder; }
   int sample_size() const override { return 2; }
 
@@ -59,6 +59,44 @@ class CylinderModel final : public ShapeModel {
     return std::abs(weight_ * LineAngle(n, radial / rho) + (1 - weight_) * euclidean);
   }
 
+  // Distance(...) < threshold: Euclidean(...) gates, since |w a + (1 - w) e| >= (1 - w) e for
+  // a >= 0; Accept finishes with the normal's angle where the gate passes.
+  class InlierTest {
+   public:
+    InlierTest(const Coefficients& c, float weight, float threshold)
+        : point_(c[0], c[1], c[2]),
+          axis_(c[3], c[4], c[5]),
+          radius_(c[6]),
+          weight_(weight),
+          threshold_(threshold) {}
+    template <class T>
+    T Euclidean(const T& x, const T& y, const T& z) const {
+      const T vx = x - point_.x(), vy = y - point_.y(), vz = z - point_.z();
+      const T h = axis_.x() * vx + axis_.y() * vy + axis_.z() * vz;
+      const T rx = vx - axis_.x() * h, ry = vy - axis_.y() * h, rz = vz - axis_.z() * h;
+      return Abs(T(Sqrt(T(rx * rx + ry * ry + rz * rz)) - radius_));
+    }
+    bool Accept(const Point& p, const Point& n, float euclidean) const {
+      const Point v = p - point_;
+      const Point radial = v - axis_ * axis_.dot(v);
+      const float rho = radial.norm();
+      if (weight_ <= 0 || !(rho > 0)) return euclidean < threshold_;
+      return std::abs(weight_ * LineAngle(n, radial / rho) + (1 - weight_) * euclidean) <
+             threshold_;
+    }
+    bool operator()(const Point& p, const Point& n) const {
+      const float euclidean = Euclidean(p.x(), p.y(), p.z());
+      if (!(gate_factor() * euclidean < threshold_)) return false;
+      return Accept(p, n, euclidean);
+    }
+    float gate_factor() const { return 1 - weight_; }
+    float threshold() const { return threshold_; }
+
+   private:
+    Point point_, axis_;
+    float radius_, weight_, threshold_;
+  };
+
   bool Refine(const OrientedPoints& cloud, const std::vector<int>& inliers,
               Coefficients* coefficients) const override {
     if (inliers.size() < 5) return false;
@@ -101,27 +139,6 @@ class CylinderModel final : public ShapeModel {
                      static_cast<float>(std::sqrt(r2))};
     return true;
   }
-
-  int CountInliers(const Coefficients& c, const OrientedPoints& cloud,
-                   const std::vector<int>& indices, float threshold, int at_least) const override {
-    return CountInliersOf(*this, c, cloud, indices, threshold, at_least);
-  }
-
-  bool IsInlier(const Coefficients& c, const Point& p, const Point& n,
-                float threshold) const override {
-    // |w a + (1 - w) e| >= (1 - w) e since a >= 0: no angle needed when that already fails.
-    if ((1 - weight_) * Distance0(c, p) >= threshold) return false;
-    return Distance(c, p, n) < threshold;
-  }
-
- private:
-  // The Euclidean part of Distance.
-  float Distance0(const Coefficients& c, const Point& p) const {
-    const Point axis(c[3], c[4], c[5]);
-    const Point v = p - Point(c[0], c[1], c[2]);
-    return std::abs((v - axis * axis.dot(v)).norm() - c[6]);
-  }
-  float weight_;
 };
 
 }  // namespace

@@ -1,7 +1,8 @@
 #pragma once
-// Euclidean cluster extraction [Rus10], with the semantics of pcl::EuclideanClusterExtraction:
-// region growing from each unvisited point (in index order) over neighbours within `tolerance`;
-// a cluster is kept when min_size <= size <= max_size (larger ones are dropped, not split).
+// Euclidean cluster extraction [Rus10], with the result of pcl::EuclideanClusterExtraction: the
+// connected components of the points under "within `tolerance`" (PCL grows them from each
+// unvisited point in index order); a cluster is kept when min_size <= size <= max_size (larger
+// ones are dropped, not split).
 #include <vector>
 
 #include "core/search/kdtree.h"

@@ -1,15 +1,15 @@
-// Incremental convex hull: a tetrahedron of extreme points, then every further point (farthest
-// from the centroid first) replaces the faces it sees by a fan over their horizon. Faces keep
-// their vertices counter-clockwise seen from outside; a map of directed edges gives each face
-// its neighbours, so the visible faces are grown as one connected patch from a seed face.
+// Incremental convex hull with conflict lists (Quickhull order): a tetrahedron of extreme
+// points, every further point assigned to one face it sees (the others are inside and dropped),
+// then repeatedly the farthest point of a face's outside set replaces the faces it sees by a fan
+// over their horizon, and the outside points of the removed faces move to the new faces (or are
+// dropped: a point above a removed face and outside the new hull is above a new face). Faces
+// keep their vertices counter-clockwise seen from outside and store the face across each edge,
+// so the visible faces are grown as one connected patch from the face the point was taken from.
 #include "core/primgeom/hull_3d.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <numeric>
-#include <unordered_map>
 
 namespace affordance::core::primgeom {
 namespace {
@@ -18,80 +18,71 @@ using V3 = Eigen::Vector3d;
 
 struct Face {
   int v[3];
-  V3 normal;  // unit, outwards
+  int neighbour[3];  // the face across the edge (v[e], v[e + 1])
+  V3 normal;         // unit, outwards
   double offset = 0;
+  int outside = -1;   // first point of the outside set (chained by Hull::next_outside_), -1: none
+  int farthest = -1;  // the outside point of greatest height
+  double farthest_height = 0;
+  int visited = -1;      // the insertion that last tested this face against its point
+  bool visible = false;  // valid when visited is the current insertion
   bool alive = true;
 };
 
-std::uint64_t Key(int a, int b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
+// A directed edge of the visible patch whose other face (outer) stays.
+struct HorizonEdge {
+  int from, to, outer;
+};
 
 class Hull {
  public:
-  Hull(const std::vector<V3>& p, double eps) : p_(p), eps_(eps) {}
+  Hull(const std::vector<V3>& p, double eps)
+      : p_(p), eps_(eps), next_outside_(p.size(), -1), horizon_at_(p.size(), -1) {}
 
-  // Adds face (a, b, c), flipped if needed so that `inside` is behind it.
-  void AddOriented(int a, int b, int c, const V3& inside) {
-    const V3 n = (p_[b] - p_[a]).cross(p_[c] - p_[a]);
-    if (n.dot(inside - p_[a]) > 0) std::swap(b, c);
-    Add(a, b, c);
-  }
-
-  // False when the point is inside (or on) the hull or its visible patch is not a disc.
-  bool Insert(int q) {
-    const V3& x = p_[q];
-    int seed = -1;
-    for (std::size_t f = 0; f < faces_.size() && seed < 0; ++f) {
-      if (faces_[f].alive && Height(faces_[f], x) > eps_) seed = static_cast<int>(f);
-    }
-    if (seed < 0) return false;
-    visible_.assign(1, seed);
-    marked_.assign(faces_.size(), 0);
-    marked_[seed] = 1;
-    for (std::size_t i = 0; i < visible_.size(); ++i) {
-      const Face& face = faces_[visible_[i]];
+  // The tetrahedron (a, b, c, d), its faces oriented outwards and linked to each other.
+  void InitTetrahedron(int a, int b, int c, int d) {
+    const V3 inside = 0.25 * (p_[a] + p_[b] + p_[c] + p_[d]);
+    AddOriented(a, b, c, inside);
+    AddOriented(a, b, d, inside);
+    AddOriented(a, c, d, inside);
+    AddOriented(b, c, d, inside);
+    for (Face& f : faces_) {
       for (int e = 0; e < 3; ++e) {
-        const int g = edges_.at(Key(face.v[(e + 1) % 3], face.v[e]));  // the neighbour
-        if (marked_[g]) continue;
-        if (Height(faces_[g], x) > eps_) {
-          marked_[g] = 1;
-          visible_.push_back(g);
-        } else {
-          marked_[g] = 2;  // seen, not visible (may be revisited: harmless)
+        const int from = f.v[e], to = f.v[(e + 1) % 3];
+        for (int g = 0; g < 4; ++g) {
+          if (EdgeSlot(faces_[g], to, from) >= 0) f.neighbour[e] = g;
         }
       }
     }
-    // Horizon: edges of visible faces whose neighbour is not visible; a disc has one loop, in
-    // which every vertex starts exactly one edge.
-    horizon_.clear();
-    for (int f : visible_) {
-      const Face& face = faces_[f];
-      for (int e = 0; e < 3; ++e) {
-        const int a = face.v[e], b = face.v[(e + 1) % 3];
-        if (marked_[edges_.at(Key(b, a))] != 1) horizon_.emplace_back(a, b);
+  }
+
+  // Puts point q in the outside set of the first face it sees; false when it sees none.
+  bool Assign(int q, int first_face, int end_face) {
+    const V3& x = p_[q];
+    for (int f = first_face; f < end_face; ++f) {
+      Face& face = faces_[f];
+      const double height = Height(face, x);
+      if (height > eps_) {
+        next_outside_[q] = face.outside;
+        face.outside = q;
+        if (face.farthest < 0 || height > face.farthest_height) {
+          face.farthest = q, face.farthest_height = height;
+        }
+        return true;
       }
     }
-    next_.clear();
-    for (const auto& [a, b] : horizon_) {
-      if (!next_.emplace(a, b).second) return false;
+    return false;
+  }
+
+  // Inserts outside points until no face has any. New faces are appended, so one pass in face
+  // order meets every face that ever holds outside points.
+  void Build() {
+    for (std::size_t f = 0; f < faces_.size(); ++f) {
+      while (faces_[f].alive && faces_[f].outside >= 0) {
+        const int q = faces_[f].farthest;
+        if (!Insert(q, static_cast<int>(f))) DropOutside(static_cast<int>(f), q);
+      }
     }
-    int steps = 0;
-    for (int v = horizon_.front().first;;) {
-      v = next_.at(v);
-      ++steps;
-      if (v == horizon_.front().first) break;
-      if (steps > static_cast<int>(horizon_.size())) return false;
-    }
-    if (steps != static_cast<int>(horizon_.size())) return false;
-    for (int f : visible_) {
-      Face& face = faces_[f];
-      face.alive = false;
-      for (int e = 0; e < 3; ++e) edges_.erase(Key(face.v[e], face.v[(e + 1) % 3]));
-    }
-    for (const auto& [a, b] : horizon_) Add(a, b, q);
-    return true;
   }
 
   Hull3DMeasures Measures() const {
@@ -110,28 +101,132 @@ class Hull {
  private:
   static double Height(const Face& f, const V3& x) { return f.normal.dot(x) - f.offset; }
 
-  void Add(int a, int b, int c) {
+  // The e with f.v[e] == from and f.v[e + 1] == to, -1 if f has no such edge.
+  static int EdgeSlot(const Face& f, int from, int to) {
+    for (int e = 0; e < 3; ++e) {
+      if (f.v[e] == from && f.v[(e + 1) % 3] == to) return e;
+    }
+    return -1;
+  }
+
+  // Adds face (a, b, c), flipped if needed so that `inside` is behind it; neighbours unset.
+  void AddOriented(int a, int b, int c, const V3& inside) {
+    const V3 n = (p_[b] - p_[a]).cross(p_[c] - p_[a]);
+    if (n.dot(inside - p_[a]) > 0) std::swap(b, c);
+    Add(a, b, c);
+  }
+
+  int Add(int a, int b, int c) {
     Face f;
     f.v[0] = a, f.v[1] = b, f.v[2] = c;
+    f.neighbour[0] = f.neighbour[1] = f.neighbour[2] = -1;
     const V3 n = (p_[b] - p_[a]).cross(p_[c] - p_[a]);
     const double norm = n.norm();
     f.normal = norm > 0 ? V3(n / norm) : V3::Zero();
     f.offset = f.normal.dot(p_[a]);
-    const int id = static_cast<int>(faces_.size());
     faces_.push_back(f);
-    edges_[Key(a, b)] = id;
-    edges_[Key(b, c)] = id;
-    edges_[Key(c, a)] = id;
+    return static_cast<int>(faces_.size()) - 1;
+  }
+
+  // Point q, which sees face seed, replaces the faces it sees. False (hull unchanged) when its
+  // visible patch is not a disc.
+  bool Insert(int q, int seed) {
+    const V3& x = p_[q];
+    ++insertion_;
+    visible_.assign(1, seed);
+    faces_[seed].visited = insertion_, faces_[seed].visible = true;
+    for (std::size_t i = 0; i < visible_.size(); ++i) {
+      for (int e = 0; e < 3; ++e) {
+        Face& g = faces_[faces_[visible_[i]].neighbour[e]];
+        if (g.visited == insertion_) continue;
+        g.visited = insertion_;
+        g.visible = Height(g, x) > eps_;
+        if (g.visible) visible_.push_back(faces_[visible_[i]].neighbour[e]);
+      }
+    }
+    // Horizon: edges of visible faces whose neighbour is not visible; a disc has one loop, in
+    // which every vertex starts exactly one edge.
+    horizon_.clear();
+    for (int f : visible_) {
+      const Face& face = faces_[f];
+      for (int e = 0; e < 3; ++e) {
+        const Face& g = faces_[face.neighbour[e]];
+        if (!(g.visited == insertion_ && g.visible)) {
+          horizon_.push_back({face.v[e], face.v[(e + 1) % 3], face.neighbour[e]});
+        }
+      }
+    }
+    const bool disc = OrderHorizonLoop();
+    for (const HorizonEdge& edge : horizon_) horizon_at_[edge.from] = -1;
+    if (!disc) return false;
+
+    const int first_new = static_cast<int>(faces_.size());
+    const int count = static_cast<int>(loop_.size());
+    for (int k = 0; k < count; ++k) {
+      const HorizonEdge& edge = horizon_[loop_[k]];
+      const int id = Add(edge.from, edge.to, q);
+      Face& face = faces_[id];
+      face.neighbour[0] = edge.outer;
+      face.neighbour[1] = first_new + (k + 1) % count;          // across (to, q)
+      face.neighbour[2] = first_new + (k + count - 1) % count;  // across (q, from)
+      Face& outer = faces_[edge.outer];
+      outer.neighbour[EdgeSlot(outer, edge.to, edge.from)] = id;
+    }
+    const int end_new = first_new + count;
+    for (int f : visible_) {
+      Face& face = faces_[f];
+      face.alive = false;
+      for (int r = face.outside; r >= 0;) {
+        const int next = next_outside_[r];
+        if (r != q) Assign(r, first_new, end_new);
+        r = next;
+      }
+      face.outside = face.farthest = -1;
+    }
+    return true;
+  }
+
+  // Fills loop_ with the horizon edges in loop order; false unless they form one simple loop.
+  bool OrderHorizonLoop() {
+    for (std::size_t i = 0; i < horizon_.size(); ++i) {
+      int& at = horizon_at_[horizon_[i].from];
+      if (at >= 0) return false;  // a vertex starting two edges: entries set so far are reset
+      at = static_cast<int>(i);
+    }
+    loop_.clear();
+    for (int i = 0;;) {
+      loop_.push_back(i);
+      i = horizon_at_[horizon_[i].to];
+      if (i == 0) break;
+      if (i < 0 || loop_.size() >= horizon_.size()) return false;
+    }
+    return loop_.size() == horizon_.size();
+  }
+
+  // Removes q from the outside set of face f and recomputes its farthest point.
+  void DropOutside(int f, int q) {
+    Face& face = faces_[f];
+    int* link = &face.outside;
+    while (*link != q) link = &next_outside_[*link];
+    *link = next_outside_[q];
+    face.farthest = -1;
+    for (int r = face.outside; r >= 0; r = next_outside_[r]) {
+      const double height = Height(face, p_[r]);
+      if (face.farthest < 0 || height > face.farthest_height) {
+        face.farthest = r, face.farthest_height = height;
+      }
+    }
   }
 
   const std::vector<V3>& p_;
   const double eps_;
-  std::vector<Face> faces_;
-  std::unordered_map<std::uint64_t, int> edges_;  // directed edge -> the face it belongs to
+  std::vector<Face> faces_;        // dead faces stay, so face ids are stable
+  std::vector<int> next_outside_;  // per point: the next point of the same outside set
+  std::vector<int> horizon_at_;    // per vertex: the horizon edge starting there, -1: none
+  int insertion_ = 0;
   std::vector<int> visible_;
-  std::vector<char> marked_;
-  std::vector<std::pair<int, int>> horizon_;
-  std::unordered_map<int, int> next_;
+  std::vector<HorizonEdge> horizon_;
+  std::vector<int> loop_;  // indices into horizon_, in loop order
 };
 
 }  // namespace
@@ -171,18 +266,11 @@ Hull3DMeasures ConvexHull3DMeasures(const std::vector<V3>& input) {
   if (!(d3 > eps)) return {};
 
   Hull hull(p, eps);
-  const V3 inside = 0.25 * (p[i0] + p[i1] + p[i2] + p[i3]);
-  hull.AddOriented(i0, i1, i2, inside);
-  hull.AddOriented(i0, i1, i3, inside);
-  hull.AddOriented(i0, i2, i3, inside);
-  hull.AddOriented(i1, i2, i3, inside);
-  std::vector<int> order(p.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return p[a].squaredNorm() > p[b].squaredNorm(); });
-  for (int q : order) {
-    if (q != i0 && q != i1 && q != i2 && q != i3) hull.Insert(q);
+  hull.InitTetrahedron(i0, i1, i2, i3);
+  for (int q = 0; q < static_cast<int>(p.size()); ++q) {
+    if (q != i0 && q != i1 && q != i2 && q != i3) hull.Assign(q, 0, 4);
   }
+  hull.Build();
   return hull.Measures();
 }
 

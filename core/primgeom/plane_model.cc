@@ -10,9 +10,9 @@
 namespace affordance::core::primgeom {
 namespace {
 
-class PlaneModel final : public ShapeModel {
+class PlaneModel final : public ModelWithInlierTest<PlaneModel> {
  public:
-  explicit PlaneModel(float weight) : weight_(weight) {}
+  explicit PlaneModel(float weight) : ModelWithInlierTest(weight) {}
   PrimitiveType type() const override { return PrimitiveType::kPlane; }
   int sample_size() const override { return 3; }
 
@@ -28,10 +28,37 @@ class PlaneModel final : public ShapeModel {
   }
 
   float Distance(const Coefficients& c, const Point& p, const Point& n) const override {
-    const float euclidean = Distance0(c, p);
+    const float euclidean = std::abs(c[0] * p.x() + c[1] * p.y() + c[2] * p.z() + c[3]);
     if (weight_ <= 0) return euclidean;
     return std::abs(weight_ * LineAngle(n, Point(c[0], c[1], c[2])) + (1 - weight_) * euclidean);
   }
+
+  // Distance(...) < threshold: Euclidean(...) gates, since |w a + (1 - w) e| >= (1 - w) e for
+  // a >= 0; Accept finishes with the normal's angle where the gate passes.
+  class InlierTest {
+   public:
+    InlierTest(const Coefficients& c, float weight, float threshold)
+        : normal_(c[0], c[1], c[2]), offset_(c[3]), weight_(weight), threshold_(threshold) {}
+    template <class T>
+    T Euclidean(const T& x, const T& y, const T& z) const {
+      return Abs(T(normal_.x() * x + normal_.y() * y + normal_.z() * z + offset_));
+    }
+    bool Accept(const Point&, const Point& n, float euclidean) const {
+      if (weight_ <= 0) return euclidean < threshold_;
+      return std::abs(weight_ * LineAngle(n, normal_) + (1 - weight_) * euclidean) < threshold_;
+    }
+    bool operator()(const Point& p, const Point& n) const {
+      const float euclidean = Euclidean(p.x(), p.y(), p.z());
+      if (!(gate_factor() * euclidean < threshold_)) return false;
+      return Accept(p, n, euclidean);
+    }
+    float gate_factor() const { return 1 - weight_; }
+    float threshold() const { return threshold_; }
+
+   private:
+    Point normal_;
+    float offset_, weight_, threshold_;
+  };
 
   bool Refine(const OrientedPoints& cloud, const std::vector<int>& inliers,
               Coefficients* coefficients) const override {
@@ -57,25 +84,6 @@ class PlaneModel final : public ShapeModel {
                      static_cast<float>(n.z()), static_cast<float>(d)};
     return true;
   }
-
-  int CountInliers(const Coefficients& c, const OrientedPoints& cloud,
-                   const std::vector<int>& indices, float threshold, int at_least) const override {
-    return CountInliersOf(*this, c, cloud, indices, threshold, at_least);
-  }
-
-  bool IsInlier(const Coefficients& c, const Point& p, const Point& n,
-                float threshold) const override {
-    // |w a + (1 - w) e| >= (1 - w) e since a >= 0: no angle needed when that already fails.
-    if ((1 - weight_) * Distance0(c, p) >= threshold) return false;
-    return Distance(c, p, n) < threshold;
-  }
-
- private:
-  // The Euclidean part of Distance.
-  float Distance0(const Coefficients& c, const Point& p) const {
-    return std::abs(c[0] * p.x() + c[1] * p.y() + c[2] * p.z() + c[3]);
-  }
-  float weight_;
 };
 
 }  // namespace

@@ -109,6 +109,7 @@ void FitCluster(const OrientedPoints& cloud, const std::vector<int>& cluster, un
     const bool single = config.max_primitives_per_cluster == 1;
     out->push_back(MakePrimitive(winner, Gather(cloud.points, single ? cluster : winner.inliers),
                                  cloud.points));
+    if (round + 1 == config.max_primitives_per_cluster) break;  // nothing left to fit
     // Remove every point on the winner's surface, also those whose noisy normal kept them
     // from being inliers: what remains is off the surface.
     const auto& euclidean = *models.euclidean[static_cast<int>(winner.type)];

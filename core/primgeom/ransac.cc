@@ -24,12 +24,7 @@ struct Hypothesis {
 std::vector<int> SelectInliers(const ShapeModel& model, const OrientedPoints& cloud,
                                const std::vector<int>& subset, const Coefficients& coefficients,
                                float threshold) {
-  std::vector<int> inliers;
-  for (int i : subset) {
-    if (model.IsInlier(coefficients, cloud.points[i], cloud.normals[i], threshold)) {
-      inliers.push_back(i);
-    }
-  }
+  std::vector<int> inliers = model.Inliers(coefficients, cloud, subset, threshold);
   std::sort(inliers.begin(), inliers.end());
   return inliers;
 }
@@ -52,9 +47,11 @@ std::optional<RansacFit> FitRansac(const ShapeModel& model, const OrientedPoints
     preview.resize(options.preview_points);
   }
 
+  const PackedPoints packed_preview(cloud, preview);
   std::vector<Hypothesis> kept;  // best by preview score, descending
   const int keep = std::max(1, options.hypotheses_kept);
   int sample[8];
+  Coefficients coefficients;           // reused: a hypothesis is copied only when it is kept
   double needed = options.iterations;  // adaptive bound, as pcl::RandomSampleConsensus
   const double preview_size = static_cast<double>(preview.size());
   for (int iteration = 0; iteration < options.iterations && iteration < needed; ++iteration) {
@@ -66,16 +63,15 @@ std::optional<RansacFit> FitRansac(const ShapeModel& model, const OrientedPoints
         distinct = std::find(sample, sample + k, sample[k]) == sample + k;
       } while (!distinct && ++attempts < 16);
     }
-    Coefficients coefficients;
     if (!model.FromSample(cloud, sample, &coefficients)) continue;
     // Only a score above the last kept one matters: counting stops once it cannot get there.
     const bool full = static_cast<int>(kept.size()) == keep;
-    const int score = model.CountInliers(coefficients, cloud, preview, options.distance_threshold,
-                                         full ? kept.back().score + 1 : 0);
+    const int score = model.CountInliersPacked(
+        coefficients, packed_preview, options.distance_threshold, full ? kept.back().score + 1 : 0);
     if (full && score <= kept.back().score) continue;
     auto at = std::upper_bound(kept.begin(), kept.end(), score,
                                [](int s, const Hypothesis& h) { return s > h.score; });
-    kept.insert(at, Hypothesis{score, std::move(coefficients)});
+    kept.insert(at, Hypothesis{score, coefficients});
     if (static_cast<int>(kept.size()) > keep) kept.pop_back();
     if (options.probability < 1 && kept.front().score == score) {
       // k = log(1 - p) / log(1 - w^s), w the inlier fraction of the best hypothesis.

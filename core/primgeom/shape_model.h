@@ -21,6 +21,19 @@ struct OrientedPoints {
   const Points& normals;
 };
 
+// Points and normals of a subset copied into contiguous arrays (structure of arrays, padded
+// with copies of the last point to a multiple of kBlock), the layout the vectorised inlier count
+// reads. `size` is the subset's size.
+struct PackedPoints {
+  static constexpr int kBlock = 16;
+  using Block = Eigen::Array<float, kBlock, 1>;
+  std::vector<float> x, y, z, nx, ny, nz;
+  int size = 0;
+  PackedPoints(const OrientedPoints& cloud, const std::vector<int>& indices);
+  Point point(int i) const { return Point(x[i], y[i], z[i]); }
+  Point normal(int i) const { return Point(nx[i], ny[i], nz[i]); }
+};
+
 class ShapeModel {
  public:
   virtual ~ShapeModel() = default;
@@ -37,33 +50,114 @@ class ShapeModel {
   // Distance(...) < threshold; models with normals skip the angle when the Euclidean part alone
   // already exceeds the threshold.
   virtual bool IsInlier(const Coefficients& coefficients, const Point& point, const Point& normal,
-                        float threshold) const {
-    return Distance(coefficients, point, normal) < threshold;
-  }
+                        float threshold) const = 0;
   // Number of `indices` that are inliers; once that number cannot reach `at_least` any more the
-  // count stops and returns what it has (then < at_least). The hot loop of RANSAC: models
-  // override it with CountInliersOf so that IsInlier is not a virtual call per point.
+  // count stops and returns what it has (then < at_least). The hot loop of RANSAC.
   virtual int CountInliers(const Coefficients& coefficients, const OrientedPoints& cloud,
-                           const std::vector<int>& indices, float threshold, int at_least) const;
+                           const std::vector<int>& indices, float threshold,
+                           int at_least) const = 0;
+  // CountInliers over packed points: the Euclidean part evaluated kBlock points at a time, the
+  // normal part only where that passes. Counts exactly what CountInliers counts.
+  virtual int CountInliersPacked(const Coefficients& coefficients, const PackedPoints& points,
+                                 float threshold, int at_least) const = 0;
+  // The `indices` that are inliers, in the order given.
+  virtual std::vector<int> Inliers(const Coefficients& coefficients, const OrientedPoints& cloud,
+                                   const std::vector<int>& indices, float threshold) const = 0;
   // Least-squares refit on the inliers; false (coefficients untouched) when it fails.
   virtual bool Refine(const OrientedPoints& cloud, const std::vector<int>& inliers,
                       Coefficients* coefficients) const = 0;
 };
 
-// ShapeModel::CountInliers for a final model class: its IsInlier inlined.
-template <class Model>
-int CountInliersOf(const Model& model, const Coefficients& c, const OrientedPoints& cloud,
-                   const std::vector<int>& indices, float threshold, int at_least) {
+// The loops of CountInliers and Inliers over a model's prepared inlier test: a functor
+// bool(point, normal) holding the hypothesis' constants (unit axis, sine and cosine of an angle,
+// ...) computed once, not per point.
+template <class Test>
+int CountInliersWith(const Test& test, const OrientedPoints& cloud, const std::vector<int>& indices,
+                     int at_least) {
   int count = 0;
   const int n = static_cast<int>(indices.size());
   for (int k = 0; k < n; ++k) {
     const int i = indices[k];
-    count += model.Model::IsInlier(c, cloud.points[i], cloud.normals[i], threshold);
+    count += test(cloud.points[i], cloud.normals[i]);
     // (k + 1) points seen: at most count + n - k - 1 inliers in all.
     if (((k + 1) & 15) == 0 && count + n - k - 1 < at_least) break;
   }
   return count;
 }
+
+// Every InlierTest splits into a Euclidean distance, templated so that one formula serves a
+// point (float) and a block of points (PackedPoints::Block), and Accept(point, normal,
+// euclidean): the whole test, given that (1 - w) * euclidean < threshold.
+inline float Sqrt(float x) { return std::sqrt(x); }
+inline float Abs(float x) { return std::abs(x); }
+inline float Select(bool condition, float a, float b) { return condition ? a : b; }
+inline PackedPoints::Block Sqrt(const PackedPoints::Block& x) { return x.sqrt(); }
+inline PackedPoints::Block Abs(const PackedPoints::Block& x) { return x.abs(); }
+template <class Condition>
+PackedPoints::Block Select(const Condition& condition, const PackedPoints::Block& a,
+                           const PackedPoints::Block& b) {
+  return condition.select(a, b);
+}
+
+template <class Test>
+int CountInliersPackedWith(const Test& test, const PackedPoints& points, int at_least) {
+  using Block = PackedPoints::Block;
+  constexpr int kBlock = PackedPoints::kBlock;
+  int count = 0;
+  for (int begin = 0; begin < points.size; begin += kBlock) {
+    const Block x = Block::Map(&points.x[begin]), y = Block::Map(&points.y[begin]),
+                z = Block::Map(&points.z[begin]);
+    const Block euclidean = test.Euclidean(x, y, z);
+    const Block gate = test.gate_factor() * euclidean;
+    const int end = std::min(kBlock, points.size - begin);
+    for (int lane = 0; lane < end; ++lane) {
+      if (!(gate[lane] < test.threshold())) continue;
+      const int i = begin + lane;
+      count += test.Accept(points.point(i), points.normal(i), euclidean[lane]);
+    }
+    // begin + end points seen: at most count + size - begin - end inliers in all.
+    if (count + points.size - begin - end < at_least) break;
+  }
+  return count;
+}
+
+template <class Test>
+std::vector<int> InliersWith(const Test& test, const OrientedPoints& cloud,
+                             const std::vector<int>& indices) {
+  std::vector<int> inliers;
+  for (int i : indices)
+    if (test(cloud.points[i], cloud.normals[i])) inliers.push_back(i);
+  return inliers;
+}
+
+// ShapeModel's inlier members for a model class `Model` (CRTP) that defines a prepared test
+// Model::InlierTest(coefficients, normal_distance_weight, threshold).
+template <class Model>
+class ModelWithInlierTest : public ShapeModel {
+ public:
+  explicit ModelWithInlierTest(float normal_distance_weight) : weight_(normal_distance_weight) {}
+  bool IsInlier(const Coefficients& c, const Point& p, const Point& n,
+                float threshold) const final {
+    return typename Model::InlierTest(c, weight_, threshold)(p, n);
+  }
+  int CountInliers(const Coefficients& c, const OrientedPoints& cloud,
+                   const std::vector<int>& indices, float threshold, int at_least) const final {
+    return CountInliersWith(typename Model::InlierTest(c, weight_, threshold), cloud, indices,
+                            at_least);
+  }
+  int CountInliersPacked(const Coefficients& c, const PackedPoints& points, float threshold,
+                         int at_least) const final {
+    return CountInliersPackedWith(typename Model::InlierTest(c, weight_, threshold), points,
+                                  at_least);
+  }
+  std::vector<int> Inliers(const Coefficients& c, const OrientedPoints& cloud,
+                           const std::vector<int>& indices, float threshold) const final {
+    return InliersWith(typename Model::InlierTest(c, weight_, threshold), cloud, indices);
+  }
+
+ protected:
+  float weight_;  // normal distance weight w
+};
 
 // normal_distance_weight 0 gives the Euclidean distances of pcl::SampleConsensusModelPlane and
 // pcl::SampleConsensusModelSphere (> 0: their Normal* variants).

@@ -10,9 +10,9 @@
 namespace affordance::core::primgeom {
 namespace {
 
-class SphereModel final : public ShapeModel {
+class SphereModel final : public ModelWithInlierTest<SphereModel> {
  public:
-  explicit SphereModel(float weight) : weight_(weight) {}
+  explicit SphereModel(float weight) : ModelWithInlierTest(weight) {}
   PrimitiveType type() const override { return PrimitiveType::kSphere; }
   int sample_size() const override { return 4; }
 
@@ -47,6 +47,36 @@ class SphereModel final : public ShapeModel {
     return std::abs(weight_ * LineAngle(n, radial / r) + (1 - weight_) * euclidean);
   }
 
+  // Distance(...) < threshold: Euclidean(...) gates, since |w a + (1 - w) e| >= (1 - w) e for
+  // a >= 0; Accept finishes with the normal's angle where the gate passes.
+  class InlierTest {
+   public:
+    InlierTest(const Coefficients& c, float weight, float threshold)
+        : centre_(c[0], c[1], c[2]), radius_(c[3]), weight_(weight), threshold_(threshold) {}
+    template <class T>
+    T Euclidean(const T& x, const T& y, const T& z) const {
+      const T dx = x - centre_.x(), dy = y - centre_.y(), dz = z - centre_.z();
+      return Abs(T(Sqrt(T(dx * dx + dy * dy + dz * dz)) - radius_));
+    }
+    bool Accept(const Point& p, const Point& n, float euclidean) const {
+      const Point radial = p - centre_;
+      const float r = radial.norm();
+      if (weight_ <= 0 || !(r > 0)) return euclidean < threshold_;
+      return std::abs(weight_ * LineAngle(n, radial / r) + (1 - weight_) * euclidean) < threshold_;
+    }
+    bool operator()(const Point& p, const Point& n) const {
+      const float euclidean = Euclidean(p.x(), p.y(), p.z());
+      if (!(gate_factor() * euclidean < threshold_)) return false;
+      return Accept(p, n, euclidean);
+    }
+    float gate_factor() const { return 1 - weight_; }
+    float threshold() const { return threshold_; }
+
+   private:
+    Point centre_;
+    float radius_, weight_, threshold_;
+  };
+
   bool Refine(const OrientedPoints& cloud, const std::vector<int>& inliers,
               Coefficients* coefficients) const override {
     if (inliers.size() < 4) return false;
@@ -71,25 +101,6 @@ class SphereModel final : public ShapeModel {
                      static_cast<float>(c.z()), static_cast<float>(std::sqrt(r2))};
     return true;
   }
-
-  int CountInliers(const Coefficients& c, const OrientedPoints& cloud,
-                   const std::vector<int>& indices, float threshold, int at_least) const override {
-    return CountInliersOf(*this, c, cloud, indices, threshold, at_least);
-  }
-
-  bool IsInlier(const Coefficients& c, const Point& p, const Point& n,
-                float threshold) const override {
-    // |w a + (1 - w) e| >= (1 - w) e since a >= 0: no angle needed when that already fails.
-    if ((1 - weight_) * Distance0(c, p) >= threshold) return false;
-    return Distance(c, p, n) < threshold;
-  }
-
- private:
-  // The Euclidean part of Distance.
-  float Distance0(const Coefficients& c, const Point& p) const {
-    return std::abs((p - Point(c[0], c[1], c[2])).norm() - c[3]);
-  }
-  float weight_;
 };
 
 }  // namespace

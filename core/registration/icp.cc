@@ -3,10 +3,15 @@
 // Each iteration pairs every source point with its nearest target point over unlimited range,
 // which gives the error the result reports (mean squared NN distance, PCL's getFitnessScore) for
 // the current pose: the best pose seen is kept, so a run never ends worse than it started. The
-// fit uses the pairs within max_correspondence_distance_m, point-to-plane (target normals cached
-// in the kd-tree) while the pose is far from converged, which slides along flat faces in a few
-// iterations where point-to-point creeps, then point-to-point over all pairs, which minimises
-// the reported error itself.
+// fit uses the pairs within max_correspondence_distance_m.
+//
+// A run is coarse to fine. It first aligns a subsample of kRefinePoints source points: the first
+// kPlaneSteps updates are point-to-plane (target normals cached in the kd-tree), which slide
+// along flat faces and round surfaces in a few steps where point-to-point creeps, then
+// point-to-point to convergence, which minimises the reported error itself. A point-to-point
+// polish over every source point then settles the pose the subsample found, for as long as each
+// iteration still gains kPolishEpsilon of the error; most iterations thus cost a fraction of a
+// full pass.
 #include "core/registration/icp.h"
 
 #include <Eigen/Eigenvalues>
@@ -26,11 +31,18 @@ using registration::PointToPlaneFit;
 using registration::PointToPointFit;
 using registration::SmallUpdate;
 
-// Relative change of the error below which a stage has converged (PCL's default
+// Relative change of the error below which a run has converged (PCL's default
 // DefaultConvergenceCriteria::mse_threshold_relative_ is 1e-5).
 constexpr double kRelativeMseEpsilon = 1e-5;
-// Point-to-plane stage ends when the error improves by less than this fraction per iteration.
-constexpr double kPlaneStageEpsilon = 1e-3;
+// Point-to-plane updates at the start of a run from a coarse pose. They may raise the reported
+// error on the way (the plane metric lets points slide); the best pose seen is kept regardless.
+constexpr int kPlaneSteps = 3;
+// Source points of the subsample stage; the iterations kept for the polish over all of them
+// (both stages together stay within IcpConfig::max_iterations), which ends once an iteration
+// gains less than kPolishEpsilon of the error.
+constexpr int kRefinePoints = 100;
+constexpr int kPolishIterations = 10;
+constexpr double kPolishEpsilon = 3e-3;
 // Coarse runs of AlignIcpRobust: points and iterations per start candidate.
 constexpr int kCoarsePoints = 60;
 constexpr int kCoarseIterations = 5;
@@ -62,28 +74,33 @@ struct RunResult {
   bool converged = false;
 };
 
-enum class Stage { kPlane, kPoint };
+// How one run iterates: at most max_iterations updates, the first plane_steps point-to-plane;
+// converged once a point-to-point update changes the error by at most relative_epsilon.
+struct RunPlan {
+  int max_iterations;
+  int plane_steps;
+  double relative_epsilon = kRelativeMseEpsilon;
+};
 
-// ICP over `source` (already subsampled) from `initial`. Each point remembers its last
-// neighbour: the distance to it under the new pose bounds the next search, which prunes most
-// of the tree once the motion has become small.
+// ICP over `source` from `initial`. Each point remembers its last neighbour: the distance to it
+// under the new pose bounds the next search, which prunes most of the tree once the motion has
+// become small.
 RunResult RunIcp(const KdTree& target, const Points& source, const IcpConfig& config,
-                 int max_iterations, const Eigen::Matrix4f& initial) {
+                 const RunPlan& plan, const Eigen::Matrix4f& initial) {
+  const int max_iterations = plan.max_iterations, plane_steps = plan.plane_steps;
   RunResult run;
   const Points& target_points = target.points();
-  const std::vector<Eigen::Vector3f>& normals = target.normals();
   const float max_squared =
       config.max_correspondence_distance_m * config.max_correspondence_distance_m;
   const float inlier_squared = config.inlier_distance_m * config.inlier_distance_m;
   const Eigen::Vector3f pivot = Centroid(source).cast<float>();
   std::vector<int> last_neighbour(source.size(), -1);
-  Stage stage = Stage::kPlane;
-  bool plane_step = false;  // the last update was point-to-plane
   Eigen::Matrix4f pose = initial;
   double previous_mse = -1;
   for (int iteration = 0; iteration <= max_iterations; ++iteration) {
     const Eigen::Matrix3f r = pose.topLeftCorner<3, 3>();
     const Eigen::Vector3f t = pose.topRightCorner<3, 1>();
+    const bool plane_stage = iteration < plane_steps;
     PointToPlaneFit plane_fit(r * pivot + t);
     PointToPointFit point_fit;
     double sum_squared = 0;
@@ -103,9 +120,11 @@ RunResult RunIcp(const KdTree& target, const Points& source, const IcpConfig& co
       sum_squared += squared;
       if (squared <= inlier_squared) ++inliers;
       if (squared > max_squared) continue;
-      point_fit.Add(moved, target_points[nearest]);  // cheap: kept for a switch of stage
-      if (stage == Stage::kPlane && normals[nearest].squaredNorm() > 0)
-        plane_fit.Add(moved, target_points[nearest], normals[nearest]);
+      point_fit.Add(moved, target_points[nearest]);  // cheap: the fallback of a plane step
+      if (plane_stage) {
+        const Eigen::Vector3f normal = target.Normal(nearest);
+        if (normal.squaredNorm() > 0) plane_fit.Add(moved, target_points[nearest], normal);
+      }
     }
     const double mse = sum_squared / static_cast<double>(source.size());
     if (mse < run.mse) {
@@ -114,29 +133,42 @@ RunResult RunIcp(const KdTree& target, const Points& source, const IcpConfig& co
       run.inliers = inliers;
     }
     if (iteration == max_iterations) break;  // the last pose is evaluated, not refined
-    const double change = previous_mse < 0 ? 1.0 : (previous_mse - mse) / previous_mse;
+    // The error's change is judged between point-to-point steps only (plane steps may raise it).
+    const bool point_stage = iteration > plane_steps;
+    const double change =
+        previous_mse < 0 || !point_stage ? 1.0 : (previous_mse - mse) / previous_mse;
     previous_mse = mse;
-    // Planes have done their part (or overshot, linearising a large rotation) when a plane step
-    // gains less than kPlaneStageEpsilon: point-to-point finishes on the reported error.
-    if (plane_step && change <= kPlaneStageEpsilon) stage = Stage::kPoint;
-    if (stage == Stage::kPoint && std::abs(change) <= kRelativeMseEpsilon) {
+    if (std::abs(change) <= plan.relative_epsilon) {
       run.converged = true;
       break;
     }
-    plane_step = stage == Stage::kPlane && plane_fit.count() >= 6;
+    const bool plane_step = plane_stage && plane_fit.count() >= 6;
     if (!plane_step && point_fit.count() < 3) break;  // too few pairs: best pose, not converged
     const Eigen::Matrix4f delta = plane_step ? plane_fit.Solve() : point_fit.Solve();
     pose = delta * pose;
     run.iterations = iteration + 1;
-    if (SmallUpdate(delta, config.transformation_epsilon)) {
-      if (!plane_step) {
-        run.converged = true;  // a negligible update: the evaluated pose is as good
-        break;
-      }
-      stage = Stage::kPoint;
+    if (!plane_step && SmallUpdate(delta, config.transformation_epsilon)) {
+      run.converged = true;  // a negligible update: the evaluated pose is as good
+      break;
     }
   }
   return run;
+}
+
+// One coarse-to-fine run from `start` over `used` (see the top of this file), within
+// max_iterations in all.
+RunResult RefineAndPolish(const KdTree& target, const Points& used, const IcpConfig& config,
+                          const Eigen::Matrix4f& start) {
+  if (used.size() <= static_cast<std::size_t>(kRefinePoints) * 3 / 2)
+    return RunIcp(target, used, config, {config.max_iterations, kPlaneSteps}, start);
+  const int kept_for_polish = std::min(kPolishIterations, config.max_iterations / 2);
+  const RunResult refined = RunIcp(target, Subsample(used, kRefinePoints), config,
+                                   {config.max_iterations - kept_for_polish, kPlaneSteps}, start);
+  RunResult polished =
+      RunIcp(target, used, config, {config.max_iterations - refined.iterations, 0, kPolishEpsilon},
+             refined.T);
+  polished.iterations += refined.iterations;
+  return polished;
 }
 
 // Principal axes (columns, major first) of the points about their centroid, as a rotation.
@@ -215,8 +247,7 @@ IcpResult AlignIcp(const KdTree& target, const Points& source, const IcpConfig& 
     return result;
   }
   const Points used = Subsample(source, config.max_source_points);
-  const RunResult run = RunIcp(target, used, config, config.max_iterations, initial);
-  return Finish(target, source, used, run, config);
+  return Finish(target, source, used, RefineAndPolish(target, used, config, initial), config);
 }
 
 IcpResult AlignIcpRobust(const KdTree& target, const Points& source, const IcpConfig& config) {
@@ -230,7 +261,8 @@ IcpResult AlignIcpRobust(const KdTree& target, const Points& source, const IcpCo
   std::vector<std::pair<double, Eigen::Matrix4f>> ranked;
   for (const Eigen::Matrix4f& start : starts) {
     const RunResult run =
-        RunIcp(target, coarse, config, std::min(kCoarseIterations, config.max_iterations), start);
+        RunIcp(target, coarse, config,
+               {std::min(kCoarseIterations, config.max_iterations), kPlaneSteps}, start);
     ranked.emplace_back(run.mse, run.T);
   }
   std::stable_sort(ranked.begin(), ranked.end(),
@@ -238,10 +270,10 @@ IcpResult AlignIcpRobust(const KdTree& target, const Points& source, const IcpCo
   // Full ICP from the best start, and from the next ones while the coarse run cannot tell them
   // apart (coarse error within kRunnerUpRatio of the best, at most kMaxFullRuns); the lowest
   // final error wins.
-  RunResult best = RunIcp(target, used, config, config.max_iterations, ranked[0].second);
+  RunResult best = RefineAndPolish(target, used, config, ranked[0].second);
   for (std::size_t i = 1; i < ranked.size() && static_cast<int>(i) < kMaxFullRuns; ++i) {
     if (ranked[i].first > kRunnerUpRatio * ranked[0].first) break;
-    RunResult other = RunIcp(target, used, config, config.max_iterations, ranked[i].second);
+    RunResult other = RefineAndPolish(target, used, config, ranked[i].second);
     if (other.mse < best.mse) best = other;
   }
   return Finish(target, source, used, best, config);

@@ -25,6 +25,7 @@ KdTree::KdTree(Points points) : points_(std::move(points)) {
     Build(0, static_cast<std::int32_t>(points_.size()), 0);
     leaf_points_.resize(points_.size());
     for (std::size_t i = 0; i < order_.size(); ++i) leaf_points_[i] = points_[order_[i]];
+    normal_cache_ = std::make_shared<NormalCache>(points_.size());
   }
 }
 
@@ -109,7 +110,8 @@ void KdTree::KNearest(const Point& query, int k, std::vector<int>* indices,
   indices->clear();
   if (squared_distances) squared_distances->clear();
   if (nodes_.empty() || k <= 0) return;
-  // The k best so far, ascending (insertion into a short array beats a heap for small k).
+  // The k best so far, ascending (insertion into a short array beats a heap for small k);
+  // `worst` is the k-th best distance once k are found, the pruning bound.
   std::vector<Candidate> best_large;
   Candidate best_small[32];
   Candidate* best = best_small;
@@ -118,9 +120,7 @@ void KdTree::KNearest(const Point& query, int k, std::vector<int>* indices,
     best = best_large.data();
   }
   int count = 0;
-  auto worst = [&]() {
-    return count < k ? std::numeric_limits<float>::infinity() : best[count - 1].squared_distance;
-  };
+  float worst = std::numeric_limits<float>::infinity();
   std::int32_t stack_nodes[128];
   float stack_bounds[128];
   std::vector<std::pair<std::int32_t, float>> overflow;  // only for degenerate deep trees
@@ -138,26 +138,27 @@ void KdTree::KNearest(const Point& query, int k, std::vector<int>* indices,
       id = stack_nodes[top];
       bound = stack_bounds[top];
     }
-    if (bound >= worst()) continue;
+    if (bound >= worst) continue;
     for (;;) {
       const Node& node = nodes_[id];
       if (node.axis < 0) {
         for (std::int32_t i = node.begin; i < node.end; ++i) {
           const float d = (leaf_points_[i] - query).squaredNorm();
-          if (!(d < worst())) continue;
+          if (!(d < worst)) continue;
           int at = count < k ? count++ : k - 1;  // the last one drops out when full
           while (at > 0 && best[at - 1].squared_distance > d) {
             best[at] = best[at - 1];
             --at;
           }
           best[at] = Candidate{d, i};
+          if (count == k) worst = best[k - 1].squared_distance;
         }
         break;
       }
       const float diff = query[node.axis] - node.split;
       const std::int32_t near = diff < 0 ? node.left : node.right;
       const std::int32_t far = diff < 0 ? node.right : node.left;
-      if (diff * diff < worst()) {
+      if (diff * diff < worst) {
         if (top < 128) {
           stack_nodes[top] = far;
           stack_bounds[top++] = diff * diff;

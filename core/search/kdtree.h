@@ -3,10 +3,10 @@
 // Built once, then read-only: const queries are safe from any number of threads.
 // PCL's KdTreeFLANN costs ~2.8 us per nearest query on these clouds (platform notes); this one
 // is measured against it in bench/.
+#include <atomic>
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <vector>
 
 #include "core/cloud.h"
@@ -33,13 +33,12 @@ class KdTree {
   const Points& points() const { return points_; }
   std::size_t size() const { return points_.size(); }
 
-  // Unit surface normal of every point (same order as points()): the least-variance axis of its
-  // kNormalNeighbours nearest points (PCA, as pcl::NormalEstimation with k neighbours), sign
-  // unspecified; zero where fewer than 3 points exist. Estimated once, on the first call, and
-  // cached: point-to-plane ICP against a stored instance pays for it once per instance.
-  // Thread-safe; copies of a tree share the cache (their points are the same).
+  // Unit surface normal at points()[index]: the least-variance axis of its kNormalNeighbours
+  // nearest points (PCA, as pcl::NormalEstimation with k neighbours), sign unspecified; zero where
+  // fewer than 3 points exist. Estimated on first use per point and cached, so ICP pays only for
+  // the points it pairs with, once per tree. Thread-safe; copies of a tree share the cache.
   static constexpr int kNormalNeighbours = 10;
-  const std::vector<Eigen::Vector3f>& normals() const;
+  Eigen::Vector3f Normal(int index) const;
 
  private:
   struct Node {
@@ -50,8 +49,11 @@ class KdTree {
   };
   std::int32_t Build(std::int32_t begin, std::int32_t end, int depth);
 
+  // Per point: kEmpty, kWriting (one thread stores it) or kReady (normals[i] final, published
+  // by a release store). Readers that find it not ready compute their own copy.
   struct NormalCache {
-    std::once_flag once;
+    explicit NormalCache(std::size_t n) : state(new std::atomic<std::uint8_t>[n]()), normals(n) {}
+    std::unique_ptr<std::atomic<std::uint8_t>[]> state;
     std::vector<Eigen::Vector3f> normals;
   };
 
@@ -59,7 +61,7 @@ class KdTree {
   Points leaf_points_;               // the same points in leaf order, for cache-friendly search
   std::vector<std::int32_t> order_;  // order_[i] = original index of leaf_points_[i]
   std::vector<Node> nodes_;
-  std::shared_ptr<NormalCache> normal_cache_ = std::make_shared<NormalCache>();
+  std::shared_ptr<NormalCache> normal_cache_;  // null for an empty or moved-from tree
 };
 
 }  // namespace affordance::core

@@ -1,5 +1,5 @@
-// KdTree::normals(): per-point surface normals by PCA over the k nearest neighbours, computed
-// once per tree (the target side of point-to-plane ICP).
+// KdTree::Normal(): the surface normal at one point by PCA over its k nearest neighbours,
+// computed on first use and cached per point (the target side of point-to-plane ICP).
 #include <Eigen/Eigenvalues>
 #include <vector>
 
@@ -7,6 +7,8 @@
 
 namespace affordance::core {
 namespace {
+
+constexpr std::uint8_t kEmpty = 0, kWriting = 1, kReady = 2;
 
 // Least-variance axis of the neighbourhood (the eigenvector of the smallest eigenvalue of its
 // covariance); zero for fewer than 3 neighbours.
@@ -29,19 +31,21 @@ Eigen::Vector3f PcaNormal(const Points& points, const std::vector<int>& neighbou
 
 }  // namespace
 
-const std::vector<Eigen::Vector3f>& KdTree::normals() const {
-  static const std::vector<Eigen::Vector3f> kNone;
-  if (!normal_cache_) return kNone;  // a moved-from tree
-  std::call_once(normal_cache_->once, [this] {
-    std::vector<Eigen::Vector3f>& out = normal_cache_->normals;
-    out.resize(points_.size());
-    std::vector<int> neighbours;
-    for (std::size_t i = 0; i < points_.size(); ++i) {
-      KNearest(points_[i], kNormalNeighbours, &neighbours, nullptr);
-      out[i] = PcaNormal(points_, neighbours);
-    }
-  });
-  return normal_cache_->normals;
+Eigen::Vector3f KdTree::Normal(int index) const {
+  if (!normal_cache_ || index < 0 || static_cast<std::size_t>(index) >= points_.size())
+    return Eigen::Vector3f::Zero();
+  NormalCache& cache = *normal_cache_;
+  std::atomic<std::uint8_t>& state = cache.state[index];
+  if (state.load(std::memory_order_acquire) == kReady) return cache.normals[index];
+  thread_local std::vector<int> neighbours;
+  KNearest(points_[index], kNormalNeighbours, &neighbours, nullptr);
+  const Eigen::Vector3f normal = PcaNormal(points_, neighbours);
+  std::uint8_t expected = kEmpty;
+  if (state.compare_exchange_strong(expected, kWriting, std::memory_order_acquire)) {
+    cache.normals[index] = normal;
+    state.store(kReady, std::memory_order_release);
+  }
+  return normal;
 }
 
 }  // namespace affordance::core

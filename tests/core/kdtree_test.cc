@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <thread>
 
 namespace affordance::core {
 namespace {
@@ -69,7 +70,8 @@ TEST(KdTree, EmptyTreeAndMaxDistance) {
 }
 
 // Normals against known surfaces: a tilted plane (the plane's normal, either sign) and a sphere
-// (the radial direction); a copy shares the cache; fewer than 3 points give zero normals.
+// (the radial direction); a copy shares the cache; fewer than 3 points, an out-of-range index and
+// an empty tree give zero normals.
 TEST(KdTreeNormals, MatchKnownSurfaces) {
   const Eigen::Vector3f plane_normal = Eigen::Vector3f(1, 2, 3).normalized();
   const Eigen::Vector3f u = plane_normal.unitOrthogonal(), v = plane_normal.cross(u);
@@ -77,23 +79,54 @@ TEST(KdTreeNormals, MatchKnownSurfaces) {
   for (int i = 0; i < 30; ++i)
     for (int j = 0; j < 30; ++j) plane.push_back(0.01f * i * u + 0.01f * j * v);
   const KdTree plane_tree(plane);
-  ASSERT_EQ(plane_tree.normals().size(), plane.size());
-  for (const Eigen::Vector3f& n : plane_tree.normals())
-    EXPECT_GT(std::abs(n.dot(plane_normal)), 0.999f);
+  for (int i = 0; i < static_cast<int>(plane.size()); ++i)
+    EXPECT_GT(std::abs(plane_tree.Normal(i).dot(plane_normal)), 0.999f) << i;
 
   Points sphere;
   std::mt19937 rng(3);
   std::normal_distribution<float> g;
   for (int i = 0; i < 3000; ++i) sphere.push_back(Point(g(rng), g(rng), g(rng)).normalized());
   const KdTree sphere_tree(sphere);
-  const KdTree copy = sphere_tree;
-  EXPECT_EQ(&copy.normals(), &sphere_tree.normals());  // computed once, shared
   for (std::size_t i = 0; i < sphere.size(); ++i)
-    EXPECT_GT(std::abs(sphere_tree.normals()[i].dot(sphere[i])), 0.98f) << i;
+    EXPECT_GT(std::abs(sphere_tree.Normal(static_cast<int>(i)).dot(sphere[i])), 0.98f) << i;
+  const KdTree copy = sphere_tree;
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(copy.Normal(i), sphere_tree.Normal(i)) << i;
 
   const KdTree two(Points{Point(0, 0, 0), Point(1, 0, 0)});
-  for (const Eigen::Vector3f& n : two.normals()) EXPECT_EQ(n, Eigen::Vector3f::Zero());
-  EXPECT_TRUE(KdTree().normals().empty());
+  EXPECT_EQ(two.Normal(0), Eigen::Vector3f::Zero());
+  EXPECT_EQ(two.Normal(1), Eigen::Vector3f::Zero());
+  EXPECT_EQ(two.Normal(2), Eigen::Vector3f::Zero());
+  EXPECT_EQ(two.Normal(-1), Eigen::Vector3f::Zero());
+  EXPECT_EQ(KdTree().Normal(0), Eigen::Vector3f::Zero());
+}
+
+// The per-point cache filled by four threads at once (each starting at a different point, so
+// they race on every entry) holds exactly what one thread computes on a fresh tree.
+TEST(KdTreeNormals, ConcurrentFirstUseMatchesSequential) {
+  Points sphere;
+  std::mt19937 rng(5);
+  std::normal_distribution<float> g;
+  for (int i = 0; i < 4000; ++i) sphere.push_back(Point(g(rng), g(rng), g(rng)).normalized());
+  const int n = static_cast<int>(sphere.size());
+  const KdTree reference(sphere);
+  std::vector<Eigen::Vector3f> expected(sphere.size());
+  for (int i = 0; i < n; ++i) expected[i] = reference.Normal(i);
+
+  const KdTree shared(sphere);
+  std::vector<std::vector<Eigen::Vector3f>> seen(4, std::vector<Eigen::Vector3f>(sphere.size()));
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int k = 0; k < n; ++k) {
+        const int i = (k + t * n / 4) % n;
+        seen[t][i] = shared.Normal(i);
+      }
+    });
+  for (std::thread& thread : threads) thread.join();
+  for (int t = 0; t < 4; ++t)
+    for (int i = 0; i < n; ++i)
+      ASSERT_EQ(seen[t][i], expected[i]) << "thread " << t << " point " << i;
+  for (int i = 0; i < n; ++i) ASSERT_EQ(shared.Normal(i), expected[i]) << i;
 }
 
 }  // namespace

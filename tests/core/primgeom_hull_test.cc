@@ -144,6 +144,91 @@ TEST(PrimGeomHull3D, SphereSamplesApproachTheSphere) {
   EXPECT_GT(hull.area, 0.99 * 4 * M_PI);
 }
 
+// Reference by brute force for points in general position: every facet is a triangle whose
+// plane has all points on one side; area and volume (a cone from the centroid) summed over them.
+Hull3DMeasures BruteForceHullMeasures(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& x : points) centroid += x;
+  centroid /= static_cast<double>(points.size());
+  Hull3DMeasures m;
+  const std::size_t n = points.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      for (std::size_t k = j + 1; k < n; ++k) {
+        const Eigen::Vector3d normal =
+            (points[j] - points[i]).cross(points[k] - points[i]).normalized();
+        bool above = false, below = false;
+        for (std::size_t l = 0; l < n && !(above && below); ++l) {
+          const double height = normal.dot(points[l] - points[i]);
+          above |= height > 1e-12, below |= height < -1e-12;
+        }
+        if (above && below) continue;
+        const double area = 0.5 * (points[j] - points[i]).cross(points[k] - points[i]).norm();
+        m.area += area;
+        m.volume += area * std::abs(normal.dot(centroid - points[i])) / 3;
+      }
+    }
+  }
+  m.ok = true;
+  return m;
+}
+
+TEST(PrimGeomHull3D, SphereAndInteriorPointsMatchBruteForce) {
+  std::mt19937 engine(12);
+  std::normal_distribution<double> g(0, 1);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Vector3d centre(g(engine), g(engine), g(engine));
+    const Eigen::Vector3d scale(0.1 + unit(engine), 0.1 + unit(engine), 0.1 + unit(engine));
+    std::vector<Eigen::Vector3d> points;
+    for (int i = 0; i < 60; ++i) {  // 30 on an ellipsoid, 30 inside it
+      const double radius = i % 2 ? 1.0 : 0.95 * std::cbrt(unit(engine));
+      const Eigen::Vector3d direction =
+          Eigen::Vector3d(g(engine), g(engine), g(engine)).normalized();
+      points.push_back(centre + radius * scale.cwiseProduct(direction));
+    }
+    const Hull3DMeasures reference = BruteForceHullMeasures(points);
+    const Hull3DMeasures hull = ConvexHull3DMeasures(points);
+    ASSERT_TRUE(hull.ok);
+    EXPECT_NEAR(hull.area, reference.area, 1e-12 * reference.area) << "trial " << trial;
+    EXPECT_NEAR(hull.volume, reference.volume, 1e-12 * reference.volume) << "trial " << trial;
+  }
+}
+
+TEST(PrimGeomHull3D, RotatedCubeSurfaceSamplesGiveTheCube) {
+  // Many coplanar points on each face, corners included, edges sampled too, duplicates and
+  // interior points; rotated and moved off the origin.
+  std::mt19937 engine(13);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int trial = 0; trial < 10; ++trial) {
+    std::vector<Eigen::Vector3d> cube;
+    for (int corner = 0; corner < 8; ++corner) {
+      cube.emplace_back(corner & 1, (corner >> 1) & 1, (corner >> 2) & 1);
+    }
+    for (int i = 0; i < 1200; ++i) {
+      Eigen::Vector3d x(u(engine), u(engine), u(engine));
+      x[i % 3] = (i / 3) % 2;              // on a face
+      if (i % 7 == 0) x[(i + 1) % 3] = 1;  // on an edge
+      cube.push_back(x);
+    }
+    for (int i = 0; i < 300; ++i) cube.emplace_back(u(engine), u(engine), u(engine));
+    cube.push_back(cube[3]);
+    std::shuffle(cube.begin(), cube.end(), engine);
+    const Eigen::Matrix3d rotation =
+        Eigen::Quaterniond(u(engine) - 0.5, u(engine) - 0.5, u(engine) - 0.5, u(engine) - 0.5)
+            .normalized()
+            .toRotationMatrix();
+    const Eigen::Vector3d offset(3 * u(engine), -2 * u(engine), 1 + u(engine));
+    const double side = 0.2 + u(engine);
+    std::vector<Eigen::Vector3d> points;
+    for (const auto& x : cube) points.push_back(offset + side * (rotation * x));
+    const Hull3DMeasures hull = ConvexHull3DMeasures(points);
+    ASSERT_TRUE(hull.ok);
+    EXPECT_NEAR(hull.area, 6 * side * side, 1e-9) << "trial " << trial;
+    EXPECT_NEAR(hull.volume, side * side * side, 1e-9) << "trial " << trial;
+  }
+}
+
 TEST(PrimGeomHull3D, FlatOrTooFewPointsAreNotAHull) {
   EXPECT_FALSE(ConvexHull3DMeasures(
                    {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0)})

@@ -45,14 +45,12 @@ Points ToPoints(const CloudXYZ& cloud) {
   const auto var = LoadVoxelised(relative, leaf); \
   if (!var) GTEST_SKIP() << "shared data absent: " << SHARED_DATA_DIR << "/" << relative
 
-TEST(PrimGeomVsPcl, EuclideanClustersIdenticalToPcl) {
-  LOAD_OR_SKIP(cloud, "osd/learn/frames/learn0.pcd", 0.01f);
+// Our clusters equal pcl::EuclideanClusterExtraction's, as sets of point indices, largest first.
+void ExpectClustersAsPcl(const CloudXYZ::Ptr& cloud, const std::vector<float>& tolerances,
+                         int* most_clusters) {
   const Points points = ToPoints(*cloud);
-  ASSERT_GT(points.size(), 10000u);
   const KdTree tree(points);
-  int most_clusters = 0;
-  // 2 cm (the study) joins the whole frame; below the voxel pitch it splits into many clusters.
-  for (float tolerance : {0.02f, 0.0105f, 0.008f}) {
+  for (float tolerance : tolerances) {
     for (int min_size : {1, 300}) {
       pcl::search::KdTree<pcl::PointXYZ>::Ptr search(new pcl::search::KdTree<pcl::PointXYZ>);
       pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
@@ -64,7 +62,7 @@ TEST(PrimGeomVsPcl, EuclideanClustersIdenticalToPcl) {
       std::vector<pcl::PointIndices> reference;
       ec.extract(reference);
       const auto ours = ExtractEuclideanClusters(tree, tolerance, min_size, 1000000);
-      most_clusters = std::max(most_clusters, static_cast<int>(reference.size()));
+      *most_clusters = std::max(*most_clusters, static_cast<int>(reference.size()));
       ASSERT_EQ(ours.size(), reference.size()) << "tolerance " << tolerance;
       std::set<std::vector<int>> a(ours.begin(), ours.end()), b;
       for (const auto& r : reference) {
@@ -76,7 +74,26 @@ TEST(PrimGeomVsPcl, EuclideanClustersIdenticalToPcl) {
       for (std::size_t i = 1; i < ours.size(); ++i) EXPECT_GE(ours[i - 1].size(), ours[i].size());
     }
   }
+}
+
+// A 1 cm frame: few points per tolerance-sized cell, the grid path.
+TEST(PrimGeomVsPcl, EuclideanClustersIdenticalToPcl) {
+  LOAD_OR_SKIP(cloud, "osd/learn/frames/learn0.pcd", 0.01f);
+  ASSERT_GT(cloud->size(), 10000u);
+  int most_clusters = 0;
+  // 2 cm (the study) joins the whole frame; below the voxel pitch it splits into many clusters.
+  ExpectClustersAsPcl(cloud, {0.02f, 0.0105f, 0.008f}, &most_clusters);
   EXPECT_GE(most_clusters, 10) << "the comparison should include a many-cluster case";
+}
+
+// An object at 2 mm: dozens of points per 2 cm cell, where radius searches take over from the
+// grid; at 4 mm tolerance the grid serves again.
+TEST(PrimGeomVsPcl, EuclideanClustersIdenticalToPclOnADenseCloud) {
+  LOAD_OR_SKIP(cloud, "osd/learn/objects/learn0_obj1.pcd", 0.002f);
+  ASSERT_GT(cloud->size(), 3000u);
+  int most_clusters = 0;
+  ExpectClustersAsPcl(cloud, {0.02f, 0.004f}, &most_clusters);
+  EXPECT_GE(most_clusters, 1);
 }
 
 TEST(PrimGeomVsPcl, NormalsMatchPclNormalEstimation) {

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <random>
 
 #include "core/primgeom/normals.h"
 #include "core/primgeom/ransac.h"
@@ -140,6 +142,53 @@ TEST(PrimGeomRansac, SameSeedSameResultAndTooFewPointsFail) {
   EXPECT_EQ(a.inliers, b.inliers);
   const Points normals = Normals(s.points);
   EXPECT_FALSE(FitRansac(*model, OrientedPoints{s.points, normals}, {0, 1, 2}, RansacOptions{}));
+}
+
+// The vectorised count over packed points decides every point as the scalar test does: for all
+// four models, with and without normal weight, on hypotheses drawn from a cloud of surface and
+// clutter (a size that is not a multiple of the block), and it stops early only when the
+// count cannot reach at_least.
+TEST(PrimGeomRansac, PackedCountEqualsScalarCount) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> unit(-1.f, 1.f);
+  std::normal_distribution<float> noise(0.f, 0.003f);
+  Points points;
+  for (int i = 0; i < 150; ++i) {
+    const float a = 3.f * unit(rng), z = 0.2f * unit(rng);
+    points.emplace_back(0.1f * std::cos(a) + noise(rng), 0.1f * std::sin(a) + noise(rng), z);
+  }
+  for (int i = 0; i < 100; ++i)
+    points.emplace_back(0.3f * unit(rng), 0.3f * unit(rng), 0.3f * unit(rng));
+  const Points normals = Normals(points);
+  const OrientedPoints cloud{points, normals};
+  const std::vector<int> all = All(points.size());
+  const PackedPoints packed(cloud, all);
+  ASSERT_EQ(packed.size, 250);
+  const float threshold = 0.01f;
+  int hypotheses = 0, nonzero = 0;
+  for (float weight : {0.f, 0.1f}) {
+    const std::unique_ptr<ShapeModel> models[] = {MakePlaneModel(weight), MakeSphereModel(weight),
+                                                  MakeCylinderModel(weight), MakeConeModel(weight)};
+    for (const auto& model : models) {
+      std::uniform_int_distribution<int> pick(0, static_cast<int>(points.size()) - 1);
+      for (int trial = 0; trial < 300; ++trial) {
+        int sample[4] = {pick(rng), pick(rng), pick(rng), pick(rng)};
+        Coefficients c;
+        if (!model->FromSample(cloud, sample, &c)) continue;
+        ++hypotheses;
+        const int scalar = model->CountInliers(c, cloud, all, threshold, 0);
+        ASSERT_EQ(scalar, static_cast<int>(model->Inliers(c, cloud, all, threshold).size()));
+        ASSERT_EQ(model->CountInliersPacked(c, packed, threshold, 0), scalar)
+            << "type " << static_cast<int>(model->type()) << " weight " << weight;
+        if (scalar > 0) ++nonzero;
+        // Early exit: exact when at_least is reachable, below at_least when it is not.
+        EXPECT_EQ(model->CountInliersPacked(c, packed, threshold, scalar), scalar);
+        EXPECT_LT(model->CountInliersPacked(c, packed, threshold, scalar + 1), scalar + 1);
+      }
+    }
+  }
+  EXPECT_GT(hypotheses, 1500);
+  EXPECT_GT(nonzero, hypotheses / 2) << "the hypotheses should explain some points";
 }
 
 }  // namespace

@@ -35,6 +35,18 @@ std::string Scrape(int port) {
   return response;
 }
 
+// The body of a scrape (the text after the HTTP headers); empty when nothing answered.
+std::string ScrapeBody(int port) {
+  const std::string response = Scrape(port);
+  const std::size_t end = response.find("\r\n\r\n");
+  return end == std::string::npos ? std::string() : response.substr(end + 4);
+}
+
+// A daemon configuration with no seed and the metrics endpoint on 127.0.0.1:port.
+std::string MetricsConfig(int port) {
+  return "seed_manifest: ''\nmetrics: {listen: 127.0.0.1:" + std::to_string(port) + "}\n";
+}
+
 // The value of the sample whose name and labels are exactly `series`; -1 when absent.
 double Sample(const std::string& text, const std::string& series) {
   const std::string prefix = series + " ";
@@ -48,8 +60,7 @@ double Sample(const std::string& text, const std::string& series) {
 TEST(Metrics, ScrapeReflectsTheCalls) {
   TempDir dir;
   const int metrics_port = FreeLoopbackPort();
-  ReliableDaemon daemon(dir.path(), "seed_manifest: ''\nmetrics: {listen: 127.0.0.1:" +
-                                        std::to_string(metrics_port) + "}\n");
+  ReliableDaemon daemon(dir.path(), MetricsConfig(metrics_port));
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
   const auto clouds = SampleClouds();
@@ -83,7 +94,7 @@ TEST(Metrics, ScrapeReflectsTheCalls) {
   EXPECT_EQ(Sample(text, "affordanced_requests_in_flight"), 0);
   EXPECT_EQ(Sample(text, "affordanced_rejected_total"), 0);
   EXPECT_EQ(Sample(text, "affordanced_serving"), 1);
-  EXPECT_EQ(Sample(text, "affordance_kinect_connected"), 0);  // no capture asked, no device
+  EXPECT_EQ(Sample(text, "affordanced_kinect_connected"), 0);  // no capture asked, no device
   // Health checks are counted too; no instance ids or labels appear as label values.
   EXPECT_GT(Sample(text,
                    "affordanced_requests_total{method=\"grpc.health.v1.Health/Check\","
@@ -105,13 +116,11 @@ TEST(Metrics, ScrapeReflectsTheCalls) {
 TEST(Metrics, TakenMetricsPortIsReportedAndTheDaemonStillServes) {
   TempDir dir;
   const int metrics_port = FreeLoopbackPort();
-  ReliableDaemon first(dir.path(), "seed_manifest: ''\nmetrics: {listen: 127.0.0.1:" +
-                                       std::to_string(metrics_port) + "}\n");
+  ReliableDaemon first(dir.path(), MetricsConfig(metrics_port));
   first.Start();
   ASSERT_TRUE(first.WaitServing()) << first.log();
   TempDir other;
-  ReliableDaemon second(other.path(), "seed_manifest: ''\nmetrics: {listen: 127.0.0.1:" +
-                                          std::to_string(metrics_port) + "}\n");
+  ReliableDaemon second(other.path(), MetricsConfig(metrics_port));
   second.Start();
   ASSERT_TRUE(second.WaitServing()) << second.log();
   EXPECT_NE(second.log().find("metrics: cannot listen"), std::string::npos) << second.log();
@@ -125,19 +134,15 @@ TEST(Metrics, TakenMetricsPortIsReportedAndTheDaemonStillServes) {
 TEST(Metrics, KinectConnectedIsZeroWhenNoDeviceOpens) {
   TempDir dir;
   const int metrics_port = FreeLoopbackPort();
-  ReliableDaemon daemon(dir.path(), "seed_manifest: ''\nmetrics: {listen: 127.0.0.1:" +
-                                        std::to_string(metrics_port) + "}\n");
+  ReliableDaemon daemon(dir.path(), MetricsConfig(metrics_port));
   // The system libfreenect and no Kinect (none here, none in CI): the capture fails to open the
   // device and the gauge stays 0.
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
-  auto scraped = [&] {
-    const std::string response = Scrape(metrics_port);
-    return response.substr(std::min(response.size(), response.find("\r\n\r\n") + 4));
-  };
+  auto scraped = [&] { return ScrapeBody(metrics_port); };
   const std::string before = scraped();
-  EXPECT_NE(before.find("# TYPE affordance_kinect_connected gauge"), std::string::npos) << before;
-  EXPECT_EQ(Sample(before, "affordance_kinect_connected"), 0) << before;
+  EXPECT_NE(before.find("# TYPE affordanced_kinect_connected gauge"), std::string::npos) << before;
+  EXPECT_EQ(Sample(before, "affordanced_kinect_connected"), 0) << before;
   auto stub = daemon.Stub();
   v1::CaptureRequest request;
   request.mutable_kinect()->set_frames(1);
@@ -145,7 +150,7 @@ TEST(Metrics, KinectConnectedIsZeroWhenNoDeviceOpens) {
   v1::CaptureResponse response;
   const grpc::Status status = stub->Capture(Deadline().get(), request, &response);
   if (status.ok()) GTEST_SKIP() << "a real Kinect is attached to this machine";
-  EXPECT_EQ(Sample(scraped(), "affordance_kinect_connected"), 0);
+  EXPECT_EQ(Sample(scraped(), "affordanced_kinect_connected"), 0);
   daemon.Signal(SIGTERM);
   EXPECT_EQ(daemon.WaitExit(std::chrono::seconds(30)), 0);
 }
@@ -170,16 +175,12 @@ TEST(Metrics, KinectConnectedIsOneAfterAFakenectCapture) {
     if (!line.empty()) fs::copy_file(recording + "/" + line, copy + "/" + line);
   }
   const int metrics_port = FreeLoopbackPort();
-  ReliableDaemon daemon(dir.path(), "seed_manifest: ''\nmetrics: {listen: 127.0.0.1:" +
-                                        std::to_string(metrics_port) + "}\n");
+  ReliableDaemon daemon(dir.path(), MetricsConfig(metrics_port));
   daemon.Start(
       {{"LD_LIBRARY_PATH", FAKENECT_LIB_DIR}, {"FAKENECT_PATH", copy}, {"FAKENECT_LOOP", "0"}});
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
-  auto scraped = [&] {
-    const std::string response = Scrape(metrics_port);
-    return response.substr(std::min(response.size(), response.find("\r\n\r\n") + 4));
-  };
-  EXPECT_EQ(Sample(scraped(), "affordance_kinect_connected"), 0);  // opened lazily
+  auto scraped = [&] { return ScrapeBody(metrics_port); };
+  EXPECT_EQ(Sample(scraped(), "affordanced_kinect_connected"), 0);  // opened lazily
   auto stub = daemon.Stub();
   v1::CaptureRequest request;
   request.mutable_kinect()->set_frames(1);
@@ -187,7 +188,7 @@ TEST(Metrics, KinectConnectedIsOneAfterAFakenectCapture) {
   const grpc::Status status = stub->Capture(Deadline().get(), request, &response);
   ASSERT_TRUE(status.ok()) << status.error_message() << daemon.log();
   EXPECT_EQ(response.width(), 640u);
-  EXPECT_EQ(Sample(scraped(), "affordance_kinect_connected"), 1);
+  EXPECT_EQ(Sample(scraped(), "affordanced_kinect_connected"), 1);
   daemon.Signal(SIGTERM);
   EXPECT_EQ(daemon.WaitExit(std::chrono::seconds(30)), 0);
 }

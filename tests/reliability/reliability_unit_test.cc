@@ -146,13 +146,13 @@ TEST(Metrics, RendersCountersCumulativeHistogramsAndGauges) {
 
 TEST(Metrics, KinectConnectedGaugeFollowsTheProcessWideState) {
   Metrics metrics;
-  EXPECT_NE(metrics.Render().find("# TYPE affordance_kinect_connected gauge\n"), std::string::npos);
-  EXPECT_NE(metrics.Render().find("\naffordance_kinect_connected 0\n"), std::string::npos);
+  EXPECT_NE(metrics.Render().find("# TYPE affordanced_kinect_connected gauge\n"), std::string::npos);
+  EXPECT_NE(metrics.Render().find("\naffordanced_kinect_connected 0\n"), std::string::npos);
   SetKinectConnected(true);
-  EXPECT_NE(metrics.Render().find("\naffordance_kinect_connected 1\n"), std::string::npos);
-  EXPECT_NE(Metrics().Render().find("\naffordance_kinect_connected 1\n"), std::string::npos);
+  EXPECT_NE(metrics.Render().find("\naffordanced_kinect_connected 1\n"), std::string::npos);
+  EXPECT_NE(Metrics().Render().find("\naffordanced_kinect_connected 1\n"), std::string::npos);
   SetKinectConnected(false);
-  EXPECT_NE(metrics.Render().find("\naffordance_kinect_connected 0\n"), std::string::npos);
+  EXPECT_NE(metrics.Render().find("\naffordanced_kinect_connected 0\n"), std::string::npos);
 }
 
 // One HTTP exchange with 127.0.0.1:port; returns the whole response.

@@ -260,6 +260,25 @@ TEST(CloudDecode, FileBytesAreBoundedAndParsed) {
   EXPECT_EQ(cloud->points[1], core::Point(4, 5, 6));
 }
 
+// Well-formed files that declare no points (the fuzzer's PLY finding, and its PCD twin) are
+// INVALID_ARGUMENT naming the cause, not an empty cloud handed to the pipeline.
+TEST(CloudDecode, FilesWithoutPointsAreInvalid) {
+  const server::Limits limits;
+  for (const char* file :
+       {"ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+        "property float z\nend_header\n",
+        "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\nHEIGHT 1\n"
+        "POINTS 0\nDATA ascii\n"}) {
+    v1::Cloud upload;
+    upload.set_file(file);
+    const auto cloud = server::DecodeCloud(upload, limits);
+    ASSERT_FALSE(cloud.ok()) << file;
+    EXPECT_EQ(cloud.status().code(), core::StatusCode::kInvalidArgument) << file;
+    EXPECT_NE(cloud.status().message().find("no points"), std::string::npos)
+        << cloud.status().message();
+  }
+}
+
 // ---- timed description ----------------------------------------------------------------------
 
 // Reference: core::Describe on the same cloud. The two-stage timed path must give the same
