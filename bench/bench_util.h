@@ -37,6 +37,8 @@ void KdTreeNearestCase(const Options&, std::vector<CaseResult>*, std::vector<std
 void VoxelGridCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void PrimGeomObjectCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void ClassifyGrowthCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
+void ParallelClassifyCase(const Options&, std::vector<CaseResult>*,
+                          std::vector<std::string>* notes);
 // Needs storage/ (built with AFFORDANCE_BUILD_SERVER); absent otherwise.
 void StartupStoreCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 
