@@ -4,9 +4,20 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 namespace affordance::bench {
+
+std::vector<std::string> PcdFilesIn(const std::string& dir) {
+  std::vector<std::string> files;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, error))
+    if (entry.path().extension() == ".pcd") files.push_back(entry.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
 
 core::Points LoadPcdPoints(const std::string& path) {
   pcl::PointCloud<pcl::PointXYZ> cloud;

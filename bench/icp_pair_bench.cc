@@ -9,7 +9,6 @@
 #include <pcl/registration/icp.h>
 
 #include <algorithm>
-#include <filesystem>
 #include <random>
 #include <utility>
 
@@ -145,15 +144,11 @@ void IcpPairCase(const Options& options, std::vector<CaseResult>* results,
 void IcpPairSampleCase(const Options& options, std::vector<CaseResult>* results,
                        std::vector<std::string>* notes) {
   const std::string dir = options.data_dir + "/osd/learn/objects";
-  std::vector<std::string> files;
-  std::error_code error;
-  for (const auto& entry : std::filesystem::directory_iterator(dir, error))
-    if (entry.path().extension() == ".pcd") files.push_back(entry.path().string());
+  std::vector<std::string> files = PcdFilesIn(dir);
   if (files.size() < 2) {
     notes->push_back("icp_pair_sample: skipped (no OSD objects in " + dir + ")");
     return;
   }
-  std::sort(files.begin(), files.end());
   const int pair_count = options.quick ? 8 : 40;
   std::mt19937 rng(20261213);
   std::uniform_int_distribution<std::size_t> pick(0, files.size() - 1);

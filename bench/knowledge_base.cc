@@ -118,10 +118,7 @@ const KnowledgeBasePool& SharedPool(const Options& options, std::size_t pool_siz
   if (!s.loaded) {
     s.loaded = true;
     const std::string dir = options.data_dir + "/osd/learn/objects/";
-    if (std::filesystem::is_directory(dir))
-      for (const auto& e : std::filesystem::directory_iterator(dir))
-        if (e.path().extension() == ".pcd") s.files.push_back(e.path().string());
-    std::sort(s.files.begin(), s.files.end());
+    s.files = PcdFilesIn(dir);
     if (s.files.size() > kQueryObjects)
       for (const auto& f : s.files) s.objects.push_back(LoadPcdPoints(f));
   }

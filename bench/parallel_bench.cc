@@ -5,13 +5,13 @@
 // speed-up (one-thread wall time / parallel wall time); "efficiency" is the speed-up per thread.
 #include <algorithm>
 #include <atomic>
-#include <filesystem>
 #include <random>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "bench/bench_util.h"
+#include "bench/clouds.h"
 #include "bench/knowledge_base.h"
 #include "core/io/cloud_reader.h"
 #include "core/learning/learner.h"
@@ -47,10 +47,7 @@ double RunBatch(const std::vector<core::Cloud>& clouds, const core::Learner& lea
 void ParallelClassifyCase(const Options& options, std::vector<CaseResult>* results,
                           std::vector<std::string>* notes) {
   const std::string dir = options.data_dir + "/osd/learn/objects";
-  std::vector<std::string> files;
-  std::error_code error;
-  for (const auto& entry : std::filesystem::directory_iterator(dir, error))
-    if (entry.path().extension() == ".pcd") files.push_back(entry.path().string());
+  std::vector<std::string> files = PcdFilesIn(dir);
   if (files.empty()) {
     notes->push_back("parallel_classify: skipped (no OSD objects in " + dir + ")");
     return;
@@ -61,7 +58,6 @@ void ParallelClassifyCase(const Options& options, std::vector<CaseResult>* resul
     notes->push_back("parallel_classify: skipped (" + why + ")");
     return;
   }
-  std::sort(files.begin(), files.end());
   files.resize(std::min<std::size_t>(files.size(), options.quick ? 12 : 32));
   std::vector<core::Cloud> clouds;
   for (const std::string& file : files) {

@@ -99,15 +99,14 @@ class ConeModel final : public ModelWithInlierTest<ConeModel> {
 
   // Distance(...) < threshold: Euclidean(...) gates, since |w a + (1 - w) e| >= (1 - w) e for
   // a >= 0; Accept finishes with the normal's angle where the gate passes.
-  class InlierTest {
+  class InlierTest : public GatedInlierTest<InlierTest> {
    public:
     InlierTest(const Coefficients& c, float weight, float threshold)
-        : apex_(c[0], c[1], c[2]),
+        : GatedInlierTest(weight, threshold),
+          apex_(c[0], c[1], c[2]),
           axis_(c[3], c[4], c[5]),
           cos_(std::cos(c[6])),
-          sin_(std::sin(c[6])),
-          weight_(weight),
-          threshold_(threshold) {}
+          sin_(std::sin(c[6])) {}
     // Orthogonal distance to the nappe; behind the apex the apex is the nearest surface point.
     template <class T>
     T Euclidean(const T& x, const T& y, const T& z) const {
@@ -125,13 +124,6 @@ class ConeModel final : public ModelWithInlierTest<ConeModel> {
     float Distance(const Point& p, const Point& n) const {
       return Combined(p, n, Euclidean(p.x(), p.y(), p.z()));
     }
-    bool operator()(const Point& p, const Point& n) const {
-      const float euclidean = Euclidean(p.x(), p.y(), p.z());
-      if (!(gate_factor() * euclidean < threshold_)) return false;
-      return Accept(p, n, euclidean);
-    }
-    float gate_factor() const { return 1 - weight_; }
-    float threshold() const { return threshold_; }
 
    private:
     float Combined(const Point& p, const Point& n, float euclidean) const {
@@ -143,7 +135,7 @@ class ConeModel final : public ModelWithInlierTest<ConeModel> {
       return std::abs(weight_ * LineAngle(n, surface_normal) + (1 - weight_) * euclidean);
     }
     Point apex_, axis_;
-    float cos_, sin_, weight_, threshold_;
+    float cos_, sin_;
   };
 
   bool Refine(const OrientedPoints& cloud, const std::vector<int>& inliers,

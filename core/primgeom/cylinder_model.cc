@@ -61,14 +61,13 @@ class CylinderModel final : public ModelWithInlierTest<CylinderModel> {
 
   // Distance(...) < threshold: Euclidean(...) gates, since |w a + (1 - w) e| >= (1 - w) e for
   // a >= 0; Accept finishes with the normal's angle where the gate passes.
-  class InlierTest {
+  class InlierTest : public GatedInlierTest<InlierTest> {
    public:
     InlierTest(const Coefficients& c, float weight, float threshold)
-        : point_(c[0], c[1], c[2]),
+        : GatedInlierTest(weight, threshold),
+          point_(c[0], c[1], c[2]),
           axis_(c[3], c[4], c[5]),
-          radius_(c[6]),
-          weight_(weight),
-          threshold_(threshold) {}
+          radius_(c[6]) {}
     template <class T>
     T Euclidean(const T& x, const T& y, const T& z) const {
       const T vx = x - point_.x(), vy = y - point_.y(), vz = z - point_.z();
@@ -84,17 +83,10 @@ class CylinderModel final : public ModelWithInlierTest<CylinderModel> {
       return std::abs(weight_ * LineAngle(n, radial / rho) + (1 - weight_) * euclidean) <
              threshold_;
     }
-    bool operator()(const Point& p, const Point& n) const {
-      const float euclidean = Euclidean(p.x(), p.y(), p.z());
-      if (!(gate_factor() * euclidean < threshold_)) return false;
-      return Accept(p, n, euclidean);
-    }
-    float gate_factor() const { return 1 - weight_; }
-    float threshold() const { return threshold_; }
 
    private:
     Point point_, axis_;
-    float radius_, weight_, threshold_;
+    float radius_;
   };
 
   bool Refine(const OrientedPoints& cloud, const std::vector<int>& inliers,

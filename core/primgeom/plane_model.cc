@@ -35,10 +35,10 @@ class PlaneModel final : public ModelWithInlierTest<PlaneModel> {
 
   // Distance(...) < threshold: Euclidean(...) gates, since |w a + (1 - w) e| >= (1 - w) e for
   // a >= 0; Accept finishes with the normal's angle where the gate passes.
-  class InlierTest {
+  class InlierTest : public GatedInlierTest<InlierTest> {
    public:
     InlierTest(const Coefficients& c, float weight, float threshold)
-        : normal_(c[0], c[1], c[2]), offset_(c[3]), weight_(weight), threshold_(threshold) {}
+        : GatedInlierTest(weight, threshold), normal_(c[0], c[1], c[2]), offset_(c[3]) {}
     template <class T>
     T Euclidean(const T& x, const T& y, const T& z) const {
       return Abs(T(normal_.x() * x + normal_.y() * y + normal_.z() * z + offset_));
@@ -47,17 +47,10 @@ class PlaneModel final : public ModelWithInlierTest<PlaneModel> {
       if (weight_ <= 0) return euclidean < threshold_;
       return std::abs(weight_ * LineAngle(n, normal_) + (1 - weight_) * euclidean) < threshold_;
     }
-    bool operator()(const Point& p, const Point& n) const {
-      const float euclidean = Euclidean(p.x(), p.y(), p.z());
-      if (!(gate_factor() * euclidean < threshold_)) return false;
-      return Accept(p, n, euclidean);
-    }
-    float gate_factor() const { return 1 - weight_; }
-    float threshold() const { return threshold_; }
 
    private:
     Point normal_;
-    float offset_, weight_, threshold_;
+    float offset_;
   };
 
   bool Refine(const OrientedPoints& cloud, const std::vector<int>& inliers,

@@ -99,6 +99,25 @@ PackedPoints::Block Select(const Condition& condition, const PackedPoints::Block
   return condition.select(a, b);
 }
 
+// The shared frame of every model's prepared test (CRTP): `Test` defines Euclidean<T>(x, y, z)
+// and Accept(point, normal, euclidean); this adds the gate and the whole test.
+template <class Test>
+class GatedInlierTest {
+ public:
+  GatedInlierTest(float weight, float threshold) : weight_(weight), threshold_(threshold) {}
+  bool operator()(const Point& p, const Point& n) const {
+    const Test& test = static_cast<const Test&>(*this);
+    const float euclidean = test.Euclidean(p.x(), p.y(), p.z());
+    if (!(gate_factor() * euclidean < threshold_)) return false;
+    return test.Accept(p, n, euclidean);
+  }
+  float gate_factor() const { return 1 - weight_; }
+  float threshold() const { return threshold_; }
+
+ protected:
+  float weight_, threshold_;
+};
+
 template <class Test>
 int CountInliersPackedWith(const Test& test, const PackedPoints& points, int at_least) {
   using Block = PackedPoints::Block;

@@ -49,10 +49,10 @@ class SphereModel final : public ModelWithInlierTest<SphereModel> {
 
   // Distance(...) < threshold: Euclidean(...) gates, since |w a + (1 - w) e| >= (1 - w) e for
   // a >= 0; Accept finishes with the normal's angle where the gate passes.
-  class InlierTest {
+  class InlierTest : public GatedInlierTest<InlierTest> {
    public:
     InlierTest(const Coefficients& c, float weight, float threshold)
-        : centre_(c[0], c[1], c[2]), radius_(c[3]), weight_(weight), threshold_(threshold) {}
+        : GatedInlierTest(weight, threshold), centre_(c[0], c[1], c[2]), radius_(c[3]) {}
     template <class T>
     T Euclidean(const T& x, const T& y, const T& z) const {
       const T dx = x - centre_.x(), dy = y - centre_.y(), dz = z - centre_.z();
@@ -64,17 +64,10 @@ class SphereModel final : public ModelWithInlierTest<SphereModel> {
       if (weight_ <= 0 || !(r > 0)) return euclidean < threshold_;
       return std::abs(weight_ * LineAngle(n, radial / r) + (1 - weight_) * euclidean) < threshold_;
     }
-    bool operator()(const Point& p, const Point& n) const {
-      const float euclidean = Euclidean(p.x(), p.y(), p.z());
-      if (!(gate_factor() * euclidean < threshold_)) return false;
-      return Accept(p, n, euclidean);
-    }
-    float gate_factor() const { return 1 - weight_; }
-    float threshold() const { return threshold_; }
 
    private:
     Point centre_;
-    float radius_, weight_, threshold_;
+    float radius_;
   };
 
   bool Refine(const OrientedPoints& cloud, const std::vector<int>& inliers,
