@@ -146,7 +146,8 @@ TEST(Metrics, RendersCountersCumulativeHistogramsAndGauges) {
 
 TEST(Metrics, KinectConnectedGaugeFollowsTheProcessWideState) {
   Metrics metrics;
-  EXPECT_NE(metrics.Render().find("# TYPE affordanced_kinect_connected gauge\n"), std::string::npos);
+  EXPECT_NE(metrics.Render().find("# TYPE affordanced_kinect_connected gauge\n"),
+            std::string::npos);
   EXPECT_NE(metrics.Render().find("\naffordanced_kinect_connected 0\n"), std::string::npos);
   SetKinectConnected(true);
   EXPECT_NE(metrics.Render().find("\naffordanced_kinect_connected 1\n"), std::string::npos);
