@@ -25,7 +25,7 @@ KdTree::KdTree(Points points) : points_(std::move(points)) {
     Build(0, static_cast<std::int32_t>(points_.size()), 0);
     leaf_points_.resize(points_.size());
     for (std::size_t i = 0; i < order_.size(); ++i) leaf_points_[i] = points_[order_[i]];
-    normal_cache_ = std::make_shared<NormalCache>(points_.size());
+    normal_cache_ = std::make_shared<NormalCache>();
   }
 }
 

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "core/cloud.h"
@@ -49,10 +50,11 @@ class KdTree {
   };
   std::int32_t Build(std::int32_t begin, std::int32_t end, int depth);
 
-  // Per point: kEmpty, kWriting (one thread stores it) or kReady (normals[i] final, published
-  // by a release store). Readers that find it not ready compute their own copy.
+  // Allocated on the first Normal() call (a tree that never serves point-to-plane ICP carries
+  // none). Then per point: kEmpty, kWriting (one thread stores it) or kReady (normals[i] final,
+  // published by a release store); readers that find it not ready compute their own copy.
   struct NormalCache {
-    explicit NormalCache(std::size_t n) : state(new std::atomic<std::uint8_t>[n]()), normals(n) {}
+    std::once_flag allocated;
     std::unique_ptr<std::atomic<std::uint8_t>[]> state;
     std::vector<Eigen::Vector3f> normals;
   };

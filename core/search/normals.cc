@@ -35,6 +35,10 @@ Eigen::Vector3f KdTree::Normal(int index) const {
   if (!normal_cache_ || index < 0 || static_cast<std::size_t>(index) >= points_.size())
     return Eigen::Vector3f::Zero();
   NormalCache& cache = *normal_cache_;
+  std::call_once(cache.allocated, [&] {
+    cache.state.reset(new std::atomic<std::uint8_t>[points_.size()]());
+    cache.normals.resize(points_.size());
+  });
   std::atomic<std::uint8_t>& state = cache.state[index];
   if (state.load(std::memory_order_acquire) == kReady) return cache.normals[index];
   thread_local std::vector<int> neighbours;
