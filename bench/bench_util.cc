@@ -1,6 +1,7 @@
 #include "bench/bench_util.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace affordance::bench {
 
@@ -11,13 +12,35 @@ double Median(std::vector<double> values) {
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
+namespace {
+
+// A timed sample lasts at least this long: calls shorter than that are timed in batches, so
+// that a sample of a millisecond-long call is not one scheduler tick's noise.
+constexpr double kMinSampleMs = 10;
+
+double ElapsedMs(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+}  // namespace
+
 double MedianMs(int repeats, const std::function<void()>& fn) {
+  // The first call sizes the batches (and warms the caches); it is a sample itself only when
+  // it is long enough to stand alone.
+  auto start = std::chrono::steady_clock::now();
+  fn();
+  const double first_ms = ElapsedMs(start);
+  const int batch =
+      first_ms >= kMinSampleMs
+          ? 1
+          : static_cast<int>(std::min(1000.0, std::ceil(kMinSampleMs / std::max(first_ms, 1e-3))));
   std::vector<double> ms;
-  for (int i = 0; i < repeats; ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    fn();
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                     .count());
+  if (batch == 1) ms.push_back(first_ms);
+  while (static_cast<int>(ms.size()) < repeats) {
+    start = std::chrono::steady_clock::now();
+    for (int i = 0; i < batch; ++i) fn();
+    ms.push_back(ElapsedMs(start) / batch);
   }
   return Median(ms);
 }

@@ -25,7 +25,8 @@ struct CaseResult {
   nlohmann::json extra = nlohmann::json::object();  // case-specific figures (errors, counts)
 };
 
-// Median wall time in ms of `repeats` calls of fn.
+// Median wall time in ms of one call of fn over `repeats` samples; calls shorter than 10 ms are
+// timed in batches (a sample is then the mean of a batch).
 double MedianMs(int repeats, const std::function<void()>& fn);
 double Median(std::vector<double> values);
 
@@ -36,6 +37,7 @@ void IcpPairSampleCase(const Options&, std::vector<CaseResult>*, std::vector<std
 void KdTreeNearestCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void VoxelGridCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void PrimGeomObjectCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
+void PrimGeomSampleCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void ClassifyGrowthCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void ParallelClassifyCase(const Options&, std::vector<CaseResult>*,
                           std::vector<std::string>* notes);

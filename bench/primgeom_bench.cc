@@ -10,7 +10,10 @@
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <map>
+#include <random>
 
 #include "bench/bench_util.h"
 #include "bench/clouds.h"
@@ -153,6 +156,99 @@ void PrimGeomObjectCase(const Options& options, std::vector<CaseResult>* results
       results->push_back(row);
     }
   }
+#endif
+}
+
+void PrimGeomSampleCase(const Options& options, std::vector<CaseResult>* results,
+                        std::vector<std::string>* notes) {
+#ifndef AFFORDANCE_BENCH_HAVE_PRIMGEOM
+  (void)options;
+  (void)results;
+  notes->push_back("primgeom_sample: skipped (core/primgeom not implemented yet)");
+#else
+  // Every mOSD object (the first 12 with --quick), the study's configuration against the PCL
+  // chain. RANSAC draws decide close calls (a box face is a plane or a huge sphere within a few
+  // inliers), so the PCL chain is also run on two shuffled copies of each cloud: the same
+  // method with other draws. How often it agrees with itself bounds what "the same types" can
+  // mean for any other implementation.
+  const std::string dir = options.data_dir + "/osd/learn/objects";
+  std::vector<std::string> files = PcdFilesIn(dir);
+  if (files.empty()) {
+    notes->push_back("primgeom_sample: skipped (no objects in " + dir + ")");
+    return;
+  }
+  if (options.quick && files.size() > 12) files.resize(12);
+  const core::PrimGeomConfig config = core::StudyPrimGeomConfig();
+  constexpr int kShuffles = 2;
+  std::vector<double> ours_all, pcl_all, ratios;
+  std::vector<nlohmann::json> per_object;
+  int objects = 0, with_clusters = 0, same_as_pcl = 0, failed = 0;
+  int pcl_self_same[kShuffles] = {};
+  std::mt19937 shuffle_engine(5);
+  for (const std::string& file : files) {
+    const core::Points raw = LoadPcdPoints(file);
+    if (raw.empty()) continue;
+    const core::Points points = PclVoxelized(raw, 0.01f);
+    PclCloud::Ptr cloud(new PclCloud);
+    for (const auto& p : points) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+    std::vector<int> pcl_types, ours_types;
+    const double pcl_ms = MedianMs(
+        options.repeats(), [&] { pcl_types = PclPrimGeom(cloud, config.ransac_iterations); });
+    const double ours_ms = MedianMs(options.repeats(), [&] {
+      auto primitives = core::ComputePrimGeom(points, config);
+      ours_types.clear();
+      if (primitives.ok())
+        for (const auto& p : *primitives) ours_types.push_back(static_cast<int>(p.type));
+      else
+        ours_types.push_back(-2);  // never equal to PCL's
+    });
+    ++objects;
+    failed += !ours_types.empty() && ours_types[0] == -2;
+    with_clusters += !pcl_types.empty();
+    same_as_pcl += TypeCounts(ours_types) == TypeCounts(pcl_types);
+    for (int s = 0; s < kShuffles; ++s) {
+      PclCloud::Ptr shuffled(new PclCloud(*cloud));
+      std::shuffle(shuffled->points.begin(), shuffled->points.end(), shuffle_engine);
+      pcl_self_same[s] +=
+          TypeCounts(PclPrimGeom(shuffled, config.ransac_iterations)) == TypeCounts(pcl_types);
+    }
+    ours_all.push_back(ours_ms);
+    pcl_all.push_back(pcl_ms);
+    ratios.push_back(pcl_ms / ours_ms);
+    per_object.push_back({{"object", std::filesystem::path(file).stem().string()},
+                          {"points", points.size()},
+                          {"ratio", pcl_ms / ours_ms},
+                          {"pcl_types", TypeCounts(pcl_types)},
+                          {"ours_types", TypeCounts(ours_types)}});
+  }
+  if (objects == 0) {
+    notes->push_back("primgeom_sample: skipped (no readable object in " + dir + ")");
+    return;
+  }
+  std::vector<double> sorted = ratios;
+  std::sort(sorted.begin(), sorted.end());
+  const int at_10x = static_cast<int>(
+      std::count_if(ratios.begin(), ratios.end(), [](double r) { return r >= 10; }));
+  std::sort(per_object.begin(), per_object.end(), [](const auto& a, const auto& b) {
+    return a["ratio"].template get<double>() < b["ratio"].template get<double>();
+  });
+  per_object.resize(std::min<std::size_t>(per_object.size(), 5));
+  CaseResult row;
+  row.name = "primgeom_sample (" + std::to_string(objects) + " objects, median)";
+  row.ours_ms = Median(ours_all);
+  row.baseline_ms = Median(pcl_all);
+  row.extra = {
+      {"objects", objects},
+      {"objects_with_clusters", with_clusters},
+      {"ours_failed", failed},
+      {"ratio_median", Median(ratios)},
+      {"ratio_min", sorted.front()},
+      {"ratio_p10", sorted[sorted.size() / 10]},
+      {"objects_at_10x", at_10x},
+      {"same_clusters_and_types_as_pcl", same_as_pcl},
+      {"pcl_shuffled_same_as_pcl", std::vector<int>(pcl_self_same, pcl_self_same + kShuffles)},
+      {"slowest", per_object}};
+  results->push_back(row);
 #endif
 }
 

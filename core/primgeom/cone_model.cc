@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/geometry/neighbourhood_pca.h"
 #include "core/primgeom/shape_model.h"
 
 namespace affordance::core::primgeom {
@@ -27,9 +28,9 @@ bool AxisFromDirections(const std::vector<Eigen::Vector3d>& directions, Eigen::V
   } else {
     Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
     for (const auto& d : directions) covariance += (d - mean) * (d - mean).transpose();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
-    if (solver.info() != Eigen::Success) return false;
-    a = solver.eigenvectors().col(0);
+    const NeighbourhoodPca pca = AnalyseCovariance(covariance);
+    if (!pca.has_normal()) return false;
+    a = pca.normal.cast<double>();
   }
   const double norm = a.norm();
   if (!(norm > 1e-9) || !std::isfinite(norm)) return false;
@@ -60,7 +61,8 @@ bool ApexAndAxis(const OrientedPoints& cloud, const int* indices, std::size_t co
     ata += n * n.transpose();
     atb += n * n.dot(p);
   }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(ata);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+  solver.computeDirect(ata);  // closed form: this runs for every hypothesis
   if (solver.info() != Eigen::Success) return false;
   const Eigen::Vector3d ev = solver.eigenvalues();
   if (!(ev(0) > 1e-6 * ev(2))) return false;  // normals (nearly) coplanar: cylinder or plane
@@ -93,12 +95,6 @@ class ConeModel final : public ModelWithInlierTest<ConeModel> {
     return ApexAndAxis(cloud, sample, 3, cloud.points[sample[0]].cast<double>(), coefficients);
   }
 
-  float Distance(const Coefficients& c, const Point& p, const Point& n) const override {
-    return InlierTest(c, weight_, 0).Distance(p, n);
-  }
-
-  // Distance(...) < threshold: Euclidean(...) gates, since |w a + (1 - w) e| >= (1 - w) e for
-  // a >= 0; Accept finishes with the normal's angle where the gate passes.
   class InlierTest : public GatedInlierTest<InlierTest> {
    public:
     InlierTest(const Coefficients& c, float weight, float threshold)
@@ -109,7 +105,7 @@ class ConeModel final : public ModelWithInlierTest<ConeModel> {
           sin_(std::sin(c[6])) {}
     // Orthogonal distance to the nappe; behind the apex the apex is the nearest surface point.
     template <class T>
-    T Euclidean(const T& x, const T& y, const T& z) const {
+    EIGEN_ALWAYS_INLINE T Euclidean(const T& x, const T& y, const T& z) const {
       const T vx = x - apex_.x(), vy = y - apex_.y(), vz = z - apex_.z();
       const T h = axis_.x() * vx + axis_.y() * vy + axis_.z() * vz;
       const T rx = vx - axis_.x() * h, ry = vy - axis_.y() * h, rz = vz - axis_.z() * h;
@@ -118,22 +114,21 @@ class ConeModel final : public ModelWithInlierTest<ConeModel> {
       return Select(along >= 0.f, T(Abs(T(rho * cos_ - h * sin_))),
                     T(Sqrt(T(vx * vx + vy * vy + vz * vz))));
     }
-    bool Accept(const Point& p, const Point& n, float euclidean) const {
-      return Combined(p, n, euclidean) < threshold_;
-    }
-    float Distance(const Point& p, const Point& n) const {
-      return Combined(p, n, Euclidean(p.x(), p.y(), p.z()));
+    // The surface normal at the point's radial direction r / |r| is (r / |r|) cos - axis sin.
+    template <class T>
+    EIGEN_ALWAYS_INLINE T Combined(const T& x, const T& y, const T& z, const T& nx, const T& ny,
+                                   const T& nz, const T& euclidean) const {
+      if (weight_ <= 0) return euclidean;
+      const T vx = x - apex_.x(), vy = y - apex_.y(), vz = z - apex_.z();
+      const T h = axis_.x() * vx + axis_.y() * vy + axis_.z() * vz;
+      const T rx = vx - axis_.x() * h, ry = vy - axis_.y() * h, rz = vz - axis_.z() * h;
+      const T rho = Sqrt(T(rx * rx + ry * ry + rz * rz));
+      const T cosine = (nx * rx + ny * ry + nz * rz) * cos_ / rho -
+                       (nx * axis_.x() + ny * axis_.y() + nz * axis_.z()) * sin_;
+      return Select(rho > 0.f, Weighted(LineAngleOfCosine(cosine), euclidean), euclidean);
     }
 
    private:
-    float Combined(const Point& p, const Point& n, float euclidean) const {
-      const Point v = p - apex_;
-      const Point radial = v - axis_ * axis_.dot(v);
-      const float rho = radial.norm();
-      if (weight_ <= 0 || !(rho > 0)) return euclidean;
-      const Point surface_normal = radial / rho * cos_ - axis_ * sin_;
-      return std::abs(weight_ * LineAngle(n, surface_normal) + (1 - weight_) * euclidean);
-    }
     Point apex_, axis_;
     float cos_, sin_;
   };

@@ -49,18 +49,6 @@ class CylinderModel final : public ModelWithInlierTest<CylinderModel> {
     return true;
   }
 
-  float Distance(const Coefficients& c, const Point& p, const Point& n) const override {
-    const Point axis(c[3], c[4], c[5]);
-    const Point v = p - Point(c[0], c[1], c[2]);
-    const Point radial = v - axis * axis.dot(v);
-    const float rho = radial.norm();
-    const float euclidean = std::abs(rho - c[6]);
-    if (weight_ <= 0 || !(rho > 0)) return euclidean;
-    return std::abs(weight_ * LineAngle(n, radial / rho) + (1 - weight_) * euclidean);
-  }
-
-  // Distance(...) < threshold: Euclidean(...) gates, since |w a + (1 - w) e| >= (1 - w) e for
-  // a >= 0; Accept finishes with the normal's angle where the gate passes.
   class InlierTest : public GatedInlierTest<InlierTest> {
    public:
     InlierTest(const Coefficients& c, float weight, float threshold)
@@ -69,22 +57,33 @@ class CylinderModel final : public ModelWithInlierTest<CylinderModel> {
           axis_(c[3], c[4], c[5]),
           radius_(c[6]) {}
     template <class T>
-    T Euclidean(const T& x, const T& y, const T& z) const {
-      const T vx = x - point_.x(), vy = y - point_.y(), vz = z - point_.z();
-      const T h = axis_.x() * vx + axis_.y() * vy + axis_.z() * vz;
-      const T rx = vx - axis_.x() * h, ry = vy - axis_.y() * h, rz = vz - axis_.z() * h;
-      return Abs(T(Sqrt(T(rx * rx + ry * ry + rz * rz)) - radius_));
+    EIGEN_ALWAYS_INLINE T Euclidean(const T& x, const T& y, const T& z) const {
+      const Offset<T> r = RadialOffset(x, y, z);
+      return Abs(T(Sqrt(T(r.x * r.x + r.y * r.y + r.z * r.z)) - radius_));
     }
-    bool Accept(const Point& p, const Point& n, float euclidean) const {
-      const Point v = p - point_;
-      const Point radial = v - axis_ * axis_.dot(v);
-      const float rho = radial.norm();
-      if (weight_ <= 0 || !(rho > 0)) return euclidean < threshold_;
-      return std::abs(weight_ * LineAngle(n, radial / rho) + (1 - weight_) * euclidean) <
-             threshold_;
+    // The surface normal is the radial direction r / |r|.
+    template <class T>
+    EIGEN_ALWAYS_INLINE T Combined(const T& x, const T& y, const T& z, const T& nx, const T& ny,
+                                   const T& nz, const T& euclidean) const {
+      if (weight_ <= 0) return euclidean;
+      const Offset<T> r = RadialOffset(x, y, z);
+      const T rho = Sqrt(T(r.x * r.x + r.y * r.y + r.z * r.z));
+      const T cosine = (nx * r.x + ny * r.y + nz * r.z) / rho;
+      return Select(rho > 0.f, Weighted(LineAngleOfCosine(cosine), euclidean), euclidean);
     }
 
    private:
+    template <class T>
+    struct Offset {
+      T x, y, z;
+    };
+    // The point's offset from the axis, orthogonal to it.
+    template <class T>
+    EIGEN_ALWAYS_INLINE Offset<T> RadialOffset(const T& x, const T& y, const T& z) const {
+      const T vx = x - point_.x(), vy = y - point_.y(), vz = z - point_.z();
+      const T h = axis_.x() * vx + axis_.y() * vy + axis_.z() * vz;
+      return {vx - axis_.x() * h, vy - axis_.y() * h, vz - axis_.z() * h};
+    }
     Point point_, axis_;
     float radius_;
   };

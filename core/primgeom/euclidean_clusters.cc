@@ -85,13 +85,33 @@ std::vector<int> GridComponents(const Points& points, float tolerance) {
   for (std::size_t i = 0; i < sorted.size(); ++i) cell_ordered[i] = points[sorted[i].index];
   const float squared_tolerance = tolerance * tolerance;
   DisjointSets sets(points.size());
-  auto join_within = [&](std::size_t a_begin, std::size_t a_end, std::size_t b_begin,
-                         std::size_t b_end, bool same_cell) {
-    for (std::size_t i = a_begin; i < a_end; ++i) {
-      const Point& p = cell_ordered[i];
-      for (std::size_t j = same_cell ? i + 1 : b_begin; j < b_end; ++j) {
-        if ((cell_ordered[j] - p).squaredNorm() <= squared_tolerance)
-          sets.Join(sorted[i].index, sorted[j].index);
+  auto within = [&](std::size_t i, std::size_t j) {
+    return (cell_ordered[j] - cell_ordered[i]).squaredNorm() <= squared_tolerance;
+  };
+  // Pass 1, inside each cell. A cell is `whole` when its points then form one component.
+  const std::size_t cells = keys.size();
+  std::vector<char> whole(cells);
+  for (std::size_t c = 0; c < cells; ++c) {
+    for (std::size_t i = begins[c]; i < begins[c + 1]; ++i)
+      for (std::size_t j = i + 1; j < begins[c + 1]; ++j)
+        if (within(i, j)) sets.Join(sorted[i].index, sorted[j].index);
+    const int root = sets.Find(sorted[begins[c]].index);
+    bool one = true;
+    for (std::size_t i = begins[c] + 1; one && i < begins[c + 1]; ++i)
+      one = sets.Find(sorted[i].index) == root;
+    whole[c] = one;
+  }
+  // Pass 2, between adjacent cells a and b. When both are whole one close pair joins them all,
+  // and none is needed if they are joined already; otherwise every pair is compared.
+  auto join_cells = [&](std::size_t a, std::size_t b) {
+    const bool both_whole = whole[a] && whole[b];
+    if (both_whole && sets.Find(sorted[begins[a]].index) == sets.Find(sorted[begins[b]].index))
+      return;
+    for (std::size_t i = begins[a]; i < begins[a + 1]; ++i) {
+      for (std::size_t j = begins[b]; j < begins[b + 1]; ++j) {
+        if (!within(i, j)) continue;
+        sets.Join(sorted[i].index, sorted[j].index);
+        if (both_whole) return;
       }
     }
   };
@@ -106,14 +126,12 @@ std::vector<int> GridComponents(const Points& points, float tolerance) {
   const std::int64_t x_step = std::int64_t{1} << (2 * kCellBits),
                      y_step = std::int64_t{1} << kCellBits;
   Row rows[] = {{0, 1}, {y_step, -1}, {x_step - y_step, -1}, {x_step, -1}, {x_step + y_step, -1}};
-  for (std::size_t c = 0; c < keys.size(); ++c) {
-    join_within(begins[c], begins[c + 1], begins[c], begins[c + 1], true);
+  for (std::size_t c = 0; c < cells; ++c) {
     for (Row& row : rows) {
       const std::uint64_t lo = keys[c] + static_cast<std::uint64_t>(row.offset + row.dz_min);
       const std::uint64_t hi = keys[c] + static_cast<std::uint64_t>(row.offset + 1);
-      while (row.cursor < keys.size() && keys[row.cursor] < lo) ++row.cursor;
-      for (std::size_t k = row.cursor; k < keys.size() && keys[k] <= hi; ++k)
-        join_within(begins[c], begins[c + 1], begins[k], begins[k + 1], false);
+      while (row.cursor < cells && keys[row.cursor] < lo) ++row.cursor;
+      for (std::size_t k = row.cursor; k < cells && keys[k] <= hi; ++k) join_cells(c, k);
     }
   }
   std::vector<int> label(points.size());

@@ -1,9 +1,10 @@
 #include "core/primgeom/normals.h"
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
 #include <cmath>
+#include <numeric>
 #include <vector>
+
+#include "core/geometry/neighbourhood_pca.h"
 
 namespace affordance::core::primgeom {
 namespace {
@@ -16,36 +17,27 @@ Point TowardsViewpoint(const Point& p, const Point& viewpoint) {
 
 }  // namespace
 
-Points EstimateNormals(const KdTree& tree, int k, const Point& viewpoint) {
+Points EstimateNormals(const KdTree& tree, int k, const std::vector<int>& at,
+                       const Point& viewpoint) {
   const Points& points = tree.points();
-  Points normals(points.size());
+  Points normals(points.size(), Point::Zero());
   std::vector<int> neighbours;
-  std::vector<float> squared_distances;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Point& p = points[i];
-    Point normal = TowardsViewpoint(p, viewpoint);
-    tree.KNearest(p, k, &neighbours, &squared_distances);
-    if (neighbours.size() >= 3) {
-      // Centre on the query point first: keeps precision for far-away clouds.
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (int j : neighbours) mean += (points[j] - p).cast<double>();
-      mean /= static_cast<double>(neighbours.size());
-      Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-      for (int j : neighbours) {
-        const Eigen::Vector3d d = (points[j] - p).cast<double>() - mean;
-        covariance += d * d.transpose();
-      }
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-      solver.computeDirect(covariance);  // closed form for 3x3, as pcl::eigen33
-      if (solver.info() == Eigen::Success && solver.eigenvalues()(1) > 0) {
-        const Point candidate = solver.eigenvectors().col(0).cast<float>();
-        if (candidate.allFinite()) normal = candidate.normalized();
-      }
-    }
+  for (int i : at) {
+    const Point& p = points[static_cast<std::size_t>(i)];
+    tree.KNearest(p, k, &neighbours, nullptr);
+    // Centred on the query point: keeps precision for far-away clouds.
+    const NeighbourhoodPca pca = AnalyseNeighbourhood(points, neighbours, p);
+    Point normal = pca.has_normal() ? pca.normal : TowardsViewpoint(p, viewpoint);
     if (normal.dot(viewpoint - p) < 0) normal = -normal;
-    normals[i] = normal;
+    normals[static_cast<std::size_t>(i)] = normal;
   }
   return normals;
+}
+
+Points EstimateNormals(const KdTree& tree, int k, const Point& viewpoint) {
+  std::vector<int> all(tree.size());
+  std::iota(all.begin(), all.end(), 0);
+  return EstimateNormals(tree, k, all, viewpoint);
 }
 
 }  // namespace affordance::core::primgeom

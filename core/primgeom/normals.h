@@ -1,6 +1,8 @@
 #pragma once
 // Surface normals by PCA of the k nearest neighbours (as pcl::NormalEstimation with setKSearch),
 // oriented towards a viewpoint (the sensor origin by default).
+#include <vector>
+
 #include "core/cloud.h"
 #include "core/search/kdtree.h"
 
@@ -11,5 +13,9 @@ namespace affordance::core::primgeom {
 // with fewer than 3 neighbours, or a degenerate neighbourhood, gets the unit vector towards the
 // viewpoint (or +z when it coincides with the viewpoint).
 Points EstimateNormals(const KdTree& tree, int k, const Point& viewpoint = Point::Zero());
+// The same for the points `at` only (indices into tree.points(), the neighbours still come from
+// the whole tree); every other entry of the result is zero.
+Points EstimateNormals(const KdTree& tree, int k, const std::vector<int>& at,
+                       const Point& viewpoint = Point::Zero());
 
 }  // namespace affordance::core::primgeom

@@ -27,25 +27,20 @@ class PlaneModel final : public ModelWithInlierTest<PlaneModel> {
     return true;
   }
 
-  float Distance(const Coefficients& c, const Point& p, const Point& n) const override {
-    const float euclidean = std::abs(c[0] * p.x() + c[1] * p.y() + c[2] * p.z() + c[3]);
-    if (weight_ <= 0) return euclidean;
-    return std::abs(weight_ * LineAngle(n, Point(c[0], c[1], c[2])) + (1 - weight_) * euclidean);
-  }
-
-  // Distance(...) < threshold: Euclidean(...) gates, since |w a + (1 - w) e| >= (1 - w) e for
-  // a >= 0; Accept finishes with the normal's angle where the gate passes.
   class InlierTest : public GatedInlierTest<InlierTest> {
    public:
     InlierTest(const Coefficients& c, float weight, float threshold)
         : GatedInlierTest(weight, threshold), normal_(c[0], c[1], c[2]), offset_(c[3]) {}
     template <class T>
-    T Euclidean(const T& x, const T& y, const T& z) const {
+    EIGEN_ALWAYS_INLINE T Euclidean(const T& x, const T& y, const T& z) const {
       return Abs(T(normal_.x() * x + normal_.y() * y + normal_.z() * z + offset_));
     }
-    bool Accept(const Point&, const Point& n, float euclidean) const {
-      if (weight_ <= 0) return euclidean < threshold_;
-      return std::abs(weight_ * LineAngle(n, normal_) + (1 - weight_) * euclidean) < threshold_;
+    template <class T>
+    EIGEN_ALWAYS_INLINE T Combined(const T&, const T&, const T&, const T& nx, const T& ny,
+                                   const T& nz, const T& euclidean) const {
+      if (weight_ <= 0) return euclidean;
+      const T cosine = nx * normal_.x() + ny * normal_.y() + nz * normal_.z();
+      return Weighted(LineAngleOfCosine(cosine), euclidean);
     }
 
    private:

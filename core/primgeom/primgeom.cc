@@ -1,5 +1,5 @@
-// ComputePrimGeom (Section 4.2.2): normals -> Euclidean clusters -> per cluster, RANSAC fits of
-// every primitive type, type selection, (optionally) sequential extraction, hull measures.
+// ComputePrimGeom (Section 4.2.2): Euclidean clusters -> their normals -> per cluster, RANSAC fits
+// of every primitive type, type selection, (optionally) sequential extraction, hull measures.
 #include "core/primgeom/primgeom.h"
 
 #include <algorithm>
@@ -151,10 +151,13 @@ StatusOr<std::vector<Primitive>> ComputePrimGeom(const Points& points,
   if (finite.empty()) return InvalidArgument("ComputePrimGeom: no finite point");
 
   const KdTree tree(std::move(finite));
-  const Points normals = primgeom::EstimateNormals(tree, config.normal_neighbours);
-  const OrientedPoints cloud{tree.points(), normals};
   const auto clusters = primgeom::ExtractEuclideanClusters(
       tree, config.cluster_tolerance_m, config.min_cluster_points, config.max_cluster_points);
+  // Normals only where a model is fitted: points of clusters too small to keep need none.
+  std::vector<int> clustered;
+  for (const auto& c : clusters) clustered.insert(clustered.end(), c.begin(), c.end());
+  const Points normals = primgeom::EstimateNormals(tree, config.normal_neighbours, clustered);
+  const OrientedPoints cloud{tree.points(), normals};
   const Models models(config);
   std::vector<Primitive> primitives;
   for (std::size_t i = 0; i < clusters.size(); ++i) {

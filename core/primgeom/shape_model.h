@@ -85,22 +85,27 @@ int CountInliersWith(const Test& test, const OrientedPoints& cloud, const std::v
   return count;
 }
 
-// Every InlierTest splits into a Euclidean distance, templated so that one formula serves a
-// point (float) and a block of points (PackedPoints::Block), and Accept(point, normal,
-// euclidean): the whole test, given that (1 - w) * euclidean < threshold.
+// Scalar and block versions of the operations the inlier tests use.
 inline float Sqrt(float x) { return std::sqrt(x); }
 inline float Abs(float x) { return std::abs(x); }
 inline float Select(bool condition, float a, float b) { return condition ? a : b; }
+inline float Min(float x, float y) { return std::min(x, y); }
 inline PackedPoints::Block Sqrt(const PackedPoints::Block& x) { return x.sqrt(); }
 inline PackedPoints::Block Abs(const PackedPoints::Block& x) { return x.abs(); }
+inline PackedPoints::Block Min(const PackedPoints::Block& x, float y) { return x.min(y); }
 template <class Condition>
 PackedPoints::Block Select(const Condition& condition, const PackedPoints::Block& a,
                            const PackedPoints::Block& b) {
   return condition.select(a, b);
 }
 
-// The shared frame of every model's prepared test (CRTP): `Test` defines Euclidean<T>(x, y, z)
-// and Accept(point, normal, euclidean); this adds the gate and the whole test.
+// The shared frame of every model's prepared test (CRTP): `Test` defines, templated so that one
+// formula serves a point (float) and a block of points (PackedPoints::Block),
+//   Euclidean<T>(x, y, z): the Euclidean distance e, and
+//   Combined<T>(x, y, z, nx, ny, nz, e): the distance RANSAC thresholds (ShapeModel::Distance),
+//     |w * angle + (1 - w) * e| or e alone where the normal part does not apply.
+// Since angle >= 0, (1 - w) * e >= threshold rejects a point before its normal is looked at
+// (the gate); in floating point too, so the gate never changes a count.
 template <class Test>
 class GatedInlierTest {
  public:
@@ -109,12 +114,23 @@ class GatedInlierTest {
     const Test& test = static_cast<const Test&>(*this);
     const float euclidean = test.Euclidean(p.x(), p.y(), p.z());
     if (!(gate_factor() * euclidean < threshold_)) return false;
-    return test.Accept(p, n, euclidean);
+    return test.Combined(p.x(), p.y(), p.z(), n.x(), n.y(), n.z(), euclidean) < threshold_;
+  }
+  float Distance(const Point& p, const Point& n) const {
+    const Test& test = static_cast<const Test&>(*this);
+    return test.Combined(p.x(), p.y(), p.z(), n.x(), n.y(), n.z(),
+                         test.Euclidean(p.x(), p.y(), p.z()));
   }
   float gate_factor() const { return 1 - weight_; }
   float threshold() const { return threshold_; }
 
  protected:
+  // |w * angle + (1 - w) * e|, the normal-weighted distance of
+  // pcl::SampleConsensusModelFromNormals.
+  template <class T>
+  EIGEN_ALWAYS_INLINE T Weighted(const T& angle, const T& euclidean) const {
+    return Abs(T(weight_ * angle + gate_factor() * euclidean));
+  }
   float weight_, threshold_;
 };
 
@@ -127,12 +143,12 @@ int CountInliersPackedWith(const Test& test, const PackedPoints& points, int at_
     const Block x = Block::Map(&points.x[begin]), y = Block::Map(&points.y[begin]),
                 z = Block::Map(&points.z[begin]);
     const Block euclidean = test.Euclidean(x, y, z);
-    const Block gate = test.gate_factor() * euclidean;
     const int end = std::min(kBlock, points.size - begin);
-    for (int lane = 0; lane < end; ++lane) {
-      if (!(gate[lane] < test.threshold())) continue;
-      const int i = begin + lane;
-      count += test.Accept(points.point(i), points.normal(i), euclidean[lane]);
+    if ((test.gate_factor() * euclidean.head(end) < test.threshold()).any()) {
+      const Block nx = Block::Map(&points.nx[begin]), ny = Block::Map(&points.ny[begin]),
+                  nz = Block::Map(&points.nz[begin]);
+      const Block distance = test.Combined(x, y, z, nx, ny, nz, euclidean);
+      count += static_cast<int>((distance.head(end) < test.threshold()).count());
     }
     // begin + end points seen: at most count + size - begin - end inliers in all.
     if (count + points.size - begin - end < at_least) break;
@@ -155,6 +171,9 @@ template <class Model>
 class ModelWithInlierTest : public ShapeModel {
  public:
   explicit ModelWithInlierTest(float normal_distance_weight) : weight_(normal_distance_weight) {}
+  float Distance(const Coefficients& c, const Point& p, const Point& n) const final {
+    return typename Model::InlierTest(c, weight_, 0).Distance(p, n);
+  }
   bool IsInlier(const Coefficients& c, const Point& p, const Point& n,
                 float threshold) const final {
     return typename Model::InlierTest(c, weight_, threshold)(p, n);
@@ -185,13 +204,14 @@ std::unique_ptr<ShapeModel> MakeSphereModel(float normal_distance_weight);
 std::unique_ptr<ShapeModel> MakeCylinderModel(float normal_distance_weight);
 std::unique_ptr<ShapeModel> MakeConeModel(float normal_distance_weight);
 
-// Angle in [0, pi/2] between two lines with unit directions a and b (orientation ignored), as PCL
-// uses for normal deviations. Inline: the inlier test's hot spot.
-inline float LineAngle(const Point& a, const Point& b) {
-  // acos(x) for x in [0, 1] by Abramowitz & Stegun 4.4.45 (|error| <= 7e-5 rad, i.e. below
-  // 1e-5 m after the normal weight), ~4x cheaper than std::acos.
-  const float x = std::min(1.f, std::abs(a.dot(b)));
-  return std::sqrt(1.f - x) * (1.5707288f + x * (-0.2121144f + x * (0.0742610f - 0.0187293f * x)));
+// Angle in [0, pi/2] between two lines whose unit directions have dot product `cosine`
+// (orientation ignored), as PCL uses for normal deviations: acos(|cosine|) by Abramowitz &
+// Stegun 4.4.45 (|error| <= 7e-5 rad, i.e. below 1e-5 m after the normal weight), ~4x cheaper
+// than std::acos and vectorisable.
+template <class T>
+EIGEN_ALWAYS_INLINE T LineAngleOfCosine(const T& cosine) {
+  const T x = Min(Abs(cosine), 1.f);
+  return Sqrt(T(1.f - x)) * (1.5707288f + x * (-0.2121144f + x * (0.0742610f - 0.0187293f * x)));
 }
 
 }  // namespace affordance::core::primgeom

@@ -1,11 +1,11 @@
 #include "core/scene/convex_segments.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <unordered_map>
 
+#include "core/geometry/neighbourhood_pca.h"
 #include "core/search/kdtree.h"
 
 namespace affordance::core::scene_internal {
@@ -48,21 +48,12 @@ SurfaceFrame EstimateNormals(const KdTree& tree, const Points& points,
   for (std::size_t i = 0; i < points.size(); ++i) {
     tree.Radius(points[i], radius, &found);
     if (found.size() < 3) continue;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (int j : found) mean += points[static_cast<std::size_t>(j)].cast<double>();
-    mean /= static_cast<double>(found.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (int j : found) {
-      const Eigen::Vector3d d = points[static_cast<std::size_t>(j)].cast<double>() - mean;
-      cov += d * d.transpose();
-    }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov);
-    const double trace = solver.eigenvalues().sum();
-    if (solver.info() != Eigen::Success || !(trace > 0) || solver.eigenvalues()(1) <= 0) continue;
-    Eigen::Vector3f n = solver.eigenvectors().col(0).cast<float>().normalized();
+    const NeighbourhoodPca pca = AnalyseNeighbourhood(points, found, points[i]);
+    if (!pca.has_normal()) continue;
+    Eigen::Vector3f n = pca.normal;
     if (n.dot(viewpoint - points[i]) < 0) n = -n;
     f.normal[i] = n;
-    f.curvature[i] = static_cast<float>(solver.eigenvalues()(0) / trace);
+    f.curvature[i] = static_cast<float>(pca.surface_variation());
   }
   return f;
 }

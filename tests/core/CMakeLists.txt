@@ -1,7 +1,7 @@
 # One fragment per core module, each owned with its module: <module>.cmake calls affordance_add_test.
 set(AFFORDANCE_TEST_MODULES "" CACHE STRING
     "Restrict the core test modules built (empty = all), e.g. \"learning;similarity\"")
-foreach(module io search preprocess primgeom registration fusion descriptor similarity learning scene
+foreach(module io search geometry preprocess primgeom registration fusion descriptor similarity learning scene
                pipeline eval)
   if(AFFORDANCE_TEST_MODULES AND NOT module IN_LIST AFFORDANCE_TEST_MODULES)
     continue()
