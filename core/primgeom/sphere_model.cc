@@ -39,30 +39,24 @@ class SphereModel final : public ModelWithInlierTest<SphereModel> {
     return true;
   }
 
-  float Distance(const Coefficients& c, const Point& p, const Point& n) const override {
-    const Point radial = p - Point(c[0], c[1], c[2]);
-    const float r = radial.norm();
-    const float euclidean = std::abs(r - c[3]);
-    if (weight_ <= 0 || !(r > 0)) return euclidean;
-    return std::abs(weight_ * LineAngle(n, radial / r) + (1 - weight_) * euclidean);
-  }
-
-  // Distance(...) < threshold: Euclidean(...) gates, since |w a + (1 - w) e| >= (1 - w) e for
-  // a >= 0; Accept finishes with the normal's angle where the gate passes.
   class InlierTest : public GatedInlierTest<InlierTest> {
    public:
     InlierTest(const Coefficients& c, float weight, float threshold)
         : GatedInlierTest(weight, threshold), centre_(c[0], c[1], c[2]), radius_(c[3]) {}
     template <class T>
-    T Euclidean(const T& x, const T& y, const T& z) const {
+    EIGEN_ALWAYS_INLINE T Euclidean(const T& x, const T& y, const T& z) const {
       const T dx = x - centre_.x(), dy = y - centre_.y(), dz = z - centre_.z();
       return Abs(T(Sqrt(T(dx * dx + dy * dy + dz * dz)) - radius_));
     }
-    bool Accept(const Point& p, const Point& n, float euclidean) const {
-      const Point radial = p - centre_;
-      const float r = radial.norm();
-      if (weight_ <= 0 || !(r > 0)) return euclidean < threshold_;
-      return std::abs(weight_ * LineAngle(n, radial / r) + (1 - weight_) * euclidean) < threshold_;
+    // The surface normal is the direction from the centre.
+    template <class T>
+    EIGEN_ALWAYS_INLINE T Combined(const T& x, const T& y, const T& z, const T& nx, const T& ny,
+                                   const T& nz, const T& euclidean) const {
+      if (weight_ <= 0) return euclidean;
+      const T dx = x - centre_.x(), dy = y - centre_.y(), dz = z - centre_.z();
+      const T r = Sqrt(T(dx * dx + dy * dy + dz * dz));
+      const T cosine = (nx * dx + ny * dy + nz * dz) / r;
+      return Select(r > 0.f, Weighted(LineAngleOfCosine(cosine), euclidean), euclidean);
     }
 
    private:
@@ -86,13 +80,98 @@ class SphereModel final : public ModelWithInlierTest<SphereModel> {
     Eigen::LDLT<Eigen::Matrix4d> ldlt(ata);
     if (ldlt.info() != Eigen::Success) return false;
     const Eigen::Vector4d x = ldlt.solve(atb);
-    const Eigen::Vector3d centre = -0.5 * x.head<3>();
+    Eigen::Vector3d centre = -0.5 * x.head<3>();
     const double r2 = centre.squaredNorm() - x(3);
     if (!x.allFinite() || !(r2 > 0)) return false;
+    double radius = std::sqrt(r2);
+    RefineGeometrically(cloud, inliers, origin, &centre, &radius);
     const Eigen::Vector3d c = centre + origin;
+    if (!c.allFinite() || !std::isfinite(radius) || !(radius > 0)) return false;
     *coefficients = {static_cast<float>(c.x()), static_cast<float>(c.y()),
-                     static_cast<float>(c.z()), static_cast<float>(std::sqrt(r2))};
+                     static_cast<float>(c.z()), static_cast<float>(radius)};
     return true;
+  }
+
+ private:
+  // From the algebraic fit to the geometric one: Levenberg-Marquardt on sum (|q - c| - r)^2
+  // over the inliers (q relative to origin), the objective of PCL's sphere refinement
+  // (pcl::SampleConsensusModelSphere::optimizeModelCoefficients). The algebraic fit alone
+  // weighs far points more and drifts on shallow caps; this keeps its answer when no step helps.
+  static void RefineGeometrically(const OrientedPoints& cloud, const std::vector<int>& inliers,
+                                  const Eigen::Vector3d& origin, Eigen::Vector3d* centre,
+                                  double* radius) {
+    constexpr int kMaxPasses = 8;
+    // Offsets from the origin, packed in float blocks (padding weighs 0): each pass runs
+    // vectorised with one accumulator block per sum, reduced in double at the end.
+    using Block = PackedPoints::Block;
+    constexpr int kBlock = PackedPoints::kBlock;
+    const std::size_t padded = (inliers.size() + kBlock - 1) / kBlock * kBlock;
+    std::vector<float> qx(padded, 0.f), qy(padded, 0.f), qz(padded, 0.f), weight(padded, 0.f);
+    for (std::size_t k = 0; k < inliers.size(); ++k) {
+      const Eigen::Vector3d d = cloud.points[inliers[k]].cast<double>() - origin;
+      qx[k] = static_cast<float>(d.x());
+      qy[k] = static_cast<float>(d.y());
+      qz[k] = static_cast<float>(d.z());
+      weight[k] = 1.f;
+    }
+    // One pass at (c, r): the cost sum f^2 and the normal equations J^T J, J^T f of
+    // f = |q - c| - r, j = -(u, 1) with u = (q - c) / |q - c|.
+    struct Linearisation {
+      double cost = 0;
+      Eigen::Matrix4d jtj = Eigen::Matrix4d::Zero();
+      Eigen::Vector4d jtf = Eigen::Vector4d::Zero();
+    };
+    auto linearise = [&](const Eigen::Vector3d& c, double r) {
+      enum { kCost, kXX, kXY, kXZ, kYY, kYZ, kZZ, kX, kY, kZ, kCount, kFX, kFY, kFZ, kF, kSums };
+      Block sums[kSums];
+      for (Block& b : sums) b.setZero();
+      const float cx = static_cast<float>(c.x()), cy = static_cast<float>(c.y()),
+                  cz = static_cast<float>(c.z()), rf = static_cast<float>(r);
+      for (std::size_t begin = 0; begin < padded; begin += kBlock) {
+        const Block dx = Block::Map(&qx[begin]) - cx, dy = Block::Map(&qy[begin]) - cy,
+                    dz = Block::Map(&qz[begin]) - cz;
+        const Block distance = (dx * dx + dy * dy + dz * dz).sqrt();
+        const Block w = (distance > 0.f).select(Block::Map(&weight[begin]), 0.f);
+        const Block f = (distance - rf) * Block::Map(&weight[begin]);
+        const Block inv = w / distance.max(1e-30f);
+        const Block ux = dx * inv, uy = dy * inv, uz = dz * inv;
+        sums[kCost] += f * f;
+        sums[kXX] += ux * ux, sums[kXY] += ux * uy, sums[kXZ] += ux * uz;
+        sums[kYY] += uy * uy, sums[kYZ] += uy * uz, sums[kZZ] += uz * uz;
+        sums[kX] += ux, sums[kY] += uy, sums[kZ] += uz, sums[kCount] += w;
+        sums[kFX] += ux * f, sums[kFY] += uy * f, sums[kFZ] += uz * f, sums[kF] += w * f;
+      }
+      double total[kSums];
+      for (int k = 0; k < kSums; ++k) total[k] = sums[k].cast<double>().sum();
+      Linearisation l;
+      l.cost = total[kCost];
+      l.jtj << total[kXX], total[kXY], total[kXZ], total[kX], total[kXY], total[kYY], total[kYZ],
+          total[kY], total[kXZ], total[kYZ], total[kZZ], total[kZ], total[kX], total[kY], total[kZ],
+          total[kCount];
+      l.jtf = -Eigen::Vector4d(total[kFX], total[kFY], total[kFZ], total[kF]);
+      return l;
+    };
+    Linearisation at = linearise(*centre, *radius);
+    double damping = 1e-3;
+    for (int pass = 1; pass < kMaxPasses && at.cost > 0; ++pass) {
+      Eigen::Matrix4d a = at.jtj;
+      a.diagonal() *= 1 + damping;
+      const Eigen::Vector4d delta = a.ldlt().solve(-at.jtf);
+      const Eigen::Vector3d c = *centre + delta.head<3>();
+      const double r = *radius + delta(3);
+      if (!delta.allFinite() || !(r > 0)) return;
+      Linearisation next = linearise(c, r);
+      if (!(next.cost < at.cost)) {  // rejected: a shorter, more gradient-like step
+        damping *= 10;
+        continue;
+      }
+      const bool converged = at.cost - next.cost <= 1e-5 * at.cost;  // float sums
+      *centre = c;
+      *radius = r;
+      at = std::move(next);
+      damping *= 0.1;
+      if (converged) return;
+    }
   }
 };
 

@@ -1,21 +1,26 @@
 // The PrimGeom building blocks against PCL on real Kinect data (mOSD learn0, 1 cm voxels):
 // Euclidean clusters identical to pcl::EuclideanClusterExtraction, normals as
-// pcl::NormalEstimation, our 3-D and 2-D hull measures as Qhull's through pcl::ConvexHull.
+// pcl::NormalEstimation, our 3-D and 2-D hull measures as Qhull's through pcl::ConvexHull, the
+// sphere refinement as pcl::SampleConsensusModelSphere's.
 #include <gtest/gtest.h>
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/io/pcd_io.h>
+#include <pcl/sample_consensus/sac_model_sphere.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/surface/convex_hull.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <numeric>
+#include <random>
 #include <set>
 
 #include "core/primgeom/convex_hull.h"
 #include "core/primgeom/euclidean_clusters.h"
 #include "core/primgeom/normals.h"
+#include "core/primgeom/shape_model.h"
 #include "core/search/kdtree.h"
 
 namespace affordance::core::primgeom {
@@ -140,6 +145,53 @@ QhullMeasures Qhull3D(const CloudXYZ::Ptr& cloud) {
   pcl::PolygonMesh mesh;
   hull.reconstruct(mesh);
   return {hull.getTotalArea(), hull.getTotalVolume()};
+}
+
+// The sphere's refinement reaches the geometric least-squares optimum PCL's refinement
+// (pcl::SampleConsensusModelSphere::optimizeModelCoefficients, Levenberg-Marquardt) reaches, from
+// the same start, on noisy caps: shallow ones are where an algebraic fit alone is biased.
+TEST(PrimGeomVsPcl, SphereRefinementReachesPclOptimum) {
+  std::mt19937 engine(11);
+  std::normal_distribution<float> noise(0.f, 0.002f);
+  std::uniform_real_distribution<float> unit(0.f, 1.f);
+  const auto model = MakeSphereModel(0);
+  for (const float half_angle : {0.4f, 0.8f, 1.4f}) {
+    const Point centre(0.1f, -0.05f, 1.2f);
+    const float radius = 0.15f;
+    Points points, normals;
+    CloudXYZ::Ptr cloud(new CloudXYZ);
+    for (int i = 0; i < 800; ++i) {
+      // Uniform on the cap around -z (facing the sensor at the origin).
+      const float z = 1 - unit(engine) * (1 - std::cos(half_angle));
+      const float phi = 6.2831853f * unit(engine);
+      const float s = std::sqrt(std::max(0.f, 1 - z * z));
+      const Point d(s * std::cos(phi), s * std::sin(phi), -z);
+      points.push_back(centre + radius * d + Point(noise(engine), noise(engine), noise(engine)));
+      normals.push_back(d);
+      cloud->push_back(pcl::PointXYZ(points.back().x(), points.back().y(), points.back().z()));
+    }
+    std::vector<int> all(points.size());
+    std::iota(all.begin(), all.end(), 0);
+    // A rough start, as a RANSAC hypothesis gives it.
+    const Coefficients start{centre.x() + 0.01f, centre.y() - 0.01f, centre.z() + 0.015f, 0.16f};
+    Coefficients ours = start;
+    ASSERT_TRUE(model->Refine(OrientedPoints{points, normals}, all, &ours)) << half_angle;
+    pcl::SampleConsensusModelSphere<pcl::PointXYZ> reference(cloud);
+    Eigen::VectorXf pcl_start(4), pcl_refined;
+    pcl_start << start[0], start[1], start[2], start[3];
+    reference.optimizeModelCoefficients(all, pcl_start, pcl_refined);
+    auto cost = [&](const Point& c, float r) {
+      double sum = 0;
+      for (const Point& p : points) sum += std::pow((p - c).norm() - r, 2);
+      return sum;
+    };
+    const Point ours_centre(ours[0], ours[1], ours[2]);
+    const Point pcl_centre = pcl_refined.head<3>();
+    EXPECT_NEAR(ours[3], pcl_refined[3], 0.001f) << half_angle;
+    EXPECT_LT((ours_centre - pcl_centre).norm(), 0.001f) << half_angle;
+    EXPECT_LE(cost(ours_centre, ours[3]), 1.001 * cost(pcl_centre, pcl_refined[3])) << half_angle;
+    EXPECT_NEAR(ours[3], radius, 0.005f) << half_angle;
+  }
 }
 
 TEST(PrimGeomVsPcl, HullMeasuresMatchPclConvexHull) {
