@@ -85,23 +85,33 @@ std::optional<RansacFit> FitRansac(const ShapeModel& model, const OrientedPoints
   }
   if (kept.empty()) return std::nullopt;
 
+  // The whole subset packed once for the final counts and selections (the preview when it is
+  // the whole subset already).
+  std::optional<PackedPoints> packed_subset;
+  if (use_preview) packed_subset.emplace(cloud, subset);
+  const PackedPoints& all = use_preview ? *packed_subset : packed_preview;
+  auto select = [&](const Coefficients& c) {
+    std::vector<int> inliers = model.InliersPacked(c, all, options.distance_threshold);
+    if (!std::is_sorted(inliers.begin(), inliers.end())) std::sort(inliers.begin(), inliers.end());
+    return inliers;
+  };
   RansacFit best;
   int best_count = -1;
   for (const Hypothesis& h : kept) {
-    const int count = use_preview ? model.CountInliers(h.coefficients, cloud, subset,
-                                                       options.distance_threshold, best_count + 1)
-                                  : h.score;
+    const int count = use_preview
+                          ? model.CountInliersPacked(h.coefficients, all,
+                                                     options.distance_threshold, best_count + 1)
+                          : h.score;
     if (count > best_count) {
       best_count = count;
       best.coefficients = h.coefficients;
     }
   }
-  best.inliers = SelectInliers(model, cloud, subset, best.coefficients, options.distance_threshold);
+  best.inliers = select(best.coefficients);
   for (int round = 0; round < options.refinement_rounds; ++round) {
     Coefficients refined = best.coefficients;
     if (!model.Refine(cloud, best.inliers, &refined)) break;
-    std::vector<int> inliers =
-        SelectInliers(model, cloud, subset, refined, options.distance_threshold);
+    std::vector<int> inliers = select(refined);
     // As pcl::SACSegmentation the refined model is kept, unless it lost clearly many inliers
     // (the hypothesis maximised the count, so the least-squares fit may lose a few).
     if (20 * inliers.size() < 19 * best.inliers.size()) break;

@@ -3,7 +3,7 @@
 namespace affordance::core::primgeom {
 
 PackedPoints::PackedPoints(const OrientedPoints& cloud, const std::vector<int>& indices)
-    : size(static_cast<int>(indices.size())) {
+    : index(indices), size(static_cast<int>(indices.size())) {
   const std::size_t padded = (indices.size() + kBlock - 1) / kBlock * kBlock;
   for (std::vector<float>* column : {&x, &y, &z, &nx, &ny, &nz}) column->reserve(padded);
   for (std::size_t k = 0; k < padded; ++k) {

@@ -28,6 +28,7 @@ struct PackedPoints {
   static constexpr int kBlock = 16;
   using Block = Eigen::Array<float, kBlock, 1>;
   std::vector<float> x, y, z, nx, ny, nz;
+  std::vector<int> index;  // the subset's cloud indices, unpadded
   int size = 0;
   PackedPoints(const OrientedPoints& cloud, const std::vector<int>& indices);
   Point point(int i) const { return Point(x[i], y[i], z[i]); }
@@ -63,6 +64,10 @@ class ShapeModel {
   // The `indices` that are inliers, in the order given.
   virtual std::vector<int> Inliers(const Coefficients& coefficients, const OrientedPoints& cloud,
                                    const std::vector<int>& indices, float threshold) const = 0;
+  // Inliers over packed points (their cloud indices, in packing order): exactly what Inliers
+  // selects.
+  virtual std::vector<int> InliersPacked(const Coefficients& coefficients,
+                                         const PackedPoints& points, float threshold) const = 0;
   // Least-squares refit on the inliers; false (coefficients untouched) when it fails.
   virtual bool Refine(const OrientedPoints& cloud, const std::vector<int>& inliers,
                       Coefficients* coefficients) const = 0;
@@ -94,8 +99,8 @@ inline PackedPoints::Block Sqrt(const PackedPoints::Block& x) { return x.sqrt();
 inline PackedPoints::Block Abs(const PackedPoints::Block& x) { return x.abs(); }
 inline PackedPoints::Block Min(const PackedPoints::Block& x, float y) { return x.min(y); }
 template <class Condition>
-PackedPoints::Block Select(const Condition& condition, const PackedPoints::Block& a,
-                           const PackedPoints::Block& b) {
+inline PackedPoints::Block Select(const Condition& condition, const PackedPoints::Block& a,
+                                  const PackedPoints::Block& b) {
   return condition.select(a, b);
 }
 
@@ -106,6 +111,8 @@ PackedPoints::Block Select(const Condition& condition, const PackedPoints::Block
 //     |w * angle + (1 - w) * e| or e alone where the normal part does not apply.
 // Since angle >= 0, (1 - w) * e >= threshold rejects a point before its normal is looked at
 // (the gate); in floating point too, so the gate never changes a count.
+// Both are forced inline (EIGEN_ALWAYS_INLINE): left to the compiler, the block versions of
+// their helpers became calls, one per 16 points (9% of PrimGeom's time in a profile).
 template <class Test>
 class GatedInlierTest {
  public:
@@ -134,26 +141,47 @@ class GatedInlierTest {
   float weight_, threshold_;
 };
 
-template <class Test>
-int CountInliersPackedWith(const Test& test, const PackedPoints& points, int at_least) {
+// Calls visit(begin, end, passes) for each block of packed points [begin, begin + end), with
+// passes the block's mask of inliers (lanes >= end are padding). visit returns false to stop.
+template <class Test, class Visit>
+void ForEachPackedBlock(const Test& test, const PackedPoints& points, Visit visit) {
   using Block = PackedPoints::Block;
   constexpr int kBlock = PackedPoints::kBlock;
-  int count = 0;
   for (int begin = 0; begin < points.size; begin += kBlock) {
     const Block x = Block::Map(&points.x[begin]), y = Block::Map(&points.y[begin]),
                 z = Block::Map(&points.z[begin]);
     const Block euclidean = test.Euclidean(x, y, z);
     const int end = std::min(kBlock, points.size - begin);
+    Eigen::Array<bool, kBlock, 1> passes = Eigen::Array<bool, kBlock, 1>::Constant(false);
     if ((test.gate_factor() * euclidean.head(end) < test.threshold()).any()) {
       const Block nx = Block::Map(&points.nx[begin]), ny = Block::Map(&points.ny[begin]),
                   nz = Block::Map(&points.nz[begin]);
-      const Block distance = test.Combined(x, y, z, nx, ny, nz, euclidean);
-      count += static_cast<int>((distance.head(end) < test.threshold()).count());
+      passes = test.Combined(x, y, z, nx, ny, nz, euclidean) < test.threshold();
     }
-    // begin + end points seen: at most count + size - begin - end inliers in all.
-    if (count + points.size - begin - end < at_least) break;
+    if (!visit(begin, end, passes)) break;
   }
+}
+
+template <class Test>
+int CountInliersPackedWith(const Test& test, const PackedPoints& points, int at_least) {
+  int count = 0;
+  ForEachPackedBlock(test, points, [&](int begin, int end, const auto& passes) {
+    count += static_cast<int>(passes.head(end).count());
+    // begin + end points seen: at most count + size - begin - end inliers in all.
+    return count + points.size - begin - end >= at_least;
+  });
   return count;
+}
+
+template <class Test>
+std::vector<int> InliersPackedWith(const Test& test, const PackedPoints& points) {
+  std::vector<int> inliers;
+  ForEachPackedBlock(test, points, [&](int begin, int end, const auto& passes) {
+    for (int lane = 0; lane < end; ++lane)
+      if (passes[lane]) inliers.push_back(points.index[begin + lane]);
+    return true;
+  });
+  return inliers;
 }
 
 template <class Test>
@@ -191,6 +219,10 @@ class ModelWithInlierTest : public ShapeModel {
   std::vector<int> Inliers(const Coefficients& c, const OrientedPoints& cloud,
                            const std::vector<int>& indices, float threshold) const final {
     return InliersWith(typename Model::InlierTest(c, weight_, threshold), cloud, indices);
+  }
+  std::vector<int> InliersPacked(const Coefficients& c, const PackedPoints& points,
+                                 float threshold) const final {
+    return InliersPackedWith(typename Model::InlierTest(c, weight_, threshold), points);
   }
 
  protected:

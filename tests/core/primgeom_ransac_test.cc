@@ -144,11 +144,11 @@ TEST(PrimGeomRansac, SameSeedSameResultAndTooFewPointsFail) {
   EXPECT_FALSE(FitRansac(*model, OrientedPoints{s.points, normals}, {0, 1, 2}, RansacOptions{}));
 }
 
-// The vectorised count over packed points decides every point as the scalar test does: for all
-// four models, with and without normal weight, on hypotheses drawn from a cloud of surface and
-// clutter (a size that is not a multiple of the block), and it stops early only when the
-// count cannot reach at_least.
-TEST(PrimGeomRansac, PackedCountEqualsScalarCount) {
+// The vectorised count and selection over packed points decide every point as the scalar test
+// does: for all four models, with and without normal weight, on hypotheses drawn from a cloud
+// of surface and clutter (a size that is not a multiple of the block), and the count stops
+// early only when it cannot reach at_least.
+TEST(PrimGeomRansac, PackedCountAndSelectionEqualScalar) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> unit(-1.f, 1.f);
   std::normal_distribution<float> noise(0.f, 0.003f);
@@ -177,7 +177,10 @@ TEST(PrimGeomRansac, PackedCountEqualsScalarCount) {
         if (!model->FromSample(cloud, sample, &c)) continue;
         ++hypotheses;
         const int scalar = model->CountInliers(c, cloud, all, threshold, 0);
-        ASSERT_EQ(scalar, static_cast<int>(model->Inliers(c, cloud, all, threshold).size()));
+        const std::vector<int> inliers = model->Inliers(c, cloud, all, threshold);
+        ASSERT_EQ(scalar, static_cast<int>(inliers.size()));
+        ASSERT_EQ(model->InliersPacked(c, packed, threshold), inliers)
+            << "type " << static_cast<int>(model->type()) << " weight " << weight;
         ASSERT_EQ(model->CountInliersPacked(c, packed, threshold, 0), scalar)
             << "type " << static_cast<int>(model->type()) << " weight " << weight;
         if (scalar > 0) ++nonzero;
