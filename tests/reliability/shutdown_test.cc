@@ -56,7 +56,9 @@ TEST(GracefulShutdown, SigtermUnderLoadExitsZeroAndKeepsTheKnowledgeBase) {
           request.mutable_cloud()->set_file(clouds[n % clouds.size()]);
           v1::ClassifyResponse response;
           status = s->Classify(Deadline().get(), request, &response);
-          if (status.ok() && response.labels_size() == 0) status = grpc::Status::CANCELLED;
+          // An answer without labels is no answer: counted apart (DATA_LOSS), never allowed.
+          if (status.ok() && response.labels_size() == 0)
+            status = grpc::Status(grpc::StatusCode::DATA_LOSS, "OK without labels");
         }
         std::lock_guard lock(mutex);
         ++codes[status.error_code()];
@@ -73,12 +75,19 @@ TEST(GracefulShutdown, SigtermUnderLoadExitsZeroAndKeepsTheKnowledgeBase) {
   for (auto& t : clients) t.join();
   EXPECT_EQ(exit_code, 0) << daemon.log();
   EXPECT_LT(stop_s, kGraceS + 5.0) << "shutdown took longer than the grace period allows";
-  std::printf("graceful shutdown: exit %d after %.2f s; calls OK %d, UNAVAILABLE %d\n", exit_code,
-              stop_s, codes[grpc::StatusCode::OK], codes[grpc::StatusCode::UNAVAILABLE]);
+  std::printf(
+      "graceful shutdown: exit %d after %.2f s; calls OK %d, UNAVAILABLE %d, CANCELLED %d\n",
+      exit_code, stop_s, codes[grpc::StatusCode::OK], codes[grpc::StatusCode::UNAVAILABLE],
+      codes[grpc::StatusCode::CANCELLED]);
+  // A call gRPC had received but not yet handed to a handler when the server shut down ends
+  // CANCELLED (gRPC's own semantics); a client stops at its first failed call, so that can
+  // happen at most once per client.
   for (const auto& [code, count] : codes) {
-    EXPECT_TRUE(code == grpc::StatusCode::OK || code == grpc::StatusCode::UNAVAILABLE)
+    EXPECT_TRUE(code == grpc::StatusCode::OK || code == grpc::StatusCode::UNAVAILABLE ||
+                code == grpc::StatusCode::CANCELLED)
         << count << " calls ended with code " << code;
   }
+  EXPECT_LE(codes[grpc::StatusCode::CANCELLED], static_cast<int>(clients.size()));
   EXPECT_GT(codes[grpc::StatusCode::OK], 0);
 
   daemon.Start();
