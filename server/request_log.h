@@ -6,6 +6,8 @@
 #include <chrono>
 #include <string>
 
+#include "server/metrics.h"
+
 namespace affordance::server {
 
 class RequestLog {
@@ -24,12 +26,10 @@ class RequestLog {
             .count();
     const auto level = status.ok() ? spdlog::level::info : spdlog::level::warn;
     spdlog::log(level, "{} peer={} status={} ms={:.1f} points={}{}{}", method_, peer_,
-                CodeName(status.error_code()), ms, points_,
+                StatusCodeName(status.error_code()), ms, points_,
                 status.ok() ? "" : " error=", status.error_message());
     return status;
   }
-
-  static const char* CodeName(grpc::StatusCode code);
 
  private:
   const char* method_;
