@@ -1,6 +1,6 @@
 # affordance_proto: the affordance.v1 messages and gRPC stubs, generated at build time.
-# affordance_grpc_health_proto: client stubs of the standard grpc.health.v1 service (the daemon
-# serves it with gRPC's built-in implementation; the CLI and tests call it).
+# affordance_grpc_health_proto: stubs of the standard grpc.health.v1 service (the daemon serves
+# it with server/health_service; the CLI and tests call it).
 # affordance_grpc_reflection_proto: client stubs of grpc.reflection.v1alpha, for tests only (the
 # daemon links gRPC::grpc++_reflection, which carries its own copy).
 find_package(Protobuf REQUIRED)

@@ -15,7 +15,7 @@ target_link_libraries(affordance_daemon_support
                       PRIVATE affordance_warnings)
 
 add_library(affordance_server STATIC status_mapping.cc cloud_decode.cc describe_timed.cc
-                                     proto_convert.cc affordance_service.cc
+                                     proto_convert.cc health_service.cc affordance_service.cc
                                      scene_handlers.cc kinect_camera.cc view_upload.cc daemon.cc)
 target_link_libraries(affordance_server
                       PUBLIC affordance_proto affordance_config affordance_storage affordance_core

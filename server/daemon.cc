@@ -2,7 +2,6 @@
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
-#include <grpcpp/health_check_service_interface.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
 
@@ -15,6 +14,7 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "server/affordance_service.h"
 #include "server/auth.h"
+#include "server/health_service.h"
 #include "server/metrics.h"
 #include "server/metrics_http.h"
 #include "server/metrics_interceptor.h"
@@ -147,7 +147,9 @@ int RunDaemon(const DaemonConfig& config) {
   Metrics metrics;
   auto heartbeat = std::make_shared<Heartbeat>();
 
-  grpc::EnableDefaultHealthCheckService(true);
+  // Our own grpc.health.v1 (gRPC's default would answer SERVING before the knowledge base is
+  // loaded): NOT_SERVING until SetServing(true) below.
+  HealthService health({v1::Affordance::service_full_name()});
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   int selected_port = 0;
@@ -162,6 +164,7 @@ int RunDaemon(const DaemonConfig& config) {
   quota.SetMaxThreads(config.server_threads);
   builder.SetResourceQuota(quota);
   builder.RegisterService(&service);
+  builder.RegisterService(&health);
   std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
   interceptors.push_back(std::make_unique<MetricsInterceptorFactory>(&metrics, heartbeat));
   builder.experimental().SetInterceptorCreators(std::move(interceptors));
@@ -170,8 +173,6 @@ int RunDaemon(const DaemonConfig& config) {
     spdlog::critical("cannot listen on {} (address in use or invalid)", config.listen);
     return 1;
   }
-  grpc::HealthCheckServiceInterface* health = server->GetHealthCheckService();
-  health->SetServingStatus(false);
   spdlog::info("affordanced listening on {} (port {}, {}), store {}", config.listen, selected_port,
                config.security.tls_cert_file.empty() ? "plaintext" : "TLS", config.store_path);
 
@@ -212,6 +213,7 @@ int RunDaemon(const DaemonConfig& config) {
   if (!ready.ok() && !events.stop) {
     spdlog::critical("start-up failed: {}", ready.ToString());
     metrics_http.reset();
+    health.Stop();
     server->Shutdown(std::chrono::system_clock::now());
     service.Close();
     return 1;
@@ -219,7 +221,7 @@ int RunDaemon(const DaemonConfig& config) {
   std::unique_ptr<Watchdog> watchdog;
   if (!events.stop) {
     service.SetServing();
-    health->SetServingStatus(true);
+    health.SetServing(true);
     serving = true;
     spdlog::info("SERVING with {} instances ({} / {})", service.size(),
                  core::LearnerKindName(config.learner.learner),
@@ -249,7 +251,7 @@ int RunDaemon(const DaemonConfig& config) {
   }
   NotifySystemd("STOPPING=1\nSTATUS=shutting down");
   serving = false;
-  health->SetServingStatus(false);
+  health.Stop();
   service.BeginShutdown();
   // In-flight calls get the grace period to finish (their similarity loops see the shutdown
   // and stop early). gRPC's own Shutdown(deadline) would also wait that long for idle client

@@ -6,6 +6,9 @@ find_package(nlohmann_json REQUIRED)
 affordance_add_test(server_unit_test SOURCES server_unit_test.cc
                     LIBS affordance_server affordance_config)
 
+# HealthService on an in-process gRPC server over loopback.
+affordance_add_test(health_service_test SOURCES health_service_test.cc LIBS affordance_server)
+
 affordance_add_test(daemon_test SOURCES daemon_test.cc daemon_process.cc
                     LIBS affordance_proto affordance_grpc_health_proto
                          affordance_grpc_reflection_proto affordance_manifest affordance_core
