@@ -36,8 +36,9 @@ class KdTree {
 
   // Unit surface normal at points()[index]: the least-variance axis of its kNormalNeighbours
   // nearest points (PCA, as pcl::NormalEstimation with k neighbours), sign unspecified; zero where
-  // fewer than 3 points exist or they are collinear (see core/geometry/neighbourhood_pca.h). Estimated on first use per point and cached, so ICP pays only for
-  // the points it pairs with, once per tree. Thread-safe; copies of a tree share the cache.
+  // fewer than 3 points exist or they are collinear (core/geometry/neighbourhood_pca.h).
+  // Estimated on first use per point and cached, so ICP pays only for the points it pairs with,
+  // once per tree. Thread-safe; copies of a tree share the cache.
   static constexpr int kNormalNeighbours = 10;
   Eigen::Vector3f Normal(int index) const;
 
