@@ -106,29 +106,38 @@ class ConeModel final : public ModelWithInlierTest<ConeModel> {
     // Orthogonal distance to the nappe; behind the apex the apex is the nearest surface point.
     template <class T>
     EIGEN_ALWAYS_INLINE T Euclidean(const T& x, const T& y, const T& z) const {
-      const T vx = x - apex_.x(), vy = y - apex_.y(), vz = z - apex_.z();
-      const T h = axis_.x() * vx + axis_.y() * vy + axis_.z() * vz;
-      const T rx = vx - axis_.x() * h, ry = vy - axis_.y() * h, rz = vz - axis_.z() * h;
-      const T rho = Sqrt(T(rx * rx + ry * ry + rz * rz));
-      const T along = h * cos_ + rho * sin_;
-      return Select(along >= 0.f, T(Abs(T(rho * cos_ - h * sin_))),
-                    T(Sqrt(T(vx * vx + vy * vy + vz * vz))));
+      const Offset<T> o = OffsetOf(x, y, z);
+      const T along = o.h * cos_ + o.rho * sin_;
+      return Select(along >= 0.f, T(Abs(T(o.rho * cos_ - o.h * sin_))),
+                    T(Sqrt(T(o.vx * o.vx + o.vy * o.vy + o.vz * o.vz))));
     }
     // The surface normal at the point's radial direction r / |r| is (r / |r|) cos - axis sin.
     template <class T>
     EIGEN_ALWAYS_INLINE T Combined(const T& x, const T& y, const T& z, const T& nx, const T& ny,
                                    const T& nz, const T& euclidean) const {
       if (weight_ <= 0) return euclidean;
-      const T vx = x - apex_.x(), vy = y - apex_.y(), vz = z - apex_.z();
-      const T h = axis_.x() * vx + axis_.y() * vy + axis_.z() * vz;
-      const T rx = vx - axis_.x() * h, ry = vy - axis_.y() * h, rz = vz - axis_.z() * h;
-      const T rho = Sqrt(T(rx * rx + ry * ry + rz * rz));
-      const T cosine = (nx * rx + ny * ry + nz * rz) * cos_ / rho -
+      const Offset<T> o = OffsetOf(x, y, z);
+      const T cosine = (nx * o.rx + ny * o.ry + nz * o.rz) * cos_ / o.rho -
                        (nx * axis_.x() + ny * axis_.y() + nz * axis_.z()) * sin_;
-      return Select(rho > 0.f, Weighted(LineAngleOfCosine(cosine), euclidean), euclidean);
+      return Select(o.rho > 0.f, Weighted(LineAngleOfCosine(cosine), euclidean), euclidean);
     }
 
    private:
+    // The point relative to the apex: v, its height h along the axis, its radial part r and
+    // |r|.
+    template <class T>
+    struct Offset {
+      T vx, vy, vz, h, rx, ry, rz, rho;
+    };
+    template <class T>
+    EIGEN_ALWAYS_INLINE Offset<T> OffsetOf(const T& x, const T& y, const T& z) const {
+      Offset<T> o;
+      o.vx = x - apex_.x(), o.vy = y - apex_.y(), o.vz = z - apex_.z();
+      o.h = axis_.x() * o.vx + axis_.y() * o.vy + axis_.z() * o.vz;
+      o.rx = o.vx - axis_.x() * o.h, o.ry = o.vy - axis_.y() * o.h, o.rz = o.vz - axis_.z() * o.h;
+      o.rho = Sqrt(T(o.rx * o.rx + o.ry * o.ry + o.rz * o.rz));
+      return o;
+    }
     Point apex_, axis_;
     float cos_, sin_;
   };
