@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "client/commands.h"
+#include "core/util/printable.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 namespace affordance::client {
@@ -15,7 +16,7 @@ using nlohmann::json;
 
 std::string JoinLabels(const google::protobuf::RepeatedPtrField<std::string>& labels) {
   std::string joined;
-  for (const auto& l : labels) joined += (joined.empty() ? "" : ";") + l;
+  for (const auto& l : labels) joined += (joined.empty() ? "" : ";") + core::Printable(l, 64);
   return joined;
 }
 
@@ -91,7 +92,7 @@ int RunList(const GlobalOptions& global, const ListOptions& options) {
   for (const auto& s : instances) {
     std::printf("%-8lld %-24s %-8llu %-5d %s\n", static_cast<long long>(s.id()),
                 JoinLabels(s.labels()).c_str(), static_cast<unsigned long long>(s.points()),
-                s.primitives(), s.name().c_str());
+                s.primitives(), core::Printable(s.name()).c_str());
   }
   if (static_cast<std::int64_t>(instances.size()) < total) {
     std::printf("(%zu of %lld shown; --all for every instance)\n", instances.size(),
@@ -131,8 +132,9 @@ int RunShow(const GlobalOptions& global, std::int64_t id) {
       "instance %lld\n  labels: %s\n  name: %s\n  source: %s\n  note: %s\n"
       "  created: %lld (unix ms)\n  points: %llu\n  IB3 record: %d/%d\n"
       "  descriptor: %d values\n  primitives:\n",
-      static_cast<long long>(s.id()), JoinLabels(s.labels()).c_str(), s.name().c_str(),
-      s.source().c_str(), s.note().c_str(), static_cast<long long>(s.created_unix_ms()),
+      static_cast<long long>(s.id()), JoinLabels(s.labels()).c_str(),
+      core::Printable(s.name()).c_str(), core::Printable(s.source(), 1024).c_str(),
+      core::Printable(s.note(), 4096).c_str(), static_cast<long long>(s.created_unix_ms()),
       static_cast<unsigned long long>(s.points()), s.successes(), s.attempts(),
       response.shape_descriptor_size());
   for (const auto& p : response.primitives()) {
@@ -254,9 +256,8 @@ int RunExport(const GlobalOptions& global, const std::string& directory) {
   return kExitOk;
 }
 
-int RunBackup(const GlobalOptions& global, const std::string& destination) {
-  v1::BackupRequest request;
-  request.set_destination_path(std::filesystem::absolute(destination).lexically_normal().string());
+int RunBackup(const GlobalOptions& global) {
+  v1::BackupRequest request;  // the daemon names the file, in its backup directory
   v1::BackupResponse response;
   auto context = MakeContext(global);
   grpc::Status status = MakeStub(global)->Backup(context.get(), request, &response);

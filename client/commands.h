@@ -82,6 +82,6 @@ int RunHealth(const GlobalOptions& global, const std::string& service);
 // Writes every instance's stored cloud to DIR/instance_<id>.pcd plus DIR/manifest.csv.
 int RunExport(const GlobalOptions& global, const std::string& directory);
 // Destination is resolved to an absolute path here (the daemon writes it).
-int RunBackup(const GlobalOptions& global, const std::string& destination);
+int RunBackup(const GlobalOptions& global);  // into the daemon's backup directory
 
 }  // namespace affordance::client

@@ -63,8 +63,27 @@ const char* CodeName(grpc::StatusCode code) {
   }
 }
 
+// Retries with exponential backoff, honouring the daemon's pushback: RESOURCE_EXHAUSTED (the
+// daemon's overload answer, given before any work) for every method, and UNAVAILABLE (not yet
+// connected, restarting) for the methods that change nothing, since a Teach or Forget cut off
+// mid-call may have been applied. The daemon sends a negative pushback for a refusal that a
+// retry cannot cure (a cloud over the limits), which stops the retries.
+constexpr char kRetryServiceConfig[] = R"json({"methodConfig": [
+  {"name": [{"service": "affordance.v1.Affordance", "method": "Teach"},
+            {"service": "affordance.v1.Affordance", "method": "Forget"},
+            {"service": "affordance.v1.Affordance", "method": "Backup"},
+            {"service": "affordance.v1.Affordance", "method": "Capture"}],
+   "retryPolicy": {"maxAttempts": 5, "initialBackoff": "0.1s", "maxBackoff": "2s",
+                   "backoffMultiplier": 2, "retryableStatusCodes": ["RESOURCE_EXHAUSTED"]}},
+  {"name": [{"service": "affordance.v1.Affordance"}, {"service": "grpc.health.v1.Health"}],
+   "retryPolicy": {"maxAttempts": 5, "initialBackoff": "0.1s", "maxBackoff": "2s",
+                   "backoffMultiplier": 2,
+                   "retryableStatusCodes": ["RESOURCE_EXHAUSTED", "UNAVAILABLE"]}}]})json";
+
 std::shared_ptr<grpc::Channel> MakeChannel(const GlobalOptions& options) {
   grpc::ChannelArguments args;
+  args.SetServiceConfigJSON(kRetryServiceConfig);
+  args.SetInt(GRPC_ARG_PER_RPC_RETRY_BUFFER_SIZE, 16 << 20);  // uploads up to 16 MiB are retried
   args.SetMaxReceiveMessageSize(-1);  // GetInstance with a stored cloud may exceed 4 MiB
   args.SetMaxSendMessageSize(-1);     // the daemon enforces its own upload limit
   client::CredentialOptions credentials;

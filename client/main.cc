@@ -99,9 +99,8 @@ int main(int argc, char** argv) {
   auto* e = app.add_subcommand("export", "write stored clouds as PCD + manifest.csv");
   e->add_option("dir", export_dir, "output directory (created)")->required();
 
-  std::string backup_dest;
-  auto* b = app.add_subcommand("backup", "online copy of the knowledge base (daemon side)");
-  b->add_option("dest", backup_dest, "destination file (must not exist)")->required();
+  auto* b = app.add_subcommand(
+      "backup", "online copy of the knowledge base, in the daemon's backup directory");
 
 #ifdef AFFORDANCE_HAVE_EVAL_COMMAND
   int eval_exit_code = ac::kExitOk;
@@ -129,7 +128,7 @@ int main(int argc, char** argv) {
   if (h->parsed()) return ac::RunHealth(global, health_service);
   if (i->parsed()) return ac::RunImport(global, import);
   if (e->parsed()) return ac::RunExport(global, export_dir);
-  if (b->parsed()) return ac::RunBackup(global, backup_dest);
+  if (b->parsed()) return ac::RunBackup(global);
 #ifdef AFFORDANCE_HAVE_EVAL_COMMAND
   if (app.got_subcommand("eval")) return eval_exit_code;
 #endif

@@ -8,7 +8,8 @@ store: /var/lib/affordance/knowledge.db   # SQLite knowledge base (created when 
 # Taught (force_store) when the knowledge base is empty, before the daemon reports SERVING.
 # CSV with header "file,label"; several labels as "a;b"; paths relative to the manifest.
 seed_manifest: ../tests/data/osd_sample/manifest.csv
-server_threads: 8           # gRPC sync server thread cap
+server_threads: 8           # gRPC thread cap; at least max_concurrent_requests + 16 is used
+backup_directory: ''        # Backup RPCs write here only, names chosen by the daemon ('' = backups/ beside the store)
 log_level: info             # trace | debug | info | warn | error | critical | off
 
 limits:
@@ -19,6 +20,12 @@ limits:
   max_label_length: 64        # bytes, characters [A-Za-z0-9_.:-]
   shutdown_grace_s: 5         # SIGTERM: time in-flight calls get before they are cancelled
   max_concurrent_per_peer: 0  # admitted calls per client host (0 = no per-peer limit)
+  # The plaintext listener is the daemon's own (it survives descriptor exhaustion): at most
+  # max_connections open (0 = the descriptor limit less a reserve of 64); at the cap the idlest
+  # connection is closed to make room, or the newcomer when all are busy.
+  max_connections: 0
+  connection_silent_timeout_ms: 10000  # a connection that sends nothing this long is closed
+  connection_idle_ms: 300000           # gRPC closes a connection with no call this long
 
 # Tokens are read from files only, never from the command line. Empty: systemd's
 # $CREDENTIALS_DIRECTORY/write_token and read_token (LoadCredential=) when present; none at all
@@ -30,6 +37,12 @@ security:
   tls_cert_file: ''           # PEM certificate chain; empty = plaintext gRPC
   tls_key_file: ''            # PEM private key
   tls_client_ca_file: ''      # PEM CA for mutual TLS (clients must present a certificate)
+  # The role table: what each token grants. read = classify uploads, list, get, status;
+  # write = teach, forget, backup; capture = anything that reads the Kinect (Classify or
+  # ClassifyScene from the Kinect, Capture). The read token must grant read, the write token
+  # read and write.
+  read_token_rights: [read]
+  write_token_rights: [read, write, capture]
 
 metrics:
   listen: 127.0.0.1:9464      # Prometheus text format at http://HOST:PORT/metrics; '' disables

@@ -2,10 +2,14 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+
+#include "core/util/printable.h"
 
 namespace affordance::config {
 namespace {
@@ -45,6 +49,18 @@ class MapReader {
   void Double(const char* key, double* out) { Read(key, out, "a number"); }
   void Bool(const char* key, bool* out) { Read(key, out, "true or false"); }
   void String(const char* key, std::string* out) { Read(key, out, "a string"); }
+
+  void StringList(const char* key, std::vector<std::string>* out) {
+    YAML::Node value = Take(key);
+    if (!value) return;
+    try {
+      if (!value.IsSequence()) throw YAML::Exception(YAML::Mark::null_mark(), "not a list");
+      out->clear();
+      for (const auto& item : value) out->push_back(item.as<std::string>());
+    } catch (const YAML::Exception&) {
+      Fail(Path(key), "expected a list of strings");
+    }
+  }
 
   void Vector3(const char* key, Eigen::Vector3f* out) {
     YAML::Node value = Take(key);
@@ -105,6 +121,9 @@ void ReadLimits(MapReader m, server::Limits* l) {
   m.Int("max_label_length", &l->max_label_length);
   m.Int("shutdown_grace_s", &l->shutdown_grace_s);
   m.Int("max_concurrent_per_peer", &l->max_concurrent_per_peer);
+  m.Int("max_connections", &l->max_connections);
+  m.Int("connection_silent_timeout_ms", &l->connection_silent_timeout_ms);
+  m.Int("connection_idle_ms", &l->connection_idle_ms);
   m.Finish();
 }
 
@@ -114,6 +133,8 @@ void ReadSecurity(MapReader m, server::SecurityConfig* s) {
   m.String("tls_cert_file", &s->tls_cert_file);
   m.String("tls_key_file", &s->tls_key_file);
   m.String("tls_client_ca_file", &s->tls_client_ca_file);
+  m.StringList("read_token_rights", &s->read_token_rights);
+  m.StringList("write_token_rights", &s->write_token_rights);
   m.Finish();
 }
 
@@ -326,6 +347,7 @@ StatusOr<server::DaemonConfig> ParseDaemonConfig(const std::string& yaml_text,
   top.String("listen", &config.listen);
   top.String("store", &config.store_path);
   top.String("seed_manifest", &config.seed_manifest);
+  top.String("backup_directory", &config.backup_directory);
   top.Int("server_threads", &config.server_threads);
   top.String("log_level", &config.log_level);
   ReadLimits(top.Child("limits"), &config.limits);
@@ -344,6 +366,7 @@ StatusOr<server::DaemonConfig> ParseDaemonConfig(const std::string& yaml_text,
   if (!error.ok()) return error;
   config.store_path = Resolve(base_dir, config.store_path);
   config.seed_manifest = Resolve(base_dir, config.seed_manifest);
+  config.backup_directory = Resolve(base_dir, config.backup_directory);
   server::SecurityConfig& sec = config.security;
   for (std::string* file : {&sec.write_token_file, &sec.read_token_file, &sec.tls_cert_file,
                             &sec.tls_key_file, &sec.tls_client_ca_file}) {
@@ -393,9 +416,35 @@ Status ValidateDaemonConfig(const server::DaemonConfig& c) {
   if (l.max_concurrent_per_peer < 0) {
     return fail("limits.max_concurrent_per_peer", "must be >= 0 (0 = no per-peer limit)");
   }
+  if (l.max_connections < 0) {
+    return fail("limits.max_connections", "must be >= 0 (0 = from the descriptor limit)");
+  }
+  if (l.connection_silent_timeout_ms < 100) {
+    return fail("limits.connection_silent_timeout_ms", "must be >= 100");
+  }
+  if (l.connection_idle_ms < 1000) return fail("limits.connection_idle_ms", "must be >= 1000");
   const server::SecurityConfig& sec = c.security;
   if (sec.tls_cert_file.empty() != sec.tls_key_file.empty()) {
     return fail("security.tls_cert_file", "tls_cert_file and tls_key_file go together");
+  }
+  static const std::set<std::string> kRights = {"read", "write", "capture"};
+  for (const auto* rights : {&sec.read_token_rights, &sec.write_token_rights}) {
+    for (const std::string& right : *rights) {
+      if (!kRights.count(right)) {
+        return fail(rights == &sec.read_token_rights ? "security.read_token_rights"
+                                                     : "security.write_token_rights",
+                    "expected read, write or capture, got '" + core::Printable(right, 32) + "'");
+      }
+    }
+  }
+  const auto grants = [](const std::vector<std::string>& rights, const char* right) {
+    return std::find(rights.begin(), rights.end(), right) != rights.end();
+  };
+  if (!grants(sec.read_token_rights, "read")) {
+    return fail("security.read_token_rights", "must include read");
+  }
+  if (!grants(sec.write_token_rights, "read") || !grants(sec.write_token_rights, "write")) {
+    return fail("security.write_token_rights", "must include read and write");
   }
   if (!sec.tls_client_ca_file.empty() && sec.tls_cert_file.empty()) {
     return fail("security.tls_client_ca_file", "mutual TLS needs tls_cert_file and tls_key_file");
@@ -480,6 +529,31 @@ Status ValidateDaemonConfig(const server::DaemonConfig& c) {
     return fail("capture.intrinsics", "focal lengths must be positive");
   }
   return Status::Ok();
+}
+
+bool IsLoopbackAddress(const std::string& address) {
+  for (const char* prefix : {"127.", "localhost:", "[::1]:", "unix:"}) {
+    if (address.rfind(prefix, 0) == 0) return true;
+  }
+  return false;
+}
+
+std::vector<std::string> DaemonConfigWarnings(const server::DaemonConfig& c) {
+  std::vector<std::string> warnings;
+  if (IsLoopbackAddress(c.listen)) return warnings;
+  const server::SecurityConfig& sec = c.security;
+  const bool tokens = !sec.write_token_file.empty() || !sec.read_token_file.empty();
+  const bool systemd_credentials = std::getenv("CREDENTIALS_DIRECTORY") != nullptr;
+  if (!tokens && !systemd_credentials) {
+    warnings.push_back("listen " + c.listen +
+                       " is reachable from other machines and no token is configured: anyone "
+                       "who reaches it can teach, forget and use the camera; set "
+                       "security.write_token_file (and read_token_file)");
+  } else if (sec.tls_cert_file.empty()) {
+    warnings.push_back("tokens travel in plaintext on " + c.listen +
+                       ": configure security.tls_cert_file");
+  }
+  return warnings;
 }
 
 }  // namespace affordance::config

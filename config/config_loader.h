@@ -4,6 +4,7 @@
 // Keys that are absent keep the defaults of DaemonConfig / core's structs. Relative paths in a
 // file (store, seed_manifest) are resolved against the file's directory.
 #include <string>
+#include <vector>
 
 #include "config/daemon_config.h"
 #include "core/status.h"
@@ -17,5 +18,10 @@ core::StatusOr<server::DaemonConfig> ParseDaemonConfig(const std::string& yaml_t
 core::StatusOr<server::DaemonConfig> LoadDaemonConfigFile(const std::string& path);
 // Range checks that need the whole config (positive limits, parsable listen address, ...).
 core::Status ValidateDaemonConfig(const server::DaemonConfig& config);
+// What is valid but unsafe (no authentication, or tokens in plaintext, on an address other
+// machines reach): the daemon logs each at start-up, --check-config prints them.
+std::vector<std::string> DaemonConfigWarnings(const server::DaemonConfig& config);
+// True for an address only this machine reaches (127.x, localhost, [::1], unix:).
+bool IsLoopbackAddress(const std::string& address);
 
 }  // namespace affordance::config

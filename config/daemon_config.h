@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/capture/frame_source.h"
 #include "core/fusion/view_fusion.h"
@@ -24,6 +25,12 @@ struct Limits {
   int shutdown_grace_s = 5;            // SIGTERM: in-flight calls get this long, then cancelled
   int max_concurrent_per_peer = 0;  // admitted calls per client host; beyond -> RESOURCE_EXHAUSTED
                                     // (0 = no per-peer limit; GetStatus is never counted)
+  // Plaintext listener (server/connection_gate.h): open connections at most (0 = the descriptor
+  // limit less a reserve), a connection silent this long after connecting is closed, and gRPC
+  // closes connections idle (no call) for connection_idle_ms.
+  int max_connections = 0;
+  int connection_silent_timeout_ms = 10'000;
+  int connection_idle_ms = 300'000;
 };
 
 // Authentication and transport security. Tokens are read from files only (never flags): the keys
@@ -35,6 +42,10 @@ struct SecurityConfig {
   std::string tls_cert_file;       // PEM server certificate chain; empty = plaintext
   std::string tls_key_file;        // PEM private key of tls_cert_file
   std::string tls_client_ca_file;  // PEM CA: clients must present a certificate it signed (mTLS)
+  // The role table: what each token grants, of read (classify uploads, list, get), write
+  // (teach, forget, backup) and capture (anything that reads the Kinect).
+  std::vector<std::string> read_token_rights = {"read"};
+  std::vector<std::string> write_token_rights = {"read", "write", "capture"};
 };
 
 // Prometheus text exposition over HTTP/1.0 (GET /metrics).
@@ -58,8 +69,10 @@ struct CaptureConfig {
 struct DaemonConfig {
   std::string listen = "127.0.0.1:50051";
   std::string store_path = "affordance.db";
-  std::string seed_manifest;       // CSV file,label taught (force_store) when the store is empty
-  int server_threads = 8;          // gRPC sync server thread cap (ResourceQuota)
+  std::string seed_manifest;  // CSV file,label taught (force_store) when the store is empty
+  // Backup RPCs write here only, under names the daemon picks; empty = "backups" beside the store.
+  std::string backup_directory;
+  int server_threads = 8;  // gRPC sync server thread cap; at least max_concurrent_requests + 16
   std::string log_level = "info";  // trace | debug | info | warn | error | critical | off
   Limits limits;
   SecurityConfig security;

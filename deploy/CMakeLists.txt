@@ -2,7 +2,7 @@
 # /etc/affordanced/, the systemd unit, the udev rule for the Kinect and its sysusers group.
 include(GNUInstallDirs)
 if(TARGET affordanced)
-  install(TARGETS affordanced affordance RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(TARGETS affordanced affordance affordance-admin RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 # The packaged configuration: config/affordanced.yaml with the paths of an installed system (the
 # repository's copy names a store and a seed manifest relative to the source tree, which do not

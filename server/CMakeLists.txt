@@ -9,7 +9,8 @@ pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 # Authorization, metrics and systemd pieces: small and free of the service, for unit tests.
 add_library(affordance_daemon_support STATIC auth.cc metrics.cc metrics_http.cc
-                                             metrics_interceptor.cc notify.cc tls_credentials.cc)
+                                             metrics_interceptor.cc notify.cc tls_credentials.cc
+                                             peer_name.cc connection_gate.cc)
 target_link_libraries(affordance_daemon_support
                       PUBLIC affordance_config affordance_core gRPC::grpc++ PkgConfig::LIBSYSTEMD
                       PRIVATE affordance_warnings)

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <ctime>
 #include <filesystem>
 #include <mutex>
 #include <thread>
@@ -10,6 +11,7 @@
 #include "config/manifest.h"
 #include "core/io/cloud_reader.h"
 #include "core/io/pcd_writer.h"
+#include "core/util/printable.h"
 #include "server/cloud_decode.h"
 #include "server/describe_timed.h"
 #include "server/proto_convert.h"
@@ -42,8 +44,30 @@ bool LabelCharOk(char c) {
          c == '-' || c == '.' || c == ':';
 }
 
-const grpc::Status kBusy(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                         "too many requests in flight; retry later");
+// Overload answer: RESOURCE_EXHAUSTED before any work was done (so any call may be retried), with
+// gRPC's retry pushback so that clients with a retry policy wait before they try again.
+constexpr int kRetryPushbackMs = 200;
+
+grpc::Status Busy(grpc::ServerContext* context) {
+  context->AddTrailingMetadata("grpc-retry-pushback-ms", std::to_string(kRetryPushbackMs));
+  return grpc::Status(
+      grpc::StatusCode::RESOURCE_EXHAUSTED,
+      "too many requests in flight; retry in " + std::to_string(kRetryPushbackMs) + " ms");
+}
+
+// Privilege follows what a call touches: frames from the Kinect need the capture right.
+Access AccessFor(v1::CloudSource source) {
+  return source == v1::CLOUD_SOURCE_UPLOAD ? Access::kRead : Access::kCapture;
+}
+
+// The handlers' last step: maps the status once, tells retrying clients not to retry a
+// RESOURCE_EXHAUSTED that is not overload (a cloud over the limits), logs it.
+grpc::Status Answer(grpc::ServerContext* context, RequestLog* log, const core::Status& status) {
+  if (status.code() == core::StatusCode::kResourceExhausted) {
+    context->AddTrailingMetadata("grpc-retry-pushback-ms", "-1");
+  }
+  return log->Done(ToGrpcStatus(status));
+}
 
 }  // namespace
 
@@ -76,9 +100,19 @@ core::Status AffordanceService::Load() {
 
 core::Status AffordanceService::SeedIfEmpty(const std::string& manifest_path,
                                             const std::atomic<bool>& stop) {
-  if (manifest_path.empty() || size() > 0) return core::Status::Ok();
+  if (manifest_path.empty()) return core::Status::Ok();
+  // Seeding is all or nothing: a "pending" marker is set before the first instance and cleared
+  // after the last, so a start that finds it set discards the partial seed and seeds again.
+  auto marker = store_->GetMarker("seed");
+  if (!marker.ok()) return marker.status();
+  if (*marker == "pending") {
+    AFF_RETURN_IF_ERROR(DiscardPartialSeed());
+  } else if (size() > 0) {
+    return core::Status::Ok();
+  }
   auto entries = config::ReadManifestFile(manifest_path);
   if (!entries.ok()) return entries.status();
+  AFF_RETURN_IF_ERROR(store_->SetMarker("seed", "pending"));
   core::ReadLimits read_limits;
   read_limits.max_points = config_.limits.max_points;
   read_limits.max_bytes = config_.limits.max_cloud_bytes;
@@ -99,7 +133,25 @@ core::Status AffordanceService::SeedIfEmpty(const std::string& manifest_path,
     }
     stored += outcome->stored ? 1 : 0;
   }
+  AFF_RETURN_IF_ERROR(store_->SetMarker("seed", ""));
   spdlog::info("seeded {} instances from {}", stored, manifest_path);
+  return core::Status::Ok();
+}
+
+core::Status AffordanceService::DiscardPartialSeed() {
+  std::unique_lock lock(mutex_);
+  std::vector<core::InstanceId> ids;
+  for (const auto& instance : learner_.instances()) ids.push_back(instance->id);
+  spdlog::warn("an earlier seed was interrupted: discarding its {} instances and seeding again",
+               ids.size());
+  auto removed = store_->Remove(ids);
+  if (!removed.ok()) return removed.status();
+  for (core::InstanceId id : ids) {
+    learner_.Remove(id);
+    metadata_.erase(id);
+  }
+  learner_.RestoreState({}, 0);
+  ++generation_;
   return core::Status::Ok();
 }
 
@@ -137,6 +189,27 @@ core::CancelFn AffordanceService::CancelFor(grpc::ServerContext* context) const 
   return [this, context] { return context->IsCancelled() || state_ == State::kStopping; };
 }
 
+core::Status AffordanceService::ValidateMetadata(const storage::InstanceMetadata& metadata) const {
+  const struct {
+    const char* field;
+    const std::string& value;
+    std::size_t max_bytes;
+  } fields[] = {{"name", metadata.name, kMaxNameBytes},
+                {"source", metadata.source, kMaxSourceBytes},
+                {"note", metadata.note, kMaxNoteBytes}};
+  for (const auto& f : fields) {
+    if (f.value.size() > f.max_bytes) {
+      return core::InvalidArgument(std::string(f.field) + " is " + std::to_string(f.value.size()) +
+                                   " bytes, at most " + std::to_string(f.max_bytes) + " allowed");
+    }
+    if (!core::HasNoControlCharacters(f.value)) {
+      return core::InvalidArgument(std::string(f.field) +
+                                   " must not contain control characters (newlines, escapes)");
+    }
+  }
+  return core::Status::Ok();
+}
+
 core::Status AffordanceService::ValidateLabels(std::vector<std::string>* labels) const {
   if (labels->empty()) return core::InvalidArgument("at least one label is required");
   if (static_cast<int>(labels->size()) > config_.limits.max_labels) {
@@ -150,7 +223,8 @@ core::Status AffordanceService::ValidateLabels(std::vector<std::string>* labels)
                                    std::to_string(config_.limits.max_label_length) + " bytes");
     }
     if (!std::all_of(label.begin(), label.end(), LabelCharOk)) {
-      return core::InvalidArgument("label '" + label + "' has characters outside [A-Za-z0-9_.:-]");
+      return core::InvalidArgument("label '" + core::Printable(label, 64) +
+                                   "' has characters outside [A-Za-z0-9_.:-]");
     }
   }
   std::sort(labels->begin(), labels->end());
@@ -165,6 +239,7 @@ core::StatusOr<TeachOutcome> AffordanceService::TeachCloud(
     const core::Cloud& cloud, std::vector<std::string> labels,
     const storage::InstanceMetadata& metadata, bool force_store, const core::CancelFn& cancelled) {
   AFF_RETURN_IF_ERROR(ValidateLabels(&labels));
+  AFF_RETURN_IF_ERROR(ValidateMetadata(metadata));
   DescribeTiming timing;
   auto representation = DescribeTimed(cloud, config_.pipeline, &timing);
   if (!representation.ok()) return representation.status();
@@ -239,7 +314,7 @@ grpc::Status AffordanceService::Teach(grpc::ServerContext* context, const v1::Te
   const CallPermit permit = EnterCall(guard_, context, "Teach");
   if (!permit.ok()) return log.Done(permit.status());
   auto ticket = admission_.TryEnter();
-  if (!ticket) return log.Done(kBusy);
+  if (!ticket) return log.Done(Busy(context));
   core::Status status = CheckServing();
   if (status.ok()) {
     const auto start = Clock::now();
@@ -288,7 +363,7 @@ grpc::Status AffordanceService::Teach(grpc::ServerContext* context, const v1::Te
   if (status.code() == core::StatusCode::kCancelled && state_ == State::kStopping) {
     status = core::Unavailable("the daemon is shutting down");
   }
-  return log.Done(ToGrpcStatus(status));
+  return Answer(context, &log, status);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -400,13 +475,14 @@ core::StatusOr<v1::ClassifyResponse> AffordanceService::DoClassify(
 }
 
 template <typename Response, typename Work>
-grpc::Status AffordanceService::RunAdmitted(const char* method, grpc::ServerContext* context,
-                                            Response* response, Work&& work) {
+grpc::Status AffordanceService::RunAdmitted(const char* method, Access access,
+                                            grpc::ServerContext* context, Response* response,
+                                            Work&& work) {
   RequestLog log(method, context);
-  const CallPermit permit = EnterCall(guard_, context, method);
+  const CallPermit permit = EnterCall(guard_, context, method, access);
   if (!permit.ok()) return log.Done(permit.status());
   auto ticket = admission_.TryEnter();
-  if (!ticket) return log.Done(kBusy);
+  if (!ticket) return log.Done(Busy(context));
   core::Status status = CheckServing();
   if (status.ok()) {
     std::size_t points = 0;
@@ -418,13 +494,13 @@ grpc::Status AffordanceService::RunAdmitted(const char* method, grpc::ServerCont
       status = result.status();
     }
   }
-  return log.Done(ToGrpcStatus(ExplainCancelled(status, context)));
+  return Answer(context, &log, ExplainCancelled(status, context));
 }
 
 grpc::Status AffordanceService::Classify(grpc::ServerContext* context,
                                          const v1::ClassifyRequest* request,
                                          v1::ClassifyResponse* response) {
-  return RunAdmitted("Classify", context, response,
+  return RunAdmitted("Classify", AccessFor(request->source()), context, response,
                      [&](std::size_t* points) { return DoClassify(*request, context, points); });
 }
 
@@ -445,11 +521,13 @@ core::StatusOr<std::vector<core::InstanceId>> AffordanceService::DoForget(
       ids.push_back(request.id());
       break;
     }
-    case v1::ForgetRequest::kLabel:
-      if (request.label().empty()) return core::InvalidArgument("label must not be empty");
+    case v1::ForgetRequest::kLabel: {
+      std::vector<std::string> labels{request.label()};
+      AFF_RETURN_IF_ERROR(ValidateLabels(&labels));
       ids = learner_.IdsWithLabel(request.label());
       if (ids.empty()) return core::NotFound("no instance carries label '" + request.label() + "'");
       break;
+    }
     case v1::ForgetRequest::TARGET_NOT_SET:
       return core::InvalidArgument("give an id or a label to forget");
   }
@@ -470,7 +548,7 @@ grpc::Status AffordanceService::Forget(grpc::ServerContext* context,
   const CallPermit permit = EnterCall(guard_, context, "Forget");
   if (!permit.ok()) return log.Done(permit.status());
   auto ticket = admission_.TryEnter();
-  if (!ticket) return log.Done(kBusy);
+  if (!ticket) return log.Done(Busy(context));
   core::Status status = CheckServing();
   if (status.ok()) {
     auto removed = DoForget(*request);
@@ -480,7 +558,7 @@ grpc::Status AffordanceService::Forget(grpc::ServerContext* context,
       status = removed.status();
     }
   }
-  return log.Done(ToGrpcStatus(status));
+  return Answer(context, &log, status);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -533,7 +611,7 @@ grpc::Status AffordanceService::ListInstances(grpc::ServerContext* context,
   const CallPermit permit = EnterCall(guard_, context, "ListInstances");
   if (!permit.ok()) return log.Done(permit.status());
   auto ticket = admission_.TryEnter();
-  if (!ticket) return log.Done(kBusy);
+  if (!ticket) return log.Done(Busy(context));
   core::Status status = CheckServing();
   if (status.ok()) {
     auto list = DoList(*request);
@@ -543,7 +621,7 @@ grpc::Status AffordanceService::ListInstances(grpc::ServerContext* context,
       status = list.status();
     }
   }
-  return log.Done(ToGrpcStatus(status));
+  return Answer(context, &log, status);
 }
 
 core::StatusOr<v1::GetInstanceResponse> AffordanceService::DoGetInstance(
@@ -580,7 +658,7 @@ grpc::Status AffordanceService::GetInstance(grpc::ServerContext* context,
   const CallPermit permit = EnterCall(guard_, context, "GetInstance");
   if (!permit.ok()) return log.Done(permit.status());
   auto ticket = admission_.TryEnter();
-  if (!ticket) return log.Done(kBusy);
+  if (!ticket) return log.Done(Busy(context));
   core::Status status = CheckServing();
   if (status.ok()) {
     auto got = DoGetInstance(*request);
@@ -591,7 +669,7 @@ grpc::Status AffordanceService::GetInstance(grpc::ServerContext* context,
       status = got.status();
     }
   }
-  return log.Done(ToGrpcStatus(status));
+  return Answer(context, &log, status);
 }
 
 grpc::Status AffordanceService::GetStatus(grpc::ServerContext* context,
@@ -630,31 +708,60 @@ grpc::Status AffordanceService::Backup(grpc::ServerContext* context,
   const CallPermit permit = EnterCall(guard_, context, "Backup");
   if (!permit.ok()) return log.Done(permit.status());
   auto ticket = admission_.TryEnter();
-  if (!ticket) return log.Done(kBusy);
+  if (!ticket) return log.Done(Busy(context));
   core::Status status = CheckServing();
-  const std::string& destination = request->destination_path();
-  if (status.ok()) {
-    std::error_code error;
-    if (destination.empty() || !std::filesystem::path(destination).is_absolute()) {
-      status = core::InvalidArgument("destination_path must be an absolute path");
-    } else if (std::filesystem::exists(destination, error)) {
-      status = core::InvalidArgument("destination " + destination + " already exists");
-    }
+  if (status.ok() && !request->destination_path().empty()) {
+    status = core::InvalidArgument(
+        "the daemon names backups itself, in its backup directory (backup_directory); leave "
+        "destination_path empty");
   }
   if (status.ok()) {
     const auto start = Clock::now();
-    // No lock: the store's backup uses its own connection and may run beside writes; the store
-    // stays open until the gRPC server has finished every handler (Close).
-    status = store_->Backup(destination);
-    if (status.ok()) {
+    auto written = BackupIntoDirectory();
+    if (written.ok()) {
       std::error_code error;
-      response->set_path(destination);
+      response->set_path(*written);
       response->set_size_bytes(
-          static_cast<std::int64_t>(std::filesystem::file_size(destination, error)));
+          static_cast<std::int64_t>(std::filesystem::file_size(*written, error)));
       response->set_duration_ms(MsSince(start));
+    } else {
+      // The cause (paths, errno) stays in the daemon's log; the client learns only the class.
+      spdlog::error("backup failed: {}", core::Printable(written.status().ToString(), 512));
+      status = core::Status(written.status().code() == core::StatusCode::kResourceExhausted
+                                ? core::StatusCode::kResourceExhausted
+                                : core::StatusCode::kInternal,
+                            "backup failed; the daemon's log has the cause");
     }
   }
-  return log.Done(ToGrpcStatus(status));
+  return Answer(context, &log, status);
+}
+
+core::StatusOr<std::string> AffordanceService::BackupIntoDirectory() {
+  const std::filesystem::path directory =
+      config_.backup_directory.empty()
+          ? std::filesystem::path(store_->path()).parent_path() / "backups"
+          : std::filesystem::path(config_.backup_directory);
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  if (error) return core::Internal("cannot create " + directory.string() + ": " + error.message());
+  // affordance-YYYYMMDDTHHMMSSZ-N.db: sortable by time; N makes names unique within a second.
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char stamp[32];
+  std::strftime(stamp, sizeof(stamp), "%Y%m%dT%H%M%SZ", &utc);
+  for (int n = 1; n < 1000; ++n) {
+    const std::string name = std::string("affordance-") + stamp + "-" + std::to_string(n) + ".db";
+    const std::filesystem::path path = directory / name;
+    if (std::filesystem::exists(path, error)) continue;
+    // No lock: the store's backup uses its own connection and may run beside writes; the store
+    // stays open until the gRPC server has finished every handler (Close).
+    const core::Status status = store_->Backup(path.string());
+    if (status.code() == core::StatusCode::kFailedPrecondition) continue;  // taken meanwhile
+    if (!status.ok()) return status;
+    return path.string();
+  }
+  return core::Internal("no free backup name in " + directory.string());
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -692,9 +799,9 @@ core::StatusOr<v1::ClassifySceneResponse> AffordanceService::DoClassifyScene(
 grpc::Status AffordanceService::ClassifyScene(grpc::ServerContext* context,
                                               const v1::ClassifySceneRequest* request,
                                               v1::ClassifySceneResponse* response) {
-  return RunAdmitted("ClassifyScene", context, response, [&](std::size_t* points) {
-    return DoClassifyScene(*request, context, points);
-  });
+  return RunAdmitted(
+      "ClassifyScene", AccessFor(request->source()), context, response,
+      [&](std::size_t* points) { return DoClassifyScene(*request, context, points); });
 }
 
 core::StatusOr<v1::CaptureResponse> AffordanceService::DoCapture(const v1::CaptureRequest& request,
@@ -738,7 +845,7 @@ core::StatusOr<v1::CaptureResponse> AffordanceService::DoCapture(const v1::Captu
 grpc::Status AffordanceService::Capture(grpc::ServerContext* context,
                                         const v1::CaptureRequest* request,
                                         v1::CaptureResponse* response) {
-  return RunAdmitted("Capture", context, response, [&](std::size_t* points) {
+  return RunAdmitted("Capture", Access::kCapture, context, response, [&](std::size_t* points) {
     auto result = DoCapture(*request, context);
     if (result.ok()) *points = static_cast<std::size_t>(result->valid_points());
     return result;

@@ -50,8 +50,9 @@ class AffordanceService final : public v1::Affordance::Service {
 
   // Loads every stored instance and the learner state into memory.
   core::Status Load();
-  // Teaches the manifest's objects (force_store) when the knowledge base is empty; stops early
-  // (Cancelled) when `stop` turns true.
+  // Teaches the manifest's objects (force_store) when the knowledge base is empty, or completes
+  // a seed an earlier start left unfinished (all or nothing); stops early (Cancelled) when `stop`
+  // turns true.
   core::Status SeedIfEmpty(const std::string& manifest_path, const std::atomic<bool>& stop);
   void SetServing() { state_ = State::kServing; }
   void BeginShutdown() { state_ = State::kStopping; }
@@ -94,12 +95,20 @@ class AffordanceService final : public v1::Affordance::Service {
 
   // UNAVAILABLE unless serving.
   core::Status CheckServing() const;
+  // Removes every instance (the store holds only the partial seed) and the learner state.
+  core::Status DiscardPartialSeed();
   // The common path of the admission-controlled calls: log, authorise, admit, check serving,
   // run `work(&points)` (a StatusOr<Response>) and map its status once.
   template <typename Response, typename Work>
-  grpc::Status RunAdmitted(const char* method, grpc::ServerContext* context, Response* response,
-                           Work&& work);
+  grpc::Status RunAdmitted(const char* method, Access access, grpc::ServerContext* context,
+                           Response* response, Work&& work);
+  // Labels: 1..max_labels of 1..max_label_length bytes of [A-Za-z0-9_.:-], sorted and unique.
   core::Status ValidateLabels(std::vector<std::string>* labels) const;
+  // Name, source and note within their byte bounds, without control characters.
+  core::Status ValidateMetadata(const storage::InstanceMetadata& metadata) const;
+  static constexpr std::size_t kMaxNameBytes = 256;
+  static constexpr std::size_t kMaxSourceBytes = 1024;
+  static constexpr std::size_t kMaxNoteBytes = 4096;
   core::CancelFn CancelFor(grpc::ServerContext* context) const;
   core::StatusOr<v1::ClassifyResponse> DoClassify(const v1::ClassifyRequest& request,
                                                   grpc::ServerContext* context,
@@ -125,6 +134,8 @@ class AffordanceService final : public v1::Affordance::Service {
   // Cancelled -> UNAVAILABLE while stopping, DEADLINE_EXCEEDED past the deadline.
   core::Status ExplainCancelled(core::Status status, const grpc::ServerContext* context) const;
   core::StatusOr<std::vector<core::InstanceId>> DoForget(const v1::ForgetRequest& request);
+  // A backup under config_.backup_directory with a name the daemon picks; returns its path.
+  core::StatusOr<std::string> BackupIntoDirectory();
   core::StatusOr<v1::GetInstanceResponse> DoGetInstance(const v1::GetInstanceRequest& request);
   core::StatusOr<v1::ListInstancesResponse> DoList(const v1::ListInstancesRequest& request);
   // Plans and commits under the exclusive lock (caller holds it).

@@ -2,8 +2,13 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <sstream>
+
+#include "core/util/printable.h"
+#include "server/peer_name.h"
 
 namespace affordance::server {
 namespace {
@@ -60,8 +65,26 @@ core::Status LoadOne(const std::string& configured, const char* credentials_dir,
 
 }  // namespace
 
+core::StatusOr<unsigned> ParseRights(const std::vector<std::string>& names) {
+  unsigned rights = 0;
+  for (const std::string& name : names) {
+    if (name == "read") {
+      rights |= RightOf(Access::kRead);
+    } else if (name == "write") {
+      rights |= RightOf(Access::kWrite);
+    } else if (name == "capture") {
+      rights |= RightOf(Access::kCapture);
+    } else {
+      return core::InvalidArgument("unknown right '" + core::Printable(name, 32) +
+                                   "' (expected read, write or capture)");
+    }
+  }
+  return rights;
+}
+
 Access RequiredAccess(std::string_view method) {
   const std::string_view name = ShortName(method);
+  if (name == "Capture") return Access::kCapture;
   if (StartsWith(name, "Classify") || StartsWith(name, "List") || StartsWith(name, "Get")) {
     return Access::kRead;
   }
@@ -80,6 +103,12 @@ bool ConstantTimeEquals(std::string_view a, std::string_view b) {
 
 core::StatusOr<Tokens> LoadTokens(const SecurityConfig& security, const char* credentials_dir) {
   Tokens tokens;
+  auto read_rights = ParseRights(security.read_token_rights);
+  if (!read_rights.ok()) return read_rights.status();
+  auto write_rights = ParseRights(security.write_token_rights);
+  if (!write_rights.ok()) return write_rights.status();
+  tokens.read_rights = *read_rights;
+  tokens.write_rights = *write_rights;
   AFF_RETURN_IF_ERROR(
       LoadOne(security.write_token_file, credentials_dir, "write_token", &tokens.write));
   AFF_RETURN_IF_ERROR(
@@ -110,25 +139,29 @@ void CallGuard::ReplaceTokens(Tokens tokens) {
   tokens_ = std::move(tokens);
 }
 
-grpc::Status CallGuard::Authorize(std::string_view method,
+grpc::Status CallGuard::Authorize(Access access,
                                   std::optional<std::string_view> authorization) const {
   std::shared_lock lock(tokens_mutex_);
+  const unsigned right = RightOf(access);
   const std::string* accepted[2] = {nullptr, nullptr};
-  if (RequiredAccess(method) == Access::kRead) {
-    if (tokens_.read) {  // no read token: reads are open
-      accepted[0] = &*tokens_.read;
-      if (tokens_.write) accepted[1] = &*tokens_.write;
-    }
+  if (access == Access::kRead) {
+    if (!tokens_.read) return grpc::Status::OK;  // no read token: reads are open
+    if (tokens_.read_rights & right) accepted[0] = &*tokens_.read;
+    if (tokens_.write && (tokens_.write_rights & right)) accepted[1] = &*tokens_.write;
   } else if (tokens_.write) {
-    accepted[0] = &*tokens_.write;
+    if (tokens_.write_rights & right) accepted[0] = &*tokens_.write;
+    if (tokens_.read && (tokens_.read_rights & right)) accepted[1] = &*tokens_.read;
   } else if (tokens_.read) {
     accepted[0] = &*tokens_.read;  // never more open than reads
+  } else {
+    return grpc::Status::OK;  // no token at all: open
   }
-  if (!accepted[0] && !accepted[1]) return grpc::Status::OK;  // open level
-
-  constexpr std::string_view kBearer = "Bearer ";
-  if (!authorization || !StartsWith(*authorization, kBearer) ||
-      authorization->size() == kBearer.size()) {
+  // The scheme is case-insensitive (RFC 7235 section 2.1); the token itself is not.
+  constexpr std::string_view kBearer = "bearer ";
+  if (!authorization || authorization->size() <= kBearer.size() ||
+      !std::equal(kBearer.begin(), kBearer.end(), authorization->begin(), [](char a, char b) {
+        return a == std::tolower(static_cast<unsigned char>(b));
+      })) {
     return kUnauthenticated;
   }
   const std::string_view presented = authorization->substr(kBearer.size());
@@ -139,18 +172,19 @@ grpc::Status CallGuard::Authorize(std::string_view method,
   return match ? grpc::Status::OK : kDenied;
 }
 
-CallPermit CallGuard::Enter(const grpc::ServerContext* context, std::string_view method) {
+CallPermit CallGuard::Enter(const grpc::ServerContext* context, std::string_view method,
+                            Access access) {
   std::optional<std::string_view> authorization;
   const auto& metadata = context->client_metadata();
   const auto found = metadata.find("authorization");
   if (found != metadata.end()) {
     authorization = std::string_view(found->second.data(), found->second.size());
   }
-  grpc::Status status = Authorize(method, authorization);
+  grpc::Status status = Authorize(access, authorization);
   if (!status.ok()) return CallPermit(std::move(status));
   if (max_per_peer_ <= 0 || ShortName(method) == "GetStatus") return CallPermit();
 
-  std::string host = PeerHost(context->peer());
+  std::string host = PeerHost(PeerOf(*context));
   std::lock_guard lock(peers_mutex_);
   int& count = peers_[host];
   if (count >= max_per_peer_) {

@@ -21,16 +21,28 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <vector>
 
 #include "config/daemon_config.h"
 #include "core/status.h"
 
 namespace affordance::server {
 
-enum class Access { kRead, kWrite };
+// What a call touches: the knowledge base read, the knowledge base changed, or the camera.
+enum class Access { kRead, kWrite, kCapture };
 
-// The level a method of affordance.v1.Affordance needs ("Teach" or "/affordance.v1.Affordance/
-// Teach"). Unknown names need write: a new method is closed until classified.
+// The rights a token grants (security.read_token_rights / write_token_rights), a bit per Access.
+constexpr unsigned RightOf(Access access) { return 1u << static_cast<unsigned>(access); }
+constexpr unsigned kDefaultReadRights = RightOf(Access::kRead);
+constexpr unsigned kDefaultWriteRights =
+    RightOf(Access::kRead) | RightOf(Access::kWrite) | RightOf(Access::kCapture);
+// "read" | "write" | "capture" names -> bits; InvalidArgument for another name.
+core::StatusOr<unsigned> ParseRights(const std::vector<std::string>& names);
+
+// The access a method of affordance.v1.Affordance needs by its name alone ("Teach" or
+// "/affordance.v1.Affordance/Teach"): uploads are read, Capture is capture. Unknown names need
+// write: a new method is closed until classified. Handlers raise it by what the request
+// touches (a Classify from the Kinect needs capture).
 Access RequiredAccess(std::string_view method);
 
 // Equality whose running time depends only on the lengths, not on where the inputs differ.
@@ -39,6 +51,8 @@ bool ConstantTimeEquals(std::string_view a, std::string_view b);
 struct Tokens {
   std::optional<std::string> read;
   std::optional<std::string> write;
+  unsigned read_rights = kDefaultReadRights;
+  unsigned write_rights = kDefaultWriteRights;
 };
 
 // Reads the token files of `security`, falling back to `credentials_dir`/{write_token,read_token}
@@ -75,10 +89,19 @@ class CallGuard {
 
   // Authorization only (no slot): OK, UNAUTHENTICATED or PERMISSION_DENIED. `authorization` is
   // the metadata value, absent when the client sent none.
+  // Reads are open without a read token; other access is open only without any token, and
+  // needs the read token when only that one is configured (never more open than reads). A token
+  // is accepted when its rights include the access; the "Bearer" scheme is case-insensitive.
+  grpc::Status Authorize(Access access, std::optional<std::string_view> authorization) const;
   grpc::Status Authorize(std::string_view method,
-                         std::optional<std::string_view> authorization) const;
+                         std::optional<std::string_view> authorization) const {
+    return Authorize(RequiredAccess(method), authorization);
+  }
   // Authorizes and takes a per-peer slot (not for GetStatus, which monitoring calls under load).
-  CallPermit Enter(const grpc::ServerContext* context, std::string_view method);
+  CallPermit Enter(const grpc::ServerContext* context, std::string_view method, Access access);
+  CallPermit Enter(const grpc::ServerContext* context, std::string_view method) {
+    return Enter(context, method, RequiredAccess(method));
+  }
   // SIGHUP: new tokens for the calls that start from now on.
   void ReplaceTokens(Tokens tokens);
   int in_flight(const std::string& host) const;
@@ -95,6 +118,10 @@ class CallGuard {
 inline CallPermit EnterCall(CallGuard* guard, const grpc::ServerContext* context,
                             std::string_view method) {
   return guard ? guard->Enter(context, method) : CallPermit();
+}
+inline CallPermit EnterCall(CallGuard* guard, const grpc::ServerContext* context,
+                            std::string_view method, Access access) {
+  return guard ? guard->Enter(context, method, access) : CallPermit();
 }
 
 }  // namespace affordance::server

@@ -4,6 +4,7 @@
 #include <grpcpp/grpcpp.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 
 #include <chrono>
 #include <condition_variable>
@@ -14,11 +15,13 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "server/affordance_service.h"
 #include "server/auth.h"
+#include "server/connection_gate.h"
 #include "server/health_service.h"
 #include "server/metrics.h"
 #include "server/metrics_http.h"
 #include "server/metrics_interceptor.h"
 #include "server/notify.h"
+#include "server/peer_name.h"
 #include "server/tls_credentials.h"
 
 namespace affordance::server {
@@ -88,7 +91,21 @@ void LogTokens(const Tokens& tokens) {
 // Watchdog probe: the gRPC server answers a health call in-process and the knowledge base can be
 // read (its lock is not wedged). Any answer but a timeout counts: RESOURCE_EXHAUSTED under load
 // still proves the server is alive.
-bool SelfCheck(const std::shared_ptr<grpc::Channel>& channel, const AffordanceService& service) {
+// With the daemon's own listener the call goes through a new connection to it, so a listener that
+// stopped accepting fails the check (and systemd restarts the daemon) while in-process calls
+// would still pass.
+bool SelfCheck(const std::shared_ptr<grpc::Channel>& in_process, const ConnectionGate* gate,
+               const AffordanceService& service) {
+  std::shared_ptr<grpc::Channel> channel = in_process;
+  if (gate != nullptr) {
+    if (std::chrono::steady_clock::now() - gate->last_loop() > std::chrono::seconds(5)) {
+      return false;
+    }
+    grpc::ChannelArguments args;
+    args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);  // a connection of its own
+    channel =
+        grpc::CreateCustomChannel(gate->local_address(), grpc::InsecureChannelCredentials(), args);
+  }
   auto stub = grpc::health::v1::Health::NewStub(channel);
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
@@ -101,6 +118,19 @@ bool SelfCheck(const std::shared_ptr<grpc::Channel>& channel, const AffordanceSe
 
 }  // namespace
 
+int EffectiveServerThreads(const DaemonConfig& config) {
+  return std::max(config.server_threads, config.limits.max_concurrent_requests + 16);
+}
+
+int RaiseDescriptorLimit() {
+  rlimit limit{};
+  if (getrlimit(RLIMIT_NOFILE, &limit) == 0 && limit.rlim_cur < limit.rlim_max) {
+    limit.rlim_cur = std::min<rlim_t>(limit.rlim_max, 1 << 20);
+    setrlimit(RLIMIT_NOFILE, &limit);
+  }
+  return DescriptorLimit();
+}
+
 void BlockTerminationSignals() {
   const sigset_t set = HandledSignals();
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
@@ -109,6 +139,10 @@ void BlockTerminationSignals() {
 int RunDaemon(const DaemonConfig& config) {
   static SignalEvents events;  // outlives the detached signal thread
   StartSignalThread(&events);
+  const int descriptor_limit = RaiseDescriptorLimit();
+  if (descriptor_limit < 256) {
+    spdlog::warn("descriptor limit {} is low: few client connections fit", descriptor_limit);
+  }
   NotifySystemd("STATUS=starting");
 
   auto tokens = LoadTokens(config.security, CredentialsDirectory());
@@ -117,23 +151,18 @@ int RunDaemon(const DaemonConfig& config) {
     return 1;
   }
   LogTokens(*tokens);
-  const bool authenticated = tokens->read || tokens->write;
   auto credentials = MakeServerCredentials(config.security);
   if (!credentials.ok()) {
     spdlog::critical("cannot set up TLS: {}", credentials.status().message());
     return 1;
   }
-  if (authenticated && config.security.tls_cert_file.empty() &&
-      config.listen.rfind("127.", 0) != 0 && config.listen.rfind("localhost:", 0) != 0 &&
-      config.listen.rfind("[::1]:", 0) != 0 && config.listen.rfind("unix:", 0) != 0) {
-    spdlog::warn("tokens travel in plaintext on {}: configure security.tls_cert_file",
-                 config.listen);
-  }
   CallGuard guard(std::move(tokens).value(), config.limits.max_concurrent_per_peer);
 
   // Start-up timing (issue 5): opening (quick_check) and loading are logged separately.
   const auto open_start = std::chrono::steady_clock::now();
-  auto store = storage::KnowledgeStore::Open(config.store_path);
+  storage::StoreOptions store_options;
+  store_options.exclusive = true;  // one daemon per store
+  auto store = storage::KnowledgeStore::Open(config.store_path, store_options);
   const auto open_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - open_start)
           .count();
@@ -153,15 +182,40 @@ int RunDaemon(const DaemonConfig& config) {
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   int selected_port = 0;
-  builder.AddListeningPort(config.listen, *credentials, &selected_port);
+  // Plaintext: the daemon's own listener (server/connection_gate.h) survives descriptor
+  // exhaustion. TLS needs gRPC's listener (connections handed over by descriptor are plaintext
+  // only); it runs with the descriptor limit raised (RaiseDescriptorLimit).
+  std::unique_ptr<ConnectionGate> gate;
+  if (config.security.tls_cert_file.empty()) {
+    ConnectionGateOptions gate_options;
+    gate_options.max_connections = config.limits.max_connections;
+    gate_options.silent_timeout =
+        std::chrono::milliseconds(config.limits.connection_silent_timeout_ms);
+    auto listening = ConnectionGate::Listen(config.listen, gate_options);
+    if (!listening.ok()) {
+      spdlog::critical("{} (address in use or invalid)", listening.status().message());
+      return 1;
+    }
+    gate = std::move(listening).value();
+    selected_port = gate->port();
+    SetPeerResolver([g = gate.get()](std::string_view peer) { return g->ResolvePeer(peer); });
+  } else {
+    builder.AddListeningPort(config.listen, *credentials, &selected_port);
+  }
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_IDLE_MS, config.limits.connection_idle_ms);
   // A little above the cloud limit, so that an oversize upload reaches the handler and gets a
   // clear RESOURCE_EXHAUSTED; far larger messages are refused by gRPC (also RESOURCE_EXHAUSTED).
   const std::size_t receive_limit = config.limits.max_cloud_bytes + (1u << 20);
   builder.SetMaxReceiveMessageSize(
       static_cast<int>(std::min<std::size_t>(receive_limit, INT32_MAX)));
+  // gRPC refuses calls itself ("Server Threadpool Exhausted") once its threads are taken, health
+  // included. The thread cap stays above the daemon's own admission limit so that overload is
+  // answered by the daemon (RESOURCE_EXHAUSTED with a retry hint) and health and status always
+  // find a thread.
+  const int threads = EffectiveServerThreads(config);
   grpc::ResourceQuota quota("affordanced");
-  quota.SetMaxThreads(config.server_threads);
+  quota.SetMaxThreads(threads);
   builder.SetResourceQuota(quota);
   builder.RegisterService(&service);
   builder.RegisterService(&health);
@@ -173,14 +227,41 @@ int RunDaemon(const DaemonConfig& config) {
     spdlog::critical("cannot listen on {} (address in use or invalid)", config.listen);
     return 1;
   }
-  spdlog::info("affordanced listening on {} (port {}, {}), store {}", config.listen, selected_port,
-               config.security.tls_cert_file.empty() ? "plaintext" : "TLS", config.store_path);
+  if (gate) gate->Start(server.get());
+  spdlog::info("affordanced listening on {} (port {}, {}), store {}; {} server threads, {}",
+               config.listen, selected_port,
+               config.security.tls_cert_file.empty() ? "plaintext" : "TLS", config.store_path,
+               threads,
+               gate ? "at most " + std::to_string(gate->stats().max_connections) + " connections"
+                    : "descriptor limit " + std::to_string(DescriptorLimit()));
 
   std::atomic<bool> serving{false};
   metrics.AddGauge("affordanced_knowledge_base_instances", "Instances in the knowledge base.",
                    [&service] { return static_cast<double>(service.size()); });
-  metrics.AddGauge("affordanced_serving", "1 while the daemon serves (health SERVING).",
-                   [&serving] { return serving ? 1.0 : 0.0; });
+  const ConnectionGate* gate_view = gate.get();
+  const auto listener_alive = [gate_view] {
+    return gate_view == nullptr ||
+           std::chrono::steady_clock::now() - gate_view->last_loop() < std::chrono::seconds(5);
+  };
+  metrics.AddGauge("affordanced_serving",
+                   "1 while the daemon serves (health SERVING and the listener accepting).",
+                   [&serving, listener_alive] { return serving && listener_alive() ? 1.0 : 0.0; });
+  if (gate) {
+    metrics.AddGauge("affordanced_connections_open", "Client connections open.",
+                     [gate_view] { return static_cast<double>(gate_view->stats().open); });
+    metrics.AddGauge("affordanced_connections_max", "The connection cap.", [gate_view] {
+      return static_cast<double>(gate_view->stats().max_connections);
+    });
+    metrics.AddGauge("affordanced_connections_shed_total",
+                     "Connections closed at once because every slot was busy.",
+                     [gate_view] { return static_cast<double>(gate_view->stats().shed); });
+    metrics.AddGauge("affordanced_connections_evicted_total",
+                     "Idle or silent connections shut down to make room.",
+                     [gate_view] { return static_cast<double>(gate_view->stats().evicted); });
+    metrics.AddGauge("affordanced_accept_errors_total",
+                     "accept4 failures (descriptor exhaustion) the listener recovered from.",
+                     [gate_view] { return static_cast<double>(gate_view->stats().accept_errors); });
+  }
   std::unique_ptr<MetricsHttpServer> metrics_http;
   if (!config.metrics.listen.empty()) {
     auto started =
@@ -214,6 +295,7 @@ int RunDaemon(const DaemonConfig& config) {
     spdlog::critical("start-up failed: {}", ready.ToString());
     metrics_http.reset();
     health.Stop();
+    if (gate) gate->Stop();
     server->Shutdown(std::chrono::system_clock::now());
     service.Close();
     return 1;
@@ -232,7 +314,8 @@ int RunDaemon(const DaemonConfig& config) {
       spdlog::info("systemd watchdog every {} ms", interval.count() / 1000);
       auto channel = server->InProcessChannel(grpc::ChannelArguments());
       watchdog = std::make_unique<Watchdog>(
-          interval, heartbeat, [channel, &service] { return SelfCheck(channel, service); },
+          interval, heartbeat,
+          [channel, gate_view, &service] { return SelfCheck(channel, gate_view, service); },
           [](const std::string& state) { NotifySystemd(state); });
     }
   }
@@ -260,6 +343,7 @@ int RunDaemon(const DaemonConfig& config) {
                                      std::chrono::seconds(config.limits.shutdown_grace_s));
   if (!idle) spdlog::warn("grace period over; cancelling the calls still running");
   watchdog.reset();
+  if (gate) gate->Stop();
   server->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(200));
   metrics_http.reset();
   service.Close();

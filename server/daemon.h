@@ -13,5 +13,10 @@ namespace affordance::server {
 // (BlockTerminationSignals, before any thread is created).
 int RunDaemon(const DaemonConfig& config);
 void BlockTerminationSignals();
+// The gRPC thread cap: server_threads, but at least max_concurrent_requests + 16, so that calls
+// beyond the admission limit are refused by the daemon and health always finds a thread.
+int EffectiveServerThreads(const DaemonConfig& config);
+// Raises the soft descriptor limit to the hard one; returns the limit now in force.
+int RaiseDescriptorLimit();
 
 }  // namespace affordance::server

@@ -75,10 +75,13 @@ int main(int argc, char** argv) {
               << valid.message() << "\n";
     return 1;
   }
+  const std::vector<std::string> warnings = affordance::config::DaemonConfigWarnings(config);
   if (check_config) {
-    std::cout << "configuration OK\n";
+    for (const std::string& warning : warnings) std::cerr << "warning: " << warning << "\n";
+    std::cout << "configuration OK" << (warnings.empty() ? "" : " (with warnings)") << "\n";
     return 0;
   }
   spdlog::set_level(spdlog::level::from_str(config.log_level));
+  for (const std::string& warning : warnings) spdlog::warn("{}", warning);
   return affordance::server::RunDaemon(config);
 }

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 
 namespace affordance::server {
@@ -120,9 +121,16 @@ void MetricsHttpServer::HandleConnection(int fd) {
   setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &timeout, sizeof(timeout));
   std::string request;
   char buffer[1024];
-  // Only the request line and headers matter; stop at the blank line, the cap or a timeout.
+  // Only the request line and headers matter; stop at the blank line, the cap or the deadline.
+  // The deadline covers the whole request, not each read: a client dribbling a byte a second
+  // holds the (single) serving thread for kIoTimeoutS at most.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kIoTimeoutS);
   while (request.find("\r\n\r\n") == std::string::npos &&
          request.find("\n\n") == std::string::npos && request.size() < kMaxRequestBytes) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    pollfd p{fd, POLLIN, 0};
+    if (left.count() <= 0 || poll(&p, 1, static_cast<int>(left.count())) <= 0) break;
     const ssize_t n = recv(fd, buffer, sizeof(buffer), 0);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;

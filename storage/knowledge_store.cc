@@ -10,12 +10,14 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <mutex>
 
 #include "storage/crc32.h"
 #include "storage/representation_codec.h"
 #include "storage/schema.h"
 #include "storage/sqlite_handle.h"
+#include "storage/store_lock.h"
 
 namespace affordance::storage {
 namespace {
@@ -115,10 +117,34 @@ Status InstanceError(core::InstanceId id, const Status& status) {
 
 }  // namespace
 
+namespace {
+
+// CRC-32 of an instance's labels and metadata in a canonical form: created_ms in decimal, then
+// name, source, note and the sorted labels, each ended by a NUL.
+std::uint32_t MetadataCrc(std::int64_t created_ms, const std::string& name,
+                          const std::string& source, const std::string& note,
+                          std::vector<std::string> labels) {
+  std::sort(labels.begin(), labels.end());
+  std::string canonical = std::to_string(created_ms);
+  canonical.push_back('\0');
+  for (const std::string* part : {&name, &source, &note}) {
+    canonical += *part;
+    canonical.push_back('\0');
+  }
+  for (const std::string& label : labels) {
+    canonical += label;
+    canonical.push_back('\0');
+  }
+  return Crc32(canonical);
+}
+
+}  // namespace
+
 struct KnowledgeStore::Impl {
   StoreOptions options;
-  Database db;            // declared first: destroyed after the statements
-  mutable std::mutex mu;  // one user of the connection and its statements at a time
+  std::unique_ptr<StoreLock> lock;  // released after the connection closes (declared first)
+  Database db;                      // declared first: destroyed after the statements
+  mutable std::mutex mu;            // one user of the connection and its statements at a time
   Statement insert_instance, insert_label, insert_representation, update_record, delete_instance,
       upsert_state;
 
@@ -129,8 +155,8 @@ struct KnowledgeStore::Impl {
     };
     const Spec specs[] = {
         {&insert_instance,
-         "INSERT INTO instances(created_ms, name, source, note, attempts, successes) "
-         "VALUES(?1, ?2, ?3, ?4, ?5, ?6)"},
+         "INSERT INTO instances(created_ms, name, source, note, attempts, successes, "
+         "metadata_crc32) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7)"},
         {&insert_label, "INSERT OR IGNORE INTO instance_labels(instance_id, label) VALUES(?1, ?2)"},
         {&insert_representation,
          "INSERT INTO representations(instance_id, kind, format_version, crc32, data) "
@@ -161,6 +187,9 @@ struct KnowledgeStore::Impl {
       AFF_RETURN_IF_ERROR(insert_instance.BindText(4, metadata.note));
       AFF_RETURN_IF_ERROR(insert_instance.BindInt64(5, record.attempts));
       AFF_RETURN_IF_ERROR(insert_instance.BindInt64(6, record.successes));
+      AFF_RETURN_IF_ERROR(insert_instance.BindInt64(
+          7,
+          MetadataCrc(created, metadata.name, metadata.source, metadata.note, candidate.labels)));
       AFF_RETURN_IF_ERROR(insert_instance.Run());
     }
     const core::InstanceId id = sqlite3_last_insert_rowid(db.get());
@@ -182,6 +211,45 @@ struct KnowledgeStore::Impl {
 
   // Loads the instances matching `where` (an SQL condition on the instance id named `id`, with
   // ?1 bound to `bound_id` when it is non-zero), ordered by id, in one read transaction.
+  // Rows written before schema v2 have no metadata checksum: compute and store theirs.
+  Status StampMetadataChecksums() {
+    auto transaction = Transaction::BeginImmediate(db);
+    if (!transaction.ok()) return transaction.status();
+    auto rows = Statement::Prepare(
+        db.get(),
+        "SELECT i.id, i.created_ms, i.name, i.source, i.note, group_concat(l.label, char(0)) "
+        "FROM instances i LEFT JOIN instance_labels l ON l.instance_id = i.id "
+        "WHERE i.metadata_crc32 IS NULL GROUP BY i.id");
+    if (!rows.ok()) return rows.status();
+    std::vector<std::pair<core::InstanceId, std::uint32_t>> stamps;
+    for (;;) {
+      auto row = rows->Step();
+      if (!row.ok()) return row.status();
+      if (!*row) break;
+      std::vector<std::string> labels;
+      const std::string_view joined = rows->ColumnText(5);
+      for (std::size_t start = 0; start < joined.size();) {
+        const std::size_t end = std::min(joined.find('\0', start), joined.size());
+        labels.emplace_back(joined.substr(start, end - start));
+        start = end + 1;
+      }
+      stamps.emplace_back(
+          rows->ColumnInt64(0),
+          MetadataCrc(rows->ColumnInt64(1), std::string(rows->ColumnText(2)),
+                      std::string(rows->ColumnText(3)), std::string(rows->ColumnText(4)), labels));
+    }
+    if (stamps.empty()) return Status::Ok();
+    auto update =
+        Statement::Prepare(db.get(), "UPDATE instances SET metadata_crc32 = ?2 WHERE id = ?1");
+    if (!update.ok()) return update.status();
+    for (const auto& [id, crc] : stamps) {
+      AFF_RETURN_IF_ERROR(update->BindInt64(1, id));
+      AFF_RETURN_IF_ERROR(update->BindInt64(2, crc));
+      AFF_RETURN_IF_ERROR(update->Run());
+    }
+    return transaction->Commit();
+  }
+
   StatusOr<std::vector<StoredInstance>> Load(const std::string& where, core::InstanceId bound_id) {
     auto transaction = Transaction::BeginRead(db);
     if (!transaction.ok()) return transaction.status();
@@ -195,8 +263,10 @@ struct KnowledgeStore::Impl {
     };
 
     std::vector<StoredInstance> result;
+    std::vector<std::optional<std::int64_t>> metadata_crcs;  // per result row; null before v2
     auto instances = prepare(
-        "SELECT id, created_ms, name, source, note, attempts, successes FROM instances WHERE " +
+        "SELECT id, created_ms, name, source, note, attempts, successes, metadata_crc32 FROM "
+        "instances WHERE " +
         where + " ORDER BY id");
     if (!instances.ok()) return instances.status();
     for (;;) {
@@ -211,6 +281,9 @@ struct KnowledgeStore::Impl {
       stored.metadata.note = std::string(instances->ColumnText(4));
       stored.instance.record.attempts = static_cast<int>(instances->ColumnInt64(5));
       stored.instance.record.successes = static_cast<int>(instances->ColumnInt64(6));
+      metadata_crcs.push_back(instances->ColumnIsNull(7)
+                                  ? std::nullopt
+                                  : std::optional<std::int64_t>(instances->ColumnInt64(7)));
       result.push_back(std::move(stored));
     }
     auto find = [&result](core::InstanceId id) -> StoredInstance* {
@@ -229,6 +302,16 @@ struct KnowledgeStore::Impl {
       if (!*row) break;
       if (StoredInstance* stored = find(labels->ColumnInt64(0))) {
         stored->instance.labels.emplace_back(labels->ColumnText(1));
+      }
+    }
+
+    for (std::size_t i = 0; i < result.size(); ++i) {
+      const StoredInstance& s = result[i];
+      if (metadata_crcs[i] &&
+          *metadata_crcs[i] != MetadataCrc(s.metadata.created_unix_ms, s.metadata.name,
+                                           s.metadata.source, s.metadata.note, s.instance.labels)) {
+        return InstanceError(s.instance.id,
+                             core::DataLoss("its labels or metadata fail their checksum"));
       }
     }
 
@@ -292,6 +375,19 @@ StatusOr<std::unique_ptr<KnowledgeStore>> KnowledgeStore::Open(const std::string
   if (!options.create_if_missing && !FileExists(path)) {
     return core::NotFound("no knowledge base at " + path);
   }
+  std::unique_ptr<StoreLock> lock;
+  if (options.exclusive && !options.read_only) {
+    auto acquired = StoreLock::Acquire(path);
+    if (!acquired.ok()) return acquired.status();
+    lock = std::move(acquired).value();
+  }
+  std::error_code size_error;
+  if (FileExists(path) && std::filesystem::file_size(path, size_error) == 0 && !size_error) {
+    return core::FailedPrecondition(
+        path +
+        " is an empty file (0 bytes), not a knowledge base; remove it to start a new one "
+        "or restore a backup");
+  }
   int flags = options.read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
   if (!options.read_only && options.create_if_missing) flags |= SQLITE_OPEN_CREATE;
   flags |= SQLITE_OPEN_NOMUTEX;  // Impl::mu serialises the connection's users
@@ -324,7 +420,9 @@ StatusOr<std::unique_ptr<KnowledgeStore>> KnowledgeStore::Open(const std::string
   store->impl_ = std::make_unique<Impl>();
   store->impl_->options = options;
   store->impl_->db = std::move(db).value();
+  store->impl_->lock = std::move(lock);
   AFF_RETURN_IF_ERROR(store->impl_->Prepare());
+  if (!options.read_only) AFF_RETURN_IF_ERROR(store->impl_->StampMetadataChecksums());
   return store;
 }
 
@@ -356,6 +454,32 @@ StatusOr<LearnerState> KnowledgeStore::LoadLearnerState() const {
   if (!row.ok()) return row.status();
   if (!*row) return LearnerState{};
   return DecodeLearnerState(statement->ColumnBlob(0));
+}
+
+Status KnowledgeStore::SetMarker(const std::string& key, const std::string& value) {
+  if (key.empty() || key == kLearnerStateKey) return core::InvalidArgument("reserved marker key");
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  const std::string sql = value.empty() ? "DELETE FROM learner_state WHERE key = ?1"
+                                        : "INSERT OR REPLACE INTO learner_state(key, value) "
+                                          "VALUES(?1, CAST(?2 AS BLOB))";
+  auto statement = Statement::Prepare(impl_->db.get(), sql.c_str());
+  if (!statement.ok()) return statement.status();
+  AFF_RETURN_IF_ERROR(statement->BindText(1, "marker:" + key));
+  if (!value.empty()) AFF_RETURN_IF_ERROR(statement->BindText(2, value));
+  return statement->Run();
+}
+
+StatusOr<std::string> KnowledgeStore::GetMarker(const std::string& key) const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  auto statement =
+      Statement::Prepare(impl_->db.get(), "SELECT value FROM learner_state WHERE key = ?1");
+  if (!statement.ok()) return statement.status();
+  AFF_RETURN_IF_ERROR(statement->BindText(1, "marker:" + key));
+  auto row = statement->Step();
+  if (!row.ok()) return row.status();
+  if (!*row) return std::string();
+  const auto blob = statement->ColumnBlob(0);
+  return std::string(blob.begin(), blob.end());
 }
 
 StatusOr<core::InstanceId> KnowledgeStore::CommitTeach(const core::TeachPlan& plan,

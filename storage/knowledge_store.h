@@ -55,6 +55,10 @@ struct StoreOptions {
   // its own. 32 KiB holds a whole cloud blob in one page: quick_check and LoadAll, which read
   // every page at start-up, run ~3x faster than with SQLite's default 4 KiB (bench/startup).
   int new_file_page_size = 32768;
+  // Holds an exclusive lock on the file while open (storage/store_lock.h): a second opener with
+  // this set gets FailedPrecondition naming the holder. The daemon sets it; tools reading a
+  // store beside a running daemon do not.
+  bool exclusive = false;
 };
 
 // A page of ids for ListIds (keyset paging: pass the last id of a page as `after_id`).
@@ -67,7 +71,9 @@ struct ListQuery {
 class KnowledgeStore {
  public:
   // Opens or creates the database, applies migrations, runs quick_check. FailedPrecondition for
-  // a schema newer than this binary knows; DataLoss when quick_check fails.
+  // a schema newer than this binary knows, for an existing empty (0-byte) file (a truncated
+  // store must not be taken for a new one) and, with options.exclusive, for a store another
+  // process holds; DataLoss when quick_check fails.
   static core::StatusOr<std::unique_ptr<KnowledgeStore>> Open(const std::string& path,
                                                               const StoreOptions& options = {});
   ~KnowledgeStore();
@@ -87,6 +93,11 @@ class KnowledgeStore {
                                                const core::Instance& candidate,
                                                const InstanceMetadata& metadata,
                                                const LearnerState& state);
+  // A small named value kept beside the learner state (e.g. "seed" -> "pending"); an empty value
+  // removes it. GetMarker returns "" when absent. Durable when SetMarker returns OK.
+  core::Status SetMarker(const std::string& key, const std::string& value);
+  core::StatusOr<std::string> GetMarker(const std::string& key) const;
+
   // Deletes the given ids in one transaction; returns how many existed.
   core::StatusOr<int> Remove(const std::vector<core::InstanceId>& ids);
   core::StatusOr<std::optional<StoredInstance>> Get(core::InstanceId id) const;

@@ -38,6 +38,12 @@ const std::vector<const char*>& Migrations() {
         key TEXT PRIMARY KEY NOT NULL,
         value BLOB NOT NULL);
       )sql",
+      // v1 -> v2: a checksum over each instance's labels and metadata (created_ms, name, source,
+      // note; storage/knowledge_store.cc MetadataCrc), as the blobs have. NULL for rows written
+      // before v2 until the store stamps them when it next opens read-write.
+      R"sql(
+      ALTER TABLE instances ADD COLUMN metadata_crc32 INTEGER;
+      )sql",
   };
   return kMigrations;
 }

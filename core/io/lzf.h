@@ -10,6 +10,10 @@
 
 namespace affordance::core::io {
 
+// The largest ratio of output to input bytes LZF can reach: a 3-byte back reference copies at
+// most 264 bytes (len 7 + 255 + 2). Decoders bound their allocation by it.
+inline constexpr std::size_t kLzfMaxExpansion = 88;
+
 // Decompresses `in` into out[0, out_capacity). Returns the number of bytes written, or
 // InvalidArgument naming the defect (truncated run, reference before the start, output overflow).
 // Never reads or writes outside the given ranges.

@@ -117,6 +117,13 @@ StatusOr<Cloud> DecodeCompressed(const PcdHeader& h, std::string_view payload,
                " bytes follow");
   }
   if (need > 0 && compressed_size == 0) return Bad("compressed_size is 0 for a non-empty cloud");
+  // Allocate only what the bytes actually sent can expand to: a bomb declaring millions of points
+  // in a few bytes is refused before any allocation.
+  if (uncompressed_size / io::kLzfMaxExpansion > compressed_size) {
+    return Bad("uncompressed_size (" + std::to_string(uncompressed_size) + ") is more than " +
+               std::to_string(io::kLzfMaxExpansion) + " times compressed_size (" +
+               std::to_string(compressed_size) + "), beyond what LZF can expand to");
+  }
   std::string columns(need, '\0');
   StatusOr<std::size_t> written =
       io::LzfDecompress(compressed.substr(0, compressed_size), columns.data(), columns.size());

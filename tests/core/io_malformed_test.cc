@@ -239,6 +239,15 @@ std::vector<MalformedCase> Cases() {
       {"lzf_reference_before_start", Compressed(2, 24, std::string("\x20\x00", 2)), kInvalid,
        "LZF: back-reference before the start"},
       {"zero_compressed_size", Compressed(0, 24, ""), kInvalid, "compressed_size is 0"},
+      // 174 bytes declaring 5 M points: refused before the 60 MB buffer is allocated.
+      {"compressed_bomb",
+       Pcd(
+           [](auto& h) {
+             h.data = "binary_compressed";
+             h.width = h.points = "5000000";
+           },
+           U32(1) + U32(60000000) + std::string(1, '\0')),
+       kInvalid, "more than 88 times compressed_size (1), beyond what LZF can expand to"},
       // --- PLY
       {"ply_missing_magic",
        "format ascii 1.0\n",

@@ -1,8 +1,10 @@
 // Unit tests of the daemon's support pieces: authorization, metrics rendering, the metrics HTTP
 // endpoint (over loopback), the progress-gated watchdog and the security/metrics config keys.
 #include <arpa/inet.h>
+#include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -12,7 +14,10 @@
 
 #include "../server/daemon_process.h"
 #include "config/config_loader.h"
+#include "core/util/printable.h"
+#include "grpc/health/v1/health.grpc.pb.h"
 #include "server/auth.h"
+#include "server/connection_gate.h"
 #include "server/metrics.h"
 #include "server/metrics_http.h"
 #include "server/notify.h"
@@ -32,7 +37,7 @@ TEST(Auth, MethodsNeedTheirLevelAndUnknownOnesNeedWrite) {
   EXPECT_EQ(RequiredAccess("Teach"), Access::kWrite);
   EXPECT_EQ(RequiredAccess("Forget"), Access::kWrite);
   EXPECT_EQ(RequiredAccess("/affordance.v1.Affordance/Backup"), Access::kWrite);
-  EXPECT_EQ(RequiredAccess("Capture"), Access::kWrite);
+  EXPECT_EQ(RequiredAccess("Capture"), Access::kCapture);  // the camera, not the base
   EXPECT_EQ(RequiredAccess("SomethingNew"), Access::kWrite);
 }
 
@@ -112,6 +117,174 @@ TEST(Auth, DecisionsFollowTheLevels) {
   open.ReplaceTokens(Tokens{std::nullopt, "new"});
   EXPECT_EQ(open.Authorize("Teach", std::nullopt).error_code(), Code::UNAUTHENTICATED);
   EXPECT_TRUE(open.Authorize("Teach", "Bearer new").ok());
+}
+
+TEST(Auth, TheCameraFollowsTheRoleTable) {
+  using Code = grpc::StatusCode;
+  Tokens tokens;
+  tokens.read = "r";
+  tokens.write = "w";
+  CallGuard defaults(tokens, 0);
+  EXPECT_EQ(defaults.Authorize(Access::kCapture, "Bearer r").error_code(), Code::PERMISSION_DENIED);
+  EXPECT_TRUE(defaults.Authorize(Access::kCapture, "Bearer w").ok());
+  EXPECT_TRUE(defaults.Authorize(Access::kRead, "Bearer r").ok());
+  tokens.read_rights |= RightOf(Access::kCapture);
+  CallGuard camera_for_readers(tokens, 0);
+  EXPECT_TRUE(camera_for_readers.Authorize(Access::kCapture, "Bearer r").ok());
+  EXPECT_EQ(camera_for_readers.Authorize(Access::kWrite, "Bearer r").error_code(),
+            Code::PERMISSION_DENIED);
+  tokens.write_rights &= ~RightOf(Access::kCapture);
+  tokens.read_rights = kDefaultReadRights;
+  CallGuard no_camera(tokens, 0);
+  EXPECT_EQ(no_camera.Authorize(Access::kCapture, "Bearer w").error_code(),
+            Code::PERMISSION_DENIED);
+
+  auto parsed = ParseRights({"read", "capture"});
+  ASSERT_TRUE(parsed.ok());
+  EXPECT_EQ(*parsed, RightOf(Access::kRead) | RightOf(Access::kCapture));
+  EXPECT_EQ(ParseRights({"read", "root"}).status().code(), core::StatusCode::kInvalidArgument);
+  // The config validates the table as the daemon will read it.
+  auto config = config::ParseDaemonConfig("security: {read_token_rights: [read, camera]}\n");
+  ASSERT_TRUE(config.ok());
+  EXPECT_FALSE(config::ValidateDaemonConfig(*config).ok());
+  config = config::ParseDaemonConfig("security: {write_token_rights: [read, capture]}\n");
+  ASSERT_TRUE(config.ok());
+  EXPECT_NE(config::ValidateDaemonConfig(*config).message().find("must include read and write"),
+            std::string::npos);
+}
+
+TEST(Auth, BearerSchemeIsCaseInsensitiveTheTokenIsNot) {
+  CallGuard guard(Tokens{std::nullopt, "Tok"}, 0);
+  for (const char* header : {"Bearer Tok", "bearer Tok", "BEARER Tok", "bEaReR Tok"}) {
+    EXPECT_TRUE(guard.Authorize(Access::kWrite, header).ok()) << header;
+  }
+  EXPECT_EQ(guard.Authorize(Access::kWrite, "Bearer tok").error_code(),
+            grpc::StatusCode::PERMISSION_DENIED);
+  EXPECT_EQ(guard.Authorize(Access::kWrite, "BearerTok").error_code(),
+            grpc::StatusCode::UNAUTHENTICATED);
+}
+
+TEST(Printable, EscapesControlsKeepsUtf8AndBoundsLength) {
+  EXPECT_EQ(core::Printable("box"), "box");
+  EXPECT_EQ(core::Printable("a\nb\x1b[2J"), "a\\x0ab\\x1b[2J");
+  EXPECT_EQ(core::Printable("back\\slash"), "back\\\\slash");
+  EXPECT_EQ(core::Printable("K\xc3\xbc"
+                            "che"),
+            "K\xc3\xbc"
+            "che");  // U+00FC passes
+  EXPECT_EQ(core::Printable("\xc2\x9b"
+                            "31m"),
+            "\\xc2\\x9b31m");                                     // C1 CSI does not
+  EXPECT_EQ(core::Printable("\xc3"), "\\xc3");                    // truncated UTF-8
+  EXPECT_EQ(core::Printable("\xe0\x80\xaf"), "\\xe0\\x80\\xaf");  // overlong
+  EXPECT_EQ(core::Printable(std::string(1000, 'x'), 10), "xxxxxxxxxx...(1000 bytes)");
+  EXPECT_EQ(core::Printable("quoted 'a\\x0a'\n", 64, /*escape_backslash=*/false),
+            "quoted 'a\\x0a'\\x0a");
+  EXPECT_TRUE(
+      core::HasNoControlCharacters("K\xc3\xbc"
+                                   "che left"));
+  EXPECT_FALSE(core::HasNoControlCharacters("a\tb"));
+  EXPECT_FALSE(core::HasNoControlCharacters("a\x7f"));
+}
+
+// A gRPC server with a (synchronous, unimplemented) service and no listening port of its own.
+std::unique_ptr<grpc::Server> ServerWithoutPorts() {
+  static grpc::health::v1::Health::Service service;
+  grpc::ServerBuilder builder;
+  builder.RegisterService(&service);
+  return builder.BuildAndStart();
+}
+
+int ConnectLoopback(int port) {
+  const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  EXPECT_EQ(connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
+  return fd;
+}
+
+// True when the server side ended the connection within `ms`: the client reads the end of the
+// stream (after whatever gRPC sent first, its SETTINGS frame).
+bool ClosedByServer(int fd, int ms) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+  while (true) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    pollfd p{fd, POLLIN, 0};
+    if (left.count() <= 0 || poll(&p, 1, static_cast<int>(left.count())) <= 0) return false;
+    char buffer[256];
+    if (recv(fd, buffer, sizeof(buffer), MSG_DONTWAIT) <= 0) return true;
+  }
+}
+
+TEST(ConnectionGate, CapsShedsEvictsTheIdlestAndNamesPeers) {
+  std::unique_ptr<grpc::Server> server = ServerWithoutPorts();
+  ASSERT_TRUE(server);
+  ConnectionGateOptions options;
+  options.max_connections = 4;
+  options.min_idle_to_evict = std::chrono::milliseconds(300);
+  options.silent_timeout = std::chrono::seconds(60);
+  auto gate = ConnectionGate::Listen("127.0.0.1:0", options);
+  ASSERT_TRUE(gate.ok()) << gate.status().ToString();
+  (*gate)->Start(server.get());
+  std::vector<int> first;
+  for (int i = 0; i < 4; ++i) first.push_back(ConnectLoopback((*gate)->port()));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ((*gate)->stats().open, 4);
+  // Every connection is younger than min_idle_to_evict: the newcomer is shed.
+  const int shed = ConnectLoopback((*gate)->port());
+  EXPECT_TRUE(ClosedByServer(shed, 2000));
+  EXPECT_EQ((*gate)->stats().shed, 1u);
+  // Once they have been silent long enough, the idlest makes room for a newcomer.
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  const int admitted = ConnectLoopback((*gate)->port());
+  EXPECT_FALSE(ClosedByServer(admitted, 300));
+  int evicted = 0;
+  for (int fd : first) evicted += ClosedByServer(fd, 1000);
+  EXPECT_EQ(evicted, 1);
+  EXPECT_EQ((*gate)->stats().evicted, 1u);
+  EXPECT_EQ((*gate)->stats().accepted, 5u);
+
+  // gRPC names such connections "fd:N"; the gate maps them back to the accepted address.
+  sockaddr_in local{};
+  socklen_t len = sizeof(local);
+  getsockname(admitted, reinterpret_cast<sockaddr*>(&local), &len);
+  const std::string expected = "ipv4:127.0.0.1:" + std::to_string(ntohs(local.sin_port));
+  bool resolved = false;
+  for (int fd = 0; fd < 4096 && !resolved; ++fd) {
+    resolved = (*gate)->ResolvePeer("fd:" + std::to_string(fd)) == expected;
+  }
+  EXPECT_TRUE(resolved);
+  EXPECT_EQ((*gate)->ResolvePeer("ipv4:10.0.0.1:5"), "ipv4:10.0.0.1:5");
+  for (int fd : first) close(fd);
+  close(shed);
+  close(admitted);
+  (*gate)->Stop();
+  server->Shutdown();
+}
+
+TEST(ConnectionGate, ShutsConnectionsThatSendNothing) {
+  std::unique_ptr<grpc::Server> server = ServerWithoutPorts();
+  ASSERT_TRUE(server);
+  ConnectionGateOptions options;
+  options.silent_timeout = std::chrono::milliseconds(300);
+  auto gate = ConnectionGate::Listen("127.0.0.1:0", options);
+  ASSERT_TRUE(gate.ok());
+  (*gate)->Start(server.get());
+  const int silent = ConnectLoopback((*gate)->port());
+  EXPECT_TRUE(ClosedByServer(silent, 3000));
+  EXPECT_EQ((*gate)->stats().evicted, 1u);
+  close(silent);
+  EXPECT_EQ(ConnectionGate::Listen("999.1.1.1:1", options).status().code(),
+            core::StatusCode::kInvalidArgument);
+  EXPECT_EQ(ConnectionGate::Listen("127.0.0.1:" + std::to_string((*gate)->port()), options)
+                .status()
+                .code(),
+            core::StatusCode::kUnavailable);  // taken, and no SO_REUSEPORT
+  (*gate)->Stop();
+  server->Shutdown();
 }
 
 TEST(Metrics, RendersCountersCumulativeHistogramsAndGauges) {

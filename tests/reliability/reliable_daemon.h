@@ -52,6 +52,7 @@ class ReliableDaemon {
   void set_command_prefix(std::vector<std::string> prefix) { prefix_ = std::move(prefix); }
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
   const std::string& store_path() const { return store_path_; }
+  void set_store_path(std::string path) { store_path_ = std::move(path); }
   std::string log() const;
   std::shared_ptr<grpc::Channel> Channel(const client::CredentialOptions& options) const;
   std::shared_ptr<grpc::Channel> Channel() const { return Channel(channel_options_); }

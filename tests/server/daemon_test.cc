@@ -227,10 +227,12 @@ TEST_F(DaemonTest, CliDrivesASeededDaemon) {
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
   EXPECT_EQ(json::parse(imported.out)["stored"].get<std::size_t>(), seeds.size() + 1);
 
-  CommandResult backup = daemon.Cli({"backup", dir_.File("backup.db")});
+  CommandResult backup = daemon.Cli({"--json", "backup"});
   EXPECT_EQ(backup.exit_code, 0) << backup.err;
-  EXPECT_GT(std::filesystem::file_size(dir_.File("backup.db")), 0u);
-  EXPECT_EQ(daemon.Cli({"backup", dir_.File("backup.db")}).exit_code, 3);  // exists
+  const std::string backup_path = nlohmann::json::parse(backup.out)["path"];
+  EXPECT_EQ(std::filesystem::path(backup_path).parent_path().filename(), "backups");
+  EXPECT_GT(std::filesystem::file_size(backup_path), 0u);
+  EXPECT_EQ(daemon.Cli({"backup", dir_.File("backup.db")}).exit_code, 2);  // no path: usage
 
   EXPECT_EQ(daemon.Stop(), 0) << daemon.log();
   EXPECT_EQ(daemon.Cli({"--timeout", "2", "health"}).exit_code, 4);

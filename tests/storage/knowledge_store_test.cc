@@ -3,6 +3,7 @@
 #include "storage/knowledge_store.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 
@@ -32,12 +33,12 @@ core::InstanceId CommitOrDie(KnowledgeStore& store, const core::Instance& instan
   return id.ok() ? *id : 0;
 }
 
-TEST(KnowledgeStore, CreatesSchemaVersionOne) {
+TEST(KnowledgeStore, CreatesTheCurrentSchema) {
   TempDatabase db;
   {
     auto store = OpenOrDie(db.path());
     ASSERT_NE(store, nullptr);
-    EXPECT_EQ(KnowledgeStore::SchemaVersion(), 1);
+    EXPECT_EQ(KnowledgeStore::SchemaVersion(), 2);
     EXPECT_GT(store->SizeBytes(), 0);
     EXPECT_EQ(store->path(), db.path());
   }
@@ -261,11 +262,91 @@ TEST(KnowledgeStore, RefusesASchemaNewerThanTheBinary) {
   { RawDatabase(db.path()).Exec("PRAGMA user_version = 99"); }
   auto store = KnowledgeStore::Open(db.path());
   ASSERT_EQ(store.status().code(), core::StatusCode::kFailedPrecondition);
-  EXPECT_NE(store.status().message().find("database schema v99 is newer than this binary (v1)"),
+  EXPECT_NE(store.status().message().find("database schema v99 is newer than this binary (v2)"),
             std::string::npos)
       << store.status().message();
   RawDatabase raw(db.path());  // refused without being modified
   EXPECT_EQ(raw.QueryInt("PRAGMA user_version"), 99);
+}
+
+TEST(KnowledgeStore, MetadataChecksumsAreStampedVerifiedAndBackfilled) {
+  TempDatabase db;
+  {
+    auto store = OpenOrDie(db.path());
+    InstanceMetadata metadata;
+    metadata.name = "drawer front";
+    metadata.note = "left of the sink";
+    CommitOrDie(*store, MakeInstance(1, {"grab_pull", "rigid"}), StorePlan(), metadata);
+    CommitOrDie(*store, MakeInstance(2, {"rigid"}));
+  }
+  {  // a row from before schema v2 has no checksum: the next read-write open computes it
+    RawDatabase raw(db.path());
+    raw.Exec("UPDATE instances SET metadata_crc32 = NULL WHERE id = 1");
+  }
+  { ASSERT_TRUE(OpenOrDie(db.path())->LoadAll().ok()); }
+  EXPECT_EQ(RawDatabase(db.path()).QueryInt("SELECT count(*) FROM instances WHERE "
+                                            "metadata_crc32 IS NULL"),
+            0);
+  // A changed label, name or note no longer matches its checksum.
+  for (const char* tamper : {"UPDATE instance_labels SET label = 'grab_push' WHERE instance_id = 1 "
+                             "AND label = 'grab_pull'",
+                             "UPDATE instances SET note = 'right of the sink' WHERE id = 1"}) {
+    TempDatabase copy;
+    {
+      auto store = OpenOrDie(copy.path());
+      InstanceMetadata metadata;
+      metadata.note = "left of the sink";
+      CommitOrDie(*store, MakeInstance(1, {"grab_pull", "rigid"}), StorePlan(), metadata);
+    }
+    RawDatabase(copy.path()).Exec(tamper);
+    auto loaded = OpenOrDie(copy.path())->LoadAll();
+    EXPECT_EQ(loaded.status().code(), core::StatusCode::kDataLoss) << tamper;
+    EXPECT_NE(loaded.status().message().find("instance 1: its labels or metadata fail"),
+              std::string::npos)
+        << loaded.status().message();
+  }
+}
+
+TEST(KnowledgeStore, ExclusiveOpenLocksOutASecondOpenerUntilClosed) {
+  TempDatabase db;
+  StoreOptions exclusive;
+  exclusive.exclusive = true;
+  {
+    auto first = OpenOrDie(db.path(), exclusive);
+    auto second = KnowledgeStore::Open(db.path(), exclusive);
+    ASSERT_EQ(second.status().code(), core::StatusCode::kFailedPrecondition);
+    EXPECT_NE(second.status().message().find("in use by another process (pid " +
+                                             std::to_string(getpid()) + ")"),
+              std::string::npos)
+        << second.status().message();
+    StoreOptions reader;  // tools reading beside the daemon are not locked out
+    reader.read_only = true;
+    EXPECT_TRUE(KnowledgeStore::Open(db.path(), reader).ok());
+  }
+  EXPECT_TRUE(KnowledgeStore::Open(db.path(), exclusive).ok());  // released with the store
+}
+
+TEST(KnowledgeStore, AnEmptyFileIsNotTakenForANewStore) {
+  TempDatabase db;
+  { std::ofstream(db.path(), std::ios::binary | std::ios::trunc); }
+  auto store = KnowledgeStore::Open(db.path());
+  ASSERT_EQ(store.status().code(), core::StatusCode::kFailedPrecondition);
+  EXPECT_NE(store.status().message().find("empty file (0 bytes)"), std::string::npos);
+}
+
+TEST(KnowledgeStore, MarkersAreKeptBesideTheLearnerState) {
+  TempDatabase db;
+  {
+    auto store = OpenOrDie(db.path());
+    EXPECT_EQ(*store->GetMarker("seed"), "");
+    ASSERT_TRUE(store->SetMarker("seed", "pending").ok());
+    EXPECT_EQ(store->SetMarker("", "x").code(), core::StatusCode::kInvalidArgument);
+  }
+  auto store = OpenOrDie(db.path());
+  EXPECT_EQ(*store->GetMarker("seed"), "pending");
+  EXPECT_TRUE(store->LoadLearnerState().ok());  // the marker is not learner state
+  ASSERT_TRUE(store->SetMarker("seed", "").ok());
+  EXPECT_EQ(*store->GetMarker("seed"), "");
 }
 
 TEST(KnowledgeStore, RefusesAnotherApplicationsDatabase) {

@@ -1,0 +1,340 @@
+#include "server/connection_gate.h"
+
+#include <arpa/inet.h>
+#include <dirent.h>
+#include <fcntl.h>
+#include <grpcpp/server_posix.h>
+#include <linux/tcp.h>
+#include <netdb.h>
+#include <poll.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+
+namespace affordance::server {
+
+struct ConnectionGate::Connection {
+  std::string peer;  // gRPC's notation: ipv4:A.B.C.D:P, ipv6:[A::B]:P, unix:PATH
+  ino_t inode = 0;   // the socket's identity: a reused descriptor number has another inode
+  std::chrono::steady_clock::time_point accepted;
+  bool shut_down = false;  // shut down by us; gRPC closes the descriptor soon after
+};
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string PeerString(const sockaddr_storage& addr) {
+  char host[INET6_ADDRSTRLEN] = {0};
+  if (addr.ss_family == AF_INET) {
+    const auto* in = reinterpret_cast<const sockaddr_in*>(&addr);
+    inet_ntop(AF_INET, &in->sin_addr, host, sizeof(host));
+    return std::string("ipv4:") + host + ":" + std::to_string(ntohs(in->sin_port));
+  }
+  if (addr.ss_family == AF_INET6) {
+    const auto* in6 = reinterpret_cast<const sockaddr_in6*>(&addr);
+    inet_ntop(AF_INET6, &in6->sin6_addr, host, sizeof(host));
+    return std::string("ipv6:[") + host + "]:" + std::to_string(ntohs(in6->sin6_port));
+  }
+  return "unix:";
+}
+
+ino_t InodeOf(int fd) {
+  struct stat st;
+  return fstat(fd, &st) == 0 ? st.st_ino : 0;
+}
+
+bool TcpInfoOf(int fd, tcp_info* info) {
+  socklen_t len = sizeof(*info);
+  std::memset(info, 0, sizeof(*info));
+  return getsockopt(fd, IPPROTO_TCP, TCP_INFO, info, &len) == 0;
+}
+
+int OpenReserve() { return open("/dev/null", O_RDONLY | O_CLOEXEC); }
+
+core::StatusOr<int> ListenUnix(const std::string& path) {
+  sockaddr_un addr{};
+  if (path.empty() || path.size() >= sizeof(addr.sun_path)) {
+    return core::InvalidArgument("unix socket path must have 1.." +
+                                 std::to_string(sizeof(addr.sun_path) - 1) + " bytes");
+  }
+  const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+  if (fd < 0) return core::Unavailable(std::string("socket: ") + std::strerror(errno));
+  addr.sun_family = AF_UNIX;
+  std::memcpy(addr.sun_path, path.data(), path.size());
+  struct stat st;
+  if (lstat(path.c_str(), &st) == 0 && S_ISSOCK(st.st_mode)) unlink(path.c_str());
+  if (bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0 || listen(fd, 1024) != 0) {
+    const std::string why = std::strerror(errno);
+    close(fd);
+    return core::Unavailable("cannot listen on unix:" + path + ": " + why);
+  }
+  return fd;
+}
+
+struct HostPort {
+  std::string host, port;
+};
+
+core::StatusOr<HostPort> SplitHostPort(const std::string& address) {
+  HostPort hp;
+  if (!address.empty() && address[0] == '[') {
+    const auto close_bracket = address.find(']');
+    if (close_bracket == std::string::npos || close_bracket + 1 >= address.size() ||
+        address[close_bracket + 1] != ':') {
+      return core::InvalidArgument("malformed address '" + address + "' (want [V6]:PORT)");
+    }
+    hp.host = address.substr(1, close_bracket - 1);
+    hp.port = address.substr(close_bracket + 2);
+  } else {
+    const auto colon = address.rfind(':');
+    if (colon == std::string::npos) {
+      return core::InvalidArgument("malformed address '" + address + "' (want HOST:PORT)");
+    }
+    hp.host = address.substr(0, colon);
+    hp.port = address.substr(colon + 1);
+  }
+  if (hp.port.empty() || !std::all_of(hp.port.begin(), hp.port.end(), ::isdigit) ||
+      std::stoul(hp.port) > 65535) {
+    return core::InvalidArgument("malformed port in '" + address + "'");
+  }
+  return hp;
+}
+
+}  // namespace
+
+int DescriptorLimit() {
+  rlimit limit{};
+  if (getrlimit(RLIMIT_NOFILE, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return 1 << 20;
+  return static_cast<int>(std::min<rlim_t>(limit.rlim_cur, 1 << 20));
+}
+
+int OpenDescriptors() {
+  DIR* dir = opendir("/proc/self/fd");
+  if (!dir) return 0;
+  int count = 0;
+  while (const dirent* entry = readdir(dir)) {
+    if (entry->d_name[0] != '.') ++count;
+  }
+  closedir(dir);
+  return count - 1;  // the directory stream's own descriptor
+}
+
+core::StatusOr<std::unique_ptr<ConnectionGate>> ConnectionGate::Listen(
+    const std::string& address, ConnectionGateOptions options) {
+  constexpr std::string_view kUnix = "unix:";
+  if (address.rfind(kUnix, 0) == 0) {
+    auto fd = ListenUnix(address.substr(kUnix.size()));
+    if (!fd.ok()) return fd.status();
+    return std::unique_ptr<ConnectionGate>(
+        new ConnectionGate(*fd, 0, address, /*tcp=*/false, options));
+  }
+  auto hp = SplitHostPort(address);
+  if (!hp.ok()) return hp.status();
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
+  addrinfo* found = nullptr;
+  const char* host = hp->host.empty() ? nullptr : hp->host.c_str();
+  if (const int rc = getaddrinfo(host, hp->port.c_str(), &hints, &found); rc != 0) {
+    return core::InvalidArgument("cannot resolve '" + address + "': " + gai_strerror(rc));
+  }
+  std::string why = "no address";
+  int fd = -1;
+  for (addrinfo* ai = found; ai != nullptr && fd < 0; ai = ai->ai_next) {
+    fd = socket(ai->ai_family, ai->ai_socktype | SOCK_CLOEXEC | SOCK_NONBLOCK, ai->ai_protocol);
+    if (fd < 0) continue;
+    const int on = 1;
+    setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &on, sizeof(on));  // not SO_REUSEPORT: one daemon
+    if (bind(fd, ai->ai_addr, ai->ai_addrlen) != 0 || listen(fd, 1024) != 0) {
+      why = std::strerror(errno);
+      close(fd);
+      fd = -1;
+    }
+  }
+  freeaddrinfo(found);
+  if (fd < 0) return core::Unavailable("cannot listen on " + address + ": " + why);
+  sockaddr_storage bound{};
+  socklen_t len = sizeof(bound);
+  getsockname(fd, reinterpret_cast<sockaddr*>(&bound), &len);
+  const int port = bound.ss_family == AF_INET6
+                       ? ntohs(reinterpret_cast<sockaddr_in6*>(&bound)->sin6_port)
+                       : ntohs(reinterpret_cast<sockaddr_in*>(&bound)->sin_port);
+  std::string local_host = hp->host;
+  if (local_host.empty() || local_host == "0.0.0.0") local_host = "127.0.0.1";
+  if (local_host == "::") local_host = "::1";
+  const bool v6 = local_host.find(':') != std::string::npos;
+  const std::string local = (v6 ? "[" + local_host + "]" : local_host) + ":" + std::to_string(port);
+  return std::unique_ptr<ConnectionGate>(
+      new ConnectionGate(fd, port, local, /*tcp=*/true, options));
+}
+
+ConnectionGate::ConnectionGate(int listen_fd, int port, std::string local_address, bool tcp,
+                               ConnectionGateOptions options)
+    : listen_fd_(listen_fd),
+      port_(port),
+      local_address_(std::move(local_address)),
+      tcp_(tcp),
+      options_(options),
+      reserve_fd_(OpenReserve()) {
+  const int budget = DescriptorLimit() - OpenDescriptors() - options_.reserved_descriptors;
+  stats_.max_connections = std::max(
+      1, options_.max_connections > 0 ? std::min(options_.max_connections, budget) : budget);
+}
+
+ConnectionGate::~ConnectionGate() {
+  Stop();
+  if (reserve_fd_ >= 0) close(reserve_fd_);
+}
+
+void ConnectionGate::Start(grpc::Server* server) {
+  server_ = server;
+  last_loop_ns_ = Clock::now().time_since_epoch().count();
+  thread_ = std::thread([this] { Run(); });
+}
+
+void ConnectionGate::Stop() {
+  if (stop_.exchange(true)) return;
+  if (thread_.joinable()) thread_.join();
+  close(listen_fd_);
+}
+
+ConnectionGateStats ConnectionGate::stats() const {
+  std::lock_guard lock(mutex_);
+  ConnectionGateStats s = stats_;
+  s.open = static_cast<int>(connections_.size());
+  return s;
+}
+
+Clock::time_point ConnectionGate::last_loop() const {
+  return Clock::time_point(Clock::duration(last_loop_ns_.load()));
+}
+
+std::string ConnectionGate::ResolvePeer(std::string_view grpc_peer) const {
+  constexpr std::string_view kFd = "fd:";
+  if (grpc_peer.substr(0, kFd.size()) != kFd) return std::string(grpc_peer);
+  int fd = -1;
+  try {
+    fd = std::stoi(std::string(grpc_peer.substr(kFd.size())));
+  } catch (const std::exception&) {
+    return std::string(grpc_peer);
+  }
+  std::lock_guard lock(mutex_);
+  const auto it = connections_.find(fd);
+  return it == connections_.end() ? std::string(grpc_peer) : it->second->peer;
+}
+
+void ConnectionGate::Run() {
+  auto next_sweep = Clock::now();
+  while (!stop_) {
+    pollfd p{listen_fd_, POLLIN, 0};
+    const int ready = poll(&p, 1, 100);
+    last_loop_ns_ = Clock::now().time_since_epoch().count();
+    if (ready > 0 && !stop_) AcceptPending();
+    if (Clock::now() >= next_sweep) {
+      Sweep();
+      next_sweep = Clock::now() + std::chrono::milliseconds(250);
+    }
+  }
+}
+
+void ConnectionGate::Shed(int fd) {
+  close(fd);
+  ++stats_.shed;
+}
+
+void ConnectionGate::AcceptPending() {
+  for (int accepted = 0; accepted < 64 && !stop_; ++accepted) {
+    sockaddr_storage addr{};
+    socklen_t len = sizeof(addr);
+    const int fd =
+        accept4(listen_fd_, reinterpret_cast<sockaddr*>(&addr), &len, SOCK_CLOEXEC | SOCK_NONBLOCK);
+    if (fd < 0) {
+      if (errno == EINTR || errno == ECONNABORTED) continue;
+      if (errno == EAGAIN || errno == EWOULDBLOCK) return;
+      // EMFILE/ENFILE (or another transient failure): take the pending connection off the queue
+      // with the reserved descriptor, so the listener does not spin on it, and back off.
+      std::lock_guard lock(mutex_);
+      ++stats_.accept_errors;
+      if (reserve_fd_ >= 0) {
+        close(reserve_fd_);
+        const int pending = accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
+        if (pending >= 0) Shed(pending);
+        reserve_fd_ = OpenReserve();
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      return;
+    }
+    if (tcp_) {
+      const int on = 1;
+      setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &on, sizeof(on));
+    }
+    {
+      std::lock_guard lock(mutex_);
+      int live = 0;
+      for (const auto& [_, c] : connections_) live += c->shut_down ? 0 : 1;
+      const bool over = static_cast<int>(connections_.size()) >=
+                        stats_.max_connections + options_.reserved_descriptors / 2;
+      if (over || (live >= stats_.max_connections && !EvictIdlest())) {
+        Shed(fd);
+        continue;
+      }
+      auto connection = std::make_unique<Connection>();
+      connection->peer = tcp_ ? PeerString(addr) : local_address_;
+      connection->inode = InodeOf(fd);
+      connection->accepted = Clock::now();
+      connections_[fd] = std::move(connection);
+      ++stats_.accepted;
+    }
+    grpc::AddInsecureChannelFromFd(server_, fd);
+  }
+}
+
+bool ConnectionGate::EvictIdlest() {
+  if (!tcp_) return false;
+  int idlest = -1;
+  std::uint32_t idlest_ms = 0;
+  for (const auto& [fd, c] : connections_) {
+    tcp_info info;
+    if (c->shut_down || !TcpInfoOf(fd, &info)) continue;
+    if (idlest < 0 || info.tcpi_last_data_recv > idlest_ms) {
+      idlest = fd;
+      idlest_ms = info.tcpi_last_data_recv;
+    }
+  }
+  if (idlest < 0 || idlest_ms < options_.min_idle_to_evict.count()) return false;
+  shutdown(idlest, SHUT_RDWR);  // gRPC sees the end of the stream and closes the descriptor
+  connections_[idlest]->shut_down = true;
+  ++stats_.evicted;
+  return true;
+}
+
+void ConnectionGate::Sweep() {
+  std::lock_guard lock(mutex_);
+  const auto now = Clock::now();
+  for (auto it = connections_.begin(); it != connections_.end();) {
+    const int fd = it->first;
+    Connection& c = *it->second;
+    if (InodeOf(fd) != c.inode) {  // closed by gRPC (the number may be reused by now)
+      it = connections_.erase(it);
+      continue;
+    }
+    tcp_info info;
+    if (tcp_ && !c.shut_down && now - c.accepted > options_.silent_timeout &&
+        TcpInfoOf(fd, &info) && info.tcpi_bytes_received == 0) {
+      shutdown(fd, SHUT_RDWR);
+      c.shut_down = true;
+      ++stats_.evicted;
+    }
+    ++it;
+  }
+}
+
+}  // namespace affordance::server
