@@ -290,6 +290,7 @@ void ConnectionGate::AcceptPending() {
       connection->peer = tcp_ ? PeerString(addr) : local_address_;
       connection->inode = InodeOf(fd);
       connection->accepted = Clock::now();
+      order_.push_back({fd, connection->inode});
       connections_[fd] = std::move(connection);
       ++stats_.accepted;
     }
@@ -299,21 +300,46 @@ void ConnectionGate::AcceptPending() {
 
 bool ConnectionGate::EvictIdlest() {
   if (!tcp_) return false;
+  // First choice: the oldest connection that has not sent a byte (an idle flood's), found from
+  // the front of the accept order within a bounded look.
+  int looked = 0;
+  for (auto it = order_.begin(); it != order_.end() && looked < 64;) {
+    const auto found = connections_.find(it->fd);
+    if (found == connections_.end() || found->second->inode != it->inode ||
+        found->second->shut_down || InodeOf(it->fd) != it->inode) {
+      it = order_.erase(it);  // closed by gRPC, or already shut down
+      continue;
+    }
+    ++looked;
+    tcp_info info;
+    if (TcpInfoOf(it->fd, &info) && info.tcpi_bytes_received == 0) {
+      ShutDown(it->fd, found->second.get());
+      order_.erase(it);
+      return true;
+    }
+    ++it;
+  }
+  // Otherwise the connection silent longest, if it has been silent long enough.
   int idlest = -1;
   std::uint32_t idlest_ms = 0;
   for (const auto& [fd, c] : connections_) {
     tcp_info info;
-    if (c->shut_down || !TcpInfoOf(fd, &info)) continue;
+    // The inode check: a number gRPC closed may already name another descriptor.
+    if (c->shut_down || InodeOf(fd) != c->inode || !TcpInfoOf(fd, &info)) continue;
     if (idlest < 0 || info.tcpi_last_data_recv > idlest_ms) {
       idlest = fd;
       idlest_ms = info.tcpi_last_data_recv;
     }
   }
   if (idlest < 0 || idlest_ms < options_.min_idle_to_evict.count()) return false;
-  shutdown(idlest, SHUT_RDWR);  // gRPC sees the end of the stream and closes the descriptor
-  connections_[idlest]->shut_down = true;
-  ++stats_.evicted;
+  ShutDown(idlest, connections_[idlest].get());
   return true;
+}
+
+void ConnectionGate::ShutDown(int fd, Connection* connection) {
+  shutdown(fd, SHUT_RDWR);  // gRPC sees the end of the stream and closes the descriptor
+  connection->shut_down = true;
+  ++stats_.evicted;
 }
 
 void ConnectionGate::Sweep() {
@@ -329,12 +355,18 @@ void ConnectionGate::Sweep() {
     tcp_info info;
     if (tcp_ && !c.shut_down && now - c.accepted > options_.silent_timeout &&
         TcpInfoOf(fd, &info) && info.tcpi_bytes_received == 0) {
-      shutdown(fd, SHUT_RDWR);
-      c.shut_down = true;
-      ++stats_.evicted;
+      ShutDown(fd, &c);
     }
     ++it;
   }
+  // Entries whose connection is gone or shut down leave the accept order.
+  order_.erase(std::remove_if(order_.begin(), order_.end(),
+                              [this](const Accepted& a) {
+                                const auto found = connections_.find(a.fd);
+                                return found == connections_.end() ||
+                                       found->second->inode != a.inode || found->second->shut_down;
+                              }),
+               order_.end());
 }
 
 }  // namespace affordance::server

@@ -5,9 +5,10 @@
 //
 // Contract:
 // - At most `max_connections` connections are open at once (by default the descriptor limit less
-//   a reserve for the store, the camera and the metrics endpoint). At the cap the connection that
-//   has been silent longest (TCP_INFO last_data_recv, at least `min_idle_to_evict`) is shut down
-//   to make room; when every connection is busy the newcomer is closed at once (shed).
+//   a reserve for the store, the camera and the metrics endpoint). At the cap the oldest
+//   connection that has never sent a byte is shut down to make room, else the one silent longest
+//   (TCP_INFO last_data_recv, at least `min_idle_to_evict`); when every connection is busy the
+//   newcomer is closed at once (shed).
 // - A connection that has sent no byte within `silent_timeout` is shut down (an idle flood cannot
 //   hold descriptors for gRPC's two-minute handshake timeout).
 // - accept4 failing with EMFILE/ENFILE (another part of the process used the descriptors) frees a
@@ -16,10 +17,12 @@
 // - The peers gRPC reports for such connections ("fd:N") are resolved to the address accepted.
 // Thread-safe; one accept thread, stopped by Stop() or the destructor.
 #include <grpcpp/server.h>
+#include <sys/types.h>
 
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -80,6 +83,7 @@ class ConnectionGate {
   void AcceptPending();
   void Sweep();
   bool EvictIdlest();
+  void ShutDown(int fd, Connection* connection);
   void Shed(int fd);
 
   const int listen_fd_;
@@ -94,8 +98,13 @@ class ConnectionGate {
   std::atomic<std::int64_t> last_loop_ns_{0};
 
   mutable std::mutex mutex_;
+  struct Accepted {
+    int fd;
+    ino_t inode;
+  };
   std::unordered_map<int, std::unique_ptr<Connection>> connections_;  // by fd; guarded
-  ConnectionGateStats stats_;                                         // guarded
+  std::deque<Accepted> order_;  // accept order, oldest first; guarded
+  ConnectionGateStats stats_;   // guarded
 };
 
 // The descriptors this process may open (RLIMIT_NOFILE soft limit) and those open now.

@@ -219,6 +219,13 @@ bool ClosedByServer(int fd, int ms) {
   }
 }
 
+// The client side of an HTTP/2 connection's first bytes: a connection that has sent something.
+void SendPreface(int fd) {
+  const std::string preface = "PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n";
+  ASSERT_EQ(send(fd, preface.data(), preface.size(), MSG_NOSIGNAL),
+            static_cast<ssize_t>(preface.size()));
+}
+
 TEST(ConnectionGate, CapsShedsEvictsTheIdlestAndNamesPeers) {
   std::unique_ptr<grpc::Server> server = ServerWithoutPorts();
   ASSERT_TRUE(server);
@@ -229,23 +236,37 @@ TEST(ConnectionGate, CapsShedsEvictsTheIdlestAndNamesPeers) {
   auto gate = ConnectionGate::Listen("127.0.0.1:0", options);
   ASSERT_TRUE(gate.ok()) << gate.status().ToString();
   (*gate)->Start(server.get());
-  std::vector<int> first;
-  for (int i = 0; i < 4; ++i) first.push_back(ConnectLoopback((*gate)->port()));
+  // Three connections that have spoken and one that never does.
+  std::vector<int> talkers;
+  for (int i = 0; i < 3; ++i) {
+    talkers.push_back(ConnectLoopback((*gate)->port()));
+    SendPreface(talkers.back());
+  }
+  const int silent = ConnectLoopback((*gate)->port());
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_EQ((*gate)->stats().open, 4);
-  // Every connection is younger than min_idle_to_evict: the newcomer is shed.
+  // At the cap, the connection that never sent a byte makes room first, however young.
+  const int newcomer = ConnectLoopback((*gate)->port());
+  SendPreface(newcomer);
+  EXPECT_TRUE(ClosedByServer(silent, 2000));
+  EXPECT_EQ((*gate)->stats().evicted, 1u);
+  // Every connection has spoken and is younger than min_idle_to_evict: the next one is shed.
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const int shed = ConnectLoopback((*gate)->port());
   EXPECT_TRUE(ClosedByServer(shed, 2000));
   EXPECT_EQ((*gate)->stats().shed, 1u);
-  // Once they have been silent long enough, the idlest makes room for a newcomer.
+  // Once they have been silent long enough, the idlest (the oldest talker) makes room.
   std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  const char settings[9] = {0, 0, 0, 4, 0, 0, 0, 0, 0};  // an empty SETTINGS frame
+  ASSERT_EQ(send(newcomer, settings, sizeof(settings), MSG_NOSIGNAL), 9);  // busy, talkers idle
   const int admitted = ConnectLoopback((*gate)->port());
   EXPECT_FALSE(ClosedByServer(admitted, 300));
   int evicted = 0;
-  for (int fd : first) evicted += ClosedByServer(fd, 1000);
+  for (int fd : talkers) evicted += ClosedByServer(fd, 1000);
   EXPECT_EQ(evicted, 1);
-  EXPECT_EQ((*gate)->stats().evicted, 1u);
-  EXPECT_EQ((*gate)->stats().accepted, 5u);
+  EXPECT_FALSE(ClosedByServer(newcomer, 100));
+  EXPECT_EQ((*gate)->stats().evicted, 2u);
+  EXPECT_EQ((*gate)->stats().accepted, 6u);
 
   // gRPC names such connections "fd:N"; the gate maps them back to the accepted address.
   sockaddr_in local{};
@@ -258,9 +279,8 @@ TEST(ConnectionGate, CapsShedsEvictsTheIdlestAndNamesPeers) {
   }
   EXPECT_TRUE(resolved);
   EXPECT_EQ((*gate)->ResolvePeer("ipv4:10.0.0.1:5"), "ipv4:10.0.0.1:5");
-  for (int fd : first) close(fd);
-  close(shed);
-  close(admitted);
+  for (int fd : talkers) close(fd);
+  for (int fd : {silent, newcomer, shed, admitted}) close(fd);
   (*gate)->Stop();
   server->Shutdown();
 }
