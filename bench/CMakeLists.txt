@@ -21,6 +21,18 @@ if(TARGET affordance_storage)
   target_link_libraries(affordance_bench PRIVATE affordance_storage)
   target_compile_definitions(affordance_bench PRIVATE AFFORDANCE_BENCH_HAVE_STORAGE=1)
 endif()
+# Peers beside PCL (bench/tools): Open3D, nanoflann, PCL without OpenMP. Off by default so that
+# a build needs none of them; scripts/bench turns it on.
+option(AFFORDANCE_BENCH_PEERS "Bench Open3D, nanoflann and PCL without OpenMP beside PCL" OFF)
+if(AFFORDANCE_BENCH_PEERS)
+  # Found here so that their imported targets are seen where affordance_bench links.
+  find_package(nanoflann QUIET)
+  find_package(Open3D QUIET)
+  find_package(OpenMP QUIET COMPONENTS CXX)
+  add_subdirectory(tools)
+  target_link_libraries(affordance_bench PRIVATE affordance_bench_peers)
+  target_compile_definitions(affordance_bench PRIVATE AFFORDANCE_BENCH_HAVE_PEERS=1)
+endif()
 # GCC 12 reports a false -Warray-bounds inside PCL's TransformationEstimationSVD (Eigen umeyama).
 target_compile_options(affordance_bench PRIVATE -Wno-array-bounds)
 

@@ -4,17 +4,25 @@
 // source points after the transform (getFitnessScore with unlimited range).
 // icp_pair_sample: the same on pairs drawn at random (fixed seed) from every OSD object, so the
 // six named pairs are not the only evidence; it reports the spread over the sample.
+// With the peers built in (bench/tools), PCL's ICP compiled without OpenMP and Open3D's
+// RegistrationICP (point-to-point and point-to-plane) run on the same inputs with stock PCL's
+// settings (identity start, every pair within range, 50 iterations), scored by the same function;
+// each peer has its rows, `ratio` its time over ours and `mse_ratio` our error over its.
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <random>
 #include <utility>
 
 #include "bench/bench_util.h"
 #include "bench/clouds.h"
 #include "core/registration/icp.h"
+#ifdef AFFORDANCE_BENCH_HAVE_PEERS
+#include "bench/tools/peers.h"
+#endif
 
 namespace affordance::bench {
 namespace {
@@ -42,14 +50,35 @@ double AlignmentMse(const PclCloud::Ptr& target, const core::Points& source,
   return sum / source.size();
 }
 
+// One peer's time and error on a pair (stock PCL is the first, "pcl").
+struct PeerFigures {
+  std::string baseline, variant;
+  double ms = 0, mse = 0;
+};
+
 struct PairFigures {
   std::size_t source_points = 0, target_points = 0;
   double ours_ms = 0, pcl_ms = 0, ours_mse = 0, pcl_mse = 0;
   int ours_iterations = 0;
   float ours_reported_mse = 0;
+  std::vector<PeerFigures> peers;  // the peers beside stock PCL, when built in
   double speedup() const { return pcl_ms / ours_ms; }
   double mse_ratio() const { return pcl_mse > 0 ? ours_mse / pcl_mse : 0.0; }
 };
+
+#ifdef AFFORDANCE_BENCH_HAVE_PEERS
+// Stock PCL's range is unlimited; the peers get the diagonal of both clouds' bounding box, which
+// no pair exceeds (Open3D needs a finite radius).
+double Extent(const core::Points& a, const core::Points& b) {
+  Eigen::Vector3f lo = a.front(), hi = a.front();
+  for (const core::Points* cloud : {&a, &b})
+    for (const auto& p : *cloud) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  return 1.01 * (hi - lo).norm();
+}
+#endif
 
 // Both ICPs on one pair of raw clouds, voxelised to 1 cm; repeats timings of each.
 PairFigures MeasurePair(const core::Points& source_raw, const core::Points& target_raw,
@@ -80,7 +109,32 @@ PairFigures MeasurePair(const core::Points& source_raw, const core::Points& targ
   f.pcl_mse = AlignmentMse(pcl_target, source, pcl_T);
   f.ours_iterations = ours.iterations;
   f.ours_reported_mse = ours.mean_squared_error_m2;
+#ifdef AFFORDANCE_BENCH_HAVE_PEERS
+  peers::IcpSettings settings;
+  settings.max_correspondence_m = Extent(source, target);
+  for (const peers::IcpPeer& peer : peers::IcpPeers(source, target, settings)) {
+    Eigen::Matrix4f T = Eigen::Matrix4f::Identity();
+    PeerFigures p{peer.baseline, peer.variant};
+    p.ms = MedianMs(repeats, [&] { T = peer.align(); });
+    p.mse = AlignmentMse(pcl_target, source, T);
+    f.peers.push_back(p);
+  }
+#endif
   return f;
+}
+
+// A pair's row against one peer.
+CaseResult PeerRow(const std::string& name, const PairFigures& f, const PeerFigures& peer) {
+  CaseResult row;
+  row.name = name + " vs " + peer.baseline + " " + peer.variant;
+  row.ours_ms = f.ours_ms;
+  row.baseline_ms = peer.ms;
+  row.extra = {{"baseline", peer.baseline},
+               {"variant", peer.variant},
+               {"ours_mse", f.ours_mse},
+               {"baseline_mse", peer.mse},
+               {"mse_ratio", peer.mse > 0 ? f.ours_mse / peer.mse : 0.0}};
+  return row;
 }
 
 double Quantile(std::vector<double> values, double q) {
@@ -120,7 +174,9 @@ void IcpPairCase(const Options& options, std::vector<CaseResult>* results,
                  {"mse_ratio", f.mse_ratio()},
                  {"ours_iterations", f.ours_iterations},
                  {"ours_reported_mse", f.ours_reported_mse}};
+    row.extra["baseline"] = "pcl";
     results->push_back(row);
+    for (const PeerFigures& peer : f.peers) results->push_back(PeerRow(row.name, f, peer));
     ours_all.push_back(f.ours_ms);
     pcl_all.push_back(f.pcl_ms);
     ratio_all.push_back(f.speedup());
@@ -152,34 +208,75 @@ void IcpPairSampleCase(const Options& options, std::vector<CaseResult>* results,
   const int pair_count = options.quick ? 8 : 40;
   std::mt19937 rng(20261213);
   std::uniform_int_distribution<std::size_t> pick(0, files.size() - 1);
-  std::vector<double> ours_all, pcl_all, speedups, error_ratios;
-  int within_five_percent = 0, at_least_20x = 0;
+  // Per baseline (stock PCL first, then each peer): every pair's figures against it.
+  struct Against {
+    std::string baseline, variant;
+    std::vector<double> ours_ms, baseline_ms, speedups, error_ratios;
+    nlohmann::json misses = nlohmann::json::array();
+  };
+  std::vector<Against> against;
   for (int k = 0; k < pair_count; ++k) {
     const std::size_t a = pick(rng);
     std::size_t b = pick(rng);
     while (b == a) b = pick(rng);
     const PairFigures f = MeasurePair(LoadPcdPoints(files[a]), LoadPcdPoints(files[b]), 3);
-    ours_all.push_back(f.ours_ms);
-    pcl_all.push_back(f.pcl_ms);
-    speedups.push_back(f.speedup());
-    error_ratios.push_back(f.mse_ratio());
-    if (f.mse_ratio() <= 1.05) ++within_five_percent;
-    if (f.speedup() >= 20) ++at_least_20x;
+    std::vector<PeerFigures> baselines{{"pcl", "point_to_point", f.pcl_ms, f.pcl_mse}};
+    baselines.insert(baselines.end(), f.peers.begin(), f.peers.end());
+    if (against.empty())
+      for (const PeerFigures& p : baselines) {
+        Against to;
+        to.baseline = p.baseline;
+        to.variant = p.variant;
+        against.push_back(to);
+      }
+    for (std::size_t i = 0; i < baselines.size(); ++i) {
+      Against& to = against[i];
+      const double speedup = baselines[i].ms / f.ours_ms;
+      const double error_ratio = baselines[i].mse > 0 ? f.ours_mse / baselines[i].mse : 0.0;
+      to.ours_ms.push_back(f.ours_ms);
+      to.baseline_ms.push_back(baselines[i].ms);
+      to.speedups.push_back(speedup);
+      to.error_ratios.push_back(error_ratio);
+      // A miss of the goals: 20x stock PCL, 2x a peer, either at error ratio <= 1.05.
+      if (speedup < (i == 0 ? 20 : 2) || error_ratio > 1.05)
+        to.misses.push_back({{"pair", std::filesystem::path(files[a]).stem().string() + "->" +
+                                          std::filesystem::path(files[b]).stem().string()},
+                             {"speedup", speedup},
+                             {"mse_ratio", error_ratio}});
+    }
   }
-  CaseResult row;
-  row.name = "icp_pair_sample (" + std::to_string(pair_count) + " random pairs, median)";
-  row.ours_ms = Median(ours_all);
-  row.baseline_ms = Median(pcl_all);
-  row.extra = {{"pairs", pair_count},
-               {"min_speedup", Quantile(speedups, 0)},
-               {"p10_speedup", Quantile(speedups, 0.1)},
-               {"median_speedup", Quantile(speedups, 0.5)},
-               {"pairs_at_least_20x", at_least_20x},
-               {"median_mse_ratio", Quantile(error_ratios, 0.5)},
-               {"p90_mse_ratio", Quantile(error_ratios, 0.9)},
-               {"max_mse_ratio", Quantile(error_ratios, 1)},
-               {"pairs_mse_within_5_percent", within_five_percent}};
-  results->push_back(row);
+  for (const Against& to : against) {
+    int within_five_percent = 0, at_least_20x = 0, at_least_2x_within = 0;
+    std::vector<double> matched_speedups;
+    for (std::size_t i = 0; i < to.speedups.size(); ++i) {
+      if (to.speedups[i] >= 20) ++at_least_20x;
+      if (to.error_ratios[i] > 1.05) continue;
+      ++within_five_percent;
+      matched_speedups.push_back(to.speedups[i]);
+      if (to.speedups[i] >= 2) ++at_least_2x_within;
+    }
+    CaseResult row;
+    row.name = "icp_pair_sample (" + std::to_string(pair_count) + " random pairs, median)";
+    if (to.baseline != "pcl") row.name += " vs " + to.baseline + " " + to.variant;
+    row.ours_ms = Median(to.ours_ms);
+    row.baseline_ms = Median(to.baseline_ms);
+    row.extra = {{"baseline", to.baseline},
+                 {"variant", to.variant},
+                 {"pairs", pair_count},
+                 {"min_speedup", Quantile(to.speedups, 0)},
+                 {"p10_speedup", Quantile(to.speedups, 0.1)},
+                 {"median_speedup", Quantile(to.speedups, 0.5)},
+                 {"pairs_at_least_20x", at_least_20x},
+                 {"median_mse_ratio", Quantile(to.error_ratios, 0.5)},
+                 {"p90_mse_ratio", Quantile(to.error_ratios, 0.9)},
+                 {"max_mse_ratio", Quantile(to.error_ratios, 1)},
+                 {"pairs_mse_within_5_percent", within_five_percent},
+                 {"pairs_at_least_2x_within_5_percent", at_least_2x_within},
+                 {"median_speedup_where_errors_match",
+                  matched_speedups.empty() ? 0.0 : Median(matched_speedups)},
+                 {"misses", to.misses}};
+    results->push_back(row);
+  }
 }
 
 }  // namespace affordance::bench

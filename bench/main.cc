@@ -4,7 +4,8 @@
 // icp_pair_sample, kdtree, voxel_grid, primgeom, primgeom_sample, classify_growth,
 // parallel_classify, startup_store); --max-instances skips the knowledge-base sizes above N
 // (classify_growth, startup_store). Prints a table; writes JSON
-// {"cases":[{"name","ours_ms","baseline_ms","ratio"(=baseline/ours), ...extra}], "notes":[...]}.
+// {"cases":[{"name","baseline","ours_ms","baseline_ms","ratio"(=baseline/ours), ...extra}],
+// "notes":[...]}; baseline names the peer: "pcl" (stock), "pcl-noomp", "open3d", "nanoflann".
 #include <pcl/console/print.h>
 
 #include <cstdio>
@@ -82,14 +83,19 @@ int main(int argc, char** argv) {
 
   nlohmann::json report{
       {"quick", options.quick}, {"cases", nlohmann::json::array()}, {"notes", notes}};
-  std::printf("%-44s %12s %12s %9s  %s\n", "case", "ours_ms", "baseline_ms", "ratio", "extra");
+  std::printf("%-44s %-10s %12s %12s %9s  %s\n", "case", "baseline", "ours_ms", "baseline_ms",
+              "ratio", "extra");
   for (const CaseResult& r : results) {
     const double ratio = r.ours_ms > 0 ? r.baseline_ms / r.ours_ms : 0;
-    std::printf("%-44s %12.4f %12.4f %9.2f  %s\n", r.name.c_str(), r.ours_ms, r.baseline_ms, ratio,
-                r.extra.dump().c_str());
-    nlohmann::json row{
-        {"name", r.name}, {"ours_ms", r.ours_ms}, {"baseline_ms", r.baseline_ms}, {"ratio", ratio}};
-    row.update(r.extra);
+    // Rows name their baseline; a row that does not is against stock PCL.
+    const std::string baseline = r.extra.value("baseline", std::string("pcl"));
+    nlohmann::json extra = r.extra;
+    extra.erase("baseline");
+    std::printf("%-44s %-10s %12.4f %12.4f %9.2f  %s\n", r.name.c_str(), baseline.c_str(),
+                r.ours_ms, r.baseline_ms, ratio, extra.dump().c_str());
+    nlohmann::json row{{"name", r.name},     {"baseline", baseline}, {"ours_ms", r.ours_ms},
+                       {"baseline_ms", r.baseline_ms}, {"ratio", ratio}};
+    row.update(extra);
     report["cases"].push_back(row);
   }
   for (const std::string& note : notes) std::printf("note: %s\n", note.c_str());

@@ -1,5 +1,6 @@
 // (c) voxel_grid: core VoxelDownsample against pcl::VoxelGrid, 1 cm leaf, on full 640x480 mOSD
-// frames (finite points only, for both).
+// frames (finite points only, for both). With the peers built in, Open3D's VoxelDownSample too
+// (its grid is anchored at the cloud's minimum, PCL's and ours at the origin: counts differ).
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_types.h>
 
@@ -7,6 +8,9 @@
 #include "bench/clouds.h"
 #ifdef AFFORDANCE_BENCH_HAVE_PREPROCESS
 #include "core/preprocess/preprocess.h"
+#endif
+#ifdef AFFORDANCE_BENCH_HAVE_PEERS
+#include "bench/tools/peers.h"
 #endif
 
 namespace affordance::bench {
@@ -44,10 +48,23 @@ void VoxelGridCase(const Options& options, std::vector<CaseResult>* results,
     row.name = "voxel_grid/" + frame;
     row.ours_ms = ours_ms;
     row.baseline_ms = pcl_ms;
-    row.extra = {{"input_points", points.size()},
+    row.extra = {{"baseline", "pcl"},
+                 {"input_points", points.size()},
                  {"ours_points", ours_count},
                  {"baseline_points", pcl_count}};
     results->push_back(row);
+#ifdef AFFORDANCE_BENCH_HAVE_PEERS
+    for (const peers::VoxelPeer& peer : peers::VoxelPeers(points, 0.01f)) {
+      std::size_t peer_count = 0;
+      CaseResult peer_row = row;
+      peer_row.name = row.name + " vs " + peer.baseline;
+      peer_row.baseline_ms =
+          MedianMs(options.repeats(), [&] { peer_count = peer.downsample(); });
+      peer_row.extra["baseline"] = peer.baseline;
+      peer_row.extra["baseline_points"] = peer_count;
+      results->push_back(peer_row);
+    }
+#endif
   }
 #endif
 }
