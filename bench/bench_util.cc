@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 
 namespace affordance::bench {
 
@@ -18,17 +19,28 @@ namespace {
 // that a sample of a millisecond-long call is not one scheduler tick's noise.
 constexpr double kMinSampleMs = 10;
 
-double ElapsedMs(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
+bool thread_cpu_time = false;
+
+double NowMs() {
+  if (!thread_cpu_time)
+    return std::chrono::duration<double, std::milli>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return 1e3 * static_cast<double>(now.tv_sec) + 1e-6 * static_cast<double>(now.tv_nsec);
 }
 
+double ElapsedMs(double start_ms) { return NowMs() - start_ms; }
+
 }  // namespace
+
+void UseThreadCpuTime(bool on) { thread_cpu_time = on; }
 
 double MedianMs(int repeats, const std::function<void()>& fn) {
   // The first call sizes the batches (and warms the caches); it is a sample itself only when
   // it is long enough to stand alone.
-  auto start = std::chrono::steady_clock::now();
+  double start = NowMs();
   fn();
   const double first_ms = ElapsedMs(start);
   const int batch =
@@ -38,7 +50,7 @@ double MedianMs(int repeats, const std::function<void()>& fn) {
   std::vector<double> ms;
   if (batch == 1) ms.push_back(first_ms);
   while (static_cast<int>(ms.size()) < repeats) {
-    start = std::chrono::steady_clock::now();
+    start = NowMs();
     for (int i = 0; i < batch; ++i) fn();
     ms.push_back(ElapsedMs(start) / batch);
   }

@@ -25,9 +25,12 @@ struct CaseResult {
   nlohmann::json extra = nlohmann::json::object();  // case-specific figures (errors, counts)
 };
 
-// Median wall time in ms of one call of fn over `repeats` samples; calls shorter than 10 ms are
-// timed in batches (a sample is then the mean of a batch).
+// Median time in ms of one call of fn over `repeats` samples; calls shorter than 10 ms are
+// timed in batches (a sample is then the mean of a batch). Wall time, or the calling thread's CPU
+// time after UseThreadCpuTime(true) (--cpu-time: every case timed by MedianMs runs on one thread,
+// so its time is then what it costs, whatever else the machine runs).
 double MedianMs(int repeats, const std::function<void()>& fn);
+void UseThreadCpuTime(bool on);
 double Median(std::vector<double> values);
 
 // Each case appends its rows, or a note when its input or module is absent.

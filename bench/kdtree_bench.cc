@@ -78,8 +78,8 @@ void KdTreeNearestCase(const Options& options, std::vector<CaseResult>* results,
     const double pcl_ms = MedianMs(options.repeats(), [&] {
       pcl_sum = 0;
       for (const auto& q : queries) {
-        const int found = flann.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), k, index,
-                                               squared);
+        const int found =
+            flann.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), k, index, squared);
         for (int i = 0; i < found; ++i) pcl_sum += squared[i];
       }
     });

@@ -1,5 +1,6 @@
-// affordance_bench [--quick] [--json FILE] [--data DIR] [--only NAME] [--max-instances N]: every
-// core algorithm beside its PCL baseline, same run, same inputs; medians over repeated runs.
+// affordance_bench [--quick] [--cpu-time] [--json FILE] [--data DIR] [--only NAME] [--max-instances
+// N]: every core algorithm beside its PCL baseline, same run, same inputs; medians over repeated
+// runs.
 // --only runs the cases whose name contains NAME, or any of NAME,NAME2 (icp_pair,
 // icp_pair_sample, kdtree, voxel_grid, primgeom, primgeom_sample, classify_growth,
 // parallel_classify, startup_store); --max-instances skips the knowledge-base sizes above N
@@ -23,10 +24,14 @@ int main(int argc, char** argv) {
   Options options;
   options.data_dir = AFFORDANCE_SHARED_DATA_DIR;
   std::string json_path;
+  bool cpu_time = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--quick") {
       options.quick = true;
+    } else if (arg == "--cpu-time") {
+      affordance::bench::UseThreadCpuTime(true);
+      cpu_time = true;
     } else if (arg == "--json" && i + 1 < argc) {
       json_path = argv[++i];
     } else if (arg == "--data" && i + 1 < argc) {
@@ -36,10 +41,10 @@ int main(int argc, char** argv) {
     } else if (arg == "--max-instances" && i + 1 < argc) {
       options.max_instances = std::stoul(argv[++i]);
     } else {
-      std::fprintf(
-          stderr,
-          "usage: %s [--quick] [--json FILE] [--data DIR] [--only NAME] [--max-instances N]\n",
-          argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--quick] [--cpu-time] [--json FILE] [--data DIR] [--only NAME] "
+                   "[--max-instances N]\n",
+                   argv[0]);
       return 2;
     }
   }
@@ -81,8 +86,10 @@ int main(int argc, char** argv) {
     notes.push_back("startup_store: skipped (built without storage: AFFORDANCE_BUILD_SERVER=OFF)");
 #endif
 
-  nlohmann::json report{
-      {"quick", options.quick}, {"cases", nlohmann::json::array()}, {"notes", notes}};
+  nlohmann::json report{{"quick", options.quick},
+                        {"clock", cpu_time ? "thread_cpu" : "wall"},
+                        {"cases", nlohmann::json::array()},
+                        {"notes", notes}};
   std::printf("%-44s %-10s %12s %12s %9s  %s\n", "case", "baseline", "ours_ms", "baseline_ms",
               "ratio", "extra");
   for (const CaseResult& r : results) {
@@ -93,8 +100,11 @@ int main(int argc, char** argv) {
     extra.erase("baseline");
     std::printf("%-44s %-10s %12.4f %12.4f %9.2f  %s\n", r.name.c_str(), baseline.c_str(),
                 r.ours_ms, r.baseline_ms, ratio, extra.dump().c_str());
-    nlohmann::json row{{"name", r.name},     {"baseline", baseline}, {"ours_ms", r.ours_ms},
-                       {"baseline_ms", r.baseline_ms}, {"ratio", ratio}};
+    nlohmann::json row{{"name", r.name},
+                       {"baseline", baseline},
+                       {"ours_ms", r.ours_ms},
+                       {"baseline_ms", r.baseline_ms},
+                       {"ratio", ratio}};
     row.update(extra);
     report["cases"].push_back(row);
   }

@@ -58,8 +58,7 @@ void VoxelGridCase(const Options& options, std::vector<CaseResult>* results,
       std::size_t peer_count = 0;
       CaseResult peer_row = row;
       peer_row.name = row.name + " vs " + peer.baseline;
-      peer_row.baseline_ms =
-          MedianMs(options.repeats(), [&] { peer_count = peer.downsample(); });
+      peer_row.baseline_ms = MedianMs(options.repeats(), [&] { peer_count = peer.downsample(); });
       peer_row.extra["baseline"] = peer.baseline;
       peer_row.extra["baseline_points"] = peer_count;
       results->push_back(peer_row);

@@ -1,8 +1,7 @@
 // nanoflann's kd-tree (KDTreeSingleIndexAdaptor, L2_Simple, its default leaf size of 10, built
 // by the constructor) over the points, queried through a KNNResultSet as its examples do.
-#include <nanoflann.hpp>
-
 #include <memory>
+#include <nanoflann.hpp>
 
 #include "bench/tools/peers.h"
 

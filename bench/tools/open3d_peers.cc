@@ -1,13 +1,13 @@
 // Open3D's RegistrationICP (point-to-point and point-to-plane), KDTreeFlann and VoxelDownSample,
 // on one thread (Open3D's loops are OpenMP-parallel; the bench compares one core with one core).
 #include <omp.h>
-
-#include <memory>
 #include <open3d/geometry/KDTreeFlann.h>
 #include <open3d/geometry/KDTreeSearchParam.h>
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/pipelines/registration/Registration.h>
 #include <open3d/pipelines/registration/TransformationEstimation.h>
+
+#include <memory>
 
 #include "bench/tools/peers.h"
 #include "core/search/kdtree.h"
@@ -39,26 +39,23 @@ void AppendOpen3dIcp(const core::Points& source, const core::Points& target,
   const reg::ICPConvergenceCriteria criteria(1e-6, settings.relative_mse / 2,
                                              settings.max_iterations);
   const double distance = settings.max_correspondence_m;
-  peers->push_back({"open3d", "point_to_point", [=] {
-                      return Eigen::Matrix4f(
-                          reg::RegistrationICP(*o3d_source, *o3d_target, distance,
-                                               Eigen::Matrix4d::Identity(),
-                                               reg::TransformationEstimationPointToPoint(false),
-                                               criteria)
-                              .transformation_
-                              .cast<float>());
-                    }});
+  peers->push_back(
+      {"open3d", "point_to_point", [=] {
+         return Eigen::Matrix4f(
+             reg::RegistrationICP(*o3d_source, *o3d_target, distance, Eigen::Matrix4d::Identity(),
+                                  reg::TransformationEstimationPointToPoint(false), criteria)
+                 .transformation_.cast<float>());
+       }});
   peers->push_back(
       {"open3d", "point_to_plane", [=] {
          // Target normals by PCA of the same neighbourhood size as ours, inside the timing.
          PointCloud with_normals = *o3d_target;
          with_normals.EstimateNormals(
              open3d::geometry::KDTreeSearchParamKNN(core::KdTree::kNormalNeighbours), false);
-         return Eigen::Matrix4f(reg::RegistrationICP(*o3d_source, with_normals, distance,
-                                                     Eigen::Matrix4d::Identity(),
-                                                     reg::TransformationEstimationPointToPlane(),
-                                                     criteria)
-                                    .transformation_.cast<float>());
+         return Eigen::Matrix4f(
+             reg::RegistrationICP(*o3d_source, with_normals, distance, Eigen::Matrix4d::Identity(),
+                                  reg::TransformationEstimationPointToPlane(), criteria)
+                 .transformation_.cast<float>());
        }});
 }
 

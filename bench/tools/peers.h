@@ -33,7 +33,7 @@ std::vector<IcpPeer> IcpPeers(const core::Points& source, const core::Points& ta
                               const IcpSettings& settings);
 
 struct KnnPeer {
-  std::string baseline;  // "pcl-noomp", "nanoflann", "open3d"
+  std::string baseline;         // "pcl-noomp", "nanoflann", "open3d"
   std::function<void()> build;  // builds a fresh index over the points (timed apart)
   // k nearest of every query in the index built at preparation; returns the sum of the squared
   // distances of all neighbours found, so that answers can be compared.
