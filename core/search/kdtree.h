@@ -1,8 +1,9 @@
 #pragma once
 // A static 3-D kd-tree over a copy of the points (exact nearest, k-nearest and radius queries).
 // Built once, then read-only: const queries are safe from any number of threads.
-// PCL's KdTreeFLANN costs ~2.8 us per nearest query on these clouds (platform notes); this one
-// is measured against it in bench/.
+// Cells split at the middle of their points' widest side and searched with per-axis distance
+// bounds (nanoflann's scheme), wide leaves scanned as coordinate planes. Measured in bench/
+// against pcl::KdTreeFLANN, nanoflann and Open3D's KDTreeFlann on the same queries.
 #include <atomic>
 #include <cstdint>
 #include <limits>
@@ -43,13 +44,24 @@ class KdTree {
   Eigen::Vector3f Normal(int index) const;
 
  private:
+  // An inner node splits along `axis`: every point of the left child has coordinate <= low,
+  // every point of the right child >= high, so a query outside [low, high] is at
+  // least that far from the other side; a leaf (axis < 0) holds leaf points [begin, end).
   struct Node {
-    float split = 0;
-    std::int32_t begin = 0, end = 0;  // leaf range in order_ when axis < 0
+    float low = 0, high = 0;
+    std::int32_t begin = 0, end = 0;  // leaf range when axis < 0
     std::int32_t left = -1, right = -1;
     std::int8_t axis = -1;
   };
   std::int32_t Build(std::int32_t begin, std::int32_t end, int depth);
+  // Depth-first search below node `id`, nearer child first; visitor.Bound() is the squared
+  // distance a point must beat, visitor.Leaf(begin, end) scans a leaf. min_squared is the squared
+  // distance from the query to the node's bounds, axis_squared its part along each axis.
+  template <class Visitor>
+  void Descend(std::int32_t id, float min_squared, float axis_squared[3], const Point& query,
+               Visitor& visitor) const;
+  // The query's squared distance to the box of all points, and its part along each axis.
+  float RootDistance(const Point& query, float axis_squared[3]) const;
 
   // Allocated on the first Normal() call (a tree that never serves point-to-plane ICP carries
   // none). Then per point: kEmpty, kWriting (one thread stores it) or kReady (normals[i] final,
@@ -60,11 +72,14 @@ class KdTree {
     std::vector<Eigen::Vector3f> normals;
   };
 
-  Points points_;                    // original order (what points() returns)
-  Points leaf_points_;               // the same points in leaf order, for cache-friendly search
-  std::vector<std::int32_t> order_;  // order_[i] = original index of leaf_points_[i]
+  Points points_;  // original order (what points() returns)
+  // The same points in leaf order, coordinate planes apart (x of all, then y, then z) so that a
+  // leaf's distances are computed several at a time.
+  std::vector<float> leaf_coordinates_;
+  std::vector<std::int32_t> order_;  // order_[i] = original index of leaf point i
   std::vector<Node> nodes_;
-  std::shared_ptr<NormalCache> normal_cache_;  // null for an empty or moved-from tree
+  Point lower_ = Point::Zero(), upper_ = Point::Zero();  // box of all points
+  std::shared_ptr<NormalCache> normal_cache_;            // null for an empty or moved-from tree
 };
 
 }  // namespace affordance::core
