@@ -1,0 +1,454 @@
+// scene_validation: the raw-scene validation table. Segments every learn frame and every
+// validation frame with our core/scene (and any named variants of its configuration), PCL's
+// tabletop chain and PCL's LCCP (tools/scene_baselines.h), all on the same frames with the same
+// metric (core/scene/segmentation_metrics.h) and the same range and height cuts, one thread, timed
+// in thread CPU time. Prints, per method, the learn set, the validation set and each validation
+// group: objects, recall at IoU >= 0.5, over-, under-segmented, false positives and ms per frame
+// (p50), then the same as JSON.
+//
+// Parameter choice is on learn frames only: with --grid, every combination of the listed values
+// is run on the learn frames; --cv K folds the learn frames (by frame) and, per fold, picks the
+// combination best on the other folds and scores it on the held-out fold (the cross-validated
+// figure); the combination best on all learn frames is then run on the validation frames.
+//
+// usage: scene_validation --learn DIR --validation FRAMES.csv [--json FILE]
+//          [--methods ours,tabletop,lccp,lccp_ec_sc] [--variant NAME:key=value,...]...
+//          [--grid key=v1,v2,...]... [--cv K]
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/eval/manifest.h"
+#include "core/io/cloud_reader.h"
+#include "core/scene/scene.h"
+#include "core/scene/segmentation_metrics.h"
+#include "tools/scene_baselines.h"
+
+namespace {
+
+using affordance::core::Cloud;
+using affordance::core::SceneConfig;
+using affordance::core::SegmentationMetrics;
+namespace fs = std::filesystem;
+
+struct Frame {
+  std::string path, set, group;  // set: learn | validation
+};
+
+// A named segmenter: returns segments as input indices.
+struct Method {
+  std::string name;
+  std::function<affordance::tools::Segments(const Cloud&)> segment;
+};
+
+struct FrameResult {
+  SegmentationMetrics metrics;
+  double ms = 0;
+};
+
+// ---- configuration overrides (key=value) ----
+using Setter = std::function<bool(SceneConfig&, const std::string&)>;
+template <typename T>
+Setter Field(T SceneConfig::*member) {
+  return [member](SceneConfig& c, const std::string& v) {
+    char* end = nullptr;
+    const double x = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0') return false;
+    c.*member = static_cast<T>(x);
+    return true;
+  };
+}
+const std::map<std::string, Setter>& Setters() {
+  static const std::map<std::string, Setter> setters = {
+      {"max_depth", Field(&SceneConfig::max_depth)},
+      {"voxel_size", Field(&SceneConfig::voxel_size)},
+      {"plane_distance", Field(&SceneConfig::plane_distance)},
+      {"min_height", Field(&SceneConfig::min_height)},
+      {"max_height", Field(&SceneConfig::max_height)},
+      {"restrict_to_support_hull", Field(&SceneConfig::restrict_to_support_hull)},
+      {"cluster_tolerance", Field(&SceneConfig::cluster_tolerance)},
+      {"max_colour_distance", Field(&SceneConfig::max_colour_distance)},
+      {"split_concave", Field(&SceneConfig::split_concave)},
+      {"normal_radius", Field(&SceneConfig::normal_radius)},
+      {"smooth_angle_deg", Field(&SceneConfig::smooth_angle_deg)},
+      {"curvature_threshold", Field(&SceneConfig::curvature_threshold)},
+      {"concave_angle_deg", Field(&SceneConfig::concave_angle_deg)},
+      {"junction_strip_hops", Field(&SceneConfig::junction_strip_hops)},
+      {"min_segment_voxels", Field(&SceneConfig::min_segment_voxels)},
+      {"merge_occluded", Field(&SceneConfig::merge_occluded)},
+      {"occluder_margin", Field(&SceneConfig::occluder_margin)},
+      {"occlusion_depth_step", Field(&SceneConfig::occlusion_depth_step)},
+      {"occlusion_depth_slope", Field(&SceneConfig::occlusion_depth_slope)},
+      {"occlusion_max_gap_pixels", Field(&SceneConfig::occlusion_max_gap_pixels)},
+      {"occlusion_min_votes", Field(&SceneConfig::occlusion_min_votes)},
+      {"min_object_points", Field(&SceneConfig::min_object_points)},
+  };
+  return setters;
+}
+
+std::vector<std::string> Split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, sep)) out.push_back(item);
+  return out;
+}
+
+bool Apply(const std::string& assignments, SceneConfig* config) {
+  for (const std::string& kv : Split(assignments, ',')) {
+    const auto eq = kv.find('=');
+    const auto it = Setters().find(kv.substr(0, eq));
+    if (eq == std::string::npos || it == Setters().end() ||
+        !it->second(*config, kv.substr(eq + 1))) {
+      std::fprintf(stderr, "scene_validation: bad setting '%s'\n", kv.c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
+// LCCP overrides (--lccp key=value,...): ec=1 extended convexity, sc=1 sanity criterion,
+// min_size=N, ct=deg concavity tolerance, seed=m seed resolution, voxel=m voxel resolution.
+bool ApplyLccp(const std::string& assignments, affordance::tools::LccpOptions* o) {
+  for (const std::string& kv : Split(assignments, ',')) {
+    const auto eq = kv.find('=');
+    const std::string key = kv.substr(0, eq);
+    const double v = eq == std::string::npos ? 0 : std::atof(kv.c_str() + eq + 1);
+    if (key == "ec")
+      o->extended_convexity = v != 0;
+    else if (key == "sc")
+      o->sanity_criterion = v != 0;
+    else if (key == "min_size")
+      o->min_segment_size = static_cast<unsigned>(v);
+    else if (key == "ct")
+      o->concavity_tolerance_deg = static_cast<float>(v);
+    else if (key == "seed")
+      o->seed_resolution = static_cast<float>(v);
+    else if (key == "voxel")
+      o->voxel_resolution = static_cast<float>(v);
+    else {
+      std::fprintf(stderr, "scene_validation: bad LCCP setting '%s'\n", kv.c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
+Method Ours(const std::string& name, const SceneConfig& config) {
+  return {name, [config](const Cloud& cloud) {
+            affordance::tools::Segments segments;
+            auto objects = affordance::core::ExtractObjects(cloud, config);
+            if (objects.ok()) {
+              for (auto& o : *objects) segments.push_back(std::move(o.indices));
+            }
+            return segments;
+          }};
+}
+
+// ---- frames ----
+std::vector<Frame> LearnFrames(const std::string& dir) {
+  std::vector<Frame> frames;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() == ".pcd") frames.push_back({entry.path().string(), "learn", ""});
+  }
+  std::sort(frames.begin(), frames.end(),
+            [](const Frame& a, const Frame& b) { return a.path < b.path; });
+  return frames;
+}
+
+std::vector<Frame> ValidationFrames(const std::string& csv) {
+  std::vector<Frame> frames;
+  std::ifstream in(csv);
+  std::string line;
+  if (!std::getline(in, line)) return frames;
+  const auto header = affordance::core::SplitCsvLine(line);
+  const auto col = [&](const std::string& n) {
+    return std::find(header.begin(), header.end(), n) - header.begin();
+  };
+  const auto file = col("file"), group = col("group");
+  const std::string base = fs::path(csv).parent_path().string();
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto row = affordance::core::SplitCsvLine(line);
+    if (file >= static_cast<long>(row.size())) continue;
+    const std::string g = group < static_cast<long>(row.size()) ? row[group] : "";
+    frames.push_back({base + "/" + row[file], "validation", g});
+  }
+  return frames;
+}
+
+bool Load(const std::string& path, Cloud* cloud) {
+  auto read = affordance::core::ReadCloudFile(path);
+  if (!read.ok() || read->label.size() != read->points.size()) return false;
+  *cloud = std::move(read).value();
+  for (std::size_t i = 0; i < cloud->points.size(); ++i) {  // truth only where the sensor saw
+    if (!cloud->points[i].allFinite()) cloud->label[i] = 0;
+  }
+  return true;
+}
+
+// CPU time of this thread: one core's cost, unaffected by other processes sharing the machine.
+double ThreadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
+// results[method][frame]
+using Results = std::vector<std::vector<FrameResult>>;
+
+Results Run(const std::vector<Frame>& frames, const std::vector<Method>& methods) {
+  Results results(methods.size(), std::vector<FrameResult>(frames.size()));
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    Cloud cloud;
+    if (!Load(frames[f].path, &cloud)) {
+      std::fprintf(stderr, "scene_validation: cannot read %s with labels\n",
+                   frames[f].path.c_str());
+      std::exit(1);
+    }
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      const double start = ThreadCpuMs();
+      const affordance::tools::Segments segments = methods[m].segment(cloud);
+      results[m][f].ms = ThreadCpuMs() - start;
+      results[m][f].metrics = affordance::core::EvaluateSegmentation(cloud.label, segments);
+    }
+    std::fprintf(stderr, "\r%zu/%zu frames", f + 1, frames.size());
+  }
+  std::fprintf(stderr, "\n");
+  return results;
+}
+
+struct Summary {
+  SegmentationMetrics total;
+  int frames = 0;
+  double ms_p50 = 0;
+};
+
+Summary Summarise(const std::vector<FrameResult>& r, const std::vector<std::size_t>& which) {
+  Summary s;
+  std::vector<double> ms;
+  for (std::size_t f : which) {
+    s.total.Add(r[f].metrics);
+    ms.push_back(r[f].ms);
+  }
+  s.frames = static_cast<int>(which.size());
+  if (!ms.empty()) {
+    std::sort(ms.begin(), ms.end());
+    s.ms_p50 = ms[(ms.size() - 1) / 2];
+  }
+  return s;
+}
+
+// Errors the metric counts against a method, for ranking equal recalls.
+int Errors(const SegmentationMetrics& m) {
+  return m.over_segmented + m.under_segmented + m.false_positives;
+}
+bool Better(const SegmentationMetrics& a, const SegmentationMetrics& b) {
+  if (a.recovered != b.recovered) return a.recovered > b.recovered;
+  return Errors(a) < Errors(b);
+}
+
+nlohmann::json Json(const Summary& s) {
+  return {{"frames", s.frames},
+          {"objects", s.total.gt_objects},
+          {"recovered", s.total.recovered},
+          {"recall_iou50", s.total.recall()},
+          {"over_segmented", s.total.over_segmented},
+          {"under_segmented", s.total.under_segmented},
+          {"false_positives", s.total.false_positives},
+          {"ms_p50", s.ms_p50}};
+}
+
+// ---- grid search over learn frames, cross-validated by frame ----
+std::vector<std::string> GridPoints(const std::vector<std::string>& grids) {
+  std::vector<std::string> points = {""};
+  for (const std::string& g : grids) {
+    const auto eq = g.find('=');
+    std::vector<std::string> next;
+    for (const std::string& p : points) {
+      for (const std::string& v : Split(g.substr(eq + 1), ',')) {
+        next.push_back(p + (p.empty() ? "" : ",") + g.substr(0, eq) + "=" + v);
+      }
+    }
+    points.swap(next);
+  }
+  return points;
+}
+
+std::size_t BestOn(const Results& r, const std::vector<std::size_t>& frames) {
+  std::size_t best = 0;
+  for (std::size_t m = 1; m < r.size(); ++m) {
+    if (Better(Summarise(r[m], frames).total, Summarise(r[best], frames).total)) best = m;
+  }
+  return best;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string learn_dir, validation_csv, json_path, methods_arg = "ours,tabletop,lccp";
+  std::vector<std::string> variants, grids;
+  int cv = 0;
+  std::string lccp_settings;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "scene_validation: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--learn")
+      learn_dir = next();
+    else if (a == "--validation")
+      validation_csv = next();
+    else if (a == "--json")
+      json_path = next();
+    else if (a == "--methods")
+      methods_arg = next();
+    else if (a == "--variant")
+      variants.push_back(next());
+    else if (a == "--grid")
+      grids.push_back(next());
+    else if (a == "--cv")
+      cv = std::atoi(next().c_str());
+    else if (a == "--lccp")
+      lccp_settings = next();
+    else {
+      std::fprintf(stderr,
+                   "usage: scene_validation --learn DIR --validation FRAMES.csv "
+                   "[--json FILE] [--methods ours,tabletop,lccp,lccp_ec_sc] "
+                   "[--variant NAME:key=value,...] [--grid key=v1,v2] [--cv K]\n");
+      return 2;
+    }
+  }
+  if (learn_dir.empty() || !fs::exists(learn_dir)) {
+    std::fprintf(stderr, "scene_validation: --learn DIR (the mOSD learn frames) is required\n");
+    return 1;
+  }
+  const std::vector<Frame> learn = LearnFrames(learn_dir);
+  nlohmann::json out;
+  SceneConfig chosen;  // the defaults, or the grid's choice on learn frames
+  if (!grids.empty()) {
+    const std::vector<std::string> points = GridPoints(grids);
+    std::vector<Method> candidates;
+    for (const std::string& p : points) {
+      SceneConfig c;
+      if (!Apply(p, &c)) return 2;
+      candidates.push_back(Ours(p, c));
+    }
+    const Results r = Run(learn, candidates);
+    std::vector<std::size_t> all(learn.size());
+    for (std::size_t f = 0; f < all.size(); ++f) all[f] = f;
+    std::printf(
+        "grid on %zu learn frames\n| setting | recall@0.5 | over | under | FP | ms p50 |\n"
+        "|---|---:|---:|---:|---:|---:|\n",
+        learn.size());
+    for (std::size_t m = 0; m < points.size(); ++m) {
+      const Summary s = Summarise(r[m], all);
+      std::printf("| %s | %.3f | %d | %d | %d | %.1f |\n", points[m].c_str(), s.total.recall(),
+                  s.total.over_segmented, s.total.under_segmented, s.total.false_positives,
+                  s.ms_p50);
+      out["grid"][points[m]] = Json(s);
+    }
+    if (cv > 1) {
+      SegmentationMetrics held_out;
+      for (int k = 0; k < cv; ++k) {
+        std::vector<std::size_t> train, test;
+        for (std::size_t f = 0; f < learn.size(); ++f) {
+          (static_cast<int>(f % cv) == k ? test : train).push_back(f);
+        }
+        const std::size_t pick = BestOn(r, train);
+        held_out.Add(Summarise(r[pick], test).total);
+        std::printf("fold %d picks %s\n", k, points[pick].c_str());
+        out["cv_picks"].push_back(points[pick]);
+      }
+      std::printf("cross-validated learn recall@0.5 %.3f (over %d under %d FP %d)\n",
+                  held_out.recall(), held_out.over_segmented, held_out.under_segmented,
+                  held_out.false_positives);
+      out["cv_recall_iou50"] = held_out.recall();
+    }
+    const std::size_t best = BestOn(r, all);
+    std::printf("chosen on all learn frames: %s\n", points[best].c_str());
+    out["chosen"] = points[best];
+    Apply(points[best], &chosen);
+  }
+
+  std::vector<Method> methods;
+  for (const std::string& m : Split(methods_arg, ',')) {
+    if (m == "ours")
+      methods.push_back(Ours("ours", chosen));
+    else if (m == "tabletop") {
+      methods.push_back({"pcl_tabletop", [chosen](const Cloud& c) {
+                           return affordance::tools::PclTabletop(c, chosen);
+                         }});
+    } else if (m == "lccp") {
+      affordance::tools::LccpOptions lccp;
+      if (!ApplyLccp(lccp_settings, &lccp)) return 2;
+      methods.push_back({"pcl_lccp", [chosen, lccp](const Cloud& c) {
+                           return affordance::tools::PclLccp(c, chosen, lccp);
+                         }});
+    } else if (m == "lccp_ec_sc") {  // the flags Stein et al. recommend
+      affordance::tools::LccpOptions lccp;
+      lccp.extended_convexity = lccp.sanity_criterion = true;
+      methods.push_back({"pcl_lccp_ec_sc", [chosen, lccp](const Cloud& c) {
+                           return affordance::tools::PclLccp(c, chosen, lccp);
+                         }});
+    } else {
+      std::fprintf(stderr, "scene_validation: unknown method %s\n", m.c_str());
+      return 2;
+    }
+  }
+  for (const std::string& v : variants) {
+    const auto colon = v.find(':');
+    SceneConfig c = chosen;
+    if (colon == std::string::npos || !Apply(v.substr(colon + 1), &c)) return 2;
+    methods.push_back(Ours(v.substr(0, colon), c));
+  }
+  std::vector<Frame> frames = learn;
+  if (!validation_csv.empty()) {
+    const std::vector<Frame> validation = ValidationFrames(validation_csv);
+    frames.insert(frames.end(), validation.begin(), validation.end());
+  }
+  const Results r = Run(frames, methods);
+  // Sets: learn, validation, then each validation group in order of appearance.
+  std::vector<std::pair<std::string, std::vector<std::size_t>>> sets = {{"learn", {}},
+                                                                        {"validation", {}}};
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    sets[frames[f].set == "learn" ? 0 : 1].second.push_back(f);
+    if (frames[f].group.empty()) continue;
+    auto it = std::find_if(sets.begin() + 2, sets.end(),
+                           [&](const auto& s) { return s.first == frames[f].group; });
+    if (it == sets.end()) {
+      sets.push_back({frames[f].group, {}});
+      it = sets.end() - 1;
+    }
+    it->second.push_back(f);
+  }
+  std::printf(
+      "| method | frames | objects | recall@0.5 | over | under | FP | ms/frame p50 |\n"
+      "|---|---|---:|---:|---:|---:|---:|---:|\n");
+  for (const auto& [set, which] : sets) {
+    if (which.empty()) continue;
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      const Summary s = Summarise(r[m], which);
+      std::printf("| %s | %s (%d) | %d | %.3f | %d | %d | %d | %.1f |\n", methods[m].name.c_str(),
+                  set.c_str(), s.frames, s.total.gt_objects, s.total.recall(),
+                  s.total.over_segmented, s.total.under_segmented, s.total.false_positives,
+                  s.ms_p50);
+      out["methods"][methods[m].name][set] = Json(s);
+    }
+  }
+  if (!json_path.empty()) std::ofstream(json_path) << out.dump(2) << "\n";
+  return 0;
+}
