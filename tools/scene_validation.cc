@@ -13,7 +13,7 @@
 //
 // usage: scene_validation --learn DIR --validation FRAMES.csv [--json FILE]
 //          [--methods ours,tabletop,lccp,lccp_ec_sc] [--variant NAME:key=value,...]...
-//          [--grid key=v1,v2,...]... [--cv K]
+//          [--grid key=v1,v2,...]... [--cv K] [--per-frame] [--dump DIR]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -84,12 +84,16 @@ const std::map<std::string, Setter>& Setters() {
       {"concave_angle_deg", Field(&SceneConfig::concave_angle_deg)},
       {"junction_strip_hops", Field(&SceneConfig::junction_strip_hops)},
       {"min_segment_voxels", Field(&SceneConfig::min_segment_voxels)},
+      {"junction_colour_distance", Field(&SceneConfig::junction_colour_distance)},
+      {"patch_residual", Field(&SceneConfig::patch_residual)},
+      {"step_offset", Field(&SceneConfig::step_offset)},
       {"merge_occluded", Field(&SceneConfig::merge_occluded)},
       {"occluder_margin", Field(&SceneConfig::occluder_margin)},
       {"occlusion_depth_step", Field(&SceneConfig::occlusion_depth_step)},
       {"occlusion_depth_slope", Field(&SceneConfig::occlusion_depth_slope)},
       {"occlusion_max_gap_pixels", Field(&SceneConfig::occlusion_max_gap_pixels)},
       {"occlusion_min_votes", Field(&SceneConfig::occlusion_min_votes)},
+      {"occlusion_max_contacts", Field(&SceneConfig::occlusion_max_contacts)},
       {"min_object_points", Field(&SceneConfig::min_object_points)},
   };
   return setters;
@@ -196,6 +200,37 @@ bool Load(const std::string& path, Cloud* cloud) {
   return true;
 }
 
+// Side-by-side picture (PPM) of the ground truth and the first method's segments, one colour per
+// object, grey for other valid pixels: a diagnostic for people.
+void DumpPicture(const Cloud& cloud, const affordance::tools::Segments& segments,
+                 const std::string& path) {
+  const std::size_t w = cloud.width, h = cloud.height;
+  if (h < 2) return;
+  std::vector<std::uint32_t> ours(cloud.points.size(), 0);
+  for (std::size_t s = 0; s < segments.size(); ++s) {
+    for (std::uint32_t i : segments[s]) ours[i] = static_cast<std::uint32_t>(s + 1);
+  }
+  auto colour = [](std::uint32_t id, bool valid, unsigned char* rgb) {
+    const unsigned hash = id * 2654435761u;
+    for (int c = 0; c < 3; ++c) {
+      rgb[c] =
+          id == 0 ? (valid ? 90 : 0) : static_cast<unsigned char>(64 + ((hash >> (8 * c)) % 192));
+    }
+  };
+  std::ofstream out(path, std::ios::binary);
+  out << "P6\n" << 2 * w << " " << h << "\n255\n";
+  std::vector<unsigned char> row(6 * w);
+  for (std::size_t y = 0; y < h; ++y) {
+    for (std::size_t x = 0; x < w; ++x) {
+      const std::size_t i = y * w + x;
+      const bool valid = cloud.points[i].allFinite();
+      colour(cloud.label[i] >= 10 ? cloud.label[i] / 10 : 0, valid, &row[3 * x]);
+      colour(ours[i], valid, &row[3 * (w + x)]);
+    }
+    out.write(reinterpret_cast<const char*>(row.data()), static_cast<std::streamsize>(row.size()));
+  }
+}
+
 // CPU time of this thread: one core's cost, unaffected by other processes sharing the machine.
 double ThreadCpuMs() {
   timespec t{};
@@ -206,7 +241,8 @@ double ThreadCpuMs() {
 // results[method][frame]
 using Results = std::vector<std::vector<FrameResult>>;
 
-Results Run(const std::vector<Frame>& frames, const std::vector<Method>& methods) {
+Results Run(const std::vector<Frame>& frames, const std::vector<Method>& methods, bool per_frame,
+            const std::string& dump_dir = "") {
   Results results(methods.size(), std::vector<FrameResult>(frames.size()));
   for (std::size_t f = 0; f < frames.size(); ++f) {
     Cloud cloud;
@@ -220,6 +256,21 @@ Results Run(const std::vector<Frame>& frames, const std::vector<Method>& methods
       const affordance::tools::Segments segments = methods[m].segment(cloud);
       results[m][f].ms = ThreadCpuMs() - start;
       results[m][f].metrics = affordance::core::EvaluateSegmentation(cloud.label, segments);
+      if (m == 0 && !dump_dir.empty()) {
+        DumpPicture(cloud, segments,
+                    dump_dir + "/" + fs::path(frames[f].path).stem().string() + ".ppm");
+      }
+    }
+    if (per_frame) {
+      for (std::size_t m = 0; m < methods.size(); ++m) {
+        const SegmentationMetrics& x = results[m][f].metrics;
+        std::printf("%-14s %-16s gt %2d pred %2d rec %2d over %d under %d fp %d  iou",
+                    methods[m].name.c_str(), fs::path(frames[f].path).filename().c_str(),
+                    x.gt_objects, x.predicted, x.recovered, x.over_segmented, x.under_segmented,
+                    x.false_positives);
+        for (double iou : x.best_iou) std::printf(" %.2f", iou);
+        std::printf("\n");
+      }
     }
     std::fprintf(stderr, "\r%zu/%zu frames", f + 1, frames.size());
   }
@@ -298,6 +349,8 @@ int main(int argc, char** argv) {
   std::string learn_dir, validation_csv, json_path, methods_arg = "ours,tabletop,lccp";
   std::vector<std::string> variants, grids;
   int cv = 0;
+  bool per_frame = false;
+  std::string dump_dir;
   std::string lccp_settings;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -324,6 +377,10 @@ int main(int argc, char** argv) {
       cv = std::atoi(next().c_str());
     else if (a == "--lccp")
       lccp_settings = next();
+    else if (a == "--dump")
+      dump_dir = next();
+    else if (a == "--per-frame")
+      per_frame = true;
     else {
       std::fprintf(stderr,
                    "usage: scene_validation --learn DIR --validation FRAMES.csv "
@@ -347,7 +404,7 @@ int main(int argc, char** argv) {
       if (!Apply(p, &c)) return 2;
       candidates.push_back(Ours(p, c));
     }
-    const Results r = Run(learn, candidates);
+    const Results r = Run(learn, candidates, false);
     std::vector<std::size_t> all(learn.size());
     for (std::size_t f = 0; f < all.size(); ++f) all[f] = f;
     std::printf(
@@ -420,7 +477,7 @@ int main(int argc, char** argv) {
     const std::vector<Frame> validation = ValidationFrames(validation_csv);
     frames.insert(frames.end(), validation.begin(), validation.end());
   }
-  const Results r = Run(frames, methods);
+  const Results r = Run(frames, methods, per_frame, dump_dir);
   // Sets: learn, validation, then each validation group in order of appearance.
   std::vector<std::pair<std::string, std::vector<std::size_t>>> sets = {{"learn", {}},
                                                                         {"validation", {}}};

@@ -59,8 +59,9 @@ SurfaceFrame EstimateNormals(const KdTree& tree, const Points& points,
 }
 
 // Smooth patches by region growing (see the header); returns the patch of every point.
-std::vector<std::uint32_t> GrowPatches(const Adjacency& adj, const SurfaceFrame& f,
-                                       const ConvexSegmentOptions& o, std::uint32_t* patches) {
+std::vector<std::uint32_t> GrowPatches(const Adjacency& adj, const Points& points,
+                                       const SurfaceFrame& f, const ConvexSegmentOptions& o,
+                                       std::uint32_t* patches) {
   const std::size_t n = f.normal.size();
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
@@ -81,6 +82,10 @@ std::vector<std::uint32_t> GrowPatches(const Adjacency& adj, const SurfaceFrame&
       for (auto it = adj.begin(a); it != adj.end(a); ++it) {
         const std::uint32_t b = *it;
         if (patch[b] != kNone || f.normal[a].dot(f.normal[b]) < min_cos) continue;
+        if (o.max_residual > 0 &&
+            std::abs(f.normal[a].dot(points[b] - points[a])) > o.max_residual) {
+          continue;
+        }
         patch[b] = next;
         if (f.curvature[b] < o.curvature_threshold) queue.push_back(b);
       }
@@ -111,13 +116,15 @@ class UnionFind {
 struct Strip {
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();
+  Eigen::Vector3f colour = Eigen::Vector3f::Zero();  // mean, when colours are given
 };
 
 // The points of `patch` within `hops` adjacency steps of the seeds, summarised.
 Strip MeasureStrip(const std::vector<std::uint32_t>& seeds, std::uint32_t patch_id,
                    const std::vector<std::uint32_t>& patch, const Adjacency& adj,
-                   const Points& points, const SurfaceFrame& f, int hops,
-                   std::vector<std::uint32_t>* stamp, std::uint32_t stamp_value) {
+                   const Points& points, const std::vector<Eigen::Vector3f>& colours,
+                   const SurfaceFrame& f, int hops, std::vector<std::uint32_t>* stamp,
+                   std::uint32_t stamp_value) {
   std::vector<std::uint32_t> frontier, members;
   for (std::uint32_t s : seeds) {
     if ((*stamp)[s] == stamp_value) continue;
@@ -143,7 +150,9 @@ Strip MeasureStrip(const std::vector<std::uint32_t>& seeds, std::uint32_t patch_
   for (std::uint32_t m : members) {
     sum += points[m].cast<double>();
     s.normal += f.normal[m];
+    if (!colours.empty()) s.colour += colours[m];
   }
+  s.colour /= static_cast<float>(std::max<std::size_t>(members.size(), 1));
   s.centroid = (sum / static_cast<double>(std::max<std::size_t>(members.size(), 1))).cast<float>();
   if (s.normal.norm() > 0) s.normal.normalize();
   return s;
@@ -151,9 +160,9 @@ Strip MeasureStrip(const std::vector<std::uint32_t>& seeds, std::uint32_t patch_
 
 }  // namespace
 
-std::vector<std::vector<std::uint32_t>> ConvexSegments(const Points& points,
-                                                       const Eigen::Vector3f& viewpoint,
-                                                       const ConvexSegmentOptions& o) {
+std::vector<std::vector<std::uint32_t>> ConvexSegments(
+    const Points& points, const Eigen::Vector3f& viewpoint, const ConvexSegmentOptions& o,
+    const std::vector<Eigen::Vector3f>& colours) {
   std::vector<std::vector<std::uint32_t>> groups;
   if (points.empty()) return groups;
   const std::size_t n = points.size();
@@ -161,7 +170,7 @@ std::vector<std::vector<std::uint32_t>> ConvexSegments(const Points& points,
   const Adjacency adj = BuildAdjacency(tree, points, o.neighbour_radius);
   const SurfaceFrame frame = EstimateNormals(tree, points, viewpoint, o.normal_radius);
   std::uint32_t patches = 0;
-  const std::vector<std::uint32_t> patch = GrowPatches(adj, frame, o, &patches);
+  const std::vector<std::uint32_t> patch = GrowPatches(adj, points, frame, o, &patches);
 
   // Boundary points of every pair of adjacent patches (a < b): first[k] in a, second in b.
   struct Junction {
@@ -186,11 +195,19 @@ std::vector<std::vector<std::uint32_t>> ConvexSegments(const Points& points,
   for (const auto& [key, junction] : junctions) {
     const auto pa = static_cast<std::uint32_t>(key >> 32);
     const auto pb = static_cast<std::uint32_t>(key & 0xffffffffu);
-    const Strip a = MeasureStrip(junction.in_a, pa, patch, adj, points, frame, o.strip_hops, &stamp,
-                                 ++stamp_value);
-    const Strip b = MeasureStrip(junction.in_b, pb, patch, adj, points, frame, o.strip_hops, &stamp,
-                                 ++stamp_value);
+    const Strip a = MeasureStrip(junction.in_a, pa, patch, adj, points, colours, frame,
+                                 o.strip_hops, &stamp, ++stamp_value);
+    const Strip b = MeasureStrip(junction.in_b, pb, patch, adj, points, colours, frame,
+                                 o.strip_hops, &stamp, ++stamp_value);
+    if (!colours.empty() && o.junction_colour_distance > 0 &&
+        (a.colour - b.colour).norm() > o.junction_colour_distance) {
+      continue;  // a colour edge
+    }
     const bool smooth = a.normal.dot(b.normal) >= concave_cos;
+    if (smooth && o.step_offset > 0) {
+      const Eigen::Vector3f mean = (a.normal + b.normal).normalized();
+      if (std::abs(mean.dot(a.centroid - b.centroid)) > o.step_offset) continue;  // a step
+    }
     const bool convex = (a.normal - b.normal).dot(a.centroid - b.centroid) >= 0;
     if (smooth || convex) components.Union(pa, pb);
   }

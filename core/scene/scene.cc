@@ -33,14 +33,18 @@ Status CheckConfig(const SceneConfig& c) {
   if (c.min_object_points < 1 || c.max_object_points < c.min_object_points) {
     return InvalidArgument("need 1 <= min_object_points <= max_object_points");
   }
-  if (!(c.max_colour_distance >= 0)) return InvalidArgument("max_colour_distance must be >= 0");
+  if (!(c.max_colour_distance >= 0) || !(c.junction_colour_distance >= 0)) {
+    return InvalidArgument("colour distances must be >= 0");
+  }
   if (!c.up_hint.allFinite()) return InvalidArgument("up_hint must be finite");
   if (c.split_concave &&
       (!(c.normal_radius > 0) || !(c.smooth_angle_deg > 0) || !(c.concave_angle_deg >= 0) ||
-       c.junction_strip_hops < 0 || c.min_segment_voxels < 0)) {
+       c.junction_strip_hops < 0 || c.min_segment_voxels < 0 || !(c.patch_residual >= 0) ||
+       !(c.step_offset >= 0))) {
     return InvalidArgument(
         "split_concave needs normal_radius > 0, smooth_angle_deg > 0, concave_angle_deg >= 0, "
-        "junction_strip_hops >= 0, min_segment_voxels >= 0");
+        "junction_strip_hops >= 0, min_segment_voxels >= 0, patch_residual >= 0, "
+        "step_offset >= 0");
   }
   if (c.merge_occluded && (!(c.occluder_margin >= 0) || !(c.occlusion_depth_step >= 0) ||
                            !(c.occlusion_depth_slope >= 0) || c.occlusion_max_gap_pixels < 1 ||
@@ -166,7 +170,9 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     }
   }
   std::vector<Eigen::Vector3f> colour;  // mean RGB per kept voxel
-  const bool use_colour = config.max_colour_distance > 0 && cloud.rgb.size() == points.size();
+  const bool use_colour = (config.max_colour_distance > 0 ||
+                           (config.split_concave && config.junction_colour_distance > 0)) &&
+                          cloud.rgb.size() == points.size();
   if (use_colour) {
     colour.reserve(kept_voxel.size());
     for (std::uint32_t v : kept_voxel) {
@@ -181,7 +187,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
   }
   const float max_colour_sq = config.max_colour_distance * config.max_colour_distance;
   std::function<bool(std::uint32_t, std::uint32_t)> linkable;
-  if (use_colour) {
+  if (use_colour && config.max_colour_distance > 0) {
     linkable = [&](std::uint32_t a, std::uint32_t b) {
       return (colour[a] - colour[b]).squaredNorm() <= max_colour_sq;
     };
@@ -196,7 +202,10 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     options.concave_angle_deg = config.concave_angle_deg;
     options.strip_hops = config.junction_strip_hops;
     options.min_segment_voxels = config.min_segment_voxels;
-    clusters = scene_internal::ConvexSegments(kept, Eigen::Vector3f::Zero(), options);
+    options.max_residual = config.patch_residual;
+    options.step_offset = config.step_offset;
+    options.junction_colour_distance = config.junction_colour_distance;
+    clusters = scene_internal::ConvexSegments(kept, Eigen::Vector3f::Zero(), options, colour);
   } else {
     clusters = scene_internal::EuclideanClusters(kept, config.cluster_tolerance, linkable);
   }
@@ -218,6 +227,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     options.depth_slope = config.occlusion_depth_slope;
     options.max_gap_pixels = config.occlusion_max_gap_pixels;
     options.min_votes = config.occlusion_min_votes;
+    options.max_contacts = config.occlusion_max_contacts;
     const std::vector<std::uint32_t> group =
         scene_internal::OcclusionGroups(cloud, segments, options);
     for (std::size_t s = 0; s < segments.size(); ++s) {

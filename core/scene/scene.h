@@ -49,6 +49,13 @@ struct SceneConfig {
   float concave_angle_deg = 10.0f;    // concave junctions whose normals differ more are cut
   int junction_strip_hops = 2;        // depth of the strips along a junction (adjacency hops)
   int min_segment_voxels = 30;        // smaller pieces are absorbed by their best neighbour
+  // If > 0 and the cloud has colour: patch junctions whose mean colours differ by more than this
+  // (0..255 RGB distance) are cut. 60 was chosen on the mOSD learn frames (cross-validated by
+  // frame, tools/scene_validation); docs/EVALUATION.md "Raw scenes: validation".
+  float junction_colour_distance = 60.0f;
+  float patch_residual = 0.0f;  // (m) region-growing residual test (0 = off)
+  float step_offset = 0.0f;     // (m) parallel patches this far apart along their normal are
+                                // a step (stacked objects) and are cut (0 = off)
   // Re-joining parts of an object cut by an occluder in front of it, on the organized image
   // (see core/scene/occlusion_merge.h). Ignored for unorganized clouds.
   bool merge_occluded = true;
@@ -56,7 +63,10 @@ struct SceneConfig {
   float occlusion_depth_step = 0.02f;  // (m) depth difference allowed across the occluded gap
   float occlusion_depth_slope = 0.5f;  // ... plus this times the lateral 3-D gap
   int occlusion_max_gap_pixels = 120;
-  int occlusion_min_votes = 6;  // image rows/columns that must support a merge
+  int occlusion_min_votes = 12;  // image rows/columns that must support a merge (learn frames)
+  // Segments touching directly in the image at more than this many pixel pairs are never merged
+  // (the segmenter kept them apart at a junction); -1 = no such veto.
+  int occlusion_max_contacts = -1;
   int min_object_points = 300;  // full-resolution input points per object
   int max_object_points = 200000;
   std::uint32_t seed = 42;  // RANSAC: the result is deterministic for a given seed
