@@ -12,3 +12,11 @@ affordance_add_test(scene_render_test
 affordance_add_test(scene_evaluation_test
                     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scene_evaluation_test.cc
                     LIBS affordance_core)
+# Stacked, touching and occluded objects in ray-cast organized frames (ground truth by construction).
+affordance_add_test(scene_clutter_test
+                    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scene_clutter_test.cc
+                    LIBS affordance_core)
+# Regression guard on the 25 held-out mOSD validation frames (skipped without ../shared/data).
+affordance_add_test(scene_validation_test
+                    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scene_validation_test.cc
+                    LIBS affordance_core)
