@@ -85,6 +85,7 @@ const std::map<std::string, Setter>& Setters() {
       {"junction_strip_hops", Field(&SceneConfig::junction_strip_hops)},
       {"min_segment_voxels", Field(&SceneConfig::min_segment_voxels)},
       {"junction_colour_distance", Field(&SceneConfig::junction_colour_distance)},
+      {"junction_chromaticity", Field(&SceneConfig::junction_chromaticity)},
       {"patch_residual", Field(&SceneConfig::patch_residual)},
       {"step_offset", Field(&SceneConfig::step_offset)},
       {"merge_occluded", Field(&SceneConfig::merge_occluded)},
@@ -94,6 +95,9 @@ const std::map<std::string, Setter>& Setters() {
       {"occlusion_max_gap_pixels", Field(&SceneConfig::occlusion_max_gap_pixels)},
       {"occlusion_min_votes", Field(&SceneConfig::occlusion_min_votes)},
       {"occlusion_max_contacts", Field(&SceneConfig::occlusion_max_contacts)},
+      {"merge_contained", Field(&SceneConfig::merge_contained)},
+      {"containment_fraction", Field(&SceneConfig::containment_fraction)},
+      {"containment_margin", Field(&SceneConfig::containment_margin)},
       {"min_object_points", Field(&SceneConfig::min_object_points)},
   };
   return setters;

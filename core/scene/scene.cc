@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/scene/containment_merge.h"
 #include "core/scene/convex_segments.h"
 #include "core/scene/euclidean_clusters.h"
 #include "core/scene/occlusion_merge.h"
@@ -53,6 +54,10 @@ Status CheckConfig(const SceneConfig& c) {
         "merge_occluded needs margins >= 0, occlusion_max_gap_pixels >= 1, "
         "occlusion_min_votes >= 1");
   }
+  if (c.merge_contained && (!(c.containment_fraction > 0 && c.containment_fraction <= 1) ||
+                            !(c.containment_margin >= 0))) {
+    return InvalidArgument("merge_contained needs containment_fraction in (0, 1], margin >= 0");
+  }
   return Status::Ok();
 }
 
@@ -85,6 +90,17 @@ std::optional<PlaneFit> FindSupport(const Points& centroids, const SceneConfig& 
     options.seed += 1;
   }
   return std::nullopt;
+}
+
+// Moves every segment into the segment its group names (group[s] == s: s stays).
+void MergeGroups(const std::vector<std::uint32_t>& group,
+                 std::vector<std::vector<std::uint32_t>>* segments) {
+  for (std::size_t s = 0; s < segments->size(); ++s) {
+    if (group[s] == s) continue;
+    auto& target = (*segments)[group[s]];
+    target.insert(target.end(), (*segments)[s].begin(), (*segments)[s].end());
+    (*segments)[s].clear();
+  }
 }
 
 }  // namespace
@@ -205,7 +221,12 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     options.max_residual = config.patch_residual;
     options.step_offset = config.step_offset;
     options.junction_colour_distance = config.junction_colour_distance;
-    clusters = scene_internal::ConvexSegments(kept, Eigen::Vector3f::Zero(), options, colour);
+    std::vector<Eigen::Vector3f> junction_colour = colour;
+    if (config.junction_chromaticity) {  // shading-invariant: 255 * rgb / (r + g + b)
+      for (Eigen::Vector3f& c : junction_colour) c *= 255.0f / std::max(c.sum(), 30.0f);
+    }
+    clusters =
+        scene_internal::ConvexSegments(kept, Eigen::Vector3f::Zero(), options, junction_colour);
   } else {
     clusters = scene_internal::EuclideanClusters(kept, config.cluster_tolerance, linkable);
   }
@@ -228,14 +249,14 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     options.max_gap_pixels = config.occlusion_max_gap_pixels;
     options.min_votes = config.occlusion_min_votes;
     options.max_contacts = config.occlusion_max_contacts;
-    const std::vector<std::uint32_t> group =
-        scene_internal::OcclusionGroups(cloud, segments, options);
-    for (std::size_t s = 0; s < segments.size(); ++s) {
-      if (group[s] == s) continue;
-      auto& target = segments[group[s]];
-      target.insert(target.end(), segments[s].begin(), segments[s].end());
-      segments[s].clear();
-    }
+    MergeGroups(scene_internal::OcclusionGroups(cloud, segments, options), &segments);
+  }
+  if (config.merge_contained && result.has_support) {
+    scene_internal::ContainmentMergeOptions options;
+    options.fraction = config.containment_fraction;
+    options.margin = config.containment_margin;
+    MergeGroups(scene_internal::ContainmentGroups(points, segments, result.support, options),
+                &segments);
   }
   for (auto& indices : segments) {
     if (indices.empty()) continue;

@@ -7,7 +7,8 @@
 // the map back to input indices); RANSAC the dominant plane (the support); keep voxels in a
 // height band above it and over its 2-D convex hull; cluster the kept voxels (Euclidean, or split
 // at concave junctions, split_concave); on an organized cloud re-join the parts of an object that
-// an occluder cuts in two (merge_occluded); map every voxel back to all input points inside it;
+// an occluder cuts in two (merge_occluded) and the inside of an open container to its outside
+// (merge_contained); map every voxel back to all input points inside it;
 // keep objects within the size limits.
 #include <Eigen/Core>
 #include <cstdint>
@@ -50,9 +51,13 @@ struct SceneConfig {
   int junction_strip_hops = 2;        // depth of the strips along a junction (adjacency hops)
   int min_segment_voxels = 30;        // smaller pieces are absorbed by their best neighbour
   // If > 0 and the cloud has colour: patch junctions whose mean colours differ by more than this
-  // (0..255 RGB distance) are cut. 60 was chosen on the mOSD learn frames (cross-validated by
-  // frame, tools/scene_validation); docs/EVALUATION.md "Raw scenes: validation".
-  float junction_colour_distance = 60.0f;
+  // (0..255 RGB distance) are cut. The colour cut, its 15 on chromaticity and the containment
+  // merge below were chosen on the mOSD learn frames (cross-validated by frame,
+  // tools/scene_validation); docs/EVALUATION.md "Raw scenes: validation".
+  float junction_colour_distance = 15.0f;
+  // Compare chromaticity (255 * rgb / (r + g + b)) instead of RGB: faces of one box lit
+  // differently keep the same chromaticity.
+  bool junction_chromaticity = true;
   float patch_residual = 0.0f;  // (m) region-growing residual test (0 = off)
   float step_offset = 0.0f;     // (m) parallel patches this far apart along their normal are
                                 // a step (stacked objects) and are cut (0 = off)
@@ -67,7 +72,12 @@ struct SceneConfig {
   // Segments touching directly in the image at more than this many pixel pairs are never merged
   // (the segmenter kept them apart at a junction); -1 = no such veto.
   int occlusion_max_contacts = -1;
-  int min_object_points = 300;  // full-resolution input points per object
+  // Joining the inside of an open container to its outside (core/scene/containment_merge.h):
+  // a segment mostly within a larger one's footprint on the support and not above its top.
+  bool merge_contained = true;
+  float containment_fraction = 0.7f;
+  float containment_margin = 0.02f;  // (m)
+  int min_object_points = 300;       // full-resolution input points per object
   int max_object_points = 200000;
   std::uint32_t seed = 42;  // RANSAC: the result is deterministic for a given seed
 };
