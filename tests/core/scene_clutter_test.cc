@@ -18,6 +18,7 @@ namespace {
 struct Box {
   Eigen::Vector3f lo, hi;  // table frame: x right, y away from the sensor, z up (m)
   std::uint32_t rgb;
+  int object = 0;  // ground-truth object id; 0 = the box's own (its index + 1)
 };
 
 // Ray-casts the table (|x| <= 0.5, 0.2 <= y <= 1.3, z = 0) and the boxes.
@@ -58,7 +59,7 @@ Cloud RenderFrame(const std::vector<Box>& boxes) {
         }
         if (t0 <= t1 && t0 < best) {
           best = t0;
-          label = static_cast<std::uint32_t>(10 * (b + 1));
+          label = static_cast<std::uint32_t>(10 * (boxes[b].object > 0 ? boxes[b].object : b + 1));
           rgb = boxes[b].rgb;
         }
       }
@@ -73,7 +74,7 @@ Cloud RenderFrame(const std::vector<Box>& boxes) {
 }
 
 Box Make(float x, float y, float z, float sx, float sy, float sz, std::uint32_t rgb) {
-  return {{x - sx / 2, y - sy / 2, z}, {x + sx / 2, y + sy / 2, z + sz}, rgb};
+  return {{x - sx / 2, y - sy / 2, z}, {x + sx / 2, y + sy / 2, z + sz}, rgb, 0};
 }
 
 SegmentationMetrics Score(const Cloud& frame, const SceneConfig& config) {
@@ -137,6 +138,33 @@ TEST(SceneClutter, ObjectSplitByAnOccluderIsJoined) {
   const SegmentationMetrics split = Score(frame, no_merge);
   EXPECT_EQ(split.over_segmented, 1);
   EXPECT_LT(split.best_iou[0], 0.9);
+}
+
+TEST(SceneClutter, ContainmentMergeKeepsAContainerWholeAndAStackedBoxApart) {
+  // A thick-walled open-top box (bottom and four walls, object 1: its rim is seen from above, so
+  // its outside spans its footprint, and its inside, cut off at the concave rim, lies within it
+  // and below the rim), beside a small box standing on a larger one (objects 2 and 3).
+  const float w = 0.03f;  // wall thickness
+  std::vector<Box> boxes = {Make(-0.12f, 0.80f, 0, 0.18f, 0.16f, w, 0x30a030),
+                            Make(-0.12f, 0.72f + w / 2, 0, 0.18f, w, 0.12f, 0x30a030),
+                            Make(-0.12f, 0.88f - w / 2, 0, 0.18f, w, 0.12f, 0x30a030),
+                            Make(-0.21f + w / 2, 0.80f, 0, w, 0.16f, 0.12f, 0x30a030),
+                            Make(-0.03f - w / 2, 0.80f, 0, w, 0.16f, 0.12f, 0x30a030)};
+  for (Box& b : boxes) b.object = 1;
+  boxes.push_back(Make(0.16f, 0.80f, 0, 0.16f, 0.14f, 0.06f, 0x3030c0));
+  boxes.back().object = 2;
+  boxes.push_back(Make(0.16f, 0.80f, 0.06f, 0.08f, 0.07f, 0.06f, 0xc03030));
+  boxes.back().object = 3;
+  const Cloud frame = RenderFrame(boxes);
+  const SegmentationMetrics m = Score(frame, SceneConfig{});
+  EXPECT_EQ(m.gt_objects, 3);
+  EXPECT_EQ(m.recovered, 3);
+  EXPECT_EQ(m.over_segmented, 0);
+  EXPECT_EQ(m.under_segmented, 0);
+
+  // The merge is on (the default): the small box lies within the large one's footprint but
+  // above its top, so it stays apart.
+  ASSERT_TRUE(SceneConfig{}.merge_contained);
 }
 
 }  // namespace
