@@ -59,9 +59,8 @@ SurfaceFrame EstimateNormals(const KdTree& tree, const Points& points,
 }
 
 // Smooth patches by region growing (see the header); returns the patch of every point.
-std::vector<std::uint32_t> GrowPatches(const Adjacency& adj, const Points& points,
-                                       const SurfaceFrame& f, const ConvexSegmentOptions& o,
-                                       std::uint32_t* patches) {
+std::vector<std::uint32_t> GrowPatches(const Adjacency& adj, const SurfaceFrame& f,
+                                       const ConvexSegmentOptions& o, std::uint32_t* patches) {
   const std::size_t n = f.normal.size();
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
@@ -82,10 +81,6 @@ std::vector<std::uint32_t> GrowPatches(const Adjacency& adj, const Points& point
       for (auto it = adj.begin(a); it != adj.end(a); ++it) {
         const std::uint32_t b = *it;
         if (patch[b] != kNone || f.normal[a].dot(f.normal[b]) < min_cos) continue;
-        if (o.max_residual > 0 &&
-            std::abs(f.normal[a].dot(points[b] - points[a])) > o.max_residual) {
-          continue;
-        }
         patch[b] = next;
         if (f.curvature[b] < o.curvature_threshold) queue.push_back(b);
       }
@@ -170,7 +165,7 @@ std::vector<std::vector<std::uint32_t>> ConvexSegments(
   const Adjacency adj = BuildAdjacency(tree, points, o.neighbour_radius);
   const SurfaceFrame frame = EstimateNormals(tree, points, viewpoint, o.normal_radius);
   std::uint32_t patches = 0;
-  const std::vector<std::uint32_t> patch = GrowPatches(adj, points, frame, o, &patches);
+  const std::vector<std::uint32_t> patch = GrowPatches(adj, frame, o, &patches);
 
   // Boundary points of every pair of adjacent patches (a < b): first[k] in a, second in b.
   struct Junction {
@@ -204,10 +199,6 @@ std::vector<std::vector<std::uint32_t>> ConvexSegments(
       continue;  // a colour edge
     }
     const bool smooth = a.normal.dot(b.normal) >= concave_cos;
-    if (smooth && o.step_offset > 0) {
-      const Eigen::Vector3f mean = (a.normal + b.normal).normalized();
-      if (std::abs(mean.dot(a.centroid - b.centroid)) > o.step_offset) continue;  // a step
-    }
     const bool convex = (a.normal - b.normal).dot(a.centroid - b.centroid) >= 0;
     if (smooth || convex) components.Union(pa, pb);
   }

@@ -5,16 +5,11 @@
 //
 // Method: (1) PCA normals over a radius, oriented to the viewpoint; (2) smooth surface patches by
 // region growing (a neighbour joins when its normal is within smooth_angle of the current
-// seed's, and -- with max_residual > 0 -- lies within max_residual of the current voxel's tangent
-// plane, pcl::RegionGrowing's residual test; only low-curvature members keep growing, as
-// pcl::RegionGrowing); (3) for every pair
+// seed's; only low-curvature members keep growing, as pcl::RegionGrowing); (3) for every pair
 // of adjacent patches the convexity of their junction, measured on strips of each patch along
 // the shared boundary (centroids c1, c2 and mean normals n1, n2 of the strips):
 //   convex  <=>  (n1 - n2) . (c1 - c2) >= 0                    (LCCP's criterion, eq. 3 there)
 // and a junction is cut when it is concave and the normals differ by more than concave_angle.
-// With step_offset > 0, a junction of near-parallel strips (normals within concave_angle) is a
-// step -- the tops of two stacked boxes, one surface above the other -- and is cut when the strip
-// centroids lie more than step_offset apart along the mean normal;
 // (4) connected components over the kept junctions; components smaller than min_segment_voxels
 // are absorbed into the neighbouring component they share most adjacency with.
 #include <Eigen/Core>
@@ -33,8 +28,6 @@ struct ConvexSegmentOptions {
   float concave_angle_deg = 10.0f;    // concave junctions whose normals differ more are cut
   int strip_hops = 3;                 // boundary strip depth (adjacency hops) for the test
   int min_segment_voxels = 30;        // smaller components are absorbed by a neighbour
-  float max_residual = 0.0f;          // (m) region-growing residual test; 0 = off
-  float step_offset = 0.0f;           // (m) parallel strips this far apart are a step; 0 = off
   // With colours: a junction whose strips' mean colours differ by more than this (0..255 RGB
   // distance) is cut whatever its shape (two stacked books of different covers); 0 = off.
   float junction_colour_distance = 0.0f;

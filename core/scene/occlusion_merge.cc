@@ -51,27 +51,6 @@ void ScanLine(const Cloud& cloud, const std::vector<std::int32_t>& label, std::s
   }
 }
 
-// Pairs of segments whose pixels touch directly (4-neighbours at about the same depth), counted.
-std::map<std::pair<std::int32_t, std::int32_t>, int> Contacts(
-    const Cloud& cloud, const std::vector<std::int32_t>& label, float margin) {
-  std::map<std::pair<std::int32_t, std::int32_t>, int> contacts;
-  const std::size_t w = cloud.width, h = cloud.height;
-  auto touch = [&](std::size_t i, std::size_t j) {
-    const std::int32_t a = label[i], b = label[j];
-    if (a == kNoSegment || b == kNoSegment || a == b) return;
-    if (std::abs(cloud.points[i].z() - cloud.points[j].z()) < margin) {
-      ++contacts[{std::min(a, b), std::max(a, b)}];
-    }
-  };
-  for (std::size_t y = 0; y < h; ++y) {
-    for (std::size_t x = 0; x < w; ++x) {
-      if (x + 1 < w) touch(y * w + x, y * w + x + 1);
-      if (y + 1 < h) touch(y * w + x, (y + 1) * w + x);
-    }
-  }
-  return contacts;
-}
-
 std::uint32_t Find(std::vector<std::uint32_t>& parent, std::uint32_t a) {
   while (parent[a] != a) a = parent[a] = parent[parent[a]];
   return a;
@@ -101,12 +80,8 @@ std::vector<std::uint32_t> OcclusionGroups(const Cloud& cloud,
   };
   for (std::size_t r = 0; r < h; ++r) scan(r * w, 1, w);
   for (std::size_t c = 0; c < w; ++c) scan(c, w, h);
-  std::map<std::pair<std::int32_t, std::int32_t>, int> contacts;
-  if (o.max_contacts >= 0) contacts = Contacts(cloud, label, o.occluder_margin);
   for (const auto& [pair, count] : votes) {
     if (count < o.min_votes) continue;
-    const auto touching = contacts.find(pair);
-    if (touching != contacts.end() && touching->second > o.max_contacts) continue;
     const std::uint32_t a = Find(parent, static_cast<std::uint32_t>(pair.first));
     const std::uint32_t b = Find(parent, static_cast<std::uint32_t>(pair.second));
     if (a != b) parent[std::max(a, b)] = std::min(a, b);

@@ -8,10 +8,7 @@
 // shadows never vote) until the first pixel that is not nearer. If it belongs to another
 // segment B, whose depth there is consistent with A's across the gap
 //   |z_B - z_A| <= depth_step + depth_slope * |lateral 3-D gap|,
-// the line votes for (A, B). Pairs with at least min_votes lines are merged (transitively),
-// except -- with max_contacts >= 0 -- pairs that touch directly: more than max_contacts pairs of
-// 4-neighbouring pixels, one of A and one of B, whose depths differ by less than occluder_margin.
-// Such segments were kept apart by the segmenter (a concave junction), not by an occluder.
+// the line votes for (A, B). Pairs with at least min_votes lines are merged (transitively).
 #include <cstdint>
 #include <vector>
 
@@ -26,7 +23,6 @@ struct OcclusionMergeOptions {
   int max_gap_pixels = 120;       // longest occluded stretch bridged along a line
   float max_invalid_fraction = 0.6f;  // of the gap pixels that may be invalid
   int min_votes = 6;                  // scan lines supporting a pair
-  int max_contacts = -1;              // direct contacts that veto a merge; -1 = no veto
 };
 
 // cloud: organized; segments: disjoint lists of indices into it. Returns, per segment, the id of

@@ -40,12 +40,10 @@ Status CheckConfig(const SceneConfig& c) {
   if (!c.up_hint.allFinite()) return InvalidArgument("up_hint must be finite");
   if (c.split_concave &&
       (!(c.normal_radius > 0) || !(c.smooth_angle_deg > 0) || !(c.concave_angle_deg >= 0) ||
-       c.junction_strip_hops < 0 || c.min_segment_voxels < 0 || !(c.patch_residual >= 0) ||
-       !(c.step_offset >= 0))) {
+       c.junction_strip_hops < 0 || c.min_segment_voxels < 0)) {
     return InvalidArgument(
         "split_concave needs normal_radius > 0, smooth_angle_deg > 0, concave_angle_deg >= 0, "
-        "junction_strip_hops >= 0, min_segment_voxels >= 0, patch_residual >= 0, "
-        "step_offset >= 0");
+        "junction_strip_hops >= 0, min_segment_voxels >= 0");
   }
   if (c.merge_occluded && (!(c.occluder_margin >= 0) || !(c.occlusion_depth_step >= 0) ||
                            !(c.occlusion_depth_slope >= 0) || c.occlusion_max_gap_pixels < 1 ||
@@ -218,8 +216,6 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     options.concave_angle_deg = config.concave_angle_deg;
     options.strip_hops = config.junction_strip_hops;
     options.min_segment_voxels = config.min_segment_voxels;
-    options.max_residual = config.patch_residual;
-    options.step_offset = config.step_offset;
     options.junction_colour_distance = config.junction_colour_distance;
     std::vector<Eigen::Vector3f> junction_colour = colour;
     if (config.junction_chromaticity) {  // shading-invariant: 255 * rgb / (r + g + b)
@@ -248,7 +244,6 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     options.depth_slope = config.occlusion_depth_slope;
     options.max_gap_pixels = config.occlusion_max_gap_pixels;
     options.min_votes = config.occlusion_min_votes;
-    options.max_contacts = config.occlusion_max_contacts;
     MergeGroups(scene_internal::OcclusionGroups(cloud, segments, options), &segments);
   }
   if (config.merge_contained && result.has_support) {

@@ -58,9 +58,6 @@ struct SceneConfig {
   // Compare chromaticity (255 * rgb / (r + g + b)) instead of RGB: faces of one box lit
   // differently keep the same chromaticity.
   bool junction_chromaticity = true;
-  float patch_residual = 0.0f;  // (m) region-growing residual test (0 = off)
-  float step_offset = 0.0f;     // (m) parallel patches this far apart along their normal are
-                                // a step (stacked objects) and are cut (0 = off)
   // Re-joining parts of an object cut by an occluder in front of it, on the organized image
   // (see core/scene/occlusion_merge.h). Ignored for unorganized clouds.
   bool merge_occluded = true;
@@ -69,9 +66,6 @@ struct SceneConfig {
   float occlusion_depth_slope = 0.5f;  // ... plus this times the lateral 3-D gap
   int occlusion_max_gap_pixels = 120;
   int occlusion_min_votes = 12;  // image rows/columns that must support a merge (learn frames)
-  // Segments touching directly in the image at more than this many pixel pairs are never merged
-  // (the segmenter kept them apart at a junction); -1 = no such veto.
-  int occlusion_max_contacts = -1;
   // Joining the inside of an open container to its outside (core/scene/containment_merge.h):
   // a segment mostly within a larger one's footprint on the support and not above its top.
   bool merge_contained = true;
