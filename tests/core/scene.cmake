@@ -15,6 +15,7 @@ affordance_add_test(scene_evaluation_test
 # Stacked, touching and occluded objects in ray-cast organized frames (ground truth by construction).
 affordance_add_test(scene_clutter_test
                     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scene_clutter_test.cc
+                            ${CMAKE_CURRENT_SOURCE_DIR}/scene_containment_test.cc
                     LIBS affordance_core)
 # Regression guard on the 25 held-out mOSD validation frames (skipped without ../shared/data).
 affordance_add_test(scene_validation_test
