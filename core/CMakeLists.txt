@@ -2,7 +2,7 @@
 # spdlog or libfreenect). Each module lists its sources in <module>/sources.cmake.
 set(AFFORDANCE_CORE_SOURCES status.cc)
 foreach(module io search geometry preprocess primgeom registration fusion descriptor similarity learning scene capture
-               pipeline eval)
+               virtual_sensor pipeline eval)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/sources.cmake)
 endforeach()
 list(TRANSFORM AFFORDANCE_CORE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)

@@ -2,7 +2,7 @@
 set(AFFORDANCE_TEST_MODULES "" CACHE STRING
     "Restrict the core test modules built (empty = all), e.g. \"learning;similarity\"")
 foreach(module io search geometry preprocess primgeom registration fusion descriptor similarity learning scene
-               pipeline eval)
+               virtual_sensor pipeline eval)
   if(AFFORDANCE_TEST_MODULES AND NOT module IN_LIST AFFORDANCE_TEST_MODULES)
     continue()
   endif()

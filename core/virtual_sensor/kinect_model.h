@@ -1,0 +1,56 @@
+#pragma once
+// A virtual Kinect v1: renders a scene into the 640x480 raw 11-bit disparity frame the real sensor
+// delivers, with its error model, then back-projects it with the same DepthToCloud as real frames.
+// Noise sources (Khoshelham & Elberink 2012, "Accuracy and resolution of Kinect depth data";
+// Nguyen et al. 2012, "Modeling Kinect sensor noise"):
+//  - axial noise growing with depth^2: Gaussian in disparity units, sigma_z = a z^2;
+//  - disparity quantisation: the raw value is an integer, depth steps grow with z^2 too;
+//  - lateral blur at edges: each pixel reads its depth from a neighbour a Gaussian offset away;
+//  - missing returns at grazing angles (the pattern does not come back) and in the projector's
+//    shadow (the IR projector sits `baseline_m` along the camera's +x axis).
+// Deterministic for a seed (the same standard library gives the same frame).
+#include <cstdint>
+#include <vector>
+
+#include "core/capture/frame_source.h"
+#include "core/cloud.h"
+#include "core/status.h"
+#include "core/virtual_sensor/rasterizer.h"
+
+namespace affordance::core {
+
+struct KinectModelConfig {
+  CameraIntrinsics intrinsics = CameraIntrinsics::KinectV1();
+  ImageSize size;
+  float axial_sigma_at_1m_m = 0.0015f;  // sigma_z = a z^2 (Khoshelham & Elberink: ~1.5 mm at 1 m)
+  float lateral_sigma_px = 0.6f;        // 0: no edge blur
+  // Returns fade out from `grazing_start_deg` (all kept) to `grazing_end_deg` (none kept), the
+  // angle between the viewing ray and the surface normal.
+  float grazing_start_deg = 70.f;
+  float grazing_end_deg = 85.f;
+  float baseline_m = 0.075f;  // projector offset along +x; 0: no shadows
+  // Depth range of valid readings.
+  float min_depth_m = 0.5f;
+  float max_depth_m = 5.0f;
+
+  Status Validate() const;
+};
+
+// A simulated frame and its ground truth: the mesh id seen at each pixel (0 = none or no reading).
+struct SimulatedFrame {
+  DepthFrame frame;
+  std::vector<std::uint32_t> id;
+};
+
+// Renders `scene` from `camera_from_world` (x right, y down, z forward) through the sensor model.
+StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
+                                        const Eigen::Isometry3f& camera_from_world,
+                                        const KinectModelConfig& config, std::uint64_t seed);
+
+// DepthToCloud of the frame (organized, NaN where no reading), Cloud::label = the mesh id.
+StatusOr<Cloud> SimulatedCloud(const SimulatedFrame& simulated, const KinectModelConfig& config);
+
+// Raw Kinect v1 disparity of a depth (inverse of KinectDisparityToMetres, not rounded).
+float MetresToKinectDisparity(float depth_m);
+
+}  // namespace affordance::core

@@ -1,0 +1,36 @@
+#include "core/virtual_sensor/mesh_views.h"
+
+#include <cmath>
+
+namespace affordance::core {
+
+Status MeshViewsConfig::Validate() const {
+  if (Status st = views.Validate(); !st.ok()) return st;
+  return sensor.Validate();
+}
+
+StatusOr<std::vector<MeshView>> RenderMeshViews(const TriangleMesh& mesh,
+                                                const MeshViewsConfig& config, std::uint64_t seed) {
+  if (Status st = config.Validate(); !st.ok()) return st;
+  if (Status st = ValidateMesh(mesh, config.limits); !st.ok()) return st;
+  auto poses = SampleViews(Bounds(mesh), config.views, seed);
+  if (!poses.ok()) return poses.status();
+  const std::vector<PlacedMesh> scene{{&mesh, Eigen::Isometry3f::Identity(), 1}};
+  std::vector<MeshView> views;
+  for (std::size_t i = 0; i < poses->size(); ++i) {
+    auto frame = SimulateKinect(scene, (*poses)[i], config.sensor, seed * 1000003u + i + 1);
+    if (!frame.ok()) return frame.status();
+    auto organized = SimulatedCloud(*frame, config.sensor);
+    if (!organized.ok()) return organized.status();
+    MeshView view;
+    view.camera_from_mesh = (*poses)[i];
+    for (std::size_t p = 0; p < organized->points.size(); ++p)
+      if (organized->label[p] == 1 && organized->points[p].allFinite())
+        view.cloud.points.push_back(organized->points[p]);
+    view.cloud.width = static_cast<std::uint32_t>(view.cloud.points.size());
+    if (!view.cloud.points.empty()) views.push_back(std::move(view));
+  }
+  return views;
+}
+
+}  // namespace affordance::core

@@ -1,0 +1,51 @@
+#include "core/virtual_sensor/primitive_meshes.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace affordance::core {
+
+TriangleMesh MakeBox(const Eigen::Vector3f& size) {
+  TriangleMesh mesh;
+  const Eigen::Vector3f h(size.x() / 2, size.y() / 2, size.z());
+  for (int i = 0; i < 8; ++i)
+    mesh.vertices.emplace_back(i & 1 ? h.x() : -h.x(), i & 2 ? h.y() : -h.y(), i & 4 ? h.z() : 0);
+  // Two triangles per face, counter-clockwise seen from outside.
+  mesh.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                    {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  return mesh;
+}
+
+TriangleMesh MakeCylinder(float diameter, float height, int segments) {
+  segments = std::max(segments, 3);
+  TriangleMesh mesh;
+  const float r = diameter / 2;
+  for (int i = 0; i < segments; ++i) {
+    const float a = 2 * static_cast<float>(M_PI) * i / segments;
+    mesh.vertices.emplace_back(r * std::cos(a), r * std::sin(a), 0.f);
+    mesh.vertices.emplace_back(r * std::cos(a), r * std::sin(a), height);
+  }
+  const int bottom = static_cast<int>(mesh.vertices.size());
+  mesh.vertices.emplace_back(0.f, 0.f, 0.f);
+  mesh.vertices.emplace_back(0.f, 0.f, height);
+  const int top = bottom + 1;
+  for (int i = 0; i < segments; ++i) {
+    const int j = (i + 1) % segments;
+    const int b0 = 2 * i, t0 = 2 * i + 1, b1 = 2 * j, t1 = 2 * j + 1;
+    mesh.triangles.emplace_back(b0, b1, t1);
+    mesh.triangles.emplace_back(b0, t1, t0);
+    mesh.triangles.emplace_back(bottom, b1, b0);
+    mesh.triangles.emplace_back(top, t0, t1);
+  }
+  return mesh;
+}
+
+TriangleMesh MakeRectangle(float size_x, float size_y) {
+  TriangleMesh mesh;
+  const float hx = size_x / 2, hy = size_y / 2;
+  mesh.vertices = {{-hx, -hy, 0}, {hx, -hy, 0}, {hx, hy, 0}, {-hx, hy, 0}};
+  mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return mesh;
+}
+
+}  // namespace affordance::core

@@ -1,0 +1,73 @@
+// Mesh validation and the primitive models.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "core/virtual_sensor/primitive_meshes.h"
+#include "core/virtual_sensor/triangle_mesh.h"
+
+namespace affordance::core {
+namespace {
+
+// Signed volume of a closed mesh (divergence theorem): positive when faces point outwards.
+double Volume(const TriangleMesh& mesh) {
+  double v = 0;
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    v += mesh.vertices[t[0]].cast<double>().dot(
+             mesh.vertices[t[1]].cast<double>().cross(mesh.vertices[t[2]].cast<double>())) /
+         6;
+  return v;
+}
+
+TEST(PrimitiveMeshTest, BoxAndCylinderAreClosedOutwardSurfacesOfTheirSize) {
+  const TriangleMesh box = MakeBox({0.3f, 0.2f, 0.1f});
+  EXPECT_TRUE(ValidateMesh(box).ok());
+  EXPECT_NEAR(Volume(box), 0.3 * 0.2 * 0.1, 1e-6);
+  EXPECT_TRUE(Bounds(box).min.isApprox(Eigen::Vector3f(-0.15f, -0.1f, 0)));
+  const TriangleMesh cylinder = MakeCylinder(0.1f, 0.2f, 256);
+  EXPECT_TRUE(ValidateMesh(cylinder).ok());
+  EXPECT_NEAR(Volume(cylinder), M_PI * 0.05 * 0.05 * 0.2, 1e-5);
+}
+
+TEST(ValidateMeshTest, RejectsEmptyNonFiniteOutOfRangeHugeAndSoup) {
+  EXPECT_EQ(ValidateMesh({}).code(), StatusCode::kInvalidArgument);
+  TriangleMesh nan = MakeBox({0.1f, 0.1f, 0.1f});
+  nan.vertices[3].y() = NAN;
+  EXPECT_EQ(ValidateMesh(nan).code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(ValidateMesh(nan).message().find("vertex 3"), std::string::npos);
+  TriangleMesh dangling = MakeBox({0.1f, 0.1f, 0.1f});
+  dangling.triangles[0][2] = 8;
+  EXPECT_EQ(ValidateMesh(dangling).code(), StatusCode::kInvalidArgument);
+  const Status millimetres = ValidateMesh(MakeBox({200.f, 100.f, 150.f}));
+  EXPECT_EQ(millimetres.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(millimetres.message().find("0.001"), std::string::npos);
+  EXPECT_EQ(ValidateMesh(MakeBox({0.001f, 0.001f, 0.001f})).code(), StatusCode::kInvalidArgument);
+  MeshLimits small;
+  small.max_triangles = 11;
+  EXPECT_EQ(ValidateMesh(MakeBox({0.1f, 0.1f, 0.1f}), small).code(),
+            StatusCode::kResourceExhausted);
+  // Three triangles on one edge, again and again: a fan of fins, not a surface.
+  TriangleMesh fins;
+  fins.vertices = {{0, 0, 0}, {0, 0, 0.1f}};
+  for (int i = 0; i < 6; ++i) {
+    const float a = float(i) * 1.0f;
+    fins.vertices.emplace_back(0.1f * std::cos(a), 0.1f * std::sin(a), 0.05f);
+    fins.triangles.emplace_back(0, 1, 2 + i);
+  }
+  EXPECT_EQ(ValidateMesh(fins).code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(ValidateMesh(fins).message().find("not a surface"), std::string::npos);
+}
+
+TEST(ValidateMeshTest, NormalizePlacementScalesCentresAndRestsOnTheFloor) {
+  TriangleMesh mesh = MakeBox({100.f, 60.f, 40.f});
+  for (auto& v : mesh.vertices) v += Eigen::Vector3f(500, -20, 30);
+  NormalizePlacement(&mesh, 0.001f);
+  const MeshBounds b = Bounds(mesh);
+  EXPECT_TRUE(b.min.isApprox(Eigen::Vector3f(-0.05f, -0.03f, 0), 1e-4f));
+  EXPECT_TRUE(b.max.isApprox(Eigen::Vector3f(0.05f, 0.03f, 0.04f), 1e-4f));
+  EXPECT_TRUE(ValidateMesh(mesh).ok());
+}
+
+}  // namespace
+}  // namespace affordance::core
