@@ -15,10 +15,10 @@ target_link_libraries(affordance PRIVATE affordance_proto affordance_grpc_health
                       affordance_manifest affordance_core CLI11::CLI11
                       nlohmann_json::nlohmann_json affordance_warnings)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_command.cc)
-  target_sources(affordance PRIVATE eval_command.cc)
+  target_sources(affordance PRIVATE eval_command.cc mesh_entries.cc)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_report.cc)
     target_sources(affordance PRIVATE eval_report.cc)
   endif()
   target_compile_definitions(affordance PRIVATE AFFORDANCE_HAVE_EVAL_COMMAND)
-  target_link_libraries(affordance PRIVATE affordance_core)
+  target_link_libraries(affordance PRIVATE affordance_core affordance_mesh)
 endif()

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "client/eval_report.h"
+#include "client/mesh_entries.h"
 #include "core/eval/evaluation.h"
 #include "core/eval/scene_evaluation.h"
 #include "core/eval/view_fusion_evaluation.h"
@@ -42,6 +43,9 @@ struct EvalArgs {
   bool optimal_pairing = false;
   bool study_primgeom = false;
   int max_primitives = -1;
+  int mesh_views = 12;
+  float mesh_scale = 1.f;
+  bool mesh_y_up = false;
 };
 
 nlohmann::json ToJson(const EvalReport& r) {
@@ -258,12 +262,17 @@ int Run(const EvalArgs& args) {
   if (!train_entries.ok()) return fail(train_entries.status());
   std::vector<std::string> skipped;
   const auto describe_start = std::chrono::steady_clock::now();
-  std::vector<core::Sample> train = core::DescribeAll(*train_entries, options, &skipped);
+  MeshSampling meshes;
+  meshes.render.views.views_per_mesh = args.mesh_views;
+  meshes.load.scale = args.mesh_scale;
+  meshes.load.y_up = args.mesh_y_up;
+  if (const core::Status st = meshes.render.Validate(); !st.ok()) return fail(st);
+  std::vector<core::Sample> train = DescribeEntries(*train_entries, options, meshes, &skipped);
   std::vector<core::Sample> test;
   if (!args.test.empty()) {
     auto test_entries = core::ReadManifest(args.test);
     if (!test_entries.ok()) return fail(test_entries.status());
-    test = core::DescribeAll(*test_entries, options, &skipped);
+    test = DescribeEntries(*test_entries, options, meshes, &skipped);
   }
   const double describe_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - describe_start).count();
@@ -372,6 +381,12 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
   eval->add_option("--view-max-shift", args->view_max_shift_m,
                    "With --views: the second view's pose error, metres")
       ->capture_default_str();
+  eval->add_option("--mesh-views", args->mesh_views,
+                   "Views rendered by the virtual Kinect per mesh file in a manifest")
+      ->capture_default_str();
+  eval->add_option("--mesh-scale", args->mesh_scale, "Mesh file units to metres (0.001: mm)")
+      ->capture_default_str();
+  eval->add_flag("--mesh-y-up", args->mesh_y_up, "Mesh files have +y up (glTF); +z otherwise");
   eval->add_option("--report", args->report_dir, "Write report.md, confusion.svg, methods.svg");
   eval->add_flag("--json", args->json, "One JSON object on stdout");
   eval->callback([args, exit_code]() { *exit_code = Run(*args); });
