@@ -41,6 +41,7 @@ void PrimGeomSampleCase(const Options&, std::vector<CaseResult>*, std::vector<st
 void ClassifyGrowthCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void ParallelClassifyCase(const Options&, std::vector<CaseResult>*,
                           std::vector<std::string>* notes);
+void MeshRenderCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 // Needs storage/ (built with AFFORDANCE_BUILD_SERVER); absent otherwise.
 void StartupStoreCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 

@@ -2,8 +2,8 @@
 // core algorithm beside its PCL baseline, same run, same inputs; medians over repeated runs.
 // --only runs the cases whose name contains NAME, or any of NAME,NAME2 (icp_pair,
 // icp_pair_sample, kdtree, voxel_grid, primgeom, primgeom_sample, classify_growth,
-// parallel_classify, startup_store); --max-instances skips the knowledge-base sizes above N
-// (classify_growth, startup_store). Prints a table; writes JSON
+// parallel_classify, startup_store, mesh_render); --max-instances skips the knowledge-base sizes
+// above N (classify_growth, startup_store). Prints a table; writes JSON
 // {"cases":[{"name","ours_ms","baseline_ms","ratio"(=baseline/ours), ...extra}], "notes":[...]}.
 #include <pcl/console/print.h>
 
@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
       {"primgeom_sample", affordance::bench::PrimGeomSampleCase},
       {"classify_growth", affordance::bench::ClassifyGrowthCase},
       {"parallel_classify", affordance::bench::ParallelClassifyCase},
+      {"mesh_render", affordance::bench::MeshRenderCase},
 #ifdef AFFORDANCE_BENCH_HAVE_STORAGE
       {"startup_store", affordance::bench::StartupStoreCase},
 #endif

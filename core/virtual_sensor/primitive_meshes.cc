@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <map>
+#include <utility>
 
 namespace affordance::core {
 
@@ -46,6 +49,30 @@ TriangleMesh MakeRectangle(float size_x, float size_y) {
   mesh.vertices = {{-hx, -hy, 0}, {hx, -hy, 0}, {hx, hy, 0}, {-hx, hy, 0}};
   mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
   return mesh;
+}
+
+TriangleMesh Subdivide(const TriangleMesh& mesh, int levels) {
+  TriangleMesh current = mesh;
+  for (int level = 0; level < levels; ++level) {
+    TriangleMesh next;
+    next.vertices = current.vertices;
+    std::map<std::pair<int, int>, int> midpoint;  // shared by the two triangles of an edge
+    auto middle = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      auto [it, inserted] = midpoint.emplace(key, static_cast<int>(next.vertices.size()));
+      if (inserted) next.vertices.push_back(0.5f * (current.vertices[a] + current.vertices[b]));
+      return it->second;
+    };
+    for (const Eigen::Vector3i& t : current.triangles) {
+      const int ab = middle(t[0], t[1]), bc = middle(t[1], t[2]), ca = middle(t[2], t[0]);
+      next.triangles.emplace_back(t[0], ab, ca);
+      next.triangles.emplace_back(ab, t[1], bc);
+      next.triangles.emplace_back(ca, bc, t[2]);
+      next.triangles.emplace_back(ab, bc, ca);
+    }
+    current = std::move(next);
+  }
+  return current;
 }
 
 }  // namespace affordance::core

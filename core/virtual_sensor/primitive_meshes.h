@@ -16,4 +16,8 @@ TriangleMesh MakeCylinder(float diameter, float height, int segments = 48);
 // A rectangle in the plane z = 0 of size (x, y), facing +z: 2 triangles.
 TriangleMesh MakeRectangle(float size_x, float size_y);
 
+// Splits every triangle into four at its edge midpoints, `levels` times (4^levels as many
+// triangles, the same surface for flat faces): finely and evenly tessellated models.
+TriangleMesh Subdivide(const TriangleMesh& mesh, int levels);
+
 }  // namespace affordance::core

@@ -30,6 +30,18 @@ TEST(PrimitiveMeshTest, BoxAndCylinderAreClosedOutwardSurfacesOfTheirSize) {
   EXPECT_NEAR(Volume(cylinder), M_PI * 0.05 * 0.05 * 0.2, 1e-5);
 }
 
+TEST(PrimitiveMeshTest, SubdivisionKeepsTheSurfaceClosedAndQuadruplesTriangles) {
+  const TriangleMesh box = MakeBox({0.3f, 0.2f, 0.1f});
+  const TriangleMesh fine = Subdivide(box, 3);
+  EXPECT_EQ(fine.triangles.size(), box.triangles.size() * 64);
+  EXPECT_NEAR(Volume(fine), Volume(box), 1e-7);
+  EXPECT_TRUE(Bounds(fine).min.isApprox(Bounds(box).min));
+  EXPECT_TRUE(Bounds(fine).max.isApprox(Bounds(box).max));
+  EXPECT_TRUE(ValidateMesh(fine).ok()) << "shared midpoints: no cracks, no non-manifold edges";
+  // Closed: every edge is used by exactly two triangles (Euler: V - E + F = 2).
+  EXPECT_EQ(fine.vertices.size() - fine.triangles.size() * 3 / 2 + fine.triangles.size(), 2u);
+}
+
 TEST(ValidateMeshTest, RejectsEmptyNonFiniteOutOfRangeHugeAndSoup) {
   EXPECT_EQ(ValidateMesh({}).code(), StatusCode::kInvalidArgument);
   TriangleMesh nan = MakeBox({0.1f, 0.1f, 0.1f});

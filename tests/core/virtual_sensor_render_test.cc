@@ -14,7 +14,8 @@ namespace affordance::core {
 namespace {
 
 TEST(RasterizerTest, AgreesWithTheRayCasterOnAScene) {
-  const TriangleMesh cylinder = MakeCylinder(0.08f, 0.12f, 40);
+  // 2000 segments: sliver triangles far below a pixel on the caps.
+  const TriangleMesh cylinder = MakeCylinder(0.08f, 0.12f, 2000);
   const TriangleMesh box = MakeBox({0.2f, 0.1f, 0.15f});
   Eigen::Isometry3f box_pose = Eigen::Isometry3f::Identity();
   box_pose.translation() = Eigen::Vector3f(0.12f, 0.05f, 0);
