@@ -18,9 +18,9 @@ struct ViewRange {
 
 struct ViewSamplingConfig {
   int views_per_mesh = 12;
-  // Small objects on a table (the mOSD scenes: a Kinect some 0.5-1.2 m from objects on a table,
-  // looking down on them).
-  ViewRange tabletop{0.35f, 0.8f, 0.55f, 1.1f};
+  // Small objects on a table: the mOSD learn frames see theirs from 0.6-1.0 m (median 0.70 m to
+  // a box's centroid, measured by tools/mesh_vs_real), looking down at them.
+  ViewRange tabletop{0.3f, 0.6f, 0.45f, 0.8f};
   // Furniture, from a standing robot's head.
   ViewRange furniture{1.1f, 1.6f, 1.4f, 3.0f};
   float furniture_min_height_m = 0.5f;  // taller meshes are furniture

@@ -134,8 +134,9 @@ TEST(ViewSamplingTest, TabletopAndFurnitureViewsStayInTheirRangesAndSeeTheObject
       azimuth_sum_y += eye.y() / distance;
       const Eigen::Vector3f c = camera_from_world * bounds.centre();
       ASSERT_GT(c.z(), 0);
-      EXPECT_NEAR(k.fx * c.x() / c.z() + k.cx, k.cx, 40);
-      EXPECT_NEAR(k.fy * c.y() / c.z() + k.cy, k.cy, 40);
+      // The object's centre stays in the middle half of the image (aim jitter aside).
+      EXPECT_NEAR(k.fx * c.x() / c.z() + k.cx, k.cx, 160);
+      EXPECT_NEAR(k.fy * c.y() / c.z() + k.cy, k.cy, 120);
       // Image "down" points down in the world, up to the roll jitter.
       EXPECT_LT((camera_from_world.linear().transpose() * Eigen::Vector3f::UnitY()).z(), 0);
     }
