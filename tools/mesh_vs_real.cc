@@ -5,7 +5,8 @@
 // and how far the mean shape descriptor of the renders lies from the real one (relative to the
 // distance between the real labels' means). Prints a Markdown table.
 //
-// usage: mesh_vs_real REAL.csv MESHES.csv [--views N] [--threads N] [--list]
+// usage: mesh_vs_real REAL.csv MESHES.csv [--views N] [--threads N] [--noise-correlation PX]
+//        [--axial-sigma M] [--list]
 // --list first prints each real object's distance, extents and dominant primitive.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -109,7 +110,10 @@ std::vector<float> MeanDescriptor(const std::vector<CloudStats>& all) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s REAL.csv MESHES.csv [--views N] [--threads N]\n", argv[0]);
+    std::fprintf(stderr,
+                 "usage: %s REAL.csv MESHES.csv [--views N] [--threads N] [--noise-correlation PX] "
+                 "[--axial-sigma M] [--list]\n",
+                 argv[0]);
     return 2;
   }
   affordance::core::MeshViewsConfig render;
@@ -120,6 +124,10 @@ int main(int argc, char** argv) {
   for (int i = 3; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--views")) render.views.views_per_mesh = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--axial-sigma"))
+      render.sensor.axial_sigma_at_1m_m = std::atof(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--noise-correlation"))
+      render.sensor.noise_correlation_px = std::atoi(argv[i + 1]);
   }
   auto real = affordance::core::ReadManifest(argv[1]);
   auto meshes = affordance::core::ReadManifest(argv[2]);

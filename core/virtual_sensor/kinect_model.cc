@@ -56,6 +56,48 @@ std::vector<bool> ProjectorShadow(const std::vector<PlacedMesh>& scene,
   return shadow;
 }
 
+// A width x height field of unit-variance Gaussian noise, correlated over `correlation` pixels:
+// white noise averaged over a correlation x correlation box, rescaled to unit variance.
+std::vector<float> CorrelatedNoise(int width, int height, int correlation,
+                                   std::normal_distribution<float>& gauss, std::mt19937_64& rng) {
+  const int margin = correlation / 2;
+  const int w = width + 2 * margin, h = height + 2 * margin;
+  std::vector<float> white(std::size_t(w) * h);
+  for (float& x : white) x = gauss(rng);
+  if (correlation <= 1) return white;
+  std::vector<float> rows(std::size_t(width) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < width; ++x) {
+      float sum = 0;
+      for (int d = 0; d < correlation; ++d) sum += white[std::size_t(y) * w + x + d];
+      rows[std::size_t(y) * width + x] = sum;
+    }
+  std::vector<float> field(std::size_t(width) * height);
+  const float scale = 1.f / static_cast<float>(correlation);  // sqrt(1 / correlation^2)
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      float sum = 0;
+      for (int d = 0; d < correlation; ++d) sum += rows[std::size_t(y + d) * width + x];
+      field[std::size_t(y) * width + x] = sum * scale;
+    }
+  return field;
+}
+
+// Whether a depth edge lies within `reach` pixels of (u, v): a neighbour that far (8 directions)
+// has no reading or differs in depth by more than 2 cm. Only there does the blur move readings;
+// inside a smooth surface the sensor's matching window sees one surface.
+bool NearEdge(const std::vector<float>& depth, ImageSize size, int u, int v, int reach) {
+  const float z = depth[std::size_t(v) * size.width + u];
+  for (int dv = -reach; dv <= reach; dv += reach)
+    for (int du = -reach; du <= reach; du += reach) {
+      const int uu = std::clamp(u + du, 0, size.width - 1);
+      const int vv = std::clamp(v + dv, 0, size.height - 1);
+      const float n = depth[std::size_t(vv) * size.width + uu];
+      if (std::isnan(z) || std::isnan(n) || std::abs(n - z) > 0.02f) return true;
+    }
+  return false;
+}
+
 }  // namespace
 
 Status KinectModelConfig::Validate() const {
@@ -66,6 +108,8 @@ Status KinectModelConfig::Validate() const {
     return InvalidArgument("virtual Kinect: image size must be 1..4096 pixels a side");
   if (!(axial_sigma_at_1m_m >= 0 && axial_sigma_at_1m_m < 0.1f))
     return InvalidArgument("virtual Kinect: axial_sigma_at_1m_m must be in [0, 0.1)");
+  if (noise_correlation_px < 1 || noise_correlation_px > 15)
+    return InvalidArgument("virtual Kinect: noise_correlation_px must be in 1..15");
   if (!(lateral_sigma_px >= 0 && lateral_sigma_px <= 5))
     return InvalidArgument("virtual Kinect: lateral_sigma_px must be in [0, 5]");
   if (!(grazing_start_deg >= 0 && grazing_start_deg <= grazing_end_deg && grazing_end_deg <= 90))
@@ -139,10 +183,16 @@ StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
         vmin = std::min(vmin, v), vmax = std::max(vmax, v);
       }
   const float deepest = MetresToKinectDisparity(config.max_depth_m);
-  for (int v = std::max(0, vmin - reach); v <= std::min(size.height - 1, vmax + reach); ++v) {
-    for (int u = std::max(0, umin - reach); u <= std::min(size.width - 1, umax + reach); ++u) {
+  const int u_first = std::max(0, umin - reach), u_last = std::min(size.width - 1, umax + reach);
+  const int v_first = std::max(0, vmin - reach), v_last = std::min(size.height - 1, vmax + reach);
+  const std::vector<float> noise = u_first > u_last
+                                       ? std::vector<float>{}
+                                       : CorrelatedNoise(u_last - u_first + 1, v_last - v_first + 1,
+                                                         config.noise_correlation_px, gauss, rng);
+  for (int v = v_first; v <= v_last; ++v) {
+    for (int u = u_first; u <= u_last; ++u) {
       int su = u, sv = v;
-      if (config.lateral_sigma_px > 0) {
+      if (config.lateral_sigma_px > 0 && NearEdge(depth, size, u, v, reach)) {
         su = std::clamp(u + static_cast<int>(std::lround(config.lateral_sigma_px * gauss(rng))), 0,
                         size.width - 1);
         sv = std::clamp(v + static_cast<int>(std::lround(config.lateral_sigma_px * gauss(rng))), 0,
@@ -152,7 +202,8 @@ StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
       const float z = depth[source];
       if (std::isnan(z) || z < config.min_depth_m || z > config.max_depth_m) continue;
       // Axial noise, then the integer disparity the sensor reports.
-      const float disparity = std::round(MetresToKinectDisparity(z) + disparity_sigma * gauss(rng));
+      const float n = noise[std::size_t(v - v_first) * (u_last - u_first + 1) + (u - u_first)];
+      const float disparity = std::round(MetresToKinectDisparity(z) + disparity_sigma * n);
       if (!(disparity >= 0 && disparity <= deepest)) continue;
       const std::size_t i = std::size_t(v) * size.width + u;
       out.frame.depth[i] = static_cast<std::uint16_t>(std::lround(disparity));

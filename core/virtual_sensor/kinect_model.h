@@ -3,9 +3,11 @@
 // delivers, with its error model, then back-projects it with the same DepthToCloud as real frames.
 // Noise sources (Khoshelham & Elberink 2012, "Accuracy and resolution of Kinect depth data";
 // Nguyen et al. 2012, "Modeling Kinect sensor noise"):
-//  - axial noise growing with depth^2: Gaussian in disparity units, sigma_z = a z^2;
+//  - axial noise growing with depth^2: Gaussian in disparity units, sigma_z = a z^2, correlated
+//    between neighbouring pixels (the sensor matches its pattern over a window of pixels);
 //  - disparity quantisation: the raw value is an integer, depth steps grow with z^2 too;
-//  - lateral blur at edges: each pixel reads its depth from a neighbour a Gaussian offset away;
+//  - lateral blur at edges: near a depth edge each pixel reads its depth from a neighbour a
+//    Gaussian offset away;
 //  - missing returns at grazing angles (the pattern does not come back) and in the projector's
 //    shadow (the IR projector sits `baseline_m` along the camera's +x axis).
 // Deterministic for a seed (the same standard library gives the same frame).
@@ -23,7 +25,12 @@ struct KinectModelConfig {
   CameraIntrinsics intrinsics = CameraIntrinsics::KinectV1();
   ImageSize size;
   float axial_sigma_at_1m_m = 0.0015f;  // sigma_z = a z^2 (Khoshelham & Elberink: ~1.5 mm at 1 m)
-  float lateral_sigma_px = 0.6f;        // 0: no edge blur
+  // Width of the box over which the axial noise is correlated, pixels (1: independent pixels).
+  // 5 makes the local noise of rendered boxes and cylinders (RMS distance to the plane of 16
+  // neighbours: 0.37 / 0.38 mm) match the real mOSD learn objects' (0.37 / 0.46 mm) at the
+  // sigma above; independent pixels give 0.52 / 0.54 mm (tools/mesh_vs_real).
+  int noise_correlation_px = 5;
+  float lateral_sigma_px = 0.6f;  // 0: no edge blur
   // Returns fade out from `grazing_start_deg` (all kept) to `grazing_end_deg` (none kept), the
   // angle between the viewing ray and the surface normal.
   float grazing_start_deg = 70.f;

@@ -79,6 +79,28 @@ TEST(VirtualKinectTest, PlaneAtKnownDistanceHasTheModelsDepthAndNoise) {
   EXPECT_NEAR(ratio, 4.0, 0.2);
 }
 
+TEST(VirtualKinectTest, CorrelatedNoiseKeepsItsSigmaButVariesSmoothly) {
+  const Wall wall;
+  KinectModelConfig independent;
+  independent.noise_correlation_px = 1;
+  KinectModelConfig correlated;
+  correlated.noise_correlation_px = 5;
+  const Cloud a = Render(wall.Scene(1.f), independent), b = Render(wall.Scene(1.f), correlated);
+  EXPECT_NEAR(Stats(a).stddev, ExpectedSigma(independent, 1.0),
+              0.05 * ExpectedSigma(independent, 1.0));
+  EXPECT_NEAR(Stats(b).stddev, ExpectedSigma(correlated, 1.0),
+              0.05 * ExpectedSigma(correlated, 1.0));
+  // Neighbouring pixels: independent noise differs by sqrt(2) sigma, correlated noise less.
+  auto neighbour_rms = [](const Cloud& c) {
+    double sum = 0;
+    for (std::size_t i = 0; i + 1 < c.points.size(); ++i)
+      sum += std::pow(c.points[i + 1].z() - c.points[i].z(), 2);
+    return std::sqrt(sum / (c.points.size() - 1));
+  };
+  // (Rounding to integer disparities stays independent: about 0.62 of it, not less.)
+  EXPECT_LT(neighbour_rms(b), 0.7 * neighbour_rms(a));
+}
+
 TEST(VirtualKinectTest, WithoutNoiseDepthIsTheQuantisedDisparityAndPointsBackProject) {
   const Wall wall;
   KinectModelConfig config;
@@ -179,6 +201,7 @@ TEST(VirtualKinectTest, ConfigurationIsValidated) {
   EXPECT_TRUE(invalid([](KinectModelConfig& c) { c.axial_sigma_at_1m_m = -1; }));
   EXPECT_TRUE(invalid([](KinectModelConfig& c) { c.axial_sigma_at_1m_m = NAN; }));
   EXPECT_TRUE(invalid([](KinectModelConfig& c) { c.lateral_sigma_px = 9; }));
+  EXPECT_TRUE(invalid([](KinectModelConfig& c) { c.noise_correlation_px = 0; }));
   EXPECT_TRUE(
       invalid([](KinectModelConfig& c) { c.grazing_start_deg = 89, c.grazing_end_deg = 80; }));
   EXPECT_TRUE(invalid([](KinectModelConfig& c) { c.min_depth_m = 3, c.max_depth_m = 2; }));
