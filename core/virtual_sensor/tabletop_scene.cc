@@ -1,0 +1,129 @@
+#include "core/virtual_sensor/tabletop_scene.h"
+
+#include <cmath>
+#include <random>
+
+#include "core/virtual_sensor/primitive_meshes.h"
+
+namespace affordance::core {
+
+Status TabletopSceneConfig::Validate() const {
+  if (min_objects < 0 || min_objects > max_objects || max_objects > 50)
+    return InvalidArgument("tabletop scene: need 0 <= min_objects <= max_objects <= 50");
+  if (!(table_size.x() > 0.2f && table_size.y() > 0.2f && table_size.maxCoeff() <= 5))
+    return InvalidArgument("tabletop scene: table sides must be in (0.2, 5] m");
+  auto range = [](float lo, float hi) { return lo > 0 && lo <= hi && hi <= 2; };
+  if (!range(box_side_min_m, box_side_max_m) || !range(box_height_min_m, box_height_max_m) ||
+      !range(cylinder_diameter_min_m, cylinder_diameter_max_m) ||
+      !range(cylinder_height_min_m, cylinder_height_max_m))
+    return InvalidArgument("tabletop scene: object sizes need 0 < min <= max <= 2 m");
+  if (!(stack_probability >= 0 && stack_probability <= 1))
+    return InvalidArgument("tabletop scene: stack_probability must be in [0, 1]");
+  ViewSamplingConfig views;
+  views.tabletop = view;
+  if (Status st = views.Validate(); !st.ok()) return st;
+  return sensor.Validate();
+}
+
+StatusOr<TabletopScene> GenerateTabletopScene(const TabletopSceneConfig& config,
+                                              std::uint64_t seed) {
+  if (Status st = config.Validate(); !st.ok()) return st;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> unit(0.f, 1.f);
+  auto between = [&](float lo, float hi) { return lo + (hi - lo) * unit(rng); };
+  TabletopScene scene;
+  const int count =
+      config.min_objects +
+      static_cast<int>(unit(rng) * (config.max_objects - config.min_objects + 1) * 0.9999f);
+  scene.meshes.reserve(count + 1);  // PlacedMesh points into it
+  const float thickness = 0.03f;
+  scene.meshes.push_back(MakeBox({config.table_size.x(), config.table_size.y(), thickness}));
+  Eigen::Isometry3f table_pose = Eigen::Isometry3f::Identity();
+  table_pose.translation().z() = -thickness;
+  scene.placed.push_back({nullptr, table_pose, 1});
+  scene.labels.push_back("table");
+  scene.resting_on.push_back(0);
+
+  struct Footprint {
+    Eigen::Vector2f centre;
+    float radius;
+    float top;             // height of its top face
+    bool flat_top;         // a box
+    Eigen::Vector2f half;  // box half sides (axis-aligned in its own frame)
+    float yaw;
+  };
+  std::vector<Footprint> on_table;
+  for (int i = 0; i < count; ++i) {
+    const bool box = unit(rng) < 0.5f;
+    TriangleMesh mesh;
+    Eigen::Vector2f half;
+    float height;
+    if (box) {
+      half = {between(config.box_side_min_m, config.box_side_max_m) / 2,
+              between(config.box_side_min_m, config.box_side_max_m) / 2};
+      height = between(config.box_height_min_m, config.box_height_max_m);
+      mesh = MakeBox({2 * half.x(), 2 * half.y(), height});
+    } else {
+      const float d = between(config.cylinder_diameter_min_m, config.cylinder_diameter_max_m);
+      half = {d / 2, d / 2};
+      height = between(config.cylinder_height_min_m, config.cylinder_height_max_m);
+      mesh = MakeCylinder(d, height);
+    }
+    const float yaw = between(0, 2 * static_cast<float>(M_PI));
+    Eigen::Vector3f position;
+    int support = 1;
+    // Stack on an earlier box whose top is larger than this object's footprint.
+    bool stacked = false;
+    if (unit(rng) < config.stack_probability) {
+      for (std::size_t s = 0; s < on_table.size() && !stacked; ++s) {
+        const Footprint& below = on_table[s];
+        if (!below.flat_top || below.half.minCoeff() < half.norm()) continue;
+        position = {below.centre.x(), below.centre.y(), below.top};
+        support = static_cast<int>(s) + 2;
+        stacked = true;
+      }
+    }
+    if (!stacked) {
+      const float radius = half.norm();
+      bool placed = false;
+      for (int attempt = 0; attempt < 50 && !placed; ++attempt) {
+        const Eigen::Vector2f c(
+            between(-config.table_size.x() / 2 + radius, config.table_size.x() / 2 - radius),
+            between(-config.table_size.y() / 2 + radius, config.table_size.y() / 2 - radius));
+        placed = true;
+        for (const Footprint& f : on_table)
+          placed = placed && (f.centre - c).norm() > f.radius + radius + 0.01f;
+        if (placed) position = {c.x(), c.y(), 0.f};
+      }
+      if (!placed) continue;  // the table is full
+    }
+    Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
+    pose.translation() = position;
+    pose.rotate(Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitZ()));
+    scene.meshes.push_back(std::move(mesh));
+    const std::uint32_t id = static_cast<std::uint32_t>(scene.placed.size() + 1);
+    scene.placed.push_back({nullptr, pose, id});
+    scene.labels.push_back(box ? "box" : "cylinder");
+    scene.resting_on.push_back(support);
+    // Only objects standing on the table take part in stacking and spacing (one level).
+    on_table.push_back(
+        {position.head<2>(), half.norm(), position.z() + height, box && !stacked, half, yaw});
+    if (stacked) on_table.back().radius = 0;
+  }
+  for (std::size_t i = 0; i < scene.placed.size(); ++i) scene.placed[i].mesh = &scene.meshes[i];
+
+  const float azimuth = between(0, 2 * static_cast<float>(M_PI));
+  const float distance = between(config.view.distance_min_m, config.view.distance_max_m) +
+                         config.table_size.norm() / 4;
+  const Eigen::Vector3f eye(distance * std::cos(azimuth), distance * std::sin(azimuth),
+                            between(config.view.height_min_m, config.view.height_max_m));
+  scene.camera_from_world = LookAt(eye, Eigen::Vector3f::Zero());
+  auto frame = SimulateKinect(scene.placed, scene.camera_from_world, config.sensor, rng());
+  if (!frame.ok()) return frame.status();
+  auto cloud = SimulatedCloud(*frame, config.sensor);
+  if (!cloud.ok()) return cloud.status();
+  scene.cloud = std::move(cloud).value();
+  return scene;
+}
+
+}  // namespace affordance::core

@@ -1,0 +1,46 @@
+#pragma once
+// Generated table-top scenes for testing: a table with boxes and cylinders placed on it, some
+// stacked on a box, occluding each other from the sensor's view, rendered by the virtual Kinect
+// with per-point ground truth as in mOSD (Cloud::label: 0 no object, 1 the table, 2.. objects).
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/cloud.h"
+#include "core/status.h"
+#include "core/virtual_sensor/kinect_model.h"
+#include "core/virtual_sensor/triangle_mesh.h"
+#include "core/virtual_sensor/view_sampling.h"
+
+namespace affordance::core {
+
+struct TabletopSceneConfig {
+  int min_objects = 2, max_objects = 5;
+  Eigen::Vector2f table_size{1.2f, 0.8f};  // x, y; the top at z = 0
+  float box_side_min_m = 0.06f, box_side_max_m = 0.3f;
+  float box_height_min_m = 0.04f, box_height_max_m = 0.12f;
+  float cylinder_diameter_min_m = 0.06f, cylinder_diameter_max_m = 0.2f;
+  float cylinder_height_min_m = 0.06f, cylinder_height_max_m = 0.2f;
+  float stack_probability = 0.3f;          // an object goes on top of an earlier box
+  ViewRange view{0.3f, 0.6f, 0.6f, 0.9f};  // from the table's centre
+  KinectModelConfig sensor;
+
+  Status Validate() const;
+};
+
+struct TabletopScene {
+  std::vector<TriangleMesh> meshes;  // the table first
+  std::vector<PlacedMesh> placed;    // id = index + 1
+  std::vector<std::string> labels;   // per id - 1: "table", "box" or "cylinder"
+  std::vector<int> resting_on;       // per id - 1: the id it stands on (0 for the table itself)
+  Eigen::Isometry3f camera_from_world = Eigen::Isometry3f::Identity();
+  Cloud cloud;  // organized 640x480, label = id per point
+};
+
+// Objects never overlap on the table (footprint circles are kept apart); stacked objects stand
+// on the top face of the box below and fit on it. Deterministic for a seed.
+StatusOr<TabletopScene> GenerateTabletopScene(const TabletopSceneConfig& config,
+                                              std::uint64_t seed);
+
+}  // namespace affordance::core
