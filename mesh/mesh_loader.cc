@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <system_error>
 
 #include "core/io/ply_header.h"
@@ -59,35 +60,43 @@ std::string ReadAll(const std::string& path) {
 }
 
 // Element counts declared in a header must fit in the file and the limits before assimp sees them
-// (it reserves what the header declares). PLY: the core's header parser; OFF: "OFF" then
-// "vertices faces edges", each vertex at least "0 0 0\n".
-core::Status CheckDeclaredCounts(const std::string& path, const std::string& ext,
-                                 const MeshLoadOptions& options) {
-  if (ext == ".ply") {
+// (it reserves what the header declares, and picks its reader by content when the extension's
+// fails, so the check goes by content too). PLY: the core's header parser; OFF (any "...OFF"
+// magic): "vertices faces edges", each vertex taking at least "0 0 0\n".
+core::Status CheckDeclaredCounts(const std::string& bytes, const MeshLoadOptions& options) {
+  if (bytes.rfind("ply", 0) == 0) {
     core::ReadLimits limits;
     limits.max_points = options.limits.max_vertices;
     limits.max_bytes = options.max_file_bytes;
-    auto header = core::io::ParsePlyHeader(ReadAll(path), limits);
+    auto header = core::io::ParsePlyHeader(bytes, limits);
     return header.ok() ? core::Status::Ok() : header.status();
   }
-  if (ext == ".off") {
-    std::ifstream in(path);
-    std::string line;
-    unsigned long long vertices = 0, faces = 0;
-    for (int lines = 0; lines < 100 && std::getline(in, line);) {
-      if (line.empty() || line[0] == '#' || line.rfind("OFF", 0) == 0) continue;
-      if (std::sscanf(line.c_str(), "%llu %llu", &vertices, &faces) != 2) break;
-      const auto bytes = std::filesystem::file_size(path);
-      if (vertices > options.limits.max_vertices || faces > options.limits.max_triangles)
-        return core::ResourceExhausted("OFF declares " + std::to_string(vertices) +
-                                       " vertices and " + std::to_string(faces) +
-                                       " faces, more than the limits");
-      if (vertices * 6 > bytes)
-        return core::InvalidArgument("OFF declares " + std::to_string(vertices) +
-                                     " vertices, more than its " + std::to_string(bytes) +
-                                     " bytes can hold");
-      break;
+  std::istringstream in(bytes.substr(0, 4096));
+  std::string line;
+  bool magic = false;
+  for (int lines = 0; lines < 100 && std::getline(in, line); ++lines) {
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream words(line.substr(first));
+    std::string word;
+    if (!magic) {
+      words >> word;
+      if (word.size() < 3 || word.compare(word.size() - 3, 3, "OFF") != 0)
+        return core::Status::Ok();
+      magic = true;
     }
+    double vertices = 0, faces = 0;
+    if (!(words >> vertices)) continue;  // the counts on the next line
+    words >> faces;
+    if (vertices > static_cast<double>(options.limits.max_vertices) ||
+        faces > static_cast<double>(options.limits.max_triangles))
+      return core::ResourceExhausted("OFF declares " + std::to_string(vertices) + " vertices and " +
+                                     std::to_string(faces) + " faces, more than the limits");
+    if (vertices * 6 > static_cast<double>(bytes.size()) ||
+        faces * 8 > static_cast<double>(bytes.size()))
+      return core::InvalidArgument("OFF declares more vertices or faces than its " +
+                                   std::to_string(bytes.size()) + " bytes can hold");
+    return core::Status::Ok();
   }
   return core::Status::Ok();
 }
@@ -115,7 +124,7 @@ core::StatusOr<core::TriangleMesh> LoadMesh(const std::string& path,
                                    " bytes, more than the limit of " +
                                    std::to_string(options.max_file_bytes));
 
-  if (core::Status st = CheckDeclaredCounts(path, LowerExtension(path), options); !st.ok())
+  if (core::Status st = CheckDeclaredCounts(ReadAll(path), options); !st.ok())
     return core::Status(st.code(), "cannot read mesh " + path + ": " + st.message());
 
   Assimp::Importer importer;
