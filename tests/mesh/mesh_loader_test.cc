@@ -84,6 +84,9 @@ TEST(MeshLoaderTest, RejectsBadMeshesWithAClearError) {
             core::StatusCode::kResourceExhausted);
   EXPECT_EQ(LoadMesh(kDir + "bad_huge_count.off").status().code(),
             core::StatusCode::kResourceExhausted);
+  // The same OFF bytes named .obj: assimp falls back to reading them as OFF.
+  EXPECT_EQ(LoadMesh(kDir + "bad_huge_count_off_in.obj").status().code(),
+            core::StatusCode::kResourceExhausted);
   EXPECT_EQ(LoadMesh(kDir + "absent.obj").status().code(), core::StatusCode::kNotFound);
   MeshLoadOptions tiny;
   tiny.max_file_bytes = 100;
