@@ -15,3 +15,10 @@ if(nlohmann_json_FOUND)
   target_include_directories(scene_validation SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   target_compile_definitions(scene_validation PRIVATE ${PCL_DEFINITIONS})
 endif()
+# Box and cylinder models for teaching from meshes (scripts/evaluate).
+add_executable(primitive_meshes primitive_meshes.cc)
+target_link_libraries(primitive_meshes PRIVATE affordance_mesh affordance_warnings)
+
+# Rendered views beside the real objects: density, noise, extents, descriptors (scripts/evaluate).
+add_executable(mesh_vs_real mesh_vs_real.cc)
+target_link_libraries(mesh_vs_real PRIVATE affordance_mesh affordance_warnings)
