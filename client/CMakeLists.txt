@@ -15,7 +15,7 @@ target_link_libraries(affordance PRIVATE affordance_proto affordance_grpc_health
                       affordance_manifest affordance_core CLI11::CLI11
                       nlohmann_json::nlohmann_json affordance_warnings)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_command.cc)
-  target_sources(affordance PRIVATE eval_command.cc)
+  target_sources(affordance PRIVATE eval_command.cc eval_generalisation.cc)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_report.cc)
     target_sources(affordance PRIVATE eval_report.cc)
   endif()

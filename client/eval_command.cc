@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "client/eval_generalisation.h"
 #include "client/eval_report.h"
 #include "core/eval/evaluation.h"
 #include "core/eval/scene_evaluation.h"
@@ -42,6 +43,9 @@ struct EvalArgs {
   bool optimal_pairing = false;
   bool study_primgeom = false;
   int max_primitives = -1;
+  CropEvalArgs crops;
+  bool no_isolation = false;
+  std::string isolation_pick = "largest";
 };
 
 nlohmann::json ToJson(const EvalReport& r) {
@@ -242,6 +246,15 @@ int Run(const EvalArgs& args) {
   options.learner.similarity_config.optimal_pairing = args.optimal_pairing;
   options.seed = args.seed;
   options.threads = args.threads;
+  options.pipeline.isolation.enabled = !args.no_isolation;
+  if (args.isolation_pick == "centred")
+    options.pipeline.isolation.pick = core::IsolationPick::kCentred;
+  if (!args.crops.index.empty()) {
+    CropEvalArgs crops = args.crops;
+    crops.json = args.json;
+    if (args.cv > 0) crops.folds = args.cv;
+    return RunCropEval(crops, options);
+  }
   if (!args.scenes.empty()) return RunScenes(args, options);
   if (args.views && args.train.empty()) {
     std::cerr << "eval: --views needs --train\n";
@@ -371,6 +384,18 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   eval->add_option("--view-max-shift", args->view_max_shift_m,
                    "With --views: the second view's pose error, metres")
+      ->capture_default_str();
+  eval->add_option("--crops", args->crops.index,
+                   "Detector-style box crops of the labelled objects of mOSD frames (learn/"
+                   "index.csv), taught on the clean objects of other frames (--cv K folds)");
+  eval->add_option("--crop-margin", args->crops.margin_m,
+                   "With --crops: the ground-truth box is grown by this (m)")
+      ->capture_default_str();
+  eval->add_flag("--no-isolation", args->no_isolation,
+                 "Describe the whole cloud (no object isolation before describing)");
+  eval->add_option("--isolation-pick", args->isolation_pick,
+                   "Isolation keeps the cluster nearest the crop centre or the largest")
+      ->check(CLI::IsMember({"centred", "largest"}))
       ->capture_default_str();
   eval->add_option("--report", args->report_dir, "Write report.md, confusion.svg, methods.svg");
   eval->add_flag("--json", args->json, "One JSON object on stdout");

@@ -7,6 +7,11 @@ StatusOr<Representation> Describe(const Cloud& cloud, const PipelineConfig& conf
   if (!points.ok()) return points.status();
   Representation rep;
   rep.cloud = std::move(points).value();
+  if (config.isolation.enabled) {
+    StatusOr<IsolatedObject> object = IsolateObject(rep.cloud, config.isolation);
+    if (!object.ok()) return object.status();
+    rep.cloud = std::move(object->points);
+  }
   StatusOr<std::vector<Primitive>> primitives = ComputePrimGeom(rep.cloud, config.primgeom);
   if (!primitives.ok()) return primitives.status();
   rep.primitives = std::move(primitives).value();

@@ -1,6 +1,7 @@
 #pragma once
 #include "core/cloud.h"
 #include "core/descriptor/shape_descriptor.h"
+#include "core/pipeline/object_isolation.h"
 #include "core/pipeline/representation.h"
 #include "core/preprocess/preprocess.h"
 #include "core/primgeom/primgeom.h"
@@ -12,9 +13,11 @@ struct PipelineConfig {
   PreprocessConfig preprocess;
   PrimGeomConfig primgeom;
   DescriptorConfig descriptor;
+  IsolationConfig isolation;  // after preprocessing: the object is cut out of its crop
 };
 
-// Preprocess, PrimGeom, descriptor, kd-tree. Errors from preprocessing pass through.
+// Preprocess, object isolation (when enabled), PrimGeom, descriptor, kd-tree. Errors from
+// preprocessing and isolation pass through.
 StatusOr<Representation> Describe(const Cloud& cloud, const PipelineConfig& config);
 
 }  // namespace affordance::core

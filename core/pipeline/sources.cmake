@@ -1,1 +1,1 @@
-list(APPEND AFFORDANCE_CORE_SOURCES pipeline/pipeline.cc)
+list(APPEND AFFORDANCE_CORE_SOURCES pipeline/pipeline.cc pipeline/object_isolation.cc)

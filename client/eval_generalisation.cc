@@ -1,0 +1,87 @@
+#include "client/eval_generalisation.h"
+
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "core/eval/crop_evaluation.h"
+
+namespace affordance::client {
+namespace {
+
+int Fail(bool json, const core::Status& st) {
+  if (json) {
+    std::cout << nlohmann::json{{"error",
+                                 {{"code", core::StatusCodeName(st.code())},
+                                  {"message", st.message()}}}}
+                     .dump()
+              << "\n";
+  } else {
+    std::cerr << "eval: " << st.ToString() << "\n";
+  }
+  return st.code() == core::StatusCode::kNotFound ? 5 : 3;
+}
+
+nlohmann::json CropJson(const core::CropEvalReport& r, const CropEvalArgs& args) {
+  nlohmann::json j = {{"frames", r.frames},
+                      {"objects", r.objects},
+                      {"folds", r.folds},
+                      {"margin_m", args.margin_m},
+                      {"crop_points", r.crop_points},
+                      {"kept_points", r.kept_points},
+                      {"object_points", r.object_points},
+                      {"precision", r.precision},
+                      {"recall", r.recall},
+                      {"precision_min", r.precision_min},
+                      {"recall_min", r.recall_min},
+                      {"clean_kept_all", r.clean_kept_all},
+                      {"clean_kept_fraction", r.clean_kept_fraction},
+                      {"fell_back", r.fell_back},
+                      {"planes_removed", r.planes_removed},
+                      {"isolate_ms_p50", r.isolate_ms_p50},
+                      {"wrong", r.wrong},
+                      {"skipped", r.skipped}};
+  j["rows"] = nlohmann::json::array();
+  for (const auto& row : r.rows)
+    j["rows"].push_back({{"queried", row.queried},
+                         {"isolation", row.isolation},
+                         {"correct", row.correct},
+                         {"n", row.n},
+                         {"accuracy", row.accuracy}});
+  return j;
+}
+
+}  // namespace
+
+int RunCropEval(const CropEvalArgs& args, const core::EvalOptions& options) {
+  core::CropEvalOptions crop_options;
+  crop_options.eval = options;
+  crop_options.margin_m = args.margin_m;
+  crop_options.folds = args.folds;
+  auto report = core::EvaluateCrops(args.index, crop_options);
+  if (!report.ok()) return Fail(args.json, report.status());
+  if (args.json) {
+    std::cout << CropJson(*report, args).dump() << "\n";
+    return 0;
+  }
+  std::printf(
+      "%d objects in %d frames, %d folds split by frame; crops = ground-truth box + %.0f mm\n",
+      report->objects, report->frames, report->folds, 1000 * args.margin_m);
+  std::printf("%-8s %-10s %9s\n", "queried", "isolation", "accuracy");
+  for (const auto& row : report->rows)
+    std::printf("%-8s %-10s %8.1f%% (%d/%d)\n", row.queried.c_str(), row.isolation ? "on" : "off",
+                100 * row.accuracy, row.correct, row.n);
+  std::printf(
+      "isolation: crop %.0f points (object %.0f) -> kept %.0f; precision %.3f (min %.3f), recall "
+      "%.3f (min %.3f); %.2f planes removed; %d fell back; p50 %.2f ms\n",
+      report->crop_points, report->object_points, report->kept_points, report->precision,
+      report->precision_min, report->recall, report->recall_min, report->planes_removed,
+      report->fell_back, report->isolate_ms_p50);
+  std::printf("clean cut-outs left whole by isolation: %d of %d (mean kept %.3f)\n",
+              report->clean_kept_all, report->objects, report->clean_kept_fraction);
+  for (const auto& w : report->wrong) std::printf("wrong: %s\n", w.c_str());
+  for (const auto& s : report->skipped) std::printf("skipped: %s\n", s.c_str());
+  return 0;
+}
+
+}  // namespace affordance::client

@@ -1,0 +1,20 @@
+#pragma once
+// `affordance eval --crops INDEX.csv` (detector-style box crops, core/eval/crop_evaluation.h):
+// the table with its clean reference, as text or one JSON document.
+#include <string>
+
+#include "core/eval/evaluation.h"
+
+namespace affordance::client {
+
+struct CropEvalArgs {
+  std::string index;
+  float margin_m = 0.03f;
+  int folds = 5;
+  bool json = false;
+};
+
+// Exit code: 0 ok, 3 bad input, 5 not found.
+int RunCropEval(const CropEvalArgs& args, const core::EvalOptions& options);
+
+}  // namespace affordance::client

@@ -1,0 +1,275 @@
+#include "core/eval/crop_evaluation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <optional>
+#include <random>
+
+#include "core/preprocess/preprocess.h"
+#include "core/search/kdtree.h"
+#include "core/util/parallel_for.h"
+
+namespace affordance::core {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// One labelled object: its clean cut-out and its crop, each described without and with isolation.
+struct CropTrial {
+  std::string path, frame;
+  std::vector<std::string> labels;
+  std::optional<Representation> clean[2], crop[2];  // [isolation]
+  std::size_t crop_points = 0, kept = 0, kept_object = 0, crop_object = 0;
+  double clean_kept_fraction = 0, isolate_ms = 0;
+  int planes_removed = 0;
+  bool fell_back = false;
+  std::string error;
+};
+
+// "objects/learn3_obj2.pcd" -> "learn3"; nullopt if the name does not follow it.
+std::optional<std::string> FrameOf(const std::string& path) {
+  std::string stem = path.substr(path.find_last_of('/') + 1);
+  stem = stem.substr(0, stem.find_last_of('.'));
+  const std::size_t at = stem.rfind("_obj");
+  if (at == std::string::npos || at + 4 >= stem.size()) return std::nullopt;
+  const std::string digits = stem.substr(at + 4);
+  if (!std::all_of(digits.begin(), digits.end(), ::isdigit) || digits.size() > 6)
+    return std::nullopt;
+  return stem.substr(0, at);
+}
+
+Cloud Unorganized(Points points) {
+  Cloud cloud;
+  cloud.points = std::move(points);
+  cloud.width = static_cast<std::uint32_t>(cloud.points.size());
+  return cloud;
+}
+
+// Of `points`, how many have a nearest crop point of object `id`.
+std::size_t ObjectCount(const Points& points, const KdTree& crop_tree, const Crop& crop,
+                        std::uint32_t id, std::uint32_t divisor) {
+  std::size_t count = 0;
+  for (const Point& p : points) {
+    float d2 = 0;
+    const int nearest = crop_tree.Nearest(p, &d2);
+    if (nearest >= 0 && crop.label[nearest] / divisor == id) ++count;
+  }
+  return count;
+}
+
+// The ground-truth object of `frame` that the clean cut-out was made of: the one with as many
+// valid points (the file's object number is not its label: mOSD's labels 1-9 are the table).
+// 0 if none.
+std::uint32_t GroundTruthId(const Cloud& frame, const Cloud& clean, std::uint32_t divisor) {
+  std::map<std::uint32_t, std::size_t> count;
+  for (std::size_t i = 0; i < frame.points.size(); ++i)
+    if (frame.points[i].allFinite() && frame.label[i] >= divisor) ++count[frame.label[i] / divisor];
+  const auto valid = static_cast<std::size_t>(std::count_if(
+      clean.points.begin(), clean.points.end(), [](const Point& p) { return p.allFinite(); }));
+  for (const auto& [id, n] : count)
+    if (n == valid) return id;
+  return 0;
+}
+
+void RunFrame(const std::string& frame_path, std::vector<CropTrial*>& trials,
+              const CropEvalOptions& options) {
+  StatusOr<Cloud> frame = ReadCloudFile(frame_path, options.eval.read_limits);
+  if (frame.ok() && frame->label.size() != frame->points.size())
+    frame = InvalidArgument("no per-point label");
+  for (std::size_t t = 0; t < trials.size(); ++t) {
+    CropTrial& trial = *trials[t];
+    if (!frame.ok()) {
+      trial.error = frame_path + ": " + frame.status().ToString();
+      continue;
+    }
+    StatusOr<Cloud> clean = ReadCloudFile(trial.path, options.eval.read_limits);
+    if (!clean.ok()) {
+      trial.error = trial.path + ": " + clean.status().ToString();
+      continue;
+    }
+    const std::uint32_t id = GroundTruthId(*frame, *clean, options.label_divisor);
+    const Crop crop = CropAroundObject(*frame, id, options.margin_m, options.label_divisor);
+    if (id == 0 || crop.points.empty()) {
+      trial.error = trial.path + ": no object of its frame has its points";
+      continue;
+    }
+    const Cloud crop_cloud = Unorganized(crop.points);
+    for (int iso = 0; iso < 2; ++iso) {
+      PipelineConfig pipeline = options.eval.pipeline;
+      pipeline.isolation.enabled = iso == 1;
+      StatusOr<Representation> c = Describe(*clean, pipeline);
+      StatusOr<Representation> q = Describe(crop_cloud, pipeline);
+      if (!c.ok() || !q.ok()) {
+        trial.error = trial.path + ": " + (c.ok() ? q.status() : c.status()).ToString();
+        break;
+      }
+      trial.clean[iso] = std::move(c).value();
+      trial.crop[iso] = std::move(q).value();
+    }
+    if (!trial.error.empty()) continue;
+
+    // What isolation kept of the crop, against the ground truth.
+    const StatusOr<Points> preprocessed = Preprocess(crop_cloud, options.eval.pipeline.preprocess);
+    if (!preprocessed.ok()) continue;  // Describe succeeded on the same input: unreachable
+    const auto start = Clock::now();
+    StatusOr<IsolatedObject> object = IsolateObject(*preprocessed, options.eval.pipeline.isolation);
+    trial.isolate_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    if (!object.ok()) continue;
+    const KdTree tree(crop.points);
+    trial.crop_points = preprocessed->size();
+    trial.kept = object->points.size();
+    trial.planes_removed = object->planes_removed;
+    trial.fell_back = object->fell_back;
+    trial.kept_object = ObjectCount(object->points, tree, crop, id, options.label_divisor);
+    trial.crop_object = ObjectCount(*preprocessed, tree, crop, id, options.label_divisor);
+    const std::size_t clean_points = trial.clean[0]->cloud.size();
+    trial.clean_kept_fraction =
+        clean_points ? double(trial.clean[1]->cloud.size()) / double(clean_points) : 0.0;
+  }
+}
+
+}  // namespace
+
+Crop CropAroundObject(const Cloud& frame, std::uint32_t object_id, float margin_m,
+                      std::uint32_t divisor) {
+  Crop crop;
+  if (frame.label.size() != frame.points.size() || divisor == 0) return crop;
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
+  Eigen::Vector3f hi = -lo;
+  bool any = false;
+  for (std::size_t i = 0; i < frame.points.size(); ++i) {
+    if (frame.label[i] / divisor != object_id || !frame.points[i].allFinite()) continue;
+    lo = lo.cwiseMin(frame.points[i]);
+    hi = hi.cwiseMax(frame.points[i]);
+    any = true;
+  }
+  if (!any) return crop;
+  lo.array() -= margin_m;
+  hi.array() += margin_m;
+  for (std::size_t i = 0; i < frame.points.size(); ++i) {
+    const Point& p = frame.points[i];
+    if (!p.allFinite() || (p.array() < lo.array()).any() || (p.array() > hi.array()).any())
+      continue;
+    crop.points.push_back(p);
+    crop.label.push_back(frame.label[i]);
+  }
+  return crop;
+}
+
+StatusOr<CropEvalReport> EvaluateCrops(const std::string& index_csv,
+                                       const CropEvalOptions& options) {
+  if (options.folds < 2) return InvalidArgument("cross-validation needs at least 2 folds");
+  if (!(options.margin_m >= 0)) return InvalidArgument("the crop margin must be >= 0");
+  AFF_RETURN_IF_ERROR(options.eval.pipeline.isolation.Validate());
+  StatusOr<std::vector<ManifestEntry>> entries = ReadManifest(index_csv);
+  if (!entries.ok()) return entries.status();
+  const std::string base =
+      index_csv.find('/') == std::string::npos ? "." : index_csv.substr(0, index_csv.rfind('/'));
+
+  std::vector<CropTrial> trials(entries->size());
+  std::map<std::string, std::vector<std::size_t>> by_frame;
+  for (std::size_t i = 0; i < entries->size(); ++i) {
+    const auto key = FrameOf((*entries)[i].path);
+    if (!key) return InvalidArgument((*entries)[i].path + ": expected <frame>_obj<k>.pcd");
+    trials[i].path = (*entries)[i].path;
+    trials[i].labels = (*entries)[i].labels;
+    trials[i].frame = *key;
+    by_frame[*key].push_back(i);
+  }
+  std::vector<std::string> frames;
+  for (const auto& [frame, members] : by_frame) frames.push_back(frame);
+  ParallelFor(frames.size(), options.eval.threads, [&](std::size_t f) {
+    std::vector<CropTrial*> group;
+    for (std::size_t i : by_frame[frames[f]]) group.push_back(&trials[i]);
+    RunFrame(base + "/frames/" + frames[f] + ".pcd", group, options);
+  });
+
+  CropEvalReport report;
+  std::vector<const CropTrial*> usable;
+  std::vector<double> isolate_ms;
+  for (const CropTrial& t : trials) {
+    if (!t.error.empty()) {
+      report.skipped.push_back(t.error);
+      continue;
+    }
+    usable.push_back(&t);
+    report.crop_points += double(t.crop_points);
+    report.kept_points += double(t.kept);
+    report.object_points += double(t.crop_object);
+    const double precision = t.kept ? double(t.kept_object) / double(t.kept) : 0.0;
+    const double recall = t.crop_object ? double(t.kept_object) / double(t.crop_object) : 0.0;
+    report.precision += precision;
+    report.recall += recall;
+    report.precision_min = std::min(report.precision_min, precision);
+    report.recall_min = std::min(report.recall_min, recall);
+    report.clean_kept_fraction += t.clean_kept_fraction;
+    if (t.clean_kept_fraction >= 1.0) ++report.clean_kept_all;
+    report.fell_back += t.fell_back ? 1 : 0;
+    report.planes_removed += t.planes_removed;
+    isolate_ms.push_back(t.isolate_ms);
+  }
+  if (usable.empty()) return InvalidArgument("no usable object in " + index_csv);
+  const double n = double(usable.size());
+  for (double* mean :
+       {&report.crop_points, &report.kept_points, &report.object_points, &report.precision,
+        &report.recall, &report.clean_kept_fraction, &report.planes_removed})
+    *mean /= n;
+  std::nth_element(isolate_ms.begin(), isolate_ms.begin() + isolate_ms.size() / 2,
+                   isolate_ms.end());
+  report.isolate_ms_p50 = isolate_ms[isolate_ms.size() / 2];
+
+  // Folds of frames: shuffled with the seed, dealt round-robin.
+  std::map<std::string, int> fold_of_frame;
+  for (const CropTrial* t : usable) fold_of_frame[t->frame] = 0;
+  std::vector<std::string> used_frames;
+  for (const auto& [frame, fold] : fold_of_frame) used_frames.push_back(frame);
+  std::mt19937 rng(options.eval.seed);
+  std::shuffle(used_frames.begin(), used_frames.end(), rng);
+  for (std::size_t i = 0; i < used_frames.size(); ++i)
+    fold_of_frame[used_frames[i]] = static_cast<int>(i % options.folds);
+  report.frames = static_cast<int>(used_frames.size());
+  report.objects = static_cast<int>(usable.size());
+  report.folds = std::min<int>(options.folds, report.frames);
+
+  std::vector<Sample> clean[2], crop[2];
+  for (int iso = 0; iso < 2; ++iso) {
+    for (const CropTrial* t : usable) {
+      clean[iso].push_back(Sample{t->path, t->labels, *t->clean[iso]});
+      crop[iso].push_back(Sample{t->path, t->labels, *t->crop[iso]});
+    }
+  }
+  for (int iso = 0; iso < 2; ++iso) {
+    for (const bool queried_crop : {false, true}) {
+      CropEvalRow row;
+      row.queried = queried_crop ? "crop" : "clean";
+      row.isolation = iso == 1;
+      for (int f = 0; f < report.folds; ++f) {
+        std::vector<const Sample*> train, test;
+        for (std::size_t i = 0; i < usable.size(); ++i) {
+          if (fold_of_frame[usable[i]->frame] == f)
+            test.push_back(queried_crop ? &crop[iso][i] : &clean[iso][i]);
+          else
+            train.push_back(&clean[iso][i]);
+        }
+        EvalOptions fold_options = options.eval;
+        fold_options.seed = options.eval.seed + static_cast<unsigned>(f);
+        const EvalReport part = EvaluateSplit(train, test, fold_options);
+        row.correct += part.correct;
+        row.n += part.n_test;
+        if (queried_crop && iso == 1) {
+          for (const auto& [truth, predicted] : part.confusion)
+            for (const auto& [label, count] : predicted)
+              if (label != truth)
+                report.wrong.push_back("fold " + std::to_string(f) + ": " + truth + " -> " + label +
+                                       " x" + std::to_string(count));
+        }
+      }
+      row.accuracy = row.n ? double(row.correct) / row.n : 0.0;
+      report.rows.push_back(row);
+    }
+  }
+  return report;
+}
+
+}  // namespace affordance::core

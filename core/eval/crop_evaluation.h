@@ -1,0 +1,64 @@
+#pragma once
+// `affordance eval --crops INDEX.csv`: classification of detector-style box crops. For every
+// labelled object of the mOSD learn frames, the crop is every valid point of the raw frame inside
+// the object's ground-truth axis-aligned box grown by margin_m: the object, plus the table and
+// the bits of neighbours a detector's box takes with it. The learner is taught the clean cut-outs
+// of the other frames (folds split by frame, so no frame is both taught and asked) and asked the
+// crops; the clean cut-outs of the same folds are the reference. Both run without and with object
+// isolation (core/pipeline/object_isolation.h), taught and asked with the same pipeline.
+//
+// INDEX.csv is mOSD's learn/index.csv: `file` (objects/<frame>_obj<k>.pcd, the clean cut-out),
+// `label`; rows without a label are skipped. Frames are read from frames/<frame>.pcd next to it,
+// with per-point labels (object = label / label_divisor); the cut-out's object is the one of its
+// frame with as many valid points.
+#include <string>
+#include <vector>
+
+#include "core/eval/evaluation.h"
+
+namespace affordance::core {
+
+struct CropEvalOptions {
+  EvalOptions eval;  // eval.pipeline.isolation holds the isolation settings of the "on" rows
+  float margin_m = 0.03f;
+  int folds = 5;
+  std::uint32_t label_divisor = 10;
+};
+
+struct CropEvalRow {
+  std::string queried;  // clean | crop
+  bool isolation = false;
+  int correct = 0, n = 0;
+  double accuracy = 0;
+};
+
+struct CropEvalReport {
+  int frames = 0, objects = 0, folds = 0;
+  std::vector<CropEvalRow> rows;
+  // Crops after preprocessing, and what isolation kept of them, judged by the ground-truth label
+  // of the nearest raw point: precision = share of kept points that are the object's, recall =
+  // share of the object's points that were kept. Means over the crops.
+  double crop_points = 0, kept_points = 0, object_points = 0;
+  double precision = 0, recall = 0, precision_min = 1, recall_min = 1;
+  int clean_kept_all = 0;          // clean cut-outs isolation left whole
+  double clean_kept_fraction = 0;  // mean share of a clean cut-out's points isolation keeps
+  int fell_back = 0;
+  double planes_removed = 0;
+  double isolate_ms_p50 = 0;
+  std::vector<std::string> wrong;  // crops misclassified with isolation, "path: truth -> predicted"
+  std::vector<std::string> skipped;
+};
+
+StatusOr<CropEvalReport> EvaluateCrops(const std::string& index_csv,
+                                       const CropEvalOptions& options);
+
+// The points of `frame` inside the axis-aligned box of object `object_id` (points whose label /
+// divisor equals it) grown by margin_m, with their labels. Empty when the object has no point.
+struct Crop {
+  Points points;
+  std::vector<std::uint32_t> label;
+};
+Crop CropAroundObject(const Cloud& frame, std::uint32_t object_id, float margin_m,
+                      std::uint32_t divisor);
+
+}  // namespace affordance::core

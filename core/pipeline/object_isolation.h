@@ -1,0 +1,65 @@
+#pragma once
+// Object isolation: a detector's box crop holds the object plus what surrounds it (the support
+// surface, a wall, bits of neighbours). Before the object is described, the points that are not
+// the object are removed:
+//   1. Dominant planes (RANSAC, up to max_planes candidates) that the crop's object stands on or
+//      in front of are removed, with everything on their far side. A plane counts as such a
+//      background only if it has a hole where the crop's centre projects onto it (the object
+//      covers or occludes it there) and it surrounds that hole: a face of the object itself is
+//      filled at that spot, so a clean cut-out keeps its faces.
+//   2. If a plane was removed, the rest is split into Euclidean clusters and one is kept: the
+//      largest, or the one nearest the crop's centre (a detector centres its box on the object).
+//      Without a removed plane the rest stays whole (an occluder may cut an object in two).
+// If fewer than min_object_points would remain, the input is kept unchanged. Pure function of its
+// input, deterministic for a given seed.
+#include <cstddef>
+#include <cstdint>
+
+#include "core/cloud.h"
+#include "core/status.h"
+
+namespace affordance::core {
+
+enum class IsolationPick { kCentred, kLargest };
+
+struct IsolationConfig {
+  bool enabled = true;
+  // Planes.
+  int max_planes = 3;                // candidates examined, each fitted on what the others left
+  int max_background_planes = 1;     // removed at most (2: a table and a wall behind)
+  float plane_distance_m = 0.012f;   // inlier distance
+  int plane_iterations = 200;        // RANSAC hypotheses per candidate
+  float min_plane_fraction = 0.05f;  // a candidate needs this share of the crop's points
+  // A background plane reaches beyond the footprint of the object it would leave (that object's
+  // box along its principal axes in the plane, between these quantiles) by surround_margin_m,
+  // with at least min_side_share of its inliers, on min_surround_sides of the 4 sides; and that
+  // object has at least min_object_to_plane times the plane's points (a face of a box seen from
+  // above is large next to the strip of side face it leaves).
+  float footprint_quantile = 0.02f;
+  float surround_margin_m = 0.015f;
+  float min_side_share = 0.05f;
+  int min_surround_sides = 3;
+  float min_object_to_plane = 0.35f;
+  bool drop_beyond_plane = true;  // also drop points on a removed plane's far side
+  // Clusters.
+  float cluster_tolerance_m = 0.02f;
+  IsolationPick pick = IsolationPick::kLargest;
+  float min_cluster_fraction = 0.10f;  // kCentred: of the points left after plane removal
+  std::size_t min_object_points = 30;
+  std::uint32_t seed = 42;
+
+  // InvalidArgument naming the first key out of range.
+  Status Validate() const;
+};
+
+struct IsolatedObject {
+  Points points;  // the object
+  std::size_t input_points = 0;
+  int planes_removed = 0;
+  bool fell_back = false;  // too little was left: `points` is the input
+};
+
+// InvalidArgument for an invalid config or an empty input.
+StatusOr<IsolatedObject> IsolateObject(const Points& points, const IsolationConfig& config);
+
+}  // namespace affordance::core
