@@ -44,6 +44,8 @@ struct EvalArgs {
   bool study_primgeom = false;
   int max_primitives = -1;
   CropEvalArgs crops;
+  bool sensors = false;
+  float view_angle_deg = 30.f;
   bool no_isolation = false;
   std::string isolation_pick = "largest";
 };
@@ -249,6 +251,14 @@ int Run(const EvalArgs& args) {
   options.pipeline.isolation.enabled = !args.no_isolation;
   if (args.isolation_pick == "centred")
     options.pipeline.isolation.pick = core::IsolationPick::kCentred;
+  if (args.sensors) {
+    if (args.train.empty()) {
+      std::cerr << "eval: --sensors needs --train\n";
+      return 2;
+    }
+    return RunSensorEval({args.train, args.view_angle_deg, args.cv > 0 ? args.cv : 5, args.json},
+                         options);
+  }
   if (!args.crops.index.empty()) {
     CropEvalArgs crops = args.crops;
     crops.json = args.json;
@@ -390,6 +400,12 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
                    "index.csv), taught on the clean objects of other frames (--cv K folds)");
   eval->add_option("--crop-margin", args->crops.margin_m,
                    "With --crops: the ground-truth box is grown by this (m)")
+      ->capture_default_str();
+  eval->add_flag("--sensors", args->sensors,
+                 "Taught whole, asked with one synthetic view of each --train object from aside, "
+                 "undisturbed, with Kinect noise, at half and double density (--cv K)");
+  eval->add_option("--view-angle", args->view_angle_deg,
+                   "With --sensors: the view's turn from the sensor, degrees")
       ->capture_default_str();
   eval->add_flag("--no-isolation", args->no_isolation,
                  "Describe the whole cloud (no object isolation before describing)");

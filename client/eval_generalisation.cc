@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/eval/crop_evaluation.h"
+#include "core/eval/manifest.h"
+#include "core/eval/sensor_evaluation.h"
 
 namespace affordance::client {
 namespace {
@@ -80,6 +82,44 @@ int RunCropEval(const CropEvalArgs& args, const core::EvalOptions& options) {
   std::printf("clean cut-outs left whole by isolation: %d of %d (mean kept %.3f)\n",
               report->clean_kept_all, report->objects, report->clean_kept_fraction);
   for (const auto& w : report->wrong) std::printf("wrong: %s\n", w.c_str());
+  for (const auto& s : report->skipped) std::printf("skipped: %s\n", s.c_str());
+  return 0;
+}
+
+int RunSensorEval(const SensorEvalArgs& args, const core::EvalOptions& options) {
+  auto entries = core::ReadManifest(args.train);
+  if (!entries.ok()) return Fail(args.json, entries.status());
+  core::SensorEvalOptions sensor_options;
+  sensor_options.eval = options;
+  sensor_options.folds = args.folds;
+  sensor_options.view_angle_deg = args.view_angle_deg;
+  auto report = core::EvaluateSensors(*entries, sensor_options);
+  if (!report.ok()) return Fail(args.json, report.status());
+  if (args.json) {
+    nlohmann::json j = {{"objects", report->objects},
+                        {"folds", report->folds},
+                        {"view_angle_deg", args.view_angle_deg},
+                        {"view_share", report->view_share},
+                        {"kinect_share", report->kinect_share},
+                        {"skipped", report->skipped}};
+    j["rows"] = nlohmann::json::array();
+    for (const auto& row : report->rows)
+      j["rows"].push_back({{"queried", row.queried},
+                           {"correct", row.correct},
+                           {"n", row.n},
+                           {"accuracy", row.accuracy}});
+    std::cout << j.dump() << "\n";
+    return 0;
+  }
+  std::printf(
+      "%d objects, %d-fold CV, taught whole; views from %.0f deg aside keep %.2f of the points, "
+      "the Kinect model %.2f of those\n",
+      report->objects, report->folds, args.view_angle_deg, report->view_share,
+      report->kinect_share);
+  std::printf("%-12s %9s\n", "queried", "accuracy");
+  for (const auto& row : report->rows)
+    std::printf("%-12s %8.1f%% (%d/%d)\n", row.queried.c_str(), 100 * row.accuracy, row.correct,
+                row.n);
   for (const auto& s : report->skipped) std::printf("skipped: %s\n", s.c_str());
   return 0;
 }

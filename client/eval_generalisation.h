@@ -1,6 +1,7 @@
 #pragma once
-// `affordance eval --crops INDEX.csv` (detector-style box crops, core/eval/crop_evaluation.h):
-// the table with its clean reference, as text or one JSON document.
+// `affordance eval --crops INDEX.csv` (detector-style box crops, core/eval/crop_evaluation.h) and
+// `eval --sensors` (other views and sensors): tables with their clean references, as text or one
+// JSON document.
 #include <string>
 
 #include "core/eval/evaluation.h"
@@ -16,5 +17,14 @@ struct CropEvalArgs {
 
 // Exit code: 0 ok, 3 bad input, 5 not found.
 int RunCropEval(const CropEvalArgs& args, const core::EvalOptions& options);
+
+// `affordance eval --sensors --train MANIFEST.csv` (core/eval/sensor_evaluation.h).
+struct SensorEvalArgs {
+  std::string train;
+  float view_angle_deg = 30.f;
+  int folds = 5;
+  bool json = false;
+};
+int RunSensorEval(const SensorEvalArgs& args, const core::EvalOptions& options);
 
 }  // namespace affordance::client

@@ -44,6 +44,7 @@ json ClassifyJson(const std::string& file, const v1::ClassifyResponse& r) {
           {"primitives", primitives},
           {"input_points", r.input_points()},
           {"preprocessed_points", r.preprocessed_points()},
+          {"object_points", r.object_points()},
           {"timing_ms",
            {{"decode", t.decode_ms()},
             {"preprocess", t.preprocess_ms()},
@@ -68,10 +69,11 @@ void PrintClassify(const std::string& file, const v1::ClassifyResponse& r) {
   }
   const auto& t = r.timing();
   std::printf(
-      "\n  points %llu -> %llu; ms: decode %.1f, preprocess %.1f, describe %.1f, "
+      "\n  points %llu -> %llu, object %llu; ms: decode %.1f, preprocess %.1f, describe %.1f, "
       "classify %.1f\n",
       static_cast<unsigned long long>(r.input_points()),
-      static_cast<unsigned long long>(r.preprocessed_points()), t.decode_ms(), t.preprocess_ms(),
+      static_cast<unsigned long long>(r.preprocessed_points()),
+      static_cast<unsigned long long>(r.object_points()), t.decode_ms(), t.preprocess_ms(),
       t.describe_ms(), t.classify_ms());
 }
 

@@ -73,6 +73,28 @@ pipeline:
   descriptor:
     pair_samples: 20000
     random_seed: 7
+  isolation:                  # the object cut out of a crop before it is described
+    enabled: true             # false: the whole cloud is the object
+    max_planes: 3             # RANSAC plane candidates examined
+    max_background_planes: 1  # removed at most (2: a table and a wall behind the object)
+    plane_distance_m: 0.012
+    plane_iterations: 200
+    min_plane_fraction: 0.05  # a candidate holds at least this share of the points
+    # A candidate is background (support, wall) when it reaches surround_margin_m beyond the
+    # footprint of the object it would leave (its box between the footprint_quantile quantiles)
+    # with min_side_share of its inliers on min_surround_sides of 4 sides, and that object has
+    # at least min_object_to_plane times the plane's points; otherwise it is a face and stays.
+    footprint_quantile: 0.02
+    surround_margin_m: 0.015
+    min_side_share: 0.05
+    min_surround_sides: 3
+    min_object_to_plane: 0.35
+    drop_beyond_plane: true   # also drop what lies behind / below a removed plane
+    cluster_tolerance_m: 0.02 # then one Euclidean cluster is kept (only if a plane went)
+    pick: largest             # largest | centred (nearest the crop's centre)
+    min_cluster_fraction: 0.1 # centred: clusters below this share of the rest are ignored
+    min_object_points: 30     # fewer left: the cloud is kept whole
+    random_seed: 42
 
 learner:                      # Section 3.1
   learner: knn                # ib1 | ib2 | ib3 | knn

@@ -182,6 +182,35 @@ void ReadDescriptor(MapReader m, core::DescriptorConfig* d) {
   m.Finish();
 }
 
+void ReadIsolation(MapReader m, core::IsolationConfig* c) {
+  m.Bool("enabled", &c->enabled);
+  m.Int("max_planes", &c->max_planes);
+  m.Int("max_background_planes", &c->max_background_planes);
+  m.Float("plane_distance_m", &c->plane_distance_m);
+  m.Int("plane_iterations", &c->plane_iterations);
+  m.Float("min_plane_fraction", &c->min_plane_fraction);
+  m.Float("footprint_quantile", &c->footprint_quantile);
+  m.Float("surround_margin_m", &c->surround_margin_m);
+  m.Float("min_side_share", &c->min_side_share);
+  m.Int("min_surround_sides", &c->min_surround_sides);
+  m.Float("min_object_to_plane", &c->min_object_to_plane);
+  m.Bool("drop_beyond_plane", &c->drop_beyond_plane);
+  m.Float("cluster_tolerance_m", &c->cluster_tolerance_m);
+  std::string pick;
+  m.String("pick", &pick);
+  if (pick == "centred") {
+    c->pick = core::IsolationPick::kCentred;
+  } else if (pick == "largest") {
+    c->pick = core::IsolationPick::kLargest;
+  } else if (!pick.empty()) {
+    m.Fail(m.path() + ".pick", "unknown pick '" + pick + "' (largest, centred)");
+  }
+  m.Float("min_cluster_fraction", &c->min_cluster_fraction);
+  m.Size("min_object_points", &c->min_object_points);
+  m.Unsigned("random_seed", &c->seed);
+  m.Finish();
+}
+
 void ReadIcp(MapReader m, core::IcpConfig* c) {
   m.Int("max_iterations", &c->max_iterations);
   m.Float("max_correspondence_distance_m", &c->max_correspondence_distance_m);
@@ -335,6 +364,7 @@ StatusOr<server::DaemonConfig> ParseDaemonConfig(const std::string& yaml_text,
   ReadPreprocess(pipeline.Child("preprocess"), &config.pipeline.preprocess);
   ReadPrimGeom(pipeline.Child("primgeom"), &config.pipeline.primgeom);
   ReadDescriptor(pipeline.Child("descriptor"), &config.pipeline.descriptor);
+  ReadIsolation(pipeline.Child("isolation"), &config.pipeline.isolation);
   pipeline.Finish();
   ReadLearner(top.Child("learner"), &config.learner);
   ReadScene(top.Child("scene"), &config.scene);
@@ -428,6 +458,9 @@ Status ValidateDaemonConfig(const server::DaemonConfig& c) {
   }
   if (c.pipeline.descriptor.pair_samples < 1) {
     return fail("pipeline.descriptor.pair_samples", "must be >= 1");
+  }
+  if (const Status st = c.pipeline.isolation.Validate(); !st.ok()) {
+    return core::InvalidArgument("pipeline." + st.message());
   }
   const core::LearnerConfig& n = c.learner;
   if (n.k < 1) return fail("learner.k", "must be >= 1");

@@ -387,7 +387,8 @@ core::StatusOr<v1::ClassifyResponse> AffordanceService::DoClassify(
   if (!query.ok()) return query.status();
   timing->set_preprocess_ms(describe_timing.preprocess_ms);
   timing->set_describe_ms(describe_timing.describe_ms);
-  response.set_preprocessed_points(query->cloud.size());
+  response.set_preprocessed_points(describe_timing.preprocessed_points);
+  response.set_object_points(query->cloud.size());
   for (const core::Primitive& p : query->primitives) ToProto(p, response.add_primitives());
 
   const auto classify_start = Clock::now();

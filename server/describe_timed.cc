@@ -23,6 +23,7 @@ core::StatusOr<core::Representation> DescribeTimed(const core::Cloud& cloud,
   core::Cloud preprocessed;
   preprocessed.points = std::move(points).value();
   preprocessed.width = static_cast<std::uint32_t>(preprocessed.points.size());
+  timing->preprocessed_points = preprocessed.points.size();
   // Already filtered, downsampled and cropped: only the validity checks run again.
   core::PipelineConfig rest = config;
   rest.preprocess.voxel_leaf_m = 0;

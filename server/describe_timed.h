@@ -2,6 +2,8 @@
 // core::Describe with the time of its two stages measured separately: preprocessing, then the
 // rest (PrimGeom, descriptor, index) on the preprocessed points. The result equals
 // core::Describe(cloud, config): preprocessing is idempotent once downsampled (tested).
+#include <cstddef>
+
 #include "core/pipeline/pipeline.h"
 
 namespace affordance::server {
@@ -9,6 +11,7 @@ namespace affordance::server {
 struct DescribeTiming {
   double preprocess_ms = 0;
   double describe_ms = 0;
+  std::size_t preprocessed_points = 0;  // before object isolation (the representation: after)
 };
 
 core::StatusOr<core::Representation> DescribeTimed(const core::Cloud& cloud,

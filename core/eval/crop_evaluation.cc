@@ -58,20 +58,6 @@ std::size_t ObjectCount(const Points& points, const KdTree& crop_tree, const Cro
   return count;
 }
 
-// The ground-truth object of `frame` that the clean cut-out was made of: the one with as many
-// valid points (the file's object number is not its label: mOSD's labels 1-9 are the table).
-// 0 if none.
-std::uint32_t GroundTruthId(const Cloud& frame, const Cloud& clean, std::uint32_t divisor) {
-  std::map<std::uint32_t, std::size_t> count;
-  for (std::size_t i = 0; i < frame.points.size(); ++i)
-    if (frame.points[i].allFinite() && frame.label[i] >= divisor) ++count[frame.label[i] / divisor];
-  const auto valid = static_cast<std::size_t>(std::count_if(
-      clean.points.begin(), clean.points.end(), [](const Point& p) { return p.allFinite(); }));
-  for (const auto& [id, n] : count)
-    if (n == valid) return id;
-  return 0;
-}
-
 void RunFrame(const std::string& frame_path, std::vector<CropTrial*>& trials,
               const CropEvalOptions& options) {
   StatusOr<Cloud> frame = ReadCloudFile(frame_path, options.eval.read_limits);
@@ -131,6 +117,17 @@ void RunFrame(const std::string& frame_path, std::vector<CropTrial*>& trials,
 
 }  // namespace
 
+std::uint32_t GroundTruthId(const Cloud& frame, const Cloud& clean, std::uint32_t divisor) {
+  std::map<std::uint32_t, std::size_t> count;
+  for (std::size_t i = 0; i < frame.points.size(); ++i)
+    if (frame.points[i].allFinite() && frame.label[i] >= divisor) ++count[frame.label[i] / divisor];
+  const auto valid = static_cast<std::size_t>(std::count_if(
+      clean.points.begin(), clean.points.end(), [](const Point& p) { return p.allFinite(); }));
+  for (const auto& [id, n] : count)
+    if (n == valid) return id;
+  return 0;
+}
+
 Crop CropAroundObject(const Cloud& frame, std::uint32_t object_id, float margin_m,
                       std::uint32_t divisor) {
   Crop crop;
@@ -164,8 +161,10 @@ StatusOr<CropEvalReport> EvaluateCrops(const std::string& index_csv,
   AFF_RETURN_IF_ERROR(options.eval.pipeline.isolation.Validate());
   StatusOr<std::vector<ManifestEntry>> entries = ReadManifest(index_csv);
   if (!entries.ok()) return entries.status();
-  const std::string base =
-      index_csv.find('/') == std::string::npos ? "." : index_csv.substr(0, index_csv.rfind('/'));
+  const std::string frames_dir = !options.frames_dir.empty() ? options.frames_dir
+                                 : index_csv.find('/') == std::string::npos
+                                     ? std::string("frames")
+                                     : index_csv.substr(0, index_csv.rfind('/')) + "/frames";
 
   std::vector<CropTrial> trials(entries->size());
   std::map<std::string, std::vector<std::size_t>> by_frame;
@@ -182,7 +181,7 @@ StatusOr<CropEvalReport> EvaluateCrops(const std::string& index_csv,
   ParallelFor(frames.size(), options.eval.threads, [&](std::size_t f) {
     std::vector<CropTrial*> group;
     for (std::size_t i : by_frame[frames[f]]) group.push_back(&trials[i]);
-    RunFrame(base + "/frames/" + frames[f] + ".pcd", group, options);
+    RunFrame(frames_dir + "/" + frames[f] + ".pcd", group, options);
   });
 
   CropEvalReport report;

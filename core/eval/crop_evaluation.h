@@ -23,6 +23,7 @@ struct CropEvalOptions {
   float margin_m = 0.03f;
   int folds = 5;
   std::uint32_t label_divisor = 10;
+  std::string frames_dir;  // empty: frames/ next to INDEX.csv
 };
 
 struct CropEvalRow {
@@ -60,5 +61,9 @@ struct Crop {
 };
 Crop CropAroundObject(const Cloud& frame, std::uint32_t object_id, float margin_m,
                       std::uint32_t divisor);
+// The ground-truth object of `frame` (label / divisor) that `clean` was cut out of: the one with
+// as many valid points (mOSD's file numbers are not the labels: labels 1-9 are the table). 0 if
+// none.
+std::uint32_t GroundTruthId(const Cloud& frame, const Cloud& clean, std::uint32_t divisor);
 
 }  // namespace affordance::core

@@ -117,7 +117,7 @@ bool Surrounds(const Points& points, const PlaneFit& fit, const Indices& object,
 
 Status IsolationConfig::Validate() const {
   const auto fail = [](const char* key, const char* why) {
-    return InvalidArgument(std::string("isolation.") + key + " " + why);
+    return InvalidArgument(std::string("isolation.") + key + ": " + why);
   };
   if (max_planes < 0) return fail("max_planes", "must be >= 0");
   if (max_background_planes < 0) return fail("max_background_planes", "must be >= 0");

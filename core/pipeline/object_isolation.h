@@ -48,7 +48,7 @@ struct IsolationConfig {
   std::size_t min_object_points = 30;
   std::uint32_t seed = 42;
 
-  // InvalidArgument naming the first key out of range.
+  // InvalidArgument "isolation.<key>: <why>" for the first key out of range.
   Status Validate() const;
 };
 

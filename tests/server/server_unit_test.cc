@@ -85,6 +85,23 @@ TEST(ConfigLoader, ValidationRejectsNonsense) {
   }
 }
 
+TEST(ConfigLoader, IsolationKeysReachTheCoreAndAreValidated) {
+  auto config = config::ParseDaemonConfig(
+      "pipeline:\n  isolation:\n    enabled: false\n    max_background_planes: 2\n"
+      "    pick: centred\n    surround_margin_m: 0.02\n");
+  ASSERT_TRUE(config.ok()) << config.status().message();
+  EXPECT_FALSE(config->pipeline.isolation.enabled);
+  EXPECT_EQ(config->pipeline.isolation.max_background_planes, 2);
+  EXPECT_EQ(config->pipeline.isolation.pick, core::IsolationPick::kCentred);
+  EXPECT_FLOAT_EQ(config->pipeline.isolation.surround_margin_m, 0.02f);
+  EXPECT_TRUE(config::ValidateDaemonConfig(*config).ok());
+  EXPECT_FALSE(config::ParseDaemonConfig("pipeline:\n  isolation:\n    pick: nearest\n").ok());
+  auto bad = config::ParseDaemonConfig("pipeline:\n  isolation:\n    min_surround_sides: 5\n");
+  ASSERT_TRUE(bad.ok());
+  const core::Status st = config::ValidateDaemonConfig(*bad);
+  EXPECT_EQ(st.message().rfind("pipeline.isolation.min_surround_sides:", 0), 0u) << st.message();
+}
+
 TEST(ConfigLoader, StudyPresetStartsFromTheStudysPrimGeom) {
   auto config = config::ParseDaemonConfig(
       "pipeline:\n  primgeom:\n    preset: study\n    ransac_iterations: 77\n");
@@ -131,6 +148,13 @@ TEST(ConfigLoader, ShippedDefaultFileMatchesTheDefaults) {
   EXPECT_EQ(p.primgeom.ransac_preview_points, q.primgeom.ransac_preview_points);
   EXPECT_EQ(p.primgeom.simpler_model_margin, q.primgeom.simpler_model_margin);
   EXPECT_EQ(p.primgeom.reject_implausible_shapes, q.primgeom.reject_implausible_shapes);
+  EXPECT_EQ(p.isolation.enabled, q.isolation.enabled);
+  EXPECT_EQ(p.isolation.max_background_planes, q.isolation.max_background_planes);
+  EXPECT_EQ(p.isolation.min_surround_sides, q.isolation.min_surround_sides);
+  EXPECT_EQ(p.isolation.min_side_share, q.isolation.min_side_share);
+  EXPECT_EQ(p.isolation.min_object_to_plane, q.isolation.min_object_to_plane);
+  EXPECT_EQ(p.isolation.surround_margin_m, q.isolation.surround_margin_m);
+  EXPECT_EQ(p.isolation.pick, q.isolation.pick);
   EXPECT_EQ(p.primgeom.min_cone_half_angle_rad, q.primgeom.min_cone_half_angle_rad);
   EXPECT_EQ(p.primgeom.max_cone_half_angle_rad, q.primgeom.max_cone_half_angle_rad);
   EXPECT_EQ(p.primgeom.max_apex_to_extent, q.primgeom.max_apex_to_extent);

@@ -1,0 +1,2 @@
+affordance_add_test(sensor_model_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/sensor_model_test.cc
+                    LIBS affordance_core)

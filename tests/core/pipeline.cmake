@@ -1,0 +1,6 @@
+affordance_add_test(object_isolation_test
+                    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/object_isolation_test.cc
+                    LIBS affordance_core)
+# Crops of the labelled mOSD learn frames (skipped without ../shared/data).
+affordance_add_test(crop_osd_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/crop_osd_test.cc
+                    LIBS affordance_core)
