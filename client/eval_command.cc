@@ -259,6 +259,11 @@ int Run(const EvalArgs& args) {
     return RunSensorEval({args.train, args.view_angle_deg, args.cv > 0 ? args.cv : 5, args.json},
                          options);
   }
+  if (!args.crops.frames.empty()) {
+    CropEvalArgs crops = args.crops;
+    crops.json = args.json;
+    return RunCropIsolationEval(crops, options);
+  }
   if (!args.crops.index.empty()) {
     CropEvalArgs crops = args.crops;
     crops.json = args.json;
@@ -398,6 +403,9 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
   eval->add_option("--crops", args->crops.index,
                    "Detector-style box crops of the labelled objects of mOSD frames (learn/"
                    "index.csv), taught on the clean objects of other frames (--cv K folds)");
+  eval->add_option("--crop-frames", args->crops.frames,
+                   "Isolation alone: crops of every object of these frames (CSV `file`, per-point "
+                   "labels, e.g. mOSD validation/frames.csv) against their ground truth");
   eval->add_option("--crop-margin", args->crops.margin_m,
                    "With --crops: the ground-truth box is grown by this (m)")
       ->capture_default_str();

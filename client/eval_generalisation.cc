@@ -6,6 +6,7 @@
 
 #include "core/eval/crop_evaluation.h"
 #include "core/eval/manifest.h"
+#include "core/eval/scene_evaluation.h"
 #include "core/eval/sensor_evaluation.h"
 
 namespace affordance::client {
@@ -24,25 +25,39 @@ int Fail(bool json, const core::Status& st) {
   return st.code() == core::StatusCode::kNotFound ? 5 : 3;
 }
 
+nlohmann::json IsolationJson(const core::IsolationSummary& s) {
+  return {{"crops", s.crops},
+          {"crop_points", s.crop_points},
+          {"kept_points", s.kept_points},
+          {"object_points", s.object_points},
+          {"crop_precision", s.crop_precision},
+          {"precision", s.precision},
+          {"recall", s.recall},
+          {"precision_min", s.precision_min},
+          {"recall_min", s.recall_min},
+          {"fell_back", s.fell_back},
+          {"planes_removed", s.planes_removed},
+          {"isolate_ms_p50", s.isolate_ms_p50}};
+}
+
+void PrintIsolation(const core::IsolationSummary& s) {
+  std::printf(
+      "isolation of %d crops: %.0f points (object %.0f, share %.3f) -> kept %.0f; precision %.3f "
+      "(min %.3f), recall %.3f (min %.3f); %.2f planes removed; %d fell back; p50 %.2f ms\n",
+      s.crops, s.crop_points, s.object_points, s.crop_precision, s.kept_points, s.precision,
+      s.precision_min, s.recall, s.recall_min, s.planes_removed, s.fell_back, s.isolate_ms_p50);
+}
+
 nlohmann::json CropJson(const core::CropEvalReport& r, const CropEvalArgs& args) {
-  nlohmann::json j = {{"frames", r.frames},
-                      {"objects", r.objects},
-                      {"folds", r.folds},
-                      {"margin_m", args.margin_m},
-                      {"crop_points", r.crop_points},
-                      {"kept_points", r.kept_points},
-                      {"object_points", r.object_points},
-                      {"precision", r.precision},
-                      {"recall", r.recall},
-                      {"precision_min", r.precision_min},
-                      {"recall_min", r.recall_min},
-                      {"clean_kept_all", r.clean_kept_all},
-                      {"clean_kept_fraction", r.clean_kept_fraction},
-                      {"fell_back", r.fell_back},
-                      {"planes_removed", r.planes_removed},
-                      {"isolate_ms_p50", r.isolate_ms_p50},
-                      {"wrong", r.wrong},
-                      {"skipped", r.skipped}};
+  nlohmann::json j = IsolationJson(r.isolation);
+  j.update({{"frames", r.frames},
+            {"objects", r.objects},
+            {"folds", r.folds},
+            {"margin_m", args.margin_m},
+            {"clean_kept_all", r.clean_kept_all},
+            {"clean_kept_fraction", r.clean_kept_fraction},
+            {"wrong", r.wrong},
+            {"skipped", r.skipped}});
   j["rows"] = nlohmann::json::array();
   for (const auto& row : r.rows)
     j["rows"].push_back({{"queried", row.queried},
@@ -73,16 +88,33 @@ int RunCropEval(const CropEvalArgs& args, const core::EvalOptions& options) {
   for (const auto& row : report->rows)
     std::printf("%-8s %-10s %8.1f%% (%d/%d)\n", row.queried.c_str(), row.isolation ? "on" : "off",
                 100 * row.accuracy, row.correct, row.n);
-  std::printf(
-      "isolation: crop %.0f points (object %.0f) -> kept %.0f; precision %.3f (min %.3f), recall "
-      "%.3f (min %.3f); %.2f planes removed; %d fell back; p50 %.2f ms\n",
-      report->crop_points, report->object_points, report->kept_points, report->precision,
-      report->precision_min, report->recall, report->recall_min, report->planes_removed,
-      report->fell_back, report->isolate_ms_p50);
+  PrintIsolation(report->isolation);
   std::printf("clean cut-outs left whole by isolation: %d of %d (mean kept %.3f)\n",
               report->clean_kept_all, report->objects, report->clean_kept_fraction);
   for (const auto& w : report->wrong) std::printf("wrong: %s\n", w.c_str());
   for (const auto& s : report->skipped) std::printf("skipped: %s\n", s.c_str());
+  return 0;
+}
+
+int RunCropIsolationEval(const CropEvalArgs& args, const core::EvalOptions& options) {
+  auto frames = core::ReadSceneManifest(args.frames);
+  if (!frames.ok()) return Fail(args.json, frames.status());
+  core::CropEvalOptions crop_options;
+  crop_options.eval = options;
+  crop_options.margin_m = args.margin_m;
+  std::vector<std::string> skipped;
+  auto summary = core::EvaluateCropIsolation(*frames, crop_options, &skipped);
+  if (!summary.ok()) return Fail(args.json, summary.status());
+  if (args.json) {
+    nlohmann::json j = IsolationJson(*summary);
+    j.update({{"frames", frames->size()}, {"margin_m", args.margin_m}, {"skipped", skipped}});
+    std::cout << j.dump() << "\n";
+    return 0;
+  }
+  std::printf("%zu frames; crops = ground-truth box + %.0f mm\n", frames->size(),
+              1000 * args.margin_m);
+  PrintIsolation(*summary);
+  for (const auto& s : skipped) std::printf("skipped: %s\n", s.c_str());
   return 0;
 }
 

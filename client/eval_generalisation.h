@@ -10,6 +10,7 @@ namespace affordance::client {
 
 struct CropEvalArgs {
   std::string index;
+  std::string frames;  // --crop-frames: isolation alone on a frames manifest (CSV `file`)
   float margin_m = 0.03f;
   int folds = 5;
   bool json = false;
@@ -17,6 +18,9 @@ struct CropEvalArgs {
 
 // Exit code: 0 ok, 3 bad input, 5 not found.
 int RunCropEval(const CropEvalArgs& args, const core::EvalOptions& options);
+// `eval --crop-frames FRAMES.csv`: what isolation keeps of every object's crop, against the
+// frames' per-point ground truth (core::EvaluateCropIsolation).
+int RunCropIsolationEval(const CropEvalArgs& args, const core::EvalOptions& options);
 
 // `affordance eval --sensors --train MANIFEST.csv` (core/eval/sensor_evaluation.h).
 struct SensorEvalArgs {

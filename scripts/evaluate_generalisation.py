@@ -14,9 +14,11 @@ def load(name):
 
 
 crops = load("crops")
+crops_validation = load("crops_validation")
 sensors = [(n, t, load(n)) for n, t in (
-    ("sensors", "1 cm VoxelGrid (density normalised)"),
-    ("sensors_raw", "no downsampling (ablation)"))]
+    ("sensors", "30 deg aside, 1 cm VoxelGrid"),
+    ("sensors_60", "60 deg aside, 1 cm VoxelGrid"),
+    ("sensors_raw", "30 deg aside, no downsampling (ablation)"))]
 sensors = [(n, t, d) for n, t, d in sensors if d]
 if crops or sensors:
     print("## Crops, views and sensors\n")
@@ -36,9 +38,17 @@ if crops:
         print("| %s | %s | %s |" % (q, *("%.1f%% (%d/%d)" % (
             100 * rows[(q, i)]["accuracy"], rows[(q, i)]["correct"], rows[(q, i)]["n"])
             for i in (False, True))))
-    print("\n| isolation of the crops (1 cm voxels; ground truth = label of the nearest raw point) "
-          "| value |\n|---|---:|")
+    print("\nWhat isolation keeps of each crop (1 cm voxels; ground truth = the label of the "
+          "nearest raw point). The validation column (25 held-out mOSD frames, every object, "
+          "`affordance eval --crop-frames ../shared/data/osd/validation/frames.csv`) measures "
+          "isolation on frames the tuning never saw; they carry no shape labels, so they give no "
+          "accuracy.\n")
+    cols = [("learn (96 labelled objects)", crops)]
+    if crops_validation:
+        cols.append(("validation (%d objects)" % crops_validation["crops"], crops_validation))
+    print("| measure | " + " | ".join(t for t, _ in cols) + " |\n|---|" + "---:|" * len(cols))
     for key, label, fmt in (
+            ("crop_precision", "object's share of the crop (mean)", "%.3f"),
             ("crop_points", "points per crop (mean)", "%.0f"),
             ("object_points", "of them the object's (mean)", "%.0f"),
             ("kept_points", "kept as the object (mean)", "%.0f"),
@@ -48,22 +58,28 @@ if crops:
             ("clean_kept_fraction", "share of a clean cut-out kept (mean)", "%.3f"),
             ("clean_kept_all", "clean cut-outs left whole", "%d"),
             ("isolate_ms_p50", "isolation p50 (ms)", "%.2f")):
-        print("| %s | %s |" % (label, fmt % crops[key]))
+        print("| %s | " % label + " | ".join(
+            (fmt % d[key]) if key in d else "-" for _, d in cols) + " |")
     print()
 if sensors:
     print("### Other views and other sensors (SYNTHETIC views of real objects)\n")
     first = sensors[0][2]
-    print("`affordance eval --sensors --train ../shared/data/osd/learn/labeled.csv --cv 5`: taught "
-          "with the whole objects, asked with one view of each held-out object from a viewpoint "
-          "turned %.0f degrees about the vertical through the object (hidden points removed by a "
-          "z-buffer sized from the point spacing; a view keeps %.0f%% of the points), undisturbed, "
-          "with the Kinect noise model (axial sigma 1.2 mm + 1.9 mm (r - 0.4 m)^2, disparity "
-          "quantised to 1/8 px, returns missing from 60 to 85 degrees incidence; keeps %.0f%% of "
-          "the view), at half and at double density. The views and their disturbance are "
-          "synthetic; the points are real Kinect points. Learn objects, stratified 5-fold CV.\n"
-          % (first["view_angle_deg"], 100 * first["view_share"], 100 * first["kinect_share"]))
+    print("`affordance eval --sensors --train ../shared/data/osd/learn/labeled.csv --cv 5 "
+          "[--view-angle 60] [--voxel 0]`: taught with the whole objects, asked with one view of "
+          "each held-out object from a viewpoint turned about the vertical through the object "
+          "(hidden points removed by a z-buffer sized from the point spacing), undisturbed, with "
+          "the Kinect noise model (axial sigma 1.2 mm + 1.9 mm (r - 0.4 m)^2 along the ray, "
+          "disparity quantised to 1/8 px, returns missing from 60 to 85 degrees incidence), at "
+          "half and at double density. The views and their disturbance are SYNTHETIC; the points "
+          "are real Kinect points. Learn objects (96), stratified 5-fold CV, seed 1; nothing was "
+          "tuned on these runs. The `full` row asks the whole held-out objects (the reference); "
+          "each condition is judged against the undisturbed `view` row.\n")
     print("| asked | " + " | ".join(t for _, t, _ in sensors) + " |")
     print("|---|" + "---:|" * len(sensors))
+    print("| share of the points the view keeps | " + " | ".join(
+        "%.2f" % d["view_share"] for _, _, d in sensors) + " |")
+    print("| share of the view the Kinect model keeps | " + " | ".join(
+        "%.2f" % d["kinect_share"] for _, _, d in sensors) + " |")
     for i, row in enumerate(first["rows"]):
         print("| %s | " % row["queried"] + " | ".join(
             "%.1f%%" % (100 * d["rows"][i]["accuracy"]) for _, _, d in sensors) + " |")

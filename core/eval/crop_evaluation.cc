@@ -16,14 +16,21 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // One labelled object: its clean cut-out and its crop, each described without and with isolation.
+// What isolation kept of one crop.
+struct CropIsolation {
+  bool measured = false;
+  std::size_t crop_points = 0, kept = 0, kept_object = 0, crop_object = 0;
+  int planes_removed = 0;
+  bool fell_back = false;
+  double ms = 0;
+};
+
 struct CropTrial {
   std::string path, frame;
   std::vector<std::string> labels;
   std::optional<Representation> clean[2], crop[2];  // [isolation]
-  std::size_t crop_points = 0, kept = 0, kept_object = 0, crop_object = 0;
-  double clean_kept_fraction = 0, isolate_ms = 0;
-  int planes_removed = 0;
-  bool fell_back = false;
+  CropIsolation isolation;
+  double clean_kept_fraction = 0;
   std::string error;
 };
 
@@ -56,6 +63,55 @@ std::size_t ObjectCount(const Points& points, const KdTree& crop_tree, const Cro
     if (nearest >= 0 && crop.label[nearest] / divisor == id) ++count;
   }
   return count;
+}
+
+CropIsolation MeasureIsolation(const Crop& crop, std::uint32_t id, const CropEvalOptions& options) {
+  CropIsolation m;
+  const StatusOr<Points> preprocessed =
+      Preprocess(Unorganized(crop.points), options.eval.pipeline.preprocess);
+  if (!preprocessed.ok()) return m;
+  const auto start = Clock::now();
+  StatusOr<IsolatedObject> object = IsolateObject(*preprocessed, options.eval.pipeline.isolation);
+  m.ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  if (!object.ok()) return m;
+  const KdTree tree(crop.points);
+  m.measured = true;
+  m.crop_points = preprocessed->size();
+  m.kept = object->points.size();
+  m.planes_removed = object->planes_removed;
+  m.fell_back = object->fell_back;
+  m.kept_object = ObjectCount(object->points, tree, crop, id, options.label_divisor);
+  m.crop_object = ObjectCount(*preprocessed, tree, crop, id, options.label_divisor);
+  return m;
+}
+
+IsolationSummary Summarise(const std::vector<CropIsolation>& crops) {
+  IsolationSummary s;
+  std::vector<double> ms;
+  for (const CropIsolation& m : crops) {
+    if (!m.measured) continue;
+    ++s.crops;
+    s.crop_points += double(m.crop_points);
+    s.kept_points += double(m.kept);
+    s.object_points += double(m.crop_object);
+    const double precision = m.kept ? double(m.kept_object) / double(m.kept) : 0.0;
+    const double recall = m.crop_object ? double(m.kept_object) / double(m.crop_object) : 0.0;
+    s.crop_precision += m.crop_points ? double(m.crop_object) / double(m.crop_points) : 0.0;
+    s.precision += precision;
+    s.recall += recall;
+    s.precision_min = std::min(s.precision_min, precision);
+    s.recall_min = std::min(s.recall_min, recall);
+    s.fell_back += m.fell_back ? 1 : 0;
+    s.planes_removed += m.planes_removed;
+    ms.push_back(m.ms);
+  }
+  if (s.crops == 0) return s;
+  for (double* mean : {&s.crop_points, &s.kept_points, &s.object_points, &s.crop_precision,
+                       &s.precision, &s.recall, &s.planes_removed})
+    *mean /= s.crops;
+  std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
+  s.isolate_ms_p50 = ms[ms.size() / 2];
+  return s;
 }
 
 void RunFrame(const std::string& frame_path, std::vector<CropTrial*>& trials,
@@ -95,20 +151,7 @@ void RunFrame(const std::string& frame_path, std::vector<CropTrial*>& trials,
     }
     if (!trial.error.empty()) continue;
 
-    // What isolation kept of the crop, against the ground truth.
-    const StatusOr<Points> preprocessed = Preprocess(crop_cloud, options.eval.pipeline.preprocess);
-    if (!preprocessed.ok()) continue;  // Describe succeeded on the same input: unreachable
-    const auto start = Clock::now();
-    StatusOr<IsolatedObject> object = IsolateObject(*preprocessed, options.eval.pipeline.isolation);
-    trial.isolate_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-    if (!object.ok()) continue;
-    const KdTree tree(crop.points);
-    trial.crop_points = preprocessed->size();
-    trial.kept = object->points.size();
-    trial.planes_removed = object->planes_removed;
-    trial.fell_back = object->fell_back;
-    trial.kept_object = ObjectCount(object->points, tree, crop, id, options.label_divisor);
-    trial.crop_object = ObjectCount(*preprocessed, tree, crop, id, options.label_divisor);
+    trial.isolation = MeasureIsolation(crop, id, options);
     const std::size_t clean_points = trial.clean[0]->cloud.size();
     trial.clean_kept_fraction =
         clean_points ? double(trial.clean[1]->cloud.size()) / double(clean_points) : 0.0;
@@ -186,37 +229,20 @@ StatusOr<CropEvalReport> EvaluateCrops(const std::string& index_csv,
 
   CropEvalReport report;
   std::vector<const CropTrial*> usable;
-  std::vector<double> isolate_ms;
+  std::vector<CropIsolation> isolations;
   for (const CropTrial& t : trials) {
     if (!t.error.empty()) {
       report.skipped.push_back(t.error);
       continue;
     }
     usable.push_back(&t);
-    report.crop_points += double(t.crop_points);
-    report.kept_points += double(t.kept);
-    report.object_points += double(t.crop_object);
-    const double precision = t.kept ? double(t.kept_object) / double(t.kept) : 0.0;
-    const double recall = t.crop_object ? double(t.kept_object) / double(t.crop_object) : 0.0;
-    report.precision += precision;
-    report.recall += recall;
-    report.precision_min = std::min(report.precision_min, precision);
-    report.recall_min = std::min(report.recall_min, recall);
+    isolations.push_back(t.isolation);
     report.clean_kept_fraction += t.clean_kept_fraction;
     if (t.clean_kept_fraction >= 1.0) ++report.clean_kept_all;
-    report.fell_back += t.fell_back ? 1 : 0;
-    report.planes_removed += t.planes_removed;
-    isolate_ms.push_back(t.isolate_ms);
   }
   if (usable.empty()) return InvalidArgument("no usable object in " + index_csv);
-  const double n = double(usable.size());
-  for (double* mean :
-       {&report.crop_points, &report.kept_points, &report.object_points, &report.precision,
-        &report.recall, &report.clean_kept_fraction, &report.planes_removed})
-    *mean /= n;
-  std::nth_element(isolate_ms.begin(), isolate_ms.begin() + isolate_ms.size() / 2,
-                   isolate_ms.end());
-  report.isolate_ms_p50 = isolate_ms[isolate_ms.size() / 2];
+  report.isolation = Summarise(isolations);
+  report.clean_kept_fraction /= double(usable.size());
 
   // Folds of frames: shuffled with the seed, dealt round-robin.
   std::map<std::string, int> fold_of_frame;
@@ -269,6 +295,39 @@ StatusOr<CropEvalReport> EvaluateCrops(const std::string& index_csv,
     }
   }
   return report;
+}
+
+StatusOr<IsolationSummary> EvaluateCropIsolation(const std::vector<std::string>& frame_paths,
+                                                 const CropEvalOptions& options,
+                                                 std::vector<std::string>* skipped) {
+  AFF_RETURN_IF_ERROR(options.eval.pipeline.isolation.Validate());
+  if (options.label_divisor == 0) return InvalidArgument("label_divisor must be positive");
+  std::vector<std::vector<CropIsolation>> per_frame(frame_paths.size());
+  std::vector<std::string> errors(frame_paths.size());
+  ParallelFor(frame_paths.size(), options.eval.threads, [&](std::size_t f) {
+    StatusOr<Cloud> frame = ReadCloudFile(frame_paths[f], options.eval.read_limits);
+    if (!frame.ok() || frame->label.size() != frame->points.size()) {
+      errors[f] = frame_paths[f] + ": " +
+                  (frame.ok() ? std::string("no per-point label") : frame.status().ToString());
+      return;
+    }
+    std::map<std::uint32_t, bool> ids;
+    for (std::size_t i = 0; i < frame->points.size(); ++i)
+      if (frame->points[i].allFinite() && frame->label[i] >= options.label_divisor)
+        ids[frame->label[i] / options.label_divisor] = true;
+    for (const auto& [id, present] : ids) {
+      const Crop crop = CropAroundObject(*frame, id, options.margin_m, options.label_divisor);
+      per_frame[f].push_back(MeasureIsolation(crop, id, options));
+    }
+  });
+  std::vector<CropIsolation> all;
+  for (std::size_t f = 0; f < frame_paths.size(); ++f) {
+    if (!errors[f].empty() && skipped) skipped->push_back(errors[f]);
+    all.insert(all.end(), per_frame[f].begin(), per_frame[f].end());
+  }
+  IsolationSummary summary = Summarise(all);
+  if (summary.crops == 0) return InvalidArgument("no object in the frames");
+  return summary;
 }
 
 }  // namespace affordance::core

@@ -33,25 +33,38 @@ struct CropEvalRow {
   double accuracy = 0;
 };
 
-struct CropEvalReport {
-  int frames = 0, objects = 0, folds = 0;
-  std::vector<CropEvalRow> rows;
-  // Crops after preprocessing, and what isolation kept of them, judged by the ground-truth label
-  // of the nearest raw point: precision = share of kept points that are the object's, recall =
-  // share of the object's points that were kept. Means over the crops.
+// Crops after preprocessing, and what isolation kept of them, judged by the ground-truth label
+// of the nearest raw point: precision = share of kept points that are the object's, recall =
+// share of the object's points that were kept; crop_precision = the object's share of the whole
+// crop. Means over the crops.
+struct IsolationSummary {
+  int crops = 0;
   double crop_points = 0, kept_points = 0, object_points = 0;
-  double precision = 0, recall = 0, precision_min = 1, recall_min = 1;
-  int clean_kept_all = 0;          // clean cut-outs isolation left whole
-  double clean_kept_fraction = 0;  // mean share of a clean cut-out's points isolation keeps
+  double crop_precision = 0, precision = 0, recall = 0, precision_min = 1, recall_min = 1;
   int fell_back = 0;
   double planes_removed = 0;
   double isolate_ms_p50 = 0;
-  std::vector<std::string> wrong;  // crops misclassified with isolation, "path: truth -> predicted"
+};
+
+struct CropEvalReport {
+  int frames = 0, objects = 0, folds = 0;
+  std::vector<CropEvalRow> rows;
+  IsolationSummary isolation;
+  int clean_kept_all = 0;          // clean cut-outs isolation left whole
+  double clean_kept_fraction = 0;  // mean share of a clean cut-out's points isolation keeps
+  std::vector<std::string> wrong;  // crops misclassified with isolation, "fold: truth -> predicted"
   std::vector<std::string> skipped;
 };
 
 StatusOr<CropEvalReport> EvaluateCrops(const std::string& index_csv,
                                        const CropEvalOptions& options);
+
+// Isolation alone, on frames that carry per-point ground truth but no shape labels (mOSD's
+// validation frames): every object of every frame cropped as above (eval.threads frames at a
+// time). Frames that cannot be read are listed in *skipped.
+StatusOr<IsolationSummary> EvaluateCropIsolation(const std::vector<std::string>& frame_paths,
+                                                 const CropEvalOptions& options,
+                                                 std::vector<std::string>* skipped);
 
 // The points of `frame` inside the axis-aligned box of object `object_id` (points whose label /
 // divisor equals it) grown by margin_m, with their labels. Empty when the object has no point.
