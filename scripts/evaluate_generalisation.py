@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Prints docs/EVALUATION.md's section "Crops, views and sensors" from the JSON documents that
-scripts/evaluate wrote into OUT (crops.json, sensors*.json). Usage: evaluate_generalisation.py OUT"""
+scripts/evaluate wrote into OUT (crops*.json, sensors*.json; absent ones are left out). Usage: evaluate_generalisation.py OUT"""
 import json
 import os
 import sys
@@ -15,6 +15,7 @@ def load(name):
 
 crops = load("crops")
 crops_validation = load("crops_validation")
+crops_centred = load("crops_centred")
 sensors = [(n, t, load(n)) for n, t in (
     ("sensors", "30 deg aside, 1 cm VoxelGrid"),
     ("sensors_60", "60 deg aside, 1 cm VoxelGrid"),
@@ -33,11 +34,15 @@ if crops:
           "same folds are the reference. Learn frames only: the isolation parameters were chosen "
           "on these same frames (no held-out labelled crops exist), so this is a tuning figure.\n"
           % (crops["objects"], crops["frames"], 1000 * crops["margin_m"], crops["folds"]))
-    print("| asked | isolation off | isolation on |\n|---|---:|---:|")
+    cells = lambda r: "%.1f%% (%d/%d)" % (100 * r["accuracy"], r["correct"], r["n"])
+    centred = {r["queried"]: r for r in crops_centred["rows"] if r["isolation"]} \
+        if crops_centred else {}
+    print("| asked | isolation off | isolation on (largest cluster, the default) |"
+          + (" isolation on, cluster nearest the crop centre |" if centred else ""))
+    print("|---|---:|---:|" + ("---:|" if centred else ""))
     for q in ("clean", "crop"):
-        print("| %s | %s | %s |" % (q, *("%.1f%% (%d/%d)" % (
-            100 * rows[(q, i)]["accuracy"], rows[(q, i)]["correct"], rows[(q, i)]["n"])
-            for i in (False, True))))
+        print("| %s | %s | %s |" % (q, cells(rows[(q, False)]), cells(rows[(q, True)]))
+              + (" %s |" % cells(centred[q]) if centred else ""))
     print("\nWhat isolation keeps of each crop (1 cm voxels; ground truth = the label of the "
           "nearest raw point). The validation column (25 held-out mOSD frames, every object, "
           "`affordance eval --crop-frames ../shared/data/osd/validation/frames.csv`) measures "
@@ -61,6 +66,32 @@ if crops:
         print("| %s | " % label + " | ".join(
             (fmt % d[key]) if key in d else "-" for _, d in cols) + " |")
     print()
+if crops:
+    print("**How isolation works** (core/pipeline/object_isolation.h, `pipeline.isolation` in "
+          "config/affordanced.yaml; on by default, after the 1 cm VoxelGrid). RANSAC planes "
+          "(up to 3 candidates) are tested: a plane is background (the table, a wall) only if it "
+          "reaches 1.5 cm beyond the footprint of the object it would leave on 3 of that "
+          "footprint's 4 sides, with at least 5% of its inliers on each, and that object holds at "
+          "least 0.35 times the plane's points; a face of the object lies within the object's own "
+          "footprint, so a clean cut-out keeps its faces. At most one plane is removed (2 for a "
+          "wall behind), with everything beyond it; then the largest Euclidean cluster (2 cm) is "
+          "kept. Classify answers `object_points` (the CLI prints `points N -> M, object K`).\n")
+    print("**Choices measured while tuning** (learn crops, same folds; clean / crop accuracy; "
+          "each step keeps the ones before). A first rule (a plane is background if it has a hole "
+          "where the crop's centre projects onto it) removed box faces: 93.8% / 87.5%. The "
+          "footprint rule, any number of planes removed: 99.0% / 94.8%. At most one plane: "
+          "97.9% / 94.8% (2 sides instead of 3: 97.9% / 92.7%). Clustering only when a plane was "
+          "removed (an object an occluder cut in two stays whole): 99.0% / 93.8% keeping the "
+          "cluster nearest the crop centre, 97.9% / 95.8% keeping the largest. The 5%-of-inliers-"
+          "per-side and 0.35 object-to-plane guards: 100.0% / 95.8% (nearest), 100.0% / 96.9% "
+          "(largest, the default). All chosen on the figures of the table above: tuning figures.\n")
+    print("**Goals.** Crop accuracy >= 0.95: 96.9% on the learn frames (a tuning figure). Within 2 "
+          "points of the clean cut-outs of the same split (100.0%): not met, 3.1 points short (3 "
+          "crops of 96 wrong). A clean cut-out does not get worse (100.0% with and without "
+          "isolation; the default 5-fold CV on labeled.csv stays at 99.0%). On the held-out "
+          "validation frames isolation keeps crops 63% pure (from 49%): crowded scenes, where "
+          "neighbours touch the object, are where it falls short; joining it with the scene "
+          "segmentation's convexity cuts is the next step.\n")
 if sensors:
     print("### Other views and other sensors (SYNTHETIC views of real objects)\n")
     first = sensors[0][2]
@@ -83,4 +114,12 @@ if sensors:
     for i, row in enumerate(first["rows"]):
         print("| %s | " % row["queried"] + " | ".join(
             "%.1f%%" % (100 * d["rows"][i]["accuracy"]) for _, _, d in sensors) + " |")
-    print()
+    print("\n**Goal** (each condition within 3 points of the undisturbed view). With the 1 cm "
+          "VoxelGrid: met at 30 degrees (worst 1.0 point, Kinect noise and double density) and at "
+          "60 degrees (worst 2.1 points). The VoxelGrid is what normalises density: without it "
+          "(ablation column) double density costs 7.3 points and Kinect noise 2.1. Not measured: "
+          "scales from the point spacing instead of fixed counts (with the VoxelGrid the counts "
+          "are per voxel already), oriented-box extents as an explicit feature (the descriptor "
+          "already carries absolute extent), and teaching on fused two-view objects (taught here "
+          "with the whole single-view objects). Furniture from the virtual sensor of the mesh "
+          "issue is not part of this table.\n")
