@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "client/eval_generalisation.h"
 #include "client/eval_report.h"
 #include "client/mesh_entries.h"
 #include "core/eval/evaluation.h"
@@ -46,6 +47,11 @@ struct EvalArgs {
   int mesh_views = 12;
   float mesh_scale = 1.f;
   bool mesh_y_up = false;
+  CropEvalArgs crops;
+  bool sensors = false;
+  float view_angle_deg = 30.f;
+  bool no_isolation = false;
+  std::string isolation_pick = "largest";
 };
 
 nlohmann::json ToJson(const EvalReport& r) {
@@ -246,6 +252,28 @@ int Run(const EvalArgs& args) {
   options.learner.similarity_config.optimal_pairing = args.optimal_pairing;
   options.seed = args.seed;
   options.threads = args.threads;
+  options.pipeline.isolation.enabled = !args.no_isolation;
+  if (args.isolation_pick == "centred")
+    options.pipeline.isolation.pick = core::IsolationPick::kCentred;
+  if (args.sensors) {
+    if (args.train.empty()) {
+      std::cerr << "eval: --sensors needs --train\n";
+      return 2;
+    }
+    return RunSensorEval({args.train, args.view_angle_deg, args.cv > 0 ? args.cv : 5, args.json},
+                         options);
+  }
+  if (!args.crops.frames.empty()) {
+    CropEvalArgs crops = args.crops;
+    crops.json = args.json;
+    return RunCropIsolationEval(crops, options);
+  }
+  if (!args.crops.index.empty()) {
+    CropEvalArgs crops = args.crops;
+    crops.json = args.json;
+    if (args.cv > 0) crops.folds = args.cv;
+    return RunCropEval(crops, options);
+  }
   if (!args.scenes.empty()) return RunScenes(args, options);
   if (args.views && args.train.empty()) {
     std::cerr << "eval: --views needs --train\n";
@@ -387,6 +415,27 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
   eval->add_option("--mesh-scale", args->mesh_scale, "Mesh file units to metres (0.001: mm)")
       ->capture_default_str();
   eval->add_flag("--mesh-y-up", args->mesh_y_up, "Mesh files have +y up (glTF); +z otherwise");
+  eval->add_option("--crops", args->crops.index,
+                   "Detector-style box crops of the labelled objects of mOSD frames (learn/"
+                   "index.csv), taught on the clean objects of other frames (--cv K folds)");
+  eval->add_option("--crop-frames", args->crops.frames,
+                   "Isolation alone: crops of every object of these frames (CSV `file`, per-point "
+                   "labels, e.g. mOSD validation/frames.csv) against their ground truth");
+  eval->add_option("--crop-margin", args->crops.margin_m,
+                   "With --crops: the ground-truth box is grown by this (m)")
+      ->capture_default_str();
+  eval->add_flag("--sensors", args->sensors,
+                 "Taught whole, asked with one synthetic view of each --train object from aside, "
+                 "undisturbed, with Kinect noise, at half and double density (--cv K)");
+  eval->add_option("--view-angle", args->view_angle_deg,
+                   "With --sensors: the view's turn from the sensor, degrees")
+      ->capture_default_str();
+  eval->add_flag("--no-isolation", args->no_isolation,
+                 "Describe the whole cloud (no object isolation before describing)");
+  eval->add_option("--isolation-pick", args->isolation_pick,
+                   "Isolation keeps the cluster nearest the crop centre or the largest")
+      ->check(CLI::IsMember({"centred", "largest"}))
+      ->capture_default_str();
   eval->add_option("--report", args->report_dir, "Write report.md, confusion.svg, methods.svg");
   eval->add_flag("--json", args->json, "One JSON object on stdout");
   eval->callback([args, exit_code]() { *exit_code = Run(*args); });
