@@ -17,7 +17,7 @@ target_link_libraries(affordance PRIVATE affordance_proto affordance_grpc_health
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_command.cc)
   target_sources(affordance PRIVATE eval_command.cc)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_report.cc)
-    target_sources(affordance PRIVATE eval_report.cc)
+    target_sources(affordance PRIVATE eval_report.cc open_set_svg.cc)
   endif()
   target_compile_definitions(affordance PRIVATE AFFORDANCE_HAVE_EVAL_COMMAND)
   target_link_libraries(affordance PRIVATE affordance_core)

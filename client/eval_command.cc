@@ -42,6 +42,8 @@ struct EvalArgs {
   bool optimal_pairing = false;
   bool study_primgeom = false;
   int max_primitives = -1;
+  core::OpenSetConfig open_set;
+  bool no_open_set = false;
 };
 
 nlohmann::json ToJson(const EvalReport& r) {
@@ -66,6 +68,27 @@ nlohmann::json ToJson(const EvalReport& r) {
   for (const auto& [truth, row] : r.confusion)
     for (const auto& [pred, count] : row) j["confusion"][truth][pred] = count;
   j["skipped"] = r.skipped;
+  const core::OpenSetMetrics m = core::ComputeOpenSetMetrics(r.outcomes);
+  j["accuracy_known"] = m.accuracy_known;
+  j["rejected_known"] = m.rejected_known;
+  j["ece"] = m.ece;
+  j["ece_known"] = m.ece_known;
+  j["calibrate_s"] = r.calibrate_s;
+  if (m.foreign > 0) {
+    j["n_known"] = m.known;
+    j["n_foreign"] = m.foreign;
+    j["rejected_foreign"] = m.rejected_foreign;
+    j["auroc"] = m.auroc;
+  }
+  j["outcomes"] = nlohmann::json::array();
+  for (const core::OpenSetOutcome& o : r.outcomes)
+    j["outcomes"].push_back({{"path", o.path},
+                             {"foreign", o.foreign},
+                             {"confidence", o.confidence},
+                             {"rejected", o.rejected},
+                             {"nearest_right", o.nearest_right},
+                             {"novelty_ratio", o.novelty_ratio},
+                             {"agreement", o.agreement}});
   return j;
 }
 
@@ -85,6 +108,13 @@ void PrintHuman(const EvalReport& r, std::ostream& out) {
                   s.recall, s.support);
     out << line;
   }
+  const core::OpenSetMetrics m = core::ComputeOpenSetMetrics(r.outcomes);
+  std::snprintf(line, sizeof line,
+                "open set: %d known, %d foreign; accuracy_known %.3f, rejected_known %.3f, "
+                "rejected_foreign %.3f, auroc %.3f, ece %.3f (known only %.3f)\n",
+                m.known, m.foreign, m.accuracy_known, m.rejected_known, m.rejected_foreign, m.auroc,
+                m.ece, m.ece_known);
+  out << line;
   out << "\n" << ConfusionMarkdown(r);
   for (const auto& s : r.skipped) out << "skipped: " << s << "\n";
 }
@@ -242,6 +272,12 @@ int Run(const EvalArgs& args) {
   options.learner.similarity_config.optimal_pairing = args.optimal_pairing;
   options.seed = args.seed;
   options.threads = args.threads;
+  options.open_set = args.open_set;
+  options.open_set.enabled = !args.no_open_set;
+  if (const core::Status st = options.open_set.Validate(); !st.ok()) {
+    std::cerr << "eval: " << st.ToString() << "\n";
+    return 2;
+  }
   if (!args.scenes.empty()) return RunScenes(args, options);
   if (args.views && args.train.empty()) {
     std::cerr << "eval: --views needs --train\n";
@@ -269,6 +305,18 @@ int Run(const EvalArgs& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - describe_start).count();
   if (train.empty())
     return fail(core::InvalidArgument("no usable training cloud in " + args.train));
+  if (args.cv > 0 || args.split) {
+    // Foreign test rows (label `unknown`) join the pool: never taught, each tested once.
+    for (core::Sample& s : test) {
+      if (!core::IsForeign(s.labels))
+        return fail(
+            core::InvalidArgument("with --cv or --split, --test may only hold rows "
+                                  "labelled unknown (foreign objects): " +
+                                  s.path));
+      train.push_back(std::move(s));
+    }
+    test.clear();
+  }
 
   auto evaluate = [&](const EvalOptions& o) -> core::StatusOr<EvalReport> {
     if (args.cv > 0) return core::CrossValidate(train, args.cv, o);
@@ -371,6 +419,25 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   eval->add_option("--view-max-shift", args->view_max_shift_m,
                    "With --views: the second view's pose error, metres")
+      ->capture_default_str();
+  eval->add_flag("--no-open-set", args->no_open_set, "Never answer unknown");
+  eval->add_option("--novelty-neighbours", args->open_set.novelty_neighbours,
+                   "Open set: nearest instances averaged for the novelty similarity")
+      ->capture_default_str();
+  eval->add_option("--novelty-quantile", args->open_set.novelty_quantile,
+                   "Open set: quantile of the base's leave-one-out nearest similarities")
+      ->capture_default_str();
+  eval->add_option("--novelty-factor", args->open_set.novelty_factor,
+                   "Open set: unknown below this times that quantile")
+      ->capture_default_str();
+  eval->add_option("--min-agreement", args->open_set.min_agreement,
+                   "Open set: unknown when the best label has less of the vote")
+      ->capture_default_str();
+  eval->add_option("--min-confidence", args->open_set.min_confidence,
+                   "Open set: unknown below this calibrated confidence")
+      ->capture_default_str();
+  eval->add_option("--novel-weight", args->open_set.novel_weight,
+                   "Open set: weight of the leave-label-out probes in the confidence fit")
       ->capture_default_str();
   eval->add_option("--report", args->report_dir, "Write report.md, confusion.svg, methods.svg");
   eval->add_flag("--json", args->json, "One JSON object on stdout");

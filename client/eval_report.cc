@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include "client/open_set_svg.h"
+
 namespace affordance::client {
 namespace {
 
@@ -183,6 +185,13 @@ core::Status WriteReport(const std::string& directory, const std::vector<EvalRep
                    MethodName(*best) + ")\n\n" + ConfusionMarkdown(*best);
   AFF_RETURN_IF_ERROR(write("report.md", md));
   AFF_RETURN_IF_ERROR(write("confusion.svg", ConfusionSvg(*best)));
+  if (reports.size() == 1 && !reports.front().outcomes.empty()) {
+    const std::string title = Escape(MethodName(reports.front()));
+    AFF_RETURN_IF_ERROR(write(
+        "risk_coverage.svg", RiskCoverageSvg(reports.front().outcomes, "Risk-coverage: " + title)));
+    AFF_RETURN_IF_ERROR(write("reliability.svg",
+                              ReliabilitySvg(reports.front().outcomes, "Reliability: " + title)));
+  }
   return write("methods.svg", AccuracySvg(reports, voxel_m));
 }
 

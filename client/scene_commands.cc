@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "client/answer_text.h"
 #include "client/commands.h"
 #include "core/io/cloud_reader.h"
 #include "core/scene/render.h"
@@ -31,7 +32,11 @@ json ObjectJson(const v1::SceneObject& o) {
                        {"labels", std::vector<std::string>(n.labels().begin(), n.labels().end())},
                        {"similarity", n.similarity()}});
   }
-  json out = {{"labels", labels},
+  json out = {{"label", o.label()},
+              {"confidence", o.confidence()},
+              {"nearest_label", o.nearest_label()},
+              {"calibrated", o.calibrated()},
+              {"labels", labels},
               {"predicted", std::vector<std::string>(o.predicted().begin(), o.predicted().end())},
               {"nearest", nearest},
               {"centroid", Floats(o.centroid())},
@@ -72,6 +77,7 @@ json SceneJson(const std::string& source, const v1::ClassifySceneResponse& r) {
 
 // What the render writes above an object: its predicted label set, else its best label.
 std::string ObjectCaption(const v1::SceneObject& o) {
+  if (!o.label().empty()) return AnswerText(o.label(), o.nearest_label(), o.confidence());
   std::string caption;
   for (const auto& l : o.predicted()) caption += (caption.empty() ? "" : "+") + l;
   if (caption.empty() && o.labels_size() > 0) caption = o.labels(0).label();

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "client/answer_text.h"
 #include "client/commands.h"
 #include "config/manifest.h"
 
@@ -38,6 +39,10 @@ json ClassifyJson(const std::string& file, const v1::ClassifyResponse& r) {
   for (const auto& v : r.views()) views.push_back({{"overlap", v.overlap()}, {"rms_m", v.rms_m()}});
   const auto& t = r.timing();
   return {{"file", file},
+          {"label", r.label()},
+          {"confidence", r.confidence()},
+          {"nearest_label", r.nearest_label()},
+          {"calibrated", r.calibrated()},
           {"views", views},
           {"labels", labels},
           {"nearest", nearest},
@@ -54,6 +59,8 @@ json ClassifyJson(const std::string& file, const v1::ClassifyResponse& r) {
 
 void PrintClassify(const std::string& file, const v1::ClassifyResponse& r) {
   std::printf("%s\n", file.c_str());
+  std::printf("  answer: %s%s\n", AnswerText(r.label(), r.nearest_label(), r.confidence()).c_str(),
+              r.calibrated() ? "" : " (uncalibrated: vote share)");
   std::printf("  %-24s %s\n", "LABEL", "SCORE");
   for (const auto& l : r.labels()) std::printf("  %-24s %.3f\n", l.label().c_str(), l.score());
   std::printf("  nearest:");

@@ -157,3 +157,12 @@ capture:                      # the daemon's Kinect v1 (libfreenect), opened on 
     fy: 575.8
     cx: 319.5
     cy: 239.5
+
+open_set:                     # `unknown` answers (docs/EVALUATION.md "Open set" for the figures)
+  enabled: true               # false: always answer a label (confidence is still given)
+  novelty_neighbours: 3       # similarity = mean over this many nearest instances (1..5)
+  novelty_quantile: 0.02      # unknown below novelty_factor x this quantile of the base's own
+  novelty_factor: 1.0         #   leave-one-out similarities
+  min_agreement: 0.5          # unknown when the best label holds less of the vote
+  min_confidence: 0.0         # unknown below this calibrated confidence (0: never)
+  novel_weight: 0.25          # confidence fit: weight of the leave-label-out probes

@@ -206,6 +206,17 @@ void ReadSimilarityKind(MapReader& m, const char* key, core::SimilarityKind* out
   *out = *kind;
 }
 
+void ReadOpenSet(MapReader m, core::OpenSetConfig* o) {
+  m.Bool("enabled", &o->enabled);
+  m.Int("novelty_neighbours", &o->novelty_neighbours);
+  m.Double("novelty_quantile", &o->novelty_quantile);
+  m.Double("novelty_factor", &o->novelty_factor);
+  m.Double("min_agreement", &o->min_agreement);
+  m.Double("min_confidence", &o->min_confidence);
+  m.Double("novel_weight", &o->novel_weight);
+  m.Finish();
+}
+
 void ReadLearner(MapReader m, core::LearnerConfig* l) {
   std::string learner;
   m.String("learner", &learner);
@@ -340,6 +351,7 @@ StatusOr<server::DaemonConfig> ParseDaemonConfig(const std::string& yaml_text,
   ReadScene(top.Child("scene"), &config.scene);
   ReadFusion(top.Child("fusion"), &config.fusion);
   ReadCapture(top.Child("capture"), &config.capture);
+  ReadOpenSet(top.Child("open_set"), &config.open_set);
   top.Finish();
   if (!error.ok()) return error;
   config.store_path = Resolve(base_dir, config.store_path);
@@ -465,6 +477,7 @@ Status ValidateDaemonConfig(const server::DaemonConfig& c) {
   if (sc.min_object_points < 1 || sc.max_object_points < sc.min_object_points) {
     return fail("scene.min_object_points", "must be >= 1 and <= max_object_points");
   }
+  AFF_RETURN_IF_ERROR(c.open_set.Validate());
   const server::CaptureConfig& cap = c.capture;
   if (cap.device_index < 0) return fail("capture.device_index", "must be >= 0");
   if (cap.max_frames < 1) return fail("capture.max_frames", "must be >= 1");

@@ -8,6 +8,7 @@
 #include "core/capture/frame_source.h"
 #include "core/fusion/view_fusion.h"
 #include "core/learning/learner.h"
+#include "core/learning/open_set.h"
 #include "core/pipeline/pipeline.h"
 #include "core/scene/scene.h"
 
@@ -69,6 +70,7 @@ struct DaemonConfig {
   core::SceneConfig scene;        // ClassifyScene's segmentation
   core::ViewFusionConfig fusion;  // Classify/Teach with several views of one object
   CaptureConfig capture;
+  core::OpenSetConfig open_set;  // `unknown` answers and their thresholds
 };
 
 }  // namespace affordance::server

@@ -16,7 +16,8 @@ target_link_libraries(affordance_daemon_support
 
 add_library(affordance_server STATIC status_mapping.cc cloud_decode.cc describe_timed.cc
                                      proto_convert.cc health_service.cc affordance_service.cc
-                                     scene_handlers.cc kinect_camera.cc view_upload.cc daemon.cc)
+                                     scene_handlers.cc kinect_camera.cc view_upload.cc daemon.cc
+                                     calibration_state.cc)
 target_link_libraries(affordance_server
                       PUBLIC affordance_proto affordance_config affordance_storage affordance_core
                              affordance_daemon_support affordance_grpc_health_proto

@@ -10,6 +10,7 @@
 #include "config/manifest.h"
 #include "core/io/cloud_reader.h"
 #include "core/io/pcd_writer.h"
+#include "server/calibration_state.h"
 #include "server/cloud_decode.h"
 #include "server/describe_timed.h"
 #include "server/proto_convert.h"
@@ -54,6 +55,7 @@ AffordanceService::AffordanceService(DaemonConfig config,
       admission_(config_.limits.max_concurrent_requests),
       store_(std::move(store)),
       learner_(config_.learner),
+      calibration_(config_.open_set),
       camera_(config_.capture,
               frame_source ? std::move(frame_source) : FreenectSourceFactory(config_.capture)) {}
 
@@ -70,6 +72,7 @@ core::Status AffordanceService::Load() {
     learner_.Add(std::move(s.instance));
   }
   learner_.RestoreState(state->class_counts, state->taught);
+  LoadCalibration(*store_, learner_, &calibration_);
   ++generation_;
   return core::Status::Ok();
 }
@@ -229,6 +232,10 @@ core::StatusOr<TeachOutcome> AffordanceService::CommitLocked(
   }
   for (core::InstanceId dropped : plan.drops) metadata_.erase(dropped);
   learner_.Apply(plan, std::move(candidate));
+  calibration_.Update(
+      learner_, plan.store ? std::vector<core::InstanceId>{*id} : std::vector<core::InstanceId>{},
+      plan.drops);
+  SaveCalibration(*store_, learner_, calibration_);
   ++generation_;
   return outcome;
 }
@@ -318,8 +325,11 @@ core::StatusOr<core::Classification> AffordanceService::ClassifyShared(
     const core::Representation& query, const std::optional<core::LearnerConfig>& override_config,
     const core::CancelFn& cancelled) const {
   std::shared_lock lock(mutex_);
-  return override_config ? learner_.Classify(query, cancelled, &*override_config)
-                         : learner_.Classify(query, cancelled);
+  if (override_config) return learner_.Classify(query, cancelled, &*override_config);
+  // The calibration holds for the configured learner only: overridden calls stay uncalibrated.
+  auto classification = learner_.Classify(query, cancelled);
+  if (classification.ok()) classification->open_set = calibration_.Judge(*classification);
+  return classification;
 }
 
 core::StatusOr<core::Cloud> AffordanceService::AcquireCloud(
@@ -459,6 +469,8 @@ core::StatusOr<std::vector<core::InstanceId>> AffordanceService::DoForget(
     learner_.Remove(id);
     metadata_.erase(id);
   }
+  calibration_.Update(learner_, {}, ids);
+  SaveCalibration(*store_, learner_, calibration_);
   ++generation_;
   return ids;
 }

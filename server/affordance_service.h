@@ -24,6 +24,7 @@
 
 #include "affordance/v1/affordance.grpc.pb.h"
 #include "config/daemon_config.h"
+#include "core/learning/calibration.h"
 #include "core/learning/learner.h"
 #include "server/admission.h"
 #include "server/auth.h"
@@ -140,8 +141,9 @@ class AffordanceService final : public v1::Affordance::Service {
   CallGuard* guard_ = nullptr;
 
   mutable std::shared_mutex mutex_;
-  std::unique_ptr<storage::KnowledgeStore> store_;                  // guarded for writes
-  core::Learner learner_;                                           // guarded
+  std::unique_ptr<storage::KnowledgeStore> store_;  // guarded for writes
+  core::Learner learner_;                           // guarded
+  core::Calibration calibration_;                   // guarded; the open-set calibration of learner_
   std::map<core::InstanceId, storage::InstanceMetadata> metadata_;  // guarded
   std::uint64_t generation_ = 0;  // guarded; bumped by every knowledge base change
 

@@ -1,5 +1,7 @@
 #include "server/proto_convert.h"
 
+#include "core/learning/calibration.h"
+
 namespace affordance::server {
 
 void ToProto(const core::Primitive& primitive, v1::Primitive* out) {
@@ -26,6 +28,13 @@ void ToProto(const core::Classification& classification, v1::ClassifyResponse* o
     for (const std::string& label : neighbour.labels) n->add_labels(label);
     n->set_similarity(neighbour.similarity);
   }
+  const core::OpenSetAnswer answer = classification.open_set
+                                         ? *classification.open_set
+                                         : core::Calibration::Uncalibrated(classification);
+  out->set_label(answer.label);
+  out->set_confidence(answer.confidence);
+  out->set_nearest_label(answer.nearest_label);
+  out->set_calibrated(answer.calibrated);
 }
 
 void ToProto(const core::Instance& instance, const storage::InstanceMetadata& metadata,

@@ -89,6 +89,10 @@ core::Status ClassifySceneCloud(const core::Cloud& cloud, const core::SceneConfi
     ToProto(*classification, &ranked);
     *o->mutable_labels() = std::move(*ranked.mutable_labels());
     *o->mutable_nearest() = std::move(*ranked.mutable_nearest());
+    o->set_label(ranked.label());
+    o->set_confidence(ranked.confidence());
+    o->set_nearest_label(ranked.nearest_label());
+    o->set_calibrated(ranked.calibrated());
     for (const std::string& label : core::PredictedLabels(*classification)) o->add_predicted(label);
   }
   timing->set_describe_ms(describe_ms);

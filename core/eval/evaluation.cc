@@ -5,6 +5,7 @@
 #include <numeric>
 #include <random>
 
+#include "core/learning/calibration.h"
 #include "core/util/parallel_for.h"
 
 namespace affordance::core {
@@ -23,6 +24,8 @@ void Merge(EvalReport& into, const EvalReport& part) {
   into.correct += part.correct;
   into.train_s += part.train_s;
   into.test_s += part.test_s;
+  into.calibrate_s += part.calibrate_s;
+  into.outcomes.insert(into.outcomes.end(), part.outcomes.begin(), part.outcomes.end());
   for (const auto& [truth, row] : part.confusion)
     for (const auto& [predicted, count] : row) into.confusion[truth][predicted] += count;
 }
@@ -118,18 +121,37 @@ EvalReport EvaluateSplit(const std::vector<const Sample*>& train,
   std::mt19937 rng(options.seed);
   std::shuffle(order.begin(), order.end(), rng);
   const auto train_start = Clock::now();
+  int taught = 0;
   for (const Sample* s : order) {
+    if (IsForeign(s->labels)) continue;  // foreign objects are never taught
     // Teach cannot fail on a described sample with labels.
     (void)learner.Teach(s->representation, s->labels);
+    ++taught;
   }
   report.train_s = SecondsSince(train_start);
-  report.n_train = static_cast<int>(train.size());
+  report.n_train = taught;
   report.stored = static_cast<int>(learner.size());
+  const auto calibrate_start = Clock::now();
+  Calibration calibration(options.open_set);
+  calibration.Refit(learner);
+  report.calibrate_s = SecondsSince(calibrate_start);
   const auto test_start = Clock::now();
   for (const Sample* s : test) {
     StatusOr<Classification> c = learner.Classify(s->representation);
-    const std::vector<std::string> predicted =
-        c.ok() ? PredictedLabels(*c) : std::vector<std::string>{};
+    std::vector<std::string> predicted;
+    OpenSetOutcome outcome;
+    outcome.foreign = IsForeign(s->labels);
+    outcome.path = s->path;
+    if (c.ok()) {
+      const OpenSetAnswer answer = calibration.Judge(*c);
+      predicted = answer.rejected ? std::vector<std::string>{kUnknownLabel} : PredictedLabels(*c);
+      outcome.confidence = answer.confidence;
+      outcome.rejected = answer.rejected;
+      outcome.novelty_ratio = answer.novelty_ratio;
+      outcome.agreement = c->labels.empty() ? 0.0 : c->labels.front().score;
+      outcome.nearest_right = !outcome.foreign && PredictedLabels(*c) == s->labels;
+    }
+    report.outcomes.push_back(outcome);
     ++report.confusion[LabelSetKey(s->labels)][LabelSetKey(predicted)];
     if (predicted == s->labels) ++report.correct;
   }

@@ -6,8 +6,10 @@
 #include <vector>
 
 #include "core/eval/manifest.h"
+#include "core/eval/open_set_metrics.h"
 #include "core/io/cloud_reader.h"
 #include "core/learning/learner.h"
+#include "core/learning/open_set.h"
 #include "core/pipeline/pipeline.h"
 #include "core/status.h"
 
@@ -16,6 +18,7 @@ namespace affordance::core {
 struct EvalOptions {
   PipelineConfig pipeline;
   LearnerConfig learner;
+  OpenSetConfig open_set;  // rejection thresholds; the confidence is fitted per split
   ReadLimits read_limits;
   unsigned seed = 1;  // fold assignment, the study's split and the teaching order
   int threads = 1;    // describing clouds in parallel (similarities use learner.threads)
@@ -40,6 +43,10 @@ struct EvalReport {
   std::map<std::string, LabelStats> per_label;
   std::map<std::string, std::map<std::string, int>> confusion;  // true set -> predicted set
   std::vector<std::string> skipped;  // files that could not be described, with the reason
+  // Open set: every test answer's confidence and fate. A row labelled `unknown` is a foreign
+  // object: never taught, right only when rejected.
+  std::vector<OpenSetOutcome> outcomes;
+  double calibrate_s = 0;  // probing the taught base (leave-one-out, leave-label-out), summed
 };
 
 // A described labelled cloud.

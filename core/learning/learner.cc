@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/learning/open_set.h"
 #include "core/util/parallel_for.h"
 
 namespace affordance::core {
@@ -92,9 +93,11 @@ bool Learner::SignificantlyPoor(const std::vector<std::string>& labels,
 
 StatusOr<std::vector<Learner::Scored>> Learner::ScoreAll(const Representation& query,
                                                          const LearnerConfig& config,
-                                                         const CancelFn& cancelled) const {
+                                                         const CancelFn& cancelled,
+                                                         const ExcludeFn& excluded,
+                                                         double* cutoff) const {
   std::vector<Scored> scored;
-  const std::size_t n = instances_.size();
+  if (cutoff) *cutoff = 0;
   std::atomic<bool> gave_up{false};
   auto score_indices = [&](const std::vector<std::size_t>& indices, SimilarityKind kind) {
     std::vector<Scored> out(indices.size());
@@ -111,8 +114,10 @@ StatusOr<std::vector<Learner::Scored>> Learner::ScoreAll(const Representation& q
     });
     return out;
   };
-  std::vector<std::size_t> all(n);
-  for (std::size_t i = 0; i < n; ++i) all[i] = i;
+  std::vector<std::size_t> all;
+  for (std::size_t i = 0; i < instances_.size(); ++i)
+    if (!excluded || !excluded(*instances_[i])) all.push_back(i);
+  const std::size_t n = all.size();
   if (config.similarity == SimilarityKind::kCascade) {
     // Descriptor shortlist, then the exact similarity on it.
     std::vector<Scored> coarse = score_indices(all, SimilarityKind::kDescriptor);
@@ -122,6 +127,7 @@ StatusOr<std::vector<Learner::Scored>> Learner::ScoreAll(const Representation& q
                       [](const Scored& a, const Scored& b) { return a.similarity > b.similarity; });
     std::vector<std::size_t> shortlist;
     for (std::size_t i = 0; i < keep; ++i) shortlist.push_back(coarse[i].index);
+    if (cutoff && keep < n) *cutoff = coarse[keep - 1].similarity;
     if (config.rerank == SimilarityKind::kCascade || config.rerank == SimilarityKind::kDescriptor) {
       scored.assign(coarse.begin(), coarse.begin() + keep);
     } else {
@@ -196,6 +202,7 @@ StatusOr<TeachPlan> Learner::PlanTeach(const Representation& representation,
   if (labels.empty()) return InvalidArgument("an instance needs at least one label");
   for (const std::string& l : labels)
     if (l.empty()) return InvalidArgument("labels must not be empty strings");
+  AFF_RETURN_IF_ERROR(CheckTeachableLabels(labels));
   TeachPlan plan;
   if (instances_.empty() || config_.learner == LearnerKind::kIb1 ||
       config_.learner == LearnerKind::kKnn) {
@@ -273,6 +280,35 @@ StatusOr<TeachPlan> Learner::Teach(const Representation& representation,
   instance.representation = representation;
   Apply(*plan, std::move(instance));
   return plan;
+}
+
+StatusOr<Probe> Learner::ProbeExcluding(const Representation& query,
+                                        const ExcludeFn& excluded) const {
+  double cutoff = 0;
+  StatusOr<std::vector<Scored>> scored = ScoreAll(query, config_, {}, excluded, &cutoff);
+  if (!scored.ok()) return scored.status();
+  if (scored->empty()) return FailedPrecondition("no instance left to compare with");
+  Probe probe;
+  probe.classification = Vote(*scored, config_);
+  // The answer reads the k voters and the nearest list (max(k, 5)).
+  const std::size_t k = std::min<std::size_t>(scored->size(), std::max(5, config_.k));
+  if (config_.similarity == SimilarityKind::kCascade) {
+    for (const Scored& s : *scored) probe.depends.push_back(instances_[s.index]->id);
+    probe.admit_similarity = cutoff;
+  } else {
+    for (std::size_t i = 0; i < k; ++i) probe.depends.push_back(instances_[(*scored)[i].index]->id);
+    if (scored->size() > k) probe.admit_similarity = (*scored)[k - 1].similarity;
+  }
+  return probe;
+}
+
+double Learner::FirstStageSimilarity(const Representation& query, const Instance& instance) const {
+  const SimilarityKind kind = config_.similarity == SimilarityKind::kCascade
+                                  ? SimilarityKind::kDescriptor
+                                  : config_.similarity;
+  // An aligning similarity needs the instance's kd-tree; without one, admit (recompute).
+  if (SimilarityIndexed(kind) && !instance.representation.tree) return 1.0;
+  return Similarity(kind, query, instance.representation, config_.similarity_config);
 }
 
 bool Learner::SimilarityIndexed(SimilarityKind kind) { return kind == SimilarityKind::kIcp; }

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "core/learning/instance.h"
+#include "core/learning/open_set.h"
 #include "core/similarity/similarity.h"
 #include "core/status.h"
 
@@ -64,6 +65,9 @@ struct Neighbour {
 struct Classification {
   std::vector<LabelScore> labels;  // best first
   std::vector<Neighbour> nearest;  // most similar first (at most max(k, 5))
+  // Set by the caller that judges it against the knowledge base's calibration
+  // (core/learning/calibration.h); the learner leaves it empty.
+  std::optional<OpenSetAnswer> open_set;
 };
 
 // The predicted label set of a classification: every label with at least half the vote, or the
@@ -79,6 +83,18 @@ struct TeachPlan {
 };
 
 using CancelFn = std::function<bool()>;  // returns true when the caller has given up
+// Instances a probe leaves out (returns true to skip the instance).
+using ExcludeFn = std::function<bool(const Instance&)>;
+
+// A classification against part of the knowledge base, with what it depends on: the open-set
+// calibration (core/learning/calibration.h) refits it only when a change can alter it.
+struct Probe {
+  Classification classification;
+  std::vector<InstanceId> depends;  // cascade: the descriptor shortlist; otherwise the nearest
+  // A new instance whose FirstStageSimilarity to the query reaches this may change the answer
+  // (0 while the shortlist or the vote is not full).
+  double admit_similarity = 0;
+};
 
 class Learner {
  public:
@@ -113,6 +129,13 @@ class Learner {
   StatusOr<Classification> Classify(const Representation& query, const CancelFn& cancelled = {},
                                     const LearnerConfig* override_config = nullptr) const;
 
+  // Classify over the instances `excluded` keeps (all when it is empty); FailedPrecondition
+  // when none is left.
+  StatusOr<Probe> ProbeExcluding(const Representation& query, const ExcludeFn& excluded) const;
+  // The similarity that decides whether `instance` takes part in the query's answer: the
+  // descriptor for the cascade (the shortlist), the configured similarity otherwise.
+  double FirstStageSimilarity(const Representation& query, const Instance& instance) const;
+
   std::size_t size() const { return instances_.size(); }
   // The stored instances; their representation.tree may still be unbuilt (see the header note).
   const std::vector<std::shared_ptr<const Instance>>& instances() const { return instances_; }
@@ -138,8 +161,11 @@ class Learner {
     double similarity;
     std::size_t index;
   };
+  // `excluded` (may be empty) leaves instances out; `cutoff` (may be null) receives the
+  // first-stage similarity an instance needs to be scored (0 when every candidate was).
   StatusOr<std::vector<Scored>> ScoreAll(const Representation& query, const LearnerConfig& config,
-                                         const CancelFn& cancelled) const;
+                                         const CancelFn& cancelled, const ExcludeFn& excluded = {},
+                                         double* cutoff = nullptr) const;
   bool Acceptable(std::size_t index) const;
   bool SignificantlyPoor(const std::vector<std::string>& labels,
                          const ClassificationRecord& record) const;

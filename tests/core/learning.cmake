@@ -4,3 +4,6 @@ affordance_add_test(learner_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/learner_tes
 affordance_add_test(learner_lazy_index_test
                     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/learner_lazy_index_test.cc
                     LIBS affordance_core)
+# Open-set rejection, calibrated confidence and their measures on synthetic descriptor bases.
+affordance_add_test(open_set_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/open_set_test.cc
+                    LIBS affordance_core)

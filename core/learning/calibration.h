@@ -1,0 +1,86 @@
+#pragma once
+// The knowledge base's own calibration of its answers, for open-set rejection and confidence.
+//
+// Every stored instance is probed twice against the rest of the base:
+//  - held out (leave-one-out): against every other instance. Its nearest similarity tells what
+//    "near" means inside this base (the novelty threshold is a low quantile of them), and
+//    whether the answer was right is a labelled example for the confidence.
+//  - novel (leave-label-out): against the instances that share none of its labels, which is how
+//    an object of a class the base was never taught looks to it: always a wrong answer.
+// A Platt model over (log(nearest similarity / median held-out nearest similarity), vote share
+// of the best label) is fitted to both (core/learning/platt.h), so the confidence of an answer
+// is the probability that it is right, fitted on the knowledge base itself.
+//
+// Kept up to date cheaply: a probe records what its answer depends on (Learner::Probe); after
+// a change only the probes a new instance can enter, or that relied on a removed one, are
+// redone, then the Platt model (three parameters) is refitted.
+//
+// Not thread-safe for writes: change it under the same exclusive lock as the learner.
+#include <map>
+#include <vector>
+
+#include "core/learning/learner.h"
+#include "core/learning/open_set.h"
+#include "core/learning/platt.h"
+
+namespace affordance::core {
+
+struct ProbeRecord {
+  bool valid = false;           // false: nothing was left to compare with
+  double nearest = 0;           // similarity of the nearest instance
+  double top_score = 0;         // vote share of the best label
+  bool correct = false;         // the predicted label set was the instance's own
+  double admit_similarity = 0;  // see Probe
+  std::vector<InstanceId> depends;
+};
+
+struct CalibrationRecord {
+  InstanceId id = 0;
+  ProbeRecord held_out;  // leave-one-out
+  ProbeRecord novel;     // leave-label-out
+};
+
+// Mean similarity of the `neighbours` most similar instances of a classification.
+double NoveltySimilarity(const Classification& classification, int neighbours);
+
+class Calibration {
+ public:
+  explicit Calibration(OpenSetConfig config = {}) : config_(config) {}
+  const OpenSetConfig& config() const { return config_; }
+  void set_config(const OpenSetConfig& config);
+
+  // Probes every instance anew (threads: learner.config().threads).
+  void Refit(const Learner& learner);
+  // After the learner gained `added` and lost `removed` instances.
+  void Update(const Learner& learner, const std::vector<InstanceId>& added,
+              const std::vector<InstanceId>& removed);
+  // Restores persisted records: those of instances the learner no longer holds are dropped,
+  // instances without one are probed, then the model is refitted.
+  void Restore(const Learner& learner, std::vector<CalibrationRecord> records);
+
+  // The open-set answer for a classification made by the same learner with its configuration.
+  OpenSetAnswer Judge(const Classification& classification) const;
+  // The answer without a calibration: the learner's labels, confidence = the best vote share.
+  static OpenSetAnswer Uncalibrated(const Classification& classification);
+
+  const std::map<InstanceId, CalibrationRecord>& records() const { return records_; }
+  const PlattModel& model() const { return model_; }
+  double novelty_threshold() const { return novelty_threshold_; }
+  // Records redone since construction (diagnostics: the cost of keeping it up to date).
+  long probes_run() const { return probes_run_; }
+
+ private:
+  void Probe(const Learner& learner, const std::vector<std::pair<InstanceId, bool>>& which);
+  void Fit();
+  Eigen::Vector2d Features(double nearest, double top_score) const;
+
+  OpenSetConfig config_;
+  std::map<InstanceId, CalibrationRecord> records_;
+  PlattModel model_;
+  double reference_ = 1;          // median held-out nearest similarity
+  double novelty_threshold_ = 0;  // novelty_factor x novelty_quantile of them
+  bool fitted_ = false;
+  long probes_run_ = 0;
+};
+
+}  // namespace affordance::core

@@ -1,0 +1,50 @@
+#pragma once
+// Open-set answers: the reserved label `unknown` for a query unlike what the knowledge base
+// holds, and the thresholds that decide it. The study (Section 3.1) always answers with the
+// nearest instances' labels; a robot acting on an answer also needs "I was not taught this".
+#include <string>
+#include <vector>
+
+#include "core/status.h"
+
+namespace affordance::core {
+
+// The answer for a rejected query; never a label anyone can teach.
+inline constexpr const char kUnknownLabel[] = "unknown";
+bool IsReservedLabel(const std::string& label);
+// InvalidArgument when one of the labels is reserved.
+Status CheckTeachableLabels(const std::vector<std::string>& labels);
+
+struct OpenSetConfig {
+  bool enabled = true;  // false: every query gets its labels (confidence is still given)
+  // Novelty: reject when the nearest instance is less similar than `novelty_factor` times the
+  // `novelty_quantile` of the nearest-neighbour similarities inside the base (each stored
+  // instance against the others, leave-one-out).
+  // "Similarity" here is the mean over the `novelty_neighbours` most similar instances (at most
+  // 5, the learner's nearest list).
+  int novelty_neighbours = 3;
+  double novelty_quantile = 0.02;
+  double novelty_factor = 1.0;
+  // Disagreement: reject when the best label holds less than this share of the vote.
+  double min_agreement = 0.5;
+  // Reject when the calibrated confidence is below this (0: never for this reason).
+  double min_confidence = 0.0;
+  // Weight of the leave-label-out probes (stand-ins for foreign objects) against the
+  // leave-one-out ones in the confidence fit; 1 = equal total weight.
+  double novel_weight = 0.25;
+
+  // InvalidArgument naming the field that is out of range.
+  Status Validate() const;
+};
+
+// One answer: the predicted label set (or `unknown`) and the probability that it is right.
+struct OpenSetAnswer {
+  std::string label;          // "a" or "a;b" (several labels), or kUnknownLabel
+  std::string nearest_label;  // the label set the learner would have answered
+  double confidence = 0;      // calibrated P(nearest_label is right), [0, 1]
+  bool rejected = false;
+  bool calibrated = false;   // false: fewer than two instances, confidence is the vote share
+  double novelty_ratio = 0;  // nearest similarity / the novelty threshold (< 1: too far)
+};
+
+}  // namespace affordance::core

@@ -1,0 +1,23 @@
+#pragma once
+// Keeping the open-set calibration (core/learning/calibration.h) of the daemon's knowledge base
+// durable: restored at start-up when it was probed with the same learner configuration (else
+// refitted), saved after every change. The calibration can always be rebuilt from the
+// instances, so a failed save is logged, not fatal.
+#include <string>
+
+#include "core/learning/calibration.h"
+#include "storage/knowledge_store.h"
+
+namespace affordance::server {
+
+// What the calibration records depend on besides the instances.
+std::string CalibrationFingerprint(const core::LearnerConfig& learner,
+                                   const core::OpenSetConfig& open_set);
+
+// Restores from the store, or refits (and saves) when nothing matching is stored.
+void LoadCalibration(storage::KnowledgeStore& store, const core::Learner& learner,
+                     core::Calibration* calibration);
+void SaveCalibration(storage::KnowledgeStore& store, const core::Learner& learner,
+                     const core::Calibration& calibration);
+
+}  // namespace affordance::server

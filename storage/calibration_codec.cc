@@ -1,0 +1,68 @@
+#include "storage/calibration_codec.h"
+
+#include <sstream>
+
+namespace affordance::storage {
+namespace {
+
+constexpr const char kMagic[] = "affordance-calibration";
+constexpr int kFormatVersion = 1;
+constexpr std::size_t kMaxDepends = 1 << 16;
+
+void Write(std::ostream& out, const core::ProbeRecord& p) {
+  out << ' ' << p.valid << ' ' << p.nearest << ' ' << p.top_score << ' ' << p.correct << ' '
+      << p.admit_similarity << ' ' << p.depends.size();
+  for (core::InstanceId id : p.depends) out << ' ' << id;
+}
+
+bool Read(std::istream& in, core::ProbeRecord* p) {
+  std::size_t depends = 0;
+  if (!(in >> p->valid >> p->nearest >> p->top_score >> p->correct >> p->admit_similarity >>
+        depends) ||
+      depends > kMaxDepends)
+    return false;
+  p->depends.resize(depends);
+  for (core::InstanceId& id : p->depends)
+    if (!(in >> id)) return false;
+  return true;
+}
+
+}  // namespace
+
+std::string EncodeCalibration(const StoredCalibration& calibration) {
+  std::ostringstream out;
+  out.precision(17);
+  out << kMagic << ' ' << kFormatVersion << '\n' << calibration.fingerprint << '\n';
+  for (const core::CalibrationRecord& r : calibration.records) {
+    out << r.id;
+    Write(out, r.held_out);
+    Write(out, r.novel);
+    out << '\n';
+  }
+  return out.str();
+}
+
+core::StatusOr<StoredCalibration> DecodeCalibration(std::string_view bytes) {
+  std::istringstream in{std::string(bytes)};
+  std::string magic;
+  int version = 0;
+  StoredCalibration out;
+  if (!(in >> magic >> version) || magic != kMagic)
+    return core::DataLoss("calibration state: not a calibration blob");
+  if (version != kFormatVersion)
+    return core::DataLoss("calibration state: unknown format version " + std::to_string(version));
+  in.ignore(1);
+  if (!std::getline(in, out.fingerprint))
+    return core::DataLoss("calibration state: no fingerprint");
+  core::CalibrationRecord r;
+  while (in >> r.id) {
+    if (!Read(in, &r.held_out) || !Read(in, &r.novel))
+      return core::DataLoss("calibration state: malformed record of instance " +
+                            std::to_string(r.id));
+    out.records.push_back(r);
+  }
+  if (!in.eof()) return core::DataLoss("calibration state: trailing garbage");
+  return out;
+}
+
+}  // namespace affordance::storage

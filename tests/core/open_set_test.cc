@@ -1,0 +1,261 @@
+// Open-set rejection and calibrated confidence (core/learning/calibration.h, platt.h,
+// open_set.h) and their measures (core/eval/open_set_metrics.h). The knowledge bases are
+// synthetic descriptor clouds whose classes (and foreignness) are known by construction; the
+// references are a logistic model with known weights, a full refit, and brute-force counts.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/descriptor/shape_descriptor.h"
+#include "core/eval/open_set_metrics.h"
+#include "core/learning/calibration.h"
+#include "core/learning/platt.h"
+
+namespace affordance::core {
+namespace {
+
+// A representation whose only content is a descriptor near `centre` (similarity kDescriptor
+// and the descriptor-only cascade read nothing else).
+// The descriptor's length, as the descriptor itself makes it.
+std::size_t DescriptorLength() {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(0.f, 0.1f);
+  Points points;
+  for (int i = 0; i < 200; ++i) points.emplace_back(u(rng), u(rng), u(rng));
+  return ComputeShapeDescriptor(points, DescriptorConfig{}).size();
+}
+
+Representation Near(const std::vector<float>& centre, float spread, std::mt19937& rng) {
+  static const std::size_t length = DescriptorLength();
+  std::normal_distribution<float> noise(0.f, spread / std::sqrt(float(length)));
+  Representation rep;
+  for (std::size_t i = 0; i < length; ++i)
+    rep.descriptor.push_back((i < centre.size() ? centre[i] : 0.f) + noise(rng));
+  return rep;
+}
+
+const std::vector<float> kBoxes = {0, 0, 0, 0}, kCylinders = {1, 0, 0, 0}, kForeign = {4, 4, 0, 0};
+
+LearnerConfig DescriptorLearner(SimilarityKind kind) {
+  LearnerConfig config;
+  config.similarity = kind;
+  config.rerank = SimilarityKind::kDescriptor;  // cascade: the descriptor shortlist alone
+  config.shortlist = 4;
+  config.similarity_config.descriptor_scale = 0.5f;
+  return config;
+}
+
+Learner TwoClassBase(int per_class, unsigned seed, SimilarityKind kind) {
+  std::mt19937 rng(seed);
+  Learner learner(DescriptorLearner(kind));
+  for (int i = 0; i < per_class; ++i) {
+    EXPECT_TRUE(learner.Teach(Near(kBoxes, 0.1f, rng), {"box"}).ok());
+    EXPECT_TRUE(learner.Teach(Near(kCylinders, 0.1f, rng), {"cylinder"}).ok());
+  }
+  return learner;
+}
+
+TEST(PlattTest, RecoversTheWeightsOfAKnownLogisticModel) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-2, 2), coin(0, 1);
+  const PlattModel truth{0.5, Eigen::Vector2d(2.0, -1.0)};
+  std::vector<PlattExample> examples;
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector2d x(u(rng), u(rng));
+    examples.push_back({x, coin(rng) < truth.Probability(x)});
+  }
+  const PlattModel fit = FitPlatt(examples);
+  EXPECT_NEAR(fit.bias, 0.5, 0.1);
+  EXPECT_NEAR(fit.weights.x(), 2.0, 0.1);
+  EXPECT_NEAR(fit.weights.y(), -1.0, 0.1);
+}
+
+TEST(PlattTest, SeparableAndEmptyExamplesGiveFiniteSensibleModels) {
+  EXPECT_DOUBLE_EQ(FitPlatt({}).Probability(Eigen::Vector2d(1, 1)), 0.5);
+  std::vector<PlattExample> separable;
+  for (int i = 0; i < 50; ++i) {
+    separable.push_back({Eigen::Vector2d(1 + 0.01 * i, 0), true});
+    separable.push_back({Eigen::Vector2d(-1 - 0.01 * i, 0), false});
+  }
+  const PlattModel fit = FitPlatt(separable);
+  ASSERT_TRUE(std::isfinite(fit.bias) && fit.weights.allFinite());
+  // Platt's smoothed targets: never certain, 51/52 and 1/52 at most.
+  EXPECT_GT(fit.Probability(Eigen::Vector2d(1, 0)), 0.9);
+  EXPECT_LT(fit.Probability(Eigen::Vector2d(-1, 0)), 0.1);
+  EXPECT_LT(fit.Probability(Eigen::Vector2d(1, 0)), 0.999);
+}
+
+TEST(OpenSetConfigTest, ValidateNamesTheFieldOutOfRange) {
+  EXPECT_TRUE(OpenSetConfig{}.Validate().ok());
+  OpenSetConfig bad;
+  bad.novelty_quantile = 1.5;
+  EXPECT_NE(bad.Validate().message().find("novelty_quantile"), std::string::npos);
+  bad = {};
+  bad.novelty_neighbours = 0;
+  EXPECT_NE(bad.Validate().message().find("novelty_neighbours"), std::string::npos);
+  bad = {};
+  bad.min_agreement = std::nan("");
+  EXPECT_EQ(bad.Validate().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(OpenSetTest, TeachingTheReservedLabelIsAnError) {
+  std::mt19937 rng(1);
+  Learner learner(DescriptorLearner(SimilarityKind::kDescriptor));
+  const auto status = learner.Teach(Near(kBoxes, 0.1f, rng), {"box", kUnknownLabel});
+  EXPECT_EQ(status.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(learner.size(), 0u);
+}
+
+TEST(OpenSetTest, ForeignQueriesAnswerUnknownAndKnownOnesTheirLabelConfidently) {
+  const Learner learner = TwoClassBase(20, 5, SimilarityKind::kDescriptor);
+  Calibration calibration;
+  calibration.Refit(learner);
+  ASSERT_EQ(calibration.records().size(), 40u);
+  std::mt19937 rng(99);
+  int foreign_rejected = 0, known_right = 0;
+  double known_confidence = 0, foreign_confidence = 0;
+  for (int i = 0; i < 20; ++i) {
+    const auto foreign = learner.Classify(Near(kForeign, 0.1f, rng));
+    ASSERT_TRUE(foreign.ok());
+    const OpenSetAnswer f = calibration.Judge(*foreign);
+    foreign_rejected += f.rejected && f.label == kUnknownLabel;
+    foreign_confidence += f.confidence / 20;
+    const auto known = learner.Classify(Near(i % 2 ? kBoxes : kCylinders, 0.1f, rng));
+    ASSERT_TRUE(known.ok());
+    const OpenSetAnswer k = calibration.Judge(*known);
+    EXPECT_TRUE(k.calibrated);
+    known_right += !k.rejected && k.label == (i % 2 ? "box" : "cylinder");
+    known_confidence += k.confidence / 20;
+  }
+  EXPECT_EQ(foreign_rejected, 20);
+  EXPECT_GE(known_right, 19);  // the default keeps >= 95% of known objects answered
+  EXPECT_GT(known_confidence, 0.8);
+  EXPECT_LT(foreign_confidence, 0.2);
+}
+
+TEST(OpenSetTest, DisagreeingNeighboursAnswerUnknown) {
+  const Learner learner = TwoClassBase(20, 6, SimilarityKind::kDescriptor);
+  OpenSetConfig config;
+  config.min_agreement = 0.9;
+  config.novelty_factor = 0;  // disagreement alone
+  Calibration calibration(config);
+  calibration.Refit(learner);
+  std::mt19937 rng(7);
+  const auto between = learner.Classify(Near({0.5f, 0, 0, 0}, 0.01f, rng));
+  ASSERT_TRUE(between.ok());
+  ASSERT_LT(between->labels.front().score, 0.9);
+  EXPECT_EQ(calibration.Judge(*between).label, kUnknownLabel);
+}
+
+// Incremental updates against the reference: a full refit of the same knowledge base.
+void ExpectSameRecords(const Calibration& incremental, const Calibration& full) {
+  ASSERT_EQ(incremental.records().size(), full.records().size());
+  for (const auto& [id, want] : full.records()) {
+    const CalibrationRecord& got = incremental.records().at(id);
+    EXPECT_GT(want.held_out.nearest, 1e-3) << "degenerate base: similarities vanish";
+    EXPECT_EQ(got.held_out.valid, want.held_out.valid) << id;
+    EXPECT_DOUBLE_EQ(got.held_out.nearest, want.held_out.nearest) << id;
+    EXPECT_DOUBLE_EQ(got.held_out.top_score, want.held_out.top_score) << id;
+    EXPECT_EQ(got.held_out.correct, want.held_out.correct) << id;
+    EXPECT_EQ(got.novel.valid, want.novel.valid) << id;
+    EXPECT_DOUBLE_EQ(got.novel.nearest, want.novel.nearest) << id;
+    EXPECT_DOUBLE_EQ(got.novel.top_score, want.novel.top_score) << id;
+  }
+  EXPECT_DOUBLE_EQ(incremental.novelty_threshold(), full.novelty_threshold());
+  EXPECT_DOUBLE_EQ(incremental.model().bias, full.model().bias);
+}
+
+class IncrementalTest : public ::testing::TestWithParam<SimilarityKind> {};
+
+TEST_P(IncrementalTest, TeachAndForgetUpdatesEqualAFullRefitAndProbeLess) {
+  std::mt19937 rng(11);
+  Learner learner(DescriptorLearner(GetParam()));
+  Calibration incremental;
+  for (int i = 0; i < 30; ++i) {
+    const bool box = i % 3 != 0;
+    auto plan =
+        learner.Teach(Near(box ? kBoxes : kCylinders, 0.15f, rng), {box ? "box" : "cylinder"});
+    ASSERT_TRUE(plan.ok());
+    incremental.Update(learner, {learner.next_id() - 1}, {});
+  }
+  Calibration full;
+  full.Refit(learner);
+  ExpectSameRecords(incremental, full);
+  // Full refits after every teach would have run 2 * (1 + ... + 30) = 930 probes.
+  EXPECT_LT(incremental.probes_run(), 930);
+
+  const std::vector<InstanceId> forgotten = {3, 7, 8};
+  for (InstanceId id : forgotten) ASSERT_TRUE(learner.Remove(id));
+  incremental.Update(learner, {}, forgotten);
+  Calibration refit;
+  refit.Refit(learner);
+  ExpectSameRecords(incremental, refit);
+}
+
+INSTANTIATE_TEST_SUITE_P(Similarities, IncrementalTest,
+                         ::testing::Values(SimilarityKind::kDescriptor, SimilarityKind::kCascade));
+
+TEST(OpenSetTest, RestoreKeepsMatchingRecordsAndProbesOnlyTheMissing) {
+  const Learner learner = TwoClassBase(10, 8, SimilarityKind::kDescriptor);
+  Calibration full;
+  full.Refit(learner);
+  std::vector<CalibrationRecord> saved;
+  for (const auto& [id, r] : full.records())
+    if (id != 4) saved.push_back(r);
+  CalibrationRecord stale;
+  stale.id = 999;  // an instance the learner no longer holds
+  saved.push_back(stale);
+  Calibration restored;
+  restored.Restore(learner, saved);
+  EXPECT_EQ(restored.probes_run(), 2);  // instance 4, held out and novel
+  ExpectSameRecords(restored, full);
+}
+
+TEST(OpenSetMetricsTest, AurocMatchesPairCountingAndEceAHandComputedCase) {
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<OpenSetOutcome> outcomes;
+  for (int i = 0; i < 200; ++i) {
+    OpenSetOutcome o;
+    o.foreign = i % 3 == 0;
+    o.confidence = std::round(10 * (o.foreign ? u(rng) * 0.7 : 0.3 + 0.7 * u(rng))) / 10;
+    o.nearest_right = !o.foreign;
+    outcomes.push_back(o);
+  }
+  double pairs = 0, total = 0;
+  for (const auto& k : outcomes)
+    for (const auto& f : outcomes)
+      if (!k.foreign && f.foreign) {
+        total += 1;
+        pairs += k.confidence > f.confidence ? 1 : k.confidence == f.confidence ? 0.5 : 0;
+      }
+  EXPECT_NEAR(ComputeOpenSetMetrics(outcomes).auroc, pairs / total, 1e-12);
+
+  // Ten answers at 0.95, nine right: the one bin is off by |0.9 - 0.95|.
+  std::vector<OpenSetOutcome> ten(10);
+  for (int i = 0; i < 10; ++i) ten[i] = {0.95, false, false, i != 0};
+  EXPECT_NEAR(ComputeOpenSetMetrics(ten).ece, 0.05, 1e-12);
+  const auto curve = RiskCoverage(ten);
+  ASSERT_EQ(curve.size(), 1u);  // one confidence: one point
+  EXPECT_DOUBLE_EQ(curve.back().coverage, 1.0);
+  EXPECT_DOUBLE_EQ(curve.back().risk, 0.1);
+}
+
+TEST(OpenSetMetricsTest, RejectionCountsSplitKnownAndForeign) {
+  std::vector<OpenSetOutcome> outcomes = {
+      {0.9, false, false, true},  // known, answered right
+      {0.8, false, true, true},   // known, rejected: not counted as answered right
+      {0.2, true, true, false},   // foreign, rejected
+      {0.6, true, false, false},  // foreign, answered a label
+  };
+  const OpenSetMetrics m = ComputeOpenSetMetrics(outcomes);
+  EXPECT_EQ(m.known, 2);
+  EXPECT_EQ(m.foreign, 2);
+  EXPECT_DOUBLE_EQ(m.accuracy_known, 0.5);
+  EXPECT_DOUBLE_EQ(m.rejected_known, 0.5);
+  EXPECT_DOUBLE_EQ(m.rejected_foreign, 0.5);
+  EXPECT_DOUBLE_EQ(m.auroc, 1.0);
+}
+
+}  // namespace
+}  // namespace affordance::core

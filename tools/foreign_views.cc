@@ -1,0 +1,297 @@
+// foreign_views: builds a set of foreign objects (neither boxes nor cylinders) for the open-set
+// evaluation, as `file,label` manifests whose label is the reserved `unknown`.
+//
+//  - Synthetic single views (SYNTHETIC data): spheres, cones, square pyramids, tori, L-brackets
+//    and ellipsoids of tabletop size, standing on a table, seen by a Kinect-like camera 0.8-1.3 m
+//    away looking down 30-55 degrees. The surface is sampled densely and z-buffered at Kinect v1
+//    resolution (f = 525 px), so self-occlusion is that of a real single view; depth noise
+//    grows with the square of the range (sigma = 1.5 mm at 1 m).
+//  - PCL's clouds in FIXTURES (real scans: bunny, car, people, office and table frames),
+//    rescaled so that their largest extent is 0.12, 0.20 and 0.30 m, placed 1 m in front of the
+//    camera, plus each organized frame as it is (a whole frame handed over as one object).
+//
+// Shapes and fixtures are split between the two manifests: tune.csv (sphere, cone, pyramid; car,
+// person, office) may be used to choose thresholds, holdout.csv (torus, bracket, ellipsoid;
+// bunny, five_people, table scene, room scan, template) never is.
+//
+// usage: foreign_views OUT_DIR FIXTURES_DIR [--views N] [--seed S]
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/io/cloud_reader.h"
+#include "core/io/pcd_writer.h"
+
+namespace {
+
+using affordance::core::Cloud;
+using affordance::core::Point;
+using affordance::core::Points;
+using Rng = std::mt19937;
+
+constexpr float kPi = 3.14159265358979f;
+
+float Uniform(Rng& rng, float lo, float hi) {
+  return std::uniform_real_distribution<float>(lo, hi)(rng);
+}
+
+// Surface samples of a shape in its own frame (z up, resting on z = 0), about `count` points.
+using ShapeSampler = std::function<Points(Rng&, int count)>;
+
+Points Sphere(Rng& rng, int count) {
+  const float r = Uniform(rng, 0.035f, 0.10f);
+  Points out;
+  std::normal_distribution<float> n(0, 1);
+  for (int i = 0; i < count; ++i) {
+    Point p(n(rng), n(rng), n(rng));
+    out.push_back(p.normalized() * r + Point(0, 0, r));
+  }
+  return out;
+}
+
+Points Cone(Rng& rng, int count) {
+  const float r = Uniform(rng, 0.035f, 0.08f), h = Uniform(rng, 0.08f, 0.20f);
+  const float slant = std::sqrt(r * r + h * h), side = kPi * r * slant, base = kPi * r * r;
+  Points out;
+  for (int i = 0; i < count; ++i) {
+    const float a = Uniform(rng, 0, 2 * kPi);
+    if (Uniform(rng, 0, side + base) < side) {
+      const float t = std::sqrt(Uniform(rng, 0, 1));  // area-uniform along the slant
+      out.emplace_back(t * r * std::cos(a), t * r * std::sin(a), h * (1 - t));
+    } else {
+      const float t = r * std::sqrt(Uniform(rng, 0, 1));
+      out.emplace_back(t * std::cos(a), t * std::sin(a), 0.f);
+    }
+  }
+  return out;
+}
+
+Points Pyramid(Rng& rng, int count) {
+  const float s = Uniform(rng, 0.05f, 0.10f), h = Uniform(rng, 0.08f, 0.18f);
+  const Point apex(0, 0, h);
+  const Point corners[4] = {{-s, -s, 0}, {s, -s, 0}, {s, s, 0}, {-s, s, 0}};
+  Points out;
+  for (int i = 0; i < count; ++i) {
+    const int face = std::uniform_int_distribution<int>(0, 4)(rng);
+    float u = Uniform(rng, 0, 1), v = Uniform(rng, 0, 1);
+    if (face == 4) {
+      out.emplace_back(Uniform(rng, -s, s), Uniform(rng, -s, s), 0.f);
+      continue;
+    }
+    if (u + v > 1) u = 1 - u, v = 1 - v;
+    const Point& a = corners[face];
+    const Point& b = corners[(face + 1) % 4];
+    out.push_back(a + u * (b - a) + v * (apex - a));
+  }
+  return out;
+}
+
+Points Torus(Rng& rng, int count) {
+  const float tube = Uniform(rng, 0.012f, 0.03f), ring = Uniform(rng, 0.045f, 0.09f);
+  Points out;
+  while (static_cast<int>(out.size()) < count) {
+    const float u = Uniform(rng, 0, 2 * kPi), v = Uniform(rng, 0, 2 * kPi);
+    // Area-uniform: accept with probability proportional to the local radius.
+    if (Uniform(rng, 0, ring + tube) > ring + tube * std::cos(v)) continue;
+    const float rho = ring + tube * std::cos(v);
+    out.emplace_back(rho * std::cos(u), rho * std::sin(u), tube + tube * std::sin(v));
+  }
+  return out;
+}
+
+// Two thin plates at right angles (an angle bracket), lying or standing.
+Points Bracket(Rng& rng, int count) {
+  const float len = Uniform(rng, 0.08f, 0.20f), width = Uniform(rng, 0.03f, 0.08f);
+  const float leg = Uniform(rng, 0.05f, 0.15f), t = 0.004f;
+  Points out;
+  for (int i = 0; i < count; ++i) {
+    const float w = Uniform(rng, 0, width), side = Uniform(rng, -t, t);
+    if (Uniform(rng, 0, len + leg) < len)
+      out.emplace_back(Uniform(rng, 0, len), w, t + side);
+    else
+      out.emplace_back(t + side, w, Uniform(rng, 0, leg));
+  }
+  return out;
+}
+
+Points Ellipsoid(Rng& rng, int count) {
+  const Point axes(Uniform(rng, 0.04f, 0.12f), Uniform(rng, 0.025f, 0.06f),
+                   Uniform(rng, 0.02f, 0.05f));
+  Points out;
+  std::normal_distribution<float> n(0, 1);
+  for (int i = 0; i < count; ++i) {
+    const Point p = Point(n(rng), n(rng), n(rng)).normalized();
+    out.push_back(p.cwiseProduct(axes) + Point(0, 0, axes.z()));
+  }
+  return out;
+}
+
+// Camera frame (x right, y down, z forward) of a camera looking at `target` from `distance`,
+// `elevation` above the table plane, `azimuth` around the vertical.
+Eigen::Isometry3f CameraFromWorld(const Point& target, float distance, float elevation,
+                                  float azimuth) {
+  const Point eye =
+      target + distance * Point(std::cos(elevation) * std::cos(azimuth),
+                                std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+  const Point forward = (target - eye).normalized();
+  const Point right = forward.cross(Point::UnitZ()).normalized();
+  const Point down = forward.cross(right);
+  Eigen::Matrix3f rotation;
+  rotation.row(0) = right;
+  rotation.row(1) = down;
+  rotation.row(2) = forward;
+  Eigen::Isometry3f camera = Eigen::Isometry3f::Identity();
+  camera.linear() = rotation;
+  camera.translation() = -rotation * eye;
+  return camera;
+}
+
+// The points a 640x480 Kinect (f = 525 px) sees: nearest sample per pixel, range noise added.
+Points SingleView(const Points& surface, const Eigen::Isometry3f& camera, Rng& rng) {
+  constexpr int kWidth = 640, kHeight = 480;
+  constexpr float kFocal = 525.f;
+  std::vector<float> depth(kWidth * kHeight, std::numeric_limits<float>::infinity());
+  std::vector<Point> nearest(kWidth * kHeight);
+  for (const Point& s : surface) {
+    const Point p = camera * s;
+    if (p.z() <= 0.1f) continue;
+    const int u = static_cast<int>(std::lround(kFocal * p.x() / p.z() + kWidth / 2.f));
+    const int v = static_cast<int>(std::lround(kFocal * p.y() / p.z() + kHeight / 2.f));
+    if (u < 0 || v < 0 || u >= kWidth || v >= kHeight) continue;
+    const int at = v * kWidth + u;
+    if (p.z() < depth[at]) depth[at] = p.z(), nearest[at] = p;
+  }
+  std::normal_distribution<float> noise(0, 1);
+  Points out;
+  for (int i = 0; i < kWidth * kHeight; ++i) {
+    if (!std::isfinite(depth[i])) continue;
+    const float z = depth[i];
+    out.push_back(nearest[i] * (1 + 0.0015f * z * noise(rng)));  // sigma 1.5 mm * z^2 along ray
+  }
+  return out;
+}
+
+Points Finite(const Points& points) {
+  Points out;
+  for (const Point& p : points)
+    if (p.allFinite()) out.push_back(p);
+  return out;
+}
+
+// Centred, scaled to `largest_extent_m`, 1 m in front of the camera.
+Points Rescaled(const Points& points, float largest_extent_m) {
+  Point lo = points.front(), hi = points.front();
+  for (const Point& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const Point centre = (lo + hi) / 2;
+  const float scale = largest_extent_m / std::max((hi - lo).maxCoeff(), 1e-6f);
+  Points out;
+  for (const Point& p : points) out.push_back((p - centre) * scale + Point(0, 0, 1.0f));
+  return out;
+}
+
+bool Write(const std::string& path, const Points& points) {
+  Cloud cloud;
+  cloud.points = points;
+  cloud.width = static_cast<std::uint32_t>(points.size());
+  const auto status =
+      affordance::core::WritePcdFile(path, cloud, affordance::core::PcdEncoding::kBinaryCompressed);
+  if (!status.ok()) std::fprintf(stderr, "foreign_views: %s\n", status.ToString().c_str());
+  return status.ok();
+}
+
+struct Split {
+  std::ofstream manifest;
+  int rows = 0;
+  void Add(const std::string& file) {
+    manifest << file << ",unknown\n";
+    ++rows;
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: foreign_views OUT_DIR FIXTURES_DIR [--views N] [--seed S]\n");
+    return 2;
+  }
+  const std::filesystem::path out_dir = argv[1], fixtures = std::filesystem::absolute(argv[2]);
+  int views = 12;
+  unsigned seed = 1;
+  for (int i = 3; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i];
+    if (flag == "--views") views = std::atoi(argv[i + 1]);
+    if (flag == "--seed") seed = static_cast<unsigned>(std::atoi(argv[i + 1]));
+  }
+  std::filesystem::create_directories(out_dir / "clouds");
+  Split tune, holdout;
+  tune.manifest.open(out_dir / "tune.csv");
+  holdout.manifest.open(out_dir / "holdout.csv");
+  tune.manifest << "file,label\n";
+  holdout.manifest << "file,label\n";
+
+  struct Shape {
+    const char* name;
+    ShapeSampler sample;
+    Split* split;
+  };
+  const Shape shapes[] = {{"sphere", Sphere, &tune},      {"cone", Cone, &tune},
+                          {"pyramid", Pyramid, &tune},    {"torus", Torus, &holdout},
+                          {"bracket", Bracket, &holdout}, {"ellipsoid", Ellipsoid, &holdout}};
+  Rng rng(seed);
+  for (const Shape& shape : shapes) {
+    for (int v = 0; v < views; ++v) {
+      Points surface = shape.sample(rng, 400000);
+      // A random turn about the vertical and, for a third of the views, a tilt (lying down).
+      Eigen::Matrix3f turn =
+          Eigen::AngleAxisf(Uniform(rng, 0, 2 * kPi), Eigen::Vector3f::UnitZ()).toRotationMatrix();
+      if (v % 3 == 2) turn = turn * Eigen::AngleAxisf(kPi / 2, Eigen::Vector3f::UnitX());
+      Point lowest(0, 0, std::numeric_limits<float>::infinity());
+      for (Point& p : surface) p = turn * p, lowest.z() = std::min(lowest.z(), p.z());
+      for (Point& p : surface) p.z() -= lowest.z();
+      const auto camera = CameraFromWorld(Point(0, 0, 0.05f), Uniform(rng, 0.8f, 1.3f),
+                                          Uniform(rng, 0.52f, 0.96f), Uniform(rng, 0, 2 * kPi));
+      const std::string file = "clouds/" + std::string(shape.name) + std::to_string(v) + ".pcd";
+      if (!Write((out_dir / file).string(), SingleView(surface, camera, rng))) return 1;
+      shape.split->Add(file);
+    }
+  }
+
+  struct Fixture {
+    const char* file;
+    Split* split;
+  };
+  const Fixture fixture_files[] = {
+      {"car6.pcd", &tune},           {"person.pcd", &tune},
+      {"office1.pcd", &tune},        {"bunny.pcd", &holdout},
+      {"five_people.pcd", &holdout}, {"table_scene_mug_stereo_textured.pcd", &holdout},
+      {"room_scan1.pcd", &holdout},  {"object_template_0.pcd", &holdout}};
+  for (const Fixture& f : fixture_files) {
+    auto cloud = affordance::core::ReadCloudFile((fixtures / f.file).string());
+    if (!cloud.ok()) {
+      std::fprintf(stderr, "foreign_views: skipping %s: %s\n", f.file,
+                   cloud.status().ToString().c_str());
+      continue;
+    }
+    const Points points = Finite(cloud->points);
+    const std::string stem = std::filesystem::path(f.file).stem().string();
+    for (float extent : {0.12f, 0.20f, 0.30f}) {
+      const std::string file =
+          "clouds/" + stem + "_" + std::to_string(static_cast<int>(extent * 100)) + "cm.pcd";
+      if (!Write((out_dir / file).string(), Rescaled(points, extent))) return 1;
+      f.split->Add(file);
+    }
+    if (cloud->organized()) f.split->Add((fixtures / f.file).string());
+  }
+  std::printf("foreign_views: %d tuning, %d held-out clouds in %s\n", tune.rows, holdout.rows,
+              out_dir.c_str());
+  return 0;
+}
