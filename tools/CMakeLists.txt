@@ -22,3 +22,5 @@ target_link_libraries(primitive_meshes PRIVATE affordance_mesh affordance_warnin
 # Rendered views beside the real objects: density, noise, extents, descriptors (scripts/evaluate).
 add_executable(mesh_vs_real mesh_vs_real.cc)
 target_link_libraries(mesh_vs_real PRIVATE affordance_mesh affordance_warnings)
+add_executable(foreign_views foreign_views.cc)
+target_link_libraries(foreign_views PRIVATE affordance_core affordance_warnings)
