@@ -1,5 +1,6 @@
 // forget, list, show, status, health, export, backup.
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -19,15 +20,28 @@ std::string JoinLabels(const google::protobuf::RepeatedPtrField<std::string>& la
   return joined;
 }
 
+// Unix milliseconds as ISO 8601 UTC ("2026-12-16T19:20:07.250Z").
+std::string IsoTime(std::int64_t unix_ms) {
+  const std::time_t seconds = static_cast<std::time_t>(unix_ms / 1000);
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  char text[40];
+  const std::size_t n = std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S", &utc);
+  std::snprintf(text + n, sizeof text - n, ".%03dZ", static_cast<int>(unix_ms % 1000));
+  return text;
+}
+
 json SummaryJson(const v1::InstanceSummary& s) {
   return {{"id", s.id()},
           {"labels", std::vector<std::string>(s.labels().begin(), s.labels().end())},
           {"name", s.name()},
           {"source", s.source()},
           {"note", s.note()},
+          {"content_sha256", s.content_sha256()},
+          {"created", IsoTime(s.created_unix_ms())},
           {"created_unix_ms", s.created_unix_ms()},
-          {"primitives", s.primitives()},
-          {"points", s.points()},
+          {"primitive_count", s.primitives()},
+          {"point_count", s.points()},
           {"attempts", s.attempts()},
           {"successes", s.successes()}};
 }
@@ -56,7 +70,10 @@ grpc::Status FetchInstances(v1::Affordance::Stub& stub, const GlobalOptions& glo
 }  // namespace
 
 int RunForget(const GlobalOptions& global, const ForgetOptions& options) {
+  if (options.label.empty() && options.id == 0)
+    return ReportUsage("forget needs --id N or --label L");
   v1::ForgetRequest request;
+  request.set_dry_run(options.dry_run);
   if (!options.label.empty()) {
     request.set_label(options.label);
   } else {
@@ -68,9 +85,11 @@ int RunForget(const GlobalOptions& global, const ForgetOptions& options) {
   if (!status.ok()) return ReportError(status);
   std::vector<std::int64_t> removed(response.removed().begin(), response.removed().end());
   if (global.json) {
-    std::cout << json{{"removed", removed}}.dump() << "\n";
+    std::cout << json{{"removed", removed}, {"dry_run", options.dry_run}}.dump() << "\n";
   } else {
-    std::printf("forgot %zu instance(s)\n", removed.size());
+    std::printf("%s %zu instance(s):", options.dry_run ? "would forget" : "forgot", removed.size());
+    for (const std::int64_t id : removed) std::printf(" %lld", static_cast<long long>(id));
+    std::printf("\n");
   }
   return kExitOk;
 }
@@ -84,7 +103,7 @@ int RunList(const GlobalOptions& global, const ListOptions& options) {
   if (global.json) {
     json list = json::array();
     for (const auto& s : instances) list.push_back(SummaryJson(s));
-    std::cout << json{{"instances", list}, {"total", total}}.dump() << "\n";
+    std::cout << json{{"instances", list}, {"total_count", total}}.dump() << "\n";
     return kExitOk;
   }
   std::printf("%-8s %-24s %-8s %-5s %s\n", "ID", "LABELS", "POINTS", "PRIMS", "NAME");
@@ -112,15 +131,15 @@ int RunShow(const GlobalOptions& global, std::int64_t id) {
     for (const auto& p : response.primitives()) {
       primitives.push_back(
           {{"type", p.type()},
-           {"inliers", p.inliers()},
-           {"points", p.points()},
+           {"inlier_count", p.inliers()},
+           {"point_count", p.points()},
            {"area_m2", p.area_m2()},
            {"volume_m3", p.volume_m3()},
            {"radius_m", p.radius_m()},
            {"coefficients", std::vector<float>(p.coefficients().begin(), p.coefficients().end())}});
     }
     json out = SummaryJson(response.instance());
-    out["primitive_list"] = primitives;
+    out["primitives"] = primitives;
     out["descriptor"] =
         std::vector<float>(response.shape_descriptor().begin(), response.shape_descriptor().end());
     std::cout << out.dump() << "\n";
@@ -128,13 +147,13 @@ int RunShow(const GlobalOptions& global, std::int64_t id) {
   }
   const auto& s = response.instance();
   std::printf(
-      "instance %lld\n  labels: %s\n  name: %s\n  source: %s\n  note: %s\n"
-      "  created: %lld (unix ms)\n  points: %llu\n  IB3 record: %d/%d\n"
+      "instance %lld\n  labels: %s\n  name: %s\n  source: %s\n  sha256: %s\n  note: %s\n"
+      "  created: %s\n  points: %llu\n  IB3 record: %d/%d\n"
       "  descriptor: %d values\n  primitives:\n",
       static_cast<long long>(s.id()), JoinLabels(s.labels()).c_str(), s.name().c_str(),
-      s.source().c_str(), s.note().c_str(), static_cast<long long>(s.created_unix_ms()),
-      static_cast<unsigned long long>(s.points()), s.successes(), s.attempts(),
-      response.shape_descriptor_size());
+      s.source().c_str(), s.content_sha256().c_str(), s.note().c_str(),
+      IsoTime(s.created_unix_ms()).c_str(), static_cast<unsigned long long>(s.points()),
+      s.successes(), s.attempts(), response.shape_descriptor_size());
   for (const auto& p : response.primitives()) {
     std::printf("    %-8s inliers %-6d area %.4f m2  volume %.5f m3  radius %.3f m\n",
                 p.type().c_str(), p.inliers(), p.area_m2(), p.volume_m3(), p.radius_m());
@@ -154,8 +173,8 @@ int RunStatus(const GlobalOptions& global) {
     std::cout << json{{"version", r.version()},
                       {"serving", r.serving()},
                       {"uptime_s", r.uptime_s()},
-                      {"instances", r.instances()},
-                      {"labels", labels},
+                      {"instance_count", r.instances()},
+                      {"label_counts", labels},
                       {"similarity", r.similarity()},
                       {"learner", r.learner()},
                       {"k", r.k()},
@@ -247,7 +266,7 @@ int RunExport(const GlobalOptions& global, const std::string& directory) {
     return ReportError(grpc::Status(grpc::StatusCode::INTERNAL, "cannot write manifest.csv"));
   }
   if (global.json) {
-    std::cout << json{{"exported", written}, {"directory", directory}}.dump() << "\n";
+    std::cout << json{{"exported_count", written}, {"directory", directory}}.dump() << "\n";
   } else {
     std::printf("exported %d instance(s) to %s\n", written, directory.c_str());
   }

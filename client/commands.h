@@ -19,6 +19,9 @@ struct ClassifyOptions {
   std::string render;      // scene: also write a PNG of the segmented scene here
   std::vector<std::string> views;  // further views of the one FILE, fused by the daemon
 };
+// Why the inputs of `classify` cannot be used (no input, FILE and --kinect, stdin twice, ...),
+// or "" when they can; a usage error.
+std::string CheckClassifyInputs(const ClassifyOptions& options);
 // {"results":[{"file":F,"labels":[{"label":L,"score":S}],"nearest":[{"id":I,"labels":[..],
 //  "similarity":X}], ...}]}; a failing file has "error":{"code":C,"message":M} instead.
 // Exit code: 0 when every file was classified, else that of the first failure.
@@ -58,6 +61,7 @@ int RunTeach(const GlobalOptions& global, const TeachOptions& options);  // {"id
 struct ImportOptions {
   std::string manifest;
   bool force_store = false;
+  bool allow_duplicates = false;  // else a file whose content hash is stored is not taught again
 };
 // Teaches every manifest entry (progress on a TTY); continues past failures, which it lists.
 int RunImport(const GlobalOptions& global, const ImportOptions& options);
@@ -65,6 +69,7 @@ int RunImport(const GlobalOptions& global, const ImportOptions& options);
 struct ForgetOptions {
   std::int64_t id = 0;
   std::string label;
+  bool dry_run = false;  // {"removed":[ids that would go],"dry_run":true}; nothing removed
 };
 int RunForget(const GlobalOptions& global, const ForgetOptions& options);
 

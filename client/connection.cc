@@ -3,6 +3,7 @@
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "client/credentials.h"
@@ -19,6 +20,11 @@ int ExitCodeFor(grpc::StatusCode code) {
       return kExitUnavailable;
     case grpc::StatusCode::NOT_FOUND:
       return kExitNotFound;
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      return kExitDeadline;
+    case grpc::StatusCode::UNAUTHENTICATED:
+    case grpc::StatusCode::PERMISSION_DENIED:
+      return kExitDenied;
     default:
       return kExitOther;
   }
@@ -74,10 +80,7 @@ std::shared_ptr<grpc::Channel> MakeChannel(const GlobalOptions& options) {
   credentials.tls_key_file = options.tls_key;
   std::string error;
   auto channel = client::CreateChannel(options.server, credentials, args, &error);
-  if (!channel) {
-    std::cerr << "affordance: " << error << "\n";
-    std::exit(kExitBadInput);
-  }
+  if (!channel) std::exit(ReportError(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, error)));
   return channel;
 }
 
@@ -92,13 +95,37 @@ std::unique_ptr<grpc::ClientContext> MakeContext(const GlobalOptions& options) {
   return context;
 }
 
-int ReportError(const grpc::Status& status) {
-  std::cerr << "affordance: " << CodeName(status.error_code()) << ": " << status.error_message()
-            << "\n";
+namespace {
+bool json_errors = false;
+
+void PrintError(const std::string& code, const std::string& message, bool json_document) {
+  std::cerr << "affordance: " << code << ": " << message << "\n";
+  if (json_errors && json_document) {
+    std::cout << nlohmann::json{{"error", {{"code", code}, {"message", message}}}}.dump() << "\n";
+  }
+}
+}  // namespace
+
+void SetJsonErrors(bool json) { json_errors = json; }
+
+int ReportError(const grpc::Status& status, bool json_document) {
+  PrintError(CodeName(status.error_code()), status.error_message(), json_document);
   return ExitCodeFor(status.error_code());
 }
 
+int ReportUsage(const std::string& message) {
+  PrintError("USAGE", message + " (see --help)", true);
+  return kExitUsage;
+}
+
 grpc::Status ReadFileBytes(const std::string& path, std::string* bytes) {
+  if (path == "-") {
+    std::ostringstream data;
+    data << std::cin.rdbuf();
+    *bytes = std::move(data).str();
+    if (std::cin.bad()) return grpc::Status(grpc::StatusCode::NOT_FOUND, "cannot read stdin");
+    return grpc::Status::OK;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) return grpc::Status(grpc::StatusCode::NOT_FOUND, "cannot read " + path);
   std::ostringstream data;

@@ -10,7 +10,7 @@
 
 namespace affordance::client {
 
-// Exit codes of the `affordance` CLI.
+// Exit codes of the `affordance` CLI (explained in client/help_text.cc's table).
 enum ExitCode : int {
   kExitOk = 0,
   kExitOther = 1,
@@ -18,6 +18,8 @@ enum ExitCode : int {
   kExitBadInput = 3,     // INVALID_ARGUMENT
   kExitUnavailable = 4,  // the daemon cannot be reached or is not ready
   kExitNotFound = 5,     // NOT_FOUND (also an unreadable local file)
+  kExitDeadline = 6,     // DEADLINE_EXCEEDED
+  kExitDenied = 7,       // UNAUTHENTICATED, PERMISSION_DENIED
 };
 
 struct GlobalOptions {
@@ -37,10 +39,18 @@ std::unique_ptr<v1::Affordance::Stub> MakeStub(const GlobalOptions& options);
 // A context whose deadline is now + timeout_s.
 std::unique_ptr<grpc::ClientContext> MakeContext(const GlobalOptions& options);
 
-// Prints "affordance: CODE: message" to stderr and returns the exit code for it.
-int ReportError(const grpc::Status& status);
+// With --json, errors are also printed to stdout as {"error":{"code":C,"message":M}}.
+void SetJsonErrors(bool json);
+// Prints "affordance: CODE: message" to stderr (and the JSON error document with --json unless
+// `json_document` is false, for a command that reports the error inside its own document) and
+// returns the exit code for it.
+int ReportError(const grpc::Status& status, bool json_document = true);
+// A usage error found after parsing ("classify: no input"): like ReportError with code USAGE,
+// returns kExitUsage.
+int ReportUsage(const std::string& message);
 
-// Reads a whole file. NOT_FOUND (as a grpc::Status, for uniform reporting) when unreadable.
+// Reads a whole file, or standard input for "-". NOT_FOUND (as a grpc::Status, for uniform
+// reporting) when unreadable.
 grpc::Status ReadFileBytes(const std::string& path, std::string* bytes);
 
 }  // namespace affordance::client

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "client/eval_report.h"
+#include "client/option_checks.h"
 #include "core/eval/evaluation.h"
 #include "core/eval/scene_evaluation.h"
 #include "core/eval/view_fusion_evaluation.h"
@@ -341,7 +342,8 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
   eval->add_option("--object-labels", args->object_labels,
                    "With --scenes: CSV with frame,object,label (mOSD index.csv)");
   eval->add_option("--test", args->test, "Test manifest");
-  eval->add_option("--cv", args->cv, "k-fold stratified cross-validation on --train");
+  eval->add_option("--cv", args->cv, "k-fold stratified cross-validation on --train")
+      ->check(AtLeast(2));
   eval->add_flag("--split", args->split, "The study's protocol: per label half train, half test");
   eval->add_option("--similarity", args->similarity,
                    "icp | primgeom-count | primgeom-types | primgeom-heuristic | descriptor | "
@@ -350,14 +352,20 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
   eval->add_option("--rerank", args->rerank, "Cascade's exact similarity on the shortlist")
       ->capture_default_str();
   eval->add_option("--learner", args->learner, "ib1 | ib2 | ib3 | knn")->capture_default_str();
-  eval->add_option("--k", args->k, "Voting neighbours")->capture_default_str();
-  eval->add_option("--shortlist", args->shortlist, "Cascade shortlist size")->capture_default_str();
+  eval->add_option("--k", args->k, "Voting neighbours")->capture_default_str()->check(AtLeast(1));
+  eval->add_option("--shortlist", args->shortlist, "Cascade shortlist size")
+      ->capture_default_str()
+      ->check(AtLeast(1));
   eval->add_option("--voxel", args->voxel, "Voxel leaf in metres (0 = no downsampling)")
-      ->capture_default_str();
-  eval->add_option("--threads", args->threads, "Worker threads")->capture_default_str();
+      ->capture_default_str()
+      ->check(AtLeast(0, false));
+  eval->add_option("--threads", args->threads, "Worker threads")
+      ->capture_default_str()
+      ->check(AtLeast(1));
   eval->add_option("--seed", args->seed, "Seed of folds, split and teaching order");
   eval->add_option("--max-primitives", args->max_primitives,
-                   "PrimGeom primitives per cluster (1 = the study)");
+                   "PrimGeom primitives per cluster (1 = the study)")
+      ->check(AtLeast(1));
   eval->add_flag("--optimal-pairing", args->optimal_pairing, "eq. 4.6 instead of greedy eq. 4.7");
   eval->add_flag("--study-primgeom", args->study_primgeom,
                  "The study's PrimGeom: one primitive per cluster, 300-point clusters, most "

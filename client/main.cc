@@ -1,7 +1,11 @@
 // affordance: command-line client of affordanced (see client/commands.h for the subcommands).
 #include <CLI/CLI.hpp>
 
+#include "buildinfo/version_text.h"
 #include "client/commands.h"
+#include "client/help_text.h"
+#include "client/option_checks.h"
+#include "client/server_address.h"
 #ifdef AFFORDANCE_HAVE_EVAL_COMMAND
 #include "client/eval_command.h"
 #endif
@@ -13,27 +17,33 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough();  // global options are accepted after the subcommand too
   ac::GlobalOptions global;
-  app.add_option("--server", global.server, "daemon address HOST:PORT")->capture_default_str();
+  app.set_version_flag("--version",
+                       [] { return affordance::buildinfo::VersionText("affordance"); });
+  app.add_option(
+         "--server", global.server,
+         "daemon address HOST[:PORT] (default port " + std::to_string(ac::kDefaultPort) + ")")
+      ->envname("AFFORDANCE_SERVER")
+      ->capture_default_str();
   app.add_option("--token-file", global.token_file, "file holding the bearer token");
   app.add_option("--tls-ca", global.tls_ca, "PEM CA of the daemon's certificate (enables TLS)");
   app.add_option("--tls-cert", global.tls_cert, "client certificate for mTLS (PEM)");
   app.add_option("--tls-key", global.tls_key, "client key for mTLS (PEM)");
-  app.add_option("--timeout", global.timeout_s, "per-request deadline in seconds")
-      ->check(CLI::PositiveNumber)
+  app.add_option("--timeout", global.timeout_s, "per-request deadline in seconds (> 0)")
+      ->check(ac::AtLeast(1e-6, false))
       ->capture_default_str();
   app.add_flag("--json", global.json, "machine-readable output");
 
   ac::ClassifyOptions classify;
   auto* c = app.add_subcommand("classify", "affordances of one or more object clouds");
-  c->add_option("files", classify.files, "PCD or PLY files (or --kinect)");
+  c->add_option("files", classify.files, "PCD or PLY files, - for standard input (or --kinect)");
   c->add_option("--similarity", classify.similarity, "override the daemon's similarity");
-  c->add_option("--k", classify.k, "override the number of voting neighbours")
-      ->check(CLI::NonNegativeNumber);
+  c->add_option("--k", classify.k, "override the number of voting neighbours (>= 1)")
+      ->check(ac::AtLeast(1));
   c->add_flag("--kinect", classify.kinect, "classify a frame from the daemon's Kinect");
   c->add_option("--view", classify.views,
                 "a further view of the object in FILE (repeatable; fused by registration)");
   c->add_option("--frames", classify.frames, "Kinect: frames averaged (default: the daemon's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(ac::AtLeast(1));
   c->add_flag("--scene", classify.scene,
               "the input is a whole scene: find the objects on the support plane, classify each");
   c->add_option("--render", classify.render, "with --scene: write a PNG of the segmented scene")
@@ -43,23 +53,23 @@ int main(int argc, char** argv) {
   auto* cap = app.add_subcommand("capture", "save a frame from the daemon's Kinect as PCD");
   cap->add_option("--out", capture.out, "PCD file to write")->required();
   cap->add_option("--frames", capture.frames, "frames averaged (default: the daemon's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(ac::AtLeast(1));
   cap->add_flag("--scene", capture.scene, "also classify the frame as a scene");
 
   ac::RecordOptions record;
   auto* rec = app.add_subcommand("record", "capture frames into DIR (PCD + manifest.csv)");
   rec->add_option("dir", record.directory, "output directory (created)")->required();
   rec->add_option("--frames", record.count, "frames to record")
-      ->check(CLI::PositiveNumber)
+      ->check(ac::AtLeast(1))
       ->capture_default_str();
   rec->add_option("--average", record.average, "Kinect frames averaged into each recorded frame")
-      ->check(CLI::NonNegativeNumber);
+      ->check(ac::AtLeast(1));
   rec->add_option("--interval", record.interval_s, "seconds between recorded frames")
-      ->check(CLI::NonNegativeNumber);
+      ->check(ac::AtLeast(0, false));
 
   ac::TeachOptions teach;
   auto* t = app.add_subcommand("teach", "teach one labelled object cloud");
-  t->add_option("file", teach.file, "PCD or PLY file")->required();
+  t->add_option("file", teach.file, "PCD or PLY file, - for standard input")->required();
   t->add_option("--label", teach.labels, "affordance label (repeatable)")->required();
   t->add_flag("--force-store", teach.force_store, "store even if the learner would not");
   t->add_option("--view", teach.views,
@@ -73,13 +83,15 @@ int main(int argc, char** argv) {
   auto* forget_id = f->add_option("--id", forget.id, "instance id");
   auto* forget_label = f->add_option("--label", forget.label, "every instance with the label");
   forget_id->excludes(forget_label);
-  f->require_option(1);
+  f->add_flag("--dry-run", forget.dry_run, "list what would be forgotten, remove nothing");
+  f->require_option(1, 2);
 
   ac::ListOptions list;
   auto* l = app.add_subcommand("list", "list instances");
   l->add_option("--label", list.label, "only instances with this label");
   l->add_flag("--all", list.all, "every page (default: the first)");
-  l->add_option("--page-size", list.page_size, "instances per request")->check(CLI::Range(1, 1000));
+  l->add_option("--page-size", list.page_size, "instances per request")
+      ->check(CLI::Range(1, 1000));  // the daemon's page limit
 
   std::int64_t show_id = 0;
   auto* s = app.add_subcommand("show", "one instance in detail");
@@ -94,6 +106,8 @@ int main(int argc, char** argv) {
   auto* i = app.add_subcommand("import", "teach every object of a file,label manifest");
   i->add_option("manifest", import.manifest, "CSV manifest")->required();
   i->add_flag("--force-store", import.force_store, "store every object");
+  i->add_flag("--allow-duplicates", import.allow_duplicates,
+              "teach a file again even when an instance with the same content hash exists");
 
   std::string export_dir;
   auto* e = app.add_subcommand("export", "write stored clouds as PCD + manifest.csv");
@@ -108,12 +122,19 @@ int main(int argc, char** argv) {
   ac::RegisterEvalCommand(app, &eval_exit_code);
 #endif
 
+  app.footer("\n" + ac::ExamplesFor("") + "\nExit codes:\n" + ac::ExitCodeTable());
+  for (CLI::App* sub : app.get_subcommands({}))
+    sub->footer("\n" + ac::ExamplesFor(sub->get_name()));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
-    const int code = app.exit(error);
-    return code == 0 ? ac::kExitOk : ac::kExitUsage;  // CLI11's 105/106 are usage errors
+    if (error.get_exit_code() == 0) return app.exit(error);  // --help, --version
+    ac::SetJsonErrors(global.json);
+    return ac::ReportUsage(error.what());
   }
+  ac::SetJsonErrors(global.json);
+  global.server = ac::WithDefaultPort(global.server);
 
   if (c->parsed()) {
     return classify.scene ? ac::RunClassifyScene(global, classify)

@@ -39,10 +39,10 @@ json ObjectJson(const v1::SceneObject& o) {
                {{"centre", Floats(o.box().centre())},
                 {"axes", Floats(o.box().axes())},
                 {"extents_m", Floats(o.box().extents_m())}}},
-              {"points", o.points()},
-              {"indices_count", o.indices_size()},
-              {"preprocessed_points", o.preprocessed_points()},
-              {"primitives", o.primitives_size()}};
+              {"point_count", o.points()},
+              {"index_count", o.indices_size()},
+              {"preprocessed_point_count", o.preprocessed_points()},
+              {"primitive_count", o.primitives_size()}};
   if (!o.error().empty()) out["error"] = o.error();
   return out;
 }
@@ -51,14 +51,14 @@ json SceneJson(const std::string& source, const v1::ClassifySceneResponse& r) {
   json objects = json::array();
   for (const auto& o : r.objects()) objects.push_back(ObjectJson(o));
   const auto& t = r.timing();
-  return {{"source", source},
+  return {{"file", source},
           {"objects", objects},
           {"support",
            {{"found", r.support().found()},
             {"normal", Floats(r.support().normal())},
             {"offset", r.support().offset()},
-            {"inlier_points", r.support().inlier_points()}}},
-          {"input_points", r.input_points()},
+            {"inlier_point_count", r.support().inlier_points()}}},
+          {"input_point_count", r.input_points()},
           {"width", r.width()},
           {"height", r.height()},
           {"timing_ms",
@@ -161,9 +161,11 @@ grpc::Status Render(const std::string& cloud_bytes, const v1::ClassifySceneRespo
 }  // namespace
 
 int RunClassifyScene(const GlobalOptions& global, const ClassifyOptions& options) {
-  if (options.kinect == !options.files.empty() || options.files.size() > 1) {
-    return ReportError(Invalid("classify --scene takes exactly one FILE, or --kinect"));
+  std::string usage = CheckClassifyInputs(options);
+  if (usage.empty() && options.files.size() > 1) {
+    usage = "classify --scene takes exactly one FILE, or --kinect";
   }
+  if (!usage.empty()) return ReportUsage(usage);
   v1::ClassifySceneRequest request;
   std::string source = "kinect";
   if (options.kinect) {
@@ -215,8 +217,8 @@ int RunCapture(const GlobalOptions& global, const CaptureOptions& options) {
     json out = {{"file", options.out},
                 {"width", response.width()},
                 {"height", response.height()},
-                {"valid_points", response.valid_points()},
-                {"frames", response.frames()},
+                {"valid_point_count", response.valid_points()},
+                {"frame_count", response.frames()},
                 {"timestamp_us", response.timestamp_us()},
                 {"capture_ms", response.capture_ms()}};
     if (options.scene) out["scene"] = SceneJson("kinect", response.scene());
@@ -276,7 +278,7 @@ int RunRecord(const GlobalOptions& global, const RecordOptions& options) {
   if (tty) std::fprintf(stderr, "\n");
   if (global.json) {
     std::cout << json{{"directory", options.directory},
-                      {"frames", recorded},
+                      {"frame_count", recorded},
                       {"manifest", manifest_path}}
                      .dump()
               << "\n";

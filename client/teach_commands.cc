@@ -1,7 +1,9 @@
 // classify, teach, import: the commands that upload clouds.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -29,7 +31,7 @@ json ClassifyJson(const std::string& file, const v1::ClassifyResponse& r) {
   json primitives = json::array();
   for (const auto& p : r.primitives()) {
     primitives.push_back({{"type", p.type()},
-                          {"inliers", p.inliers()},
+                          {"inlier_count", p.inliers()},
                           {"area_m2", p.area_m2()},
                           {"volume_m3", p.volume_m3()},
                           {"radius_m", p.radius_m()}});
@@ -42,8 +44,8 @@ json ClassifyJson(const std::string& file, const v1::ClassifyResponse& r) {
           {"labels", labels},
           {"nearest", nearest},
           {"primitives", primitives},
-          {"input_points", r.input_points()},
-          {"preprocessed_points", r.preprocessed_points()},
+          {"input_point_count", r.input_points()},
+          {"preprocessed_point_count", r.preprocessed_points()},
           {"timing_ms",
            {{"decode", t.decode_ms()},
             {"preprocess", t.preprocess_ms()},
@@ -89,7 +91,7 @@ grpc::Status TeachOne(v1::Affordance::Stub& stub, const GlobalOptions& global,
                       const std::string& file, const std::vector<std::string>& labels,
                       bool force_store, const std::string& name, const std::string& source,
                       const std::string& note, v1::TeachResponse* response,
-                      const std::vector<std::string>& views = {}) {
+                      const std::vector<std::string>& views = {}, bool skip_duplicate = false) {
   v1::TeachRequest request;
   grpc::Status read = ReadFileBytes(file, request.mutable_cloud()->mutable_file());
   if (!read.ok()) return read;
@@ -100,24 +102,36 @@ grpc::Status TeachOne(v1::Affordance::Stub& stub, const GlobalOptions& global,
   request.set_name(name);
   request.set_source(source);
   request.set_note(note);
+  request.set_skip_duplicate(skip_duplicate);
   auto context = MakeContext(global);
   return stub.Teach(context.get(), request, response);
 }
 
 }  // namespace
 
+std::string CheckClassifyInputs(const ClassifyOptions& options) {
+  if (!options.kinect && options.files.empty()) {
+    return "classify: no input; give one or more FILEs, - for standard input, or --kinect";
+  }
+  if (options.kinect && !options.files.empty())
+    return "classify takes FILE... or --kinect, not both";
+  if (!options.views.empty() && options.files.size() != 1) {
+    return "--view needs exactly one FILE (the first view)";
+  }
+  if (std::count(options.files.begin(), options.files.end(), "-") +
+          std::count(options.views.begin(), options.views.end(), "-") >
+      1) {
+    return "standard input (-) can be read only once";
+  }
+  return "";
+}
+
 int RunClassify(const GlobalOptions& global, const ClassifyOptions& options) {
+  const std::string usage = CheckClassifyInputs(options);
+  if (!usage.empty()) return ReportUsage(usage);
   auto stub = MakeStub(global);
   json results = json::array();
   int exit_code = kExitOk;
-  if (options.kinect == !options.files.empty()) {
-    return ReportError(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
-                                    "classify takes FILE... or --kinect, not both"));
-  }
-  if (!options.views.empty() && options.files.size() != 1) {
-    return ReportError(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
-                                    "--view needs exactly one FILE (the first view)"));
-  }
   const std::vector<std::string> inputs =
       options.kinect ? std::vector<std::string>{"kinect"} : options.files;
   for (const std::string& file : inputs) {
@@ -158,6 +172,9 @@ int RunClassify(const GlobalOptions& global, const ClassifyOptions& options) {
 }
 
 int RunTeach(const GlobalOptions& global, const TeachOptions& options) {
+  if (std::count(options.views.begin(), options.views.end(), "-") + (options.file == "-") > 1) {
+    return ReportUsage("standard input (-) can be read only once");
+  }
   auto stub = MakeStub(global);
   v1::TeachResponse response;
   grpc::Status status =
@@ -192,21 +209,27 @@ int RunImport(const GlobalOptions& global, const ImportOptions& options) {
   auto stub = MakeStub(global);
   const bool tty = isatty(STDERR_FILENO) != 0;
   int stored = 0, taught = 0, exit_code = kExitOk;
-  json failed = json::array();
+  json failed = json::array(), duplicates = json::array();
   const std::size_t total = entries->size();
   for (std::size_t i = 0; i < total; ++i) {
     const config::ManifestEntry& entry = (*entries)[i];
     if (tty) std::fprintf(stderr, "\r[%zu/%zu] %s\033[K", i + 1, total, entry.file.c_str());
     v1::TeachResponse response;
-    grpc::Status status = TeachOne(*stub, global, entry.file, entry.labels, options.force_store, "",
-                                   "import:" + options.manifest, "", &response);
+    grpc::Status status =
+        TeachOne(*stub, global, entry.file, entry.labels, options.force_store,
+                 std::filesystem::path(entry.file).filename().string(),
+                 "import:" + options.manifest, "", &response, {}, !options.allow_duplicates);
     if (!status.ok()) {
       if (exit_code == kExitOk) exit_code = ExitCodeFor(status.error_code());
       if (tty) std::fprintf(stderr, "\n");
       std::cerr << entry.file << ": ";
-      ReportError(status);
+      ReportError(status, /*json_document=*/false);
       failed.push_back({{"file", entry.file}, {"error", ErrorJson(status)}});
       if (status.error_code() == grpc::StatusCode::UNAVAILABLE) break;  // no point going on
+      continue;
+    }
+    if (response.duplicate_of() != 0) {
+      duplicates.push_back({{"file", entry.file}, {"duplicate_of", response.duplicate_of()}});
       continue;
     }
     ++taught;
@@ -214,9 +237,20 @@ int RunImport(const GlobalOptions& global, const ImportOptions& options) {
   }
   if (tty) std::fprintf(stderr, "\n");
   if (global.json) {
-    std::cout << json{{"taught", taught}, {"stored", stored}, {"failed", failed}}.dump() << "\n";
+    std::cout << json{{"taught_count", taught},
+                      {"stored_count", stored},
+                      {"duplicate_count", duplicates.size()},
+                      {"duplicates", duplicates},
+                      {"failed", failed}}
+                     .dump()
+              << "\n";
   } else {
-    std::printf("taught %d of %zu, stored %d\n", taught, total, stored);
+    std::printf("taught %d of %zu, stored %d", taught, total, stored);
+    if (!duplicates.empty()) {
+      std::printf("; %zu already known by content (--allow-duplicates teaches them again)",
+                  duplicates.size());
+    }
+    std::printf("\n");
   }
   return exit_code;
 }

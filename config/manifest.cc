@@ -1,8 +1,10 @@
 #include "config/manifest.h"
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 
 namespace affordance::config {
@@ -25,6 +27,19 @@ std::vector<std::string> Split(const std::string& s, char sep) {
   return out;
 }
 
+// Index of the first column named one of `names` (case-insensitive), or -1.
+int FindColumn(const std::vector<std::string>& columns, std::initializer_list<const char*> names) {
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    std::string lower = columns[i];
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    for (const char* name : names) {
+      if (lower == name) return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
 }  // namespace
 
 core::StatusOr<std::vector<ManifestEntry>> ParseManifest(const std::string& text,
@@ -43,11 +58,11 @@ core::StatusOr<std::vector<ManifestEntry>> ParseManifest(const std::string& text
     const std::vector<std::string> columns = Split(line, ',');
     if (!header_seen) {
       header_seen = true;
-      const auto file_it = std::find(columns.begin(), columns.end(), "file");
-      const auto label_it = std::find(columns.begin(), columns.end(), "label");
-      if (file_it != columns.end() && label_it != columns.end()) {
-        file_column = static_cast<int>(file_it - columns.begin());
-        label_column = static_cast<int>(label_it - columns.begin());
+      const int file_at = FindColumn(columns, {"file", "path"});
+      const int label_at = FindColumn(columns, {"label", "labels", "affordance", "affordances"});
+      if (file_at >= 0 && label_at >= 0) {
+        file_column = file_at;
+        label_column = label_at;
         continue;
       }
       // No header: the first line is data in the default column order.
@@ -75,6 +90,10 @@ core::StatusOr<std::vector<ManifestEntry>> ParseManifest(const std::string& text
 }
 
 core::StatusOr<std::vector<ManifestEntry>> ReadManifestFile(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    return core::InvalidArgument(path + " is a directory; give the manifest CSV file in it");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) return core::NotFound("cannot read manifest " + path);
   std::ostringstream text;
@@ -84,6 +103,11 @@ core::StatusOr<std::vector<ManifestEntry>> ReadManifestFile(const std::string& p
   auto entries = ParseManifest(text.str(), base);
   if (!entries.ok()) {
     return core::Status(entries.status().code(), path + ": " + entries.status().message());
+  }
+  if (entries->empty()) {
+    return core::InvalidArgument(path +
+                                 ": no entries (a header \"file,label\" and one line "
+                                 "per object are expected)");
   }
   return entries;
 }

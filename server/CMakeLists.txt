@@ -4,6 +4,7 @@
 find_package(gRPC CONFIG REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(OpenSSL REQUIRED)  # SHA-256 content hashes (server/content_hash.h)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
@@ -16,15 +17,17 @@ target_link_libraries(affordance_daemon_support
 
 add_library(affordance_server STATIC status_mapping.cc cloud_decode.cc describe_timed.cc
                                      proto_convert.cc health_service.cc affordance_service.cc
-                                     scene_handlers.cc kinect_camera.cc view_upload.cc daemon.cc)
+                                     scene_handlers.cc kinect_camera.cc view_upload.cc daemon.cc
+                                     startup_check.cc content_hash.cc)
 target_link_libraries(affordance_server
                       PUBLIC affordance_proto affordance_config affordance_storage affordance_core
                              affordance_daemon_support affordance_grpc_health_proto
                              affordance_capture
                              gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog
-                      PRIVATE affordance_warnings)
+                      PRIVATE OpenSSL::Crypto affordance_warnings)
 target_compile_definitions(affordance_server PRIVATE AFFORDANCE_VERSION="${PROJECT_VERSION}")
 
+find_package(SQLite3 REQUIRED)
 add_executable(affordanced main.cc)
-target_link_libraries(affordanced PRIVATE affordance_server affordance_config CLI11::CLI11
-                      PkgConfig::LIBSYSTEMD affordance_warnings)
+target_link_libraries(affordanced PRIVATE affordance_server affordance_config affordance_buildinfo
+                      CLI11::CLI11 SQLite::SQLite3 PkgConfig::LIBSYSTEMD affordance_warnings)

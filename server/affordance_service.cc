@@ -11,6 +11,7 @@
 #include "core/io/cloud_reader.h"
 #include "core/io/pcd_writer.h"
 #include "server/cloud_decode.h"
+#include "server/content_hash.h"
 #include "server/describe_timed.h"
 #include "server/proto_convert.h"
 #include "server/request_log.h"
@@ -93,6 +94,7 @@ core::Status AffordanceService::SeedIfEmpty(const std::string& manifest_path,
     storage::InstanceMetadata metadata;
     metadata.name = std::filesystem::path(entry.file).filename().string();
     metadata.source = "seed:" + manifest_path;
+    metadata.content_sha256 = FileSha256(entry.file);
     auto outcome = TeachCloud(*cloud, entry.labels, metadata, /*force_store=*/true, cancelled);
     if (!outcome.ok()) {
       return core::Status(outcome.status().code(), entry.file + ": " + outcome.status().message());
@@ -160,6 +162,15 @@ core::Status AffordanceService::ValidateLabels(std::vector<std::string>* labels)
 
 // ---------------------------------------------------------------------------------------------
 // Teach
+
+core::InstanceId AffordanceService::FindByContent(const std::string& sha256) const {
+  if (sha256.empty()) return 0;
+  std::shared_lock lock(mutex_);
+  for (const auto& [id, metadata] : metadata_) {
+    if (metadata.content_sha256 == sha256) return id;
+  }
+  return 0;
+}
 
 core::StatusOr<TeachOutcome> AffordanceService::TeachCloud(
     const core::Cloud& cloud, std::vector<std::string> labels,
@@ -241,6 +252,14 @@ grpc::Status AffordanceService::Teach(grpc::ServerContext* context, const v1::Te
   auto ticket = admission_.TryEnter();
   if (!ticket) return log.Done(kBusy);
   core::Status status = CheckServing();
+  const std::string content_sha256 = ContentSha256(request->cloud());
+  if (status.ok() && request->skip_duplicate()) {
+    const core::InstanceId existing = FindByContent(content_sha256);
+    if (existing != 0) {
+      response->set_duplicate_of(existing);
+      return log.Done(grpc::Status::OK);
+    }
+  }
   if (status.ok()) {
     const auto start = Clock::now();
     auto cloud = DecodeCloud(request->cloud(), config_.limits);
@@ -265,6 +284,7 @@ grpc::Status AffordanceService::Teach(grpc::ServerContext* context, const v1::Te
       metadata.name = request->name();
       metadata.source = request->source();
       metadata.note = request->note();
+      metadata.content_sha256 = content_sha256;
       std::vector<std::string> labels(request->labels().begin(), request->labels().end());
       auto outcome = TeachCloud(*cloud, std::move(labels), metadata, request->force_store(),
                                 CancelFor(context));
@@ -453,6 +473,7 @@ core::StatusOr<std::vector<core::InstanceId>> AffordanceService::DoForget(
     case v1::ForgetRequest::TARGET_NOT_SET:
       return core::InvalidArgument("give an id or a label to forget");
   }
+  if (request.dry_run()) return ids;
   auto removed = store_->Remove(ids);
   if (!removed.ok()) return removed.status();
   for (core::InstanceId id : ids) {

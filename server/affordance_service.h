@@ -100,6 +100,8 @@ class AffordanceService final : public v1::Affordance::Service {
   grpc::Status RunAdmitted(const char* method, grpc::ServerContext* context, Response* response,
                            Work&& work);
   core::Status ValidateLabels(std::vector<std::string>* labels) const;
+  // The lowest id of an instance taught from content with this SHA-256, 0 when none.
+  core::InstanceId FindByContent(const std::string& sha256) const;
   core::CancelFn CancelFor(grpc::ServerContext* context) const;
   core::StatusOr<v1::ClassifyResponse> DoClassify(const v1::ClassifyRequest& request,
                                                   grpc::ServerContext* context,

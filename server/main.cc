@@ -2,6 +2,8 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/sinks/systemd_sink.h>
 #include <spdlog/spdlog.h>
+#include <spdlog/version.h>
+#include <sqlite3.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -9,8 +11,10 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "buildinfo/version_text.h"
 #include "config/config_loader.h"
 #include "server/daemon.h"
+#include "server/startup_check.h"
 
 namespace {
 
@@ -39,7 +43,22 @@ int main(int argc, char** argv) {
   app.add_option("--seed-manifest", seed_manifest,
                  "CSV file,label taught when the store is empty (overrides the file)");
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|critical|off");
-  app.add_flag("--check-config", check_config, "validate the configuration and exit 0/1");
+  app.add_flag("--check-config", check_config,
+               "run the start-up checks (configuration, token and TLS files, store location, "
+               "seed manifest and its clouds) and exit 0/1 without serving");
+  app.set_version_flag("--version", [] {
+    return affordance::buildinfo::VersionText(
+        "affordanced",
+        {std::string("SQLite ") + sqlite3_libversion(),
+         "spdlog " + std::to_string(SPDLOG_VER_MAJOR) + "." + std::to_string(SPDLOG_VER_MINOR) +
+             "." + std::to_string(SPDLOG_VER_PATCH)});
+  });
+  app.footer(
+      "Examples:\n"
+      "  affordanced --config config/affordanced.yaml --check-config\n"
+      "  affordanced --config /etc/affordance/affordanced.yaml --listen 0.0.0.0:50051\n"
+      "  affordanced --store /tmp/kb.db --seed-manifest tests/data/osd_sample/manifest.csv\n"
+      "Exit codes: 0 clean shutdown (or configuration OK), 1 start-up failed, 2 usage.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -69,7 +88,9 @@ int main(int argc, char** argv) {
   if (!store.empty()) config.store_path = store;
   if (!seed_manifest.empty()) config.seed_manifest = seed_manifest;
   if (!log_level.empty()) config.log_level = log_level;
-  affordance::core::Status valid = affordance::config::ValidateDaemonConfig(config);
+  // The same checks whether serving or only checking: a file --check-config accepts starts.
+  affordance::core::Status valid =
+      affordance::server::CheckStartup(config, std::getenv("CREDENTIALS_DIRECTORY"));
   if (!valid.ok()) {
     std::cerr << "affordanced: " << (config_path.empty() ? "" : config_path + ": ")
               << valid.message() << "\n";

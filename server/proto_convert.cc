@@ -35,6 +35,7 @@ void ToProto(const core::Instance& instance, const storage::InstanceMetadata& me
   out->set_name(metadata.name);
   out->set_source(metadata.source);
   out->set_note(metadata.note);
+  out->set_content_sha256(metadata.content_sha256);
   out->set_created_unix_ms(metadata.created_unix_ms);
   out->set_primitives(static_cast<int>(instance.representation.primitives.size()));
   out->set_points(instance.representation.cloud.size());

@@ -129,8 +129,8 @@ struct KnowledgeStore::Impl {
     };
     const Spec specs[] = {
         {&insert_instance,
-         "INSERT INTO instances(created_ms, name, source, note, attempts, successes) "
-         "VALUES(?1, ?2, ?3, ?4, ?5, ?6)"},
+         "INSERT INTO instances(created_ms, name, source, note, attempts, successes, "
+         "content_sha256) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7)"},
         {&insert_label, "INSERT OR IGNORE INTO instance_labels(instance_id, label) VALUES(?1, ?2)"},
         {&insert_representation,
          "INSERT INTO representations(instance_id, kind, format_version, crc32, data) "
@@ -161,6 +161,7 @@ struct KnowledgeStore::Impl {
       AFF_RETURN_IF_ERROR(insert_instance.BindText(4, metadata.note));
       AFF_RETURN_IF_ERROR(insert_instance.BindInt64(5, record.attempts));
       AFF_RETURN_IF_ERROR(insert_instance.BindInt64(6, record.successes));
+      AFF_RETURN_IF_ERROR(insert_instance.BindText(7, metadata.content_sha256));
       AFF_RETURN_IF_ERROR(insert_instance.Run());
     }
     const core::InstanceId id = sqlite3_last_insert_rowid(db.get());
@@ -196,7 +197,8 @@ struct KnowledgeStore::Impl {
 
     std::vector<StoredInstance> result;
     auto instances = prepare(
-        "SELECT id, created_ms, name, source, note, attempts, successes FROM instances WHERE " +
+        "SELECT id, created_ms, name, source, note, attempts, successes, content_sha256 "
+        "FROM instances WHERE " +
         where + " ORDER BY id");
     if (!instances.ok()) return instances.status();
     for (;;) {
@@ -211,6 +213,7 @@ struct KnowledgeStore::Impl {
       stored.metadata.note = std::string(instances->ColumnText(4));
       stored.instance.record.attempts = static_cast<int>(instances->ColumnInt64(5));
       stored.instance.record.successes = static_cast<int>(instances->ColumnInt64(6));
+      stored.metadata.content_sha256 = std::string(instances->ColumnText(7));
       result.push_back(std::move(stored));
     }
     auto find = [&result](core::InstanceId id) -> StoredInstance* {

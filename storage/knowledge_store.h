@@ -26,6 +26,7 @@ struct InstanceMetadata {
   std::string source;
   std::string note;
   std::int64_t created_unix_ms = 0;  // set by the store when 0
+  std::string content_sha256;        // hex SHA-256 of the cloud as uploaded; "" when unknown
 };
 
 struct StoredInstance {

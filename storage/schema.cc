@@ -38,6 +38,11 @@ const std::vector<const char*>& Migrations() {
         key TEXT PRIMARY KEY NOT NULL,
         value BLOB NOT NULL);
       )sql",
+      // v1 -> v2: the content hash of the cloud as uploaded (traceability, import dedup).
+      R"sql(
+      ALTER TABLE instances ADD COLUMN content_sha256 TEXT NOT NULL DEFAULT '';
+      CREATE INDEX instances_by_content ON instances(content_sha256) WHERE content_sha256 <> '';
+      )sql",
   };
   return kMigrations;
 }

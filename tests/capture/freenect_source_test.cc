@@ -30,7 +30,7 @@ namespace {
 namespace fs = std::filesystem;
 using core::StatusCode;
 
-const std::string kRecording = std::string(SHARED_DATA_DIR) + "/kinect/fakenect-nyu-replay";
+const std::string kRecording = std::string(TEST_DATA_DIR) + "/kinect/fakenect-nyu-replay";
 
 struct ProbeFrame {
   StatusCode code = StatusCode::kOk;
@@ -147,7 +147,7 @@ class FakenectReplay : public testing::Test {
  protected:
   void SetUp() override {
     if (!fs::exists(kRecording + "/INDEX.txt")) {
-      GTEST_SKIP() << "shared recording " << kRecording << " absent";
+      GTEST_SKIP() << "recording " << kRecording << " absent";
     }
     if (!fs::exists(std::string(FAKENECT_LIB_DIR) + "/libfreenect.so.0.5")) {
       GTEST_SKIP() << "fakenect library not installed in " << FAKENECT_LIB_DIR;
@@ -263,7 +263,7 @@ TEST_F(FakenectReplay, NoFrameWithinTimeoutIsUnavailable) {
   std::ofstream index(dir_ + "/INDEX.txt");
   for (int i = 1; i <= 3; ++i) {
     const std::string name = "r-" + std::to_string(i) + ".000000-" + std::to_string(i) + ".ppm";
-    fs::copy_file(std::string(SHARED_DATA_DIR) + "/kinect/NYU_color.ppm", dir_ + "/" + name);
+    fs::copy_file(kRecording + "/r-1.000000-1000000.ppm", dir_ + "/" + name);
     index << name << "\n";
   }
   index.close();

@@ -16,12 +16,12 @@ namespace affordance::core {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kRecording = std::string(SHARED_DATA_DIR) + "/kinect/fakenect-nyu-replay";
+const std::string kRecording = std::string(TEST_DATA_DIR) + "/kinect/fakenect-nyu-replay";
 const auto kNoWait = std::chrono::milliseconds(0);
 
-#define REQUIRE_RECORDING()                                         \
-  if (!fs::exists(kRecording + "/INDEX.txt")) {                     \
-    GTEST_SKIP() << "shared recording " << kRecording << " absent"; \
+#define REQUIRE_RECORDING()                                  \
+  if (!fs::exists(kRecording + "/INDEX.txt")) {              \
+    GTEST_SKIP() << "recording " << kRecording << " absent"; \
   }
 
 TEST(ReplaySource, ReplaysTheRecordingWithDocumentedValues) {
@@ -93,10 +93,10 @@ TEST(ReadDepthPgm, DecodesLittleEndianSamplesByHand) {
     const auto hi = static_cast<unsigned char>(bytes[header.size() + 2 * i + 1]);
     EXPECT_EQ(frame->depth[i], lo | (hi << 8)) << i;
   }
-  // The standalone NYU frame is the same recording.
-  auto nyu = ReadDepthPgmFile(std::string(SHARED_DATA_DIR) + "/kinect/NYU_depth.pgm");
-  ASSERT_TRUE(nyu.ok());
-  EXPECT_TRUE(nyu->depth == frame->depth);
+  // The recording repeats one NYU frame (README.txt): the last entry decodes to the same depth.
+  auto repeated = ReadDepthPgmFile(kRecording + "/d-1.066667-2801800.pgm");
+  ASSERT_TRUE(repeated.ok());
+  EXPECT_TRUE(repeated->depth == frame->depth);
 }
 
 TEST(ParsePnm, AcceptsCommentsAndEightBitSamples) {

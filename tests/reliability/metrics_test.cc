@@ -159,9 +159,9 @@ TEST(Metrics, KinectConnectedIsZeroWhenNoDeviceOpens) {
 // recording from a private copy: the capture opens the "device" and the gauge reads 1.
 TEST(Metrics, KinectConnectedIsOneAfterAFakenectCapture) {
   namespace fs = std::filesystem;
-  const std::string recording = std::string(SHARED_DATA_DIR) + "/kinect/fakenect-nyu-replay";
+  const std::string recording = std::string(TEST_DATA_DIR) + "/kinect/fakenect-nyu-replay";
   if (!fs::exists(recording + "/INDEX.txt")) {
-    GTEST_SKIP() << "shared recording " << recording << " absent";
+    GTEST_SKIP() << "recording " << recording << " absent";
   }
   if (!fs::exists(std::string(FAKENECT_LIB_DIR) + "/libfreenect.so.0.5")) {
     GTEST_SKIP() << "fakenect library not installed in " << FAKENECT_LIB_DIR;

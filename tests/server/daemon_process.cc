@@ -36,7 +36,7 @@ int WaitPid(pid_t pid, std::chrono::milliseconds timeout) {
 }
 
 pid_t Spawn(const std::vector<std::string>& argv, const std::string& out_path,
-            const std::string& err_path) {
+            const std::string& err_path, const ProcessInput& input = {}) {
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
@@ -44,6 +44,17 @@ pid_t Spawn(const std::vector<std::string>& argv, const std::string& out_path,
     const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     if (out >= 0) dup2(out, STDOUT_FILENO);
     if (err >= 0) dup2(err, STDERR_FILENO);
+    if (!input.stdin_path.empty()) {
+      const int in = open(input.stdin_path.c_str(), O_RDONLY);
+      if (in >= 0) dup2(in, STDIN_FILENO);
+    }
+    for (const auto& [name, value] : input.env) {
+      if (value) {
+        setenv(name.c_str(), value->c_str(), 1);
+      } else {
+        unsetenv(name.c_str());
+      }
+    }
     std::vector<char*> args;
     for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
@@ -101,10 +112,15 @@ std::string Answer(const v1::ClassifyResponse& response) {
 std::string SampleDir() { return std::string(TEST_DATA_DIR) + "/osd_sample"; }
 
 CommandResult RunCli(const std::vector<std::string>& args, std::chrono::seconds timeout) {
+  return RunProgram("affordance", args, {}, timeout);
+}
+
+CommandResult RunProgram(const std::string& program, const std::vector<std::string>& args,
+                         const ProcessInput& input, std::chrono::seconds timeout) {
   TempDir dir;
-  std::vector<std::string> argv = {std::string(BIN_DIR) + "/affordance"};
+  std::vector<std::string> argv = {std::string(BIN_DIR) + "/" + program};
   argv.insert(argv.end(), args.begin(), args.end());
-  const pid_t pid = Spawn(argv, dir.File("out"), dir.File("err"));
+  const pid_t pid = Spawn(argv, dir.File("out"), dir.File("err"), input);
   CommandResult result;
   result.exit_code = WaitPid(pid, timeout);
   if (result.exit_code == -2) {

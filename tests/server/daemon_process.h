@@ -7,6 +7,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,16 @@ struct CommandResult {
 // Runs BIN_DIR/affordance with `args` (no shell); bounded by `timeout`.
 CommandResult RunCli(const std::vector<std::string>& args,
                      std::chrono::seconds timeout = std::chrono::seconds(120));
+// What a spawned program gets besides its arguments: standard input from a file (empty: the
+// test's own) and environment changes (a null value unsets the variable).
+struct ProcessInput {
+  std::string stdin_path;
+  std::map<std::string, std::optional<std::string>> env;
+};
+// Runs BIN_DIR/<program> ("affordance", "affordanced") with `args` and `input` (no shell).
+CommandResult RunProgram(const std::string& program, const std::vector<std::string>& args,
+                         const ProcessInput& input = {},
+                         std::chrono::seconds timeout = std::chrono::seconds(120));
 
 class Daemon {
  public:

@@ -326,9 +326,8 @@ TEST_F(DaemonTest, BadUploadsGetTheirCodesAndLeaveTheKnowledgeBaseUnchanged) {
 }
 
 TEST_F(DaemonTest, KinectSizedFramesPassWithDefaultLimits) {
-  const std::string frame =
-      std::string(SHARED_DATA_DIR) + "/fixtures/milk_cartoon_all_small_clorox.pcd";
-  if (!std::filesystem::exists(frame)) GTEST_SKIP() << "shared data absent: " << frame;
+  // One raw 640x480 Kinect frame of the mOSD set, in the repository (tests/data/osd_scene).
+  const std::string frame = std::string(TEST_DATA_DIR) + "/osd_scene/learn0.pcd";
   auto cloud = core::ReadCloudFile(frame);
   ASSERT_TRUE(cloud.ok()) << cloud.status().message();
   ASSERT_EQ(cloud->width * cloud->height, 640u * 480u);

@@ -27,7 +27,7 @@ using nlohmann::json;
 
 const char* kConfig = "log_level: info\nseed_manifest: ''\n";
 const std::string kFrame = std::string(TEST_DATA_DIR) + "/osd_scene/learn0.pcd";
-const std::string kRecording = std::string(SHARED_DATA_DIR) + "/kinect/fakenect-nyu-replay";
+const std::string kRecording = std::string(TEST_DATA_DIR) + "/kinect/fakenect-nyu-replay";
 
 std::unique_ptr<grpc::ClientContext> Context(int seconds = 300) {
   auto context = std::make_unique<grpc::ClientContext>();
@@ -282,7 +282,7 @@ class FakenectDaemonTest : public SceneDaemonTest {
  protected:
   void SetUp() override {
     if (!fs::exists(kRecording + "/INDEX.txt")) {
-      GTEST_SKIP() << "shared recording " << kRecording << " absent";
+      GTEST_SKIP() << "recording " << kRecording << " absent";
     }
     if (!fs::exists(std::string(FAKENECT_LIB_DIR) + "/libfreenect.so.0.5")) {
       GTEST_SKIP() << "fakenect library not installed in " << FAKENECT_LIB_DIR;
