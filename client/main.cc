@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--tls-cert", global.tls_cert, "client certificate for mTLS (PEM)");
   app.add_option("--tls-key", global.tls_key, "client key for mTLS (PEM)");
   app.add_option("--timeout", global.timeout_s, "per-request deadline in seconds (> 0)")
-      ->check(ac::AtLeast(1e-6, false))
+      ->check(ac::AtLeast(1e-6, false, "SECONDS>0"))
       ->capture_default_str();
   app.add_flag("--json", global.json, "machine-readable output");
 
@@ -91,6 +91,7 @@ int main(int argc, char** argv) {
   l->add_option("--label", list.label, "only instances with this label");
   l->add_flag("--all", list.all, "every page (default: the first)");
   l->add_option("--page-size", list.page_size, "instances per request")
+      ->check(ac::AtLeast(1))
       ->check(CLI::Range(1, 1000));  // the daemon's page limit
 
   std::int64_t show_id = 0;

@@ -6,8 +6,8 @@
 
 namespace affordance::client {
 
-// Accepts a number >= `min` (an integer when `integer`).
-inline CLI::Validator AtLeast(double min, bool integer = true) {
+// Accepts a number >= `min` (an integer when `integer`); `name` is what --help shows.
+inline CLI::Validator AtLeast(double min, bool integer = true, std::string name = "") {
   const std::string bound =
       (integer ? "an integer >= " : "a number >= ") +
       (integer ? std::to_string(static_cast<long long>(min)) : CLI::detail::to_string(min));
@@ -27,7 +27,9 @@ inline CLI::Validator AtLeast(double min, bool integer = true) {
         }
         return "";
       },
-      integer ? "INT>=" + std::to_string(static_cast<long long>(min)) : "NUM>=" + bound.substr(12));
+      !name.empty() ? name
+      : integer     ? "INT>=" + std::to_string(static_cast<long long>(min))
+                    : "NUM>=" + bound.substr(12));
 }
 
 }  // namespace affordance::client

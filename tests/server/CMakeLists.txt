@@ -35,3 +35,10 @@ affordance_add_test(view_daemon_test SOURCES view_daemon_test.cc daemon_process.
                     LIBS affordance_proto affordance_grpc_health_proto affordance_manifest
                          affordance_core nlohmann_json::nlohmann_json)
 add_dependencies(view_daemon_test affordanced affordance)
+
+# The CLI and the daemon's command line as a user meets them (real binaries; docs/CLI.md).
+affordance_add_test(cli_test SOURCES cli_test.cc daemon_process.cc
+                                      ${PROJECT_SOURCE_DIR}/client/server_address.cc
+                    LIBS affordance_proto affordance_grpc_health_proto affordance_manifest
+                         nlohmann_json::nlohmann_json)
+add_dependencies(cli_test affordanced affordance)

@@ -170,8 +170,8 @@ TEST_F(DaemonTest, CliDrivesASeededDaemon) {
   CommandResult status = daemon.Cli({"--json", "status"});
   ASSERT_EQ(status.exit_code, 0) << status.err;
   json s = json::parse(status.out);
-  EXPECT_EQ(s["instances"].get<int>(), static_cast<int>(seeds.size()));
-  for (const auto& [label, count] : expected_counts) EXPECT_EQ(s["labels"][label], count);
+  EXPECT_EQ(s["instance_count"].get<int>(), static_cast<int>(seeds.size()));
+  for (const auto& [label, count] : expected_counts) EXPECT_EQ(s["label_counts"][label], count);
 
   // classify --json: one result per file, a failing file carries an error instead.
   const auto heldout = Manifest("heldout.csv");
@@ -225,7 +225,7 @@ TEST_F(DaemonTest, CliDrivesASeededDaemon) {
   CommandResult imported =
       daemon.Cli({"--json", "import", dir_.File("export/manifest.csv"), "--force-store"});
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
-  EXPECT_EQ(json::parse(imported.out)["stored"].get<std::size_t>(), seeds.size() + 1);
+  EXPECT_EQ(json::parse(imported.out)["stored_count"].get<std::size_t>(), seeds.size() + 1);
 
   CommandResult backup = daemon.Cli({"backup", dir_.File("backup.db")});
   EXPECT_EQ(backup.exit_code, 0) << backup.err;

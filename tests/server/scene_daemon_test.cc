@@ -141,8 +141,8 @@ TEST_F(SceneDaemonTest, ClassifySceneRecoversTheFramesObjectsWithLabelsAndIndice
   ASSERT_EQ(j["objects"].size(), static_cast<std::size_t>(r.objects_size()));
   for (std::size_t k = 0; k < j["objects"].size(); ++k) {
     const json& o = j["objects"][k];
-    EXPECT_EQ(o["points"].get<std::uint64_t>(), r.objects(static_cast<int>(k)).points());
-    EXPECT_EQ(o["indices_count"], o["points"]);
+    EXPECT_EQ(o["point_count"].get<std::uint64_t>(), r.objects(static_cast<int>(k)).points());
+    EXPECT_EQ(o["index_count"], o["point_count"]);
     ASSERT_EQ(o["centroid"].size(), 3u);
     ASSERT_FALSE(o["labels"].empty());
     EXPECT_TRUE(o["labels"][0].contains("label"));
@@ -363,7 +363,7 @@ TEST_F(FakenectDaemonTest, RecordWritesFramesAndAManifestWithAFileColumn) {
   const std::string out = dir_.File("recorded");
   CommandResult record = daemon.Cli({"--json", "record", out, "--frames", "2"});
   ASSERT_EQ(record.exit_code, 0) << record.err << daemon.log();
-  EXPECT_EQ(json::parse(record.out)["frames"], 2);
+  EXPECT_EQ(json::parse(record.out)["frame_count"], 2);
   auto files = core::ReadSceneManifest(out + "/manifest.csv");
   ASSERT_TRUE(files.ok()) << files.status().ToString();
   ASSERT_EQ(files->size(), 2u);
