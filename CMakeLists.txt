@@ -47,6 +47,7 @@ if(AFFORDANCE_BUILD_TESTS)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(drawing)
 add_subdirectory(client)
 if(AFFORDANCE_BUILD_SERVER)
   add_subdirectory(proto)

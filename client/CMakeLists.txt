@@ -12,7 +12,8 @@ add_executable(affordance main.cc connection.cc credentials.cc teach_commands.cc
                           scene_commands.cc server_address.cc help_text.cc)
 # affordance_core: reading clouds and rendering scenes client-side (classify --scene --render).
 target_link_libraries(affordance PRIVATE affordance_proto affordance_grpc_health_proto
-                      affordance_manifest affordance_core affordance_buildinfo CLI11::CLI11
+                      affordance_manifest affordance_core affordance_buildinfo affordance_drawing
+                      CLI11::CLI11
                       nlohmann_json::nlohmann_json affordance_warnings)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_command.cc)
   target_sources(affordance PRIVATE eval_command.cc)

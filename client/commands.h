@@ -16,7 +16,7 @@ struct ClassifyOptions {
   bool kinect = false;     // classify a frame the daemon captures instead of files
   int frames = 0;          // Kinect: frames averaged, 0 = the daemon's
   bool scene = false;      // the input is a whole scene: segment, then classify every object
-  std::string render;      // scene: also write a PNG of the segmented scene here
+  std::string render;      // scene: also draw the segmented scene here (.png, .svg or .pdf)
   std::vector<std::string> views;  // further views of the one FILE, fused by the daemon
 };
 // Why the inputs of `classify` cannot be used (no input, FILE and --kinect, stdin twice, ...),
@@ -26,11 +26,11 @@ std::string CheckClassifyInputs(const ClassifyOptions& options);
 //  "similarity":X}], ...}]}; a failing file has "error":{"code":C,"message":M} instead.
 // Exit code: 0 when every file was classified, else that of the first failure.
 int RunClassify(const GlobalOptions& global, const ClassifyOptions& options);
-// classify --scene (one FILE, or --kinect): {"source":S,"objects":[{"labels":[{"label","score"}],
+// classify --scene (one FILE, or --kinect): {"file":F,"objects":[{"labels":[{"label","score"}],
 //  "predicted":[..],"nearest":[..],"centroid":[x,y,z],"box":{"centre","axes","extents_m"},
-//  "points":N,"indices_count":N,...}],"support":{..},"timing_ms":{..}}. With --render the PNG
-// is drawn here (core::RenderScene) from the reply and the cloud (the file, or for --kinect the
-// cloud the daemon returns).
+//  "point_count":N,"index_count":N,...}],"support":{..},"timing_ms":{..}} (docs/CLI.md). With
+// --render the picture is drawn here (drawing::DrawScenePicture) from the reply and the cloud
+// (the file, or for --kinect the cloud the daemon returns).
 int RunClassifyScene(const GlobalOptions& global, const ClassifyOptions& options);
 
 struct CaptureOptions {

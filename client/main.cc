@@ -46,7 +46,8 @@ int main(int argc, char** argv) {
       ->check(ac::AtLeast(1));
   c->add_flag("--scene", classify.scene,
               "the input is a whole scene: find the objects on the support plane, classify each");
-  c->add_option("--render", classify.render, "with --scene: write a PNG of the segmented scene")
+  c->add_option("--render", classify.render,
+                "with --scene: draw the segmented scene (.png, .svg or .pdf)")
       ->needs("--scene");
 
   ac::CaptureOptions capture;

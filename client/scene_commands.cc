@@ -10,7 +10,8 @@
 
 #include "client/commands.h"
 #include "core/io/cloud_reader.h"
-#include "core/scene/render.h"
+#include "drawing/canvas.h"
+#include "drawing/scene_picture.h"
 
 namespace affordance::client {
 namespace {
@@ -78,6 +79,13 @@ std::string ObjectCaption(const v1::SceneObject& o) {
   return caption.empty() ? "?" : caption;
 }
 
+// The picture's caption of object k: "#k label score" (the score of the best label).
+std::string PictureCaption(int k, const v1::SceneObject& o) {
+  char score[16] = "";
+  if (o.labels_size() > 0) std::snprintf(score, sizeof score, " %.2f", o.labels(0).score());
+  return "#" + std::to_string(k) + " " + ObjectCaption(o) + score;
+}
+
 void PrintScene(const std::string& source, const v1::ClassifySceneResponse& r) {
   std::printf("%s: %ux%u, %d object(s), support plane %s\n", source.c_str(), r.width(), r.height(),
               r.objects_size(), r.support().found() ? "found" : "not found");
@@ -104,7 +112,7 @@ void PrintScene(const std::string& source, const v1::ClassifySceneResponse& r) {
       t.total_ms());
 }
 
-// The reply's objects as core values (indices, centroid, box), for core::RenderScene.
+// The reply's objects as core values (indices, centroid, box), for drawing::DrawScenePicture.
 core::SceneSegmentation ToSegmentation(const v1::ClassifySceneResponse& r) {
   core::SceneSegmentation s;
   for (const auto& o : r.objects()) {
@@ -143,7 +151,7 @@ grpc::Status WriteFileAtomically(const std::string& path, const std::string& byt
 }
 
 grpc::Status Render(const std::string& cloud_bytes, const v1::ClassifySceneResponse& r,
-                    const std::string& png_path) {
+                    const std::string& picture_path) {
   core::ReadLimits limits;
   limits.max_bytes = std::max<std::size_t>(limits.max_bytes, cloud_bytes.size());
   auto cloud = core::ReadCloud(cloud_bytes, limits);
@@ -152,10 +160,14 @@ grpc::Status Render(const std::string& cloud_bytes, const v1::ClassifySceneRespo
     return Invalid("the reply does not describe this cloud (point counts differ)");
   }
   std::vector<std::string> captions;
-  for (const auto& o : r.objects()) captions.push_back(ObjectCaption(o));
-  auto png = core::RenderScene(*cloud, ToSegmentation(r), captions);
-  if (!png.ok()) return Invalid("cannot render: " + png.status().message());
-  return WriteFileAtomically(png_path, *png);
+  for (int k = 0; k < r.objects_size(); ++k) captions.push_back(PictureCaption(k, r.objects(k)));
+  const core::Status drawn =
+      drawing::DrawScenePicture(*cloud, ToSegmentation(r), captions, picture_path);
+  if (drawn.code() == core::StatusCode::kNotFound) {
+    return grpc::Status(grpc::StatusCode::NOT_FOUND, drawn.message());
+  }
+  if (!drawn.ok()) return Invalid("cannot render: " + drawn.message());
+  return grpc::Status::OK;
 }
 
 }  // namespace
@@ -164,6 +176,10 @@ int RunClassifyScene(const GlobalOptions& global, const ClassifyOptions& options
   std::string usage = CheckClassifyInputs(options);
   if (usage.empty() && options.files.size() > 1) {
     usage = "classify --scene takes exactly one FILE, or --kinect";
+  }
+  if (usage.empty() && !options.render.empty()) {
+    auto format = drawing::FormatForPath(options.render);
+    if (!format.ok()) usage = "--render: " + format.status().message();
   }
   if (!usage.empty()) return ReportUsage(usage);
   v1::ClassifySceneRequest request;

@@ -18,7 +18,7 @@ endfunction()
 # Links the core plus PCL, for tests that compare against PCL as the reference.
 set(AFFORDANCE_PCL_TEST_LIBS affordance_core ${PCL_LIBRARIES})
 
-foreach(area core capture)
+foreach(area core capture drawing)
   add_subdirectory(${area})
 endforeach()
 if(AFFORDANCE_BUILD_SERVER)

@@ -1,4 +1,3 @@
 list(APPEND AFFORDANCE_CORE_SOURCES scene/scene.cc scene/voxel_grid.cc scene/plane_ransac.cc
      scene/support_hull.cc scene/euclidean_clusters.cc scene/convex_segments.cc
-     scene/occlusion_merge.cc scene/segmentation_metrics.cc scene/png_encoder.cc
-     scene/bitmap_font.cc scene/render.cc)
+     scene/occlusion_merge.cc scene/segmentation_metrics.cc)

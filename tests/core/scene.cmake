@@ -6,9 +6,6 @@ affordance_add_test(scene_test
 affordance_add_test(scene_osd_eval_test
                     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scene_osd_eval_test.cc
                     LIBS affordance_core)
-affordance_add_test(scene_render_test
-                    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scene_render_test.cc
-                    LIBS affordance_core ZLIB::ZLIB)
 affordance_add_test(scene_evaluation_test
                     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scene_evaluation_test.cc
                     LIBS affordance_core)

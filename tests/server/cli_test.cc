@@ -305,6 +305,20 @@ TEST_F(CliTest, ImportRecognisesAPathAffordanceHeaderAndSkipsKnownContent) {
   EXPECT_EQ(JsonOf(Cli({"--json", "forget", "--label", "imported_cyl"}))["removed"].size(), 1u);
 }
 
+TEST_F(CliTest, SceneRenderFormatFollowsTheExtensionAndOthersAreUsageErrors) {
+  const std::string frame = std::string(TEST_DATA_DIR) + "/osd_scene/learn0.pcd";
+  const CommandResult svg =
+      Cli({"classify", "--scene", frame, "--render", dir_->File("scene.svg")});
+  ASSERT_EQ(svg.exit_code, 0) << svg.err;
+  EXPECT_EQ(ReadFile(dir_->File("scene.svg")).rfind("<?xml", 0), 0u);
+  EXPECT_NE(ReadFile(dir_->File("scene.svg")).find("<svg"), std::string::npos);
+  const CommandResult jpg =
+      Cli({"classify", "--scene", frame, "--render", dir_->File("scene.jpg")});
+  EXPECT_EQ(jpg.exit_code, 2);
+  EXPECT_NE(jpg.err.find(".png, .svg or .pdf"), std::string::npos) << jpg.err;
+  EXPECT_FALSE(fs::exists(dir_->File("scene.jpg")));
+}
+
 // ---------------------------------------------------------------------------------------------
 // docs/CLI.md: every ```json NAME block has the shape of the real answer
 

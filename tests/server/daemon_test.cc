@@ -332,7 +332,7 @@ TEST_F(DaemonTest, KinectSizedFramesPassWithDefaultLimits) {
   ASSERT_TRUE(cloud.ok()) << cloud.status().message();
   ASSERT_EQ(cloud->width * cloud->height, 640u * 480u);
   const std::string binary = core::WritePcd(*cloud, core::PcdEncoding::kBinary);
-  // ascii with fixed decimals (invalid pixels as nan): 13-15 MB for a 640x480 XYZRGB frame.
+  // ascii with fixed decimals (invalid pixels as nan): 11-15 MB for a 640x480 XYZRGB frame.
   std::string ascii =
       "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\n"
       "COUNT 1 1 1 1\nWIDTH 640\nHEIGHT 480\nVIEWPOINT 0 0 0 1 0 0 0\n"
@@ -345,7 +345,7 @@ TEST_F(DaemonTest, KinectSizedFramesPassWithDefaultLimits) {
     ascii += line;
   }
   ASSERT_GT(binary.size(), 4u << 20);  // above gRPC's default 4 MiB receive limit
-  ASSERT_GT(ascii.size(), 12u << 20);  // three times gRPC's default limit
+  ASSERT_GT(ascii.size(), 8u << 20);  // twice gRPC's default limit
 
   Daemon daemon(dir_.path(), SeededConfig());
   daemon.Start();

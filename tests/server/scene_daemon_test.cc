@@ -205,7 +205,7 @@ TEST_F(SceneDaemonTest, BadScenesGetTheirCodesAndTheDaemonKeepsServing) {
   EXPECT_EQ(daemon.Health(), "SERVING");
   EXPECT_TRUE(ClassifyScene(*stub, ReadFile(kFrame), &r).ok());
   CommandResult usage = daemon.Cli({"classify", "--scene", kFrame, kFrame});
-  EXPECT_EQ(usage.exit_code, 3) << usage.err;  // one scene at a time
+  EXPECT_EQ(usage.exit_code, 2) << usage.err;  // usage: one scene at a time
   EXPECT_EQ(daemon.Stop(), 0) << daemon.log();
 }
 
