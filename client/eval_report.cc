@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include "drawing/eval_pictures.h"
+
 namespace affordance::client {
 namespace {
 
@@ -16,21 +18,6 @@ std::string Fixed(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
   return buf;
-}
-
-std::string Escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else
-      out += c;
-  }
-  return out;
 }
 
 std::vector<std::string> Classes(const EvalReport& r) {
@@ -99,71 +86,6 @@ std::string ComparisonMarkdown(const std::vector<EvalReport>& reports, float vox
   return out.str();
 }
 
-std::string ConfusionSvg(const EvalReport& r) {
-  const std::vector<std::string> classes = Classes(r);
-  const int cell = 70, margin = 130, n = static_cast<int>(classes.size());
-  const int size = margin + n * cell + 20;
-  int max_count = 1;
-  for (const auto& [t, row] : r.confusion)
-    for (const auto& [p, c] : row) max_count = std::max(max_count, c);
-  std::ostringstream svg;
-  svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << size << "' height='" << size + 30
-      << "' font-family='sans-serif' font-size='13'>\n<rect width='100%' height='100%' "
-         "fill='white'/>\n<text x='10' y='20' font-size='15'>"
-      << Escape(MethodName(r)) << ": accuracy " << Fixed(100 * r.accuracy, 1)
-      << "%</text>\n<text x='" << margin << "' y='45'>predicted</text>\n";
-  for (int j = 0; j < n; ++j)
-    svg << "<text x='" << margin + j * cell + 5 << "' y='" << margin - 10 << "'>"
-        << Escape(classes[j]) << "</text>\n";
-  for (int i = 0; i < n; ++i) {
-    svg << "<text x='10' y='" << margin + i * cell + cell / 2 + 5 << "'>" << Escape(classes[i])
-        << "</text>\n";
-    for (int j = 0; j < n; ++j) {
-      int count = 0;
-      if (r.confusion.count(classes[i])) {
-        const auto& row = r.confusion.at(classes[i]);
-        if (row.count(classes[j])) count = row.at(classes[j]);
-      }
-      const int shade = 255 - (200 * count) / max_count;
-      const std::string fill =
-          i == j ? "rgb(" + std::to_string(shade) + ",255," + std::to_string(shade) + ")"
-                 : "rgb(255," + std::to_string(shade) + "," + std::to_string(shade) + ")";
-      svg << "<rect x='" << margin + j * cell << "' y='" << margin + i * cell << "' width='" << cell
-          << "' height='" << cell << "' fill='" << fill << "' stroke='#888'/>\n<text x='"
-          << margin + j * cell + cell / 2 - 8 << "' y='" << margin + i * cell + cell / 2 + 5 << "'>"
-          << count << "</text>\n";
-    }
-  }
-  svg << "</svg>\n";
-  return svg.str();
-}
-
-std::string AccuracySvg(const std::vector<EvalReport>& reports, float voxel_m) {
-  const int bar = 18, gap = 6, left = 290, width = 400;
-  const int height = 50 + static_cast<int>(reports.size()) * (bar + gap);
-  std::ostringstream svg;
-  svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << left + width + 80 << "' height='"
-      << height
-      << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' "
-         "height='100%' fill='white'/>\n<text x='10' y='20' font-size='15'>Accuracy "
-         "per method (voxel "
-      << (voxel_m > 0 ? Fixed(voxel_m * 100, 1) + " cm" : std::string("none")) << ")</text>\n";
-  for (std::size_t i = 0; i < reports.size(); ++i) {
-    const int y = 35 + static_cast<int>(i) * (bar + gap);
-    const double a = reports[i].accuracy;
-    svg << "<text x='10' y='" << y + 13 << "'>" << Escape(MethodName(reports[i]))
-        << "</text>\n<rect x='" << left << "' y='" << y << "' width='"
-        << static_cast<int>(a * width) << "' height='" << bar << "' fill='"
-        << (a >= 0.97  ? "#2a7"
-            : a >= 0.9 ? "#7b4"
-                       : "#d84")
-        << "'/>\n<text x='" << left + static_cast<int>(a * width) + 5 << "' y='" << y + 13 << "'>"
-        << Fixed(100 * a, 1) << "%</text>\n";
-  }
-  svg << "</svg>\n";
-  return svg.str();
-}
-
 core::Status WriteReport(const std::string& directory, const std::vector<EvalReport>& reports,
                          float voxel_m) {
   std::error_code ec;
@@ -181,9 +103,11 @@ core::Status WriteReport(const std::string& directory, const std::vector<EvalRep
       [](const EvalReport& a, const EvalReport& b) { return a.accuracy < b.accuracy; });
   std::string md = "# Evaluation\n\n" + ComparisonMarkdown(reports, voxel_m) + "\n## Confusion (" +
                    MethodName(*best) + ")\n\n" + ConfusionMarkdown(*best);
+  md += "\nThe learner kept " + std::to_string(best->stored) + " of " +
+        std::to_string(best->n_train) + " training instances (" + MethodName(*best) + ").\n";
   AFF_RETURN_IF_ERROR(write("report.md", md));
-  AFF_RETURN_IF_ERROR(write("confusion.svg", ConfusionSvg(*best)));
-  return write("methods.svg", AccuracySvg(reports, voxel_m));
+  AFF_RETURN_IF_ERROR(drawing::DrawConfusion(*best, directory + "/confusion.svg"));
+  return drawing::DrawMethodComparison(reports, voxel_m, directory + "/methods.svg");
 }
 
 }  // namespace affordance::client

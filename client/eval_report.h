@@ -1,5 +1,5 @@
 #pragma once
-// Markdown tables and SVG pictures of evaluation reports, for a person to look at.
+// Markdown tables and pictures (drawing/eval_pictures.h) of evaluation reports, for a person.
 #include <string>
 #include <vector>
 
@@ -18,8 +18,6 @@ std::vector<Method> AllMethods();
 
 std::string ConfusionMarkdown(const core::EvalReport& report);
 std::string ComparisonMarkdown(const std::vector<core::EvalReport>& reports, float voxel_m);
-std::string ConfusionSvg(const core::EvalReport& report);
-std::string AccuracySvg(const std::vector<core::EvalReport>& reports, float voxel_m);
 // report.md (comparison or single report), confusion.svg (of the first/best report) and
 // methods.svg (accuracy per method) into `directory` (created if missing).
 core::Status WriteReport(const std::string& directory, const std::vector<core::EvalReport>& reports,
