@@ -32,12 +32,12 @@ core::InstanceId CommitOrDie(KnowledgeStore& store, const core::Instance& instan
   return id.ok() ? *id : 0;
 }
 
-TEST(KnowledgeStore, CreatesSchemaVersionOne) {
+TEST(KnowledgeStore, CreatesTheCurrentSchemaVersion) {
   TempDatabase db;
   {
     auto store = OpenOrDie(db.path());
     ASSERT_NE(store, nullptr);
-    EXPECT_EQ(KnowledgeStore::SchemaVersion(), 1);
+    EXPECT_EQ(KnowledgeStore::SchemaVersion(), 2);  // v2: instances.content_sha256
     EXPECT_GT(store->SizeBytes(), 0);
     EXPECT_EQ(store->path(), db.path());
   }
@@ -261,11 +261,44 @@ TEST(KnowledgeStore, RefusesASchemaNewerThanTheBinary) {
   { RawDatabase(db.path()).Exec("PRAGMA user_version = 99"); }
   auto store = KnowledgeStore::Open(db.path());
   ASSERT_EQ(store.status().code(), core::StatusCode::kFailedPrecondition);
-  EXPECT_NE(store.status().message().find("database schema v99 is newer than this binary (v1)"),
+  EXPECT_NE(store.status().message().find("database schema v99 is newer than this binary (v" +
+                                          std::to_string(KnowledgeStore::SchemaVersion()) + ")"),
             std::string::npos)
       << store.status().message();
   RawDatabase raw(db.path());  // refused without being modified
   EXPECT_EQ(raw.QueryInt("PRAGMA user_version"), 99);
+}
+
+// A v1 knowledge base (no content hash column) is migrated in place: its instances are kept,
+// with an empty hash, and new ones record theirs.
+TEST(KnowledgeStore, MigratesAVersionOneDatabaseKeepingItsInstances) {
+  TempDatabase db;
+  core::InstanceId old_id = 0;
+  {
+    auto store = OpenOrDie(db.path());
+    ASSERT_NE(store, nullptr);
+    old_id = CommitOrDie(*store, MakeInstance(1, {"box"}));
+  }
+  {
+    RawDatabase raw(db.path());  // back to v1, as a v1 binary left it
+    raw.Exec("DROP INDEX instances_by_content");
+    raw.Exec("ALTER TABLE instances DROP COLUMN content_sha256");
+    raw.Exec("PRAGMA user_version = 1");
+  }
+  auto store = OpenOrDie(db.path());
+  ASSERT_NE(store, nullptr);
+  InstanceMetadata metadata;
+  metadata.content_sha256 = std::string(64, 'a');
+  const core::InstanceId new_id =
+      CommitOrDie(*store, MakeInstance(2, {"cup"}), StorePlan(), metadata);
+  auto all = store->LoadAll();
+  ASSERT_TRUE(all.ok()) << all.status().ToString();
+  ASSERT_EQ(all->size(), 2u);
+  EXPECT_EQ((*all)[0].instance.id, old_id);
+  EXPECT_EQ((*all)[0].metadata.content_sha256, "");
+  EXPECT_EQ((*all)[1].instance.id, new_id);
+  EXPECT_EQ((*all)[1].metadata.content_sha256, std::string(64, 'a'));
+  EXPECT_EQ(RawDatabase(db.path()).QueryInt("PRAGMA user_version"), 2);
 }
 
 TEST(KnowledgeStore, RefusesAnotherApplicationsDatabase) {
