@@ -110,6 +110,8 @@ class AffordanceService final : public v1::Affordance::Service {
   static constexpr std::size_t kMaxNameBytes = 256;
   static constexpr std::size_t kMaxSourceBytes = 1024;
   static constexpr std::size_t kMaxNoteBytes = 4096;
+  // The lowest id of an instance taught from content with this SHA-256, 0 when none.
+  core::InstanceId FindByContent(const std::string& sha256) const;
   core::CancelFn CancelFor(grpc::ServerContext* context) const;
   core::StatusOr<v1::ClassifyResponse> DoClassify(const v1::ClassifyRequest& request,
                                                   grpc::ServerContext* context,

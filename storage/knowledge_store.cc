@@ -156,7 +156,7 @@ struct KnowledgeStore::Impl {
     const Spec specs[] = {
         {&insert_instance,
          "INSERT INTO instances(created_ms, name, source, note, attempts, successes, "
-         "metadata_crc32) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7)"},
+         "metadata_crc32, content_sha256) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)"},
         {&insert_label, "INSERT OR IGNORE INTO instance_labels(instance_id, label) VALUES(?1, ?2)"},
         {&insert_representation,
          "INSERT INTO representations(instance_id, kind, format_version, crc32, data) "
@@ -190,6 +190,7 @@ struct KnowledgeStore::Impl {
       AFF_RETURN_IF_ERROR(insert_instance.BindInt64(
           7,
           MetadataCrc(created, metadata.name, metadata.source, metadata.note, candidate.labels)));
+      AFF_RETURN_IF_ERROR(insert_instance.BindText(8, metadata.content_sha256));
       AFF_RETURN_IF_ERROR(insert_instance.Run());
     }
     const core::InstanceId id = sqlite3_last_insert_rowid(db.get());
@@ -265,8 +266,8 @@ struct KnowledgeStore::Impl {
     std::vector<StoredInstance> result;
     std::vector<std::optional<std::int64_t>> metadata_crcs;  // per result row; null before v2
     auto instances = prepare(
-        "SELECT id, created_ms, name, source, note, attempts, successes, metadata_crc32 FROM "
-        "instances WHERE " +
+        "SELECT id, created_ms, name, source, note, attempts, successes, metadata_crc32, "
+        "content_sha256 FROM instances WHERE " +
         where + " ORDER BY id");
     if (!instances.ok()) return instances.status();
     for (;;) {
@@ -284,6 +285,7 @@ struct KnowledgeStore::Impl {
       metadata_crcs.push_back(instances->ColumnIsNull(7)
                                   ? std::nullopt
                                   : std::optional<std::int64_t>(instances->ColumnInt64(7)));
+      stored.metadata.content_sha256 = std::string(instances->ColumnText(8));
       result.push_back(std::move(stored));
     }
     auto find = [&result](core::InstanceId id) -> StoredInstance* {

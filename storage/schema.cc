@@ -44,6 +44,11 @@ const std::vector<const char*>& Migrations() {
       R"sql(
       ALTER TABLE instances ADD COLUMN metadata_crc32 INTEGER;
       )sql",
+      // v2 -> v3: the content hash of the cloud as uploaded (traceability, import dedup).
+      R"sql(
+      ALTER TABLE instances ADD COLUMN content_sha256 TEXT NOT NULL DEFAULT '';
+      CREATE INDEX instances_by_content ON instances(content_sha256) WHERE content_sha256 <> '';
+      )sql",
   };
   return kMigrations;
 }

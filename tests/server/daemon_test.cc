@@ -170,8 +170,8 @@ TEST_F(DaemonTest, CliDrivesASeededDaemon) {
   CommandResult status = daemon.Cli({"--json", "status"});
   ASSERT_EQ(status.exit_code, 0) << status.err;
   json s = json::parse(status.out);
-  EXPECT_EQ(s["instances"].get<int>(), static_cast<int>(seeds.size()));
-  for (const auto& [label, count] : expected_counts) EXPECT_EQ(s["labels"][label], count);
+  EXPECT_EQ(s["instance_count"].get<int>(), static_cast<int>(seeds.size()));
+  for (const auto& [label, count] : expected_counts) EXPECT_EQ(s["label_counts"][label], count);
 
   // classify --json: one result per file, a failing file carries an error instead.
   const auto heldout = Manifest("heldout.csv");
@@ -225,7 +225,7 @@ TEST_F(DaemonTest, CliDrivesASeededDaemon) {
   CommandResult imported =
       daemon.Cli({"--json", "import", dir_.File("export/manifest.csv"), "--force-store"});
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
-  EXPECT_EQ(json::parse(imported.out)["stored"].get<std::size_t>(), seeds.size() + 1);
+  EXPECT_EQ(json::parse(imported.out)["stored_count"].get<std::size_t>(), seeds.size() + 1);
 
   CommandResult backup = daemon.Cli({"--json", "backup"});
   EXPECT_EQ(backup.exit_code, 0) << backup.err;
@@ -328,14 +328,13 @@ TEST_F(DaemonTest, BadUploadsGetTheirCodesAndLeaveTheKnowledgeBaseUnchanged) {
 }
 
 TEST_F(DaemonTest, KinectSizedFramesPassWithDefaultLimits) {
-  const std::string frame =
-      std::string(SHARED_DATA_DIR) + "/fixtures/milk_cartoon_all_small_clorox.pcd";
-  if (!std::filesystem::exists(frame)) GTEST_SKIP() << "shared data absent: " << frame;
+  // One raw 640x480 Kinect frame of the mOSD set, in the repository (tests/data/osd_scene).
+  const std::string frame = std::string(TEST_DATA_DIR) + "/osd_scene/learn0.pcd";
   auto cloud = core::ReadCloudFile(frame);
   ASSERT_TRUE(cloud.ok()) << cloud.status().message();
   ASSERT_EQ(cloud->width * cloud->height, 640u * 480u);
   const std::string binary = core::WritePcd(*cloud, core::PcdEncoding::kBinary);
-  // ascii with fixed decimals (invalid pixels as nan): 13-15 MB for a 640x480 XYZRGB frame.
+  // ascii with fixed decimals (invalid pixels as nan): 11-15 MB for a 640x480 XYZRGB frame.
   std::string ascii =
       "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\n"
       "COUNT 1 1 1 1\nWIDTH 640\nHEIGHT 480\nVIEWPOINT 0 0 0 1 0 0 0\n"
@@ -348,7 +347,7 @@ TEST_F(DaemonTest, KinectSizedFramesPassWithDefaultLimits) {
     ascii += line;
   }
   ASSERT_GT(binary.size(), 4u << 20);  // above gRPC's default 4 MiB receive limit
-  ASSERT_GT(ascii.size(), 12u << 20);  // three times gRPC's default limit
+  ASSERT_GT(ascii.size(), 8u << 20);  // twice gRPC's default limit
 
   Daemon daemon(dir_.path(), SeededConfig());
   daemon.Start();
