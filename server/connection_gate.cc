@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <vector>
 
 namespace affordance::server {
 
@@ -161,6 +162,10 @@ core::StatusOr<std::unique_ptr<ConnectionGate>> ConnectionGate::Listen(
   }
   freeaddrinfo(found);
   if (fd < 0) return core::Unavailable("cannot listen on " + address + ": " + why);
+  if (options.defer_accept.count() > 0) {
+    const int seconds = static_cast<int>(options.defer_accept.count());
+    setsockopt(fd, IPPROTO_TCP, TCP_DEFER_ACCEPT, &seconds, sizeof(seconds));
+  }
   sockaddr_storage bound{};
   socklen_t len = sizeof(bound);
   getsockname(fd, reinterpret_cast<sockaddr*>(&bound), &len);
@@ -233,21 +238,66 @@ std::string ConnectionGate::ResolvePeer(std::string_view grpc_peer) const {
 
 void ConnectionGate::Run() {
   auto next_sweep = Clock::now();
+  std::vector<pollfd> fds;
   while (!stop_) {
-    pollfd p{listen_fd_, POLLIN, 0};
-    const int ready = poll(&p, 1, 100);
+    fds.assign(1, pollfd{listen_fd_, POLLIN, 0});
+    for (const Pending& p : pending_) fds.push_back(pollfd{p.fd, POLLIN, 0});
+    const int ready = poll(fds.data(), fds.size(), 100);
     last_loop_ns_ = Clock::now().time_since_epoch().count();
-    if (ready > 0 && !stop_) AcceptPending();
-    if (Clock::now() >= next_sweep) {
+    if (stop_) break;
+    if (ready > 0) {
+      // Pending connections that spoke (or hung up) leave the pending stage, newest last.
+      std::deque<Pending> waiting;
+      for (std::size_t i = 0; i < pending_.size(); ++i) {
+        if (fds[i + 1].revents != 0) {
+          HandOver(pending_[i]);
+        } else {
+          waiting.push_back(std::move(pending_[i]));
+        }
+      }
+      pending_ = std::move(waiting);
+      if (fds[0].revents & POLLIN) AcceptPending();
+      std::lock_guard lock(mutex_);
+      stats_.pending = static_cast<int>(pending_.size());
+    }
+    // A connection that has sent nothing within silent_timeout is closed unheard.
+    const auto now = Clock::now();
+    while (!pending_.empty() && now - pending_.front().accepted > options_.silent_timeout) {
+      close(pending_.front().fd);
+      pending_.pop_front();
+      std::lock_guard lock(mutex_);
+      ++stats_.expired;
+    }
+    if (now >= next_sweep) {
       Sweep();
-      next_sweep = Clock::now() + std::chrono::milliseconds(250);
+      next_sweep = now + std::chrono::milliseconds(250);
     }
   }
+  for (const Pending& p : pending_) close(p.fd);
+  pending_.clear();
 }
 
 void ConnectionGate::Shed(int fd) {
   close(fd);
   ++stats_.shed;
+}
+
+void ConnectionGate::HandOver(const Pending& pending) {
+  if (tcp_) {
+    const int on = 1;
+    setsockopt(pending.fd, IPPROTO_TCP, TCP_NODELAY, &on, sizeof(on));
+  }
+  {
+    std::lock_guard lock(mutex_);
+    auto connection = std::make_unique<Connection>();
+    connection->peer = pending.peer;
+    connection->inode = InodeOf(pending.fd);
+    connection->accepted = pending.accepted;
+    order_.push_back({pending.fd, connection->inode});
+    connections_[pending.fd] = std::move(connection);
+    ++stats_.accepted;
+  }
+  grpc::AddInsecureChannelFromFd(server_, pending.fd);
 }
 
 void ConnectionGate::AcceptPending() {
@@ -256,52 +306,48 @@ void ConnectionGate::AcceptPending() {
     socklen_t len = sizeof(addr);
     const int fd =
         accept4(listen_fd_, reinterpret_cast<sockaddr*>(&addr), &len, SOCK_CLOEXEC | SOCK_NONBLOCK);
+    std::lock_guard lock(mutex_);
     if (fd < 0) {
       if (errno == EINTR || errno == ECONNABORTED) continue;
       if (errno == EAGAIN || errno == EWOULDBLOCK) return;
       // EMFILE/ENFILE (or another transient failure): take the pending connection off the queue
       // with the reserved descriptor, so the listener does not spin on it, and back off.
-      std::lock_guard lock(mutex_);
       ++stats_.accept_errors;
       if (reserve_fd_ >= 0) {
         close(reserve_fd_);
-        const int pending = accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
-        if (pending >= 0) Shed(pending);
+        const int queued = accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
+        if (queued >= 0) Shed(queued);
         reserve_fd_ = OpenReserve();
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       return;
     }
-    if (tcp_) {
-      const int on = 1;
-      setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &on, sizeof(on));
-    }
-    {
-      std::lock_guard lock(mutex_);
-      int live = 0;
-      for (const auto& [_, c] : connections_) live += c->shut_down ? 0 : 1;
-      const bool over = static_cast<int>(connections_.size()) >=
-                        stats_.max_connections + options_.reserved_descriptors / 2;
-      if (over || (live >= stats_.max_connections && !EvictIdlest())) {
+    int live = static_cast<int>(pending_.size());
+    for (const auto& [_, c] : connections_) live += c->shut_down ? 0 : 1;
+    const bool over = static_cast<int>(connections_.size() + pending_.size()) >=
+                      stats_.max_connections + options_.reserved_descriptors / 2;
+    if (!over && live >= stats_.max_connections) {
+      // Room is made by the connection that has waited longest without a word, else by the
+      // idlest handed-over one; a newcomer finding every slot busy is turned away.
+      if (!pending_.empty()) {
+        Shed(pending_.front().fd);
+        pending_.pop_front();
+      } else if (!EvictIdlest()) {
         Shed(fd);
         continue;
       }
-      auto connection = std::make_unique<Connection>();
-      connection->peer = tcp_ ? PeerString(addr) : local_address_;
-      connection->inode = InodeOf(fd);
-      connection->accepted = Clock::now();
-      order_.push_back({fd, connection->inode});
-      connections_[fd] = std::move(connection);
-      ++stats_.accepted;
+    } else if (over) {
+      Shed(fd);
+      continue;
     }
-    grpc::AddInsecureChannelFromFd(server_, fd);
+    pending_.push_back(Pending{fd, tcp_ ? PeerString(addr) : local_address_, Clock::now()});
   }
 }
 
 bool ConnectionGate::EvictIdlest() {
   if (!tcp_) return false;
-  // First choice: the oldest connection that has not sent a byte (an idle flood's), found from
-  // the front of the accept order within a bounded look.
+  // First choice: the oldest handed-over connection that has not sent a byte (possible when it
+  // hung up before speaking), found from the front of the accept order within a bounded look.
   int looked = 0;
   for (auto it = order_.begin(); it != order_.end() && looked < 64;) {
     const auto found = connections_.find(it->fd);
@@ -344,18 +390,12 @@ void ConnectionGate::ShutDown(int fd, Connection* connection) {
 
 void ConnectionGate::Sweep() {
   std::lock_guard lock(mutex_);
-  const auto now = Clock::now();
   for (auto it = connections_.begin(); it != connections_.end();) {
     const int fd = it->first;
     Connection& c = *it->second;
     if (InodeOf(fd) != c.inode) {  // closed by gRPC (the number may be reused by now)
       it = connections_.erase(it);
       continue;
-    }
-    tcp_info info;
-    if (tcp_ && !c.shut_down && now - c.accepted > options_.silent_timeout &&
-        TcpInfoOf(fd, &info) && info.tcpi_bytes_received == 0) {
-      ShutDown(fd, &c);
     }
     ++it;
   }

@@ -4,13 +4,15 @@
 // never reaches gRPC 1.51's accept loop, which stops listening for good after one EMFILE.
 //
 // Contract:
-// - At most `max_connections` connections are open at once (by default the descriptor limit less
-//   a reserve for the store, the camera and the metrics endpoint). At the cap the oldest
-//   connection that has never sent a byte is shut down to make room, else the one silent longest
-//   (TCP_INFO last_data_recv, at least `min_idle_to_evict`); when every connection is busy the
-//   newcomer is closed at once (shed).
-// - A connection that has sent no byte within `silent_timeout` is shut down (an idle flood cannot
-//   hold descriptors for gRPC's two-minute handshake timeout).
+// - A connection reaches gRPC only once it has sent something: the kernel holds silent ones back
+//   (TCP_DEFER_ACCEPT) and the gate keeps those it accepts anyway (SYN cookies under a flood) in
+//   a pending stage it polls, closing one that stays silent for `silent_timeout`. An idle flood
+//   so costs no gRPC transport, and the gate can close its connections at once.
+// - At most `max_connections` connections are open at once, pending or handed over (by default
+//   the descriptor limit less a reserve for the store, the camera and the metrics endpoint). At
+//   the cap the oldest pending connection is closed to make room, else the handed-over one
+//   silent longest (TCP_INFO last_data_recv, at least `min_idle_to_evict`) is shut down; when
+//   every connection is busy the newcomer is closed at once (shed).
 // - accept4 failing with EMFILE/ENFILE (another part of the process used the descriptors) frees a
 //   reserved descriptor, accepts and closes the pending connection, and backs off; the listener
 //   keeps listening.
@@ -35,6 +37,10 @@
 namespace affordance::server {
 
 struct ConnectionGateOptions {
+  // TCP_DEFER_ACCEPT: the kernel hands over a connection only once its first bytes arrived, so
+  // an idle flood never takes a descriptor or a gRPC transport (its connections are dropped by
+  // the kernel after about this long); 0 turns it off.
+  std::chrono::seconds defer_accept{5};
   int max_connections = 0;                             // 0: descriptor limit less the reserve
   int reserved_descriptors = 64;                       // kept free beside the connections
   std::chrono::milliseconds silent_timeout{10'000};    // no byte received by then: shut down
@@ -48,6 +54,8 @@ struct ConnectionGateStats {
   std::uint64_t shed = 0;           // closed at once (cap reached, every connection busy)
   std::uint64_t evicted = 0;        // idle connections shut down at the cap or when silent
   std::uint64_t accept_errors = 0;  // accept4 failures (EMFILE, ENFILE, ...), recovered
+  std::uint64_t expired = 0;        // closed unheard after silent_timeout
+  int pending = 0;                  // accepted, waiting for their first bytes
 };
 
 class ConnectionGate {
@@ -79,8 +87,15 @@ class ConnectionGate {
   struct Connection;
   ConnectionGate(int listen_fd, int port, std::string local_address, bool tcp,
                  ConnectionGateOptions options);
+  // Accepted but not yet handed to gRPC: waiting for the connection's first bytes.
+  struct Pending {
+    int fd;
+    std::string peer;
+    std::chrono::steady_clock::time_point accepted;
+  };
   void Run();
   void AcceptPending();
+  void HandOver(const Pending& pending);
   void Sweep();
   bool EvictIdlest();
   void ShutDown(int fd, Connection* connection);
@@ -103,8 +118,9 @@ class ConnectionGate {
     ino_t inode;
   };
   std::unordered_map<int, std::unique_ptr<Connection>> connections_;  // by fd; guarded
-  std::deque<Accepted> order_;  // accept order, oldest first; guarded
-  ConnectionGateStats stats_;   // guarded
+  std::deque<Accepted> order_;   // accept order, oldest first; guarded
+  std::deque<Pending> pending_;  // oldest first; the accept thread's only
+  ConnectionGateStats stats_;    // guarded
 };
 
 // The descriptors this process may open (RLIMIT_NOFILE soft limit) and those open now.

@@ -258,6 +258,9 @@ int RunDaemon(const DaemonConfig& config) {
     metrics.AddGauge("affordanced_connections_evicted_total",
                      "Idle or silent connections shut down to make room.",
                      [gate_view] { return static_cast<double>(gate_view->stats().evicted); });
+    metrics.AddGauge("affordanced_connections_expired_total",
+                     "Connections closed unheard after the silent timeout.",
+                     [gate_view] { return static_cast<double>(gate_view->stats().expired); });
     metrics.AddGauge("affordanced_accept_errors_total",
                      "accept4 failures (descriptor exhaustion) the listener recovered from.",
                      [gate_view] { return static_cast<double>(gate_view->stats().accept_errors); });

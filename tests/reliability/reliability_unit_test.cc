@@ -231,42 +231,46 @@ TEST(ConnectionGate, CapsShedsEvictsTheIdlestAndNamesPeers) {
   ASSERT_TRUE(server);
   ConnectionGateOptions options;
   options.max_connections = 4;
-  options.min_idle_to_evict = std::chrono::milliseconds(300);
+  options.min_idle_to_evict = std::chrono::milliseconds(1000);
   options.silent_timeout = std::chrono::seconds(60);
+  options.defer_accept = std::chrono::seconds(0);  // the gate's own policy, not the kernel's
   auto gate = ConnectionGate::Listen("127.0.0.1:0", options);
   ASSERT_TRUE(gate.ok()) << gate.status().ToString();
   (*gate)->Start(server.get());
-  // Three connections that have spoken and one that never does.
+  // Three connections that have spoken and one that never does (it waits in the pending stage).
   std::vector<int> talkers;
   for (int i = 0; i < 3; ++i) {
     talkers.push_back(ConnectLoopback((*gate)->port()));
     SendPreface(talkers.back());
   }
   const int silent = ConnectLoopback((*gate)->port());
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_EQ((*gate)->stats().open, 4);
-  // At the cap, the connection that never sent a byte makes room first, however young.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ((*gate)->stats().open, 3);
+  EXPECT_EQ((*gate)->stats().pending, 1);
+  // At the cap, the connection waiting longest without a word makes room first.
   const int newcomer = ConnectLoopback((*gate)->port());
   SendPreface(newcomer);
   EXPECT_TRUE(ClosedByServer(silent, 2000));
-  EXPECT_EQ((*gate)->stats().evicted, 1u);
+  EXPECT_EQ((*gate)->stats().shed, 1u);
   // Every connection has spoken and is younger than min_idle_to_evict: the next one is shed.
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const int shed = ConnectLoopback((*gate)->port());
+  SendPreface(shed);
   EXPECT_TRUE(ClosedByServer(shed, 2000));
-  EXPECT_EQ((*gate)->stats().shed, 1u);
+  EXPECT_EQ((*gate)->stats().shed, 2u);
   // Once they have been silent long enough, the idlest (the oldest talker) makes room.
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
   const char settings[9] = {0, 0, 0, 4, 0, 0, 0, 0, 0};  // an empty SETTINGS frame
   ASSERT_EQ(send(newcomer, settings, sizeof(settings), MSG_NOSIGNAL), 9);  // busy, talkers idle
   const int admitted = ConnectLoopback((*gate)->port());
+  SendPreface(admitted);
   EXPECT_FALSE(ClosedByServer(admitted, 300));
   int evicted = 0;
   for (int fd : talkers) evicted += ClosedByServer(fd, 1000);
   EXPECT_EQ(evicted, 1);
   EXPECT_FALSE(ClosedByServer(newcomer, 100));
-  EXPECT_EQ((*gate)->stats().evicted, 2u);
-  EXPECT_EQ((*gate)->stats().accepted, 6u);
+  EXPECT_EQ((*gate)->stats().evicted, 1u);
+  EXPECT_EQ((*gate)->stats().accepted, 5u);
 
   // gRPC names such connections "fd:N"; the gate maps them back to the accepted address.
   sockaddr_in local{};
@@ -290,12 +294,14 @@ TEST(ConnectionGate, ShutsConnectionsThatSendNothing) {
   ASSERT_TRUE(server);
   ConnectionGateOptions options;
   options.silent_timeout = std::chrono::milliseconds(300);
+  options.defer_accept = std::chrono::seconds(0);
   auto gate = ConnectionGate::Listen("127.0.0.1:0", options);
   ASSERT_TRUE(gate.ok());
   (*gate)->Start(server.get());
   const int silent = ConnectLoopback((*gate)->port());
   EXPECT_TRUE(ClosedByServer(silent, 3000));
-  EXPECT_EQ((*gate)->stats().evicted, 1u);
+  EXPECT_EQ((*gate)->stats().expired, 1u);
+  EXPECT_EQ((*gate)->stats().accepted, 0u);  // never handed to gRPC
   close(silent);
   EXPECT_EQ(ConnectionGate::Listen("999.1.1.1:1", options).status().code(),
             core::StatusCode::kInvalidArgument);
@@ -303,6 +309,27 @@ TEST(ConnectionGate, ShutsConnectionsThatSendNothing) {
                 .status()
                 .code(),
             core::StatusCode::kUnavailable);  // taken, and no SO_REUSEPORT
+  (*gate)->Stop();
+  server->Shutdown();
+}
+
+TEST(ConnectionGate, SilentConnectionsNeverReachGrpcWithDeferredAccept) {
+  std::unique_ptr<grpc::Server> server = ServerWithoutPorts();
+  ASSERT_TRUE(server);
+  auto gate = ConnectionGate::Listen("127.0.0.1:0", ConnectionGateOptions{});
+  ASSERT_TRUE(gate.ok());
+  (*gate)->Start(server.get());
+  std::vector<int> silent;
+  for (int i = 0; i < 50; ++i) silent.push_back(ConnectLoopback((*gate)->port()));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ((*gate)->stats().accepted, 0u);  // connected, from the client's side, yet not here
+  const int talker = ConnectLoopback((*gate)->port());
+  SendPreface(talker);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ((*gate)->stats().accepted, 1u);
+  EXPECT_EQ((*gate)->stats().open, 1);
+  for (int fd : silent) close(fd);
+  close(talker);
   (*gate)->Stop();
   server->Shutdown();
 }

@@ -180,7 +180,12 @@ int Run(int seconds, long rss_bound_mb) {
   while (Clock::now() < end) {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
     ++probes;
-    answered += FreshHealth(daemon.address()) == "SERVING";
+    const std::string health = FreshHealth(daemon.address());
+    answered += health == "SERVING";
+    if (health != "SERVING") {
+      std::lock_guard lock(tally.mutex);
+      ++tally.calls["health/" + health];
+    }
     peak_kb = std::max(peak_kb, PeakRssKb(daemon.pid()));
   }
   stop = true;

@@ -348,9 +348,11 @@ TEST(KnowledgeStore, MarkersAreKeptBesideTheLearnerState) {
   EXPECT_TRUE(store->LoadLearnerState().ok());  // the marker is not learner state
   ASSERT_TRUE(store->SetMarker("seed", "").ok());
   EXPECT_EQ(*store->GetMarker("seed"), "");
-// A v1 knowledge base (no content hash column) is migrated in place: its instances are kept,
+}
+
+// A v2 knowledge base (no content hash column) is migrated in place: its instances are kept,
 // with an empty hash, and new ones record theirs.
-TEST(KnowledgeStore, MigratesAVersionOneDatabaseKeepingItsInstances) {
+TEST(KnowledgeStore, MigratesAVersionTwoDatabaseKeepingItsInstances) {
   TempDatabase db;
   core::InstanceId old_id = 0;
   {
@@ -359,10 +361,10 @@ TEST(KnowledgeStore, MigratesAVersionOneDatabaseKeepingItsInstances) {
     old_id = CommitOrDie(*store, MakeInstance(1, {"box"}));
   }
   {
-    RawDatabase raw(db.path());  // back to v1, as a v1 binary left it
+    RawDatabase raw(db.path());  // back to v2, as a v2 binary left it
     raw.Exec("DROP INDEX instances_by_content");
     raw.Exec("ALTER TABLE instances DROP COLUMN content_sha256");
-    raw.Exec("PRAGMA user_version = 1");
+    raw.Exec("PRAGMA user_version = 2");
   }
   auto store = OpenOrDie(db.path());
   ASSERT_NE(store, nullptr);
@@ -377,7 +379,7 @@ TEST(KnowledgeStore, MigratesAVersionOneDatabaseKeepingItsInstances) {
   EXPECT_EQ((*all)[0].metadata.content_sha256, "");
   EXPECT_EQ((*all)[1].instance.id, new_id);
   EXPECT_EQ((*all)[1].metadata.content_sha256, std::string(64, 'a'));
-  EXPECT_EQ(RawDatabase(db.path()).QueryInt("PRAGMA user_version"), 2);
+  EXPECT_EQ(RawDatabase(db.path()).QueryInt("PRAGMA user_version"), 3);
 }
 
 TEST(KnowledgeStore, RefusesAnotherApplicationsDatabase) {
