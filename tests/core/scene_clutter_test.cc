@@ -156,15 +156,14 @@ TEST(SceneClutter, ContainmentMergeKeepsAContainerWholeAndAStackedBoxApart) {
   boxes.push_back(Make(0.16f, 0.80f, 0.06f, 0.08f, 0.07f, 0.06f, 0xc03030));
   boxes.back().object = 3;
   const Cloud frame = RenderFrame(boxes);
+  // The merge is on (the default): the small box lies within the large one's footprint but
+  // above its top, so it stays apart.
+  ASSERT_TRUE(SceneConfig{}.merge_contained);
   const SegmentationMetrics m = Score(frame, SceneConfig{});
   EXPECT_EQ(m.gt_objects, 3);
   EXPECT_EQ(m.recovered, 3);
   EXPECT_EQ(m.over_segmented, 0);
   EXPECT_EQ(m.under_segmented, 0);
-
-  // The merge is on (the default): the small box lies within the large one's footprint but
-  // above its top, so it stays apart.
-  ASSERT_TRUE(SceneConfig{}.merge_contained);
 }
 
 }  // namespace
