@@ -1,7 +1,9 @@
 #include "core/eval/crop_evaluation.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <limits>
 #include <map>
 #include <optional>
 #include <random>
@@ -201,6 +203,7 @@ StatusOr<CropEvalReport> EvaluateCrops(const std::string& index_csv,
                                        const CropEvalOptions& options) {
   if (options.folds < 2) return InvalidArgument("cross-validation needs at least 2 folds");
   if (!(options.margin_m >= 0)) return InvalidArgument("the crop margin must be >= 0");
+  if (options.label_divisor == 0) return InvalidArgument("label_divisor must be positive");
   AFF_RETURN_IF_ERROR(options.eval.pipeline.isolation.Validate());
   StatusOr<std::vector<ManifestEntry>> entries = ReadManifest(index_csv);
   if (!entries.ok()) return entries.status();

@@ -4,9 +4,10 @@
 // the object are removed:
 //   1. Dominant planes (RANSAC, up to max_planes candidates) that the crop's object stands on or
 //      in front of are removed, with everything on their far side. A plane counts as such a
-//      background only if it has a hole where the crop's centre projects onto it (the object
-//      covers or occludes it there) and it surrounds that hole: a face of the object itself is
-//      filled at that spot, so a clean cut-out keeps its faces.
+//      background only if it reaches beyond the footprint of the object it would leave (the
+//      cluster off the plane that step 2 would keep) on several sides: a table around what
+//      stands on it, a wall around what is in front of it. A face of the object lies within the
+//      object's own footprint, so a clean cut-out keeps its faces.
 //   2. If a plane was removed, the rest is split into Euclidean clusters and one is kept: the
 //      largest, or the one nearest the crop's centre (a detector centres its box on the object).
 //      Without a removed plane the rest stays whole (an occluder may cut an object in two).
