@@ -123,18 +123,7 @@ nlohmann::json SceneJson(const core::SceneEvalReport& r) {
 
 // Reports a failure (one JSON document with --json) and returns the exit code: 5 when a file or
 // manifest was not found, 3 for bad input.
-int Fail(const EvalArgs& args, const core::Status& st) {
-  if (args.json) {
-    std::cout << nlohmann::json{{"error",
-                                 {{"code", core::StatusCodeName(st.code())},
-                                  {"message", st.message()}}}}
-                     .dump()
-              << "\n";
-  } else {
-    std::cerr << "eval: " << st.ToString() << "\n";
-  }
-  return st.code() == core::StatusCode::kNotFound ? 5 : 3;
-}
+int Fail(const EvalArgs& args, const core::Status& st) { return FailEval(args.json, st); }
 
 // `eval --scenes FRAMES.csv [--train OBJECTS.csv --object-labels INDEX.csv]`.
 int RunScenes(const EvalArgs& args, const EvalOptions& options) {

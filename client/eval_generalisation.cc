@@ -12,19 +12,6 @@
 namespace affordance::client {
 namespace {
 
-int Fail(bool json, const core::Status& st) {
-  if (json) {
-    std::cout << nlohmann::json{{"error",
-                                 {{"code", core::StatusCodeName(st.code())},
-                                  {"message", st.message()}}}}
-                     .dump()
-              << "\n";
-  } else {
-    std::cerr << "eval: " << st.ToString() << "\n";
-  }
-  return st.code() == core::StatusCode::kNotFound ? 5 : 3;
-}
-
 nlohmann::json IsolationJson(const core::IsolationSummary& s) {
   return {{"crops", s.crops},
           {"crop_points", s.crop_points},
@@ -70,13 +57,26 @@ nlohmann::json CropJson(const core::CropEvalReport& r, const CropEvalArgs& args)
 
 }  // namespace
 
+int FailEval(bool json, const core::Status& st) {
+  if (json) {
+    std::cout << nlohmann::json{{"error",
+                                 {{"code", core::StatusCodeName(st.code())},
+                                  {"message", st.message()}}}}
+                     .dump()
+              << "\n";
+  } else {
+    std::cerr << "eval: " << st.ToString() << "\n";
+  }
+  return st.code() == core::StatusCode::kNotFound ? 5 : 3;
+}
+
 int RunCropEval(const CropEvalArgs& args, const core::EvalOptions& options) {
   core::CropEvalOptions crop_options;
   crop_options.eval = options;
   crop_options.margin_m = args.margin_m;
   crop_options.folds = args.folds;
   auto report = core::EvaluateCrops(args.index, crop_options);
-  if (!report.ok()) return Fail(args.json, report.status());
+  if (!report.ok()) return FailEval(args.json, report.status());
   if (args.json) {
     std::cout << CropJson(*report, args).dump() << "\n";
     return 0;
@@ -98,13 +98,13 @@ int RunCropEval(const CropEvalArgs& args, const core::EvalOptions& options) {
 
 int RunCropIsolationEval(const CropEvalArgs& args, const core::EvalOptions& options) {
   auto frames = core::ReadSceneManifest(args.frames);
-  if (!frames.ok()) return Fail(args.json, frames.status());
+  if (!frames.ok()) return FailEval(args.json, frames.status());
   core::CropEvalOptions crop_options;
   crop_options.eval = options;
   crop_options.margin_m = args.margin_m;
   std::vector<std::string> skipped;
   auto summary = core::EvaluateCropIsolation(*frames, crop_options, &skipped);
-  if (!summary.ok()) return Fail(args.json, summary.status());
+  if (!summary.ok()) return FailEval(args.json, summary.status());
   if (args.json) {
     nlohmann::json j = IsolationJson(*summary);
     j.update({{"frames", frames->size()}, {"margin_m", args.margin_m}, {"skipped", skipped}});
@@ -120,13 +120,13 @@ int RunCropIsolationEval(const CropEvalArgs& args, const core::EvalOptions& opti
 
 int RunSensorEval(const SensorEvalArgs& args, const core::EvalOptions& options) {
   auto entries = core::ReadManifest(args.train);
-  if (!entries.ok()) return Fail(args.json, entries.status());
+  if (!entries.ok()) return FailEval(args.json, entries.status());
   core::SensorEvalOptions sensor_options;
   sensor_options.eval = options;
   sensor_options.folds = args.folds;
   sensor_options.view_angle_deg = args.view_angle_deg;
   auto report = core::EvaluateSensors(*entries, sensor_options);
-  if (!report.ok()) return Fail(args.json, report.status());
+  if (!report.ok()) return FailEval(args.json, report.status());
   if (args.json) {
     nlohmann::json j = {{"objects", report->objects},
                         {"folds", report->folds},

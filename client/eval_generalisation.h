@@ -16,6 +16,10 @@ struct CropEvalArgs {
   bool json = false;
 };
 
+// Reports a failure (one JSON document when `json`, else on stderr) and returns the exit code:
+// 5 when a file or manifest was not found, 3 for bad input.
+int FailEval(bool json, const core::Status& st);
+
 // Exit code: 0 ok, 3 bad input, 5 not found.
 int RunCropEval(const CropEvalArgs& args, const core::EvalOptions& options);
 // `eval --crop-frames FRAMES.csv`: what isolation keeps of every object's crop, against the
