@@ -8,6 +8,7 @@
 #include <optional>
 #include <random>
 
+#include "core/eval/fold_split.h"
 #include "core/preprocess/preprocess.h"
 #include "core/search/kdtree.h"
 #include "core/util/parallel_for.h"
@@ -272,26 +273,17 @@ StatusOr<CropEvalReport> EvaluateCrops(const std::string& index_csv,
       CropEvalRow row;
       row.queried = queried_crop ? "crop" : "clean";
       row.isolation = iso == 1;
-      for (int f = 0; f < report.folds; ++f) {
-        std::vector<const Sample*> train, test;
-        for (std::size_t i = 0; i < usable.size(); ++i) {
-          if (fold_of_frame[usable[i]->frame] == f)
-            test.push_back(queried_crop ? &crop[iso][i] : &clean[iso][i]);
-          else
-            train.push_back(&clean[iso][i]);
-        }
-        EvalOptions fold_options = options.eval;
-        fold_options.seed = options.eval.seed + static_cast<unsigned>(f);
-        const EvalReport part = EvaluateSplit(train, test, fold_options);
-        row.correct += part.correct;
-        row.n += part.n_test;
-        if (queried_crop && iso == 1) {
-          for (const auto& [truth, predicted] : part.confusion)
-            for (const auto& [label, count] : predicted)
-              if (label != truth)
-                report.wrong.push_back("fold " + std::to_string(f) + ": " + truth + " -> " + label +
-                                       " x" + std::to_string(count));
-        }
+      std::vector<int> fold_of(usable.size());
+      for (std::size_t i = 0; i < usable.size(); ++i) fold_of[i] = fold_of_frame[usable[i]->frame];
+      const FoldSplitResult result = EvaluateAcrossFolds(
+          fold_of, report.folds, clean[iso], queried_crop ? crop[iso] : clean[iso], options.eval);
+      row.correct = result.correct;
+      row.n = result.n;
+      if (queried_crop && iso == 1) {
+        for (const auto& [truth, predicted] : result.confusion)
+          for (const auto& [label, count] : predicted)
+            if (label != truth)
+              report.wrong.push_back(truth + " -> " + label + " x" + std::to_string(count));
       }
       row.accuracy = row.n ? double(row.correct) / row.n : 0.0;
       report.rows.push_back(row);

@@ -52,7 +52,7 @@ struct CropEvalReport {
   IsolationSummary isolation;
   int clean_kept_all = 0;          // clean cut-outs isolation left whole
   double clean_kept_fraction = 0;  // mean share of a clean cut-out's points isolation keeps
-  std::vector<std::string> wrong;  // crops misclassified with isolation, "fold: truth -> predicted"
+  std::vector<std::string> wrong;  // crops misclassified with isolation, "truth -> predicted xN"
   std::vector<std::string> skipped;
 };
 

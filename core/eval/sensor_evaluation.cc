@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 
+#include "core/eval/fold_split.h"
 #include "core/preprocess/preprocess.h"
 #include "core/util/parallel_for.h"
 
@@ -102,17 +103,10 @@ StatusOr<SensorEvalReport> EvaluateSensors(const std::vector<ManifestEntry>& ent
   for (int c = 0; c < kConditions; ++c) {
     SensorEvalRow row;
     row.queried = kConditionNames[c];
-    for (int f = 0; f < options.folds; ++f) {
-      std::vector<const Sample*> train, test;
-      for (std::size_t i = 0; i < usable.size(); ++i)
-        (fold_of[i] == f ? test : train)
-            .push_back(fold_of[i] == f ? &samples[c][i] : &samples[kFull][i]);
-      EvalOptions fold_options = options.eval;
-      fold_options.seed = options.eval.seed + static_cast<unsigned>(f);
-      const EvalReport part = EvaluateSplit(train, test, fold_options);
-      row.correct += part.correct;
-      row.n += part.n_test;
-    }
+    const FoldSplitResult result =
+        EvaluateAcrossFolds(fold_of, options.folds, samples[kFull], samples[c], options.eval);
+    row.correct = result.correct;
+    row.n = result.n;
     row.accuracy = row.n ? double(row.correct) / row.n : 0.0;
     report.rows.push_back(row);
   }
