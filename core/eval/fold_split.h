@@ -17,8 +17,30 @@ struct FoldSplitResult {
 };
 
 // fold_of[i] in [0, folds) for every i; taught and asked hold the same objects in the same order.
-FoldSplitResult EvaluateAcrossFolds(const std::vector<int>& fold_of, int folds,
-                                    const std::vector<Sample>& taught,
-                                    const std::vector<Sample>& asked, const EvalOptions& options);
+inline FoldSplitResult EvaluateAcrossFolds(const std::vector<int>& fold_of, int folds,
+                                           const std::vector<Sample>& taught,
+                                           const std::vector<Sample>& asked,
+                                           const EvalOptions& options) {
+  FoldSplitResult result;
+  for (int f = 0; f < folds; ++f) {
+    std::vector<const Sample*> train, test;
+    for (std::size_t i = 0; i < fold_of.size() && i < taught.size() && i < asked.size(); ++i) {
+      if (fold_of[i] == f)
+        test.push_back(&asked[i]);
+      else
+        train.push_back(&taught[i]);
+    }
+    if (test.empty()) continue;
+    EvalOptions fold_options = options;
+    fold_options.seed = options.seed + static_cast<unsigned>(f);
+    const EvalReport part = EvaluateSplit(train, test, fold_options);
+    result.correct += part.correct;
+    result.n += part.n_test;
+    for (const auto& [truth, row] : part.confusion)
+      for (const auto& [predicted, count] : row) result.confusion[truth][predicted] += count;
+  }
+  result.accuracy = result.n ? static_cast<double>(result.correct) / result.n : 0.0;
+  return result;
+}
 
 }  // namespace affordance::core
