@@ -421,6 +421,8 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
                    "With --views: the second view's pose error, metres")
       ->capture_default_str();
   eval->add_flag("--no-open-set", args->no_open_set, "Never answer unknown");
+  eval->add_flag("--per-label-scale", args->open_set.per_label_scale,
+                 "Open set: novelty scale per answered label set (not the whole base's)");
   eval->add_option("--novelty-neighbours", args->open_set.novelty_neighbours,
                    "Open set: nearest instances averaged for the novelty similarity")
       ->capture_default_str();

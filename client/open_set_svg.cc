@@ -21,7 +21,7 @@ int Y(double v) { return kTop + kSide - static_cast<int>(v * kSide); }
 std::string Frame(const std::string& title, const std::string& x_name, const std::string& y_name,
                   double y_max) {
   std::ostringstream svg;
-  svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << kLeft + kSide + 30 << "' height='"
+  svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << kLeft + kSide + 150 << "' height='"
       << kTop + kSide + 50
       << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' "
          "fill='white'/>\n<text x='10' y='20' font-size='14'>"
@@ -34,7 +34,7 @@ std::string Frame(const std::string& title, const std::string& x_name, const std
         << "</text>\n<text x='" << kLeft - 35 << "' y='" << Y(t) + 4 << "'>"
         << Fixed(t * y_max, y_max < 1 ? 2 : 1) << "</text>\n";
   }
-  svg << "<text x='" << X(0.4) << "' y='" << Y(0) + 35 << "'>" << x_name
+  svg << "<text x='" << X(0.1) << "' y='" << Y(0) + 35 << "'>" << x_name
       << "</text>\n<text x='12' y='" << kTop - 8 << "'>" << y_name << "</text>\n";
   return svg.str();
 }

@@ -163,6 +163,7 @@ open_set:                     # `unknown` answers (docs/EVALUATION.md "Open set"
   novelty_neighbours: 3       # similarity = mean over this many nearest instances (1..5)
   novelty_quantile: 0.02      # unknown below novelty_factor x this quantile of the base's own
   novelty_factor: 1.0         #   leave-one-out similarities
+  per_label_scale: false      # true: that quantile among the instances answered the same labels
   min_agreement: 0.5          # unknown when the best label holds less of the vote
   min_confidence: 0.0         # unknown below this calibrated confidence (0: never)
   novel_weight: 0.25          # confidence fit: weight of the leave-label-out probes

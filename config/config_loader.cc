@@ -211,6 +211,7 @@ void ReadOpenSet(MapReader m, core::OpenSetConfig* o) {
   m.Int("novelty_neighbours", &o->novelty_neighbours);
   m.Double("novelty_quantile", &o->novelty_quantile);
   m.Double("novelty_factor", &o->novelty_factor);
+  m.Bool("per_label_scale", &o->per_label_scale);
   m.Double("min_agreement", &o->min_agreement);
   m.Double("min_confidence", &o->min_confidence);
   m.Double("novel_weight", &o->novel_weight);

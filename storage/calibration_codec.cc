@@ -6,19 +6,27 @@ namespace affordance::storage {
 namespace {
 
 constexpr const char kMagic[] = "affordance-calibration";
-constexpr int kFormatVersion = 1;
+constexpr int kFormatVersion = 1;  // id, then per probe: valid nearest top correct admit
+                                   // <bytes>:predicted n_depends depends...
 constexpr std::size_t kMaxDepends = 1 << 16;
+constexpr std::size_t kMaxLabelBytes = 1 << 16;
 
 void Write(std::ostream& out, const core::ProbeRecord& p) {
   out << ' ' << p.valid << ' ' << p.nearest << ' ' << p.top_score << ' ' << p.correct << ' '
-      << p.admit_similarity << ' ' << p.depends.size();
+      << p.admit_similarity << ' ' << p.predicted.size() << ':' << p.predicted << ' '
+      << p.depends.size();
   for (core::InstanceId id : p.depends) out << ' ' << id;
 }
 
 bool Read(std::istream& in, core::ProbeRecord* p) {
-  std::size_t depends = 0;
+  std::size_t depends = 0, length = 0;
+  char colon = 0;
   if (!(in >> p->valid >> p->nearest >> p->top_score >> p->correct >> p->admit_similarity >>
-        depends) ||
+        length >> colon) ||
+      colon != ':' || length > kMaxLabelBytes)
+    return false;
+  p->predicted.resize(length);
+  if (!in.read(p->predicted.data(), static_cast<std::streamsize>(length)) || !(in >> depends) ||
       depends > kMaxDepends)
     return false;
   p->depends.resize(depends);

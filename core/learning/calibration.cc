@@ -50,6 +50,7 @@ ProbeRecord RunProbe(const Learner& learner, const Instance& instance, bool nove
   record.nearest = NoveltySimilarity(c, neighbours);
   record.top_score = c.labels.front().score;
   record.correct = PredictedLabels(c) == instance.labels;
+  record.predicted = JoinLabels(PredictedLabels(c));
   record.admit_similarity = probe->admit_similarity;
   record.depends = std::move(probe->depends);
   return record;
@@ -137,31 +138,55 @@ void Calibration::Restore(const Learner& learner, std::vector<CalibrationRecord>
   Fit();
 }
 
-Eigen::Vector2d Calibration::Features(double nearest, double top_score) const {
-  return {std::log(std::max(nearest, 1e-12) / reference_), top_score};
+double Calibration::Score(double nearest, const std::string& labels) const {
+  return std::log(std::max(nearest, 1e-12) / ScaleOf(labels).reference);
+}
+
+const Calibration::Scale& Calibration::ScaleOf(const std::string& labels) const {
+  const auto it = by_label_.find(labels);
+  return it == by_label_.end() ? base_ : it->second;
+}
+
+double Calibration::novelty_threshold(const std::string& labels) const {
+  return ScaleOf(labels).threshold;
 }
 
 void Calibration::Fit() {
-  std::vector<double> nearest;
+  constexpr std::size_t kMinPerLabel = 5;  // fewer held-out answers: the base's scale
+  std::vector<double> all;
+  std::map<std::string, std::vector<double>> per_label;
   int novel_count = 0;
   for (const auto& [id, r] : records_) {
-    if (r.held_out.valid) nearest.push_back(r.held_out.nearest);
+    if (r.held_out.valid) {
+      all.push_back(r.held_out.nearest);
+      per_label[r.held_out.predicted].push_back(r.held_out.nearest);
+    }
     novel_count += r.novel.valid;
   }
-  fitted_ = nearest.size() >= 2;
+  fitted_ = all.size() >= 2;
   if (!fitted_) return;
-  std::sort(nearest.begin(), nearest.end());
-  reference_ = std::max(nearest[nearest.size() / 2], 1e-12);
-  const auto at = static_cast<std::size_t>(config_.novelty_quantile * (nearest.size() - 1));
-  novelty_threshold_ = config_.novelty_factor * nearest[at];
+  auto scale = [this](std::vector<double> values) {
+    std::sort(values.begin(), values.end());
+    Scale s;
+    s.reference = std::max(values[values.size() / 2], 1e-12);
+    const auto at = static_cast<std::size_t>(config_.novelty_quantile * (values.size() - 1));
+    s.threshold = config_.novelty_factor * values[at];
+    return s;
+  };
+  base_ = scale(all);
+  by_label_.clear();
+  if (config_.per_label_scale)
+    for (auto& [labels, values] : per_label)
+      if (values.size() >= kMinPerLabel) by_label_[labels] = scale(std::move(values));
   std::vector<PlattExample> examples;
   const double novel_weight =
-      novel_count ? config_.novel_weight * double(nearest.size()) / novel_count : 0.0;
+      novel_count ? config_.novel_weight * double(all.size()) / novel_count : 0.0;
   for (const auto& [id, r] : records_) {
-    if (r.held_out.valid)
-      examples.push_back({Features(r.held_out.nearest, r.held_out.top_score), r.held_out.correct});
-    if (r.novel.valid && novel_weight > 0)
-      examples.push_back({Features(r.novel.nearest, r.novel.top_score), false, novel_weight});
+    const ProbeRecord& h = r.held_out;
+    const ProbeRecord& n = r.novel;
+    if (h.valid) examples.push_back({Score(h.nearest, h.predicted), h.correct});
+    if (n.valid && novel_weight > 0)
+      examples.push_back({Score(n.nearest, n.predicted), false, novel_weight});
   }
   model_ = FitPlatt(examples);
 }
@@ -186,8 +211,9 @@ OpenSetAnswer Calibration::Judge(const Classification& classification) const {
   const double nearest = NoveltySimilarity(classification, config_.novelty_neighbours);
   const double top = classification.labels.front().score;
   answer.calibrated = true;
-  answer.confidence = model_.Probability(Features(nearest, top));
-  if (novelty_threshold_ > 0) answer.novelty_ratio = nearest / novelty_threshold_;
+  answer.confidence = model_.Probability(Score(nearest, answer.nearest_label));
+  const double threshold = novelty_threshold(answer.nearest_label);
+  if (threshold > 0) answer.novelty_ratio = nearest / threshold;
   answer.rejected = config_.enabled && (answer.novelty_ratio < 1 || top < config_.min_agreement ||
                                         answer.confidence < config_.min_confidence);
   if (answer.rejected) answer.label = kUnknownLabel;

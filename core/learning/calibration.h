@@ -7,9 +7,11 @@
 //    whether the answer was right is a labelled example for the confidence.
 //  - novel (leave-label-out): against the instances that share none of its labels, which is how
 //    an object of a class the base was never taught looks to it: always a wrong answer.
-// A Platt model over (log(nearest similarity / median held-out nearest similarity), vote share
-// of the best label) is fitted to both (core/learning/platt.h), so the confidence of an answer
-// is the probability that it is right, fitted on the knowledge base itself.
+// A Platt model over log(nearest similarity / median held-out nearest similarity) is fitted to
+// both (core/learning/platt.h), so the confidence of an answer is the probability that it is
+// right, fitted on the knowledge base itself. The vote share is no input of it: a
+// leave-label-out probe always agrees (only other classes are left), which would teach the model
+// that agreement means a wrong answer; disagreement rejects by its own threshold instead.
 //
 // Kept up to date cheaply: a probe records what its answer depends on (Learner::Probe); after
 // a change only the probes a new instance can enter, or that relied on a removed one, are
@@ -30,6 +32,7 @@ struct ProbeRecord {
   double nearest = 0;           // similarity of the nearest instance
   double top_score = 0;         // vote share of the best label
   bool correct = false;         // the predicted label set was the instance's own
+  std::string predicted;        // that label set, joined with ';'
   double admit_similarity = 0;  // see Probe
   std::vector<InstanceId> depends;
 };
@@ -65,20 +68,28 @@ class Calibration {
 
   const std::map<InstanceId, CalibrationRecord>& records() const { return records_; }
   const PlattModel& model() const { return model_; }
-  double novelty_threshold() const { return novelty_threshold_; }
+  // The threshold a query answered `labels` ("a;b") is held to: that of the instances whose
+  // held-out answer was the same label set when there are enough of them, else the base's.
+  double novelty_threshold(const std::string& labels = {}) const;
   // Records redone since construction (diagnostics: the cost of keeping it up to date).
   long probes_run() const { return probes_run_; }
 
  private:
   void Probe(const Learner& learner, const std::vector<std::pair<InstanceId, bool>>& which);
+  // What "near" means for answers of one label set (or the whole base).
+  struct Scale {
+    double reference = 1;  // median held-out similarity
+    double threshold = 0;  // novelty_factor x novelty_quantile of them
+  };
   void Fit();
-  Eigen::Vector2d Features(double nearest, double top_score) const;
+  const Scale& ScaleOf(const std::string& labels) const;
+  double Score(double nearest, const std::string& labels) const;
 
   OpenSetConfig config_;
   std::map<InstanceId, CalibrationRecord> records_;
   PlattModel model_;
-  double reference_ = 1;          // median held-out nearest similarity
-  double novelty_threshold_ = 0;  // novelty_factor x novelty_quantile of them
+  Scale base_;
+  std::map<std::string, Scale> by_label_;  // label sets with enough held-out answers
   bool fitted_ = false;
   long probes_run_ = 0;
 };

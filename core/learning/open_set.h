@@ -25,6 +25,9 @@ struct OpenSetConfig {
   int novelty_neighbours = 3;
   double novelty_quantile = 0.02;
   double novelty_factor = 1.0;
+  // Hold an answer to the similarities seen among the instances answered the same label set
+  // (when there are at least 5 of them) rather than to the whole base's.
+  bool per_label_scale = false;
   // Disagreement: reject when the best label holds less than this share of the vote.
   double min_agreement = 0.5;
   // Reject when the calibrated confidence is below this (0: never for this reason).

@@ -55,34 +55,36 @@ Learner TwoClassBase(int per_class, unsigned seed, SimilarityKind kind) {
   return learner;
 }
 
-TEST(PlattTest, RecoversTheWeightsOfAKnownLogisticModel) {
+TEST(PlattTest, RecoversTheParametersOfAKnownLogisticModel) {
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(-2, 2), coin(0, 1);
-  const PlattModel truth{0.5, Eigen::Vector2d(2.0, -1.0)};
+  std::uniform_real_distribution<double> u(-3, 3), coin(0, 1);
+  const PlattModel truth{0.5, 2.0};
   std::vector<PlattExample> examples;
   for (int i = 0; i < 20000; ++i) {
-    const Eigen::Vector2d x(u(rng), u(rng));
+    const double x = u(rng);
     examples.push_back({x, coin(rng) < truth.Probability(x)});
   }
   const PlattModel fit = FitPlatt(examples);
   EXPECT_NEAR(fit.bias, 0.5, 0.1);
-  EXPECT_NEAR(fit.weights.x(), 2.0, 0.1);
-  EXPECT_NEAR(fit.weights.y(), -1.0, 0.1);
+  EXPECT_NEAR(fit.slope, 2.0, 0.1);
 }
 
 TEST(PlattTest, SeparableAndEmptyExamplesGiveFiniteSensibleModels) {
-  EXPECT_DOUBLE_EQ(FitPlatt({}).Probability(Eigen::Vector2d(1, 1)), 0.5);
+  EXPECT_DOUBLE_EQ(FitPlatt({}).Probability(1), 0.5);
   std::vector<PlattExample> separable;
   for (int i = 0; i < 50; ++i) {
-    separable.push_back({Eigen::Vector2d(1 + 0.01 * i, 0), true});
-    separable.push_back({Eigen::Vector2d(-1 - 0.01 * i, 0), false});
+    separable.push_back({1 + 0.01 * i, true});
+    separable.push_back({-1 - 0.01 * i, false});
   }
   const PlattModel fit = FitPlatt(separable);
-  ASSERT_TRUE(std::isfinite(fit.bias) && fit.weights.allFinite());
-  // Platt's smoothed targets: never certain, 51/52 and 1/52 at most.
-  EXPECT_GT(fit.Probability(Eigen::Vector2d(1, 0)), 0.9);
-  EXPECT_LT(fit.Probability(Eigen::Vector2d(-1, 0)), 0.1);
-  EXPECT_LT(fit.Probability(Eigen::Vector2d(1, 0)), 0.999);
+  ASSERT_TRUE(std::isfinite(fit.bias) && std::isfinite(fit.slope));
+  // Platt's smoothed targets keep it from certainty on the examples it saw.
+  EXPECT_GT(fit.Probability(1), 0.9);
+  EXPECT_LT(fit.Probability(-1), 0.1);
+  EXPECT_LT(fit.Probability(1), 0.999);
+  // All right: the smoothed base rate, whatever the score.
+  std::vector<PlattExample> right(10, PlattExample{0.3, true});
+  EXPECT_NEAR(FitPlatt(right).Probability(0.3), 11.0 / 12.0, 1e-6);
 }
 
 TEST(OpenSetConfigTest, ValidateNamesTheFieldOutOfRange) {
@@ -163,6 +165,7 @@ void ExpectSameRecords(const Calibration& incremental, const Calibration& full) 
   }
   EXPECT_DOUBLE_EQ(incremental.novelty_threshold(), full.novelty_threshold());
   EXPECT_DOUBLE_EQ(incremental.model().bias, full.model().bias);
+  EXPECT_DOUBLE_EQ(incremental.model().slope, full.model().slope);
 }
 
 class IncrementalTest : public ::testing::TestWithParam<SimilarityKind> {};

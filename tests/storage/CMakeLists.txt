@@ -10,6 +10,7 @@ affordance_add_test(storage_test
           ${CMAKE_CURRENT_SOURCE_DIR}/knowledge_store_failure_test.cc
           ${CMAKE_CURRENT_SOURCE_DIR}/knowledge_store_backup_test.cc
           ${CMAKE_CURRENT_SOURCE_DIR}/knowledge_store_crash_test.cc
+          ${CMAKE_CURRENT_SOURCE_DIR}/calibration_codec_test.cc
   LIBS affordance_storage SQLite::SQLite3 ZLIB::ZLIB)
 
 # Not a test: prints commit latency and LoadAll time (see its --help).
