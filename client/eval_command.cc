@@ -10,7 +10,10 @@
 #include <optional>
 #include <sstream>
 
+#include "client/eval_generalisation.h"
 #include "client/eval_report.h"
+#include "client/mesh_entries.h"
+#include "client/option_checks.h"
 #include "core/eval/evaluation.h"
 #include "core/eval/scene_evaluation.h"
 #include "core/eval/view_fusion_evaluation.h"
@@ -42,6 +45,14 @@ struct EvalArgs {
   bool optimal_pairing = false;
   bool study_primgeom = false;
   int max_primitives = -1;
+  int mesh_views = 12;
+  float mesh_scale = 1.f;
+  bool mesh_y_up = false;
+  CropEvalArgs crops;
+  bool sensors = false;
+  float view_angle_deg = 30.f;
+  bool no_isolation = false;
+  std::string isolation_pick = "largest";
   core::OpenSetConfig open_set;
   bool no_open_set = false;
 };
@@ -278,6 +289,28 @@ int Run(const EvalArgs& args) {
     std::cerr << "eval: " << st.ToString() << "\n";
     return 2;
   }
+  options.pipeline.isolation.enabled = !args.no_isolation;
+  if (args.isolation_pick == "centred")
+    options.pipeline.isolation.pick = core::IsolationPick::kCentred;
+  if (args.sensors) {
+    if (args.train.empty()) {
+      std::cerr << "eval: --sensors needs --train\n";
+      return 2;
+    }
+    return RunSensorEval({args.train, args.view_angle_deg, args.cv > 0 ? args.cv : 5, args.json},
+                         options);
+  }
+  if (!args.crops.frames.empty()) {
+    CropEvalArgs crops = args.crops;
+    crops.json = args.json;
+    return RunCropIsolationEval(crops, options);
+  }
+  if (!args.crops.index.empty()) {
+    CropEvalArgs crops = args.crops;
+    crops.json = args.json;
+    if (args.cv > 0) crops.folds = args.cv;
+    return RunCropEval(crops, options);
+  }
   if (!args.scenes.empty()) return RunScenes(args, options);
   if (args.views && args.train.empty()) {
     std::cerr << "eval: --views needs --train\n";
@@ -294,12 +327,17 @@ int Run(const EvalArgs& args) {
   if (!train_entries.ok()) return fail(train_entries.status());
   std::vector<std::string> skipped;
   const auto describe_start = std::chrono::steady_clock::now();
-  std::vector<core::Sample> train = core::DescribeAll(*train_entries, options, &skipped);
+  MeshSampling meshes;
+  meshes.render.views.views_per_mesh = args.mesh_views;
+  meshes.load.scale = args.mesh_scale;
+  meshes.load.y_up = args.mesh_y_up;
+  if (const core::Status st = meshes.render.Validate(); !st.ok()) return fail(st);
+  std::vector<core::Sample> train = DescribeEntries(*train_entries, options, meshes, &skipped);
   std::vector<core::Sample> test;
   if (!args.test.empty()) {
     auto test_entries = core::ReadManifest(args.test);
     if (!test_entries.ok()) return fail(test_entries.status());
-    test = core::DescribeAll(*test_entries, options, &skipped);
+    test = DescribeEntries(*test_entries, options, meshes, &skipped);
   }
   const double describe_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - describe_start).count();
@@ -389,7 +427,8 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
   eval->add_option("--object-labels", args->object_labels,
                    "With --scenes: CSV with frame,object,label (mOSD index.csv)");
   eval->add_option("--test", args->test, "Test manifest");
-  eval->add_option("--cv", args->cv, "k-fold stratified cross-validation on --train");
+  eval->add_option("--cv", args->cv, "k-fold stratified cross-validation on --train")
+      ->check(AtLeast(2));
   eval->add_flag("--split", args->split, "The study's protocol: per label half train, half test");
   eval->add_option("--similarity", args->similarity,
                    "icp | primgeom-count | primgeom-types | primgeom-heuristic | descriptor | "
@@ -398,14 +437,20 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
   eval->add_option("--rerank", args->rerank, "Cascade's exact similarity on the shortlist")
       ->capture_default_str();
   eval->add_option("--learner", args->learner, "ib1 | ib2 | ib3 | knn")->capture_default_str();
-  eval->add_option("--k", args->k, "Voting neighbours")->capture_default_str();
-  eval->add_option("--shortlist", args->shortlist, "Cascade shortlist size")->capture_default_str();
+  eval->add_option("--k", args->k, "Voting neighbours")->capture_default_str()->check(AtLeast(1));
+  eval->add_option("--shortlist", args->shortlist, "Cascade shortlist size")
+      ->capture_default_str()
+      ->check(AtLeast(1));
   eval->add_option("--voxel", args->voxel, "Voxel leaf in metres (0 = no downsampling)")
-      ->capture_default_str();
-  eval->add_option("--threads", args->threads, "Worker threads")->capture_default_str();
+      ->capture_default_str()
+      ->check(AtLeast(0, false));
+  eval->add_option("--threads", args->threads, "Worker threads")
+      ->capture_default_str()
+      ->check(AtLeast(1));
   eval->add_option("--seed", args->seed, "Seed of folds, split and teaching order");
   eval->add_option("--max-primitives", args->max_primitives,
-                   "PrimGeom primitives per cluster (1 = the study)");
+                   "PrimGeom primitives per cluster (1 = the study)")
+      ->check(AtLeast(1));
   eval->add_flag("--optimal-pairing", args->optimal_pairing, "eq. 4.6 instead of greedy eq. 4.7");
   eval->add_flag("--study-primgeom", args->study_primgeom,
                  "The study's PrimGeom: one primitive per cluster, 300-point clusters, most "
@@ -419,6 +464,33 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   eval->add_option("--view-max-shift", args->view_max_shift_m,
                    "With --views: the second view's pose error, metres")
+      ->capture_default_str();
+  eval->add_option("--mesh-views", args->mesh_views,
+                   "Views rendered by the virtual Kinect per mesh file in a manifest")
+      ->capture_default_str();
+  eval->add_option("--mesh-scale", args->mesh_scale, "Mesh file units to metres (0.001: mm)")
+      ->capture_default_str();
+  eval->add_flag("--mesh-y-up", args->mesh_y_up, "Mesh files have +y up (glTF); +z otherwise");
+  eval->add_option("--crops", args->crops.index,
+                   "Detector-style box crops of the labelled objects of mOSD frames (learn/"
+                   "index.csv), taught on the clean objects of other frames (--cv K folds)");
+  eval->add_option("--crop-frames", args->crops.frames,
+                   "Isolation alone: crops of every object of these frames (CSV `file`, per-point "
+                   "labels, e.g. mOSD validation/frames.csv) against their ground truth");
+  eval->add_option("--crop-margin", args->crops.margin_m,
+                   "With --crops: the ground-truth box is grown by this (m)")
+      ->capture_default_str();
+  eval->add_flag("--sensors", args->sensors,
+                 "Taught whole, asked with one synthetic view of each --train object from aside, "
+                 "undisturbed, with Kinect noise, at half and double density (--cv K)");
+  eval->add_option("--view-angle", args->view_angle_deg,
+                   "With --sensors: the view's turn from the sensor, degrees")
+      ->capture_default_str();
+  eval->add_flag("--no-isolation", args->no_isolation,
+                 "Describe the whole cloud (no object isolation before describing)");
+  eval->add_option("--isolation-pick", args->isolation_pick,
+                   "Isolation keeps the cluster nearest the crop centre or the largest")
+      ->check(CLI::IsMember({"centred", "largest"}))
       ->capture_default_str();
   eval->add_flag("--no-open-set", args->no_open_set, "Never answer unknown");
   eval->add_flag("--per-label-scale", args->open_set.per_label_scale,

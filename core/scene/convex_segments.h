@@ -9,7 +9,7 @@
 // of adjacent patches the convexity of their junction, measured on strips of each patch along
 // the shared boundary (centroids c1, c2 and mean normals n1, n2 of the strips):
 //   convex  <=>  (n1 - n2) . (c1 - c2) >= 0                    (LCCP's criterion, eq. 3 there)
-// and a junction is cut when it is concave and the normals differ by more than concave_angle;
+// and a junction is cut when it is concave and the normals differ by more than concave_angle.
 // (4) connected components over the kept junctions; components smaller than min_segment_voxels
 // are absorbed into the neighbouring component they share most adjacency with.
 #include <Eigen/Core>
@@ -28,12 +28,16 @@ struct ConvexSegmentOptions {
   float concave_angle_deg = 10.0f;    // concave junctions whose normals differ more are cut
   int strip_hops = 3;                 // boundary strip depth (adjacency hops) for the test
   int min_segment_voxels = 30;        // smaller components are absorbed by a neighbour
+  // With colours: a junction whose strips' mean colours differ by more than this (0..255 RGB
+  // distance) is cut whatever its shape (two stacked books of different covers); 0 = off.
+  float junction_colour_distance = 0.0f;
 };
 
 // Returns groups of indices into `points` (every point in exactly one group), ordered by their
 // smallest index. `viewpoint` orients the normals (the sensor origin for a Kinect frame).
-std::vector<std::vector<std::uint32_t>> ConvexSegments(const Points& points,
-                                                       const Eigen::Vector3f& viewpoint,
-                                                       const ConvexSegmentOptions& options);
+// `colours` (mean RGB per point, 0..255) may be empty; then no colour test is made.
+std::vector<std::vector<std::uint32_t>> ConvexSegments(
+    const Points& points, const Eigen::Vector3f& viewpoint, const ConvexSegmentOptions& options,
+    const std::vector<Eigen::Vector3f>& colours = {});
 
 }  // namespace affordance::core::scene_internal
