@@ -21,9 +21,9 @@ std::string CalibrationFingerprint(const core::LearnerConfig& l, const core::Ope
 void LoadCalibration(storage::KnowledgeStore& store, const core::Learner& learner,
                      core::Calibration* calibration) {
   const std::string fingerprint = CalibrationFingerprint(learner.config(), calibration->config());
-  auto blob = store.LoadState(storage::kCalibrationStateKey);
-  if (blob.ok() && blob->has_value()) {
-    auto stored = storage::DecodeCalibration(**blob);
+  auto blob = store.GetMarker(storage::kCalibrationStateKey);
+  if (blob.ok() && !blob->empty()) {
+    auto stored = storage::DecodeCalibration(*blob);
     if (stored.ok() && stored->fingerprint == fingerprint) {
       const long before = calibration->probes_run();
       calibration->Restore(learner, std::move(stored->records));
@@ -47,7 +47,7 @@ void SaveCalibration(storage::KnowledgeStore& store, const core::Learner& learne
   stored.fingerprint = CalibrationFingerprint(learner.config(), calibration.config());
   for (const auto& [id, record] : calibration.records()) stored.records.push_back(record);
   const core::Status status =
-      store.SaveState(storage::kCalibrationStateKey, storage::EncodeCalibration(stored));
+      store.SetMarker(storage::kCalibrationStateKey, storage::EncodeCalibration(stored));
   if (!status.ok()) spdlog::warn("open-set calibration not saved: {}", status.ToString());
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // The open-set calibration records (core/learning/calibration.h) as a versioned text blob for
-// KnowledgeStore::SaveState, with the fingerprint of the learner configuration they were
+// KnowledgeStore::SetMarker, with the fingerprint of the learner configuration they were
 // probed with (records of another configuration are refitted, not restored).
 #include <string>
 #include <string_view>

@@ -635,27 +635,4 @@ std::int64_t KnowledgeStore::SizeBytes() const {
   return FileSize(path_) + FileSize(path_ + "-wal");
 }
 
-Status KnowledgeStore::SaveState(const std::string& key, std::string_view value) {
-  if (key == kLearnerStateKey) return core::InvalidArgument("state key '" + key + "' is taken");
-  std::lock_guard<std::mutex> lock(impl_->mu);
-  auto statement = Statement::Prepare(
-      impl_->db.get(), "INSERT OR REPLACE INTO learner_state(key, value) VALUES(?1, ?2)");
-  if (!statement.ok()) return statement.status();
-  AFF_RETURN_IF_ERROR(statement->BindText(1, key));
-  AFF_RETURN_IF_ERROR(statement->BindBlob(2, value));
-  return statement->Run();
-}
-
-StatusOr<std::optional<std::string>> KnowledgeStore::LoadState(const std::string& key) const {
-  std::lock_guard<std::mutex> lock(impl_->mu);
-  auto statement =
-      Statement::Prepare(impl_->db.get(), "SELECT value FROM learner_state WHERE key = ?1");
-  if (!statement.ok()) return statement.status();
-  AFF_RETURN_IF_ERROR(statement->BindText(1, key));
-  auto row = statement->Step();
-  if (!row.ok()) return row.status();
-  if (!*row) return std::optional<std::string>();
-  return std::optional<std::string>(std::string(statement->ColumnBlob(0)));
-}
-
 }  // namespace affordance::storage

@@ -12,7 +12,6 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "core/cloud.h"
@@ -113,11 +112,6 @@ class KnowledgeStore {
 
   // Online backup to a new file (VACUUM INTO); does not block readers or the writer for long.
   core::Status Backup(const std::string& destination_path) const;
-
-  // Named state beside the learner's (the open-set calibration): stored as is, one value per
-  // key ("learner" is taken). Load gives nullopt for a key never saved.
-  core::Status SaveState(const std::string& key, std::string_view value);
-  core::StatusOr<std::optional<std::string>> LoadState(const std::string& key) const;
 
   const std::string& path() const { return path_; }
   std::int64_t SizeBytes() const;  // database + WAL

@@ -1,5 +1,5 @@
 // The open-set calibration blob: what is encoded comes back exactly, through the real store's
-// named state, and malformed blobs are DataLoss rather than a half-restored calibration.
+// markers, and malformed blobs are DataLoss rather than a half-restored calibration.
 #include "storage/calibration_codec.h"
 
 #include <gtest/gtest.h>
@@ -33,23 +33,22 @@ void ExpectEqual(const core::ProbeRecord& got, const core::ProbeRecord& want) {
   EXPECT_EQ(got.depends, want.depends);
 }
 
-TEST(CalibrationCodecTest, RoundTripsThroughTheStoresNamedState) {
+TEST(CalibrationCodecTest, RoundTripsThroughTheStoresMarkers) {
   testing::TempDatabase db;
   const StoredCalibration want = Sample();
   {
     auto store = KnowledgeStore::Open(db.path());
     ASSERT_TRUE(store.ok()) << store.status().message();
-    auto none = (*store)->LoadState(kCalibrationStateKey);
+    auto none = (*store)->GetMarker(kCalibrationStateKey);
     ASSERT_TRUE(none.ok());
-    EXPECT_FALSE(none->has_value());
-    ASSERT_TRUE((*store)->SaveState(kCalibrationStateKey, EncodeCalibration(want)).ok());
-    EXPECT_EQ((*store)->SaveState("learner", "x").code(), core::StatusCode::kInvalidArgument);
+    EXPECT_TRUE(none->empty());
+    ASSERT_TRUE((*store)->SetMarker(kCalibrationStateKey, EncodeCalibration(want)).ok());
   }
   auto store = KnowledgeStore::Open(db.path());  // reopened: durable
   ASSERT_TRUE(store.ok());
-  auto blob = (*store)->LoadState(kCalibrationStateKey);
-  ASSERT_TRUE(blob.ok() && blob->has_value());
-  auto got = DecodeCalibration(**blob);
+  auto blob = (*store)->GetMarker(kCalibrationStateKey);
+  ASSERT_TRUE(blob.ok() && !blob->empty());
+  auto got = DecodeCalibration(*blob);
   ASSERT_TRUE(got.ok()) << got.status().message();
   EXPECT_EQ(got->fingerprint, want.fingerprint);
   ASSERT_EQ(got->records.size(), want.records.size());
