@@ -9,9 +9,9 @@
 // kPlaneSteps updates are point-to-plane (target normals cached in the kd-tree), which slide
 // along flat faces and round surfaces in a few steps where point-to-point creeps, then
 // point-to-point to convergence, which minimises the reported error itself. A point-to-point
-// polish over every source point then settles the pose the subsample found, for as long as each
-// iteration still gains kPolishEpsilon of the error; most iterations thus cost a fraction of a
-// full pass.
+// polish over every source point, pairing every point whatever its distance, then settles the
+// pose the subsample found, for as long as each iteration still gains kPolishEpsilon of the
+// error; most iterations thus cost a fraction of a full pass.
 #include "core/registration/icp.h"
 
 #include <Eigen/Eigenvalues>
@@ -164,9 +164,16 @@ RunResult RefineAndPolish(const KdTree& target, const Points& used, const IcpCon
   const int kept_for_polish = std::min(kPolishIterations, config.max_iterations / 2);
   const RunResult refined = RunIcp(target, Subsample(used, kRefinePoints), config,
                                    {config.max_iterations - kept_for_polish, kPlaneSteps}, start);
+  // Once the subsample's gated fit has moved (found the basin), the polish pairs every point
+  // whatever its distance, so that it minimises the reported error itself (as PCL's ICP with its
+  // unlimited default range): a pair beyond the gate then is a part of the error, not an
+  // outlier. A subsample that found no pairs within the gate leaves the gate in place.
+  IcpConfig polish_config = config;
+  if (refined.iterations > 0)
+    polish_config.max_correspondence_distance_m = std::numeric_limits<float>::infinity();
   RunResult polished =
-      RunIcp(target, used, config, {config.max_iterations - refined.iterations, 0, kPolishEpsilon},
-             refined.T);
+      RunIcp(target, used, polish_config,
+             {config.max_iterations - refined.iterations, 0, kPolishEpsilon}, refined.T);
   polished.iterations += refined.iterations;
   return polished;
 }
