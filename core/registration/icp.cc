@@ -7,7 +7,7 @@
 //
 // A run is coarse to fine. It first aligns a subsample of kRefinePoints source points: the first
 // kPlaneSteps updates are point-to-plane (target normals cached in the kd-tree), which slide
-// along flat faces and round surfaces in a few steps where point-to-point creeps, then
+// along flat faces and round surfaces where point-to-point creeps, then
 // point-to-point to convergence, which minimises the reported error itself. A point-to-point
 // polish over every source point, pairing every point whatever its distance, then settles the
 // pose the subsample found, for as long as each iteration still gains kPolishEpsilon of the
@@ -34,9 +34,11 @@ using registration::SmallUpdate;
 // Relative change of the error below which a run has converged (PCL's default
 // DefaultConvergenceCriteria::mse_threshold_relative_ is 1e-5).
 constexpr double kRelativeMseEpsilon = 1e-5;
-// Point-to-plane updates at the start of a run from a coarse pose. They may raise the reported
-// error on the way (the plane metric lets points slide); the best pose seen is kept regardless.
-constexpr int kPlaneSteps = 3;
+// Point-to-plane updates at the start of a refined run from a coarse pose. They may raise the
+// reported error on the way (the plane metric lets points slide); the best pose seen is kept
+// regardless. One such step here and none in the coarse runs that rank the starts gave the lowest
+// time at PCL's error over the bench's 40 sampled pairs of learn objects (icp_pair_sample).
+constexpr int kPlaneSteps = 1;
 // Source points of the subsample stage; the iterations kept for the polish over all of them
 // (both stages together stay within IcpConfig::max_iterations), which ends once an iteration
 // gains less than kPolishEpsilon of the error.
@@ -267,9 +269,8 @@ IcpResult AlignIcpRobust(const KdTree& target, const Points& source, const IcpCo
   const Points coarse = Subsample(used, kCoarsePoints);
   std::vector<std::pair<double, Eigen::Matrix4f>> ranked;
   for (const Eigen::Matrix4f& start : starts) {
-    const RunResult run =
-        RunIcp(target, coarse, config,
-               {std::min(kCoarseIterations, config.max_iterations), kPlaneSteps}, start);
+    const RunResult run = RunIcp(target, coarse, config,
+                                 {std::min(kCoarseIterations, config.max_iterations), 0}, start);
     ranked.emplace_back(run.mse, run.T);
   }
   std::stable_sort(ranked.begin(), ranked.end(),
