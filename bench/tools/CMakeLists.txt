@@ -8,6 +8,11 @@ target_include_directories(affordance_bench_peers SYSTEM PRIVATE ${PCL_INCLUDE_D
 target_compile_definitions(affordance_bench_peers PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(affordance_bench_peers PUBLIC Eigen3::Eigen PRIVATE ${PCL_LIBRARIES}
                       affordance_warnings)
+# Hidden: the FLANN and PCL templates instantiated here without OpenMP have the same names as the
+# packaged library's, and an executable's exported copy would replace the library's own at run
+# time, so that stock PCL would run the code built without OpenMP.
+set_source_files_properties(pcl_noomp_peers.cc PROPERTIES COMPILE_OPTIONS
+                            "-fvisibility=hidden;-fvisibility-inlines-hidden")
 # PCL's TransformationEstimationSVD trips GCC 12's false -Warray-bounds (as in bench/).
 target_compile_options(affordance_bench_peers PRIVATE -Wno-array-bounds)
 

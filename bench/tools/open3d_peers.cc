@@ -1,5 +1,8 @@
 // Open3D's RegistrationICP (point-to-point and point-to-plane), KDTreeFlann and VoxelDownSample,
 // on one thread (Open3D's loops are OpenMP-parallel; the bench compares one core with one core).
+// The thread count is set for each Open3D call and restored after it: it is the process's
+// OpenMP default, which stock PCL's FLANN queries read too (they open a parallel section of that
+// many threads per query), and stock PCL must be measured as it ships.
 #include <omp.h>
 #include <open3d/geometry/KDTreeFlann.h>
 #include <open3d/geometry/KDTreeSearchParam.h>
@@ -25,13 +28,22 @@ std::shared_ptr<PointCloud> ToOpen3d(const core::Points& points) {
   return cloud;
 }
 
-void OneThread() { omp_set_num_threads(1); }
+// Open3D on one OpenMP thread for the guard's lifetime.
+class OneThread {
+ public:
+  OneThread() : previous_(omp_get_max_threads()) { omp_set_num_threads(1); }
+  ~OneThread() { omp_set_num_threads(previous_); }
+  OneThread(const OneThread&) = delete;
+  OneThread& operator=(const OneThread&) = delete;
+
+ private:
+  int previous_;
+};
 
 }  // namespace
 
 void AppendOpen3dIcp(const core::Points& source, const core::Points& target,
                      const IcpSettings& settings, std::vector<IcpPeer>* peers) {
-  OneThread();
   const auto o3d_source = ToOpen3d(source), o3d_target = ToOpen3d(target);
   // Open3D stops on the relative change of the inlier RMSE; PCL's relative change of the MSE,
   // e, is about twice the RMSE's (sqrt(1 - e) ~ 1 - e/2). The fitness criterion stays at its
@@ -41,6 +53,7 @@ void AppendOpen3dIcp(const core::Points& source, const core::Points& target,
   const double distance = settings.max_correspondence_m;
   peers->push_back(
       {"open3d", "point_to_point", [=] {
+         const OneThread one;
          return Eigen::Matrix4f(
              reg::RegistrationICP(*o3d_source, *o3d_target, distance, Eigen::Matrix4d::Identity(),
                                   reg::TransformationEstimationPointToPoint(false), criteria)
@@ -48,6 +61,7 @@ void AppendOpen3dIcp(const core::Points& source, const core::Points& target,
        }});
   peers->push_back(
       {"open3d", "point_to_plane", [=] {
+         const OneThread one;
          // Target normals by PCA of the same neighbourhood size as ours, inside the timing.
          PointCloud with_normals = *o3d_target;
          with_normals.EstimateNormals(
@@ -60,11 +74,15 @@ void AppendOpen3dIcp(const core::Points& source, const core::Points& target,
 }
 
 void AppendOpen3dKnn(const core::Points& points, std::vector<KnnPeer>* peers) {
-  OneThread();
   const auto cloud = ToOpen3d(points);
   const auto tree = std::make_shared<open3d::geometry::KDTreeFlann>(*cloud);
-  peers->push_back({"open3d", [cloud] { const open3d::geometry::KDTreeFlann fresh(*cloud); },
+  peers->push_back({"open3d",
+                    [cloud] {
+                      const OneThread one;
+                      const open3d::geometry::KDTreeFlann fresh(*cloud);
+                    },
                     [tree](const core::Points& queries, int k) {
+                      const OneThread one;
                       std::vector<int> index(k);
                       std::vector<double> squared(k);
                       double sum = 0;
@@ -78,10 +96,11 @@ void AppendOpen3dKnn(const core::Points& points, std::vector<KnnPeer>* peers) {
 }
 
 void AppendOpen3dVoxel(const core::Points& points, float leaf_m, std::vector<VoxelPeer>* peers) {
-  OneThread();
   const auto cloud = ToOpen3d(points);
-  peers->push_back(
-      {"open3d", [cloud, leaf_m] { return cloud->VoxelDownSample(leaf_m)->points_.size(); }});
+  peers->push_back({"open3d", [cloud, leaf_m] {
+                      const OneThread one;
+                      return cloud->VoxelDownSample(leaf_m)->points_.size();
+                    }});
 }
 
 }  // namespace affordance::bench::peers
