@@ -19,7 +19,7 @@ add_dependencies(daemon_test affordanced affordance)
 if(NOT DEFINED AFFORDANCE_FAKENECT_LIB_DIR)
   set(AFFORDANCE_FAKENECT_LIB_DIR /usr/lib/x86_64-linux-gnu/fakenect)
 endif()
-affordance_add_test(scene_daemon_test SOURCES scene_daemon_test.cc daemon_process.cc
+affordance_add_test(scene_daemon_test SOURCES scene_daemon_test.cc daemon_process.cc json_doc.cc
                     LIBS affordance_proto affordance_grpc_health_proto affordance_manifest
                          affordance_core nlohmann_json::nlohmann_json)
 target_compile_definitions(scene_daemon_test PRIVATE
@@ -37,7 +37,7 @@ affordance_add_test(view_daemon_test SOURCES view_daemon_test.cc daemon_process.
 add_dependencies(view_daemon_test affordanced affordance)
 
 # The CLI and the daemon's command line as a user meets them (real binaries; docs/CLI.md).
-affordance_add_test(cli_test SOURCES cli_test.cc daemon_process.cc
+affordance_add_test(cli_test SOURCES cli_test.cc daemon_process.cc json_doc.cc
                                       ${PROJECT_SOURCE_DIR}/client/server_address.cc
                     LIBS affordance_proto affordance_grpc_health_proto affordance_manifest
                          nlohmann_json::nlohmann_json)

@@ -18,6 +18,7 @@
 #include "core/eval/scene_evaluation.h"
 #include "core/io/cloud_reader.h"
 #include "daemon_process.h"
+#include "json_doc.h"
 
 namespace affordance::testing {
 namespace {
@@ -356,14 +357,33 @@ TEST_F(FakenectDaemonTest, CaptureReturnsTheOrganizedFrameCoreComputesFromTheSam
   EXPECT_EQ(daemon.Stop(), 0) << daemon.log();
 }
 
+// `affordance --json capture` answers with the shape docs/CLI.md documents.
+TEST_F(FakenectDaemonTest, CaptureAnswersWithTheDocumentedShape) {
+  Daemon daemon(dir_.path(), kConfig);
+  StartReplayingDaemon(&daemon);
+  ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
+  const auto documented = DocumentedExamples(std::string(TEST_DATA_DIR) + "/../../docs/CLI.md");
+  ASSERT_TRUE(documented.count("capture"));
+  CommandResult capture = daemon.Cli({"--json", "capture", "--out", dir_.File("one.pcd")});
+  ASSERT_EQ(capture.exit_code, 0) << capture.err << daemon.log();
+  EXPECT_EQ(ShapeDiff(Shape(documented.at("capture")), Shape(json::parse(capture.out)), "capture"),
+            "");
+  EXPECT_EQ(json::parse(capture.out)["valid_point_count"], 640u * 480u - 22199u);
+  EXPECT_EQ(daemon.Stop(), 0) << daemon.log();
+}
+
 TEST_F(FakenectDaemonTest, RecordWritesFramesAndAManifestWithAFileColumn) {
   Daemon daemon(dir_.path(), kConfig);
   StartReplayingDaemon(&daemon);
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
+  const auto documented = DocumentedExamples(std::string(TEST_DATA_DIR) + "/../../docs/CLI.md");
+  ASSERT_TRUE(documented.count("record"));
   const std::string out = dir_.File("recorded");
   CommandResult record = daemon.Cli({"--json", "record", out, "--frames", "2"});
   ASSERT_EQ(record.exit_code, 0) << record.err << daemon.log();
   EXPECT_EQ(json::parse(record.out)["frame_count"], 2);
+  EXPECT_EQ(ShapeDiff(Shape(documented.at("record")), Shape(json::parse(record.out)), "record"),
+            "");
   auto files = core::ReadSceneManifest(out + "/manifest.csv");
   ASSERT_TRUE(files.ok()) << files.status().ToString();
   ASSERT_EQ(files->size(), 2u);
