@@ -1,5 +1,7 @@
 #include "server/status_mapping.h"
 
+#include <spdlog/spdlog.h>
+
 namespace affordance::server {
 
 grpc::StatusCode ToGrpcCode(core::StatusCode code) {
@@ -31,6 +33,14 @@ grpc::StatusCode ToGrpcCode(core::StatusCode code) {
 
 grpc::Status ToGrpcStatus(const core::Status& status) {
   if (status.ok()) return grpc::Status::OK;
+  if (status.code() == core::StatusCode::kInternal ||
+      status.code() == core::StatusCode::kDataLoss) {
+    // The detail (SQL, file names) is for the operator's log, not for the client.
+    spdlog::error("{}: {}", core::StatusCodeName(status.code()), status.message());
+    return grpc::Status(ToGrpcCode(status.code()),
+                        "the daemon failed internally; the details are in its log (journalctl "
+                        "-u affordanced); retry, and report it with the log if it persists");
+  }
   return grpc::Status(ToGrpcCode(status.code()), status.message());
 }
 

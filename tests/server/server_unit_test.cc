@@ -312,5 +312,18 @@ TEST(DescribeTimed, EqualsCoreDescribe) {
             core::StatusCode::kInvalidArgument);
 }
 
+// Internal failures reach the client as what to do, never as SQL text or file names.
+TEST(StatusMapping, InternalDetailsStayInTheDaemonsLog) {
+  for (const core::Status& internal :
+       {core::Internal("sqlite3_step(INSERT INTO instances ...): disk I/O error"),
+        core::DataLoss("/var/lib/affordance/knowledge.db-journal: crc mismatch")}) {
+    const grpc::Status s = server::ToGrpcStatus(internal);
+    EXPECT_EQ(s.error_code(), server::ToGrpcCode(internal.code()));
+    EXPECT_EQ(s.error_message().find("sqlite"), std::string::npos) << s.error_message();
+    EXPECT_EQ(s.error_message().find("/var/lib"), std::string::npos) << s.error_message();
+    EXPECT_NE(s.error_message().find("log"), std::string::npos) << s.error_message();
+  }
+}
+
 }  // namespace
 }  // namespace affordance
