@@ -1,4 +1,6 @@
 // affordance: command-line client of affordanced (see client/commands.h for the subcommands).
+#include <cairo.h>
+
 #include <CLI/CLI.hpp>
 
 #include "buildinfo/version_text.h"
@@ -17,8 +19,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough();  // global options are accepted after the subcommand too
   ac::GlobalOptions global;
-  app.set_version_flag("--version",
-                       [] { return affordance::buildinfo::VersionText("affordance"); });
+  app.set_version_flag("--version", [] {
+    return affordance::buildinfo::VersionText("affordance",
+                                              {std::string("cairo ") + cairo_version_string()});
+  });
   app.add_option(
          "--server", global.server,
          "daemon address HOST[:PORT] (default port " + std::to_string(ac::kDefaultPort) + ")")

@@ -7,13 +7,9 @@ foreach(module io search geometry preprocess primgeom registration fusion descri
 endforeach()
 list(TRANSFORM AFFORDANCE_CORE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 
-# zlib: PNG encoding of rendered scenes (core/scene/png_encoder.cc); PCL depends on it anyway.
-# Global, so that targets elsewhere linking the static core resolve ZLIB::ZLIB too.
-find_package(ZLIB REQUIRED)
-set_target_properties(ZLIB::ZLIB PROPERTIES IMPORTED_GLOBAL TRUE)
 add_library(affordance_core STATIC ${AFFORDANCE_CORE_SOURCES})
 target_include_directories(affordance_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(affordance_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(affordance_core PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(affordance_core PUBLIC Eigen3::Eigen Threads::Threads
-                      PRIVATE pcl_common pcl_search pcl_kdtree pcl_surface ZLIB::ZLIB affordance_warnings)
+                      PRIVATE pcl_common pcl_search pcl_kdtree pcl_surface affordance_warnings)

@@ -72,6 +72,7 @@ TEST(CliVersion, BothProgramsNameVersionRevisionBuildTypeAndLibraries) {
     }
   }
   EXPECT_NE(RunProgram("affordanced", {"--version"}).out.find("SQLite 3."), std::string::npos);
+  EXPECT_NE(RunProgram("affordance", {"--version"}).out.find("cairo 1."), std::string::npos);
 }
 
 TEST(CliHelp, EverySubcommandShowsItsExamples) {
