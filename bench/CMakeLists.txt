@@ -9,7 +9,8 @@ endif()
 
 add_executable(affordance_bench main.cc bench_util.cc clouds.cc icp_pair_bench.cc
                                 kdtree_bench.cc voxel_grid_bench.cc primgeom_bench.cc
-                                knowledge_base.cc growth_bench.cc parallel_bench.cc)
+                                knowledge_base.cc growth_bench.cc parallel_bench.cc
+                                mesh_render_bench.cc)
 target_include_directories(affordance_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(affordance_bench PRIVATE ${PCL_DEFINITIONS}
                            AFFORDANCE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
@@ -20,6 +21,18 @@ if(TARGET affordance_storage)
   target_sources(affordance_bench PRIVATE startup_bench.cc)
   target_link_libraries(affordance_bench PRIVATE affordance_storage)
   target_compile_definitions(affordance_bench PRIVATE AFFORDANCE_BENCH_HAVE_STORAGE=1)
+endif()
+# Peers beside PCL (bench/tools): Open3D, nanoflann, PCL without OpenMP. Off by default so that
+# a build needs none of them; scripts/bench turns it on.
+option(AFFORDANCE_BENCH_PEERS "Bench Open3D, nanoflann and PCL without OpenMP beside PCL" OFF)
+if(AFFORDANCE_BENCH_PEERS)
+  # Found here so that their imported targets are seen where affordance_bench links.
+  find_package(nanoflann QUIET)
+  find_package(Open3D QUIET)
+  find_package(OpenMP QUIET COMPONENTS CXX)
+  add_subdirectory(tools)
+  target_link_libraries(affordance_bench PRIVATE affordance_bench_peers)
+  target_compile_definitions(affordance_bench PRIVATE AFFORDANCE_BENCH_HAVE_PEERS=1)
 endif()
 # GCC 12 reports a false -Warray-bounds inside PCL's TransformationEstimationSVD (Eigen umeyama).
 target_compile_options(affordance_bench PRIVATE -Wno-array-bounds)

@@ -10,7 +10,9 @@
 #include <optional>
 #include <sstream>
 
+#include "client/eval_generalisation.h"
 #include "client/eval_report.h"
+#include "client/mesh_entries.h"
 #include "client/option_checks.h"
 #include "core/eval/evaluation.h"
 #include "core/eval/scene_evaluation.h"
@@ -43,6 +45,16 @@ struct EvalArgs {
   bool optimal_pairing = false;
   bool study_primgeom = false;
   int max_primitives = -1;
+  int mesh_views = 12;
+  float mesh_scale = 1.f;
+  bool mesh_y_up = false;
+  CropEvalArgs crops;
+  bool sensors = false;
+  float view_angle_deg = 30.f;
+  bool no_isolation = false;
+  std::string isolation_pick = "largest";
+  core::OpenSetConfig open_set;
+  bool no_open_set = false;
 };
 
 nlohmann::json ToJson(const EvalReport& r) {
@@ -67,6 +79,27 @@ nlohmann::json ToJson(const EvalReport& r) {
   for (const auto& [truth, row] : r.confusion)
     for (const auto& [pred, count] : row) j["confusion"][truth][pred] = count;
   j["skipped"] = r.skipped;
+  const core::OpenSetMetrics m = core::ComputeOpenSetMetrics(r.outcomes);
+  j["accuracy_known"] = m.accuracy_known;
+  j["rejected_known"] = m.rejected_known;
+  j["ece"] = m.ece;
+  j["ece_known"] = m.ece_known;
+  j["calibrate_s"] = r.calibrate_s;
+  if (m.foreign > 0) {
+    j["n_known"] = m.known;
+    j["n_foreign"] = m.foreign;
+    j["rejected_foreign"] = m.rejected_foreign;
+    j["auroc"] = m.auroc;
+  }
+  j["outcomes"] = nlohmann::json::array();
+  for (const core::OpenSetOutcome& o : r.outcomes)
+    j["outcomes"].push_back({{"path", o.path},
+                             {"foreign", o.foreign},
+                             {"confidence", o.confidence},
+                             {"rejected", o.rejected},
+                             {"nearest_right", o.nearest_right},
+                             {"novelty_ratio", o.novelty_ratio},
+                             {"agreement", o.agreement}});
   return j;
 }
 
@@ -86,6 +119,13 @@ void PrintHuman(const EvalReport& r, std::ostream& out) {
                   s.recall, s.support);
     out << line;
   }
+  const core::OpenSetMetrics m = core::ComputeOpenSetMetrics(r.outcomes);
+  std::snprintf(line, sizeof line,
+                "open set: %d known, %d foreign; accuracy_known %.3f, rejected_known %.3f, "
+                "rejected_foreign %.3f, auroc %.3f, ece %.3f (known only %.3f)\n",
+                m.known, m.foreign, m.accuracy_known, m.rejected_known, m.rejected_foreign, m.auroc,
+                m.ece, m.ece_known);
+  out << line;
   out << "\n" << ConfusionMarkdown(r);
   for (const auto& s : r.skipped) out << "skipped: " << s << "\n";
 }
@@ -243,6 +283,34 @@ int Run(const EvalArgs& args) {
   options.learner.similarity_config.optimal_pairing = args.optimal_pairing;
   options.seed = args.seed;
   options.threads = args.threads;
+  options.open_set = args.open_set;
+  options.open_set.enabled = !args.no_open_set;
+  if (const core::Status st = options.open_set.Validate(); !st.ok()) {
+    std::cerr << "eval: " << st.ToString() << "\n";
+    return 2;
+  }
+  options.pipeline.isolation.enabled = !args.no_isolation;
+  if (args.isolation_pick == "centred")
+    options.pipeline.isolation.pick = core::IsolationPick::kCentred;
+  if (args.sensors) {
+    if (args.train.empty()) {
+      std::cerr << "eval: --sensors needs --train\n";
+      return 2;
+    }
+    return RunSensorEval({args.train, args.view_angle_deg, args.cv > 0 ? args.cv : 5, args.json},
+                         options);
+  }
+  if (!args.crops.frames.empty()) {
+    CropEvalArgs crops = args.crops;
+    crops.json = args.json;
+    return RunCropIsolationEval(crops, options);
+  }
+  if (!args.crops.index.empty()) {
+    CropEvalArgs crops = args.crops;
+    crops.json = args.json;
+    if (args.cv > 0) crops.folds = args.cv;
+    return RunCropEval(crops, options);
+  }
   if (!args.scenes.empty()) return RunScenes(args, options);
   if (args.views && args.train.empty()) {
     std::cerr << "eval: --views needs --train\n";
@@ -259,17 +327,34 @@ int Run(const EvalArgs& args) {
   if (!train_entries.ok()) return fail(train_entries.status());
   std::vector<std::string> skipped;
   const auto describe_start = std::chrono::steady_clock::now();
-  std::vector<core::Sample> train = core::DescribeAll(*train_entries, options, &skipped);
+  MeshSampling meshes;
+  meshes.render.views.views_per_mesh = args.mesh_views;
+  meshes.load.scale = args.mesh_scale;
+  meshes.load.y_up = args.mesh_y_up;
+  if (const core::Status st = meshes.render.Validate(); !st.ok()) return fail(st);
+  std::vector<core::Sample> train = DescribeEntries(*train_entries, options, meshes, &skipped);
   std::vector<core::Sample> test;
   if (!args.test.empty()) {
     auto test_entries = core::ReadManifest(args.test);
     if (!test_entries.ok()) return fail(test_entries.status());
-    test = core::DescribeAll(*test_entries, options, &skipped);
+    test = DescribeEntries(*test_entries, options, meshes, &skipped);
   }
   const double describe_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - describe_start).count();
   if (train.empty())
     return fail(core::InvalidArgument("no usable training cloud in " + args.train));
+  if (args.cv > 0 || args.split) {
+    // Foreign test rows (label `unknown`) join the pool: never taught, each tested once.
+    for (core::Sample& s : test) {
+      if (!core::IsForeign(s.labels))
+        return fail(
+            core::InvalidArgument("with --cv or --split, --test may only hold rows "
+                                  "labelled unknown (foreign objects): " +
+                                  s.path));
+      train.push_back(std::move(s));
+    }
+    test.clear();
+  }
 
   auto evaluate = [&](const EvalOptions& o) -> core::StatusOr<EvalReport> {
     if (args.cv > 0) return core::CrossValidate(train, args.cv, o);
@@ -379,6 +464,52 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   eval->add_option("--view-max-shift", args->view_max_shift_m,
                    "With --views: the second view's pose error, metres")
+      ->capture_default_str();
+  eval->add_option("--mesh-views", args->mesh_views,
+                   "Views rendered by the virtual Kinect per mesh file in a manifest")
+      ->capture_default_str();
+  eval->add_option("--mesh-scale", args->mesh_scale, "Mesh file units to metres (0.001: mm)")
+      ->capture_default_str();
+  eval->add_flag("--mesh-y-up", args->mesh_y_up, "Mesh files have +y up (glTF); +z otherwise");
+  eval->add_option("--crops", args->crops.index,
+                   "Detector-style box crops of the labelled objects of mOSD frames (learn/"
+                   "index.csv), taught on the clean objects of other frames (--cv K folds)");
+  eval->add_option("--crop-frames", args->crops.frames,
+                   "Isolation alone: crops of every object of these frames (CSV `file`, per-point "
+                   "labels, e.g. mOSD validation/frames.csv) against their ground truth");
+  eval->add_option("--crop-margin", args->crops.margin_m,
+                   "With --crops: the ground-truth box is grown by this (m)")
+      ->capture_default_str();
+  eval->add_flag("--sensors", args->sensors,
+                 "Taught whole, asked with one synthetic view of each --train object from aside, "
+                 "undisturbed, with Kinect noise, at half and double density (--cv K)");
+  eval->add_option("--view-angle", args->view_angle_deg,
+                   "With --sensors: the view's turn from the sensor, degrees")
+      ->capture_default_str();
+  eval->add_flag("--no-isolation", args->no_isolation,
+                 "Describe the whole cloud (no object isolation before describing)");
+  eval->add_option("--isolation-pick", args->isolation_pick,
+                   "Isolation keeps the cluster nearest the crop centre or the largest")
+      ->check(CLI::IsMember({"centred", "largest"}))
+      ->capture_default_str();
+  eval->add_flag("--no-open-set", args->no_open_set, "Never answer unknown");
+  eval->add_option("--novelty-neighbours", args->open_set.novelty_neighbours,
+                   "Open set: nearest instances averaged for the novelty similarity")
+      ->capture_default_str();
+  eval->add_option("--novelty-quantile", args->open_set.novelty_quantile,
+                   "Open set: quantile of the base's leave-one-out nearest similarities")
+      ->capture_default_str();
+  eval->add_option("--novelty-factor", args->open_set.novelty_factor,
+                   "Open set: unknown below this times that quantile")
+      ->capture_default_str();
+  eval->add_option("--min-agreement", args->open_set.min_agreement,
+                   "Open set: unknown when the best label has less of the vote")
+      ->capture_default_str();
+  eval->add_option("--min-confidence", args->open_set.min_confidence,
+                   "Open set: unknown below this calibrated confidence")
+      ->capture_default_str();
+  eval->add_option("--novel-weight", args->open_set.novel_weight,
+                   "Open set: weight of the leave-label-out probes in the confidence fit")
       ->capture_default_str();
   eval->add_option("--report", args->report_dir, "Write report.md, confusion.svg, methods.svg");
   eval->add_flag("--json", args->json, "One JSON object on stdout");

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "client/open_set_svg.h"
 #include "drawing/eval_pictures.h"
 
 namespace affordance::client {
@@ -107,6 +108,13 @@ core::Status WriteReport(const std::string& directory, const std::vector<EvalRep
         std::to_string(best->n_train) + " training instances (" + MethodName(*best) + ").\n";
   AFF_RETURN_IF_ERROR(write("report.md", md));
   AFF_RETURN_IF_ERROR(drawing::DrawConfusion(*best, directory + "/confusion.svg"));
+  if (reports.size() == 1 && !reports.front().outcomes.empty()) {
+    const std::string title = MethodName(reports.front());  // our own ASCII method name
+    AFF_RETURN_IF_ERROR(write(
+        "risk_coverage.svg", RiskCoverageSvg(reports.front().outcomes, "Risk-coverage: " + title)));
+    AFF_RETURN_IF_ERROR(write("reliability.svg",
+                              ReliabilitySvg(reports.front().outcomes, "Reliability: " + title)));
+  }
   return drawing::DrawMethodComparison(reports, voxel_m, directory + "/methods.svg");
 }
 

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "client/answer_text.h"
 #include "client/commands.h"
 #include "config/manifest.h"
 
@@ -40,12 +41,17 @@ json ClassifyJson(const std::string& file, const v1::ClassifyResponse& r) {
   for (const auto& v : r.views()) views.push_back({{"overlap", v.overlap()}, {"rms_m", v.rms_m()}});
   const auto& t = r.timing();
   return {{"file", file},
+          {"label", r.label()},
+          {"confidence", r.confidence()},
+          {"nearest_label", r.nearest_label()},
+          {"calibrated", r.calibrated()},
           {"views", views},
           {"labels", labels},
           {"nearest", nearest},
           {"primitives", primitives},
           {"input_point_count", r.input_points()},
           {"preprocessed_point_count", r.preprocessed_points()},
+          {"object_point_count", r.object_points()},
           {"timing_ms",
            {{"decode", t.decode_ms()},
             {"preprocess", t.preprocess_ms()},
@@ -56,6 +62,8 @@ json ClassifyJson(const std::string& file, const v1::ClassifyResponse& r) {
 
 void PrintClassify(const std::string& file, const v1::ClassifyResponse& r) {
   std::printf("%s\n", file.c_str());
+  std::printf("  answer: %s%s\n", AnswerText(r.label(), r.nearest_label(), r.confidence()).c_str(),
+              r.calibrated() ? "" : " (uncalibrated: vote share)");
   std::printf("  %-24s %s\n", "LABEL", "SCORE");
   for (const auto& l : r.labels()) std::printf("  %-24s %.3f\n", l.label().c_str(), l.score());
   std::printf("  nearest:");
@@ -70,10 +78,11 @@ void PrintClassify(const std::string& file, const v1::ClassifyResponse& r) {
   }
   const auto& t = r.timing();
   std::printf(
-      "\n  points %llu -> %llu; ms: decode %.1f, preprocess %.1f, describe %.1f, "
+      "\n  points %llu -> %llu, object %llu; ms: decode %.1f, preprocess %.1f, describe %.1f, "
       "classify %.1f\n",
       static_cast<unsigned long long>(r.input_points()),
-      static_cast<unsigned long long>(r.preprocessed_points()), t.decode_ms(), t.preprocess_ms(),
+      static_cast<unsigned long long>(r.preprocessed_points()),
+      static_cast<unsigned long long>(r.object_points()), t.decode_ms(), t.preprocess_ms(),
       t.describe_ms(), t.classify_ms());
 }
 

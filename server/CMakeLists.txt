@@ -10,7 +10,8 @@ pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 # Authorization, metrics and systemd pieces: small and free of the service, for unit tests.
 add_library(affordance_daemon_support STATIC auth.cc metrics.cc metrics_http.cc
-                                             metrics_interceptor.cc notify.cc tls_credentials.cc)
+                                             metrics_interceptor.cc notify.cc tls_credentials.cc
+                                             peer_name.cc connection_gate.cc)
 target_link_libraries(affordance_daemon_support
                       PUBLIC affordance_config affordance_core gRPC::grpc++ PkgConfig::LIBSYSTEMD
                       PRIVATE affordance_warnings)
@@ -18,7 +19,7 @@ target_link_libraries(affordance_daemon_support
 add_library(affordance_server STATIC status_mapping.cc cloud_decode.cc describe_timed.cc
                                      proto_convert.cc health_service.cc affordance_service.cc
                                      scene_handlers.cc kinect_camera.cc view_upload.cc daemon.cc
-                                     startup_check.cc content_hash.cc)
+                                     calibration_state.cc startup_check.cc content_hash.cc)
 target_link_libraries(affordance_server
                       PUBLIC affordance_proto affordance_config affordance_storage affordance_core
                              affordance_daemon_support affordance_grpc_health_proto

@@ -111,13 +111,15 @@ class UnionFind {
 struct Strip {
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();
+  Eigen::Vector3f colour = Eigen::Vector3f::Zero();  // mean, when colours are given
 };
 
 // The points of `patch` within `hops` adjacency steps of the seeds, summarised.
 Strip MeasureStrip(const std::vector<std::uint32_t>& seeds, std::uint32_t patch_id,
                    const std::vector<std::uint32_t>& patch, const Adjacency& adj,
-                   const Points& points, const SurfaceFrame& f, int hops,
-                   std::vector<std::uint32_t>* stamp, std::uint32_t stamp_value) {
+                   const Points& points, const std::vector<Eigen::Vector3f>& colours,
+                   const SurfaceFrame& f, int hops, std::vector<std::uint32_t>* stamp,
+                   std::uint32_t stamp_value) {
   std::vector<std::uint32_t> frontier, members;
   for (std::uint32_t s : seeds) {
     if ((*stamp)[s] == stamp_value) continue;
@@ -143,7 +145,9 @@ Strip MeasureStrip(const std::vector<std::uint32_t>& seeds, std::uint32_t patch_
   for (std::uint32_t m : members) {
     sum += points[m].cast<double>();
     s.normal += f.normal[m];
+    if (!colours.empty()) s.colour += colours[m];
   }
+  s.colour /= static_cast<float>(std::max<std::size_t>(members.size(), 1));
   s.centroid = (sum / static_cast<double>(std::max<std::size_t>(members.size(), 1))).cast<float>();
   if (s.normal.norm() > 0) s.normal.normalize();
   return s;
@@ -151,9 +155,9 @@ Strip MeasureStrip(const std::vector<std::uint32_t>& seeds, std::uint32_t patch_
 
 }  // namespace
 
-std::vector<std::vector<std::uint32_t>> ConvexSegments(const Points& points,
-                                                       const Eigen::Vector3f& viewpoint,
-                                                       const ConvexSegmentOptions& o) {
+std::vector<std::vector<std::uint32_t>> ConvexSegments(
+    const Points& points, const Eigen::Vector3f& viewpoint, const ConvexSegmentOptions& o,
+    const std::vector<Eigen::Vector3f>& colours) {
   std::vector<std::vector<std::uint32_t>> groups;
   if (points.empty()) return groups;
   const std::size_t n = points.size();
@@ -186,10 +190,14 @@ std::vector<std::vector<std::uint32_t>> ConvexSegments(const Points& points,
   for (const auto& [key, junction] : junctions) {
     const auto pa = static_cast<std::uint32_t>(key >> 32);
     const auto pb = static_cast<std::uint32_t>(key & 0xffffffffu);
-    const Strip a = MeasureStrip(junction.in_a, pa, patch, adj, points, frame, o.strip_hops, &stamp,
-                                 ++stamp_value);
-    const Strip b = MeasureStrip(junction.in_b, pb, patch, adj, points, frame, o.strip_hops, &stamp,
-                                 ++stamp_value);
+    const Strip a = MeasureStrip(junction.in_a, pa, patch, adj, points, colours, frame,
+                                 o.strip_hops, &stamp, ++stamp_value);
+    const Strip b = MeasureStrip(junction.in_b, pb, patch, adj, points, colours, frame,
+                                 o.strip_hops, &stamp, ++stamp_value);
+    if (!colours.empty() && o.junction_colour_distance > 0 &&
+        (a.colour - b.colour).norm() > o.junction_colour_distance) {
+      continue;  // a colour edge
+    }
     const bool smooth = a.normal.dot(b.normal) >= concave_cos;
     const bool convex = (a.normal - b.normal).dot(a.centroid - b.centroid) >= 0;
     if (smooth || convex) components.Union(pa, pb);

@@ -36,6 +36,11 @@ affordance_add_test(view_daemon_test SOURCES view_daemon_test.cc daemon_process.
                          affordance_core nlohmann_json::nlohmann_json)
 add_dependencies(view_daemon_test affordanced affordance)
 
+# Open-set answers (unknown, calibrated confidence, persisted calibration) on the real daemon.
+affordance_add_test(open_set_daemon_test SOURCES open_set_daemon_test.cc daemon_process.cc
+                    LIBS affordance_proto affordance_grpc_health_proto affordance_manifest
+                         affordance_core nlohmann_json::nlohmann_json)
+add_dependencies(open_set_daemon_test affordanced affordance)
 # The CLI and the daemon's command line as a user meets them (real binaries; docs/CLI.md).
 affordance_add_test(cli_test SOURCES cli_test.cc daemon_process.cc json_doc.cc
                                       ${PROJECT_SOURCE_DIR}/client/server_address.cc

@@ -343,7 +343,7 @@ TEST_F(CliTest, EveryCommandAnswersWithTheShapeDocumentedInCliMd) {
       {"status", {"status"}},
       {"health", {"health"}},
       {"export", {"export", dir_->File("exported")}},
-      {"backup", {"backup", dir_->File("backup.db")}},
+      {"backup", {"backup"}},
       {"error", {"show", "987654"}},
   };
   for (const auto& [name, args] : calls) {

@@ -1,0 +1,34 @@
+#pragma once
+// `affordance eval --crops INDEX.csv` (detector-style box crops, core/eval/crop_evaluation.h) and
+// `eval --sensors` (other views and sensors): tables with their clean references, as text or one
+// JSON document.
+#include <string>
+
+#include "core/eval/evaluation.h"
+
+namespace affordance::client {
+
+struct CropEvalArgs {
+  std::string index;
+  std::string frames;  // --crop-frames: isolation alone on a frames manifest (CSV `file`)
+  float margin_m = 0.03f;
+  int folds = 5;
+  bool json = false;
+};
+
+// Exit code: 0 ok, 3 bad input, 5 not found.
+int RunCropEval(const CropEvalArgs& args, const core::EvalOptions& options);
+// `eval --crop-frames FRAMES.csv`: what isolation keeps of every object's crop, against the
+// frames' per-point ground truth (core::EvaluateCropIsolation).
+int RunCropIsolationEval(const CropEvalArgs& args, const core::EvalOptions& options);
+
+// `affordance eval --sensors --train MANIFEST.csv` (core/eval/sensor_evaluation.h).
+struct SensorEvalArgs {
+  std::string train;
+  float view_angle_deg = 30.f;
+  int folds = 5;
+  bool json = false;
+};
+int RunSensorEval(const SensorEvalArgs& args, const core::EvalOptions& options);
+
+}  // namespace affordance::client
