@@ -52,7 +52,7 @@ std::string ExamplesFor(const std::string& subcommand) {
        {"affordance import tests/data/osd_sample/manifest.csv",
         "affordance import labelled.csv --allow-duplicates"}},
       {"export", {"affordance export exported/"}},
-      {"backup", {"affordance backup /var/backups/affordance.db"}},
+      {"backup", {"affordance backup", "affordance --json backup"}},
       {"eval",
        {"affordance eval --train learn/labeled.csv --cv 5",
         "affordance eval --train learn.csv --test validation.csv --learner ib2 --json"}},

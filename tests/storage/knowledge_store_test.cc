@@ -350,9 +350,9 @@ TEST(KnowledgeStore, MarkersAreKeptBesideTheLearnerState) {
   EXPECT_EQ(*store->GetMarker("seed"), "");
 }
 
-// A v2 knowledge base (no content hash column) is migrated in place: its instances are kept,
-// with an empty hash, and new ones record theirs.
-TEST(KnowledgeStore, MigratesAVersionTwoDatabaseKeepingItsInstances) {
+// A knowledge base from before content hashes (schema v2) is migrated in place: its instances
+// are kept, with an empty hash, and new ones record theirs.
+TEST(KnowledgeStore, MigratesADatabaseFromBeforeContentHashesKeepingItsInstances) {
   TempDatabase db;
   core::InstanceId old_id = 0;
   {
@@ -361,7 +361,7 @@ TEST(KnowledgeStore, MigratesAVersionTwoDatabaseKeepingItsInstances) {
     old_id = CommitOrDie(*store, MakeInstance(1, {"box"}));
   }
   {
-    RawDatabase raw(db.path());  // back to v2, as a v2 binary left it
+    RawDatabase raw(db.path());  // back to v2, as a binary before content hashes left it
     raw.Exec("DROP INDEX instances_by_content");
     raw.Exec("ALTER TABLE instances DROP COLUMN content_sha256");
     raw.Exec("PRAGMA user_version = 2");
