@@ -9,16 +9,16 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 add_executable(affordance main.cc connection.cc credentials.cc teach_commands.cc admin_commands.cc
-                          scene_commands.cc)
+                          scene_commands.cc mesh_entries.cc)
 # affordance_core: reading clouds and rendering scenes client-side (classify --scene --render).
 target_link_libraries(affordance PRIVATE affordance_proto affordance_grpc_health_proto
-                      affordance_manifest affordance_core CLI11::CLI11
+                      affordance_manifest affordance_core affordance_mesh CLI11::CLI11
                       nlohmann_json::nlohmann_json affordance_warnings)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_command.cc)
-  target_sources(affordance PRIVATE eval_command.cc mesh_entries.cc)
+  target_sources(affordance PRIVATE eval_command.cc)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_report.cc)
     target_sources(affordance PRIVATE eval_report.cc)
   endif()
   target_compile_definitions(affordance PRIVATE AFFORDANCE_HAVE_EVAL_COMMAND)
-  target_link_libraries(affordance PRIVATE affordance_core affordance_mesh)
+  target_link_libraries(affordance PRIVATE affordance_core)
 endif()

@@ -52,6 +52,10 @@ struct TeachOptions {
   bool force_store = false;
   std::string name, source, note;
   std::vector<std::string> views;  // further views of the same object, fused by the daemon
+  // A mesh file (mesh::IsMeshFile) is rendered by the virtual Kinect; each view is taught.
+  int mesh_views = 12;
+  float mesh_scale = 1.f;
+  bool mesh_y_up = false;
 };
 int RunTeach(const GlobalOptions& global, const TeachOptions& options);  // {"id":I,"stored":B}
 

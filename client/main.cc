@@ -59,7 +59,9 @@ int main(int argc, char** argv) {
 
   ac::TeachOptions teach;
   auto* t = app.add_subcommand("teach", "teach one labelled object cloud");
-  t->add_option("file", teach.file, "PCD or PLY file")->required();
+  t->add_option("file", teach.file,
+                "PCD or PLY cloud, or a mesh file (OBJ, STL, PLY with faces, OFF, glTF)")
+      ->required();
   t->add_option("--label", teach.labels, "affordance label (repeatable)")->required();
   t->add_flag("--force-store", teach.force_store, "store even if the learner would not");
   t->add_option("--view", teach.views,
@@ -67,6 +69,9 @@ int main(int argc, char** argv) {
   t->add_option("--name", teach.name, "instance name");
   t->add_option("--source", teach.source, "where the cloud comes from");
   t->add_option("--note", teach.note, "free text");
+  t->add_option("--scale", teach.mesh_scale, "mesh file units to metres (0.001: millimetres)");
+  t->add_option("--mesh-views", teach.mesh_views, "views rendered from a mesh file");
+  t->add_flag("--y-up", teach.mesh_y_up, "the mesh file has +y up (glTF); +z otherwise");
 
   ac::ForgetOptions forget;
   auto* f = app.add_subcommand("forget", "remove instances by id or label");

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "client/commands.h"
+#include "client/mesh_entries.h"
 #include "config/manifest.h"
 
 namespace affordance::client {
@@ -85,15 +86,14 @@ grpc::Status AddViews(const std::vector<std::string>& files,
   return grpc::Status::OK;
 }
 
-grpc::Status TeachOne(v1::Affordance::Stub& stub, const GlobalOptions& global,
-                      const std::string& file, const std::vector<std::string>& labels,
-                      bool force_store, const std::string& name, const std::string& source,
-                      const std::string& note, v1::TeachResponse* response,
-                      const std::vector<std::string>& views = {}) {
+grpc::Status TeachBytes(v1::Affordance::Stub& stub, const GlobalOptions& global,
+                        std::string cloud_bytes, const std::vector<std::string>& labels,
+                        bool force_store, const std::string& name, const std::string& source,
+                        const std::string& note, v1::TeachResponse* response,
+                        const std::vector<std::string>& views = {}) {
   v1::TeachRequest request;
-  grpc::Status read = ReadFileBytes(file, request.mutable_cloud()->mutable_file());
-  if (!read.ok()) return read;
-  read = AddViews(views, request.mutable_views());
+  *request.mutable_cloud()->mutable_file() = std::move(cloud_bytes);
+  grpc::Status read = AddViews(views, request.mutable_views());
   if (!read.ok()) return read;
   for (const std::string& label : labels) request.add_labels(label);
   request.set_force_store(force_store);
@@ -102,6 +102,18 @@ grpc::Status TeachOne(v1::Affordance::Stub& stub, const GlobalOptions& global,
   request.set_note(note);
   auto context = MakeContext(global);
   return stub.Teach(context.get(), request, response);
+}
+
+grpc::Status TeachOne(v1::Affordance::Stub& stub, const GlobalOptions& global,
+                      const std::string& file, const std::vector<std::string>& labels,
+                      bool force_store, const std::string& name, const std::string& source,
+                      const std::string& note, v1::TeachResponse* response,
+                      const std::vector<std::string>& views = {}) {
+  std::string bytes;
+  grpc::Status read = ReadFileBytes(file, &bytes);
+  if (!read.ok()) return read;
+  return TeachBytes(stub, global, std::move(bytes), labels, force_store, name, source, note,
+                    response, views);
 }
 
 }  // namespace
@@ -157,7 +169,44 @@ int RunClassify(const GlobalOptions& global, const ClassifyOptions& options) {
   return exit_code;
 }
 
+namespace {
+
+// `teach --label L model.obj`: every rendered view taught as an instance with its provenance.
+int RunTeachMesh(const GlobalOptions& global, const TeachOptions& options) {
+  MeshSampling sampling;
+  sampling.render.views.views_per_mesh = options.mesh_views;
+  sampling.load.scale = options.mesh_scale;
+  sampling.load.y_up = options.mesh_y_up;
+  auto uploads = RenderMeshForTeach(options.file, sampling, 1);
+  if (!uploads.ok()) {
+    const auto code = uploads.status().code() == core::StatusCode::kNotFound
+                          ? grpc::StatusCode::NOT_FOUND
+                          : grpc::StatusCode::INVALID_ARGUMENT;
+    return ReportError(grpc::Status(code, uploads.status().message()));
+  }
+  auto stub = MakeStub(global);
+  std::vector<std::int64_t> ids;
+  for (MeshViewUpload& view : *uploads) {
+    v1::TeachResponse response;
+    grpc::Status status =
+        TeachBytes(*stub, global, std::move(view.pcd), options.labels, options.force_store,
+                   view.name, view.source, view.note, &response);
+    if (!status.ok()) return ReportError(status);
+    if (response.stored()) ids.push_back(response.id());
+  }
+  if (global.json) {
+    std::cout << json{{"views", uploads->size()}, {"stored", ids}}.dump() << "\n";
+  } else {
+    std::printf("taught %zu rendered views of %s, stored %zu\n", uploads->size(),
+                options.file.c_str(), ids.size());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
 int RunTeach(const GlobalOptions& global, const TeachOptions& options) {
+  if (mesh::IsMeshFile(options.file)) return RunTeachMesh(global, options);
   auto stub = MakeStub(global);
   v1::TeachResponse response;
   grpc::Status status =
