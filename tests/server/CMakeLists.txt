@@ -35,3 +35,9 @@ affordance_add_test(view_daemon_test SOURCES view_daemon_test.cc daemon_process.
                     LIBS affordance_proto affordance_grpc_health_proto affordance_manifest
                          affordance_core nlohmann_json::nlohmann_json)
 add_dependencies(view_daemon_test affordanced affordance)
+
+# Teaching from a mesh file (rendered views with their provenance) on the real daemon.
+affordance_add_test(mesh_daemon_test SOURCES mesh_daemon_test.cc daemon_process.cc
+                    LIBS affordance_proto affordance_grpc_health_proto affordance_manifest
+                         affordance_core nlohmann_json::nlohmann_json)
+add_dependencies(mesh_daemon_test affordanced affordance)
