@@ -53,9 +53,38 @@ grpc::Status FetchInstances(v1::Affordance::Stub& stub, const GlobalOptions& glo
   return grpc::Status::OK;
 }
 
+// `forget --mesh model.obj`: every instance taught from a mesh of that file name (its source,
+// "mesh:<name> ...", see client/mesh_entries.h), one Forget per id.
+int ForgetMesh(const GlobalOptions& global, const std::string& mesh) {
+  auto stub = MakeStub(global);
+  std::vector<v1::InstanceSummary> instances;
+  std::int64_t total = 0;
+  grpc::Status status = FetchInstances(*stub, global, "", true, 1000, &instances, &total);
+  if (!status.ok()) return ReportError(status);
+  const std::string prefix = "mesh:" + std::filesystem::path(mesh).filename().string() + " ";
+  std::vector<std::int64_t> removed;
+  for (const v1::InstanceSummary& s : instances) {
+    if (s.source().rfind(prefix, 0) != 0) continue;
+    v1::ForgetRequest request;
+    request.set_id(s.id());
+    v1::ForgetResponse response;
+    auto context = MakeContext(global);
+    status = stub->Forget(context.get(), request, &response);
+    if (!status.ok()) return ReportError(status);
+    removed.insert(removed.end(), response.removed().begin(), response.removed().end());
+  }
+  if (global.json) {
+    std::cout << json{{"removed", removed}}.dump() << "\n";
+  } else {
+    std::printf("forgot %zu instance(s)\n", removed.size());
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int RunForget(const GlobalOptions& global, const ForgetOptions& options) {
+  if (!options.mesh.empty()) return ForgetMesh(global, options.mesh);
   v1::ForgetRequest request;
   if (!options.label.empty()) {
     request.set_label(options.label);

@@ -69,6 +69,7 @@ int RunImport(const GlobalOptions& global, const ImportOptions& options);
 struct ForgetOptions {
   std::int64_t id = 0;
   std::string label;
+  std::string mesh;  // every instance taught from a mesh file of this name
 };
 int RunForget(const GlobalOptions& global, const ForgetOptions& options);
 

@@ -77,7 +77,10 @@ int main(int argc, char** argv) {
   auto* f = app.add_subcommand("forget", "remove instances by id or label");
   auto* forget_id = f->add_option("--id", forget.id, "instance id");
   auto* forget_label = f->add_option("--label", forget.label, "every instance with the label");
+  auto* forget_mesh =
+      f->add_option("--mesh", forget.mesh, "every instance taught from this mesh file (its name)");
   forget_id->excludes(forget_label);
+  forget_mesh->excludes(forget_id)->excludes(forget_label);
   f->require_option(1);
 
   ac::ListOptions list;

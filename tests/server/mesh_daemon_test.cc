@@ -1,8 +1,10 @@
 // `affordance teach --label L model.obj` against the real affordanced over loopback: every
 // rendered view is stored with its provenance (mesh name, content hash, view pose), which `show`
-// reports and which survives a restart; bad meshes get a clear error and the daemon keeps serving.
+// reports and which survives a restart; forget by mesh forgets all its views; bad meshes get a
+// clear error and the daemon keeps serving.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -82,6 +84,20 @@ TEST_F(MeshDaemonTest, TeachAMeshStoresItsViewsWithProvenanceThatSurvivesARestar
     EXPECT_EQ(s.source(), source);
     EXPECT_EQ(s.note(), notes[i]);
   }
+
+  // Forget by mesh forgets all of its views and nothing else.
+  const CommandResult other =
+      daemon_->Cli({"--json", "teach", std::string(TEST_DATA_DIR) + "/mesh/tetra.off", "--label",
+                    "other", "--mesh-views", "2", "--force-store"});
+  ASSERT_EQ(other.exit_code, 0) << other.err;
+  const CommandResult forgot = daemon_->Cli({"--json", "forget", "--mesh", kMesh});
+  ASSERT_EQ(forgot.exit_code, 0) << forgot.err;
+  std::vector<std::int64_t> removed = nlohmann::json::parse(forgot.out)["removed"];
+  std::sort(removed.begin(), removed.end());
+  EXPECT_EQ(removed, ids);
+  v1::GetStatusResponse status;
+  ASSERT_TRUE(daemon_->Stub()->GetStatus(Context().get(), {}, &status).ok());
+  EXPECT_EQ(status.instances(), 2);
 }
 
 TEST_F(MeshDaemonTest, BadMeshesGetAClearErrorAndTheDaemonKeepsServing) {
