@@ -172,33 +172,44 @@ int RunClassify(const GlobalOptions& global, const ClassifyOptions& options) {
 namespace {
 
 // `teach --label L model.obj`: every rendered view taught as an instance with its provenance.
+// Renders a mesh file and teaches each view with its provenance; the ids stored go to `ids`.
+grpc::Status TeachMeshViews(v1::Affordance::Stub& stub, const GlobalOptions& global,
+                            const std::string& file, const std::vector<std::string>& labels,
+                            bool force_store, const MeshSampling& sampling, std::size_t* views,
+                            std::vector<std::int64_t>* ids) {
+  auto uploads = RenderMeshForTeach(file, sampling, 1);
+  if (!uploads.ok())
+    return grpc::Status(uploads.status().code() == core::StatusCode::kNotFound
+                            ? grpc::StatusCode::NOT_FOUND
+                            : grpc::StatusCode::INVALID_ARGUMENT,
+                        uploads.status().message());
+  *views = uploads->size();
+  for (MeshViewUpload& view : *uploads) {
+    v1::TeachResponse response;
+    grpc::Status status = TeachBytes(stub, global, std::move(view.pcd), labels, force_store,
+                                     view.name, view.source, view.note, &response);
+    if (!status.ok()) return status;
+    if (response.stored()) ids->push_back(response.id());
+  }
+  return grpc::Status::OK;
+}
+
 int RunTeachMesh(const GlobalOptions& global, const TeachOptions& options) {
   MeshSampling sampling;
   sampling.render.views.views_per_mesh = options.mesh_views;
   sampling.load.scale = options.mesh_scale;
   sampling.load.y_up = options.mesh_y_up;
-  auto uploads = RenderMeshForTeach(options.file, sampling, 1);
-  if (!uploads.ok()) {
-    const auto code = uploads.status().code() == core::StatusCode::kNotFound
-                          ? grpc::StatusCode::NOT_FOUND
-                          : grpc::StatusCode::INVALID_ARGUMENT;
-    return ReportError(grpc::Status(code, uploads.status().message()));
-  }
   auto stub = MakeStub(global);
+  std::size_t views = 0;
   std::vector<std::int64_t> ids;
-  for (MeshViewUpload& view : *uploads) {
-    v1::TeachResponse response;
-    grpc::Status status =
-        TeachBytes(*stub, global, std::move(view.pcd), options.labels, options.force_store,
-                   view.name, view.source, view.note, &response);
-    if (!status.ok()) return ReportError(status);
-    if (response.stored()) ids.push_back(response.id());
-  }
+  const grpc::Status status = TeachMeshViews(*stub, global, options.file, options.labels,
+                                             options.force_store, sampling, &views, &ids);
+  if (!status.ok()) return ReportError(status);
   if (global.json) {
-    std::cout << json{{"views", uploads->size()}, {"stored", ids}}.dump() << "\n";
+    std::cout << json{{"views", views}, {"stored", ids}}.dump() << "\n";
   } else {
-    std::printf("taught %zu rendered views of %s, stored %zu\n", uploads->size(),
-                options.file.c_str(), ids.size());
+    std::printf("taught %zu rendered views of %s, stored %zu\n", views, options.file.c_str(),
+                ids.size());
   }
   return kExitOk;
 }
@@ -247,8 +258,17 @@ int RunImport(const GlobalOptions& global, const ImportOptions& options) {
     const config::ManifestEntry& entry = (*entries)[i];
     if (tty) std::fprintf(stderr, "\r[%zu/%zu] %s\033[K", i + 1, total, entry.file.c_str());
     v1::TeachResponse response;
-    grpc::Status status = TeachOne(*stub, global, entry.file, entry.labels, options.force_store, "",
-                                   "import:" + options.manifest, "", &response);
+    grpc::Status status;
+    if (mesh::IsMeshFile(entry.file)) {  // every rendered view (default sampling) is taught
+      std::size_t views = 0;
+      std::vector<std::int64_t> ids;
+      status = TeachMeshViews(*stub, global, entry.file, entry.labels, options.force_store, {},
+                              &views, &ids);
+      response.set_stored(!ids.empty());
+    } else {
+      status = TeachOne(*stub, global, entry.file, entry.labels, options.force_store, "",
+                        "import:" + options.manifest, "", &response);
+    }
     if (!status.ok()) {
       if (exit_code == kExitOk) exit_code = ExitCodeFor(status.error_code());
       if (tty) std::fprintf(stderr, "\n");

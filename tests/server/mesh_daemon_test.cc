@@ -100,6 +100,17 @@ TEST_F(MeshDaemonTest, TeachAMeshStoresItsViewsWithProvenanceThatSurvivesARestar
   EXPECT_EQ(status.instances(), 2);
 }
 
+TEST_F(MeshDaemonTest, ImportTeachesTheRenderedViewsOfTheMeshesInAManifest) {
+  const std::string manifest = dir_.File("meshes.csv");
+  WriteFile(manifest, "file,label\n" + kMesh + ",box\n");
+  const CommandResult imported = daemon_->Cli({"--json", "import", manifest});
+  ASSERT_EQ(imported.exit_code, 0) << imported.err;
+  EXPECT_EQ(nlohmann::json::parse(imported.out)["taught"], 1);
+  v1::GetStatusResponse status;
+  ASSERT_TRUE(daemon_->Stub()->GetStatus(Context().get(), {}, &status).ok());
+  EXPECT_GT(status.instances(), 1) << "several rendered views stored";
+}
+
 TEST_F(MeshDaemonTest, BadMeshesGetAClearErrorAndTheDaemonKeepsServing) {
   const std::string dir = std::string(TEST_DATA_DIR) + "/mesh/";
   const struct {
