@@ -16,18 +16,21 @@ struct ClassifyOptions {
   bool kinect = false;     // classify a frame the daemon captures instead of files
   int frames = 0;          // Kinect: frames averaged, 0 = the daemon's
   bool scene = false;      // the input is a whole scene: segment, then classify every object
-  std::string render;      // scene: also write a PNG of the segmented scene here
+  std::string render;      // scene: also draw the segmented scene here (.png, .svg or .pdf)
   std::vector<std::string> views;  // further views of the one FILE, fused by the daemon
 };
+// Why the inputs of `classify` cannot be used (no input, FILE and --kinect, stdin twice, ...),
+// or "" when they can; a usage error.
+std::string CheckClassifyInputs(const ClassifyOptions& options);
 // {"results":[{"file":F,"labels":[{"label":L,"score":S}],"nearest":[{"id":I,"labels":[..],
 //  "similarity":X}], ...}]}; a failing file has "error":{"code":C,"message":M} instead.
 // Exit code: 0 when every file was classified, else that of the first failure.
 int RunClassify(const GlobalOptions& global, const ClassifyOptions& options);
-// classify --scene (one FILE, or --kinect): {"source":S,"objects":[{"labels":[{"label","score"}],
+// classify --scene (one FILE, or --kinect): {"file":F,"objects":[{"labels":[{"label","score"}],
 //  "predicted":[..],"nearest":[..],"centroid":[x,y,z],"box":{"centre","axes","extents_m"},
-//  "points":N,"indices_count":N,...}],"support":{..},"timing_ms":{..}}. With --render the PNG
-// is drawn here (core::RenderScene) from the reply and the cloud (the file, or for --kinect the
-// cloud the daemon returns).
+//  "point_count":N,"index_count":N,...}],"support":{..},"timing_ms":{..}} (docs/CLI.md). With
+// --render the picture is drawn here (drawing::DrawScenePicture) from the reply and the cloud
+// (the file, or for --kinect the cloud the daemon returns).
 int RunClassifyScene(const GlobalOptions& global, const ClassifyOptions& options);
 
 struct CaptureOptions {
@@ -62,6 +65,7 @@ int RunTeach(const GlobalOptions& global, const TeachOptions& options);  // {"id
 struct ImportOptions {
   std::string manifest;
   bool force_store = false;
+  bool allow_duplicates = false;  // else a file whose content hash is stored is not taught again
 };
 // Teaches every manifest entry (progress on a TTY); continues past failures, which it lists.
 int RunImport(const GlobalOptions& global, const ImportOptions& options);
@@ -69,7 +73,8 @@ int RunImport(const GlobalOptions& global, const ImportOptions& options);
 struct ForgetOptions {
   std::int64_t id = 0;
   std::string label;
-  std::string mesh;  // every instance taught from a mesh file of this name
+  std::string mesh;      // every instance taught from a mesh file of this name
+  bool dry_run = false;  // {"removed":[ids that would go],"dry_run":true}; nothing removed
 };
 int RunForget(const GlobalOptions& global, const ForgetOptions& options);
 
@@ -87,6 +92,6 @@ int RunHealth(const GlobalOptions& global, const std::string& service);
 // Writes every instance's stored cloud to DIR/instance_<id>.pcd plus DIR/manifest.csv.
 int RunExport(const GlobalOptions& global, const std::string& directory);
 // Destination is resolved to an absolute path here (the daemon writes it).
-int RunBackup(const GlobalOptions& global, const std::string& destination);
+int RunBackup(const GlobalOptions& global);  // into the daemon's backup directory
 
 }  // namespace affordance::client

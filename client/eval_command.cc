@@ -10,8 +10,10 @@
 #include <optional>
 #include <sstream>
 
+#include "client/eval_generalisation.h"
 #include "client/eval_report.h"
 #include "client/mesh_entries.h"
+#include "client/option_checks.h"
 #include "core/eval/evaluation.h"
 #include "core/eval/scene_evaluation.h"
 #include "core/eval/view_fusion_evaluation.h"
@@ -46,6 +48,13 @@ struct EvalArgs {
   int mesh_views = 12;
   float mesh_scale = 1.f;
   bool mesh_y_up = false;
+  CropEvalArgs crops;
+  bool sensors = false;
+  float view_angle_deg = 30.f;
+  bool no_isolation = false;
+  std::string isolation_pick = "largest";
+  core::OpenSetConfig open_set;
+  bool no_open_set = false;
 };
 
 nlohmann::json ToJson(const EvalReport& r) {
@@ -70,6 +79,27 @@ nlohmann::json ToJson(const EvalReport& r) {
   for (const auto& [truth, row] : r.confusion)
     for (const auto& [pred, count] : row) j["confusion"][truth][pred] = count;
   j["skipped"] = r.skipped;
+  const core::OpenSetMetrics m = core::ComputeOpenSetMetrics(r.outcomes);
+  j["accuracy_known"] = m.accuracy_known;
+  j["rejected_known"] = m.rejected_known;
+  j["ece"] = m.ece;
+  j["ece_known"] = m.ece_known;
+  j["calibrate_s"] = r.calibrate_s;
+  if (m.foreign > 0) {
+    j["n_known"] = m.known;
+    j["n_foreign"] = m.foreign;
+    j["rejected_foreign"] = m.rejected_foreign;
+    j["auroc"] = m.auroc;
+  }
+  j["outcomes"] = nlohmann::json::array();
+  for (const core::OpenSetOutcome& o : r.outcomes)
+    j["outcomes"].push_back({{"path", o.path},
+                             {"foreign", o.foreign},
+                             {"confidence", o.confidence},
+                             {"rejected", o.rejected},
+                             {"nearest_right", o.nearest_right},
+                             {"novelty_ratio", o.novelty_ratio},
+                             {"agreement", o.agreement}});
   return j;
 }
 
@@ -89,6 +119,13 @@ void PrintHuman(const EvalReport& r, std::ostream& out) {
                   s.recall, s.support);
     out << line;
   }
+  const core::OpenSetMetrics m = core::ComputeOpenSetMetrics(r.outcomes);
+  std::snprintf(line, sizeof line,
+                "open set: %d known, %d foreign; accuracy_known %.3f, rejected_known %.3f, "
+                "rejected_foreign %.3f, auroc %.3f, ece %.3f (known only %.3f)\n",
+                m.known, m.foreign, m.accuracy_known, m.rejected_known, m.rejected_foreign, m.auroc,
+                m.ece, m.ece_known);
+  out << line;
   out << "\n" << ConfusionMarkdown(r);
   for (const auto& s : r.skipped) out << "skipped: " << s << "\n";
 }
@@ -246,6 +283,34 @@ int Run(const EvalArgs& args) {
   options.learner.similarity_config.optimal_pairing = args.optimal_pairing;
   options.seed = args.seed;
   options.threads = args.threads;
+  options.open_set = args.open_set;
+  options.open_set.enabled = !args.no_open_set;
+  if (const core::Status st = options.open_set.Validate(); !st.ok()) {
+    std::cerr << "eval: " << st.ToString() << "\n";
+    return 2;
+  }
+  options.pipeline.isolation.enabled = !args.no_isolation;
+  if (args.isolation_pick == "centred")
+    options.pipeline.isolation.pick = core::IsolationPick::kCentred;
+  if (args.sensors) {
+    if (args.train.empty()) {
+      std::cerr << "eval: --sensors needs --train\n";
+      return 2;
+    }
+    return RunSensorEval({args.train, args.view_angle_deg, args.cv > 0 ? args.cv : 5, args.json},
+                         options);
+  }
+  if (!args.crops.frames.empty()) {
+    CropEvalArgs crops = args.crops;
+    crops.json = args.json;
+    return RunCropIsolationEval(crops, options);
+  }
+  if (!args.crops.index.empty()) {
+    CropEvalArgs crops = args.crops;
+    crops.json = args.json;
+    if (args.cv > 0) crops.folds = args.cv;
+    return RunCropEval(crops, options);
+  }
   if (!args.scenes.empty()) return RunScenes(args, options);
   if (args.views && args.train.empty()) {
     std::cerr << "eval: --views needs --train\n";
@@ -278,6 +343,18 @@ int Run(const EvalArgs& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - describe_start).count();
   if (train.empty())
     return fail(core::InvalidArgument("no usable training cloud in " + args.train));
+  if (args.cv > 0 || args.split) {
+    // Foreign test rows (label `unknown`) join the pool: never taught, each tested once.
+    for (core::Sample& s : test) {
+      if (!core::IsForeign(s.labels))
+        return fail(
+            core::InvalidArgument("with --cv or --split, --test may only hold rows "
+                                  "labelled unknown (foreign objects): " +
+                                  s.path));
+      train.push_back(std::move(s));
+    }
+    test.clear();
+  }
 
   auto evaluate = [&](const EvalOptions& o) -> core::StatusOr<EvalReport> {
     if (args.cv > 0) return core::CrossValidate(train, args.cv, o);
@@ -350,7 +427,8 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
   eval->add_option("--object-labels", args->object_labels,
                    "With --scenes: CSV with frame,object,label (mOSD index.csv)");
   eval->add_option("--test", args->test, "Test manifest");
-  eval->add_option("--cv", args->cv, "k-fold stratified cross-validation on --train");
+  eval->add_option("--cv", args->cv, "k-fold stratified cross-validation on --train")
+      ->check(AtLeast(2));
   eval->add_flag("--split", args->split, "The study's protocol: per label half train, half test");
   eval->add_option("--similarity", args->similarity,
                    "icp | primgeom-count | primgeom-types | primgeom-heuristic | descriptor | "
@@ -359,14 +437,20 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
   eval->add_option("--rerank", args->rerank, "Cascade's exact similarity on the shortlist")
       ->capture_default_str();
   eval->add_option("--learner", args->learner, "ib1 | ib2 | ib3 | knn")->capture_default_str();
-  eval->add_option("--k", args->k, "Voting neighbours")->capture_default_str();
-  eval->add_option("--shortlist", args->shortlist, "Cascade shortlist size")->capture_default_str();
+  eval->add_option("--k", args->k, "Voting neighbours")->capture_default_str()->check(AtLeast(1));
+  eval->add_option("--shortlist", args->shortlist, "Cascade shortlist size")
+      ->capture_default_str()
+      ->check(AtLeast(1));
   eval->add_option("--voxel", args->voxel, "Voxel leaf in metres (0 = no downsampling)")
-      ->capture_default_str();
-  eval->add_option("--threads", args->threads, "Worker threads")->capture_default_str();
+      ->capture_default_str()
+      ->check(AtLeast(0, false));
+  eval->add_option("--threads", args->threads, "Worker threads")
+      ->capture_default_str()
+      ->check(AtLeast(1));
   eval->add_option("--seed", args->seed, "Seed of folds, split and teaching order");
   eval->add_option("--max-primitives", args->max_primitives,
-                   "PrimGeom primitives per cluster (1 = the study)");
+                   "PrimGeom primitives per cluster (1 = the study)")
+      ->check(AtLeast(1));
   eval->add_flag("--optimal-pairing", args->optimal_pairing, "eq. 4.6 instead of greedy eq. 4.7");
   eval->add_flag("--study-primgeom", args->study_primgeom,
                  "The study's PrimGeom: one primitive per cluster, 300-point clusters, most "
@@ -387,6 +471,46 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
   eval->add_option("--mesh-scale", args->mesh_scale, "Mesh file units to metres (0.001: mm)")
       ->capture_default_str();
   eval->add_flag("--mesh-y-up", args->mesh_y_up, "Mesh files have +y up (glTF); +z otherwise");
+  eval->add_option("--crops", args->crops.index,
+                   "Detector-style box crops of the labelled objects of mOSD frames (learn/"
+                   "index.csv), taught on the clean objects of other frames (--cv K folds)");
+  eval->add_option("--crop-frames", args->crops.frames,
+                   "Isolation alone: crops of every object of these frames (CSV `file`, per-point "
+                   "labels, e.g. mOSD validation/frames.csv) against their ground truth");
+  eval->add_option("--crop-margin", args->crops.margin_m,
+                   "With --crops: the ground-truth box is grown by this (m)")
+      ->capture_default_str();
+  eval->add_flag("--sensors", args->sensors,
+                 "Taught whole, asked with one synthetic view of each --train object from aside, "
+                 "undisturbed, with Kinect noise, at half and double density (--cv K)");
+  eval->add_option("--view-angle", args->view_angle_deg,
+                   "With --sensors: the view's turn from the sensor, degrees")
+      ->capture_default_str();
+  eval->add_flag("--no-isolation", args->no_isolation,
+                 "Describe the whole cloud (no object isolation before describing)");
+  eval->add_option("--isolation-pick", args->isolation_pick,
+                   "Isolation keeps the cluster nearest the crop centre or the largest")
+      ->check(CLI::IsMember({"centred", "largest"}))
+      ->capture_default_str();
+  eval->add_flag("--no-open-set", args->no_open_set, "Never answer unknown");
+  eval->add_option("--novelty-neighbours", args->open_set.novelty_neighbours,
+                   "Open set: nearest instances averaged for the novelty similarity")
+      ->capture_default_str();
+  eval->add_option("--novelty-quantile", args->open_set.novelty_quantile,
+                   "Open set: quantile of the base's leave-one-out nearest similarities")
+      ->capture_default_str();
+  eval->add_option("--novelty-factor", args->open_set.novelty_factor,
+                   "Open set: unknown below this times that quantile")
+      ->capture_default_str();
+  eval->add_option("--min-agreement", args->open_set.min_agreement,
+                   "Open set: unknown when the best label has less of the vote")
+      ->capture_default_str();
+  eval->add_option("--min-confidence", args->open_set.min_confidence,
+                   "Open set: unknown below this calibrated confidence")
+      ->capture_default_str();
+  eval->add_option("--novel-weight", args->open_set.novel_weight,
+                   "Open set: weight of the leave-label-out probes in the confidence fit")
+      ->capture_default_str();
   eval->add_option("--report", args->report_dir, "Write report.md, confusion.svg, methods.svg");
   eval->add_flag("--json", args->json, "One JSON object on stdout");
   eval->callback([args, exit_code]() { *exit_code = Run(*args); });

@@ -8,9 +8,11 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "client/answer_text.h"
 #include "client/commands.h"
 #include "core/io/cloud_reader.h"
-#include "core/scene/render.h"
+#include "drawing/canvas.h"
+#include "drawing/scene_picture.h"
 
 namespace affordance::client {
 namespace {
@@ -31,7 +33,11 @@ json ObjectJson(const v1::SceneObject& o) {
                        {"labels", std::vector<std::string>(n.labels().begin(), n.labels().end())},
                        {"similarity", n.similarity()}});
   }
-  json out = {{"labels", labels},
+  json out = {{"label", o.label()},
+              {"confidence", o.confidence()},
+              {"nearest_label", o.nearest_label()},
+              {"calibrated", o.calibrated()},
+              {"labels", labels},
               {"predicted", std::vector<std::string>(o.predicted().begin(), o.predicted().end())},
               {"nearest", nearest},
               {"centroid", Floats(o.centroid())},
@@ -39,10 +45,10 @@ json ObjectJson(const v1::SceneObject& o) {
                {{"centre", Floats(o.box().centre())},
                 {"axes", Floats(o.box().axes())},
                 {"extents_m", Floats(o.box().extents_m())}}},
-              {"points", o.points()},
-              {"indices_count", o.indices_size()},
-              {"preprocessed_points", o.preprocessed_points()},
-              {"primitives", o.primitives_size()}};
+              {"point_count", o.points()},
+              {"index_count", o.indices_size()},
+              {"preprocessed_point_count", o.preprocessed_points()},
+              {"primitive_count", o.primitives_size()}};
   if (!o.error().empty()) out["error"] = o.error();
   return out;
 }
@@ -51,14 +57,14 @@ json SceneJson(const std::string& source, const v1::ClassifySceneResponse& r) {
   json objects = json::array();
   for (const auto& o : r.objects()) objects.push_back(ObjectJson(o));
   const auto& t = r.timing();
-  return {{"source", source},
+  return {{"file", source},
           {"objects", objects},
           {"support",
            {{"found", r.support().found()},
             {"normal", Floats(r.support().normal())},
             {"offset", r.support().offset()},
-            {"inlier_points", r.support().inlier_points()}}},
-          {"input_points", r.input_points()},
+            {"inlier_point_count", r.support().inlier_points()}}},
+          {"input_point_count", r.input_points()},
           {"width", r.width()},
           {"height", r.height()},
           {"timing_ms",
@@ -72,10 +78,18 @@ json SceneJson(const std::string& source, const v1::ClassifySceneResponse& r) {
 
 // What the render writes above an object: its predicted label set, else its best label.
 std::string ObjectCaption(const v1::SceneObject& o) {
+  if (!o.label().empty()) return AnswerText(o.label(), o.nearest_label(), o.confidence());
   std::string caption;
   for (const auto& l : o.predicted()) caption += (caption.empty() ? "" : "+") + l;
   if (caption.empty() && o.labels_size() > 0) caption = o.labels(0).label();
   return caption.empty() ? "?" : caption;
+}
+
+// The picture's caption of object k: "#k label score" (the score of the best label).
+std::string PictureCaption(int k, const v1::SceneObject& o) {
+  char score[16] = "";
+  if (o.labels_size() > 0) std::snprintf(score, sizeof score, " %.2f", o.labels(0).score());
+  return "#" + std::to_string(k) + " " + ObjectCaption(o) + score;
 }
 
 void PrintScene(const std::string& source, const v1::ClassifySceneResponse& r) {
@@ -104,7 +118,7 @@ void PrintScene(const std::string& source, const v1::ClassifySceneResponse& r) {
       t.total_ms());
 }
 
-// The reply's objects as core values (indices, centroid, box), for core::RenderScene.
+// The reply's objects as core values (indices, centroid, box), for drawing::DrawScenePicture.
 core::SceneSegmentation ToSegmentation(const v1::ClassifySceneResponse& r) {
   core::SceneSegmentation s;
   for (const auto& o : r.objects()) {
@@ -143,7 +157,7 @@ grpc::Status WriteFileAtomically(const std::string& path, const std::string& byt
 }
 
 grpc::Status Render(const std::string& cloud_bytes, const v1::ClassifySceneResponse& r,
-                    const std::string& png_path) {
+                    const std::string& picture_path) {
   core::ReadLimits limits;
   limits.max_bytes = std::max<std::size_t>(limits.max_bytes, cloud_bytes.size());
   auto cloud = core::ReadCloud(cloud_bytes, limits);
@@ -152,18 +166,28 @@ grpc::Status Render(const std::string& cloud_bytes, const v1::ClassifySceneRespo
     return Invalid("the reply does not describe this cloud (point counts differ)");
   }
   std::vector<std::string> captions;
-  for (const auto& o : r.objects()) captions.push_back(ObjectCaption(o));
-  auto png = core::RenderScene(*cloud, ToSegmentation(r), captions);
-  if (!png.ok()) return Invalid("cannot render: " + png.status().message());
-  return WriteFileAtomically(png_path, *png);
+  for (int k = 0; k < r.objects_size(); ++k) captions.push_back(PictureCaption(k, r.objects(k)));
+  const core::Status drawn =
+      drawing::DrawScenePicture(*cloud, ToSegmentation(r), captions, picture_path);
+  if (drawn.code() == core::StatusCode::kNotFound) {
+    return grpc::Status(grpc::StatusCode::NOT_FOUND, drawn.message());
+  }
+  if (!drawn.ok()) return Invalid("cannot render: " + drawn.message());
+  return grpc::Status::OK;
 }
 
 }  // namespace
 
 int RunClassifyScene(const GlobalOptions& global, const ClassifyOptions& options) {
-  if (options.kinect == !options.files.empty() || options.files.size() > 1) {
-    return ReportError(Invalid("classify --scene takes exactly one FILE, or --kinect"));
+  std::string usage = CheckClassifyInputs(options);
+  if (usage.empty() && options.files.size() > 1) {
+    usage = "classify --scene takes exactly one FILE, or --kinect";
   }
+  if (usage.empty() && !options.render.empty()) {
+    auto format = drawing::FormatForPath(options.render);
+    if (!format.ok()) usage = "--render: " + format.status().message();
+  }
+  if (!usage.empty()) return ReportUsage(usage);
   v1::ClassifySceneRequest request;
   std::string source = "kinect";
   if (options.kinect) {
@@ -215,8 +239,8 @@ int RunCapture(const GlobalOptions& global, const CaptureOptions& options) {
     json out = {{"file", options.out},
                 {"width", response.width()},
                 {"height", response.height()},
-                {"valid_points", response.valid_points()},
-                {"frames", response.frames()},
+                {"valid_point_count", response.valid_points()},
+                {"frame_count", response.frames()},
                 {"timestamp_us", response.timestamp_us()},
                 {"capture_ms", response.capture_ms()}};
     if (options.scene) out["scene"] = SceneJson("kinect", response.scene());
@@ -276,7 +300,7 @@ int RunRecord(const GlobalOptions& global, const RecordOptions& options) {
   if (tty) std::fprintf(stderr, "\n");
   if (global.json) {
     std::cout << json{{"directory", options.directory},
-                      {"frames", recorded},
+                      {"frame_count", recorded},
                       {"manifest", manifest_path}}
                      .dump()
               << "\n";

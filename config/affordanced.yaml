@@ -8,7 +8,8 @@ store: /var/lib/affordance/knowledge.db   # SQLite knowledge base (created when 
 # Taught (force_store) when the knowledge base is empty, before the daemon reports SERVING.
 # CSV with header "file,label"; several labels as "a;b"; paths relative to the manifest.
 seed_manifest: ../tests/data/osd_sample/manifest.csv
-server_threads: 8           # gRPC sync server thread cap
+server_threads: 8           # gRPC thread cap; at least max_concurrent_requests + 16 is used
+backup_directory: ''        # Backup RPCs write here only, names chosen by the daemon ('' = backups/ beside the store)
 log_level: info             # trace | debug | info | warn | error | critical | off
 
 limits:
@@ -19,6 +20,12 @@ limits:
   max_label_length: 64        # bytes, characters [A-Za-z0-9_.:-]
   shutdown_grace_s: 5         # SIGTERM: time in-flight calls get before they are cancelled
   max_concurrent_per_peer: 0  # admitted calls per client host (0 = no per-peer limit)
+  # The plaintext listener is the daemon's own (it survives descriptor exhaustion): at most
+  # max_connections open (0 = the descriptor limit less a reserve of 64); at the cap the idlest
+  # connection is closed to make room, or the newcomer when all are busy.
+  max_connections: 0
+  connection_silent_timeout_ms: 10000  # a connection that sends nothing this long is closed
+  connection_idle_ms: 300000           # gRPC closes a connection with no call this long
 
 # Tokens are read from files only, never from the command line. Empty: systemd's
 # $CREDENTIALS_DIRECTORY/write_token and read_token (LoadCredential=) when present; none at all
@@ -30,6 +37,12 @@ security:
   tls_cert_file: ''           # PEM certificate chain; empty = plaintext gRPC
   tls_key_file: ''            # PEM private key
   tls_client_ca_file: ''      # PEM CA for mutual TLS (clients must present a certificate)
+  # The role table: what each token grants. read = classify uploads, list, get, status;
+  # write = teach, forget, backup; capture = anything that reads the Kinect (Classify or
+  # ClassifyScene from the Kinect, Capture). The read token must grant read, the write token
+  # read and write.
+  read_token_rights: [read]
+  write_token_rights: [read, write, capture]
 
 metrics:
   listen: 127.0.0.1:9464      # Prometheus text format at http://HOST:PORT/metrics; '' disables
@@ -73,6 +86,28 @@ pipeline:
   descriptor:
     pair_samples: 20000
     random_seed: 7
+  isolation:                  # the object cut out of a crop before it is described
+    enabled: true             # false: the whole cloud is the object
+    max_planes: 3             # RANSAC plane candidates examined
+    max_background_planes: 1  # removed at most (2: a table and a wall behind the object)
+    plane_distance_m: 0.012
+    plane_iterations: 200
+    min_plane_fraction: 0.05  # a candidate holds at least this share of the points
+    # A candidate is background (support, wall) when it reaches surround_margin_m beyond the
+    # footprint of the object it would leave (its box between the footprint_quantile quantiles)
+    # with min_side_share of its inliers on min_surround_sides of 4 sides, and that object has
+    # at least min_object_to_plane times the plane's points; otherwise it is a face and stays.
+    footprint_quantile: 0.02
+    surround_margin_m: 0.015
+    min_side_share: 0.05
+    min_surround_sides: 3
+    min_object_to_plane: 0.35
+    drop_beyond_plane: true   # also drop what lies behind / below a removed plane
+    cluster_tolerance_m: 0.02 # then one Euclidean cluster is kept (only if a plane went)
+    pick: largest             # largest | centred (nearest the crop's centre)
+    min_cluster_fraction: 0.1 # centred: clusters below this share of the rest are ignored
+    min_object_points: 30     # fewer left: the cloud is kept whole
+    random_seed: 42
 
 learner:                      # Section 3.1
   learner: knn                # ib1 | ib2 | ib3 | knn
@@ -157,3 +192,12 @@ capture:                      # the daemon's Kinect v1 (libfreenect), opened on 
     fy: 575.8
     cx: 319.5
     cy: 239.5
+
+open_set:                     # `unknown` answers (docs/EVALUATION.md "Open set" for the figures)
+  enabled: true               # false: always answer a label (confidence is still given)
+  novelty_neighbours: 3       # similarity = mean over this many nearest instances (1..5)
+  novelty_quantile: 0.02      # unknown below novelty_factor x this quantile of the base's own
+  novelty_factor: 1.0         #   leave-one-out similarities
+  min_agreement: 0.5          # unknown when the best label holds less of the vote
+  min_confidence: 0.0         # unknown below this calibrated confidence (0: never)
+  novel_weight: 0.25          # confidence fit: weight of the leave-label-out probes

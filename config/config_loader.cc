@@ -2,10 +2,14 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+
+#include "core/util/printable.h"
 
 namespace affordance::config {
 namespace {
@@ -45,6 +49,18 @@ class MapReader {
   void Double(const char* key, double* out) { Read(key, out, "a number"); }
   void Bool(const char* key, bool* out) { Read(key, out, "true or false"); }
   void String(const char* key, std::string* out) { Read(key, out, "a string"); }
+
+  void StringList(const char* key, std::vector<std::string>* out) {
+    YAML::Node value = Take(key);
+    if (!value) return;
+    try {
+      if (!value.IsSequence()) throw YAML::Exception(YAML::Mark::null_mark(), "not a list");
+      out->clear();
+      for (const auto& item : value) out->push_back(item.as<std::string>());
+    } catch (const YAML::Exception&) {
+      Fail(Path(key), "expected a list of strings");
+    }
+  }
 
   void Vector3(const char* key, Eigen::Vector3f* out) {
     YAML::Node value = Take(key);
@@ -105,6 +121,9 @@ void ReadLimits(MapReader m, server::Limits* l) {
   m.Int("max_label_length", &l->max_label_length);
   m.Int("shutdown_grace_s", &l->shutdown_grace_s);
   m.Int("max_concurrent_per_peer", &l->max_concurrent_per_peer);
+  m.Int("max_connections", &l->max_connections);
+  m.Int("connection_silent_timeout_ms", &l->connection_silent_timeout_ms);
+  m.Int("connection_idle_ms", &l->connection_idle_ms);
   m.Finish();
 }
 
@@ -114,6 +133,8 @@ void ReadSecurity(MapReader m, server::SecurityConfig* s) {
   m.String("tls_cert_file", &s->tls_cert_file);
   m.String("tls_key_file", &s->tls_key_file);
   m.String("tls_client_ca_file", &s->tls_client_ca_file);
+  m.StringList("read_token_rights", &s->read_token_rights);
+  m.StringList("write_token_rights", &s->write_token_rights);
   m.Finish();
 }
 
@@ -182,6 +203,35 @@ void ReadDescriptor(MapReader m, core::DescriptorConfig* d) {
   m.Finish();
 }
 
+void ReadIsolation(MapReader m, core::IsolationConfig* c) {
+  m.Bool("enabled", &c->enabled);
+  m.Int("max_planes", &c->max_planes);
+  m.Int("max_background_planes", &c->max_background_planes);
+  m.Float("plane_distance_m", &c->plane_distance_m);
+  m.Int("plane_iterations", &c->plane_iterations);
+  m.Float("min_plane_fraction", &c->min_plane_fraction);
+  m.Float("footprint_quantile", &c->footprint_quantile);
+  m.Float("surround_margin_m", &c->surround_margin_m);
+  m.Float("min_side_share", &c->min_side_share);
+  m.Int("min_surround_sides", &c->min_surround_sides);
+  m.Float("min_object_to_plane", &c->min_object_to_plane);
+  m.Bool("drop_beyond_plane", &c->drop_beyond_plane);
+  m.Float("cluster_tolerance_m", &c->cluster_tolerance_m);
+  std::string pick;
+  m.String("pick", &pick);
+  if (pick == "centred") {
+    c->pick = core::IsolationPick::kCentred;
+  } else if (pick == "largest") {
+    c->pick = core::IsolationPick::kLargest;
+  } else if (!pick.empty()) {
+    m.Fail(m.path() + ".pick", "unknown pick '" + pick + "' (largest, centred)");
+  }
+  m.Float("min_cluster_fraction", &c->min_cluster_fraction);
+  m.Size("min_object_points", &c->min_object_points);
+  m.Unsigned("random_seed", &c->seed);
+  m.Finish();
+}
+
 void ReadIcp(MapReader m, core::IcpConfig* c) {
   m.Int("max_iterations", &c->max_iterations);
   m.Float("max_correspondence_distance_m", &c->max_correspondence_distance_m);
@@ -204,6 +254,17 @@ void ReadSimilarityKind(MapReader& m, const char* key, core::SimilarityKind* out
     return;
   }
   *out = *kind;
+}
+
+void ReadOpenSet(MapReader m, core::OpenSetConfig* o) {
+  m.Bool("enabled", &o->enabled);
+  m.Int("novelty_neighbours", &o->novelty_neighbours);
+  m.Double("novelty_quantile", &o->novelty_quantile);
+  m.Double("novelty_factor", &o->novelty_factor);
+  m.Double("min_agreement", &o->min_agreement);
+  m.Double("min_confidence", &o->min_confidence);
+  m.Double("novel_weight", &o->novel_weight);
+  m.Finish();
 }
 
 void ReadLearner(MapReader m, core::LearnerConfig* l) {
@@ -326,6 +387,7 @@ StatusOr<server::DaemonConfig> ParseDaemonConfig(const std::string& yaml_text,
   top.String("listen", &config.listen);
   top.String("store", &config.store_path);
   top.String("seed_manifest", &config.seed_manifest);
+  top.String("backup_directory", &config.backup_directory);
   top.Int("server_threads", &config.server_threads);
   top.String("log_level", &config.log_level);
   ReadLimits(top.Child("limits"), &config.limits);
@@ -335,15 +397,18 @@ StatusOr<server::DaemonConfig> ParseDaemonConfig(const std::string& yaml_text,
   ReadPreprocess(pipeline.Child("preprocess"), &config.pipeline.preprocess);
   ReadPrimGeom(pipeline.Child("primgeom"), &config.pipeline.primgeom);
   ReadDescriptor(pipeline.Child("descriptor"), &config.pipeline.descriptor);
+  ReadIsolation(pipeline.Child("isolation"), &config.pipeline.isolation);
   pipeline.Finish();
   ReadLearner(top.Child("learner"), &config.learner);
   ReadScene(top.Child("scene"), &config.scene);
   ReadFusion(top.Child("fusion"), &config.fusion);
   ReadCapture(top.Child("capture"), &config.capture);
+  ReadOpenSet(top.Child("open_set"), &config.open_set);
   top.Finish();
   if (!error.ok()) return error;
   config.store_path = Resolve(base_dir, config.store_path);
   config.seed_manifest = Resolve(base_dir, config.seed_manifest);
+  config.backup_directory = Resolve(base_dir, config.backup_directory);
   server::SecurityConfig& sec = config.security;
   for (std::string* file : {&sec.write_token_file, &sec.read_token_file, &sec.tls_cert_file,
                             &sec.tls_key_file, &sec.tls_client_ca_file}) {
@@ -393,9 +458,35 @@ Status ValidateDaemonConfig(const server::DaemonConfig& c) {
   if (l.max_concurrent_per_peer < 0) {
     return fail("limits.max_concurrent_per_peer", "must be >= 0 (0 = no per-peer limit)");
   }
+  if (l.max_connections < 0) {
+    return fail("limits.max_connections", "must be >= 0 (0 = from the descriptor limit)");
+  }
+  if (l.connection_silent_timeout_ms < 100) {
+    return fail("limits.connection_silent_timeout_ms", "must be >= 100");
+  }
+  if (l.connection_idle_ms < 1000) return fail("limits.connection_idle_ms", "must be >= 1000");
   const server::SecurityConfig& sec = c.security;
   if (sec.tls_cert_file.empty() != sec.tls_key_file.empty()) {
     return fail("security.tls_cert_file", "tls_cert_file and tls_key_file go together");
+  }
+  static const std::set<std::string> kRights = {"read", "write", "capture"};
+  for (const auto* rights : {&sec.read_token_rights, &sec.write_token_rights}) {
+    for (const std::string& right : *rights) {
+      if (!kRights.count(right)) {
+        return fail(rights == &sec.read_token_rights ? "security.read_token_rights"
+                                                     : "security.write_token_rights",
+                    "expected read, write or capture, got '" + core::Printable(right, 32) + "'");
+      }
+    }
+  }
+  const auto grants = [](const std::vector<std::string>& rights, const char* right) {
+    return std::find(rights.begin(), rights.end(), right) != rights.end();
+  };
+  if (!grants(sec.read_token_rights, "read")) {
+    return fail("security.read_token_rights", "must include read");
+  }
+  if (!grants(sec.write_token_rights, "read") || !grants(sec.write_token_rights, "write")) {
+    return fail("security.write_token_rights", "must include read and write");
   }
   if (!sec.tls_client_ca_file.empty() && sec.tls_cert_file.empty()) {
     return fail("security.tls_client_ca_file", "mutual TLS needs tls_cert_file and tls_key_file");
@@ -428,6 +519,9 @@ Status ValidateDaemonConfig(const server::DaemonConfig& c) {
   }
   if (c.pipeline.descriptor.pair_samples < 1) {
     return fail("pipeline.descriptor.pair_samples", "must be >= 1");
+  }
+  if (const Status st = c.pipeline.isolation.Validate(); !st.ok()) {
+    return core::InvalidArgument("pipeline." + st.message());
   }
   const core::LearnerConfig& n = c.learner;
   if (n.k < 1) return fail("learner.k", "must be >= 1");
@@ -465,6 +559,7 @@ Status ValidateDaemonConfig(const server::DaemonConfig& c) {
   if (sc.min_object_points < 1 || sc.max_object_points < sc.min_object_points) {
     return fail("scene.min_object_points", "must be >= 1 and <= max_object_points");
   }
+  AFF_RETURN_IF_ERROR(c.open_set.Validate());
   const server::CaptureConfig& cap = c.capture;
   if (cap.device_index < 0) return fail("capture.device_index", "must be >= 0");
   if (cap.max_frames < 1) return fail("capture.max_frames", "must be >= 1");
@@ -480,6 +575,31 @@ Status ValidateDaemonConfig(const server::DaemonConfig& c) {
     return fail("capture.intrinsics", "focal lengths must be positive");
   }
   return Status::Ok();
+}
+
+bool IsLoopbackAddress(const std::string& address) {
+  for (const char* prefix : {"127.", "localhost:", "[::1]:", "unix:"}) {
+    if (address.rfind(prefix, 0) == 0) return true;
+  }
+  return false;
+}
+
+std::vector<std::string> DaemonConfigWarnings(const server::DaemonConfig& c) {
+  std::vector<std::string> warnings;
+  if (IsLoopbackAddress(c.listen)) return warnings;
+  const server::SecurityConfig& sec = c.security;
+  const bool tokens = !sec.write_token_file.empty() || !sec.read_token_file.empty();
+  const bool systemd_credentials = std::getenv("CREDENTIALS_DIRECTORY") != nullptr;
+  if (!tokens && !systemd_credentials) {
+    warnings.push_back("listen " + c.listen +
+                       " is reachable from other machines and no token is configured: anyone "
+                       "who reaches it can teach, forget and use the camera; set "
+                       "security.write_token_file (and read_token_file)");
+  } else if (sec.tls_cert_file.empty()) {
+    warnings.push_back("tokens travel in plaintext on " + c.listen +
+                       ": configure security.tls_cert_file");
+  }
+  return warnings;
 }
 
 }  // namespace affordance::config

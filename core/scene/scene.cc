@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/scene/containment_merge.h"
 #include "core/scene/convex_segments.h"
 #include "core/scene/euclidean_clusters.h"
 #include "core/scene/occlusion_merge.h"
@@ -33,7 +34,9 @@ Status CheckConfig(const SceneConfig& c) {
   if (c.min_object_points < 1 || c.max_object_points < c.min_object_points) {
     return InvalidArgument("need 1 <= min_object_points <= max_object_points");
   }
-  if (!(c.max_colour_distance >= 0)) return InvalidArgument("max_colour_distance must be >= 0");
+  if (!(c.max_colour_distance >= 0) || !(c.junction_colour_distance >= 0)) {
+    return InvalidArgument("colour distances must be >= 0");
+  }
   if (!c.up_hint.allFinite()) return InvalidArgument("up_hint must be finite");
   if (c.split_concave &&
       (!(c.normal_radius > 0) || !(c.smooth_angle_deg > 0) || !(c.concave_angle_deg >= 0) ||
@@ -48,6 +51,10 @@ Status CheckConfig(const SceneConfig& c) {
     return InvalidArgument(
         "merge_occluded needs margins >= 0, occlusion_max_gap_pixels >= 1, "
         "occlusion_min_votes >= 1");
+  }
+  if (c.merge_contained && (!(c.containment_fraction > 0 && c.containment_fraction <= 1) ||
+                            !(c.containment_margin >= 0))) {
+    return InvalidArgument("merge_contained needs containment_fraction in (0, 1], margin >= 0");
   }
   return Status::Ok();
 }
@@ -81,6 +88,17 @@ std::optional<PlaneFit> FindSupport(const Points& centroids, const SceneConfig& 
     options.seed += 1;
   }
   return std::nullopt;
+}
+
+// Moves every segment into the segment its group names (group[s] == s: s stays).
+void MergeGroups(const std::vector<std::uint32_t>& group,
+                 std::vector<std::vector<std::uint32_t>>* segments) {
+  for (std::size_t s = 0; s < segments->size(); ++s) {
+    if (group[s] == s) continue;
+    auto& target = (*segments)[group[s]];
+    target.insert(target.end(), (*segments)[s].begin(), (*segments)[s].end());
+    (*segments)[s].clear();
+  }
 }
 
 }  // namespace
@@ -166,7 +184,9 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     }
   }
   std::vector<Eigen::Vector3f> colour;  // mean RGB per kept voxel
-  const bool use_colour = config.max_colour_distance > 0 && cloud.rgb.size() == points.size();
+  const bool use_colour = (config.max_colour_distance > 0 ||
+                           (config.split_concave && config.junction_colour_distance > 0)) &&
+                          cloud.rgb.size() == points.size();
   if (use_colour) {
     colour.reserve(kept_voxel.size());
     for (std::uint32_t v : kept_voxel) {
@@ -181,7 +201,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
   }
   const float max_colour_sq = config.max_colour_distance * config.max_colour_distance;
   std::function<bool(std::uint32_t, std::uint32_t)> linkable;
-  if (use_colour) {
+  if (use_colour && config.max_colour_distance > 0) {
     linkable = [&](std::uint32_t a, std::uint32_t b) {
       return (colour[a] - colour[b]).squaredNorm() <= max_colour_sq;
     };
@@ -196,7 +216,13 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     options.concave_angle_deg = config.concave_angle_deg;
     options.strip_hops = config.junction_strip_hops;
     options.min_segment_voxels = config.min_segment_voxels;
-    clusters = scene_internal::ConvexSegments(kept, Eigen::Vector3f::Zero(), options);
+    options.junction_colour_distance = config.junction_colour_distance;
+    std::vector<Eigen::Vector3f> junction_colour = colour;
+    if (config.junction_chromaticity) {  // shading-invariant: 255 * rgb / (r + g + b)
+      for (Eigen::Vector3f& c : junction_colour) c *= 255.0f / std::max(c.sum(), 30.0f);
+    }
+    clusters =
+        scene_internal::ConvexSegments(kept, Eigen::Vector3f::Zero(), options, junction_colour);
   } else {
     clusters = scene_internal::EuclideanClusters(kept, config.cluster_tolerance, linkable);
   }
@@ -218,14 +244,14 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     options.depth_slope = config.occlusion_depth_slope;
     options.max_gap_pixels = config.occlusion_max_gap_pixels;
     options.min_votes = config.occlusion_min_votes;
-    const std::vector<std::uint32_t> group =
-        scene_internal::OcclusionGroups(cloud, segments, options);
-    for (std::size_t s = 0; s < segments.size(); ++s) {
-      if (group[s] == s) continue;
-      auto& target = segments[group[s]];
-      target.insert(target.end(), segments[s].begin(), segments[s].end());
-      segments[s].clear();
-    }
+    MergeGroups(scene_internal::OcclusionGroups(cloud, segments, options), &segments);
+  }
+  if (config.merge_contained && result.has_support) {
+    scene_internal::ContainmentMergeOptions options;
+    options.fraction = config.containment_fraction;
+    options.margin = config.containment_margin;
+    MergeGroups(scene_internal::ContainmentGroups(points, segments, result.support, options),
+                &segments);
   }
   for (auto& indices : segments) {
     if (indices.empty()) continue;

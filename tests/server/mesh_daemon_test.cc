@@ -105,7 +105,7 @@ TEST_F(MeshDaemonTest, ImportTeachesTheRenderedViewsOfTheMeshesInAManifest) {
   WriteFile(manifest, "file,label\n" + kMesh + ",box\n");
   const CommandResult imported = daemon_->Cli({"--json", "import", manifest});
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
-  EXPECT_EQ(nlohmann::json::parse(imported.out)["taught"], 1);
+  EXPECT_EQ(nlohmann::json::parse(imported.out)["taught_count"], 1);
   v1::GetStatusResponse status;
   ASSERT_TRUE(daemon_->Stub()->GetStatus(Context().get(), {}, &status).ok());
   EXPECT_GT(status.instances(), 1) << "several rendered views stored";

@@ -27,7 +27,7 @@ using nlohmann::json;
 
 const char* kConfig = "log_level: info\nseed_manifest: ''\n";
 const std::string kFrame = std::string(TEST_DATA_DIR) + "/osd_scene/learn0.pcd";
-const std::string kRecording = std::string(SHARED_DATA_DIR) + "/kinect/fakenect-nyu-replay";
+const std::string kRecording = std::string(TEST_DATA_DIR) + "/kinect/fakenect-nyu-replay";
 
 std::unique_ptr<grpc::ClientContext> Context(int seconds = 300) {
   auto context = std::make_unique<grpc::ClientContext>();
@@ -141,8 +141,8 @@ TEST_F(SceneDaemonTest, ClassifySceneRecoversTheFramesObjectsWithLabelsAndIndice
   ASSERT_EQ(j["objects"].size(), static_cast<std::size_t>(r.objects_size()));
   for (std::size_t k = 0; k < j["objects"].size(); ++k) {
     const json& o = j["objects"][k];
-    EXPECT_EQ(o["points"].get<std::uint64_t>(), r.objects(static_cast<int>(k)).points());
-    EXPECT_EQ(o["indices_count"], o["points"]);
+    EXPECT_EQ(o["point_count"].get<std::uint64_t>(), r.objects(static_cast<int>(k)).points());
+    EXPECT_EQ(o["index_count"], o["point_count"]);
     ASSERT_EQ(o["centroid"].size(), 3u);
     ASSERT_FALSE(o["labels"].empty());
     EXPECT_TRUE(o["labels"][0].contains("label"));
@@ -205,7 +205,7 @@ TEST_F(SceneDaemonTest, BadScenesGetTheirCodesAndTheDaemonKeepsServing) {
   EXPECT_EQ(daemon.Health(), "SERVING");
   EXPECT_TRUE(ClassifyScene(*stub, ReadFile(kFrame), &r).ok());
   CommandResult usage = daemon.Cli({"classify", "--scene", kFrame, kFrame});
-  EXPECT_EQ(usage.exit_code, 3) << usage.err;  // one scene at a time
+  EXPECT_EQ(usage.exit_code, 2) << usage.err;  // usage: one scene at a time
   EXPECT_EQ(daemon.Stop(), 0) << daemon.log();
 }
 
@@ -282,7 +282,7 @@ class FakenectDaemonTest : public SceneDaemonTest {
  protected:
   void SetUp() override {
     if (!fs::exists(kRecording + "/INDEX.txt")) {
-      GTEST_SKIP() << "shared recording " << kRecording << " absent";
+      GTEST_SKIP() << "recording " << kRecording << " absent";
     }
     if (!fs::exists(std::string(FAKENECT_LIB_DIR) + "/libfreenect.so.0.5")) {
       GTEST_SKIP() << "fakenect library not installed in " << FAKENECT_LIB_DIR;
@@ -363,7 +363,7 @@ TEST_F(FakenectDaemonTest, RecordWritesFramesAndAManifestWithAFileColumn) {
   const std::string out = dir_.File("recorded");
   CommandResult record = daemon.Cli({"--json", "record", out, "--frames", "2"});
   ASSERT_EQ(record.exit_code, 0) << record.err << daemon.log();
-  EXPECT_EQ(json::parse(record.out)["frames"], 2);
+  EXPECT_EQ(json::parse(record.out)["frame_count"], 2);
   auto files = core::ReadSceneManifest(out + "/manifest.csv");
   ASSERT_TRUE(files.ok()) << files.status().ToString();
   ASSERT_EQ(files->size(), 2u);

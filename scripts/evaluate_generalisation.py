@@ -1,0 +1,125 @@
+#!/usr/bin/env python3
+"""Prints docs/EVALUATION.md's section "Crops, views and sensors" from the JSON documents that
+scripts/evaluate wrote into OUT (crops*.json, sensors*.json; absent ones are left out). Usage: evaluate_generalisation.py OUT"""
+import json
+import os
+import sys
+
+out = sys.argv[1]
+
+
+def load(name):
+    path = os.path.join(out, name + ".json")
+    return json.load(open(path)) if os.path.exists(path) else None
+
+
+crops = load("crops")
+crops_validation = load("crops_validation")
+crops_centred = load("crops_centred")
+sensors = [(n, t, load(n)) for n, t in (
+    ("sensors", "30 deg aside, 1 cm VoxelGrid"),
+    ("sensors_60", "60 deg aside, 1 cm VoxelGrid"),
+    ("sensors_raw", "30 deg aside, no downsampling (ablation)"))]
+sensors = [(n, t, d) for n, t, d in sensors if d]
+if crops or sensors:
+    print("## Crops, views and sensors\n")
+if crops:
+    rows = {(r["queried"], r["isolation"]): r for r in crops["rows"]}
+    print("### Crops from a detector\n")
+    print("`affordance eval --crops ../shared/data/osd/learn/index.csv --cv 5`. For each of the %d "
+          "labelled objects of the %d learn frames, the crop is every valid point of the raw frame "
+          "inside the object's ground-truth box grown by %.0f mm (the object, the table and bits of "
+          "neighbours); the learner (default configuration) is taught the clean cut-outs of the "
+          "other frames (%d folds split by frame) and asked the crops. The clean cut-outs of the "
+          "same folds are the reference. Learn frames only: the isolation parameters were chosen "
+          "on these same frames (no held-out labelled crops exist), so this is a tuning figure.\n"
+          % (crops["objects"], crops["frames"], 1000 * crops["margin_m"], crops["folds"]))
+    cells = lambda r: "%.1f%% (%d/%d)" % (100 * r["accuracy"], r["correct"], r["n"])
+    centred = {r["queried"]: r for r in crops_centred["rows"] if r["isolation"]} \
+        if crops_centred else {}
+    print("| asked | isolation off | isolation on (largest cluster, the default) |"
+          + (" isolation on, cluster nearest the crop centre |" if centred else ""))
+    print("|---|---:|---:|" + ("---:|" if centred else ""))
+    for q in ("clean", "crop"):
+        print("| %s | %s | %s |" % (q, cells(rows[(q, False)]), cells(rows[(q, True)]))
+              + (" %s |" % cells(centred[q]) if centred else ""))
+    print("\nWhat isolation keeps of each crop (1 cm voxels; ground truth = the label of the "
+          "nearest raw point). The validation column (25 held-out mOSD frames, every object, "
+          "`affordance eval --crop-frames ../shared/data/osd/validation/frames.csv`) measures "
+          "isolation on frames the tuning never saw; they carry no shape labels, so they give no "
+          "accuracy.\n")
+    cols = [("learn (96 labelled objects)", crops)]
+    if crops_validation:
+        cols.append(("validation (%d objects)" % crops_validation["crops"], crops_validation))
+    print("| measure | " + " | ".join(t for t, _ in cols) + " |\n|---|" + "---:|" * len(cols))
+    for key, label, fmt in (
+            ("crop_precision", "object's share of the crop (mean)", "%.3f"),
+            ("crop_points", "points per crop (mean)", "%.0f"),
+            ("object_points", "of them the object's (mean)", "%.0f"),
+            ("kept_points", "kept as the object (mean)", "%.0f"),
+            ("precision", "precision: kept points that are the object's (mean)", "%.3f"),
+            ("recall", "recall: object points kept (mean)", "%.3f"),
+            ("planes_removed", "background planes removed (mean)", "%.2f"),
+            ("clean_kept_fraction", "share of a clean cut-out kept (mean)", "%.3f"),
+            ("clean_kept_all", "clean cut-outs left whole", "%d"),
+            ("isolate_ms_p50", "isolation p50 (ms)", "%.2f")):
+        print("| %s | " % label + " | ".join(
+            (fmt % d[key]) if key in d else "-" for _, d in cols) + " |")
+    print()
+if crops:
+    print("**How isolation works** (core/pipeline/object_isolation.h, `pipeline.isolation` in "
+          "config/affordanced.yaml; on by default, after the 1 cm VoxelGrid). RANSAC planes "
+          "(up to 3 candidates) are tested: a plane is background (the table, a wall) only if it "
+          "reaches 1.5 cm beyond the footprint of the object it would leave on 3 of that "
+          "footprint's 4 sides, with at least 5% of its inliers on each, and that object holds at "
+          "least 0.35 times the plane's points; a face of the object lies within the object's own "
+          "footprint, so a clean cut-out keeps its faces. At most one plane is removed (2 for a "
+          "wall behind), with everything beyond it; then the largest Euclidean cluster (2 cm) is "
+          "kept. Classify answers `object_points` (the CLI prints `points N -> M, object K`).\n")
+    print("**Choices measured while tuning** (learn crops, same folds; clean / crop accuracy; "
+          "each step keeps the ones before). A first rule (a plane is background if it has a hole "
+          "where the crop's centre projects onto it) removed box faces: 93.8% / 87.5%. The "
+          "footprint rule, any number of planes removed: 99.0% / 94.8%. At most one plane: "
+          "97.9% / 94.8% (2 sides instead of 3: 97.9% / 92.7%). Clustering only when a plane was "
+          "removed (an object an occluder cut in two stays whole): 99.0% / 93.8% keeping the "
+          "cluster nearest the crop centre, 97.9% / 95.8% keeping the largest. The 5%-of-inliers-"
+          "per-side and 0.35 object-to-plane guards: 100.0% / 95.8% (nearest), 100.0% / 96.9% "
+          "(largest, the default). All chosen on the figures of the table above: tuning figures.\n")
+    print("**Goals.** Crop accuracy >= 0.95: 96.9% on the learn frames (a tuning figure). Within 2 "
+          "points of the clean cut-outs of the same split (100.0%): not met, 3.1 points short (3 "
+          "crops of 96 wrong). A clean cut-out does not get worse (100.0% with and without "
+          "isolation; the default 5-fold CV on labeled.csv stays at 99.0%). On the held-out "
+          "validation frames isolation keeps crops 63% pure (from 49%): crowded scenes, where "
+          "neighbours touch the object, are where it falls short; joining it with the scene "
+          "segmentation's convexity cuts is the next step.\n")
+if sensors:
+    print("### Other views and other sensors (SYNTHETIC views of real objects)\n")
+    first = sensors[0][2]
+    print("`affordance eval --sensors --train ../shared/data/osd/learn/labeled.csv --cv 5 "
+          "[--view-angle 60] [--voxel 0]`: taught with the whole objects, asked with one view of "
+          "each held-out object from a viewpoint turned about the vertical through the object "
+          "(hidden points removed by a z-buffer sized from the point spacing), undisturbed, with "
+          "the Kinect noise model (axial sigma 1.2 mm + 1.9 mm (r - 0.4 m)^2 along the ray, "
+          "disparity quantised to 1/8 px, returns missing from 60 to 85 degrees incidence), at "
+          "half and at double density. The views and their disturbance are SYNTHETIC; the points "
+          "are real Kinect points. Learn objects (96), stratified 5-fold CV, seed 1; nothing was "
+          "tuned on these runs. The `full` row asks the whole held-out objects (the reference); "
+          "each condition is judged against the undisturbed `view` row.\n")
+    print("| asked | " + " | ".join(t for _, t, _ in sensors) + " |")
+    print("|---|" + "---:|" * len(sensors))
+    print("| share of the points the view keeps | " + " | ".join(
+        "%.2f" % d["view_share"] for _, _, d in sensors) + " |")
+    print("| share of the view the Kinect model keeps | " + " | ".join(
+        "%.2f" % d["kinect_share"] for _, _, d in sensors) + " |")
+    for i, row in enumerate(first["rows"]):
+        print("| %s | " % row["queried"] + " | ".join(
+            "%.1f%%" % (100 * d["rows"][i]["accuracy"]) for _, _, d in sensors) + " |")
+    print("\n**Goal** (each condition within 3 points of the undisturbed view). With the 1 cm "
+          "VoxelGrid: met at 30 degrees (worst 1.0 point, Kinect noise and double density) and at "
+          "60 degrees (worst 2.1 points). The VoxelGrid is what normalises density: without it "
+          "(ablation column) double density costs 7.3 points and Kinect noise 2.1. Not measured: "
+          "scales from the point spacing instead of fixed counts (with the VoxelGrid the counts "
+          "are per voxel already), oriented-box extents as an explicit feature (the descriptor "
+          "already carries absolute extent), and teaching on fused two-view objects (taught here "
+          "with the whole single-view objects). Furniture from the virtual sensor of the mesh "
+          "issue is not part of this table.\n")
