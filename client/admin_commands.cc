@@ -68,9 +68,47 @@ grpc::Status FetchInstances(v1::Affordance::Stub& stub, const GlobalOptions& glo
   return grpc::Status::OK;
 }
 
+// Forget's answer: {"removed":[ids],"dry_run":B}, or "forgot N instance(s): ids".
+int PrintRemoved(const GlobalOptions& global, const std::vector<std::int64_t>& removed,
+                 bool dry_run) {
+  if (global.json) {
+    std::cout << json{{"removed", removed}, {"dry_run", dry_run}}.dump() << "\n";
+  } else {
+    std::printf("%s %zu instance(s):", dry_run ? "would forget" : "forgot", removed.size());
+    for (const std::int64_t id : removed) std::printf(" %lld", static_cast<long long>(id));
+    std::printf("\n");
+  }
+  return kExitOk;
+}
+
+// `forget --mesh model.obj`: every instance taught from a mesh of that file name (its source,
+// "mesh:<name> ...", see client/mesh_entries.h), one Forget per id.
+int ForgetMesh(const GlobalOptions& global, const std::string& mesh, bool dry_run) {
+  auto stub = MakeStub(global);
+  std::vector<v1::InstanceSummary> instances;
+  std::int64_t total = 0;
+  grpc::Status status = FetchInstances(*stub, global, "", true, 1000, &instances, &total);
+  if (!status.ok()) return ReportError(status);
+  const std::string prefix = "mesh:" + std::filesystem::path(mesh).filename().string() + " ";
+  std::vector<std::int64_t> removed;
+  for (const v1::InstanceSummary& s : instances) {
+    if (s.source().rfind(prefix, 0) != 0) continue;
+    v1::ForgetRequest request;
+    request.set_id(s.id());
+    request.set_dry_run(dry_run);
+    v1::ForgetResponse response;
+    auto context = MakeContext(global);
+    status = stub->Forget(context.get(), request, &response);
+    if (!status.ok()) return ReportError(status);
+    removed.insert(removed.end(), response.removed().begin(), response.removed().end());
+  }
+  return PrintRemoved(global, removed, dry_run);
+}
+
 }  // namespace
 
 int RunForget(const GlobalOptions& global, const ForgetOptions& options) {
+  if (!options.mesh.empty()) return ForgetMesh(global, options.mesh, options.dry_run);
   if (options.label.empty() && options.id == 0)
     return ReportUsage("forget needs --id N or --label L");
   v1::ForgetRequest request;
@@ -84,15 +122,8 @@ int RunForget(const GlobalOptions& global, const ForgetOptions& options) {
   auto context = MakeContext(global);
   grpc::Status status = MakeStub(global)->Forget(context.get(), request, &response);
   if (!status.ok()) return ReportError(status);
-  std::vector<std::int64_t> removed(response.removed().begin(), response.removed().end());
-  if (global.json) {
-    std::cout << json{{"removed", removed}, {"dry_run", options.dry_run}}.dump() << "\n";
-  } else {
-    std::printf("%s %zu instance(s):", options.dry_run ? "would forget" : "forgot", removed.size());
-    for (const std::int64_t id : removed) std::printf(" %lld", static_cast<long long>(id));
-    std::printf("\n");
-  }
-  return kExitOk;
+  return PrintRemoved(global, {response.removed().begin(), response.removed().end()},
+                      options.dry_run);
 }
 
 int RunList(const GlobalOptions& global, const ListOptions& options) {

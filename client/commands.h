@@ -55,6 +55,10 @@ struct TeachOptions {
   bool force_store = false;
   std::string name, source, note;
   std::vector<std::string> views;  // further views of the same object, fused by the daemon
+  // A mesh file (mesh::IsMeshFile) is rendered by the virtual Kinect; each view is taught.
+  int mesh_views = 12;
+  float mesh_scale = 1.f;
+  bool mesh_y_up = false;
 };
 int RunTeach(const GlobalOptions& global, const TeachOptions& options);  // {"id":I,"stored":B}
 
@@ -69,6 +73,7 @@ int RunImport(const GlobalOptions& global, const ImportOptions& options);
 struct ForgetOptions {
   std::int64_t id = 0;
   std::string label;
+  std::string mesh;      // every instance taught from a mesh file of this name
   bool dry_run = false;  // {"removed":[ids that would go],"dry_run":true}; nothing removed
 };
 int RunForget(const GlobalOptions& global, const ForgetOptions& options);

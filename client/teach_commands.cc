@@ -9,6 +9,7 @@
 
 #include "client/answer_text.h"
 #include "client/commands.h"
+#include "client/mesh_entries.h"
 #include "config/manifest.h"
 
 namespace affordance::client {
@@ -96,15 +97,14 @@ grpc::Status AddViews(const std::vector<std::string>& files,
   return grpc::Status::OK;
 }
 
-grpc::Status TeachOne(v1::Affordance::Stub& stub, const GlobalOptions& global,
-                      const std::string& file, const std::vector<std::string>& labels,
-                      bool force_store, const std::string& name, const std::string& source,
-                      const std::string& note, v1::TeachResponse* response,
-                      const std::vector<std::string>& views = {}, bool skip_duplicate = false) {
+grpc::Status TeachBytes(v1::Affordance::Stub& stub, const GlobalOptions& global,
+                        std::string cloud_bytes, const std::vector<std::string>& labels,
+                        bool force_store, const std::string& name, const std::string& source,
+                        const std::string& note, v1::TeachResponse* response,
+                        const std::vector<std::string>& views = {}, bool skip_duplicate = false) {
   v1::TeachRequest request;
-  grpc::Status read = ReadFileBytes(file, request.mutable_cloud()->mutable_file());
-  if (!read.ok()) return read;
-  read = AddViews(views, request.mutable_views());
+  *request.mutable_cloud()->mutable_file() = std::move(cloud_bytes);
+  grpc::Status read = AddViews(views, request.mutable_views());
   if (!read.ok()) return read;
   for (const std::string& label : labels) request.add_labels(label);
   request.set_force_store(force_store);
@@ -114,6 +114,18 @@ grpc::Status TeachOne(v1::Affordance::Stub& stub, const GlobalOptions& global,
   request.set_skip_duplicate(skip_duplicate);
   auto context = MakeContext(global);
   return stub.Teach(context.get(), request, response);
+}
+
+grpc::Status TeachOne(v1::Affordance::Stub& stub, const GlobalOptions& global,
+                      const std::string& file, const std::vector<std::string>& labels,
+                      bool force_store, const std::string& name, const std::string& source,
+                      const std::string& note, v1::TeachResponse* response,
+                      const std::vector<std::string>& views = {}, bool skip_duplicate = false) {
+  std::string bytes;
+  grpc::Status read = ReadFileBytes(file, &bytes);
+  if (!read.ok()) return read;
+  return TeachBytes(stub, global, std::move(bytes), labels, force_store, name, source, note,
+                    response, views, skip_duplicate);
 }
 
 }  // namespace
@@ -180,7 +192,55 @@ int RunClassify(const GlobalOptions& global, const ClassifyOptions& options) {
   return exit_code;
 }
 
+namespace {
+
+// `teach --label L model.obj`: every rendered view taught as an instance with its provenance.
+// Renders a mesh file and teaches each view with its provenance; the ids stored go to `ids`.
+grpc::Status TeachMeshViews(v1::Affordance::Stub& stub, const GlobalOptions& global,
+                            const std::string& file, const std::vector<std::string>& labels,
+                            bool force_store, const MeshSampling& sampling, std::size_t* views,
+                            std::vector<std::int64_t>* ids) {
+  auto uploads = RenderMeshForTeach(file, sampling, 1);
+  if (!uploads.ok())
+    return grpc::Status(uploads.status().code() == core::StatusCode::kNotFound
+                            ? grpc::StatusCode::NOT_FOUND
+                            : grpc::StatusCode::INVALID_ARGUMENT,
+                        uploads.status().message());
+  *views = uploads->size();
+  for (MeshViewUpload& view : *uploads) {
+    v1::TeachResponse response;
+    grpc::Status status = TeachBytes(stub, global, std::move(view.pcd), labels, force_store,
+                                     view.name, view.source, view.note, &response);
+    if (!status.ok()) return status;
+    if (response.stored()) ids->push_back(response.id());
+  }
+  return grpc::Status::OK;
+}
+
+int RunTeachMesh(const GlobalOptions& global, const TeachOptions& options) {
+  MeshSampling sampling;
+  sampling.render.views.views_per_mesh = options.mesh_views;
+  sampling.load.scale = options.mesh_scale;
+  sampling.load.y_up = options.mesh_y_up;
+  auto stub = MakeStub(global);
+  std::size_t views = 0;
+  std::vector<std::int64_t> ids;
+  const grpc::Status status = TeachMeshViews(*stub, global, options.file, options.labels,
+                                             options.force_store, sampling, &views, &ids);
+  if (!status.ok()) return ReportError(status);
+  if (global.json) {
+    std::cout << json{{"views", views}, {"stored", ids}}.dump() << "\n";
+  } else {
+    std::printf("taught %zu rendered views of %s, stored %zu\n", views, options.file.c_str(),
+                ids.size());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
 int RunTeach(const GlobalOptions& global, const TeachOptions& options) {
+  if (mesh::IsMeshFile(options.file)) return RunTeachMesh(global, options);
   if (std::count(options.views.begin(), options.views.end(), "-") + (options.file == "-") > 1) {
     return ReportUsage("standard input (-) can be read only once");
   }
@@ -224,10 +284,18 @@ int RunImport(const GlobalOptions& global, const ImportOptions& options) {
     const config::ManifestEntry& entry = (*entries)[i];
     if (tty) std::fprintf(stderr, "\r[%zu/%zu] %s\033[K", i + 1, total, entry.file.c_str());
     v1::TeachResponse response;
-    grpc::Status status =
-        TeachOne(*stub, global, entry.file, entry.labels, options.force_store,
-                 std::filesystem::path(entry.file).filename().string(),
-                 "import:" + options.manifest, "", &response, {}, !options.allow_duplicates);
+    grpc::Status status;
+    if (mesh::IsMeshFile(entry.file)) {  // every rendered view (default sampling) is taught
+      std::size_t views = 0;
+      std::vector<std::int64_t> ids;
+      status = TeachMeshViews(*stub, global, entry.file, entry.labels, options.force_store, {},
+                              &views, &ids);
+      response.set_stored(!ids.empty());
+    } else {
+      status = TeachOne(*stub, global, entry.file, entry.labels, options.force_store,
+                        std::filesystem::path(entry.file).filename().string(),
+                        "import:" + options.manifest, "", &response, {}, !options.allow_duplicates);
+    }
     if (!status.ok()) {
       if (exit_code == kExitOk) exit_code = ExitCodeFor(status.error_code());
       if (tty) std::fprintf(stderr, "\n");
