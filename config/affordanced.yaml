@@ -166,7 +166,7 @@ scene:                        # ClassifyScene: a whole frame -> the objects on t
     depth_step_m: 0.02
     depth_slope: 0.5
     max_gap_pixels: 120
-    min_votes: 6
+    min_votes: 12
   min_object_points: 300      # full-resolution input points per object
   max_object_points: 200000
   random_seed: 42

@@ -52,6 +52,9 @@ set_tests_properties(reliability_install_test PROPERTIES TIMEOUT 600)
 add_executable(affordance_soak soak.cc)
 target_link_libraries(affordance_soak PRIVATE affordance_reliability_harness affordance_warnings)
 add_dependencies(affordance_soak affordanced)
+# Alone (RUN_SERIAL) and with a 10 s probe deadline: a listener that stops accepting fails every
+# probe, while a busy shared machine must not fail one.
 add_test(NAME reliability_soak_test
-         COMMAND affordance_soak --seconds 20 --rss-bound-mb ${AFFORDANCE_SOAK_RSS_BOUND_MB})
-set_tests_properties(reliability_soak_test PROPERTIES TIMEOUT 300)
+         COMMAND affordance_soak --seconds 20 --rss-bound-mb ${AFFORDANCE_SOAK_RSS_BOUND_MB}
+                 --probe-deadline-s 10)
+set_tests_properties(reliability_soak_test PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -24,6 +24,7 @@ fail() {
 EXPECTED=(
   usr/bin/affordanced
   usr/bin/affordance
+  usr/bin/affordance-admin
   etc/affordanced/affordanced.yaml
   lib/systemd/system/affordanced.service
   lib/udev/rules.d/60-affordance-kinect.rules
@@ -69,8 +70,13 @@ unit_seed=$(sed -n 's/.*--seed-manifest \([^ ]*\).*/\1/p' <<<"$exec_start")
   [[ "$file" == file || -f "$(dirname "$ROOT$unit_seed")/$file" ]] ||
     fail "seed cloud $file of $unit_seed is not installed"
 done <"$ROOT$unit_seed"
-# The installed daemon accepts the installed configuration.
+# The installed daemon accepts the installed configuration. --check-config runs the start-up
+# checks, which read the seed manifest and need the store's folder: the staged tree stands in
+# for / (the seed under $ROOT), and the store's StateDirectory (/var/lib/affordanced), which
+# systemd creates at the first start, by a folder that exists here.
+mkdir -p "$WORK/state"
 "$ROOT/usr/bin/affordanced" --config "$ROOT/etc/affordanced/affordanced.yaml" --check-config \
+  --store "$WORK/state/affordance.db" --seed-manifest "$ROOT$unit_seed" \
   >"$WORK/check-config.log" 2>&1 || {
   cat "$WORK/check-config.log" >&2
   fail "affordanced --check-config rejects the installed configuration"

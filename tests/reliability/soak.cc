@@ -5,7 +5,7 @@
 // acknowledged is lost (every acknowledged Teach not forgotten is listed at the end and after a
 // restart). Prints a table and one JSON line; exit 0 when every check holds.
 //
-//   affordance_soak [--seconds N] [--rss-bound-mb M]      (scripts/soak runs it)
+//   affordance_soak [--seconds N] [--rss-bound-mb M] [--probe-deadline-s S]   (scripts/soak)
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <signal.h>
@@ -44,13 +44,13 @@ long PeakRssKb(pid_t pid) {
   return -1;
 }
 
-std::string FreshHealth(const std::string& address) {
+std::string FreshHealth(const std::string& address, int deadline_s) {
   grpc::ChannelArguments args;
   args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
   auto stub = grpc::health::v1::Health::NewStub(
       grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args));
   grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(3));
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(deadline_s));
   grpc::health::v1::HealthCheckResponse response;
   const grpc::Status status = stub->Check(&context, {}, &response);
   return status.ok() ? grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status())
@@ -92,7 +92,7 @@ struct Tally {
   }
 };
 
-int Run(int seconds, long rss_bound_mb) {
+int Run(int seconds, long rss_bound_mb, int probe_deadline_s) {
   rlimit own{};
   getrlimit(RLIMIT_NOFILE, &own);
   own.rlim_cur = own.rlim_max;
@@ -180,7 +180,7 @@ int Run(int seconds, long rss_bound_mb) {
   while (Clock::now() < end) {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
     ++probes;
-    const std::string health = FreshHealth(daemon.address());
+    const std::string health = FreshHealth(daemon.address(), probe_deadline_s);
     answered += health == "SERVING";
     if (health != "SERVING") {
       std::lock_guard lock(tally.mutex);
@@ -237,9 +237,13 @@ int Run(int seconds, long rss_bound_mb) {
 int main(int argc, char** argv) {
   int seconds = 300;
   long rss_bound_mb = 1024;
+  int probe_deadline_s = 3;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--seconds") == 0) seconds = std::max(5, std::atoi(argv[i + 1]));
     if (std::strcmp(argv[i], "--rss-bound-mb") == 0) rss_bound_mb = std::atol(argv[i + 1]);
+    if (std::strcmp(argv[i], "--probe-deadline-s") == 0) {
+      probe_deadline_s = std::max(1, std::atoi(argv[i + 1]));
+    }
   }
-  return affordance::testing::Run(seconds, rss_bound_mb);
+  return affordance::testing::Run(seconds, rss_bound_mb, probe_deadline_s);
 }
