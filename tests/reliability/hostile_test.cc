@@ -35,46 +35,6 @@ using Clock = std::chrono::steady_clock;
 
 const std::string kQuiet = "metrics: {listen: ''}\n";
 
-// Health over a connection of its own (gRPC would otherwise reuse a pooled one, and a listener
-// that stopped accepting would go unnoticed).
-std::string FreshHealth(const std::string& address, int deadline_s = 3) {
-  grpc::ChannelArguments args;
-  args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
-  auto channel = grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
-  auto stub = grpc::health::v1::Health::NewStub(channel);
-  grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(deadline_s));
-  grpc::health::v1::HealthCheckResponse response;
-  const grpc::Status status = stub->Check(&context, {}, &response);
-  if (!status.ok()) return "ERROR_" + std::to_string(status.error_code());
-  return grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
-}
-
-int ConnectRaw(int port) {
-  const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  if (fd < 0) return -1;
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<std::uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
-    close(fd);
-    return -1;
-  }
-  return fd;
-}
-
-int PortOf(const std::string& address) { return std::stoi(address.substr(address.rfind(':') + 1)); }
-
-long PeakRssKb(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
-  }
-  return -1;
-}
-
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
   std::istringstream in(text);
@@ -86,18 +46,6 @@ int CountContaining(const std::string& text, const std::string& needle) {
   int n = 0;
   for (const std::string& line : Lines(text)) n += line.find(needle) != std::string::npos;
   return n;
-}
-
-// A PCD declaring 5 M points in binary_compressed whose payload is one byte: 174 bytes in all.
-std::string CompressedBomb() {
-  std::string pcd =
-      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
-      "WIDTH 5000000\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 5000000\nDATA binary_compressed\n";
-  const std::uint32_t compressed = 1, uncompressed = 5000000u * 12u;
-  pcd.append(reinterpret_cast<const char*>(&compressed), 4);
-  pcd.append(reinterpret_cast<const char*>(&uncompressed), 4);
-  pcd.push_back('\0');
-  return pcd;
 }
 
 class HostileTest : public ::testing::Test {
@@ -224,7 +172,7 @@ TEST_F(HostileTest, CompressedBombsAreRefusedBeforeAllocation) {
   ReliableDaemon daemon(dir_.path(), Seeded("log_level: error\n"));
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
-  const std::string bomb = CompressedBomb();
+  const std::string bomb = CompressedBombPcd();
   ASSERT_LT(bomb.size(), 200u);
   const long peak_before = PeakRssKb(daemon.pid());
   std::atomic<int> invalid{0}, other{0};

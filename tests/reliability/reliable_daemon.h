@@ -68,6 +68,19 @@ class ReliableDaemon {
 };
 
 std::unique_ptr<grpc::ClientContext> Deadline(int seconds = 60);
+
+// Hostile-client helpers (hostile_test, soak):
+// health over a connection of its own (gRPC would otherwise reuse a pooled one, and a listener
+// that stopped accepting would go unnoticed): "SERVING", "NOT_SERVING" or "ERROR_<code>".
+std::string FreshHealth(const std::string& address, int deadline_s = 3);
+// A plain TCP connection to 127.0.0.1:port that sends nothing; -1 when it fails.
+int ConnectRaw(int port);
+// The port of "HOST:PORT".
+int PortOf(const std::string& address);
+// The peak resident set (VmHWM) of a process, in KiB; -1 when unknown.
+long PeakRssKb(pid_t pid);
+// A 174-byte binary_compressed PCD declaring 5 M points whose payload is one byte.
+std::string CompressedBombPcd();
 // The sample clouds of tests/data/osd_sample (file bytes), for Teach and Classify.
 std::vector<std::string> SampleClouds();
 grpc::Status TeachBytes(v1::Affordance::Stub& stub, const std::string& bytes,

@@ -35,52 +35,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-long PeakRssKb(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
-  }
-  return -1;
-}
-
-std::string FreshHealth(const std::string& address, int deadline_s) {
-  grpc::ChannelArguments args;
-  args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
-  auto stub = grpc::health::v1::Health::NewStub(
-      grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args));
-  grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(deadline_s));
-  grpc::health::v1::HealthCheckResponse response;
-  const grpc::Status status = stub->Check(&context, {}, &response);
-  return status.ok() ? grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status())
-                     : "ERROR_" + std::to_string(status.error_code());
-}
-
-int ConnectRaw(int port) {
-  const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<std::uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (fd >= 0 && connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
-    close(fd);
-    return -1;
-  }
-  return fd;
-}
-
-std::string Bomb() {
-  std::string pcd =
-      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
-      "WIDTH 5000000\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 5000000\nDATA binary_compressed\n";
-  const std::uint32_t compressed = 1, uncompressed = 60000000;
-  pcd.append(reinterpret_cast<const char*>(&compressed), 4);
-  pcd.append(reinterpret_cast<const char*>(&uncompressed), 4);
-  pcd.push_back('\0');
-  return pcd;
-}
-
 struct Tally {
   std::mutex mutex;
   std::map<std::string, long> calls;  // kind/code -> count
@@ -106,9 +60,9 @@ int Run(int seconds, long rss_bound_mb, int probe_deadline_s) {
     std::fprintf(stderr, "soak: the daemon did not start\n%s\n", daemon.log().c_str());
     return 1;
   }
-  const int port = std::stoi(daemon.address().substr(daemon.address().rfind(':') + 1));
+  const int port = PortOf(daemon.address());
   const auto clouds = SampleClouds();
-  const std::string bomb = Bomb();
+  const std::string bomb = CompressedBombPcd();
   const std::string oversized(70u << 20, 'x');  // beyond the 64 MiB upload limit
   Tally tally;
   std::atomic<bool> stop{false};

@@ -347,7 +347,7 @@ TEST_F(DaemonTest, KinectSizedFramesPassWithDefaultLimits) {
     ascii += line;
   }
   ASSERT_GT(binary.size(), 4u << 20);  // above gRPC's default 4 MiB receive limit
-  ASSERT_GT(ascii.size(), 8u << 20);  // twice gRPC's default limit
+  ASSERT_GT(ascii.size(), 8u << 20);   // twice gRPC's default limit
 
   Daemon daemon(dir_.path(), SeededConfig());
   daemon.Start();
