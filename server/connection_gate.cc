@@ -263,10 +263,12 @@ void ConnectionGate::Run() {
     // A connection that has sent nothing within silent_timeout is closed unheard.
     const auto now = Clock::now();
     while (!pending_.empty() && now - pending_.front().accepted > options_.silent_timeout) {
+      {
+        std::lock_guard lock(mutex_);  // counted before the peer can see the close
+        ++stats_.expired;
+      }
       close(pending_.front().fd);
       pending_.pop_front();
-      std::lock_guard lock(mutex_);
-      ++stats_.expired;
     }
     if (now >= next_sweep) {
       Sweep();
@@ -306,22 +308,26 @@ void ConnectionGate::AcceptPending() {
     socklen_t len = sizeof(addr);
     const int fd =
         accept4(listen_fd_, reinterpret_cast<sockaddr*>(&addr), &len, SOCK_CLOEXEC | SOCK_NONBLOCK);
-    std::lock_guard lock(mutex_);
+    const int error = errno;
     if (fd < 0) {
-      if (errno == EINTR || errno == ECONNABORTED) continue;
-      if (errno == EAGAIN || errno == EWOULDBLOCK) return;
+      if (error == EINTR || error == ECONNABORTED) continue;
+      if (error == EAGAIN || error == EWOULDBLOCK) return;
       // EMFILE/ENFILE (or another transient failure): take the pending connection off the queue
       // with the reserved descriptor, so the listener does not spin on it, and back off.
-      ++stats_.accept_errors;
-      if (reserve_fd_ >= 0) {
-        close(reserve_fd_);
-        const int queued = accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
-        if (queued >= 0) Shed(queued);
-        reserve_fd_ = OpenReserve();
+      {
+        std::lock_guard lock(mutex_);
+        ++stats_.accept_errors;
+        if (reserve_fd_ >= 0) {
+          close(reserve_fd_);
+          const int queued = accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
+          if (queued >= 0) Shed(queued);
+          reserve_fd_ = OpenReserve();
+        }
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       return;
     }
+    std::lock_guard lock(mutex_);
     int live = static_cast<int>(pending_.size());
     for (const auto& [_, c] : connections_) live += c->shut_down ? 0 : 1;
     const bool over = static_cast<int>(connections_.size() + pending_.size()) >=

@@ -231,7 +231,7 @@ TEST(ConnectionGate, CapsShedsEvictsTheIdlestAndNamesPeers) {
   ASSERT_TRUE(server);
   ConnectionGateOptions options;
   options.max_connections = 4;
-  options.min_idle_to_evict = std::chrono::milliseconds(1000);
+  options.min_idle_to_evict = std::chrono::milliseconds(2000);
   options.silent_timeout = std::chrono::seconds(60);
   options.defer_accept = std::chrono::seconds(0);  // the gate's own policy, not the kernel's
   auto gate = ConnectionGate::Listen("127.0.0.1:0", options);
@@ -259,7 +259,7 @@ TEST(ConnectionGate, CapsShedsEvictsTheIdlestAndNamesPeers) {
   EXPECT_TRUE(ClosedByServer(shed, 2000));
   EXPECT_EQ((*gate)->stats().shed, 2u);
   // Once they have been silent long enough, the idlest (the oldest talker) makes room.
-  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  std::this_thread::sleep_for(std::chrono::milliseconds(2100));
   const char settings[9] = {0, 0, 0, 4, 0, 0, 0, 0, 0};  // an empty SETTINGS frame
   ASSERT_EQ(send(newcomer, settings, sizeof(settings), MSG_NOSIGNAL), 9);  // busy, talkers idle
   const int admitted = ConnectLoopback((*gate)->port());
