@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 
+#include "core/eval/describe_variants.h"
 #include "core/eval/fold_split.h"
 #include "core/preprocess/preprocess.h"
 #include "core/util/parallel_for.h"
@@ -49,19 +50,9 @@ SensorTrial RunTrial(const ManifestEntry& entry, std::size_t index,
   const Points noisy = AddKinectNoise(view, viewpoint, options.noise, seed);
   trial.view_share = double(view.size()) / double(full.size());
   trial.kinect_share = view.empty() ? 0.0 : double(noisy.size()) / double(view.size());
-  const Points variants[kConditions] = {full, view, noisy, Resample(view, 0.5f, seed),
-                                        Resample(view, 2.f, seed)};
-  for (int c = 0; c < kConditions; ++c) {
-    Cloud input;
-    input.points = variants[c];
-    input.width = static_cast<std::uint32_t>(input.points.size());
-    StatusOr<Representation> rep = Describe(input, options.eval.pipeline);
-    if (!rep.ok()) {
-      trial.error = entry.path + " (" + kConditionNames[c] + "): " + rep.status().ToString();
-      return trial;
-    }
-    trial.described[c] = std::move(rep).value();
-  }
+  const Points half = Resample(view, 0.5f, seed), twice = Resample(view, 2.f, seed);
+  trial.error = DescribeVariants(entry.path, {&full, &view, &noisy, &half, &twice}, kConditionNames,
+                                 options.eval.pipeline, trial.described);
   return trial;
 }
 

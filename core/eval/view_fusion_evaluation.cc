@@ -7,6 +7,7 @@
 #include <optional>
 #include <random>
 
+#include "core/eval/describe_variants.h"
 #include "core/preprocess/preprocess.h"
 #include "core/util/parallel_for.h"
 
@@ -111,18 +112,8 @@ ObjectTrial RunTrial(const ManifestEntry& entry, std::size_t index,
   Points concatenated = first;
   concatenated.insert(concatenated.end(), moved.begin(), moved.end());
 
-  const Points* variants[kVariants] = {&full, &first, &fused_points, &concatenated};
-  for (int v = 0; v < kVariants; ++v) {
-    Cloud c;
-    c.points = *variants[v];
-    c.width = static_cast<std::uint32_t>(c.points.size());
-    StatusOr<Representation> rep = Describe(c, options.eval.pipeline);
-    if (!rep.ok()) {
-      trial.error = entry.path + " (" + kVariantNames[v] + "): " + rep.status().ToString();
-      return trial;
-    }
-    trial.variants[v] = std::move(rep).value();
-  }
+  trial.error = DescribeVariants(entry.path, {&full, &first, &fused_points, &concatenated},
+                                 kVariantNames, options.eval.pipeline, trial.variants);
   return trial;
 }
 

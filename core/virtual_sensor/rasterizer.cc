@@ -10,13 +10,7 @@ namespace affordance::core {
 
 void Rasterize(const std::vector<PlacedMesh>& scene, const Eigen::Isometry3f& camera_from_world,
                const CameraIntrinsics& k, ImageSize size, DepthRender* out) {
-  const std::size_t pixels = std::size_t(size.width) * size.height;
-  out->size = size;
-  out->depth.assign(pixels, std::numeric_limits<float>::infinity());
-  out->face.assign(pixels, -1);
-  const SceneFaces faces = CameraFrameFaces(scene, camera_from_world);
-  out->face_normal = faces.normal;
-  out->face_id = faces.id;
+  const SceneFaces faces = BeginRender(scene, camera_from_world, size, out);
 
   for (std::size_t f = 0; f < faces.corner.size(); ++f) {
     const auto& c = faces.corner[f];

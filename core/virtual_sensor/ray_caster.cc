@@ -31,13 +31,7 @@ bool RayHitsBox(const Eigen::Vector3f& d, const Box& box) {
 
 void RayCast(const std::vector<PlacedMesh>& scene, const Eigen::Isometry3f& camera_from_world,
              const CameraIntrinsics& k, ImageSize size, DepthRender* out) {
-  const std::size_t pixels = std::size_t(size.width) * size.height;
-  out->size = size;
-  out->depth.assign(pixels, std::numeric_limits<float>::infinity());
-  out->face.assign(pixels, -1);
-  const SceneFaces faces = CameraFrameFaces(scene, camera_from_world);
-  out->face_normal = faces.normal;
-  out->face_id = faces.id;
+  const SceneFaces faces = BeginRender(scene, camera_from_world, size, out);
 
   std::vector<Box> boxes;
   std::size_t first = 0;

@@ -1,5 +1,7 @@
 #include "core/virtual_sensor/scene_faces.h"
 
+#include <limits>
+
 namespace affordance::core {
 
 SceneFaces CameraFrameFaces(const std::vector<PlacedMesh>& scene,
@@ -24,6 +26,19 @@ SceneFaces CameraFrameFaces(const std::vector<PlacedMesh>& scene,
       faces.id.push_back(placed.id);
     }
   }
+  return faces;
+}
+
+SceneFaces BeginRender(const std::vector<PlacedMesh>& scene,
+                       const Eigen::Isometry3f& camera_from_world, ImageSize size,
+                       DepthRender* out) {
+  const std::size_t pixels = std::size_t(size.width) * size.height;
+  out->size = size;
+  out->depth.assign(pixels, std::numeric_limits<float>::infinity());
+  out->face.assign(pixels, -1);
+  SceneFaces faces = CameraFrameFaces(scene, camera_from_world);
+  out->face_normal = faces.normal;
+  out->face_id = faces.id;
   return faces;
 }
 

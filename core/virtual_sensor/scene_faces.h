@@ -19,4 +19,10 @@ struct SceneFaces {
 SceneFaces CameraFrameFaces(const std::vector<PlacedMesh>& scene,
                             const Eigen::Isometry3f& camera_from_world);
 
+// The common start of both renderers: `out` sized and empty (depth +inf, no face) with the
+// faces' normals and ids, and the faces to draw.
+SceneFaces BeginRender(const std::vector<PlacedMesh>& scene,
+                       const Eigen::Isometry3f& camera_from_world, ImageSize size,
+                       DepthRender* out);
+
 }  // namespace affordance::core
