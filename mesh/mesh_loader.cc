@@ -1,5 +1,6 @@
 #include "mesh/mesh_loader.h"
 
+#include <assimp/BaseImporter.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -9,8 +10,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <memory>
+#include <set>
 #include <sstream>
 #include <system_error>
+#include <vector>
 
 #include "core/io/ply_header.h"
 
@@ -54,17 +58,47 @@ core::Status CheckRawFaces(const aiScene& scene) {
   return core::Status::Ok();
 }
 
+// Leaves only the readers for the file's extension in `importer`. Otherwise assimp, when that
+// reader fails, tries every reader whose signature the bytes resemble (an OBJ read as OFF, a PLY
+// magic in any case), which reaches readers no check here has looked at. Returns false when no
+// reader knows the extension.
+bool KeepOnlyReadersFor(const std::string& extension, Assimp::Importer* importer) {
+  const std::string bare = extension.empty() ? extension : extension.substr(1);
+  std::vector<std::unique_ptr<Assimp::BaseImporter>> others;
+  bool kept = false;
+  for (std::size_t i = importer->GetImporterCount(); i-- > 0;) {
+    Assimp::BaseImporter* reader = importer->GetImporter(i);
+    std::set<std::string> extensions;
+    reader->GetExtensionList(extensions);
+    if (extensions.count(bare) != 0) {
+      kept = true;
+      continue;
+    }
+    // UnregisterLoader hands the reader back without deleting it.
+    if (importer->UnregisterLoader(reader) == aiReturn_SUCCESS) others.emplace_back(reader);
+  }
+  return kept;
+}
+
+bool StartsWithNoCase(const std::string& bytes, const std::string& prefix) {
+  if (bytes.size() < prefix.size()) return false;
+  for (std::size_t i = 0; i < prefix.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(bytes[i])) != prefix[i]) return false;
+  return true;
+}
+
 std::string ReadAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 // Element counts declared in a header must fit in the file and the limits before assimp sees them
-// (it reserves what the header declares, and picks its reader by content when the extension's
-// fails, so the check goes by content too). PLY: the core's header parser; OFF (any "...OFF"
+// (it reserves what the header declares). PLY (by extension or a magic in any case): the core's
+// strict header parser, which also refuses headers assimp's reader loops on; OFF (any "...OFF"
 // magic): "vertices faces edges", each vertex taking at least "0 0 0\n".
-core::Status CheckDeclaredCounts(const std::string& bytes, const MeshLoadOptions& options) {
-  if (bytes.rfind("ply", 0) == 0) {
+core::Status CheckDeclaredCounts(const std::string& bytes, const std::string& extension,
+                                 const MeshLoadOptions& options) {
+  if (extension == ".ply" || StartsWithNoCase(bytes, "ply")) {
     core::ReadLimits limits;
     limits.max_points = options.limits.max_vertices;
     limits.max_bytes = options.max_file_bytes;
@@ -124,10 +158,14 @@ core::StatusOr<core::TriangleMesh> LoadMesh(const std::string& path,
                                    " bytes, more than the limit of " +
                                    std::to_string(options.max_file_bytes));
 
-  if (core::Status st = CheckDeclaredCounts(ReadAll(path), options); !st.ok())
+  const std::string extension = LowerExtension(path);
+  if (core::Status st = CheckDeclaredCounts(ReadAll(path), extension, options); !st.ok())
     return core::Status(st.code(), "cannot read mesh " + path + ": " + st.message());
 
   Assimp::Importer importer;
+  if (!KeepOnlyReadersFor(extension, &importer))
+    return core::InvalidArgument("cannot read mesh " + path + ": no mesh reader for '" + extension +
+                                 "' files");
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   // Read and validate first; assimp's post-processing asserts (aborts) on some malformed input

@@ -10,3 +10,6 @@ foreach(module io search geometry preprocess primgeom registration fusion descri
     include(${CMAKE_CURRENT_SOURCE_DIR}/${module}.cmake)
   endif()
 endforeach()
+# Status / StatusOr: checked access and the propagation macros.
+affordance_add_test(status_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/status_test.cc
+                    LIBS affordance_core)

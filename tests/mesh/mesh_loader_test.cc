@@ -71,6 +71,7 @@ TEST(MeshLoaderTest, RejectsBadMeshesWithAClearError) {
       {"bad_fins.obj", "not a surface"},         {"bad_millimetres.obj", "scale 0.001"},
       {"bad_index.obj", "cannot read mesh"},     {"bad_index.ply", "cannot read mesh"},
       {"bad_truncated.ply", "cannot read mesh"}, {"bad_points_only.ply", "cannot read mesh"},
+      {"bad_magic_case.ply", "'ply' magic"},
   };
   for (const auto& b : bad) {
     auto mesh = LoadMesh(kDir + b.file);
@@ -88,6 +89,18 @@ TEST(MeshLoaderTest, RejectsBadMeshesWithAClearError) {
   EXPECT_EQ(LoadMesh(kDir + "bad_huge_count_off_in.obj").status().code(),
             core::StatusCode::kResourceExhausted);
   EXPECT_EQ(LoadMesh(kDir + "absent.obj").status().code(), core::StatusCode::kNotFound);
+  // The malformed PLY that assimp's PLY reader loops on, named .obj: only the OBJ reader sees it.
+  const std::string renamed = ::testing::TempDir() + "bad_magic_case_in.obj";
+  std::filesystem::copy_file(kDir + "bad_magic_case.ply", renamed,
+                             std::filesystem::copy_options::overwrite_existing);
+  EXPECT_EQ(LoadMesh(renamed).status().code(), core::StatusCode::kInvalidArgument);
+  const std::string unknown = ::testing::TempDir() + "tetra.unknownformat";
+  std::filesystem::copy_file(kDir + "tetra.off", unknown,
+                             std::filesystem::copy_options::overwrite_existing);
+  auto no_reader = LoadMesh(unknown);
+  EXPECT_EQ(no_reader.status().code(), core::StatusCode::kInvalidArgument);
+  EXPECT_NE(no_reader.status().message().find("no mesh reader"), std::string::npos)
+      << no_reader.status().message();
   MeshLoadOptions tiny;
   tiny.max_file_bytes = 100;
   EXPECT_EQ(LoadMesh(kDir + "box_mm_yup.stl", tiny).status().code(),
