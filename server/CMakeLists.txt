@@ -1,10 +1,9 @@
-# affordance_server: the affordance.v1 service over core + storage (library, for tests);
+# affordance_server: the affordance.v1 gRPC adapter over the engine (library, for tests);
 # affordanced: the daemon binary. systemd integration (sd_notify, watchdog, journal) needs
 # libsystemd.
 find_package(gRPC CONFIG REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
-find_package(OpenSSL REQUIRED)  # SHA-256 content hashes (server/content_hash.h)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
@@ -16,16 +15,17 @@ target_link_libraries(affordance_daemon_support
                       PUBLIC affordance_config affordance_core gRPC::grpc++ PkgConfig::LIBSYSTEMD
                       PRIVATE affordance_warnings)
 
-add_library(affordance_server STATIC status_mapping.cc cloud_decode.cc describe_timed.cc
-                                     proto_convert.cc health_service.cc affordance_service.cc
-                                     scene_handlers.cc kinect_camera.cc view_upload.cc daemon.cc
-                                     calibration_state.cc startup_check.cc content_hash.cc)
+add_library(affordance_server STATIC status_mapping.cc cloud_decode.cc proto_convert.cc
+                                     engine_messages.cc health_service.cc affordance_service.cc
+                                     kinect_camera.cc request_clouds.cc retry_hints.cc view_upload.cc daemon.cc startup_check.cc
+                                     content_hash.cc)
 target_link_libraries(affordance_server
-                      PUBLIC affordance_proto affordance_config affordance_storage affordance_core
+                      PUBLIC affordance_engine affordance_proto affordance_config affordance_storage
+                             affordance_core
                              affordance_daemon_support affordance_grpc_health_proto
                              affordance_capture
                              gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog
-                      PRIVATE OpenSSL::Crypto affordance_warnings)
+                      PRIVATE affordance_warnings)
 target_compile_definitions(affordance_server PRIVATE AFFORDANCE_VERSION="${PROJECT_VERSION}")
 
 find_package(SQLite3 REQUIRED)

@@ -1,38 +1,12 @@
 #include "server/content_hash.h"
 
-#include <openssl/evp.h>
-
-#include <array>
-#include <fstream>
-#include <sstream>
+#include "engine/sha256.h"
 
 namespace affordance::server {
 
-std::string Sha256Hex(std::string_view bytes) {
-  std::array<unsigned char, EVP_MAX_MD_SIZE> digest{};
-  unsigned int size = 0;
-  EVP_Digest(bytes.data(), bytes.size(), digest.data(), &size, EVP_sha256(), nullptr);
-  static const char kHex[] = "0123456789abcdef";
-  std::string hex;
-  hex.reserve(2 * size);
-  for (unsigned int i = 0; i < size; ++i) {
-    hex += kHex[digest[i] >> 4];
-    hex += kHex[digest[i] & 15];
-  }
-  return hex;
-}
-
 std::string ContentSha256(const v1::Cloud& cloud) {
-  if (cloud.data_case() == v1::Cloud::kFile) return Sha256Hex(cloud.file());
-  return Sha256Hex(cloud.SerializeAsString());
-}
-
-std::string FileSha256(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return "";
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return in.bad() ? "" : Sha256Hex(bytes.str());
+  if (cloud.data_case() == v1::Cloud::kFile) return engine::Sha256Hex(cloud.file());
+  return engine::Sha256Hex(cloud.SerializeAsString());
 }
 
 }  // namespace affordance::server

@@ -6,10 +6,13 @@
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdlib>
+#include <memory>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -95,7 +98,7 @@ void LogTokens(const Tokens& tokens) {
 // stopped accepting fails the check (and systemd restarts the daemon) while in-process calls
 // would still pass.
 bool SelfCheck(const std::shared_ptr<grpc::Channel>& in_process, const ConnectionGate* gate,
-               const AffordanceService& service) {
+               const engine::KnowledgeEngine& engine) {
   std::shared_ptr<grpc::Channel> channel = in_process;
   if (gate != nullptr) {
     if (std::chrono::steady_clock::now() - gate->last_loop() > std::chrono::seconds(5)) {
@@ -112,9 +115,291 @@ bool SelfCheck(const std::shared_ptr<grpc::Channel>& in_process, const Connectio
   grpc::health::v1::HealthCheckResponse response;
   const grpc::Status status = stub->Check(&context, {}, &response);
   if (status.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) return false;
-  (void)service.size();  // blocks if the knowledge base lock is wedged
+  (void)engine.size();  // blocks if the knowledge base lock is wedged
   return true;
 }
+
+// The daemon's life, one step a method: Start (tokens, TLS, store, engine, gRPC server, metrics),
+// Load (the knowledge base, seeding an empty one), Serve (SERVING, watchdog, SIGHUP reloads until a
+// stop signal), Shutdown (NOT_SERVING, the grace period, server and store closed). Members are
+// declared in the order they must be destroyed in reverse.
+class Daemon {
+ public:
+  Daemon(const DaemonConfig& config, SignalEvents* events) : config_(config), events_(events) {}
+
+  // 1 when start-up fails, 0 after a clean shutdown.
+  int Run() {
+    if (!Start()) return 1;
+    if (!Load()) {
+      Abort();
+      return 1;
+    }
+    if (!events_->stop) Serve();
+    Shutdown();
+    return 0;
+  }
+
+ private:
+  bool Start() {
+    const int descriptor_limit = RaiseDescriptorLimit();
+    if (descriptor_limit < 256) {
+      spdlog::warn("descriptor limit {} is low: few client connections fit", descriptor_limit);
+    }
+    NotifySystemd("STATUS=starting");
+    auto tokens = LoadTokens(config_.security, CredentialsDirectory());
+    if (!tokens.ok()) {
+      spdlog::critical("cannot load tokens: {}", tokens.status().message());
+      return false;
+    }
+    LogTokens(*tokens);
+    auto credentials = MakeServerCredentials(config_.security);
+    if (!credentials.ok()) {
+      spdlog::critical("cannot set up TLS: {}", credentials.status().message());
+      return false;
+    }
+    guard_ = std::make_unique<CallGuard>(std::move(tokens).value(),
+                                         config_.limits.max_concurrent_per_peer);
+    if (!OpenStore()) return false;
+    service_ = std::make_unique<AffordanceService>(config_, engine_.get());
+    service_->set_call_guard(guard_.get());
+    return StartServer(*credentials);
+  }
+
+  // Opening (quick_check) and loading are timed and logged separately.
+  bool OpenStore() {
+    const auto open_start = std::chrono::steady_clock::now();
+    storage::StoreOptions store_options;
+    store_options.exclusive = true;  // one daemon per store
+    auto store = storage::KnowledgeStore::Open(config_.store_path, store_options);
+    open_ms_ = MsSince(open_start);
+    if (!store.ok()) {
+      spdlog::critical("cannot open knowledge store {}: {}", config_.store_path,
+                       store.status().ToString());
+      return false;
+    }
+    engine_ = std::make_unique<engine::KnowledgeEngine>(config_, std::move(store).value());
+    return true;
+  }
+
+  bool StartServer(const std::shared_ptr<grpc::ServerCredentials>& credentials) {
+    // Our own grpc.health.v1 (gRPC's default would answer SERVING before the knowledge base is
+    // loaded): NOT_SERVING until Serve.
+    health_ =
+        std::make_unique<HealthService>(std::set<std::string>{v1::Affordance::service_full_name()});
+    grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+    grpc::ServerBuilder builder;
+    int selected_port = 0;
+    // Plaintext: the daemon's own listener (server/connection_gate.h) survives descriptor
+    // exhaustion. TLS needs gRPC's listener (connections handed over by descriptor are plaintext
+    // only); it runs with the descriptor limit raised (RaiseDescriptorLimit).
+    if (config_.security.tls_cert_file.empty()) {
+      ConnectionGateOptions gate_options;
+      gate_options.max_connections = config_.limits.max_connections;
+      gate_options.silent_timeout =
+          std::chrono::milliseconds(config_.limits.connection_silent_timeout_ms);
+      auto listening = ConnectionGate::Listen(config_.listen, gate_options);
+      if (!listening.ok()) {
+        spdlog::critical("{} (address in use or invalid)", listening.status().message());
+        return false;
+      }
+      gate_ = std::move(listening).value();
+      selected_port = gate_->port();
+      SetPeerResolver([g = gate_.get()](std::string_view peer) { return g->ResolvePeer(peer); });
+    } else {
+      builder.AddListeningPort(config_.listen, credentials, &selected_port);
+    }
+    builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+    builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_IDLE_MS, config_.limits.connection_idle_ms);
+    // A little above the cloud limit, so that an oversize upload reaches the handler and gets a
+    // clear RESOURCE_EXHAUSTED; far larger messages are refused by gRPC (also RESOURCE_EXHAUSTED).
+    const std::size_t receive_limit = config_.limits.max_cloud_bytes + (1u << 20);
+    builder.SetMaxReceiveMessageSize(
+        static_cast<int>(std::min<std::size_t>(receive_limit, INT32_MAX)));
+    // gRPC refuses calls itself ("Server Threadpool Exhausted") once its threads are taken,
+    // health included. The thread cap stays above the daemon's own admission limit so that
+    // overload is answered by the daemon (RESOURCE_EXHAUSTED with a retry hint) and health and
+    // status always find a thread.
+    const int threads = EffectiveServerThreads(config_);
+    grpc::ResourceQuota quota("affordanced");
+    quota.SetMaxThreads(threads);
+    builder.SetResourceQuota(quota);
+    builder.RegisterService(service_.get());
+    builder.RegisterService(health_.get());
+    std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>>
+        interceptors;
+    interceptors.push_back(std::make_unique<MetricsInterceptorFactory>(&metrics_, heartbeat_));
+    builder.experimental().SetInterceptorCreators(std::move(interceptors));
+    server_ = builder.BuildAndStart();
+    if (!server_ || selected_port == 0) {
+      spdlog::critical("cannot listen on {} (address in use or invalid)", config_.listen);
+      return false;
+    }
+    if (gate_) gate_->Start(server_.get());
+    spdlog::info(
+        "affordanced listening on {} (port {}, {}), store {}; {} server threads, {}",
+        config_.listen, selected_port, config_.security.tls_cert_file.empty() ? "plaintext" : "TLS",
+        config_.store_path, threads,
+        gate_ ? "at most " + std::to_string(gate_->stats().max_connections) + " connections"
+              : "descriptor limit " + std::to_string(DescriptorLimit()));
+    AddGauges();
+    StartMetricsEndpoint();
+    return true;
+  }
+
+  void AddGauges() {
+    const engine::KnowledgeEngine* engine = engine_.get();
+    metrics_.AddGauge("affordanced_knowledge_base_instances", "Instances in the knowledge base.",
+                      [engine] { return static_cast<double>(engine->size()); });
+    const ConnectionGate* gate = gate_.get();
+    const auto listener_alive = [gate] {
+      return gate == nullptr ||
+             std::chrono::steady_clock::now() - gate->last_loop() < std::chrono::seconds(5);
+    };
+    metrics_.AddGauge("affordanced_serving",
+                      "1 while the daemon serves (health SERVING and the listener accepting).",
+                      [this, listener_alive] { return serving_ && listener_alive() ? 1.0 : 0.0; });
+    if (gate == nullptr) return;
+    using Read = double (*)(const ConnectionGateStats&);
+    const struct {
+      const char* name;
+      const char* help;
+      Read read;
+    } gauges[] = {
+        {"affordanced_connections_open", "Client connections open.",
+         [](const ConnectionGateStats& s) { return static_cast<double>(s.open); }},
+        {"affordanced_connections_max", "The connection cap.",
+         [](const ConnectionGateStats& s) { return static_cast<double>(s.max_connections); }},
+        {"affordanced_connections_shed_total",
+         "Connections closed at once because every slot was busy.",
+         [](const ConnectionGateStats& s) { return static_cast<double>(s.shed); }},
+        {"affordanced_connections_evicted_total",
+         "Idle or silent connections shut down to make room.",
+         [](const ConnectionGateStats& s) { return static_cast<double>(s.evicted); }},
+        {"affordanced_connections_expired_total",
+         "Connections closed unheard after the silent timeout.",
+         [](const ConnectionGateStats& s) { return static_cast<double>(s.expired); }},
+        {"affordanced_accept_errors_total",
+         "accept4 failures (descriptor exhaustion) the listener recovered from.",
+         [](const ConnectionGateStats& s) { return static_cast<double>(s.accept_errors); }},
+    };
+    for (const auto& g : gauges) {
+      metrics_.AddGauge(g.name, g.help, [gate, read = g.read] { return read(gate->stats()); });
+    }
+  }
+
+  void StartMetricsEndpoint() {
+    if (config_.metrics.listen.empty()) return;
+    auto started =
+        MetricsHttpServer::Start(config_.metrics.listen, [this] { return metrics_.Render(); });
+    if (!started.ok()) {
+      // Observability must not take the robot's service down (nor trap Restart= in a loop on a
+      // port conflict): serve without the endpoint and say so loudly.
+      spdlog::error("{}; serving without the metrics endpoint", started.status().message());
+      return;
+    }
+    metrics_http_ = std::move(started).value();
+    spdlog::info("metrics on http://{}/metrics (port {})", config_.metrics.listen,
+                 metrics_http_->port());
+  }
+
+  bool Load() {
+    NotifySystemd("STATUS=loading the knowledge base");
+    const auto load_start = std::chrono::steady_clock::now();
+    core::Status ready = engine_->Load();
+    if (ready.ok()) {
+      spdlog::info("loaded {} instances in {:.0f} ms (store opened and checked in {:.0f} ms)",
+                   engine_->size(), MsSince(load_start), open_ms_);
+      if (engine_->size() == 0 && !config_.seed_manifest.empty()) {
+        NotifySystemd("STATUS=seeding from " + config_.seed_manifest);
+      }
+      ready = engine_->SeedIfEmpty(config_.seed_manifest, events_->stop);
+    }
+    if (ready.ok() || events_->stop) return true;
+    spdlog::critical("start-up failed: {}", ready.ToString());
+    return false;
+  }
+
+  // A start-up failure after the server started: everything down at once.
+  void Abort() {
+    metrics_http_.reset();
+    health_->Stop();
+    if (gate_) gate_->Stop();
+    server_->Shutdown(std::chrono::system_clock::now());
+    engine_->Close();
+  }
+
+  void Serve() {
+    engine_->SetServing();
+    health_->SetServing(true);
+    serving_ = true;
+    spdlog::info("SERVING with {} instances ({} / {})", engine_->size(),
+                 core::LearnerKindName(config_.learner.learner),
+                 core::SimilarityKindName(config_.learner.similarity));
+    NotifySystemd("READY=1\nSTATUS=serving " + std::to_string(engine_->size()) + " instances");
+    const auto interval = SystemdWatchdogInterval();
+    if (interval.count() > 0) {
+      spdlog::info("systemd watchdog every {} ms", interval.count() / 1000);
+      auto channel = server_->InProcessChannel(grpc::ChannelArguments());
+      watchdog_ = std::make_unique<Watchdog>(
+          interval, heartbeat_,
+          [channel, gate = gate_.get(), engine = engine_.get()] {
+            return SelfCheck(channel, gate, *engine);
+          },
+          [](const std::string& state) { NotifySystemd(state); });
+    }
+    while (!events_->Wait()) {  // SIGHUP: rotate tokens without a restart
+      NotifySystemd("RELOADING=1");
+      auto reloaded = LoadTokens(config_.security, CredentialsDirectory());
+      if (reloaded.ok()) {
+        LogTokens(*reloaded);
+        guard_->ReplaceTokens(std::move(reloaded).value());
+      } else {
+        spdlog::error("token reload failed, keeping the previous tokens: {}",
+                      reloaded.status().message());
+      }
+      NotifySystemd("READY=1");
+    }
+  }
+
+  void Shutdown() {
+    NotifySystemd("STOPPING=1\nSTATUS=shutting down");
+    serving_ = false;
+    health_->Stop();
+    engine_->BeginShutdown();
+    // In-flight calls get the grace period to finish (their similarity loops see the shutdown
+    // and stop early). gRPC's own Shutdown(deadline) would also wait that long for idle client
+    // connections to go away, so wait for our calls here and then shut down promptly.
+    const bool idle = service_->WaitIdle(std::chrono::steady_clock::now() +
+                                         std::chrono::seconds(config_.limits.shutdown_grace_s));
+    if (!idle) spdlog::warn("grace period over; cancelling the calls still running");
+    watchdog_.reset();
+    if (gate_) gate_->Stop();
+    server_->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(200));
+    metrics_http_.reset();
+    engine_->Close();
+    spdlog::info("stopped");
+  }
+
+  static double MsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+        .count();
+  }
+
+  const DaemonConfig& config_;
+  SignalEvents* const events_;
+  double open_ms_ = 0;
+  std::atomic<bool> serving_{false};
+  std::unique_ptr<CallGuard> guard_;
+  std::unique_ptr<engine::KnowledgeEngine> engine_;
+  std::unique_ptr<AffordanceService> service_;
+  Metrics metrics_;
+  std::shared_ptr<Heartbeat> heartbeat_ = std::make_shared<Heartbeat>();
+  std::unique_ptr<HealthService> health_;
+  std::unique_ptr<ConnectionGate> gate_;
+  std::unique_ptr<grpc::Server> server_;
+  std::unique_ptr<MetricsHttpServer> metrics_http_;
+  std::unique_ptr<Watchdog> watchdog_;
+};
 
 }  // namespace
 
@@ -139,219 +424,8 @@ void BlockTerminationSignals() {
 int RunDaemon(const DaemonConfig& config) {
   static SignalEvents events;  // outlives the detached signal thread
   StartSignalThread(&events);
-  const int descriptor_limit = RaiseDescriptorLimit();
-  if (descriptor_limit < 256) {
-    spdlog::warn("descriptor limit {} is low: few client connections fit", descriptor_limit);
-  }
-  NotifySystemd("STATUS=starting");
-
-  auto tokens = LoadTokens(config.security, CredentialsDirectory());
-  if (!tokens.ok()) {
-    spdlog::critical("cannot load tokens: {}", tokens.status().message());
-    return 1;
-  }
-  LogTokens(*tokens);
-  auto credentials = MakeServerCredentials(config.security);
-  if (!credentials.ok()) {
-    spdlog::critical("cannot set up TLS: {}", credentials.status().message());
-    return 1;
-  }
-  CallGuard guard(std::move(tokens).value(), config.limits.max_concurrent_per_peer);
-
-  // Start-up timing (issue 5): opening (quick_check) and loading are logged separately.
-  const auto open_start = std::chrono::steady_clock::now();
-  storage::StoreOptions store_options;
-  store_options.exclusive = true;  // one daemon per store
-  auto store = storage::KnowledgeStore::Open(config.store_path, store_options);
-  const auto open_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - open_start)
-          .count();
-  if (!store.ok()) {
-    spdlog::critical("cannot open knowledge store {}: {}", config.store_path,
-                     store.status().ToString());
-    return 1;
-  }
-  AffordanceService service(config, std::move(store).value());
-  service.set_call_guard(&guard);
-  Metrics metrics;
-  auto heartbeat = std::make_shared<Heartbeat>();
-
-  // Our own grpc.health.v1 (gRPC's default would answer SERVING before the knowledge base is
-  // loaded): NOT_SERVING until SetServing(true) below.
-  HealthService health({v1::Affordance::service_full_name()});
-  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
-  grpc::ServerBuilder builder;
-  int selected_port = 0;
-  // Plaintext: the daemon's own listener (server/connection_gate.h) survives descriptor
-  // exhaustion. TLS needs gRPC's listener (connections handed over by descriptor are plaintext
-  // only); it runs with the descriptor limit raised (RaiseDescriptorLimit).
-  std::unique_ptr<ConnectionGate> gate;
-  if (config.security.tls_cert_file.empty()) {
-    ConnectionGateOptions gate_options;
-    gate_options.max_connections = config.limits.max_connections;
-    gate_options.silent_timeout =
-        std::chrono::milliseconds(config.limits.connection_silent_timeout_ms);
-    auto listening = ConnectionGate::Listen(config.listen, gate_options);
-    if (!listening.ok()) {
-      spdlog::critical("{} (address in use or invalid)", listening.status().message());
-      return 1;
-    }
-    gate = std::move(listening).value();
-    selected_port = gate->port();
-    SetPeerResolver([g = gate.get()](std::string_view peer) { return g->ResolvePeer(peer); });
-  } else {
-    builder.AddListeningPort(config.listen, *credentials, &selected_port);
-  }
-  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
-  builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_IDLE_MS, config.limits.connection_idle_ms);
-  // A little above the cloud limit, so that an oversize upload reaches the handler and gets a
-  // clear RESOURCE_EXHAUSTED; far larger messages are refused by gRPC (also RESOURCE_EXHAUSTED).
-  const std::size_t receive_limit = config.limits.max_cloud_bytes + (1u << 20);
-  builder.SetMaxReceiveMessageSize(
-      static_cast<int>(std::min<std::size_t>(receive_limit, INT32_MAX)));
-  // gRPC refuses calls itself ("Server Threadpool Exhausted") once its threads are taken, health
-  // included. The thread cap stays above the daemon's own admission limit so that overload is
-  // answered by the daemon (RESOURCE_EXHAUSTED with a retry hint) and health and status always
-  // find a thread.
-  const int threads = EffectiveServerThreads(config);
-  grpc::ResourceQuota quota("affordanced");
-  quota.SetMaxThreads(threads);
-  builder.SetResourceQuota(quota);
-  builder.RegisterService(&service);
-  builder.RegisterService(&health);
-  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
-  interceptors.push_back(std::make_unique<MetricsInterceptorFactory>(&metrics, heartbeat));
-  builder.experimental().SetInterceptorCreators(std::move(interceptors));
-  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
-  if (!server || selected_port == 0) {
-    spdlog::critical("cannot listen on {} (address in use or invalid)", config.listen);
-    return 1;
-  }
-  if (gate) gate->Start(server.get());
-  spdlog::info("affordanced listening on {} (port {}, {}), store {}; {} server threads, {}",
-               config.listen, selected_port,
-               config.security.tls_cert_file.empty() ? "plaintext" : "TLS", config.store_path,
-               threads,
-               gate ? "at most " + std::to_string(gate->stats().max_connections) + " connections"
-                    : "descriptor limit " + std::to_string(DescriptorLimit()));
-
-  std::atomic<bool> serving{false};
-  metrics.AddGauge("affordanced_knowledge_base_instances", "Instances in the knowledge base.",
-                   [&service] { return static_cast<double>(service.size()); });
-  const ConnectionGate* gate_view = gate.get();
-  const auto listener_alive = [gate_view] {
-    return gate_view == nullptr ||
-           std::chrono::steady_clock::now() - gate_view->last_loop() < std::chrono::seconds(5);
-  };
-  metrics.AddGauge("affordanced_serving",
-                   "1 while the daemon serves (health SERVING and the listener accepting).",
-                   [&serving, listener_alive] { return serving && listener_alive() ? 1.0 : 0.0; });
-  if (gate) {
-    metrics.AddGauge("affordanced_connections_open", "Client connections open.",
-                     [gate_view] { return static_cast<double>(gate_view->stats().open); });
-    metrics.AddGauge("affordanced_connections_max", "The connection cap.", [gate_view] {
-      return static_cast<double>(gate_view->stats().max_connections);
-    });
-    metrics.AddGauge("affordanced_connections_shed_total",
-                     "Connections closed at once because every slot was busy.",
-                     [gate_view] { return static_cast<double>(gate_view->stats().shed); });
-    metrics.AddGauge("affordanced_connections_evicted_total",
-                     "Idle or silent connections shut down to make room.",
-                     [gate_view] { return static_cast<double>(gate_view->stats().evicted); });
-    metrics.AddGauge("affordanced_connections_expired_total",
-                     "Connections closed unheard after the silent timeout.",
-                     [gate_view] { return static_cast<double>(gate_view->stats().expired); });
-    metrics.AddGauge("affordanced_accept_errors_total",
-                     "accept4 failures (descriptor exhaustion) the listener recovered from.",
-                     [gate_view] { return static_cast<double>(gate_view->stats().accept_errors); });
-  }
-  std::unique_ptr<MetricsHttpServer> metrics_http;
-  if (!config.metrics.listen.empty()) {
-    auto started =
-        MetricsHttpServer::Start(config.metrics.listen, [&metrics] { return metrics.Render(); });
-    if (!started.ok()) {
-      // Observability must not take the robot's service down (nor trap Restart= in a loop on a
-      // port conflict): serve without the endpoint and say so loudly.
-      spdlog::error("{}; serving without the metrics endpoint", started.status().message());
-    } else {
-      metrics_http = std::move(started).value();
-      spdlog::info("metrics on http://{}/metrics (port {})", config.metrics.listen,
-                   metrics_http->port());
-    }
-  }
-
-  NotifySystemd("STATUS=loading the knowledge base");
-  const auto load_start = std::chrono::steady_clock::now();
-  core::Status ready = service.Load();
-  if (ready.ok()) {
-    spdlog::info(
-        "loaded {} instances in {:.0f} ms (store opened and checked in {:.0f} ms)", service.size(),
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - load_start)
-            .count(),
-        open_ms);
-    if (service.size() == 0 && !config.seed_manifest.empty()) {
-      NotifySystemd("STATUS=seeding from " + config.seed_manifest);
-    }
-    ready = service.SeedIfEmpty(config.seed_manifest, events.stop);
-  }
-  if (!ready.ok() && !events.stop) {
-    spdlog::critical("start-up failed: {}", ready.ToString());
-    metrics_http.reset();
-    health.Stop();
-    if (gate) gate->Stop();
-    server->Shutdown(std::chrono::system_clock::now());
-    service.Close();
-    return 1;
-  }
-  std::unique_ptr<Watchdog> watchdog;
-  if (!events.stop) {
-    service.SetServing();
-    health.SetServing(true);
-    serving = true;
-    spdlog::info("SERVING with {} instances ({} / {})", service.size(),
-                 core::LearnerKindName(config.learner.learner),
-                 core::SimilarityKindName(config.learner.similarity));
-    NotifySystemd("READY=1\nSTATUS=serving " + std::to_string(service.size()) + " instances");
-    const auto interval = SystemdWatchdogInterval();
-    if (interval.count() > 0) {
-      spdlog::info("systemd watchdog every {} ms", interval.count() / 1000);
-      auto channel = server->InProcessChannel(grpc::ChannelArguments());
-      watchdog = std::make_unique<Watchdog>(
-          interval, heartbeat,
-          [channel, gate_view, &service] { return SelfCheck(channel, gate_view, service); },
-          [](const std::string& state) { NotifySystemd(state); });
-    }
-  }
-
-  while (!events.Wait()) {  // SIGHUP: rotate tokens without a restart
-    NotifySystemd("RELOADING=1");
-    auto reloaded = LoadTokens(config.security, CredentialsDirectory());
-    if (reloaded.ok()) {
-      LogTokens(*reloaded);
-      guard.ReplaceTokens(std::move(reloaded).value());
-    } else {
-      spdlog::error("token reload failed, keeping the previous tokens: {}",
-                    reloaded.status().message());
-    }
-    NotifySystemd("READY=1");
-  }
-  NotifySystemd("STOPPING=1\nSTATUS=shutting down");
-  serving = false;
-  health.Stop();
-  service.BeginShutdown();
-  // In-flight calls get the grace period to finish (their similarity loops see the shutdown
-  // and stop early). gRPC's own Shutdown(deadline) would also wait that long for idle client
-  // connections to go away, so wait for our calls here and then shut down promptly.
-  const bool idle = service.WaitIdle(std::chrono::steady_clock::now() +
-                                     std::chrono::seconds(config.limits.shutdown_grace_s));
-  if (!idle) spdlog::warn("grace period over; cancelling the calls still running");
-  watchdog.reset();
-  if (gate) gate->Stop();
-  server->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(200));
-  metrics_http.reset();
-  service.Close();
-  spdlog::info("stopped");
-  return 0;
+  Daemon daemon(config, &events);
+  return daemon.Run();
 }
 
 }  // namespace affordance::server

@@ -1,9 +1,10 @@
 #pragma once
-// affordanced's life: read tokens and TLS material, open the store, start the gRPC server (health
-// NOT_SERVING) and the metrics endpoint, load the knowledge base, seed it if empty, SERVING and
-// sd_notify READY=1 (plus a progress-gated watchdog when systemd asks for one). SIGHUP re-reads
-// the token files. On SIGTERM/SIGINT: STOPPING=1, NOT_SERVING, refuse new calls, let in-flight
-// calls finish within the grace period, shut down, close the store.
+// affordanced's life (a Daemon object in daemon.cc, one method a stage): read tokens and TLS
+// material, open the store, start the gRPC server (health NOT_SERVING) and the metrics endpoint,
+// load the knowledge base, seed it if empty, SERVING and sd_notify READY=1 (plus a progress-gated
+// watchdog when systemd asks for one). SIGHUP re-reads the token files. On SIGTERM/SIGINT:
+// STOPPING=1, NOT_SERVING, refuse new calls, let in-flight calls finish within the grace period,
+// shut down, close the store.
 #include "config/daemon_config.h"
 
 namespace affordance::server {

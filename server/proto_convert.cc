@@ -60,4 +60,27 @@ void ToProto(const Limits& limits, v1::Limits* out) {
   out->set_max_label_length(limits.max_label_length);
 }
 
+void ToProto(const core::SupportPlane& plane, bool found, v1::SupportPlane* out) {
+  out->set_found(found);
+  if (!found) return;
+  for (int i = 0; i < 3; ++i) out->add_normal(plane.normal[i]);
+  out->set_offset(plane.offset);
+  out->set_inlier_points(plane.inlier_points);
+}
+
+void ToProto(const core::OrientedBox& box, v1::OrientedBox* out) {
+  for (int i = 0; i < 3; ++i) out->add_centre(box.centre[i]);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int i = 0; i < 3; ++i) out->add_axes(box.axes(i, axis));
+  }
+  for (int i = 0; i < 3; ++i) out->add_extents_m(box.extents[i]);
+}
+
+void ToProto(const core::ViewAlignment& alignment, v1::ViewAlignment* out) {
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) out->add_transform(alignment.T_reference_view(r, c));
+  out->set_overlap(alignment.overlap);
+  out->set_rms_m(alignment.rms_m);
+}
+
 }  // namespace affordance::server

@@ -270,6 +270,12 @@ void Learner::Apply(const TeachPlan& plan, Instance instance) {
   }
 }
 
+Learner::TeachState Learner::StateAfterTeach(const std::vector<std::string>& labels) const {
+  TeachState state{class_counts_, taught_ + 1};
+  ++state.class_counts[Normalised(labels)];
+  return state;
+}
+
 StatusOr<TeachPlan> Learner::Teach(const Representation& representation,
                                    std::vector<std::string> labels, bool force_store) {
   StatusOr<TeachPlan> plan = PlanTeach(representation, labels, force_store);

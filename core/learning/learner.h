@@ -110,6 +110,13 @@ class Learner {
                                 const CancelFn& cancelled = {}) const;
   // Commits a plan; `instance` (with its final id) is added when plan.store.
   void Apply(const TeachPlan& plan, Instance instance);
+  // The IB3 state Apply(plan, an instance with `labels`) leaves, whatever the plan: what a store
+  // commits beside a Teach before the learner applies it.
+  struct TeachState {
+    std::map<std::vector<std::string>, int> class_counts;
+    int taught = 0;
+  };
+  TeachState StateAfterTeach(const std::vector<std::string>& labels) const;
   // Plan + Apply with the next free id; returns the plan.
   StatusOr<TeachPlan> Teach(const Representation& representation, std::vector<std::string> labels,
                             bool force_store = false);

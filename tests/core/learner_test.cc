@@ -185,3 +185,29 @@ TEST(Learner, ClassifyHonoursCancellation) {
 
 }  // namespace
 }  // namespace affordance::core
+
+namespace affordance::core {
+namespace {
+
+// What a store commits beside a Teach is the state the learner reaches by applying it.
+TEST_F(LearnerTest, StateAfterTeachIsTheStateApplyLeaves) {
+  Learner learner(ConfigFor(LearnerKind::kIb3));
+  for (std::size_t i = 0; i < train_->size(); ++i) {
+    const Example& e = (*train_)[i];
+    std::vector<std::string> labels = e.labels;
+    if (i % 3 == 0) labels.insert(labels.begin(), "zz_extra");  // unsorted multi-label sets too
+    const Learner::TeachState predicted = learner.StateAfterTeach(labels);
+    auto plan = learner.PlanTeach(e.rep, labels, false);
+    ASSERT_TRUE(plan.ok());
+    Instance instance;
+    instance.id = learner.next_id();
+    instance.labels = labels;
+    instance.representation = e.rep;
+    learner.Apply(*plan, std::move(instance));
+    ASSERT_EQ(learner.taught(), predicted.taught);
+    ASSERT_EQ(learner.class_counts(), predicted.class_counts) << "after example " << i;
+  }
+}
+
+}  // namespace
+}  // namespace affordance::core

@@ -9,8 +9,8 @@
 #include "config/config_loader.h"
 #include "config/manifest.h"
 #include "core/io/cloud_reader.h"
+#include "engine/describe_timed.h"
 #include "server/cloud_decode.h"
-#include "server/describe_timed.h"
 #include "server/status_mapping.h"
 
 namespace affordance {
@@ -314,8 +314,8 @@ TEST(DescribeTimed, EqualsCoreDescribe) {
         core::ReadCloudFile(std::string(TEST_DATA_DIR) + "/osd_sample/" + std::string(name));
     ASSERT_TRUE(cloud.ok()) << cloud.status().message();
     auto reference = core::Describe(*cloud, config);
-    server::DescribeTiming timing;
-    auto timed = server::DescribeTimed(*cloud, config, &timing);
+    engine::DescribeTiming timing;
+    auto timed = engine::DescribeTimed(*cloud, config, &timing);
     ASSERT_TRUE(reference.ok() && timed.ok()) << name;
     EXPECT_EQ(timed->cloud, reference->cloud) << name;
     EXPECT_EQ(timed->descriptor, reference->descriptor) << name;
@@ -331,8 +331,8 @@ TEST(DescribeTimed, EqualsCoreDescribe) {
   core::Cloud nan_cloud;
   nan_cloud.points.assign(20, core::Point::Constant(std::nanf("")));
   nan_cloud.width = 20;
-  server::DescribeTiming timing;
-  EXPECT_EQ(server::DescribeTimed(nan_cloud, config, &timing).status().code(),
+  engine::DescribeTiming timing;
+  EXPECT_EQ(engine::DescribeTimed(nan_cloud, config, &timing).status().code(),
             core::StatusCode::kInvalidArgument);
 }
 

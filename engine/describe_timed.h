@@ -6,7 +6,7 @@
 
 #include "core/pipeline/pipeline.h"
 
-namespace affordance::server {
+namespace affordance::engine {
 
 struct DescribeTiming {
   double preprocess_ms = 0;
@@ -18,4 +18,4 @@ core::StatusOr<core::Representation> DescribeTimed(const core::Cloud& cloud,
                                                    const core::PipelineConfig& config,
                                                    DescribeTiming* timing);
 
-}  // namespace affordance::server
+}  // namespace affordance::engine

@@ -1,4 +1,4 @@
-#include "server/calibration_state.h"
+#include "engine/calibration_state.h"
 
 #include <spdlog/spdlog.h>
 
@@ -6,7 +6,7 @@
 
 #include "storage/calibration_codec.h"
 
-namespace affordance::server {
+namespace affordance::engine {
 
 std::string CalibrationFingerprint(const core::LearnerConfig& l, const core::OpenSetConfig& o) {
   std::ostringstream out;
@@ -51,4 +51,4 @@ void SaveCalibration(storage::KnowledgeStore& store, const core::Learner& learne
   if (!status.ok()) spdlog::warn("open-set calibration not saved: {}", status.ToString());
 }
 
-}  // namespace affordance::server
+}  // namespace affordance::engine

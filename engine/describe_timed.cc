@@ -1,8 +1,8 @@
-#include "server/describe_timed.h"
+#include "engine/describe_timed.h"
 
 #include <chrono>
 
-namespace affordance::server {
+namespace affordance::engine {
 namespace {
 
 double MsSince(std::chrono::steady_clock::time_point start) {
@@ -35,4 +35,4 @@ core::StatusOr<core::Representation> DescribeTimed(const core::Cloud& cloud,
   return representation;
 }
 
-}  // namespace affordance::server
+}  // namespace affordance::engine

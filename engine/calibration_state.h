@@ -8,7 +8,7 @@
 #include "core/learning/calibration.h"
 #include "storage/knowledge_store.h"
 
-namespace affordance::server {
+namespace affordance::engine {
 
 // What the calibration records depend on besides the instances.
 std::string CalibrationFingerprint(const core::LearnerConfig& learner,
@@ -20,4 +20,4 @@ void LoadCalibration(storage::KnowledgeStore& store, const core::Learner& learne
 void SaveCalibration(storage::KnowledgeStore& store, const core::Learner& learner,
                      const core::Calibration& calibration);
 
-}  // namespace affordance::server
+}  // namespace affordance::engine

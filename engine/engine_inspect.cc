@@ -1,0 +1,65 @@
+// KnowledgeEngine: listing and reading instances.
+#include <algorithm>
+#include <mutex>
+
+#include "engine/knowledge_engine.h"
+
+namespace affordance::engine {
+
+InstanceEntry KnowledgeEngine::EntryLocked(
+    const std::shared_ptr<const core::Instance>& instance) const {
+  InstanceEntry entry;
+  entry.instance = instance;
+  const auto meta = metadata_.find(instance->id);
+  if (meta != metadata_.end()) entry.metadata = meta->second;
+  entry.record = learner_.RecordOf(instance->id);
+  return entry;
+}
+
+core::StatusOr<InstancePage> KnowledgeEngine::List(const ListRequest& request) const {
+  AFF_RETURN_IF_ERROR(CheckServing());
+  if (request.page_size < 0) return core::InvalidArgument("page_size must be >= 0");
+  const int page_size = request.page_size == 0 ? 100 : std::min(request.page_size, 1000);
+  core::InstanceId after = 0;
+  if (!request.page_token.empty()) {
+    try {
+      std::size_t used = 0;
+      after = std::stoll(request.page_token, &used);
+      if (used != request.page_token.size()) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      return core::InvalidArgument("malformed page_token");
+    }
+  }
+  std::shared_lock lock(mutex_);
+  std::vector<std::shared_ptr<const core::Instance>> matching;
+  for (const auto& instance : learner_.instances()) {
+    const auto& labels = instance->labels;
+    if (!request.label.empty() &&
+        std::find(labels.begin(), labels.end(), request.label) == labels.end()) {
+      continue;
+    }
+    matching.push_back(instance);
+  }
+  std::sort(matching.begin(), matching.end(),
+            [](const auto& a, const auto& b) { return a->id < b->id; });
+  InstancePage page;
+  page.total = static_cast<std::int64_t>(matching.size());
+  auto it = std::upper_bound(matching.begin(), matching.end(), after,
+                             [](core::InstanceId id, const auto& i) { return id < i->id; });
+  for (int n = 0; it != matching.end() && n < page_size; ++it, ++n) {
+    page.entries.push_back(EntryLocked(*it));
+  }
+  if (it != matching.end()) page.next_page_token = std::to_string((*(it - 1))->id);
+  return page;
+}
+
+core::StatusOr<InstanceEntry> KnowledgeEngine::Get(core::InstanceId id) const {
+  AFF_RETURN_IF_ERROR(CheckServing());
+  std::shared_lock lock(mutex_);
+  for (const auto& instance : learner_.instances()) {
+    if (instance->id == id) return EntryLocked(instance);
+  }
+  return core::NotFound("no instance with id " + std::to_string(id));
+}
+
+}  // namespace affordance::engine

@@ -1,0 +1,131 @@
+#pragma once
+// The knowledge base as a service, free of any transport (the split of TensorFlow Serving: this
+// engine; a gRPC adapter in server/ that only converts messages and maps Status to wire codes;
+// server::Daemon for the process's life). Owns the in-memory IB learner (Aha et al. 1991; the
+// study's Section 3.1), loaded from the store at start-up so that Classify never touches the
+// disk, its open-set calibration, and the store. A store backend plugs in under it.
+//
+// Locking: one std::shared_mutex. Classify, List, Get and Status take it shared. Teach describes
+// the cloud and plans without the exclusive lock, then under it re-plans if the knowledge base
+// changed meanwhile, commits to the store and applies to the learner, so that an acknowledged
+// Teach is durable and visible. Forget is exclusive. ClassifyScene describes objects outside the
+// lock and classifies one object at a time under the shared lock, so a Teach waits at most one
+// object.
+//
+// Lifecycle: kLoading (calls are Unavailable) -> Load() [-> SeedIfEmpty()] -> SetServing() ->
+// kServing -> BeginShutdown() -> kStopping (new calls Unavailable; running similarity loops see
+// cancellation and answer Unavailable) -> Close().
+//
+// Errors: InvalidArgument for bad input (labels, metadata, options, clouds), NotFound, and
+// FailedPrecondition when the knowledge base is empty; Cancelled when the caller's CancelFn turned
+// true, Unavailable while loading or stopping; the store's own codes for storage failures.
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <optional>
+#include <shared_mutex>
+#include <string>
+#include <vector>
+
+#include "config/daemon_config.h"
+#include "core/learning/calibration.h"
+#include "core/learning/learner.h"
+#include "core/status.h"
+#include "engine/engine_types.h"
+#include "storage/knowledge_store.h"
+
+namespace affordance::engine {
+
+class KnowledgeEngine {
+ public:
+  KnowledgeEngine(server::DaemonConfig config, std::unique_ptr<storage::KnowledgeStore> store);
+  ~KnowledgeEngine();
+  KnowledgeEngine(const KnowledgeEngine&) = delete;
+  KnowledgeEngine& operator=(const KnowledgeEngine&) = delete;
+
+  // Loads every stored instance, the learner state and the calibration into memory.
+  core::Status Load();
+  // Teaches the manifest's objects (force_store) when the knowledge base is empty, or completes
+  // a seed an earlier start left unfinished (all or nothing); Cancelled when `stop` turns true.
+  core::Status SeedIfEmpty(const std::string& manifest_path, const std::atomic<bool>& stop);
+  void SetServing() { state_ = State::kServing; }
+  void BeginShutdown() { state_ = State::kStopping; }
+  bool stopping() const { return state_ == State::kStopping; }
+  // Unavailable unless serving (loading, or shutting down).
+  core::Status CheckServing() const;
+  // Closes the store; later calls that need it are Unavailable.
+  void Close();
+
+  // Describe, plan (IB2/IB3 under the shared lock), then commit durably and apply.
+  core::StatusOr<TeachResult> Teach(TeachInput input, const core::CancelFn& cancelled);
+  core::StatusOr<ClassifyResult> Classify(ClassifyInput input, const core::CancelFn& cancelled);
+  // What Classify and ClassifyScene check before touching a cloud (a caller that must capture
+  // one first asks this before capturing): serving, overrides valid, knowledge base not empty.
+  core::Status CheckClassifiable(const ClassifyOverrides& overrides) const;
+  // InvalidArgument when `count` views (the first included) exceed fusion.max_views: callers
+  // that decode views ask before decoding them.
+  core::Status CheckViewCount(std::size_t count) const;
+  // Segments the frame (core::SegmentScene), then describes and classifies every object.
+  core::StatusOr<SceneResult> ClassifyScene(const core::Cloud& cloud,
+                                            const ClassifyOverrides& overrides,
+                                            const core::CancelFn& cancelled);
+  // The ids forgotten (or that would be, with dry_run).
+  core::StatusOr<std::vector<core::InstanceId>> Forget(const ForgetRequest& request);
+
+  core::StatusOr<InstancePage> List(const ListRequest& request) const;
+  core::StatusOr<InstanceEntry> Get(core::InstanceId id) const;
+  // Answers in every state (monitoring must work while loading and under load).
+  EngineStatus GetStatus() const;
+  // A backup under config.backup_directory (default: backups/ beside the store) with a name the
+  // engine picks. The cause of a failure goes to the log; the caller learns only its class.
+  core::StatusOr<BackupResult> Backup();
+
+  std::size_t size() const;
+  // The lowest id of an instance taught from content with this SHA-256; 0 when none.
+  core::InstanceId FindByContent(const std::string& sha256) const;
+
+ private:
+  enum class State { kLoading, kServing, kStopping };
+
+  // The caller's cancellation or the engine's shutdown.
+  core::CancelFn WithShutdown(const core::CancelFn& cancelled) const;
+  // Cancelled while stopping -> Unavailable.
+  core::Status ExplainStop(core::Status status) const;
+  core::Status DiscardPartialSeed();
+  core::StatusOr<std::optional<core::LearnerConfig>> OverrideFor(
+      const ClassifyOverrides& overrides) const;
+  // Learner::Classify under the shared lock, judged by the calibration when not overridden.
+  core::StatusOr<core::Classification> ClassifyShared(
+      const core::Representation& query, const std::optional<core::LearnerConfig>& override_config,
+      const core::CancelFn& cancelled) const;
+  // `first` and `views` fused into one cloud (core::FuseViews); `first` alone without views.
+  core::StatusOr<core::Cloud> FuseInput(core::Cloud first, std::vector<core::Cloud> views,
+                                        std::vector<core::ViewAlignment>* alignments,
+                                        double* fuse_ms) const;
+  core::StatusOr<TeachResult> TeachCloud(const core::Cloud& cloud, std::vector<std::string> labels,
+                                         const storage::InstanceMetadata& metadata,
+                                         bool force_store, const core::CancelFn& cancelled);
+  // Commits under the exclusive lock (the caller holds it).
+  core::StatusOr<TeachResult> CommitLocked(const core::TeachPlan& plan,
+                                           core::Representation representation,
+                                           const std::vector<std::string>& labels,
+                                           const storage::InstanceMetadata& metadata);
+  // Drops the ids from memory after the store removed them (the caller holds the lock).
+  void ForgetLocked(const std::vector<core::InstanceId>& ids);
+  core::StatusOr<std::string> BackupIntoDirectory();
+  InstanceEntry EntryLocked(const std::shared_ptr<const core::Instance>& instance) const;
+
+  const server::DaemonConfig config_;
+  const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  std::atomic<State> state_{State::kLoading};
+
+  mutable std::shared_mutex mutex_;
+  std::unique_ptr<storage::KnowledgeStore> store_;  // guarded for writes
+  core::Learner learner_;                           // guarded
+  core::Calibration calibration_;                   // guarded; the open-set calibration of learner_
+  std::map<core::InstanceId, storage::InstanceMetadata> metadata_;  // guarded
+  std::uint64_t generation_ = 0;  // guarded; bumped by every knowledge base change
+};
+
+}  // namespace affordance::engine

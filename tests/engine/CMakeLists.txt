@@ -1,0 +1,3 @@
+# The knowledge engine without gRPC: a real SQLite file, real OSD clouds.
+affordance_add_test(knowledge_engine_test SOURCES knowledge_engine_test.cc
+                    LIBS affordance_engine affordance_config)
