@@ -56,9 +56,7 @@ core::StatusOr<InstancePage> KnowledgeEngine::List(const ListRequest& request) c
 core::StatusOr<InstanceEntry> KnowledgeEngine::Get(core::InstanceId id) const {
   AFF_RETURN_IF_ERROR(CheckServing());
   std::shared_lock lock(mutex_);
-  for (const auto& instance : learner_.instances()) {
-    if (instance->id == id) return EntryLocked(instance);
-  }
+  if (auto instance = learner_.Find(id)) return EntryLocked(instance);
   return core::NotFound("no instance with id " + std::to_string(id));
 }
 

@@ -1,5 +1,4 @@
 // KnowledgeEngine: the calls that change the knowledge base (Teach, Forget).
-#include <algorithm>
 #include <mutex>
 
 #include "engine/calibration_state.h"
@@ -167,8 +166,7 @@ core::StatusOr<std::vector<core::InstanceId>> KnowledgeEngine::Forget(
   if (!store_) return core::Unavailable("the daemon is shutting down");
   std::vector<core::InstanceId> ids;
   if (const auto* id = std::get_if<core::InstanceId>(&request.target)) {
-    const auto& all = learner_.instances();
-    if (std::none_of(all.begin(), all.end(), [&](const auto& i) { return i->id == *id; })) {
+    if (!learner_.Contains(*id)) {
       return core::NotFound("no instance with id " + std::to_string(*id));
     }
     ids.push_back(*id);

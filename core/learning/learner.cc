@@ -59,9 +59,20 @@ std::optional<LearnerKind> ParseLearnerKind(const std::string& name) {
 Learner::Learner(LearnerConfig config) : config_(std::move(config)) {}
 
 ClassificationRecord Learner::RecordOf(InstanceId id) const {
-  for (std::size_t i = 0; i < instances_.size(); ++i)
-    if (instances_[i]->id == id) return records_[i];
-  return {};
+  const auto it = position_.find(id);
+  return it == position_.end() ? ClassificationRecord{} : entries_[it->second].record;
+}
+
+std::vector<std::shared_ptr<const Instance>> Learner::instances() const {
+  std::vector<std::shared_ptr<const Instance>> out;
+  out.reserve(entries_.size());
+  for (const Entry& e : entries_) out.push_back(e.instance);
+  return out;
+}
+
+std::shared_ptr<const Instance> Learner::Find(InstanceId id) const {
+  const auto it = position_.find(id);
+  return it == position_.end() ? nullptr : entries_[it->second].instance;
 }
 
 double Learner::ClassFrequency(const std::vector<std::string>& labels) const {
@@ -72,12 +83,11 @@ double Learner::ClassFrequency(const std::vector<std::string>& labels) const {
 
 bool Learner::Acceptable(std::size_t index) const {
   // IB3: accuracy interval entirely above the class-frequency interval (accept level).
-  const ClassificationRecord& r = records_[index];
+  const ClassificationRecord& r = entries_[index].record;
   if (r.attempts <= 0) return false;
   const double z = config_.ib3_accept_z;
   const Interval accuracy = ConfidenceInterval(double(r.successes) / r.attempts, r.attempts, z);
-  const Interval frequency =
-      ConfidenceInterval(ClassFrequency(instances_[index]->labels), taught_, z);
+  const Interval frequency = ConfidenceInterval(ClassFrequency(At(index).labels), taught_, z);
   return accuracy.low > frequency.high;
 }
 
@@ -109,14 +119,14 @@ StatusOr<std::vector<Learner::Scored>> Learner::ScoreAll(const Representation& q
         return;
       }
       const std::size_t index = indices[i];
-      const Instance& instance = indexed ? IndexedInstance(index) : *instances_[index];
+      const Instance& instance = indexed ? IndexedInstance(index) : At(index);
       out[i] = {Similarity(kind, query, instance.representation, config.similarity_config), index};
     });
     return out;
   };
   std::vector<std::size_t> all;
-  for (std::size_t i = 0; i < instances_.size(); ++i)
-    if (!excluded || !excluded(*instances_[i])) all.push_back(i);
+  for (std::size_t i = 0; i < entries_.size(); ++i)
+    if (!excluded || !excluded(At(i))) all.push_back(i);
   const std::size_t n = all.size();
   if (config.similarity == SimilarityKind::kCascade) {
     // Descriptor shortlist, then the exact similarity on it.
@@ -142,7 +152,7 @@ StatusOr<std::vector<Learner::Scored>> Learner::ScoreAll(const Representation& q
   if (gave_up) return Cancelled("classification cancelled");
   std::stable_sort(scored.begin(), scored.end(), [&](const Scored& a, const Scored& b) {
     if (a.similarity != b.similarity) return a.similarity > b.similarity;
-    return instances_[a.index]->id < instances_[b.index]->id;
+    return At(a.index).id < At(b.index).id;
   });
   return scored;
 }
@@ -164,14 +174,14 @@ Classification Learner::Vote(const std::vector<Scored>& scored, const LearnerCon
   for (std::size_t i = 0; i < k; ++i) {
     const double w = config.distance_weighted ? std::max(voters[i].similarity, 1e-12) : 1.0;
     total += w;
-    for (const std::string& label : instances_[voters[i].index]->labels) votes[label] += w;
+    for (const std::string& label : At(voters[i].index).labels) votes[label] += w;
   }
   for (const auto& [label, w] : votes) result.labels.push_back({label, total > 0 ? w / total : 0});
   std::stable_sort(result.labels.begin(), result.labels.end(),
                    [](const LabelScore& a, const LabelScore& b) { return a.score > b.score; });
   const std::size_t shown = std::min<std::size_t>(scored.size(), std::max<std::size_t>(k, 5));
   for (std::size_t i = 0; i < shown; ++i) {
-    const Instance& inst = *instances_[scored[i].index];
+    const Instance& inst = At(scored[i].index);
     result.nearest.push_back({inst.id, inst.labels, scored[i].similarity});
   }
   return result;
@@ -189,7 +199,7 @@ std::vector<std::string> PredictedLabels(const Classification& c) {
 StatusOr<Classification> Learner::Classify(const Representation& query, const CancelFn& cancelled,
                                            const LearnerConfig* override_config) const {
   const LearnerConfig& config = override_config ? *override_config : config_;
-  if (instances_.empty()) return FailedPrecondition("the knowledge base is empty: teach first");
+  if (entries_.empty()) return FailedPrecondition("the knowledge base is empty: teach first");
   StatusOr<std::vector<Scored>> scored = ScoreAll(query, config, cancelled);
   if (!scored.ok()) return scored.status();
   return Vote(*scored, config);
@@ -204,7 +214,7 @@ StatusOr<TeachPlan> Learner::PlanTeach(const Representation& representation,
     if (l.empty()) return InvalidArgument("labels must not be empty strings");
   AFF_RETURN_IF_ERROR(CheckTeachableLabels(labels));
   TeachPlan plan;
-  if (instances_.empty() || config_.learner == LearnerKind::kIb1 ||
+  if (entries_.empty() || config_.learner == LearnerKind::kIb1 ||
       config_.learner == LearnerKind::kKnn) {
     // The first instance is always kept; IB1 (Algorithm 3.1) and k-NN keep every instance, so
     // no similarity is computed (plan.correct stays false: not evaluated).
@@ -220,7 +230,7 @@ StatusOr<TeachPlan> Learner::PlanTeach(const Representation& representation,
     case LearnerKind::kKnn:
       break;                 // handled above
     case LearnerKind::kIb2:  // Algorithm 3.2: store the misclassified only
-      plan.correct = instances_[scored.front().index]->labels == labels;
+      plan.correct = At(scored.front().index).labels == labels;
       plan.store = !plan.correct;
       break;
     case LearnerKind::kIb3: {  // Algorithm 3.3
@@ -236,14 +246,14 @@ StatusOr<TeachPlan> Learner::PlanTeach(const Representation& representation,
         chosen = std::uniform_int_distribution<std::size_t>(0, scored.size() - 1)(rng);
       }
       const double chosen_similarity = scored[chosen].similarity;
-      plan.correct = instances_[scored[chosen].index]->labels == labels;
+      plan.correct = At(scored[chosen].index).labels == labels;
       plan.store = !plan.correct;
       // Records of all instances at least as similar as the chosen one are updated; those
       // significantly poor are dropped. Class frequencies include the new instance.
       for (const Scored& s : scored) {
         if (s.similarity < chosen_similarity) continue;
-        const Instance& y = *instances_[s.index];
-        ClassificationRecord r = records_[s.index];
+        const Instance& y = At(s.index);
+        ClassificationRecord r = entries_[s.index].record;
         ++r.attempts;
         if (y.labels == labels) ++r.successes;
         plan.record_updates.emplace_back(y.id, r);
@@ -260,9 +270,10 @@ void Learner::Apply(const TeachPlan& plan, Instance instance) {
   instance.labels = Normalised(std::move(instance.labels));
   ++taught_;
   ++class_counts_[instance.labels];
-  for (const auto& [id, record] : plan.record_updates)
-    for (std::size_t i = 0; i < instances_.size(); ++i)
-      if (instances_[i]->id == id) records_[i] = record;
+  for (const auto& [id, record] : plan.record_updates) {
+    const auto it = position_.find(id);
+    if (it != position_.end()) entries_[it->second].record = record;
+  }
   for (InstanceId id : plan.drops) Remove(id);
   if (plan.store) {
     instance.record = plan.new_record;
@@ -299,10 +310,10 @@ StatusOr<Probe> Learner::ProbeExcluding(const Representation& query,
   // The answer reads the k voters and the nearest list (max(k, 5)).
   const std::size_t k = std::min<std::size_t>(scored->size(), std::max(5, config_.k));
   if (config_.similarity == SimilarityKind::kCascade) {
-    for (const Scored& s : *scored) probe.depends.push_back(instances_[s.index]->id);
+    for (const Scored& s : *scored) probe.depends.push_back(At(s.index).id);
     probe.admit_similarity = cutoff;
   } else {
-    for (std::size_t i = 0; i < k; ++i) probe.depends.push_back(instances_[(*scored)[i].index]->id);
+    for (std::size_t i = 0; i < k; ++i) probe.depends.push_back(At((*scored)[i].index).id);
     if (scored->size() > k) probe.admit_similarity = (*scored)[k - 1].similarity;
   }
   return probe;
@@ -320,12 +331,11 @@ double Learner::FirstStageSimilarity(const Representation& query, const Instance
 bool Learner::SimilarityIndexed(SimilarityKind kind) { return kind == SimilarityKind::kIcp; }
 
 const Instance& Learner::IndexedInstance(std::size_t index) const {
-  const Instance& instance = *instances_[index];
-  IndexState& state = *index_[index];
+  const Entry& entry = entries_[index];
+  Instance& instance = *entry.instance;  // owned non-const; written only here, once
+  IndexState& state = *entry.index;
   std::call_once(state.once, [&instance, &state] {
-    // Legal: the object was created non-const (Add); nobody else writes it (header contract).
-    Representation& rep = const_cast<Representation&>(instance.representation);
-    if (!rep.tree) rep.BuildIndex();
+    if (!instance.representation.tree) instance.representation.BuildIndex();
     state.built.store(true, std::memory_order_release);
   });
   return instance;
@@ -333,7 +343,7 @@ const Instance& Learner::IndexedInstance(std::size_t index) const {
 
 std::size_t Learner::IndexedCount() const {
   std::size_t built = 0;
-  for (const auto& state : index_) built += state->built.load(std::memory_order_acquire);
+  for (const Entry& e : entries_) built += e.index->built.load(std::memory_order_acquire);
   return built;
 }
 
@@ -341,41 +351,41 @@ void Learner::Add(Instance instance, IndexBuild build) {
   instance.labels = Normalised(std::move(instance.labels));
   if (build == IndexBuild::kEager && !instance.representation.tree)
     instance.representation.BuildIndex();
-  auto state = std::make_shared<IndexState>();
+  auto state = std::make_unique<IndexState>();
   if (instance.representation.tree) {  // nothing left to build: mark the once-flag done
     std::call_once(state->once, [] {});
     state->built = true;
   }
   next_id_ = std::max(next_id_, instance.id + 1);
-  records_.push_back(instance.record);
-  instances_.push_back(std::make_shared<Instance>(std::move(instance)));
-  index_.push_back(std::move(state));
+  Remove(instance.id);  // ids are unique: an id already held is replaced
+  position_[instance.id] = entries_.size();
+  ClassificationRecord record = instance.record;
+  entries_.push_back({std::make_shared<Instance>(std::move(instance)), record, std::move(state)});
 }
 
 bool Learner::Remove(InstanceId id) {
-  for (std::size_t i = 0; i < instances_.size(); ++i) {
-    if (instances_[i]->id != id) continue;
-    const auto at = static_cast<std::ptrdiff_t>(i);
-    instances_.erase(instances_.begin() + at);
-    records_.erase(records_.begin() + at);
-    index_.erase(index_.begin() + at);
-    return true;
-  }
-  return false;
+  const auto it = position_.find(id);
+  if (it == position_.end()) return false;
+  const std::size_t at = it->second;
+  position_.erase(it);
+  entries_.erase(entries_.begin() + static_cast<std::ptrdiff_t>(at));
+  for (std::size_t i = at; i < entries_.size(); ++i) position_[entries_[i].instance->id] = i;
+  return true;
 }
 
 std::vector<InstanceId> Learner::IdsWithLabel(const std::string& label) const {
   std::vector<InstanceId> ids;
-  for (const auto& inst : instances_)
-    if (std::find(inst->labels.begin(), inst->labels.end(), label) != inst->labels.end())
-      ids.push_back(inst->id);
+  for (const Entry& e : entries_)
+    if (std::find(e.instance->labels.begin(), e.instance->labels.end(), label) !=
+        e.instance->labels.end())
+      ids.push_back(e.instance->id);
   return ids;
 }
 
 std::map<std::string, int> Learner::LabelCounts() const {
   std::map<std::string, int> counts;
-  for (const auto& inst : instances_)
-    for (const std::string& l : inst->labels) ++counts[l];
+  for (const Entry& e : entries_)
+    for (const std::string& l : e.instance->labels) ++counts[l];
   return counts;
 }
 

@@ -22,6 +22,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "core/learning/instance.h"
@@ -125,6 +126,7 @@ class Learner {
   // is built on first use by an indexed similarity; kEager: built now (the former behaviour,
   // kept as the baseline of bench/startup and for callers that want the cost paid up front).
   enum class IndexBuild { kLazy, kEager };
+  // An instance with an id already held replaces it.
   void Add(Instance instance, IndexBuild build = IndexBuild::kLazy);
   // Removes by id; false if unknown.
   bool Remove(InstanceId id);
@@ -143,10 +145,15 @@ class Learner {
   // descriptor for the cascade (the shortlist), the configured similarity otherwise.
   double FirstStageSimilarity(const Representation& query, const Instance& instance) const;
 
-  std::size_t size() const { return instances_.size(); }
-  // The stored instances; their representation.tree may still be unbuilt (see the header note).
-  const std::vector<std::shared_ptr<const Instance>>& instances() const { return instances_; }
-  // instances()[index] with its kd-tree built (building it now if needed). Thread-safe.
+  std::size_t size() const { return entries_.size(); }
+  // The stored instances in the order they were added; their representation.tree may still be
+  // unbuilt (see the header note). A snapshot: shared, immutable instances.
+  std::vector<std::shared_ptr<const Instance>> instances() const;
+  // The instance with this id, or null.
+  std::shared_ptr<const Instance> Find(InstanceId id) const;
+  bool Contains(InstanceId id) const { return position_.count(id) != 0; }
+  // The index-th instance (in instances() order) with its kd-tree built (building it now if
+  // needed). Thread-safe.
   const Instance& IndexedInstance(std::size_t index) const;
   // Instances whose kd-tree is built (diagnostics: memory grows with it).
   std::size_t IndexedCount() const;
@@ -183,17 +190,21 @@ class Learner {
   static bool SimilarityIndexed(SimilarityKind kind);
 
   LearnerConfig config_;
-  // Each instance is allocated non-const (make_shared<Instance>) and published as const; the
-  // only later write is its representation.tree, once, under its IndexState (IndexedInstance).
-  // A copy of the learner shares both (the server's trial copy): a tree is built once per
-  // instance, whichever learner asks first.
+  // One entry per stored instance, in the order added, and where each id sits. The instance is
+  // owned non-const and published as const (instances(), Find); the only later write is its
+  // representation.tree, once, under the entry's IndexState (IndexedInstance).
   struct IndexState {
     std::once_flag once;
     std::atomic<bool> built{false};
   };
-  std::vector<std::shared_ptr<const Instance>> instances_;
-  std::vector<std::shared_ptr<IndexState>> index_;        // parallel to instances_
-  std::vector<ClassificationRecord> records_;             // IB3 records, parallel to instances_
+  struct Entry {
+    std::shared_ptr<Instance> instance;
+    ClassificationRecord record;  // IB3
+    std::unique_ptr<IndexState> index;
+  };
+  const Instance& At(std::size_t index) const { return *entries_[index].instance; }
+  std::vector<Entry> entries_;
+  std::unordered_map<InstanceId, std::size_t> position_;  // id -> index into entries_
   std::map<std::vector<std::string>, int> class_counts_;  // IB3: label sets seen while teaching
   int taught_ = 0;
   InstanceId next_id_ = 1;
