@@ -1,12 +1,13 @@
 #pragma once
-// The IB knowledge base on disk: one SQLite file (WAL, synchronous=FULL, busy timeout,
-// BEGIN IMMEDIATE writes, migrations by PRAGMA user_version). Representations are stored as
-// versioned, checksummed blobs so any configured similarity works without the original cloud.
+// The IB knowledge base behind one interface, two backends: an embedded SQLite file
+// (storage/sqlite_store.h, the default) and a PostgreSQL server shared by a fleet of daemons
+// (storage/postgres_store.h). Representations are stored as versioned, checksummed blobs so any
+// configured similarity works without the original cloud. Both backends pass the same suite
+// (tests/storage/store_suite_test.cc) and write the same schema version.
 //
-// Thread-safety: one KnowledgeStore is used by one writer at a time (the server serialises
-// Teach/Forget); Backup may run concurrently with writes (it uses its own connection). Every
-// other method takes an internal mutex around the store's single connection, so concurrent
-// calls are safe but do not run in parallel.
+// Thread-safety: every method may be called from any thread. The daemon serialises its own
+// Teach/Forget; several stores (processes or daemons) on one PostgreSQL database may commit
+// concurrently, and every commit is assigned the next change sequence in commit order.
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -60,6 +61,14 @@ struct StoreOptions {
   // this set gets FailedPrecondition naming the holder. The daemon sets it; tools reading a
   // store beside a running daemon do not.
   bool exclusive = false;
+  // PostgreSQL only: each statement is cancelled after this long (SET statement_timeout on every
+  // connection; 0 = none), and at most this many connections are open at once (callers wait
+  // for a free one, up to statement_timeout_ms, then get Unavailable).
+  int statement_timeout_ms = 30000;
+  int max_connections = 4;
+  // PostgreSQL only: seconds to wait for a connection (libpq connect_timeout) unless the URI
+  // sets its own.
+  int connect_timeout_s = 10;
 };
 
 // A page of ids for ListIds (keyset paging: pass the last id of a page as `after_id`).
@@ -69,59 +78,96 @@ struct ListQuery {
   int limit = 100;                // at most this many (<= 0: no limit)
 };
 
+// What changed after a change sequence (ChangesSince): the instances added since and still
+// stored (decoded, with metadata), the ids removed since, the IB3 records updated since (of
+// instances not in `added`), and the latest sequence, to pass to the next call.
+struct ChangeBatch {
+  std::vector<StoredInstance> added;
+  std::vector<core::InstanceId> removed;
+  std::vector<std::pair<core::InstanceId, core::ClassificationRecord>> record_updates;
+  std::int64_t latest_seq = 0;
+};
+
+// A whole knowledge base, for copying one store into another (affordance-admin migrate).
+// last_assigned_id is the highest id ever assigned (removed ones included), so the copy never
+// reuses one either.
+struct StoreSnapshot {
+  std::vector<StoredInstance> instances;
+  LearnerState state;
+  std::map<std::string, std::string> markers;
+  core::InstanceId last_assigned_id = 0;
+};
+
 class KnowledgeStore {
  public:
-  // Opens or creates the database, applies migrations, runs quick_check. FailedPrecondition for
-  // a schema newer than this binary knows, for an existing empty (0-byte) file (a truncated
-  // store must not be taken for a new one) and, with options.exclusive, for a store another
-  // process holds; DataLoss when quick_check fails.
-  static core::StatusOr<std::unique_ptr<KnowledgeStore>> Open(const std::string& path,
+  // `locator` is a file path (SQLite) or a libpq URI starting with postgresql:// or postgres://
+  // (IsPostgresLocator). Opens or creates the database and applies migrations.
+  // SQLite: runs quick_check; FailedPrecondition for a schema newer than this binary knows, for
+  // an existing empty (0-byte) file (a truncated store must not be taken for a new one) and,
+  // with options.exclusive, for a store another process holds; DataLoss when quick_check fails.
+  // PostgreSQL: Unavailable when the server cannot be reached; FailedPrecondition for a newer
+  // schema. Messages never contain a password (see locator()).
+  static core::StatusOr<std::unique_ptr<KnowledgeStore>> Open(const std::string& locator,
                                                               const StoreOptions& options = {});
-  ~KnowledgeStore();
+  virtual ~KnowledgeStore();
   KnowledgeStore(const KnowledgeStore&) = delete;
   KnowledgeStore& operator=(const KnowledgeStore&) = delete;
 
   // Every instance, ordered by id. DataLoss names the instance whose blob fails its checksum.
-  core::StatusOr<std::vector<StoredInstance>> LoadAll() const;
-  core::StatusOr<LearnerState> LoadLearnerState() const;
+  virtual core::StatusOr<std::vector<StoredInstance>> LoadAll() const = 0;
+  virtual core::StatusOr<LearnerState> LoadLearnerState() const = 0;
 
   // One transaction: inserts `candidate` when plan.store (the returned id is the new one, else 0),
   // applies plan.record_updates and plan.drops, saves `state`. Durable when it returns OK.
   // The store assigns ids (never reused): candidate.id is ignored, candidate.record is ignored in
   // favour of plan.new_record. Updates and drops of ids not stored are skipped. On error nothing
   // of the transaction is kept.
-  core::StatusOr<core::InstanceId> CommitTeach(const core::TeachPlan& plan,
-                                               const core::Instance& candidate,
-                                               const InstanceMetadata& metadata,
-                                               const LearnerState& state);
+  virtual core::StatusOr<core::InstanceId> CommitTeach(const core::TeachPlan& plan,
+                                                       const core::Instance& candidate,
+                                                       const InstanceMetadata& metadata,
+                                                       const LearnerState& state) = 0;
   // A small named value kept beside the learner state (e.g. "seed" -> "pending"); an empty value
   // removes it. GetMarker returns "" when absent. Durable when SetMarker returns OK.
-  core::Status SetMarker(const std::string& key, const std::string& value);
-  core::StatusOr<std::string> GetMarker(const std::string& key) const;
+  virtual core::Status SetMarker(const std::string& key, const std::string& value) = 0;
+  virtual core::StatusOr<std::string> GetMarker(const std::string& key) const = 0;
 
   // Deletes the given ids in one transaction; returns how many existed.
-  core::StatusOr<int> Remove(const std::vector<core::InstanceId>& ids);
-  core::StatusOr<std::optional<StoredInstance>> Get(core::InstanceId id) const;
+  virtual core::StatusOr<int> Remove(const std::vector<core::InstanceId>& ids) = 0;
+  virtual core::StatusOr<std::optional<StoredInstance>> Get(core::InstanceId id) const = 0;
 
   // Listing without decoding any blob: ids in ascending order, instance count, label counts.
-  core::StatusOr<std::vector<core::InstanceId>> ListIds(const ListQuery& query) const;
-  core::StatusOr<std::int64_t> Count() const;
-  core::StatusOr<std::map<std::string, int>> CountByLabel() const;
-  // Full PRAGMA integrity_check (slow on a large file); DataLoss with its first findings.
-  core::Status IntegrityCheck() const;
+  virtual core::StatusOr<std::vector<core::InstanceId>> ListIds(const ListQuery& query) const = 0;
+  virtual core::StatusOr<std::int64_t> Count() const = 0;
+  virtual core::StatusOr<std::map<std::string, int>> CountByLabel() const = 0;
+  // A full check (SQLite: PRAGMA integrity_check and foreign keys, slow on a large file;
+  // PostgreSQL: no orphan rows); DataLoss with its first findings.
+  virtual core::Status IntegrityCheck() const = 0;
 
-  // Online backup to a new file (VACUUM INTO); does not block readers or the writer for long.
-  core::Status Backup(const std::string& destination_path) const;
+  // SQLite: online backup to a new file (VACUUM INTO); does not block readers or the writer for
+  // long. PostgreSQL: FailedPrecondition pointing at pg_dump (docs/DEPLOY.md).
+  virtual core::Status Backup(const std::string& destination_path) const = 0;
 
-  const std::string& path() const { return path_; }
-  std::int64_t SizeBytes() const;  // database + WAL
-  static int SchemaVersion();      // the version this binary writes
+  // Where the store lives, safe to show: the file path, or the URI without its password.
+  virtual const std::string& locator() const = 0;
+  const std::string& path() const { return locator(); }
+  // SQLite: database + WAL; PostgreSQL: pg_database_size (0 when it cannot be read).
+  virtual std::int64_t SizeBytes() const = 0;
+  static int SchemaVersion();  // the version this binary writes (both backends)
 
- private:
+  // The change feed. Every commit (CommitTeach, Remove, SetMarker) takes the next change
+  // sequence, in commit order. ChangesSince(seq) answers what changed after `seq` (0 = since
+  // the store was created); WaitForChange blocks up to timeout_ms and answers true as soon as a
+  // sequence newer than `seq` exists (PostgreSQL: LISTEN/NOTIFY; SQLite: polls).
+  virtual core::StatusOr<ChangeBatch> ChangesSince(std::int64_t seq) const = 0;
+  virtual core::StatusOr<bool> WaitForChange(std::int64_t seq, int timeout_ms) const = 0;
+
+  // The whole base (Export) and its copy into an empty store, ids kept, in one transaction
+  // (Import; FailedPrecondition when the store already holds instances or a learner state).
+  virtual core::StatusOr<StoreSnapshot> Export() const = 0;
+  virtual core::Status Import(const StoreSnapshot& snapshot) = 0;
+
+ protected:
   KnowledgeStore() = default;
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-  std::string path_;
 };
 
 }  // namespace affordance::storage

@@ -49,6 +49,21 @@ const std::vector<const char*>& Migrations() {
       ALTER TABLE instances ADD COLUMN content_sha256 TEXT NOT NULL DEFAULT '';
       CREATE INDEX instances_by_content ON instances(content_sha256) WHERE content_sha256 <> '';
       )sql",
+      // v3 -> v4: the change feed (KnowledgeStore::ChangesSince). change_head holds the latest
+      // change sequence, bumped once per commit; changes lists the instances each commit added,
+      // removed or whose IB3 record it updated. The instances already stored count as added by
+      // change 1.
+      R"sql(
+      CREATE TABLE change_head(id INTEGER PRIMARY KEY CHECK(id = 1), seq INTEGER NOT NULL);
+      INSERT INTO change_head(id, seq)
+        SELECT 1, CASE WHEN EXISTS(SELECT 1 FROM instances) THEN 1 ELSE 0 END;
+      CREATE TABLE changes(
+        seq INTEGER NOT NULL,
+        instance_id INTEGER NOT NULL,
+        kind TEXT NOT NULL CHECK(kind IN ('add', 'remove', 'record')),
+        PRIMARY KEY(seq, instance_id, kind)) WITHOUT ROWID;
+      INSERT INTO changes(seq, instance_id, kind) SELECT 1, id, 'add' FROM instances;
+      )sql",
   };
   return kMigrations;
 }

@@ -1,6 +1,9 @@
-# Storage suites: real SQLite files in a temporary directory.
+# Storage suites: real SQLite files in a temporary directory, and a real PostgreSQL 15 server
+# started by the suite itself (tests/storage/postgres_server.h; skipped when not installed).
 find_package(SQLite3 REQUIRED)
 find_package(ZLIB REQUIRED)  # zlib's crc32 is the reference for storage/crc32
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)
 
 affordance_add_test(storage_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/crc32_test.cc
@@ -12,6 +15,14 @@ affordance_add_test(storage_test
           ${CMAKE_CURRENT_SOURCE_DIR}/knowledge_store_crash_test.cc
           ${CMAKE_CURRENT_SOURCE_DIR}/calibration_codec_test.cc
   LIBS affordance_storage SQLite::SQLite3 ZLIB::ZLIB)
+
+# The shared suite (each test on SQLite and on PostgreSQL) and the PostgreSQL-only tests; one
+# test server per binary.
+affordance_add_test(store_suite_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/store_suite_test.cc
+          ${CMAKE_CURRENT_SOURCE_DIR}/postgres_store_test.cc
+          ${CMAKE_CURRENT_SOURCE_DIR}/postgres_server.cc
+  LIBS affordance_storage SQLite::SQLite3 PkgConfig::LIBPQ)
 
 # Not a test: prints commit latency and LoadAll time (see its --help).
 add_executable(knowledge_store_measure ${CMAKE_CURRENT_SOURCE_DIR}/knowledge_store_measure.cc)

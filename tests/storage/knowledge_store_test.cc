@@ -1,5 +1,7 @@
-// KnowledgeStore on real SQLite files: commit, load, remove, metadata, IB3 records, learner
-// state, reopening, listing and the schema checks at open.
+// What only the SQLite backend has: WAL, the schema checks and migrations by user_version, the
+// exclusive lock, empty and foreign files. The backend-neutral tests (commit, load, remove,
+// metadata, records, learner state, markers, listing) are the shared suite,
+// tests/storage/store_suite_test.cc.
 #include "storage/knowledge_store.h"
 
 #include <gtest/gtest.h>
@@ -12,6 +14,7 @@
 namespace affordance::storage {
 namespace {
 
+using testing::CommitOrDie;
 using testing::ExpectSameRepresentation;
 using testing::MakeInstance;
 using testing::RawDatabase;
@@ -24,21 +27,12 @@ std::unique_ptr<KnowledgeStore> OpenOrDie(const std::string& path, StoreOptions 
   return store.ok() ? std::move(store).value() : nullptr;
 }
 
-core::InstanceId CommitOrDie(KnowledgeStore& store, const core::Instance& instance,
-                             const core::TeachPlan& plan = StorePlan(),
-                             const InstanceMetadata& metadata = {},
-                             const LearnerState& state = {}) {
-  auto id = store.CommitTeach(plan, instance, metadata, state);
-  EXPECT_TRUE(id.ok()) << id.status().ToString();
-  return id.ok() ? *id : 0;
-}
-
 TEST(KnowledgeStore, CreatesTheCurrentSchemaVersion) {
   TempDatabase db;
   {
     auto store = OpenOrDie(db.path());
     ASSERT_NE(store, nullptr);
-    EXPECT_EQ(KnowledgeStore::SchemaVersion(), 3);  // v2: metadata checksums, v3: content_sha256
+    EXPECT_EQ(KnowledgeStore::SchemaVersion(), 4);  // v2 checksums, v3 content_sha256, v4 changes
     EXPECT_GT(store->SizeBytes(), 0);
     EXPECT_EQ(store->path(), db.path());
   }
@@ -52,199 +46,6 @@ TEST(KnowledgeStore, CreatesTheCurrentSchemaVersion) {
   ASSERT_EQ(sqlite3_step(s), SQLITE_ROW);
   EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(s, 0)), "wal");
   sqlite3_finalize(s);
-}
-
-TEST(KnowledgeStore, CommitLoadAndGetRoundTripEverything) {
-  TempDatabase db;
-  auto store = OpenOrDie(db.path());
-  ASSERT_NE(store, nullptr);
-  const core::Instance a = MakeInstance(1, {"rollable", "graspable"});  // unsorted on purpose
-  const core::Instance b = MakeInstance(2, {"pushable"});
-  InstanceMetadata metadata{"mug-03", "kinect:frame-118", "handle left", 1700000000123};
-  const core::InstanceId id_a = CommitOrDie(*store, a, StorePlan(4, 3), metadata);
-  const core::InstanceId id_b = CommitOrDie(*store, b);
-  EXPECT_GT(id_a, 0);
-  EXPECT_GT(id_b, id_a);
-
-  auto all = store->LoadAll();
-  ASSERT_TRUE(all.ok()) << all.status().ToString();
-  ASSERT_EQ(all->size(), 2u);
-  const StoredInstance& first = (*all)[0];
-  EXPECT_EQ(first.instance.id, id_a);
-  EXPECT_EQ(first.instance.labels, (std::vector<std::string>{"graspable", "rollable"}));
-  EXPECT_EQ(first.instance.record.attempts, 4);
-  EXPECT_EQ(first.instance.record.successes, 3);
-  EXPECT_EQ(first.metadata.name, "mug-03");
-  EXPECT_EQ(first.metadata.source, "kinect:frame-118");
-  EXPECT_EQ(first.metadata.note, "handle left");
-  EXPECT_EQ(first.metadata.created_unix_ms, 1700000000123);
-  EXPECT_EQ(first.stored_cloud_points, a.representation.cloud.size());
-  ExpectSameRepresentation(a.representation, first.instance.representation);
-  EXPECT_GT((*all)[1].metadata.created_unix_ms, 1600000000000);  // set by the store
-  ExpectSameRepresentation(b.representation, (*all)[1].instance.representation);
-
-  auto got = store->Get(id_b);
-  ASSERT_TRUE(got.ok() && got->has_value());
-  EXPECT_EQ((*got)->instance.labels, b.labels);
-  ExpectSameRepresentation(b.representation, (*got)->instance.representation);
-  auto missing = store->Get(id_b + 100);
-  ASSERT_TRUE(missing.ok());
-  EXPECT_FALSE(missing->has_value());
-}
-
-TEST(KnowledgeStore, PlanWithoutStoreInsertsNothingButSavesState) {
-  TempDatabase db;
-  auto store = OpenOrDie(db.path());
-  ASSERT_NE(store, nullptr);
-  core::TeachPlan plan;  // correct classification: IB2 stores nothing
-  plan.correct = true;
-  LearnerState state;
-  state.taught = 5;
-  EXPECT_EQ(CommitOrDie(*store, MakeInstance(1, {"graspable"}), plan, {}, state), 0);
-  EXPECT_EQ(store->Count().value(), 0);
-  EXPECT_EQ(store->LoadLearnerState()->taught, 5);
-}
-
-TEST(KnowledgeStore, RejectsAnInstanceWithoutLabels) {
-  TempDatabase db;
-  auto store = OpenOrDie(db.path());
-  ASSERT_NE(store, nullptr);
-  auto id = store->CommitTeach(StorePlan(), MakeInstance(1, {}), {}, {});
-  EXPECT_EQ(id.status().code(), core::StatusCode::kInvalidArgument);
-  id = store->CommitTeach(StorePlan(), MakeInstance(1, {"a", ""}), {}, {});
-  EXPECT_EQ(id.status().code(), core::StatusCode::kInvalidArgument);
-  EXPECT_EQ(store->Count().value(), 0);
-}
-
-TEST(KnowledgeStore, AppliesRecordUpdatesAndDropsWithTheNewInstance) {
-  TempDatabase db;
-  auto store = OpenOrDie(db.path());
-  ASSERT_NE(store, nullptr);
-  const auto id1 = CommitOrDie(*store, MakeInstance(1, {"graspable"}));
-  const auto id2 = CommitOrDie(*store, MakeInstance(2, {"graspable"}));
-  const auto id3 = CommitOrDie(*store, MakeInstance(3, {"pushable"}));
-
-  core::TeachPlan plan = StorePlan(1, 1);
-  plan.record_updates = {{id1, {7, 2}}, {id3, {5, 5}}, {9999, {1, 1}}};  // 9999 is skipped
-  plan.drops = {id2, 8888};
-  const auto id4 = CommitOrDie(*store, MakeInstance(4, {"pushable"}), plan);
-
-  auto all = store->LoadAll();
-  ASSERT_TRUE(all.ok());
-  ASSERT_EQ(all->size(), 3u);
-  EXPECT_EQ((*all)[0].instance.id, id1);
-  EXPECT_EQ((*all)[0].instance.record.attempts, 7);
-  EXPECT_EQ((*all)[0].instance.record.successes, 2);
-  EXPECT_EQ((*all)[1].instance.id, id3);
-  EXPECT_EQ((*all)[1].instance.record.attempts, 5);
-  EXPECT_EQ((*all)[2].instance.id, id4);
-  EXPECT_EQ((*all)[2].instance.record.attempts, 1);
-  // The drop cascaded to its labels and blobs.
-  RawDatabase raw(db.path());
-  EXPECT_EQ(
-      raw.QueryInt("SELECT count(*) FROM instance_labels WHERE instance_id=" + std::to_string(id2)),
-      0);
-  EXPECT_EQ(
-      raw.QueryInt("SELECT count(*) FROM representations WHERE instance_id=" + std::to_string(id2)),
-      0);
-}
-
-TEST(KnowledgeStore, RemoveCountsExistingIdsAndNeverReusesThem) {
-  TempDatabase db;
-  auto store = OpenOrDie(db.path());
-  ASSERT_NE(store, nullptr);
-  const auto id1 = CommitOrDie(*store, MakeInstance(1, {"a"}));
-  const auto id2 = CommitOrDie(*store, MakeInstance(2, {"b"}));
-  const auto id3 = CommitOrDie(*store, MakeInstance(3, {"c"}));
-  auto removed = store->Remove({id3, id1, id3, 12345});
-  ASSERT_TRUE(removed.ok());
-  EXPECT_EQ(*removed, 2);
-  auto all = store->LoadAll();
-  ASSERT_TRUE(all.ok());
-  ASSERT_EQ(all->size(), 1u);
-  EXPECT_EQ((*all)[0].instance.id, id2);
-  EXPECT_GT(CommitOrDie(*store, MakeInstance(4, {"d"})), id3);  // the highest id is not reused
-  EXPECT_EQ(store->Remove({}).value(), 0);
-}
-
-TEST(KnowledgeStore, LearnerStateRoundTripsAndDefaultsToEmpty) {
-  TempDatabase db;
-  auto store = OpenOrDie(db.path());
-  ASSERT_NE(store, nullptr);
-  auto empty = store->LoadLearnerState();
-  ASSERT_TRUE(empty.ok());
-  EXPECT_TRUE(empty->class_counts.empty());
-  EXPECT_EQ(empty->taught, 0);
-  LearnerState state;
-  state.class_counts[{"graspable"}] = 2;
-  state.class_counts[{"graspable", "rollable"}] = 1;
-  state.taught = 3;
-  CommitOrDie(*store, MakeInstance(1, {"graspable"}), StorePlan(), {}, state);
-  state.taught = 4;  // the next commit replaces it
-  CommitOrDie(*store, MakeInstance(2, {"graspable"}), StorePlan(), {}, state);
-  auto loaded = store->LoadLearnerState();
-  ASSERT_TRUE(loaded.ok());
-  EXPECT_EQ(loaded->class_counts, state.class_counts);
-  EXPECT_EQ(loaded->taught, 4);
-}
-
-TEST(KnowledgeStore, ReopenedStoreHasEverything) {
-  TempDatabase db;
-  const core::Instance a = MakeInstance(5, {"liftable"});
-  core::InstanceId id = 0;
-  {
-    auto store = OpenOrDie(db.path());
-    ASSERT_NE(store, nullptr);
-    LearnerState state;
-    state.class_counts[{"liftable"}] = 1;
-    state.taught = 1;
-    id = CommitOrDie(*store, a, StorePlan(2, 1), {"box", "", "", 0}, state);
-  }
-  StoreOptions options;
-  options.create_if_missing = false;
-  auto store = OpenOrDie(db.path(), options);
-  ASSERT_NE(store, nullptr);
-  auto all = store->LoadAll();
-  ASSERT_TRUE(all.ok());
-  ASSERT_EQ(all->size(), 1u);
-  EXPECT_EQ((*all)[0].instance.id, id);
-  EXPECT_EQ((*all)[0].metadata.name, "box");
-  EXPECT_EQ((*all)[0].instance.record.successes, 1);
-  ExpectSameRepresentation(a.representation, (*all)[0].instance.representation);
-  EXPECT_EQ(store->LoadLearnerState()->taught, 1);
-  EXPECT_TRUE(store->IntegrityCheck().ok());
-}
-
-TEST(KnowledgeStore, ListsIdsByLabelWithPagingAndCountsLabels) {
-  TempDatabase db;
-  auto store = OpenOrDie(db.path());
-  ASSERT_NE(store, nullptr);
-  std::vector<core::InstanceId> graspable;
-  for (unsigned i = 0; i < 7; ++i) {
-    const bool g = i % 2 == 0;
-    const auto id =
-        CommitOrDie(*store, MakeInstance(i,
-                                         g ? std::vector<std::string>{"graspable"}
-                                           : std::vector<std::string>{"pushable", "rollable"},
-                                         20));
-    if (g) graspable.push_back(id);
-  }
-  std::vector<core::InstanceId> paged;
-  ListQuery query{"graspable", 0, 3};
-  for (;;) {
-    auto page = store->ListIds(query);
-    ASSERT_TRUE(page.ok());
-    if (page->empty()) break;
-    EXPECT_LE(page->size(), 3u);
-    paged.insert(paged.end(), page->begin(), page->end());
-    query.after_id = page->back();
-  }
-  EXPECT_EQ(paged, graspable);
-  EXPECT_EQ(store->ListIds({"", 0, 0})->size(), 7u);
-  EXPECT_TRUE(store->ListIds({"unknown", 0, 10})->empty());
-  EXPECT_EQ(store->Count().value(), 7);
-  const std::map<std::string, int> expected{{"graspable", 4}, {"pushable", 3}, {"rollable", 3}};
-  EXPECT_EQ(store->CountByLabel().value(), expected);
 }
 
 TEST(KnowledgeStore, MissingFileWithoutCreateIsNotFound) {
@@ -335,23 +136,8 @@ TEST(KnowledgeStore, AnEmptyFileIsNotTakenForANewStore) {
   EXPECT_NE(store.status().message().find("empty file (0 bytes)"), std::string::npos);
 }
 
-TEST(KnowledgeStore, MarkersAreKeptBesideTheLearnerState) {
-  TempDatabase db;
-  {
-    auto store = OpenOrDie(db.path());
-    EXPECT_EQ(*store->GetMarker("seed"), "");
-    ASSERT_TRUE(store->SetMarker("seed", "pending").ok());
-    EXPECT_EQ(store->SetMarker("", "x").code(), core::StatusCode::kInvalidArgument);
-  }
-  auto store = OpenOrDie(db.path());
-  EXPECT_EQ(*store->GetMarker("seed"), "pending");
-  EXPECT_TRUE(store->LoadLearnerState().ok());  // the marker is not learner state
-  ASSERT_TRUE(store->SetMarker("seed", "").ok());
-  EXPECT_EQ(*store->GetMarker("seed"), "");
-}
-
-// A knowledge base from before content hashes (schema v2) is migrated in place: its instances
-// are kept, with an empty hash, and new ones record theirs.
+// A knowledge base from before content hashes and the change feed (schema v2) is migrated in
+// place: its instances are kept, with an empty hash, and new ones record theirs.
 TEST(KnowledgeStore, MigratesADatabaseFromBeforeContentHashesKeepingItsInstances) {
   TempDatabase db;
   core::InstanceId old_id = 0;
@@ -362,6 +148,8 @@ TEST(KnowledgeStore, MigratesADatabaseFromBeforeContentHashesKeepingItsInstances
   }
   {
     RawDatabase raw(db.path());  // back to v2, as a binary before content hashes left it
+    raw.Exec("DROP TABLE changes");
+    raw.Exec("DROP TABLE change_head");
     raw.Exec("DROP INDEX instances_by_content");
     raw.Exec("ALTER TABLE instances DROP COLUMN content_sha256");
     raw.Exec("PRAGMA user_version = 2");
@@ -379,7 +167,17 @@ TEST(KnowledgeStore, MigratesADatabaseFromBeforeContentHashesKeepingItsInstances
   EXPECT_EQ((*all)[0].metadata.content_sha256, "");
   EXPECT_EQ((*all)[1].instance.id, new_id);
   EXPECT_EQ((*all)[1].metadata.content_sha256, std::string(64, 'a'));
-  EXPECT_EQ(RawDatabase(db.path()).QueryInt("PRAGMA user_version"), 3);
+  EXPECT_EQ(RawDatabase(db.path()).QueryInt("PRAGMA user_version"), 4);
+  // The change feed (v4) counts the instances it found as added by change 1.
+  auto feed = store->ChangesSince(0);
+  ASSERT_TRUE(feed.ok()) << feed.status().ToString();
+  EXPECT_EQ(feed->latest_seq, 2);
+  ASSERT_EQ(feed->added.size(), 2u);
+  EXPECT_EQ(feed->added[0].instance.id, old_id);
+  auto since_migration = store->ChangesSince(1);
+  ASSERT_TRUE(since_migration.ok());
+  ASSERT_EQ(since_migration->added.size(), 1u);
+  EXPECT_EQ(since_migration->added[0].instance.id, new_id);
 }
 
 TEST(KnowledgeStore, RefusesAnotherApplicationsDatabase) {

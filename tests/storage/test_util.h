@@ -24,8 +24,10 @@ class TempDatabase {
   TempDatabase() {
     static std::atomic<int> counter{0};
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = ::testing::TempDir() + "affordance_storage_" + std::to_string(::getpid()) + "_" +
-            (info ? std::string(info->name()) : "x") + "_" + std::to_string(counter++) + ".db";
+    std::string name = info ? std::string(info->name()) : "x";
+    for (char& c : name) c = c == '/' ? '_' : c;  // parameterised tests: "Name/param"
+    path_ = ::testing::TempDir() + "affordance_storage_" + std::to_string(::getpid()) + "_" + name +
+            "_" + std::to_string(counter++) + ".db";
     Remove(path_);
   }
   ~TempDatabase() { Remove(path_); }
@@ -100,6 +102,15 @@ inline core::TeachPlan StorePlan(int attempts = 0, int successes = 0) {
   plan.store = true;
   plan.new_record = {attempts, successes};
   return plan;
+}
+
+inline core::InstanceId CommitOrDie(KnowledgeStore& store, const core::Instance& instance,
+                                    const core::TeachPlan& plan = StorePlan(),
+                                    const InstanceMetadata& metadata = {},
+                                    const LearnerState& state = {}) {
+  auto id = store.CommitTeach(plan, instance, metadata, state);
+  EXPECT_TRUE(id.ok()) << id.status().ToString();
+  return id.ok() ? *id : 0;
 }
 
 // A raw connection to tamper with a file (tests only). Fails the test on any SQL error.

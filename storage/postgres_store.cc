@@ -1,0 +1,543 @@
+#include "storage/postgres_store.h"
+
+#include <poll.h>
+
+#include <chrono>
+#include <limits>
+#include <mutex>
+
+#include "storage/crc32.h"
+#include "storage/pg_connection.h"
+#include "storage/postgres_locator.h"
+#include "storage/postgres_schema.h"
+#include "storage/representation_codec.h"
+#include "storage/schema.h"
+#include "storage/store_queries.h"
+#include "storage/stored_instance.h"
+
+namespace affordance::storage {
+namespace {
+
+using core::Status;
+using core::StatusOr;
+
+constexpr const char* kChannel = "affordance_changes";
+constexpr const char* kReadTransaction = "BEGIN ISOLATION LEVEL REPEATABLE READ READ ONLY";
+
+std::int64_t NowUnixMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+Status Prefixed(const std::string& shown, const Status& status) {
+  return Status(status.code(), shown + ": " + status.message());
+}
+
+// The SET statements every connection runs first.
+std::string SessionSetup(const StoreOptions& options) {
+  std::string setup =
+      "SET statement_timeout = " + std::to_string(std::max(0, options.statement_timeout_ms)) +
+      "; SET client_min_messages = warning;";
+  if (!options.durable) setup += " SET synchronous_commit = off;";
+  if (options.read_only) setup += " SET default_transaction_read_only = on;";
+  return setup;
+}
+
+std::vector<pg::Param> Bound(Selection selection, std::int64_t bound) {
+  if (selection == Selection::kAll) return {};
+  return {pg::Int(bound)};
+}
+
+// Loads the selected instances, ordered by id, inside the caller's transaction.
+StatusOr<std::vector<StoredInstance>> LoadRows(pg::Connection& c, Selection selection,
+                                               std::int64_t bound) {
+  const std::vector<pg::Param> params = Bound(selection, bound);
+  auto rows =
+      c.Exec(kSelectInstancesSql + SelectionCondition(selection, "id") + " ORDER BY id", params);
+  if (!rows.ok()) return rows.status();
+  std::vector<StoredInstance> result(static_cast<std::size_t>(rows->rows()));
+  std::vector<std::optional<std::int64_t>> metadata_crcs;
+  for (int r = 0; r < rows->rows(); ++r) {
+    StoredInstance& stored = result[static_cast<std::size_t>(r)];
+    stored.instance.id = rows->Int64(r, 0);
+    stored.metadata.created_unix_ms = rows->Int64(r, 1);
+    stored.metadata.name = std::string(rows->Bytes(r, 2));
+    stored.metadata.source = std::string(rows->Bytes(r, 3));
+    stored.metadata.note = std::string(rows->Bytes(r, 4));
+    stored.instance.record.attempts = static_cast<int>(rows->Int64(r, 5));
+    stored.instance.record.successes = static_cast<int>(rows->Int64(r, 6));
+    metadata_crcs.push_back(rows->IsNull(r, 7) ? std::nullopt
+                                               : std::optional<std::int64_t>(rows->Int64(r, 7)));
+    stored.metadata.content_sha256 = std::string(rows->Bytes(r, 8));
+  }
+  auto labels = c.Exec(kSelectLabelsSql + SelectionCondition(selection, "instance_id") +
+                           " ORDER BY instance_id, label",
+                       params);
+  if (!labels.ok()) return labels.status();
+  for (int r = 0; r < labels->rows(); ++r) {
+    if (StoredInstance* stored = FindLoaded(result, labels->Int64(r, 0))) {
+      stored->instance.labels.emplace_back(labels->Bytes(r, 1));
+    }
+  }
+  for (std::size_t i = 0; i < result.size(); ++i) {
+    AFF_RETURN_IF_ERROR(VerifyMetadata(result[i], metadata_crcs[i]));
+  }
+  auto blobs = c.Exec(
+      kSelectBlobsSql + SelectionCondition(selection, "instance_id") + " ORDER BY instance_id",
+      params);
+  if (!blobs.ok()) return blobs.status();
+  std::vector<unsigned> kinds_seen(result.size(), 0);
+  for (int r = 0; r < blobs->rows(); ++r) {
+    StoredInstance* stored = FindLoaded(result, blobs->Int64(r, 0));
+    if (stored == nullptr) continue;
+    AFF_RETURN_IF_ERROR(DecodeStoredBlob(blobs->Bytes(r, 1), blobs->Int64(r, 2), blobs->Int64(r, 3),
+                                         blobs->Bytes(r, 4), stored,
+                                         &kinds_seen[stored - result.data()]));
+  }
+  for (std::size_t i = 0; i < result.size(); ++i) {
+    AFF_RETURN_IF_ERROR(FinishLoaded(&result[i], kinds_seen[i]));
+  }
+  return result;
+}
+
+// The value of a learner_state key; "" when absent.
+StatusOr<std::string> ReadStateValue(pg::Connection& c, const std::string& key) {
+  auto rows = c.Exec("SELECT value FROM learner_state WHERE key = $1", {pg::Text(key)});
+  if (!rows.ok()) return rows.status();
+  if (rows->rows() == 0) return std::string();
+  return std::string(rows->Bytes(0, 0));
+}
+
+StatusOr<LearnerState> ReadLearnerState(pg::Connection& c) {
+  auto value = ReadStateValue(c, kLearnerStateKey);
+  if (!value.ok()) return value.status();
+  if (value->empty()) return LearnerState{};
+  return DecodeLearnerState(*value);
+}
+
+Status WriteStateValue(pg::Connection& c, const std::string& key, const std::string& value) {
+  return c.Run(
+      "INSERT INTO learner_state(key, value) VALUES($1, $2) "
+      "ON CONFLICT(key) DO UPDATE SET value = EXCLUDED.value",
+      {pg::Text(key), pg::Bytes(value)});
+}
+
+Status RecordChange(pg::Connection& c, std::int64_t seq, core::InstanceId id, const char* kind) {
+  return c.Run(
+      "INSERT INTO changes(seq, instance_id, kind) VALUES($1, $2, $3) ON CONFLICT DO NOTHING",
+      {pg::Int(seq), pg::Int(id), pg::Text(kind)});
+}
+
+// Delivered to every listener when the transaction commits (never when it rolls back).
+Status Notify(pg::Connection& c, std::int64_t seq) {
+  return c.Run("SELECT pg_notify($1, $2)", {pg::Text(kChannel), pg::Int(seq)});
+}
+
+// Inserts one instance; `id` 0 lets the sequence assign it. `labels` are normalised.
+StatusOr<core::InstanceId> InsertInstance(pg::Connection& c, core::InstanceId id,
+                                          const std::vector<std::string>& labels,
+                                          const InstanceMetadata& metadata,
+                                          const core::ClassificationRecord& record,
+                                          const std::vector<EncodedBlob>& blobs) {
+  const std::int64_t created =
+      metadata.created_unix_ms != 0 ? metadata.created_unix_ms : NowUnixMs();
+  std::vector<pg::Param> params = {
+      pg::Int(created),
+      pg::Text(metadata.name),
+      pg::Text(metadata.source),
+      pg::Text(metadata.note),
+      pg::Int(record.attempts),
+      pg::Int(record.successes),
+      pg::Int(MetadataCrc(created, metadata.name, metadata.source, metadata.note, labels)),
+      pg::Text(metadata.content_sha256)};
+  if (id != 0) params.push_back(pg::Int(id));
+  auto inserted = c.QueryInt(
+      std::string("INSERT INTO instances(created_ms, name, source, note, attempts, successes, "
+                  "metadata_crc32, content_sha256") +
+          (id != 0 ? ", id) VALUES($1, $2, $3, $4, $5, $6, $7, $8, $9)"
+                   : ") VALUES($1, $2, $3, $4, $5, $6, $7, $8)") +
+          " RETURNING id",
+      params);
+  if (!inserted.ok()) return inserted.status();
+  for (const auto& label : labels) {
+    AFF_RETURN_IF_ERROR(c.Run("INSERT INTO instance_labels(instance_id, label) VALUES($1, $2)",
+                              {pg::Int(*inserted), pg::Text(label)}));
+  }
+  for (const auto& blob : blobs) {
+    AFF_RETURN_IF_ERROR(
+        c.Run("INSERT INTO representations(instance_id, kind, format_version, crc32, data) "
+              "VALUES($1, $2, $3, $4, $5)",
+              {pg::Int(*inserted), pg::Text(BlobKindName(blob.kind)), pg::Int(blob.format_version),
+               pg::Int(Crc32(blob.bytes)), pg::Bytes(blob.bytes)}));
+  }
+  return *inserted;
+}
+
+// Deletes one instance; records its removal at `seq` when it existed. Returns 1 or 0.
+StatusOr<int> DeleteInstance(pg::Connection& c, std::int64_t seq, core::InstanceId id) {
+  auto deleted = c.Exec("DELETE FROM instances WHERE id = $1", {pg::Int(id)});
+  if (!deleted.ok()) return deleted.status();
+  if (deleted->Affected() == 0) return 0;
+  AFF_RETURN_IF_ERROR(RecordChange(c, seq, id, "remove"));
+  return 1;
+}
+
+StatusOr<std::vector<core::InstanceId>> Ids(pg::Connection& c, const std::string& sql,
+                                            const std::vector<pg::Param>& params) {
+  auto rows = c.Exec(sql, params);
+  if (!rows.ok()) return rows.status();
+  std::vector<core::InstanceId> ids;
+  ids.reserve(static_cast<std::size_t>(rows->rows()));
+  for (int r = 0; r < rows->rows(); ++r) ids.push_back(rows->Int64(r, 0));
+  return ids;
+}
+
+}  // namespace
+
+struct PostgresStore::Impl {
+  std::string uri;
+  StoreOptions options;
+  std::unique_ptr<pg::Pool> pool;
+  // WaitForChange's own connection, LISTENing on kChannel (opened on first use).
+  mutable std::mutex listen_mu;
+  mutable std::unique_ptr<pg::Connection> listener;
+};
+
+StatusOr<std::unique_ptr<PostgresStore>> PostgresStore::Open(const std::string& uri,
+                                                             const StoreOptions& options) {
+  std::unique_ptr<PostgresStore> store(new PostgresStore());
+  store->shown_ = RedactLocator(uri);
+  store->impl_ = std::make_unique<Impl>();
+  store->impl_->uri = uri;
+  store->impl_->options = options;
+  store->impl_->pool = std::make_unique<pg::Pool>(uri, store->shown_, options.max_connections,
+                                                  options.statement_timeout_ms,
+                                                  options.connect_timeout_s, SessionSetup(options));
+  auto connection = store->impl_->pool->Acquire();
+  if (!connection.ok()) return connection.status();  // names the redacted URI already
+  auto version = CheckPostgresSchema(**connection);
+  if (!version.ok()) return Prefixed(store->shown_, version.status());
+  if (*version == 0 && !options.create_if_missing) {
+    return core::NotFound("no knowledge base at " + store->shown_);
+  }
+  if (*version < CurrentSchemaVersion()) {
+    if (options.read_only) {
+      return core::FailedPrecondition(store->shown_ + ": database schema v" +
+                                      std::to_string(*version) + " needs migrating to v" +
+                                      std::to_string(CurrentSchemaVersion()) +
+                                      "; open it read-write once");
+    }
+    Status migrated = MigratePostgres(**connection);
+    if (!migrated.ok()) return Prefixed(store->shown_, migrated);
+  }
+  return store;
+}
+
+PostgresStore::~PostgresStore() = default;
+
+StatusOr<std::vector<StoredInstance>> PostgresStore::LoadAll() const {
+  auto c = impl_->pool->Acquire();
+  if (!c.ok()) return c.status();
+  auto transaction = pg::Transaction::Begin(**c, kReadTransaction);
+  if (!transaction.ok()) return transaction.status();
+  return LoadRows(**c, Selection::kAll, 0);
+}
+
+StatusOr<std::optional<StoredInstance>> PostgresStore::Get(core::InstanceId id) const {
+  if (id <= 0) return std::optional<StoredInstance>();
+  auto c = impl_->pool->Acquire();
+  if (!c.ok()) return c.status();
+  auto transaction = pg::Transaction::Begin(**c, kReadTransaction);
+  if (!transaction.ok()) return transaction.status();
+  auto loaded = LoadRows(**c, Selection::kOne, id);
+  if (!loaded.ok()) return loaded.status();
+  if (loaded->empty()) return std::optional<StoredInstance>();
+  return std::optional<StoredInstance>(std::move(loaded->front()));
+}
+
+StatusOr<LearnerState> PostgresStore::LoadLearnerState() const {
+  auto c = impl_->pool->Acquire();
+  if (!c.ok()) return c.status();
+  return ReadLearnerState(**c);
+}
+
+Status PostgresStore::SetMarker(const std::string& key, const std::string& value) {
+  if (key.empty() || key == kLearnerStateKey) return core::InvalidArgument("reserved marker key");
+  auto c = impl_->pool->Acquire();
+  if (!c.ok()) return c.status();
+  auto transaction = pg::Transaction::Begin(**c);
+  if (!transaction.ok()) return transaction.status();
+  auto seq = (*c)->QueryInt(kBumpChangeSql);
+  if (!seq.ok()) return seq.status();
+  const std::string stored_key = kMarkerPrefix + key;
+  AFF_RETURN_IF_ERROR(
+      value.empty() ? (*c)->Run("DELETE FROM learner_state WHERE key = $1", {pg::Text(stored_key)})
+                    : WriteStateValue(**c, stored_key, value));
+  AFF_RETURN_IF_ERROR(Notify(**c, *seq));
+  return transaction->Commit();
+}
+
+StatusOr<std::string> PostgresStore::GetMarker(const std::string& key) const {
+  auto c = impl_->pool->Acquire();
+  if (!c.ok()) return c.status();
+  return ReadStateValue(**c, kMarkerPrefix + key);
+}
+
+StatusOr<core::InstanceId> PostgresStore::CommitTeach(const core::TeachPlan& plan,
+                                                      const core::Instance& candidate,
+                                                      const InstanceMetadata& metadata,
+                                                      const LearnerState& state) {
+  std::vector<std::string> labels;
+  std::vector<EncodedBlob> blobs;
+  if (plan.store) {
+    auto normalized = NormalizedLabels(candidate.labels);
+    if (!normalized.ok()) return normalized.status();
+    labels = std::move(normalized).value();
+    blobs = EncodeRepresentation(candidate.representation);
+  }
+  const std::string encoded_state = EncodeLearnerState(state);
+
+  auto c = impl_->pool->Acquire();
+  if (!c.ok()) return c.status();
+  auto transaction = pg::Transaction::Begin(**c);
+  if (!transaction.ok()) return transaction.status();
+  // Locks the change head until commit: concurrent commits take sequences in commit order.
+  auto seq = (*c)->QueryInt(kBumpChangeSql);
+  if (!seq.ok()) return seq.status();
+  core::InstanceId id = 0;
+  if (plan.store) {
+    auto inserted = InsertInstance(**c, 0, labels, metadata, plan.new_record, blobs);
+    if (!inserted.ok()) return inserted.status();
+    id = *inserted;
+    AFF_RETURN_IF_ERROR(RecordChange(**c, *seq, id, "add"));
+  }
+  for (const auto& [update_id, record] : plan.record_updates) {
+    auto updated =
+        (*c)->Exec("UPDATE instances SET attempts = $2, successes = $3 WHERE id = $1",
+                   {pg::Int(update_id), pg::Int(record.attempts), pg::Int(record.successes)});
+    if (!updated.ok()) return updated.status();
+    if (updated->Affected() > 0) AFF_RETURN_IF_ERROR(RecordChange(**c, *seq, update_id, "record"));
+  }
+  for (core::InstanceId drop : plan.drops) {
+    auto dropped = DeleteInstance(**c, *seq, drop);
+    if (!dropped.ok()) return dropped.status();
+  }
+  AFF_RETURN_IF_ERROR(WriteStateValue(**c, kLearnerStateKey, encoded_state));
+  AFF_RETURN_IF_ERROR(Notify(**c, *seq));
+  AFF_RETURN_IF_ERROR(transaction->Commit());
+  return id;
+}
+
+StatusOr<int> PostgresStore::Remove(const std::vector<core::InstanceId>& ids) {
+  auto c = impl_->pool->Acquire();
+  if (!c.ok()) return c.status();
+  auto transaction = pg::Transaction::Begin(**c);
+  if (!transaction.ok()) return transaction.status();
+  auto seq = (*c)->QueryInt(kBumpChangeSql);
+  if (!seq.ok()) return seq.status();
+  int removed = 0;
+  for (core::InstanceId id : ids) {
+    auto dropped = DeleteInstance(**c, *seq, id);
+    if (!dropped.ok()) return dropped.status();
+    removed += *dropped;
+  }
+  AFF_RETURN_IF_ERROR(Notify(**c, *seq));
+  AFF_RETURN_IF_ERROR(transaction->Commit());
+  return removed;
+}
+
+StatusOr<std::vector<core::InstanceId>> PostgresStore::ListIds(const ListQuery& query) const {
+  auto c = impl_->pool->Acquire();
+  if (!c.ok()) return c.status();
+  const std::int64_t limit =
+      query.limit > 0 ? query.limit : std::numeric_limits<std::int64_t>::max();
+  if (query.label.empty()) {
+    return Ids(**c, "SELECT id FROM instances WHERE id > $1 ORDER BY id LIMIT $2",
+               {pg::Int(query.after_id), pg::Int(limit)});
+  }
+  return Ids(**c,
+             "SELECT instance_id FROM instance_labels WHERE label = $3 AND instance_id > $1 "
+             "ORDER BY instance_id LIMIT $2",
+             {pg::Int(query.after_id), pg::Int(limit), pg::Text(query.label)});
+}
+
+StatusOr<std::int64_t> PostgresStore::Count() const {
+  auto c = impl_->pool->Acquire();
+  if (!c.ok()) return c.status();
+  return (*c)->QueryInt("SELECT count(*) FROM instances");
+}
+
+StatusOr<std::map<std::string, int>> PostgresStore::CountByLabel() const {
+  auto c = impl_->pool->Acquire();
+  if (!c.ok()) return c.status();
+  auto rows = (*c)->Exec("SELECT label, count(*) FROM instance_labels GROUP BY label");
+  if (!rows.ok()) return rows.status();
+  std::map<std::string, int> counts;
+  for (int r = 0; r < rows->rows(); ++r) {
+    counts[std::string(rows->Bytes(r, 0))] = static_cast<int>(rows->Int64(r, 1));
+  }
+  return counts;
+}
+
+Status PostgresStore::IntegrityCheck() const {
+  // Foreign keys and CHECK constraints hold by construction on a server; what can still be
+  // wrong is an instance without its labels or its three blobs.
+  auto c = impl_->pool->Acquire();
+  if (!c.ok()) return c.status();
+  auto incomplete = (*c)->QueryInt(kIncompleteInstancesSql);
+  if (!incomplete.ok()) return incomplete.status();
+  if (*incomplete != 0) {
+    return core::DataLoss(std::to_string(*incomplete) +
+                          " instances miss their labels or representations");
+  }
+  return Status::Ok();
+}
+
+Status PostgresStore::Backup(const std::string&) const {
+  return core::FailedPrecondition(
+      "a PostgreSQL knowledge base is backed up by the server's tools: pg_dump --format=custom "
+      "(see docs/DEPLOY.md, PostgreSQL backend)");
+}
+
+std::int64_t PostgresStore::SizeBytes() const {
+  auto c = impl_->pool->Acquire();
+  if (!c.ok()) return 0;
+  auto size = (*c)->QueryInt("SELECT pg_database_size(current_database())");
+  return size.ok() ? *size : 0;
+}
+
+StatusOr<ChangeBatch> PostgresStore::ChangesSince(std::int64_t seq) const {
+  auto c = impl_->pool->Acquire();
+  if (!c.ok()) return c.status();
+  auto transaction = pg::Transaction::Begin(**c, kReadTransaction);
+  if (!transaction.ok()) return transaction.status();
+  ChangeBatch batch;
+  auto latest = (*c)->QueryInt(kLatestChangeSql);
+  if (!latest.ok()) return latest.status();
+  batch.latest_seq = *latest;
+  if (batch.latest_seq <= seq) return batch;
+  auto added = LoadRows(**c, Selection::kAddedSince, seq);
+  if (!added.ok()) return added.status();
+  batch.added = std::move(added).value();
+  auto removed = Ids(**c, kRemovedSinceSql, {pg::Int(seq)});
+  if (!removed.ok()) return removed.status();
+  batch.removed = std::move(removed).value();
+  auto records = (*c)->Exec(kRecordsSinceSql, {pg::Int(seq)});
+  if (!records.ok()) return records.status();
+  for (int r = 0; r < records->rows(); ++r) {
+    batch.record_updates.push_back(
+        {records->Int64(r, 0),
+         {static_cast<int>(records->Int64(r, 1)), static_cast<int>(records->Int64(r, 2))}});
+  }
+  return batch;
+}
+
+StatusOr<bool> PostgresStore::WaitForChange(std::int64_t seq, int timeout_ms) const {
+  std::lock_guard<std::mutex> lock(impl_->listen_mu);
+  auto& listener = impl_->listener;
+  auto fail = [&listener](const Status& status) {
+    listener.reset();  // reconnected by the next call
+    return status;
+  };
+  if (listener == nullptr) {
+    auto connected = pg::Connection::Connect(impl_->uri, shown_, impl_->options.connect_timeout_s,
+                                             SessionSetup(impl_->options));
+    if (!connected.ok()) return connected.status();
+    listener = std::move(connected).value();
+    Status listening = listener->RunScript(std::string("LISTEN ") + kChannel);
+    if (!listening.ok()) return fail(listening);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  for (;;) {
+    // Listening before reading the head: a commit after this read is always notified.
+    auto latest = listener->QueryInt(kLatestChangeSql);
+    if (!latest.ok()) return fail(latest.status());
+    if (*latest > seq) return true;
+    bool notified = false;
+    while (!notified) {
+      while (PGnotify* notification = PQnotifies(listener->get())) {
+        PQfreemem(notification);
+        notified = true;
+      }
+      if (notified) break;
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                            deadline - std::chrono::steady_clock::now())
+                            .count();
+      if (left <= 0) return false;
+      pollfd socket{PQsocket(listener->get()), POLLIN, 0};
+      const int ready = ::poll(&socket, 1, static_cast<int>(left));
+      if (ready < 0 && errno != EINTR) return fail(core::Unavailable("poll: lost the listener"));
+      if (ready > 0 && PQconsumeInput(listener->get()) == 0) {
+        return fail(core::Unavailable(
+            shown_ + ": listener connection lost: " + PQerrorMessage(listener->get())));
+      }
+    }
+  }
+}
+
+StatusOr<StoreSnapshot> PostgresStore::Export() const {
+  auto c = impl_->pool->Acquire();
+  if (!c.ok()) return c.status();
+  auto transaction = pg::Transaction::Begin(**c, kReadTransaction);
+  if (!transaction.ok()) return transaction.status();
+  StoreSnapshot snapshot;
+  auto instances = LoadRows(**c, Selection::kAll, 0);
+  if (!instances.ok()) return instances.status();
+  snapshot.instances = std::move(instances).value();
+  auto state = ReadLearnerState(**c);
+  if (!state.ok()) return state.status();
+  snapshot.state = std::move(state).value();
+  auto markers = (*c)->Exec(kMarkersSql);
+  if (!markers.ok()) return markers.status();
+  for (int r = 0; r < markers->rows(); ++r) {
+    snapshot.markers[std::string(markers->Bytes(r, 0))] = std::string(markers->Bytes(r, 1));
+  }
+  auto last = (*c)->QueryInt(
+      "SELECT greatest(coalesce(pg_sequence_last_value(pg_get_serial_sequence('instances', "
+      "'id')::regclass), 0), coalesce((SELECT max(id) FROM instances), 0))");
+  if (!last.ok()) return last.status();
+  snapshot.last_assigned_id = *last;
+  return snapshot;
+}
+
+Status PostgresStore::Import(const StoreSnapshot& snapshot) {
+  std::vector<std::vector<std::string>> labels;
+  for (const StoredInstance& s : snapshot.instances) {
+    auto normalized = NormalizedLabels(s.instance.labels);
+    if (!normalized.ok()) return InstanceError(s.instance.id, normalized.status());
+    labels.push_back(std::move(normalized).value());
+  }
+  auto c = impl_->pool->Acquire();
+  if (!c.ok()) return c.status();
+  auto transaction = pg::Transaction::Begin(**c);
+  if (!transaction.ok()) return transaction.status();
+  auto seq = (*c)->QueryInt(kBumpChangeSql);  // also keeps other writers out until commit
+  if (!seq.ok()) return seq.status();
+  auto held = (*c)->QueryInt(kHeldRowsSql);
+  if (!held.ok()) return held.status();
+  if (*held != 0) {
+    return core::FailedPrecondition(shown_ + " is not empty: import only into a new store");
+  }
+  for (std::size_t i = 0; i < snapshot.instances.size(); ++i) {
+    const StoredInstance& s = snapshot.instances[i];
+    auto inserted = InsertInstance(**c, s.instance.id, labels[i], s.metadata, s.instance.record,
+                                   EncodeRepresentation(s.instance.representation));
+    if (!inserted.ok()) return InstanceError(s.instance.id, inserted.status());
+    AFF_RETURN_IF_ERROR(RecordChange(**c, *seq, *inserted, "add"));
+  }
+  for (const auto& [key, value] : snapshot.markers) {
+    if (!value.empty()) AFF_RETURN_IF_ERROR(WriteStateValue(**c, kMarkerPrefix + key, value));
+  }
+  AFF_RETURN_IF_ERROR(WriteStateValue(**c, kLearnerStateKey, EncodeLearnerState(snapshot.state)));
+  // The sequence continues after every id the source ever assigned.
+  AFF_RETURN_IF_ERROR((*c)->Run(
+      "SELECT setval(pg_get_serial_sequence('instances', 'id'), greatest($1::bigint, "
+      "coalesce((SELECT max(id) FROM instances), 0), 1), $1::bigint > 0 OR EXISTS(SELECT 1 FROM "
+      "instances))",
+      {pg::Int(snapshot.last_assigned_id)}));
+  AFF_RETURN_IF_ERROR(Notify(**c, *seq));
+  return transaction->Commit();
+}
+
+}  // namespace affordance::storage

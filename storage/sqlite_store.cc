@@ -1,0 +1,740 @@
+#include "storage/sqlite_store.h"
+
+#include <fcntl.h>
+#include <sqlite3.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include "storage/crc32.h"
+#include "storage/representation_codec.h"
+#include "storage/schema.h"
+#include "storage/sqlite_handle.h"
+#include "storage/store_lock.h"
+#include "storage/store_queries.h"
+#include "storage/stored_instance.h"
+
+namespace affordance::storage {
+namespace {
+
+using core::Status;
+using core::StatusOr;
+using sqlite::Database;
+using sqlite::ScopedReset;
+using sqlite::Statement;
+using sqlite::Transaction;
+
+std::int64_t NowUnixMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+bool FileExists(const std::string& path) {
+  struct stat info;
+  return ::lstat(path.c_str(), &info) == 0;
+}
+
+std::int64_t FileSize(const std::string& path) {
+  struct stat info;
+  return ::stat(path.c_str(), &info) == 0 ? static_cast<std::int64_t>(info.st_size) : 0;
+}
+
+Status ErrnoStatus(const std::string& context) {
+  return core::Unavailable(context + ": " + std::strerror(errno));
+}
+
+Status FsyncPath(const std::string& path, int flags) {
+  const int fd = ::open(path.c_str(), flags | O_CLOEXEC);
+  if (fd < 0) return ErrnoStatus("open " + path);
+  const int rc = ::fsync(fd);
+  const int saved = errno;
+  ::close(fd);
+  errno = saved;
+  return rc == 0 ? Status::Ok() : ErrnoStatus("fsync " + path);
+}
+
+std::string DirectoryOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  return slash == 0 ? "/" : path.substr(0, slash);
+}
+
+// Per connection, every time (platform notes): a busy timeout, WAL, durable commits, and
+// foreign keys (ON DELETE CASCADE of labels and blobs).
+Status ConfigureConnection(Database& db, const StoreOptions& options) {
+  const int rc = sqlite3_busy_timeout(db.get(), options.busy_timeout_ms);
+  if (rc != SQLITE_OK) return sqlite::ToStatus(rc, db.get(), "busy_timeout");
+  if (!options.read_only) {
+    // Takes effect only on a new, empty file (before WAL writes its first page); an existing
+    // file keeps its page size. Large pages hold a whole cloud blob (~7-15 KB) instead of
+    // chaining it over 4 KiB overflow pages (see StoreOptions). A file made with 4 KiB pages
+    // gets them by VACUUM in rollback-journal mode (WAL cannot change the page size).
+    AFF_RETURN_IF_ERROR(
+        db.Exec("PRAGMA page_size = " + std::to_string(options.new_file_page_size)));
+    auto mode = db.QueryText("PRAGMA journal_mode = WAL");
+    if (!mode.ok()) return mode.status();
+    if (*mode != "wal")
+      return core::FailedPrecondition("cannot enable WAL (journal_mode " + *mode + ")");
+  }
+  AFF_RETURN_IF_ERROR(
+      db.Exec(options.durable ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = OFF"));
+  AFF_RETURN_IF_ERROR(db.Exec("PRAGMA foreign_keys = ON"));
+  auto foreign_keys = db.QueryInt("PRAGMA foreign_keys");
+  if (!foreign_keys.ok()) return foreign_keys.status();
+  if (*foreign_keys != 1) return core::FailedPrecondition("SQLite without foreign key support");
+  return Status::Ok();
+}
+
+// Runs an integrity pragma; DataLoss with its first findings unless it answers "ok".
+Status RunCheck(Database& db, const std::string& pragma) {
+  auto statement = Statement::Prepare(db.get(), pragma);
+  if (!statement.ok()) return statement.status();
+  std::string findings;
+  int rows = 0;
+  for (;;) {
+    auto row = statement->Step();
+    if (!row.ok()) return row.status();
+    if (!*row) break;
+    const std::string_view text = statement->ColumnText(0);
+    if (rows++ == 0 && text == "ok") continue;
+    if (rows <= 5) findings += (findings.empty() ? "" : "; ") + std::string(text);
+  }
+  if (rows == 1 && findings.empty()) return Status::Ok();
+  return core::DataLoss(pragma + " failed: " + findings);
+}
+
+}  // namespace
+
+struct SqliteStore::Impl {
+  StoreOptions options;
+  std::unique_ptr<StoreLock> lock;  // released after the connection closes (declared first)
+  Database db;                      // declared first: destroyed after the statements
+  mutable std::mutex mu;            // one user of the connection and its statements at a time
+  Statement insert_instance, insert_label, insert_representation, update_record, delete_instance,
+      upsert_state, bump_change, insert_change;
+
+  Status Prepare() {
+    struct Spec {
+      Statement* statement;
+      const char* sql;
+    };
+    const Spec specs[] = {
+        {&insert_instance,
+         "INSERT INTO instances(created_ms, name, source, note, attempts, successes, "
+         "metadata_crc32, content_sha256, id) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)"},
+        {&insert_label, "INSERT OR IGNORE INTO instance_labels(instance_id, label) VALUES(?1, ?2)"},
+        {&insert_representation,
+         "INSERT INTO representations(instance_id, kind, format_version, crc32, data) "
+         "VALUES(?1, ?2, ?3, ?4, ?5)"},
+        {&update_record, "UPDATE instances SET attempts = ?2, successes = ?3 WHERE id = ?1"},
+        {&delete_instance, "DELETE FROM instances WHERE id = ?1"},
+        {&upsert_state, "INSERT OR REPLACE INTO learner_state(key, value) VALUES(?1, ?2)"},
+        {&bump_change, kBumpChangeSql},
+        {&insert_change,
+         "INSERT OR IGNORE INTO changes(seq, instance_id, kind) VALUES(?1, ?2, ?3)"},
+    };
+    for (const Spec& spec : specs) {
+      auto statement = Statement::Prepare(db.get(), spec.sql);
+      if (!statement.ok()) return statement.status();
+      *spec.statement = std::move(statement).value();
+    }
+    return Status::Ok();
+  }
+
+  // Takes the next change sequence (inside the caller's write transaction).
+  StatusOr<std::int64_t> BumpChange() {
+    ScopedReset reset(bump_change);
+    auto row = bump_change.Step();
+    if (!row.ok()) return row.status();
+    if (!*row) return core::Internal("change_head has no row");
+    return bump_change.ColumnInt64(0);
+  }
+
+  Status RecordChange(std::int64_t seq, core::InstanceId id, const char* kind) {
+    AFF_RETURN_IF_ERROR(insert_change.BindInt64(1, seq));
+    AFF_RETURN_IF_ERROR(insert_change.BindInt64(2, id));
+    AFF_RETURN_IF_ERROR(insert_change.BindText(3, kind));
+    return insert_change.Run();
+  }
+
+  // Inserts one instance; `id` 0 lets the store assign the next one. `labels` are normalised.
+  StatusOr<core::InstanceId> InsertInstance(core::InstanceId id,
+                                            const std::vector<std::string>& labels,
+                                            const InstanceMetadata& metadata,
+                                            const core::ClassificationRecord& record,
+                                            const std::vector<EncodedBlob>& blobs) {
+    {
+      ScopedReset reset(insert_instance);
+      const std::int64_t created =
+          metadata.created_unix_ms != 0 ? metadata.created_unix_ms : NowUnixMs();
+      AFF_RETURN_IF_ERROR(insert_instance.BindInt64(1, created));
+      AFF_RETURN_IF_ERROR(insert_instance.BindText(2, metadata.name));
+      AFF_RETURN_IF_ERROR(insert_instance.BindText(3, metadata.source));
+      AFF_RETURN_IF_ERROR(insert_instance.BindText(4, metadata.note));
+      AFF_RETURN_IF_ERROR(insert_instance.BindInt64(5, record.attempts));
+      AFF_RETURN_IF_ERROR(insert_instance.BindInt64(6, record.successes));
+      AFF_RETURN_IF_ERROR(insert_instance.BindInt64(
+          7, MetadataCrc(created, metadata.name, metadata.source, metadata.note, labels)));
+      AFF_RETURN_IF_ERROR(insert_instance.BindText(8, metadata.content_sha256));
+      AFF_RETURN_IF_ERROR(id != 0 ? insert_instance.BindInt64(9, id) : insert_instance.BindNull(9));
+      AFF_RETURN_IF_ERROR(insert_instance.Run());
+    }
+    id = sqlite3_last_insert_rowid(db.get());
+    for (const auto& label : labels) {
+      AFF_RETURN_IF_ERROR(insert_label.BindInt64(1, id));
+      AFF_RETURN_IF_ERROR(insert_label.BindText(2, label));
+      AFF_RETURN_IF_ERROR(insert_label.Run());
+    }
+    for (const auto& blob : blobs) {
+      AFF_RETURN_IF_ERROR(insert_representation.BindInt64(1, id));
+      AFF_RETURN_IF_ERROR(insert_representation.BindText(2, BlobKindName(blob.kind)));
+      AFF_RETURN_IF_ERROR(insert_representation.BindInt64(3, blob.format_version));
+      AFF_RETURN_IF_ERROR(insert_representation.BindInt64(4, Crc32(blob.bytes)));
+      AFF_RETURN_IF_ERROR(insert_representation.BindBlob(5, blob.bytes));
+      AFF_RETURN_IF_ERROR(insert_representation.Run());
+    }
+    return id;
+  }
+
+  // Rows written before schema v2 have no metadata checksum: compute and store theirs.
+  Status StampMetadataChecksums() {
+    auto transaction = Transaction::BeginImmediate(db);
+    if (!transaction.ok()) return transaction.status();
+    auto rows = Statement::Prepare(
+        db.get(),
+        "SELECT i.id, i.created_ms, i.name, i.source, i.note, group_concat(l.label, char(0)) "
+        "FROM instances i LEFT JOIN instance_labels l ON l.instance_id = i.id "
+        "WHERE i.metadata_crc32 IS NULL GROUP BY i.id");
+    if (!rows.ok()) return rows.status();
+    std::vector<std::pair<core::InstanceId, std::uint32_t>> stamps;
+    for (;;) {
+      auto row = rows->Step();
+      if (!row.ok()) return row.status();
+      if (!*row) break;
+      std::vector<std::string> labels;
+      const std::string_view joined = rows->ColumnText(5);
+      for (std::size_t start = 0; start < joined.size();) {
+        const std::size_t end = std::min(joined.find('\0', start), joined.size());
+        labels.emplace_back(joined.substr(start, end - start));
+        start = end + 1;
+      }
+      stamps.emplace_back(
+          rows->ColumnInt64(0),
+          MetadataCrc(rows->ColumnInt64(1), std::string(rows->ColumnText(2)),
+                      std::string(rows->ColumnText(3)), std::string(rows->ColumnText(4)), labels));
+    }
+    if (stamps.empty()) return Status::Ok();
+    auto update =
+        Statement::Prepare(db.get(), "UPDATE instances SET metadata_crc32 = ?2 WHERE id = ?1");
+    if (!update.ok()) return update.status();
+    for (const auto& [id, crc] : stamps) {
+      AFF_RETURN_IF_ERROR(update->BindInt64(1, id));
+      AFF_RETURN_IF_ERROR(update->BindInt64(2, crc));
+      AFF_RETURN_IF_ERROR(update->Run());
+    }
+    return transaction->Commit();
+  }
+
+  // Loads the selected instances, ordered by id, inside the caller's transaction; `bound` is ?1
+  // (an id or a change sequence) unless the selection is kAll.
+  StatusOr<std::vector<StoredInstance>> LoadRows(Selection selection, std::int64_t bound) {
+    auto prepare = [&](const std::string& sql) -> StatusOr<Statement> {
+      auto statement = Statement::Prepare(db.get(), sql);
+      if (statement.ok() && selection != Selection::kAll) {
+        Status bound_ok = statement->BindInt64(1, bound);
+        if (!bound_ok.ok()) return bound_ok;
+      }
+      return statement;
+    };
+
+    std::vector<StoredInstance> result;
+    std::vector<std::optional<std::int64_t>> metadata_crcs;  // per result row; null before v2
+    auto instances =
+        prepare(kSelectInstancesSql + SelectionCondition(selection, "id") + " ORDER BY id");
+    if (!instances.ok()) return instances.status();
+    for (;;) {
+      auto row = instances->Step();
+      if (!row.ok()) return row.status();
+      if (!*row) break;
+      StoredInstance stored;
+      stored.instance.id = instances->ColumnInt64(0);
+      stored.metadata.created_unix_ms = instances->ColumnInt64(1);
+      stored.metadata.name = std::string(instances->ColumnText(2));
+      stored.metadata.source = std::string(instances->ColumnText(3));
+      stored.metadata.note = std::string(instances->ColumnText(4));
+      stored.instance.record.attempts = static_cast<int>(instances->ColumnInt64(5));
+      stored.instance.record.successes = static_cast<int>(instances->ColumnInt64(6));
+      metadata_crcs.push_back(instances->ColumnIsNull(7)
+                                  ? std::nullopt
+                                  : std::optional<std::int64_t>(instances->ColumnInt64(7)));
+      stored.metadata.content_sha256 = std::string(instances->ColumnText(8));
+      result.push_back(std::move(stored));
+    }
+
+    auto labels = prepare(kSelectLabelsSql + SelectionCondition(selection, "instance_id") +
+                          " ORDER BY instance_id, label");
+    if (!labels.ok()) return labels.status();
+    for (;;) {
+      auto row = labels->Step();
+      if (!row.ok()) return row.status();
+      if (!*row) break;
+      if (StoredInstance* stored = FindLoaded(result, labels->ColumnInt64(0))) {
+        stored->instance.labels.emplace_back(labels->ColumnText(1));
+      }
+    }
+    for (std::size_t i = 0; i < result.size(); ++i) {
+      AFF_RETURN_IF_ERROR(VerifyMetadata(result[i], metadata_crcs[i]));
+    }
+
+    auto blobs = prepare(kSelectBlobsSql + SelectionCondition(selection, "instance_id") +
+                         " ORDER BY instance_id");
+    if (!blobs.ok()) return blobs.status();
+    std::vector<unsigned> kinds_seen(result.size(), 0);
+    for (;;) {
+      auto row = blobs->Step();
+      if (!row.ok()) return row.status();
+      if (!*row) break;
+      StoredInstance* stored = FindLoaded(result, blobs->ColumnInt64(0));
+      if (stored == nullptr) continue;
+      AFF_RETURN_IF_ERROR(DecodeStoredBlob(blobs->ColumnText(1), blobs->ColumnInt64(2),
+                                           blobs->ColumnInt64(3), blobs->ColumnBlob(4), stored,
+                                           &kinds_seen[stored - result.data()]));
+    }
+    for (std::size_t i = 0; i < result.size(); ++i) {
+      AFF_RETURN_IF_ERROR(FinishLoaded(&result[i], kinds_seen[i]));
+    }
+    return result;
+  }
+
+  StatusOr<std::vector<StoredInstance>> Load(Selection selection, std::int64_t bound) {
+    auto transaction = Transaction::BeginRead(db);
+    if (!transaction.ok()) return transaction.status();
+    return LoadRows(selection, bound);  // the read transaction ends (nothing was written)
+  }
+
+  // The ids removed after change `seq`, ascending.
+  StatusOr<std::vector<core::InstanceId>> RemovedIds(std::int64_t seq) {
+    auto statement = Statement::Prepare(db.get(), kRemovedSinceSql);
+    if (!statement.ok()) return statement.status();
+    AFF_RETURN_IF_ERROR(statement->BindInt64(1, seq));
+    std::vector<core::InstanceId> ids;
+    for (;;) {
+      auto row = statement->Step();
+      if (!row.ok()) return row.status();
+      if (!*row) return ids;
+      ids.push_back(statement->ColumnInt64(0));
+    }
+  }
+
+  StatusOr<std::string> ReadStateValue(const std::string& key) {
+    auto statement = Statement::Prepare(db.get(), "SELECT value FROM learner_state WHERE key = ?1");
+    if (!statement.ok()) return statement.status();
+    AFF_RETURN_IF_ERROR(statement->BindText(1, key));
+    auto row = statement->Step();
+    if (!row.ok()) return row.status();
+    if (!*row) return std::string();
+    return std::string(statement->ColumnBlob(0));
+  }
+};
+
+StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::string& path,
+                                                         const StoreOptions& options) {
+  if (path.empty()) return core::InvalidArgument("empty knowledge base path");
+  if (!options.create_if_missing && !FileExists(path)) {
+    return core::NotFound("no knowledge base at " + path);
+  }
+  std::unique_ptr<StoreLock> lock;
+  if (options.exclusive && !options.read_only) {
+    auto acquired = StoreLock::Acquire(path);
+    if (!acquired.ok()) return acquired.status();
+    lock = std::move(acquired).value();
+  }
+  std::error_code size_error;
+  if (FileExists(path) && std::filesystem::file_size(path, size_error) == 0 && !size_error) {
+    return core::FailedPrecondition(
+        path +
+        " is an empty file (0 bytes), not a knowledge base; remove it to start a new one "
+        "or restore a backup");
+  }
+  int flags = options.read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
+  if (!options.read_only && options.create_if_missing) flags |= SQLITE_OPEN_CREATE;
+  flags |= SQLITE_OPEN_NOMUTEX;  // Impl::mu serialises the connection's users
+
+  auto db = Database::Open(path, flags);
+  if (!db.ok()) return db.status();
+  const int rc = sqlite3_busy_timeout(db->get(), options.busy_timeout_ms);
+  if (rc != SQLITE_OK) return sqlite::ToStatus(rc, db->get(), "busy_timeout");
+  // Refuse a newer (or foreign) schema before changing anything in the file.
+  auto version = CheckSchema(*db);
+  if (!version.ok())
+    return Status(version.status().code(), path + ": " + version.status().message());
+  AFF_RETURN_IF_ERROR(ConfigureConnection(*db, options));
+  if (options.quick_check_on_open) {
+    Status check = RunCheck(*db, "PRAGMA quick_check");
+    if (!check.ok()) return Status(check.code(), path + ": " + check.message());
+  }
+  if (*version < CurrentSchemaVersion()) {
+    if (options.read_only) {
+      return core::FailedPrecondition(
+          path + ": database schema v" + std::to_string(*version) + " needs migrating to v" +
+          std::to_string(CurrentSchemaVersion()) + "; open it read-write once");
+    }
+    Status migrated = Migrate(*db);
+    if (!migrated.ok()) return Status(migrated.code(), path + ": " + migrated.message());
+  }
+
+  std::unique_ptr<SqliteStore> store(new SqliteStore());
+  store->path_ = path;
+  store->impl_ = std::make_unique<Impl>();
+  store->impl_->options = options;
+  store->impl_->db = std::move(db).value();
+  store->impl_->lock = std::move(lock);
+  AFF_RETURN_IF_ERROR(store->impl_->Prepare());
+  if (!options.read_only) AFF_RETURN_IF_ERROR(store->impl_->StampMetadataChecksums());
+  return store;
+}
+
+SqliteStore::~SqliteStore() = default;
+
+StatusOr<std::vector<StoredInstance>> SqliteStore::LoadAll() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  return impl_->Load(Selection::kAll, 0);
+}
+
+StatusOr<std::optional<StoredInstance>> SqliteStore::Get(core::InstanceId id) const {
+  if (id <= 0) return std::optional<StoredInstance>();
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  auto loaded = impl_->Load(Selection::kOne, id);
+  if (!loaded.ok()) return loaded.status();
+  if (loaded->empty()) return std::optional<StoredInstance>();
+  return std::optional<StoredInstance>(std::move(loaded->front()));
+}
+
+StatusOr<LearnerState> SqliteStore::LoadLearnerState() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  auto value = impl_->ReadStateValue(kLearnerStateKey);
+  if (!value.ok()) return value.status();
+  if (value->empty()) return LearnerState{};
+  return DecodeLearnerState(*value);
+}
+
+Status SqliteStore::SetMarker(const std::string& key, const std::string& value) {
+  if (key.empty() || key == kLearnerStateKey) return core::InvalidArgument("reserved marker key");
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  auto transaction = Transaction::BeginImmediate(impl_->db);
+  if (!transaction.ok()) return transaction.status();
+  const std::string sql = value.empty() ? "DELETE FROM learner_state WHERE key = ?1"
+                                        : "INSERT OR REPLACE INTO learner_state(key, value) "
+                                          "VALUES(?1, CAST(?2 AS BLOB))";
+  auto statement = Statement::Prepare(impl_->db.get(), sql.c_str());
+  if (!statement.ok()) return statement.status();
+  AFF_RETURN_IF_ERROR(statement->BindText(1, std::string(kMarkerPrefix) + key));
+  if (!value.empty()) AFF_RETURN_IF_ERROR(statement->BindText(2, value));
+  AFF_RETURN_IF_ERROR(statement->Run());
+  auto seq = impl_->BumpChange();
+  if (!seq.ok()) return seq.status();
+  return transaction->Commit();
+}
+
+StatusOr<std::string> SqliteStore::GetMarker(const std::string& key) const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  return impl_->ReadStateValue(std::string(kMarkerPrefix) + key);
+}
+
+StatusOr<core::InstanceId> SqliteStore::CommitTeach(const core::TeachPlan& plan,
+                                                    const core::Instance& candidate,
+                                                    const InstanceMetadata& metadata,
+                                                    const LearnerState& state) {
+  std::vector<std::string> labels;
+  std::vector<EncodedBlob> blobs;
+  if (plan.store) {
+    auto normalized = NormalizedLabels(candidate.labels);
+    if (!normalized.ok()) return normalized.status();
+    labels = std::move(normalized).value();
+    blobs = EncodeRepresentation(candidate.representation);  // before taking the lock
+  }
+  const std::string encoded_state = EncodeLearnerState(state);
+
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  auto transaction = Transaction::BeginImmediate(impl_->db);
+  if (!transaction.ok()) return transaction.status();
+  auto seq = impl_->BumpChange();
+  if (!seq.ok()) return seq.status();
+  core::InstanceId id = 0;
+  if (plan.store) {
+    auto inserted = impl_->InsertInstance(0, labels, metadata, plan.new_record, blobs);
+    if (!inserted.ok()) return inserted.status();
+    id = *inserted;
+    AFF_RETURN_IF_ERROR(impl_->RecordChange(*seq, id, "add"));
+  }
+  for (const auto& [update_id, record] : plan.record_updates) {
+    AFF_RETURN_IF_ERROR(impl_->update_record.BindInt64(1, update_id));
+    AFF_RETURN_IF_ERROR(impl_->update_record.BindInt64(2, record.attempts));
+    AFF_RETURN_IF_ERROR(impl_->update_record.BindInt64(3, record.successes));
+    AFF_RETURN_IF_ERROR(impl_->update_record.Run());
+    if (sqlite3_changes(impl_->db.get()) > 0) {
+      AFF_RETURN_IF_ERROR(impl_->RecordChange(*seq, update_id, "record"));
+    }
+  }
+  for (core::InstanceId drop : plan.drops) {
+    AFF_RETURN_IF_ERROR(impl_->delete_instance.BindInt64(1, drop));
+    AFF_RETURN_IF_ERROR(impl_->delete_instance.Run());
+    if (sqlite3_changes(impl_->db.get()) > 0) {
+      AFF_RETURN_IF_ERROR(impl_->RecordChange(*seq, drop, "remove"));
+    }
+  }
+  AFF_RETURN_IF_ERROR(impl_->upsert_state.BindText(1, kLearnerStateKey));
+  AFF_RETURN_IF_ERROR(impl_->upsert_state.BindBlob(2, encoded_state));
+  AFF_RETURN_IF_ERROR(impl_->upsert_state.Run());
+  AFF_RETURN_IF_ERROR(transaction->Commit());
+  return id;
+}
+
+StatusOr<int> SqliteStore::Remove(const std::vector<core::InstanceId>& ids) {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  auto transaction = Transaction::BeginImmediate(impl_->db);
+  if (!transaction.ok()) return transaction.status();
+  auto seq = impl_->BumpChange();
+  if (!seq.ok()) return seq.status();
+  int removed = 0;
+  for (core::InstanceId id : ids) {
+    AFF_RETURN_IF_ERROR(impl_->delete_instance.BindInt64(1, id));
+    AFF_RETURN_IF_ERROR(impl_->delete_instance.Run());
+    const int changed = sqlite3_changes(impl_->db.get());
+    removed += changed;
+    if (changed > 0) AFF_RETURN_IF_ERROR(impl_->RecordChange(*seq, id, "remove"));
+  }
+  AFF_RETURN_IF_ERROR(transaction->Commit());
+  return removed;
+}
+
+StatusOr<std::vector<core::InstanceId>> SqliteStore::ListIds(const ListQuery& query) const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  const char* sql =
+      query.label.empty()
+          ? "SELECT id FROM instances WHERE id > ?1 ORDER BY id LIMIT ?2"
+          : "SELECT instance_id FROM instance_labels WHERE label = ?3 AND instance_id > ?1 "
+            "ORDER BY instance_id LIMIT ?2";
+  auto statement = Statement::Prepare(impl_->db.get(), sql);
+  if (!statement.ok()) return statement.status();
+  AFF_RETURN_IF_ERROR(statement->BindInt64(1, query.after_id));
+  AFF_RETURN_IF_ERROR(statement->BindInt64(2, query.limit > 0 ? query.limit : -1));
+  if (!query.label.empty()) AFF_RETURN_IF_ERROR(statement->BindText(3, query.label));
+  std::vector<core::InstanceId> ids;
+  for (;;) {
+    auto row = statement->Step();
+    if (!row.ok()) return row.status();
+    if (!*row) return ids;
+    ids.push_back(statement->ColumnInt64(0));
+  }
+}
+
+StatusOr<std::int64_t> SqliteStore::Count() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  return impl_->db.QueryInt("SELECT count(*) FROM instances");
+}
+
+StatusOr<std::map<std::string, int>> SqliteStore::CountByLabel() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  auto statement = Statement::Prepare(impl_->db.get(),
+                                      "SELECT label, count(*) FROM instance_labels GROUP BY label");
+  if (!statement.ok()) return statement.status();
+  std::map<std::string, int> counts;
+  for (;;) {
+    auto row = statement->Step();
+    if (!row.ok()) return row.status();
+    if (!*row) return counts;
+    counts[std::string(statement->ColumnText(0))] = static_cast<int>(statement->ColumnInt64(1));
+  }
+}
+
+StatusOr<ChangeBatch> SqliteStore::ChangesSince(std::int64_t seq) const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  auto transaction = Transaction::BeginRead(impl_->db);
+  if (!transaction.ok()) return transaction.status();
+  ChangeBatch batch;
+  auto latest = impl_->db.QueryInt(kLatestChangeSql);
+  if (!latest.ok()) return latest.status();
+  batch.latest_seq = *latest;
+  if (batch.latest_seq <= seq) return batch;
+  auto added = impl_->LoadRows(Selection::kAddedSince, seq);
+  if (!added.ok()) return added.status();
+  batch.added = std::move(added).value();
+  auto removed = impl_->RemovedIds(seq);
+  if (!removed.ok()) return removed.status();
+  batch.removed = std::move(removed).value();
+  auto records = Statement::Prepare(impl_->db.get(), kRecordsSinceSql);
+  if (!records.ok()) return records.status();
+  AFF_RETURN_IF_ERROR(records->BindInt64(1, seq));
+  for (;;) {
+    auto row = records->Step();
+    if (!row.ok()) return row.status();
+    if (!*row) break;
+    batch.record_updates.push_back(
+        {records->ColumnInt64(0),
+         {static_cast<int>(records->ColumnInt64(1)), static_cast<int>(records->ColumnInt64(2))}});
+  }
+  return batch;
+}
+
+StatusOr<bool> SqliteStore::WaitForChange(std::int64_t seq, int timeout_ms) const {
+  // Another process's commit is only visible in the file, so this polls the change head.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  for (;;) {
+    StatusOr<std::int64_t> latest = [&] {
+      std::lock_guard<std::mutex> lock(impl_->mu);
+      return impl_->db.QueryInt(kLatestChangeSql);
+    }();
+    if (!latest.ok()) return latest.status();
+    if (*latest > seq) return true;
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+StatusOr<StoreSnapshot> SqliteStore::Export() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  auto transaction = Transaction::BeginRead(impl_->db);
+  if (!transaction.ok()) return transaction.status();
+  StoreSnapshot snapshot;
+  auto instances = impl_->LoadRows(Selection::kAll, 0);
+  if (!instances.ok()) return instances.status();
+  snapshot.instances = std::move(instances).value();
+  auto state = impl_->ReadStateValue(kLearnerStateKey);
+  if (!state.ok()) return state.status();
+  if (!state->empty()) {
+    auto decoded = DecodeLearnerState(*state);
+    if (!decoded.ok()) return decoded.status();
+    snapshot.state = std::move(decoded).value();
+  }
+  auto markers = Statement::Prepare(impl_->db.get(), kMarkersSql);
+  if (!markers.ok()) return markers.status();
+  for (;;) {
+    auto row = markers->Step();
+    if (!row.ok()) return row.status();
+    if (!*row) break;
+    snapshot.markers[std::string(markers->ColumnText(0))] = std::string(markers->ColumnBlob(1));
+  }
+  auto last = impl_->db.QueryInt(
+      "SELECT max(coalesce((SELECT seq FROM sqlite_sequence WHERE name = 'instances'), 0), "
+      "coalesce((SELECT max(id) FROM instances), 0))");
+  if (!last.ok()) return last.status();
+  snapshot.last_assigned_id = *last;
+  return snapshot;
+}
+
+Status SqliteStore::Import(const StoreSnapshot& snapshot) {
+  std::vector<std::vector<std::string>> labels;
+  for (const StoredInstance& s : snapshot.instances) {
+    auto normalized = NormalizedLabels(s.instance.labels);
+    if (!normalized.ok()) return InstanceError(s.instance.id, normalized.status());
+    labels.push_back(std::move(normalized).value());
+  }
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  auto transaction = Transaction::BeginImmediate(impl_->db);
+  if (!transaction.ok()) return transaction.status();
+  auto held = impl_->db.QueryInt(kHeldRowsSql);
+  if (!held.ok()) return held.status();
+  if (*held != 0) {
+    return core::FailedPrecondition(path_ + " is not empty: import only into a new store");
+  }
+  auto seq = impl_->BumpChange();
+  if (!seq.ok()) return seq.status();
+  for (std::size_t i = 0; i < snapshot.instances.size(); ++i) {
+    const StoredInstance& s = snapshot.instances[i];
+    auto inserted = impl_->InsertInstance(s.instance.id, labels[i], s.metadata, s.instance.record,
+                                          EncodeRepresentation(s.instance.representation));
+    if (!inserted.ok()) return InstanceError(s.instance.id, inserted.status());
+    AFF_RETURN_IF_ERROR(impl_->RecordChange(*seq, *inserted, "add"));
+  }
+  for (const auto& [key, value] : snapshot.markers) {
+    if (value.empty()) continue;
+    AFF_RETURN_IF_ERROR(impl_->upsert_state.BindText(1, std::string(kMarkerPrefix) + key));
+    AFF_RETURN_IF_ERROR(impl_->upsert_state.BindBlob(2, value));
+    AFF_RETURN_IF_ERROR(impl_->upsert_state.Run());
+  }
+  AFF_RETURN_IF_ERROR(impl_->upsert_state.BindText(1, kLearnerStateKey));
+  AFF_RETURN_IF_ERROR(impl_->upsert_state.BindBlob(2, EncodeLearnerState(snapshot.state)));
+  AFF_RETURN_IF_ERROR(impl_->upsert_state.Run());
+  // AUTOINCREMENT's high-water mark: ids up to last_assigned_id were used in the source.
+  auto floor = Statement::Prepare(
+      impl_->db.get(),
+      "INSERT INTO sqlite_sequence(name, seq) SELECT 'instances', ?1 WHERE NOT EXISTS("
+      "SELECT 1 FROM sqlite_sequence WHERE name = 'instances')");
+  if (!floor.ok()) return floor.status();
+  AFF_RETURN_IF_ERROR(floor->BindInt64(1, snapshot.last_assigned_id));
+  AFF_RETURN_IF_ERROR(floor->Run());
+  auto raise = Statement::Prepare(
+      impl_->db.get(), "UPDATE sqlite_sequence SET seq = max(seq, ?1) WHERE name = 'instances'");
+  if (!raise.ok()) return raise.status();
+  AFF_RETURN_IF_ERROR(raise->BindInt64(1, snapshot.last_assigned_id));
+  AFF_RETURN_IF_ERROR(raise->Run());
+  return transaction->Commit();
+}
+
+Status SqliteStore::IntegrityCheck() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_RETURN_IF_ERROR(RunCheck(impl_->db, "PRAGMA integrity_check"));
+  // foreign_key_check answers one row per orphan and nothing when all is well.
+  auto orphans = impl_->db.QueryInt("SELECT count(*) FROM pragma_foreign_key_check");
+  if (!orphans.ok()) return orphans.status();
+  if (*orphans != 0) {
+    return core::DataLoss(std::to_string(*orphans) + " rows reference missing instances");
+  }
+  auto incomplete = impl_->db.QueryInt(kIncompleteInstancesSql);
+  if (!incomplete.ok()) return incomplete.status();
+  if (*incomplete != 0) {
+    return core::DataLoss(std::to_string(*incomplete) +
+                          " instances miss their labels or representations");
+  }
+  return Status::Ok();
+}
+
+Status SqliteStore::Backup(const std::string& destination_path) const {
+  if (destination_path.empty()) return core::InvalidArgument("empty backup path");
+  if (FileExists(destination_path)) {
+    return core::FailedPrecondition("backup destination " + destination_path + " already exists");
+  }
+  // VACUUM INTO a private temporary name, make it durable, then link it into place: the
+  // destination is never a partial file, and link() refuses to replace one created meanwhile.
+  static std::atomic<unsigned> counter{0};
+  const std::string partial =
+      destination_path + ".partial-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  {
+    // Its own read-only connection: a WAL reader, so the writer is never blocked by the copy.
+    auto db = Database::Open(path_, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
+    if (!db.ok()) return db.status();
+    sqlite3_busy_timeout(db->get(), impl_->options.busy_timeout_ms);
+    auto vacuum = Statement::Prepare(db->get(), "VACUUM INTO ?1");
+    if (!vacuum.ok()) return vacuum.status();
+    AFF_RETURN_IF_ERROR(vacuum->BindText(1, partial));
+    Status copied = vacuum->Run();
+    if (!copied.ok()) {
+      ::unlink(partial.c_str());
+      return copied;
+    }
+  }
+  Status synced = FsyncPath(partial, O_RDONLY);
+  if (synced.ok() && ::link(partial.c_str(), destination_path.c_str()) != 0) {
+    synced =
+        errno == EEXIST
+            ? core::FailedPrecondition("backup destination " + destination_path + " already exists")
+            : ErrnoStatus("link " + destination_path);
+  }
+  ::unlink(partial.c_str());
+  if (!synced.ok()) return synced;
+  return FsyncPath(DirectoryOf(destination_path), O_RDONLY | O_DIRECTORY);
+}
+
+std::int64_t SqliteStore::SizeBytes() const { return FileSize(path_) + FileSize(path_ + "-wal"); }
+
+}  // namespace affordance::storage

@@ -1,0 +1,112 @@
+#include "storage/stored_instance.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "storage/crc32.h"
+#include "storage/representation_codec.h"
+
+namespace affordance::storage {
+
+std::uint32_t MetadataCrc(std::int64_t created_ms, const std::string& name,
+                          const std::string& source, const std::string& note,
+                          std::vector<std::string> labels) {
+  std::sort(labels.begin(), labels.end());
+  std::string canonical = std::to_string(created_ms);
+  canonical.push_back('\0');
+  for (const std::string* part : {&name, &source, &note}) {
+    canonical += *part;
+    canonical.push_back('\0');
+  }
+  for (const std::string& label : labels) {
+    canonical += label;
+    canonical.push_back('\0');
+  }
+  return Crc32(canonical);
+}
+
+std::uint32_t InstanceChecksum(const StoredInstance& stored) {
+  const InstanceMetadata& m = stored.metadata;
+  std::string header = std::to_string(MetadataCrc(m.created_unix_ms, m.name, m.source, m.note,
+                                                  stored.instance.labels)) +
+                       '\0' + std::to_string(stored.instance.record.attempts) + '\0' +
+                       std::to_string(stored.instance.record.successes) + '\0' + m.content_sha256 +
+                       '\0';
+  std::uint32_t crc = Crc32(header);
+  for (const EncodedBlob& blob : EncodeRepresentation(stored.instance.representation)) {
+    crc = Crc32(blob.bytes, crc);
+  }
+  return crc;
+}
+
+core::StatusOr<std::vector<std::string>> NormalizedLabels(const std::vector<std::string>& labels) {
+  if (labels.empty()) return core::InvalidArgument("an instance needs a label");
+  for (const auto& label : labels) {
+    if (label.empty()) return core::InvalidArgument("empty label");
+  }
+  std::vector<std::string> sorted = labels;
+  std::sort(sorted.begin(), sorted.end());
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  return sorted;
+}
+
+core::Status InstanceError(core::InstanceId id, const core::Status& status) {
+  return core::Status(status.code(), "instance " + std::to_string(id) + ": " + status.message());
+}
+
+StoredInstance* FindLoaded(std::vector<StoredInstance>& loaded, core::InstanceId id) {
+  auto it = std::lower_bound(
+      loaded.begin(), loaded.end(), id,
+      [](const StoredInstance& s, core::InstanceId value) { return s.instance.id < value; });
+  return it != loaded.end() && it->instance.id == id ? &*it : nullptr;
+}
+
+core::Status VerifyMetadata(const StoredInstance& s, std::optional<std::int64_t> crc) {
+  if (crc && *crc != MetadataCrc(s.metadata.created_unix_ms, s.metadata.name, s.metadata.source,
+                                 s.metadata.note, s.instance.labels)) {
+    return InstanceError(s.instance.id,
+                         core::DataLoss("its labels or metadata fail their checksum"));
+  }
+  return core::Status::Ok();
+}
+
+core::Status DecodeStoredBlob(std::string_view kind_name, std::int64_t format_version,
+                              std::int64_t stored_crc, std::string_view data,
+                              StoredInstance* stored, unsigned* kinds_seen) {
+  const core::InstanceId id = stored->instance.id;
+  BlobKind kind;
+  if (!ParseBlobKind(kind_name, &kind)) {
+    return InstanceError(
+        id, core::DataLoss("unknown representation kind '" + std::string(kind_name) + "'"));
+  }
+  const auto expected = static_cast<std::uint32_t>(stored_crc);
+  const std::uint32_t crc = Crc32(data);
+  if (crc != expected || stored_crc != static_cast<std::int64_t>(expected)) {
+    char detail[96];
+    std::snprintf(detail, sizeof detail, " (stored 0x%08x, computed 0x%08x)", expected, crc);
+    return InstanceError(id, core::DataLoss(std::string("'") + BlobKindName(kind) +
+                                            "' blob fails its CRC32 check" + detail));
+  }
+  const int clamped = static_cast<int>(std::clamp<std::int64_t>(format_version, -1, 1 << 30));
+  core::Status decoded = DecodeInto(kind, data, clamped, &stored->instance.representation);
+  if (!decoded.ok()) return InstanceError(id, decoded);
+  *kinds_seen |= 1u << static_cast<unsigned>(kind);
+  return core::Status::Ok();
+}
+
+core::Status FinishLoaded(StoredInstance* stored, unsigned kinds_seen) {
+  for (BlobKind kind : kAllBlobKinds) {
+    if (!(kinds_seen & (1u << static_cast<unsigned>(kind)))) {
+      return InstanceError(
+          stored->instance.id,
+          core::DataLoss(std::string("no '") + BlobKindName(kind) + "' representation stored"));
+    }
+  }
+  if (stored->instance.labels.empty()) {
+    return InstanceError(stored->instance.id, core::DataLoss("no labels stored"));
+  }
+  stored->stored_cloud_points = stored->instance.representation.cloud.size();
+  return core::Status::Ok();
+}
+
+}  // namespace affordance::storage

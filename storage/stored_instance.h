@@ -1,0 +1,50 @@
+#pragma once
+// The backend-neutral half of loading and committing an instance: its metadata checksum, label
+// validation, and the checks every loaded row passes (blob CRC, decoding, every kind present,
+// labels present). Both SQLite and PostgreSQL rows go through these, so a damaged row is the
+// same DataLoss, naming the instance, whichever backend holds it.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/status.h"
+#include "storage/knowledge_store.h"
+
+namespace affordance::storage {
+
+// CRC-32 of an instance's labels and metadata in a canonical form: created_ms in decimal, then
+// name, source, note and the sorted labels, each ended by a NUL.
+std::uint32_t MetadataCrc(std::int64_t created_ms, const std::string& name,
+                          const std::string& source, const std::string& note,
+                          std::vector<std::string> labels);
+
+// An instance's checksum for comparing two copies of a base (affordance-admin migrate): its
+// metadata checksum, IB3 record, content hash and the CRC of every encoded blob.
+std::uint32_t InstanceChecksum(const StoredInstance& stored);
+
+// The labels of a new instance, sorted and unique; InvalidArgument when none or one is empty.
+core::StatusOr<std::vector<std::string>> NormalizedLabels(const std::vector<std::string>& labels);
+
+// "instance <id>: <message>", same code.
+core::Status InstanceError(core::InstanceId id, const core::Status& status);
+
+// The instance of `id` in `loaded` (sorted by id), or null.
+StoredInstance* FindLoaded(std::vector<StoredInstance>& loaded, core::InstanceId id);
+
+// DataLoss when a stored metadata checksum (null for SQLite rows before schema v2) does not
+// match the loaded labels and metadata.
+core::Status VerifyMetadata(const StoredInstance& stored, std::optional<std::int64_t> crc);
+
+// Checks one representation row against its stored CRC, decodes it into `stored` and records
+// its kind in `kinds_seen` (a bit per BlobKind).
+core::Status DecodeStoredBlob(std::string_view kind_name, std::int64_t format_version,
+                              std::int64_t stored_crc, std::string_view data,
+                              StoredInstance* stored, unsigned* kinds_seen);
+
+// After every row of an instance: DataLoss when a kind or every label is missing; sets
+// stored_cloud_points.
+core::Status FinishLoaded(StoredInstance* stored, unsigned kinds_seen);
+
+}  // namespace affordance::storage
