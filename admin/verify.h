@@ -14,8 +14,9 @@ struct VerifyReport {
   std::map<std::string, int> labels;  // instances per label
 };
 
-// Opens `store_path` read-only (a running daemon may hold it) and checks, in order: the SQLite
-// file (PRAGMA integrity_check, every page), then every instance: its labels and metadata
+// Opens `store_path` (a file or a postgresql:// URI) read-only (a running daemon may hold it)
+// and checks, in order: the store (SQLite: PRAGMA integrity_check, every page; both: every
+// instance has its labels and blobs), then every instance: its labels and metadata
 // against their checksum, every representation blob against its CRC-32 and by decoding it, and
 // the learner state. The first finding is the error (DataLoss naming the instance); NotFound
 // when there is no file; FailedPrecondition for a schema this binary cannot read.

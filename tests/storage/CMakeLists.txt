@@ -16,13 +16,14 @@ affordance_add_test(storage_test
           ${CMAKE_CURRENT_SOURCE_DIR}/calibration_codec_test.cc
   LIBS affordance_storage SQLite::SQLite3 ZLIB::ZLIB)
 
-# The shared suite (each test on SQLite and on PostgreSQL) and the PostgreSQL-only tests; one
-# test server per binary.
+# The shared suite (each test on SQLite and on PostgreSQL), the PostgreSQL-only tests and the
+# migrate command; one test server per binary.
 affordance_add_test(store_suite_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/store_suite_test.cc
           ${CMAKE_CURRENT_SOURCE_DIR}/postgres_store_test.cc
+          ${CMAKE_CURRENT_SOURCE_DIR}/migrate_test.cc
           ${CMAKE_CURRENT_SOURCE_DIR}/postgres_server.cc
-  LIBS affordance_storage SQLite::SQLite3 PkgConfig::LIBPQ)
+  LIBS affordance_storage affordance_admin SQLite::SQLite3 PkgConfig::LIBPQ)
 
 # Not a test: prints commit latency and LoadAll time (see its --help).
 add_executable(knowledge_store_measure ${CMAKE_CURRENT_SOURCE_DIR}/knowledge_store_measure.cc)

@@ -45,7 +45,7 @@ TEST(KnowledgeStoreBackup, ConsistentSnapshotWhileAnotherThreadWrites) {
     for (unsigned i = 10; !stop && i < 500; ++i) {
       LearnerState state;
       state.taught = static_cast<int>(i + 1);
-      InstanceMetadata metadata{"obj-" + std::to_string(i), "", "", 0};
+      InstanceMetadata metadata{"obj-" + std::to_string(i), "", "", 0, ""};
       if (!store.CommitTeach(StorePlan(), MakeInstance(i, {"pushable"}), metadata, state).ok()) {
         return;
       }

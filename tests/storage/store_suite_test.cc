@@ -39,7 +39,7 @@ TEST_P(StoreSuite, CommitLoadAndGetRoundTripEverything) {
   ASSERT_NE(store, nullptr);
   const core::Instance a = MakeInstance(1, {"rollable", "graspable"});  // unsorted on purpose
   const core::Instance b = MakeInstance(2, {"pushable"});
-  InstanceMetadata metadata{"mug-03", "kinect:frame-118", "handle left", 1700000000123};
+  InstanceMetadata metadata{"mug-03", "kinect:frame-118", "handle left", 1700000000123, ""};
   const core::InstanceId id_a = CommitOrDie(*store, a, StorePlan(4, 3), metadata);
   const core::InstanceId id_b = CommitOrDie(*store, b);
   EXPECT_GT(id_a, 0);
@@ -168,7 +168,7 @@ TEST_P(StoreSuite, ReopenedStoreHasEverything) {
     LearnerState state;
     state.class_counts[{"liftable"}] = 1;
     state.taught = 1;
-    id = CommitOrDie(*store, a, StorePlan(2, 1), {"box", "", "", 0}, state);
+    id = CommitOrDie(*store, a, StorePlan(2, 1), {"box", "", "", 0, ""}, state);
   }
   StoreOptions options;
   options.create_if_missing = false;

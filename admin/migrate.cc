@@ -1,0 +1,70 @@
+#include "admin/migrate.h"
+
+#include "storage/knowledge_store.h"
+#include "storage/representation_codec.h"
+#include "storage/stored_instance.h"
+
+namespace affordance::admin {
+namespace {
+
+core::Status Differs(const std::string& what) {
+  return core::DataLoss("the copy differs from the source: " + what);
+}
+
+// The copy holds exactly the source's instances, markers and learner state.
+core::Status CompareCopies(const storage::StoreSnapshot& source,
+                           const storage::StoreSnapshot& copy) {
+  if (copy.instances.size() != source.instances.size()) {
+    return Differs(std::to_string(copy.instances.size()) + " instances instead of " +
+                   std::to_string(source.instances.size()));
+  }
+  for (std::size_t i = 0; i < source.instances.size(); ++i) {
+    const core::InstanceId id = source.instances[i].instance.id;
+    if (copy.instances[i].instance.id != id) {
+      return Differs("instance " + std::to_string(id) + " is missing");
+    }
+    if (storage::InstanceChecksum(copy.instances[i]) !=
+        storage::InstanceChecksum(source.instances[i])) {
+      return Differs("instance " + std::to_string(id) + " fails its checksum");
+    }
+  }
+  if (copy.markers != source.markers) return Differs("the markers");
+  if (storage::EncodeLearnerState(copy.state) != storage::EncodeLearnerState(source.state)) {
+    return Differs("the learner state");
+  }
+  return core::Status::Ok();
+}
+
+}  // namespace
+
+core::StatusOr<MigrateReport> MigrateStore(const std::string& from, const std::string& to) {
+  storage::StoreOptions reading;
+  reading.read_only = true;
+  reading.create_if_missing = false;
+  auto source = storage::KnowledgeStore::Open(from, reading);
+  if (!source.ok()) return source.status();
+  storage::StoreOptions writing;
+  writing.exclusive = true;  // no daemon may write the target meanwhile (SQLite)
+  auto target = storage::KnowledgeStore::Open(to, writing);
+  if (!target.ok()) return target.status();
+
+  auto snapshot = (*source)->Export();
+  if (!snapshot.ok()) return snapshot.status();
+  AFF_RETURN_IF_ERROR((*target)->Import(*snapshot));
+  auto copy = (*target)->Export();
+  if (!copy.ok()) return copy.status();
+  AFF_RETURN_IF_ERROR(CompareCopies(*snapshot, *copy));
+  auto count = (*target)->Count();
+  if (!count.ok()) return count.status();
+  if (*count != static_cast<std::int64_t>(snapshot->instances.size())) {
+    return Differs("the target counts " + std::to_string(*count) + " instances");
+  }
+  MigrateReport report;
+  report.instances = *count;
+  report.markers = snapshot->markers.size();
+  report.from = (*source)->locator();
+  report.to = (*target)->locator();
+  return report;
+}
+
+}  // namespace affordance::admin
