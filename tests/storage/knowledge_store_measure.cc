@@ -1,15 +1,19 @@
 // Measures the knowledge base: CommitTeach latency (p50/p90/p99) and LoadAll time for N
-// instances of P points each, on a fresh file. Not a test: it asserts nothing about time.
+// instances of P points each, on a fresh file or an empty PostgreSQL database (a postgresql://
+// URI; scripts/pg-sandbox starts a throwaway server). Not a test: it asserts nothing about time.
 //   knowledge_store_measure [instances=1000] [points=2000] [path=/tmp/affordance_measure.db]
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "storage/knowledge_store.h"
+#include "storage/postgres_locator.h"
 
 namespace {
 
@@ -52,7 +56,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: %s [instances] [points] [path]\n", argv[0]);
     return 2;
   }
-  for (const char* suffix : {"", "-wal", "-shm"}) std::remove((path + suffix).c_str());
+  const bool postgres = affordance::storage::IsPostgresLocator(path);
+  if (!postgres) {
+    for (const char* suffix : {"", "-wal", "-shm"}) std::remove((path + suffix).c_str());
+  }
 
   std::vector<double> commit_ms;
   {
@@ -77,12 +84,13 @@ int main(int argc, char** argv) {
         return 1;
       }
     }
-    std::printf("file %s: %.1f MB (database + WAL)\n", path.c_str(),
-                static_cast<double>((*store)->SizeBytes()) / 1e6);
+    std::printf("store %s: %.1f MB (%s)\n", (*store)->locator().c_str(),
+                static_cast<double>((*store)->SizeBytes()) / 1e6,
+                postgres ? "pg_database_size" : "database + WAL");
   }
-  std::printf("CommitTeach (%d points, synchronous=FULL): p50 %.2f ms, p90 %.2f ms, p99 %.2f ms\n",
-              points, Percentile(commit_ms, 0.5), Percentile(commit_ms, 0.9),
-              Percentile(commit_ms, 0.99));
+  std::printf("CommitTeach (%d points, %s): p50 %.2f ms, p90 %.2f ms, p99 %.2f ms\n", points,
+              postgres ? "PostgreSQL, the server's fsync settings" : "synchronous=FULL",
+              Percentile(commit_ms, 0.5), Percentile(commit_ms, 0.9), Percentile(commit_ms, 0.99));
 
   auto start = Clock::now();
   auto store = KnowledgeStore::Open(path);
@@ -95,8 +103,48 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", all.status().ToString().c_str());
     return 1;
   }
-  std::printf("Open (with quick_check): %.1f ms; LoadAll of %zu instances: %.1f ms\n", open_ms,
-              all->size(), load_ms);
+  std::printf("Open (%s): %.1f ms; LoadAll of %zu instances: %.1f ms\n",
+              postgres ? "connect + schema check" : "with quick_check", open_ms, all->size(),
+              load_ms);
+  start = Clock::now();
+  const auto changes = (*store)->ChangesSince(0);
+  std::printf("ChangesSince(0), every instance: %.1f ms (%s)\n", Ms(Clock::now() - start),
+              changes.ok() ? "ok" : changes.status().ToString().c_str());
+  // Change-feed latency: a second store (another daemon) waits; this one commits. Measured from
+  // the commit's return (acknowledged) to the waiter's wake-up.
+  std::vector<double> wake_ms;
+  auto watcher = KnowledgeStore::Open(path);
+  if (watcher.ok() && changes.ok()) {
+    std::mt19937 rng(2);
+    std::int64_t seq = changes->latest_seq;
+    for (int round = 0; round < 20; ++round) {
+      std::atomic<bool> ready{false};
+      Clock::time_point acknowledged, woke;
+      std::thread waiter([&] {
+        ready = true;
+        auto changed = (*watcher)->WaitForChange(seq, 2000);
+        woke = Clock::now();
+        if (!changed.ok() || !*changed) woke = Clock::time_point::max();
+      });
+      while (!ready) std::this_thread::yield();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the waiter is waiting
+      affordance::core::TeachPlan plan;
+      plan.store = true;
+      auto id = (*store)->CommitTeach(plan, MakeInstance(rng, 200), {}, {});
+      acknowledged = Clock::now();
+      waiter.join();
+      if (!id.ok() || woke == Clock::time_point::max()) break;
+      wake_ms.push_back(Ms(woke - acknowledged));
+      seq += 1;
+    }
+  }
+  if (!wake_ms.empty()) {
+    std::printf(
+        "WaitForChange on a second store, commit acknowledged -> woken (%zu rounds): "
+        "p50 %.2f ms, max %.2f ms\n",
+        wake_ms.size(), Percentile(wake_ms, 0.5), Percentile(wake_ms, 1.0));
+  }
+  if (postgres) return 0;  // backups are pg_dump's
   const std::string backup = path + ".backup";
   std::remove(backup.c_str());
   start = Clock::now();
