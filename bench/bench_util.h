@@ -47,5 +47,6 @@ void ParallelClassifyCase(const Options&, std::vector<CaseResult>*,
 void MeshRenderCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 // Needs storage/ (built with AFFORDANCE_BUILD_SERVER); absent otherwise.
 void StartupStoreCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
+void StoreBackendsCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 
 }  // namespace affordance::bench

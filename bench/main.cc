@@ -3,10 +3,12 @@
 // runs.
 // --only runs the cases whose name contains NAME, or any of NAME,NAME2 (icp_pair,
 // icp_pair_sample, kdtree, voxel_grid, primgeom, primgeom_sample, classify_growth,
-// parallel_classify, startup_store, mesh_render); --max-instances skips the knowledge-base sizes
-// above N (classify_growth, startup_store). Prints a table; writes JSON
+// parallel_classify, startup_store, store_backends, mesh_render); --max-instances skips the
+// knowledge-base sizes above N (classify_growth, startup_store, store_backends). Prints a table;
+// writes JSON
 // {"cases":[{"name","baseline","ours_ms","baseline_ms","ratio"(=baseline/ours), ...extra}],
-// "notes":[...]}; baseline names the peer: "pcl" (stock), "pcl-noomp", "open3d", "nanoflann".
+// "notes":[...]}; baseline names the peer: "pcl" (stock), "pcl-noomp", "open3d", "nanoflann",
+// "sqlite" (store_backends: PostgreSQL beside the SQLite file).
 #include <pcl/console/print.h>
 
 #include <cstdio>
@@ -68,6 +70,7 @@ int main(int argc, char** argv) {
       {"mesh_render", affordance::bench::MeshRenderCase},
 #ifdef AFFORDANCE_BENCH_HAVE_STORAGE
       {"startup_store", affordance::bench::StartupStoreCase},
+      {"store_backends", affordance::bench::StoreBackendsCase},
 #endif
   };
   // --only a,b: the cases whose name contains any of the comma-separated parts.
@@ -85,6 +88,8 @@ int main(int argc, char** argv) {
 #ifndef AFFORDANCE_BENCH_HAVE_STORAGE
   if (selected("startup_store"))
     notes.push_back("startup_store: skipped (built without storage: AFFORDANCE_BUILD_SERVER=OFF)");
+  if (selected("store_backends"))
+    notes.push_back("store_backends: skipped (built without storage: AFFORDANCE_BUILD_SERVER=OFF)");
 #endif
 
   nlohmann::json report{{"quick", options.quick},

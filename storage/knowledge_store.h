@@ -43,23 +43,27 @@ struct LearnerState {
 };
 
 struct StoreOptions {
-  int busy_timeout_ms = 5000;
-  bool quick_check_on_open = true;
+  int busy_timeout_ms = 5000;       // SQLite only
+  bool quick_check_on_open = true;  // SQLite only
+  // false: NotFound when there is no file (SQLite) or no knowledge base in the database.
   bool create_if_missing = true;
-  // Opens the file read-only (inspection tools): writes fail with FailedPrecondition, and a
+  // Opens the store read-only (inspection tools): writes fail with FailedPrecondition, and a
   // schema older than this binary's is refused since it cannot be migrated.
   bool read_only = false;
-  // synchronous=FULL: a commit that returned OK survives power loss. false (bulk imports and
-  // benchmarks only) = synchronous=OFF: much faster writes, but a crash of the OS may lose or
-  // corrupt recent commits. The daemon never sets it.
+  // synchronous=FULL (PostgreSQL: synchronous_commit on): a commit that returned OK survives
+  // power loss. false (bulk imports and benchmarks only) = synchronous=OFF (PostgreSQL:
+  // synchronous_commit off): much faster writes, but a crash may lose recent commits (SQLite:
+  // or corrupt them). The daemon never sets it.
   bool durable = true;
-  // Page size of a file this call creates (a power of two, 512..65536); an existing file keeps
-  // its own. 32 KiB holds a whole cloud blob in one page: quick_check and LoadAll, which read
-  // every page at start-up, run ~3x faster than with SQLite's default 4 KiB (bench/startup).
+  // SQLite only: the page size of a file this call creates (a power of two, 512..65536); an
+  // existing file keeps its own. 32 KiB holds a whole cloud blob in one page: quick_check and
+  // LoadAll, which read every page at start-up, run ~3x faster than with SQLite's default 4 KiB
+  // (bench/startup).
   int new_file_page_size = 32768;
   // Holds an exclusive lock on the file while open (storage/store_lock.h): a second opener with
   // this set gets FailedPrecondition naming the holder. The daemon sets it; tools reading a
-  // store beside a running daemon do not.
+  // store beside a running daemon do not. SQLite only: on PostgreSQL several daemons share one
+  // base by design (commits serialise in the server), so it is ignored there.
   bool exclusive = false;
   // PostgreSQL only: each statement is cancelled after this long (SET statement_timeout on every
   // connection; 0 = none), and at most this many connections are open at once (callers wait

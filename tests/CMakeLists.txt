@@ -3,8 +3,10 @@
 # (../shared/data, optional: suites that need it skip with a message when it is absent).
 include(GoogleTest)
 
+# ONE_PROCESS: registered as one ctest test running the whole binary (for suites sharing an
+# expensive fixture, e.g. a PostgreSQL server), instead of one ctest test per gtest test.
 function(affordance_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "ONE_PROCESS" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main
                                         affordance_warnings)
@@ -12,7 +14,12 @@ function(affordance_add_test name)
                              SHARED_DATA_DIR="${AFFORDANCE_SHARED_DATA_DIR}"
                              BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+  if(ARG_ONE_PROCESS)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+  endif()
 endfunction()
 
 # Links the core plus PCL, for tests that compare against PCL as the reference.

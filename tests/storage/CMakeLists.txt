@@ -17,8 +17,8 @@ affordance_add_test(storage_test
   LIBS affordance_storage SQLite::SQLite3 ZLIB::ZLIB)
 
 # The shared suite (each test on SQLite and on PostgreSQL), the PostgreSQL-only tests and the
-# migrate command; one test server per binary.
-affordance_add_test(store_suite_test
+# migrate command: one ctest test, so one test server (initdb + start, ~2 s) for all of them.
+affordance_add_test(store_suite_test ONE_PROCESS
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/store_suite_test.cc
           ${CMAKE_CURRENT_SOURCE_DIR}/postgres_store_test.cc
           ${CMAKE_CURRENT_SOURCE_DIR}/migrate_test.cc

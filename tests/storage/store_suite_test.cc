@@ -268,6 +268,30 @@ TEST_P(StoreSuite, AFlippedBlobFailsItsCrcNamingTheInstance) {
   EXPECT_EQ(store->IntegrityCheck().code(), core::StatusCode::kDataLoss);
 }
 
+// A store opened read-only (inspection tools beside a daemon) refuses every write with
+// FailedPrecondition and changes nothing.
+TEST_P(StoreSuite, AReadOnlyStoreRefusesEveryWriteAndKeepsTheData) {
+  core::InstanceId id = 0;
+  {
+    auto store = Open();
+    ASSERT_NE(store, nullptr);
+    id = CommitOrDie(*store, MakeInstance(1, {"graspable"}));
+    ASSERT_TRUE(store->SetMarker("seed", "done").ok());
+  }
+  StoreOptions options;
+  options.read_only = true;
+  options.create_if_missing = false;
+  auto store = Open(options);
+  ASSERT_NE(store, nullptr);
+  EXPECT_EQ(store->CommitTeach(StorePlan(), MakeInstance(2, {"a"}), {}, {}).status().code(),
+            core::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(store->Remove({id}).status().code(), core::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(store->SetMarker("seed", "").code(), core::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(store->Count().value(), 1);
+  EXPECT_EQ(store->GetMarker("seed").value(), "done");
+  EXPECT_EQ(store->ChangesSince(0).value().latest_seq, 2);
+}
+
 // Every commit takes the next change sequence; ChangesSince answers exactly what happened after
 // a sequence: instances added and still stored, ids removed, IB3 records updated.
 TEST_P(StoreSuite, ChangesSinceAnswersAddsRemovalsAndRecordUpdates) {
