@@ -134,44 +134,68 @@ Status Notify(pg::Connection& c, std::int64_t seq) {
   return c.Run("SELECT pg_notify($1, $2)", {pg::Text(kChannel), pg::Int(seq)});
 }
 
-// Inserts one instance; `id` 0 lets the sequence assign it. `labels` are normalised.
-StatusOr<core::InstanceId> InsertInstance(pg::Connection& c, core::InstanceId id,
+// A text[] literal of `values` ({"a","b\"c"}), for unnest.
+std::string TextArray(const std::vector<std::string>& values) {
+  std::string literal = "{";
+  for (const std::string& value : values) {
+    if (literal.size() > 1) literal += ',';
+    literal += '"';
+    for (char ch : value) {
+      if (ch == '"' || ch == '\\') literal += '\\';
+      literal += ch;
+    }
+    literal += '"';
+  }
+  return literal + "}";
+}
+
+// Inserts one instance, its labels and blobs, and its 'add' change at `seq`, in one statement
+// (one round trip); `id` 0 lets the sequence assign it. `labels` are normalised.
+StatusOr<core::InstanceId> InsertInstance(pg::Connection& c, std::int64_t seq, core::InstanceId id,
                                           const std::vector<std::string>& labels,
                                           const InstanceMetadata& metadata,
                                           const core::ClassificationRecord& record,
                                           const std::vector<EncodedBlob>& blobs) {
   const std::int64_t created =
       metadata.created_unix_ms != 0 ? metadata.created_unix_ms : NowUnixMs();
-  std::vector<pg::Param> params = {
-      pg::Int(created),
-      pg::Text(metadata.name),
-      pg::Text(metadata.source),
-      pg::Text(metadata.note),
-      pg::Int(record.attempts),
-      pg::Int(record.successes),
-      pg::Int(MetadataCrc(created, metadata.name, metadata.source, metadata.note, labels)),
-      pg::Text(metadata.content_sha256)};
-  if (id != 0) params.push_back(pg::Int(id));
-  auto inserted = c.QueryInt(
-      std::string("INSERT INTO instances(created_ms, name, source, note, attempts, successes, "
-                  "metadata_crc32, content_sha256") +
-          (id != 0 ? ", id) VALUES($1, $2, $3, $4, $5, $6, $7, $8, $9)"
-                   : ") VALUES($1, $2, $3, $4, $5, $6, $7, $8)") +
-          " RETURNING id",
-      params);
-  if (!inserted.ok()) return inserted.status();
-  for (const auto& label : labels) {
-    AFF_RETURN_IF_ERROR(c.Run("INSERT INTO instance_labels(instance_id, label) VALUES($1, $2)",
-                              {pg::Int(*inserted), pg::Text(label)}));
+  std::vector<pg::Param> params;
+  auto next = [&params](pg::Param param) {
+    params.push_back(std::move(param));
+    return "$" + std::to_string(params.size());
+  };
+  std::string columns =
+      "created_ms, name, source, note, attempts, successes, metadata_crc32, content_sha256";
+  std::string values =
+      next(pg::Int(created)) + ", " + next(pg::Text(metadata.name)) + ", " +
+      next(pg::Text(metadata.source)) + ", " + next(pg::Text(metadata.note)) + ", " +
+      next(pg::Int(record.attempts)) + ", " + next(pg::Int(record.successes)) + ", " +
+      next(pg::Int(MetadataCrc(created, metadata.name, metadata.source, metadata.note, labels))) +
+      ", " + next(pg::Text(metadata.content_sha256));
+  if (id != 0) {
+    columns += ", id";
+    values += ", " + next(pg::Int(id));
   }
+  std::string blob_rows;
   for (const auto& blob : blobs) {
-    AFF_RETURN_IF_ERROR(
-        c.Run("INSERT INTO representations(instance_id, kind, format_version, crc32, data) "
-              "VALUES($1, $2, $3, $4, $5)",
-              {pg::Int(*inserted), pg::Text(BlobKindName(blob.kind)), pg::Int(blob.format_version),
-               pg::Int(Crc32(blob.bytes)), pg::Bytes(blob.bytes)}));
+    if (!blob_rows.empty()) blob_rows += ", ";
+    blob_rows += "(" + next(pg::Text(BlobKindName(blob.kind))) + ", " +
+                 next(pg::Int(blob.format_version)) + "::integer, " +
+                 next(pg::Int(Crc32(blob.bytes))) + "::bigint, " + next(pg::Bytes(blob.bytes)) +
+                 "::bytea)";
   }
-  return *inserted;
+  std::string sql = "WITH inst AS (INSERT INTO instances(" + columns + ") VALUES(" + values +
+                    ") RETURNING id), labels AS (INSERT INTO instance_labels(instance_id, label) "
+                    "SELECT inst.id, l FROM inst, unnest(" +
+                    next(pg::Text(TextArray(labels))) + "::text[]) AS l)";
+  if (!blob_rows.empty()) {
+    sql +=
+        ", blobs AS (INSERT INTO representations(instance_id, kind, format_version, crc32, "
+        "data) SELECT inst.id, b.kind, b.version, b.crc, b.data FROM inst, (VALUES " +
+        blob_rows + ") AS b(kind, version, crc, data))";
+  }
+  sql += ", change AS (INSERT INTO changes(seq, instance_id, kind) SELECT " + next(pg::Int(seq)) +
+         ", inst.id, 'add' FROM inst) SELECT id FROM inst";
+  return c.QueryInt(sql, params);
 }
 
 // Deletes one instance; records its removal at `seq` when it existed. Returns 1 or 0.
@@ -307,10 +331,9 @@ StatusOr<core::InstanceId> PostgresStore::CommitTeach(const core::TeachPlan& pla
   if (!seq.ok()) return seq.status();
   core::InstanceId id = 0;
   if (plan.store) {
-    auto inserted = InsertInstance(**c, 0, labels, metadata, plan.new_record, blobs);
+    auto inserted = InsertInstance(**c, *seq, 0, labels, metadata, plan.new_record, blobs);
     if (!inserted.ok()) return inserted.status();
     id = *inserted;
-    AFF_RETURN_IF_ERROR(RecordChange(**c, *seq, id, "add"));
   }
   for (const auto& [update_id, record] : plan.record_updates) {
     auto updated =
@@ -323,8 +346,10 @@ StatusOr<core::InstanceId> PostgresStore::CommitTeach(const core::TeachPlan& pla
     auto dropped = DeleteInstance(**c, *seq, drop);
     if (!dropped.ok()) return dropped.status();
   }
-  AFF_RETURN_IF_ERROR(WriteStateValue(**c, kLearnerStateKey, encoded_state));
-  AFF_RETURN_IF_ERROR(Notify(**c, *seq));
+  AFF_RETURN_IF_ERROR((*c)->Run(
+      "WITH state AS (INSERT INTO learner_state(key, value) VALUES($1, $2) ON CONFLICT(key) DO "
+      "UPDATE SET value = EXCLUDED.value) SELECT pg_notify($3, $4)",
+      {pg::Text(kLearnerStateKey), pg::Bytes(encoded_state), pg::Text(kChannel), pg::Int(*seq)}));
   AFF_RETURN_IF_ERROR(transaction->Commit());
   return id;
 }
@@ -521,10 +546,10 @@ Status PostgresStore::Import(const StoreSnapshot& snapshot) {
   }
   for (std::size_t i = 0; i < snapshot.instances.size(); ++i) {
     const StoredInstance& s = snapshot.instances[i];
-    auto inserted = InsertInstance(**c, s.instance.id, labels[i], s.metadata, s.instance.record,
-                                   EncodeRepresentation(s.instance.representation));
+    auto inserted =
+        InsertInstance(**c, *seq, s.instance.id, labels[i], s.metadata, s.instance.record,
+                       EncodeRepresentation(s.instance.representation));
     if (!inserted.ok()) return InstanceError(s.instance.id, inserted.status());
-    AFF_RETURN_IF_ERROR(RecordChange(**c, *seq, *inserted, "add"));
   }
   for (const auto& [key, value] : snapshot.markers) {
     if (!value.empty()) AFF_RETURN_IF_ERROR(WriteStateValue(**c, kMarkerPrefix + key, value));
