@@ -404,6 +404,45 @@ TEST_P(StoreSuite, ConcurrentCommitsFromTwoStoresLoseNothing) {
   EXPECT_EQ(feed->added.size(), 2u * kPerStore);
 }
 
+// A follower that only ever asks ChangesSince(its last latest_seq) while two stores commit
+// concurrently ends up with every instance: no commit becomes visible with a sequence below one
+// already seen (sequences are taken in commit order), so an incremental fetch misses nothing.
+TEST_P(StoreSuite, AnIncrementalFollowerMissesNoConcurrentCommit) {
+  auto a = Open();
+  auto b = Open();
+  auto follower = Open();
+  ASSERT_NE(a, nullptr);
+  ASSERT_NE(b, nullptr);
+  ASSERT_NE(follower, nullptr);
+  constexpr int kPerStore = 12;
+  std::atomic<int> writers{2};
+  auto teach = [&writers](KnowledgeStore* store, unsigned seed) {
+    for (int i = 0; i < kPerStore; ++i) {
+      EXPECT_TRUE(store->CommitTeach(StorePlan(), MakeInstance(seed + i, {"a"}, 20), {}, {}).ok());
+    }
+    --writers;
+  };
+  std::thread first(teach, a.get(), 10u);
+  std::thread second(teach, b.get(), 50u);
+  std::set<core::InstanceId> followed;
+  std::int64_t seq = 0;
+  for (bool last = false; !last;) {
+    last = writers == 0;  // one more fetch after both writers are done
+    ASSERT_TRUE(follower->WaitForChange(seq, 20).ok());
+    auto batch = follower->ChangesSince(seq);
+    ASSERT_TRUE(batch.ok()) << batch.status().ToString();
+    EXPECT_GE(batch->latest_seq, seq);
+    for (const auto& s : batch->added) followed.insert(s.instance.id);
+    seq = batch->latest_seq;
+  }
+  first.join();
+  second.join();
+  auto all = a->ListIds({"", 0, 0});
+  ASSERT_TRUE(all.ok());
+  EXPECT_EQ(followed, std::set<core::InstanceId>(all->begin(), all->end()));
+  EXPECT_EQ(followed.size(), 2u * kPerStore);
+}
+
 TEST_P(StoreSuite, ExportAndImportCopyEverythingAndKeepIds) {
   auto source = Open();
   ASSERT_NE(source, nullptr);
