@@ -147,8 +147,10 @@ class KnowledgeStore {
   // PostgreSQL: no orphan rows); DataLoss with its first findings.
   virtual core::Status IntegrityCheck() const = 0;
 
-  // SQLite: online backup to a new file (VACUUM INTO); does not block readers or the writer for
-  // long. PostgreSQL: FailedPrecondition pointing at pg_dump (docs/DEPLOY.md).
+  // Online backup to a new SQLite file (never a partial one; FailedPrecondition when it exists).
+  // SQLite: VACUUM INTO, which does not block readers or the writer for long. PostgreSQL: one
+  // consistent snapshot of the base imported into the file (the database itself is backed up
+  // with pg_dump, docs/DEPLOY.md).
   virtual core::Status Backup(const std::string& destination_path) const = 0;
 
   // Where the store lives, safe to show: the file path, or the URI without its password.

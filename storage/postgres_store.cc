@@ -6,12 +6,14 @@
 #include <limits>
 #include <mutex>
 
+#include "storage/backup_file.h"
 #include "storage/crc32.h"
 #include "storage/pg_connection.h"
 #include "storage/postgres_locator.h"
 #include "storage/postgres_schema.h"
 #include "storage/representation_codec.h"
 #include "storage/schema.h"
+#include "storage/sqlite_store.h"
 #include "storage/store_queries.h"
 #include "storage/stored_instance.h"
 
@@ -419,10 +421,17 @@ Status PostgresStore::IntegrityCheck() const {
   return Status::Ok();
 }
 
-Status PostgresStore::Backup(const std::string&) const {
-  return core::FailedPrecondition(
-      "a PostgreSQL knowledge base is backed up by the server's tools: pg_dump --format=custom "
-      "(see docs/DEPLOY.md, PostgreSQL backend)");
+Status PostgresStore::Backup(const std::string& destination_path) const {
+  // A consistent snapshot (one REPEATABLE READ transaction) copied into a new SQLite file: a
+  // knowledge base any daemon or affordance-admin opens. The server's own tools (pg_dump,
+  // WAL archiving) remain the way to back the database itself up.
+  return WriteBackupFile(destination_path, [this](const std::string& partial) {
+    auto snapshot = Export();
+    if (!snapshot.ok()) return snapshot.status();
+    auto copy = SqliteStore::Open(partial, StoreOptions{});
+    if (!copy.ok()) return copy.status();
+    return (*copy)->Import(*snapshot);  // durable when it returns; closing checkpoints the WAL
+  });
 }
 
 std::int64_t PostgresStore::SizeBytes() const {

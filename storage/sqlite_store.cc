@@ -1,19 +1,15 @@
 #include "storage/sqlite_store.h"
 
-#include <fcntl.h>
 #include <sqlite3.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
-#include <cerrno>
 #include <chrono>
-#include <cstring>
 #include <filesystem>
 #include <mutex>
 #include <thread>
 
+#include "storage/backup_file.h"
 #include "storage/crc32.h"
 #include "storage/representation_codec.h"
 #include "storage/schema.h"
@@ -46,26 +42,6 @@ bool FileExists(const std::string& path) {
 std::int64_t FileSize(const std::string& path) {
   struct stat info;
   return ::stat(path.c_str(), &info) == 0 ? static_cast<std::int64_t>(info.st_size) : 0;
-}
-
-Status ErrnoStatus(const std::string& context) {
-  return core::Unavailable(context + ": " + std::strerror(errno));
-}
-
-Status FsyncPath(const std::string& path, int flags) {
-  const int fd = ::open(path.c_str(), flags | O_CLOEXEC);
-  if (fd < 0) return ErrnoStatus("open " + path);
-  const int rc = ::fsync(fd);
-  const int saved = errno;
-  ::close(fd);
-  errno = saved;
-  return rc == 0 ? Status::Ok() : ErrnoStatus("fsync " + path);
-}
-
-std::string DirectoryOf(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  if (slash == std::string::npos) return ".";
-  return slash == 0 ? "/" : path.substr(0, slash);
 }
 
 // Per connection, every time (platform notes): a busy timeout, WAL, durable commits, and
@@ -700,16 +676,7 @@ Status SqliteStore::IntegrityCheck() const {
 }
 
 Status SqliteStore::Backup(const std::string& destination_path) const {
-  if (destination_path.empty()) return core::InvalidArgument("empty backup path");
-  if (FileExists(destination_path)) {
-    return core::FailedPrecondition("backup destination " + destination_path + " already exists");
-  }
-  // VACUUM INTO a private temporary name, make it durable, then link it into place: the
-  // destination is never a partial file, and link() refuses to replace one created meanwhile.
-  static std::atomic<unsigned> counter{0};
-  const std::string partial =
-      destination_path + ".partial-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  {
+  return WriteBackupFile(destination_path, [this](const std::string& partial) {
     // Its own read-only connection: a WAL reader, so the writer is never blocked by the copy.
     auto db = Database::Open(path_, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
     if (!db.ok()) return db.status();
@@ -717,22 +684,8 @@ Status SqliteStore::Backup(const std::string& destination_path) const {
     auto vacuum = Statement::Prepare(db->get(), "VACUUM INTO ?1");
     if (!vacuum.ok()) return vacuum.status();
     AFF_RETURN_IF_ERROR(vacuum->BindText(1, partial));
-    Status copied = vacuum->Run();
-    if (!copied.ok()) {
-      ::unlink(partial.c_str());
-      return copied;
-    }
-  }
-  Status synced = FsyncPath(partial, O_RDONLY);
-  if (synced.ok() && ::link(partial.c_str(), destination_path.c_str()) != 0) {
-    synced =
-        errno == EEXIST
-            ? core::FailedPrecondition("backup destination " + destination_path + " already exists")
-            : ErrnoStatus("link " + destination_path);
-  }
-  ::unlink(partial.c_str());
-  if (!synced.ok()) return synced;
-  return FsyncPath(DirectoryOf(destination_path), O_RDONLY | O_DIRECTORY);
+    return vacuum->Run();
+  });
 }
 
 std::int64_t SqliteStore::SizeBytes() const { return FileSize(path_) + FileSize(path_ + "-wal"); }

@@ -1,6 +1,5 @@
 // What only the PostgreSQL backend has: URIs and their redaction, sslmode passed through, the
-// statement timeout, the bounded pool, reconnection, a newer schema refused, Backup pointing at
-// pg_dump.
+// statement timeout, the bounded pool, reconnection, a newer schema refused.
 #include <gtest/gtest.h>
 #include <libpq-fe.h>
 
@@ -105,14 +104,6 @@ TEST_F(PostgresOnly, RefusesAnotherApplicationsInstancesTable) {
   auto store = KnowledgeStore::Open(server_->Uri(database_));
   EXPECT_EQ(store.status().code(), core::StatusCode::kFailedPrecondition);
   EXPECT_NE(store.status().message().find("not an affordance knowledge base"), std::string::npos);
-}
-
-TEST_F(PostgresOnly, BackupPointsAtPgDump) {
-  auto store = Open();
-  ASSERT_NE(store, nullptr);
-  const core::Status backup = store->Backup("/tmp/never-written.db");
-  EXPECT_EQ(backup.code(), core::StatusCode::kFailedPrecondition);
-  EXPECT_NE(backup.message().find("pg_dump"), std::string::npos);
 }
 
 // Another session holds the change head (an open transaction): a commit waits for it, and past

@@ -404,6 +404,32 @@ TEST_P(StoreSuite, ConcurrentCommitsFromTwoStoresLoseNothing) {
   EXPECT_EQ(feed->added.size(), 2u * kPerStore);
 }
 
+// Backup writes a new SQLite file holding the whole base (a snapshot), never over an existing
+// file, on either backend.
+TEST_P(StoreSuite, BackupWritesACompleteSqliteCopyAndNeverOverwrites) {
+  auto store = Open();
+  ASSERT_NE(store, nullptr);
+  LearnerState state;
+  state.taught = 2;
+  CommitOrDie(*store, MakeInstance(1, {"graspable"}), StorePlan(2, 1));
+  CommitOrDie(*store, MakeInstance(2, {"pushable"}), StorePlan(), {}, state);
+  ASSERT_TRUE(store->SetMarker("seed", "done").ok());
+  testing::TempDatabase copy;
+  ASSERT_TRUE(store->Backup(copy.path()).ok());
+  auto source = store->Export();
+  auto copied = KnowledgeStore::Open(copy.path()).value()->Export();
+  ASSERT_TRUE(source.ok() && copied.ok());
+  ASSERT_EQ(copied->instances.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(copied->instances[i].instance.id, source->instances[i].instance.id);
+    EXPECT_EQ(InstanceChecksum(copied->instances[i]), InstanceChecksum(source->instances[i]));
+  }
+  EXPECT_EQ(copied->state.taught, 2);
+  EXPECT_EQ(copied->markers, source->markers);
+  EXPECT_EQ(store->Backup(copy.path()).code(), core::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(store->Backup("").code(), core::StatusCode::kInvalidArgument);
+}
+
 // A follower that only ever asks ChangesSince(its last latest_seq) while two stores commit
 // concurrently ends up with every instance: no commit becomes visible with a sequence below one
 // already seen (sequences are taken in commit order), so an incremental fetch misses nothing.
