@@ -213,6 +213,7 @@ int RunStatus(const GlobalOptions& global) {
                       {"k", r.k()},
                       {"store_path", r.store_path()},
                       {"store_size_bytes", r.store_size_bytes()},
+                      {"store_error", r.store_error()},
                       {"schema_version", r.schema_version()},
                       {"in_flight", r.in_flight()},
                       {"limits",
@@ -231,6 +232,12 @@ int RunStatus(const GlobalOptions& global) {
               r.k());
   std::printf("store %s (%lld bytes, schema %d)\n", r.store_path().c_str(),
               static_cast<long long>(r.store_size_bytes()), r.schema_version());
+  if (!r.store_error().empty()) {
+    std::printf(
+        "DEGRADED: the store cannot be reached (%s); classify answers from memory, "
+        "teach and forget are refused\n",
+        core::Printable(r.store_error(), 256).c_str());
+  }
   std::printf("limits: %llu bytes, %llu points, %d in flight (now %d)\n",
               static_cast<unsigned long long>(r.limits().max_cloud_bytes()),
               static_cast<unsigned long long>(r.limits().max_points()),

@@ -369,6 +369,7 @@ void ReadCapture(MapReader m, server::CaptureConfig* c) {
 
 std::string Resolve(const std::string& base_dir, const std::string& path) {
   if (path.empty() || base_dir.empty() || std::filesystem::path(path).is_absolute()) return path;
+  if (path.find("://") != std::string::npos) return path;  // a URI (a PostgreSQL store)
   return (std::filesystem::path(base_dir) / path).lexically_normal().string();
 }
 

@@ -63,6 +63,7 @@ core::StatusOr<core::Cloud> KnowledgeEngine::FuseInput(core::Cloud first,
 core::StatusOr<TeachResult> KnowledgeEngine::Teach(TeachInput input,
                                                    const core::CancelFn& cancelled) {
   AFF_RETURN_IF_ERROR(CheckServing());
+  AFF_RETURN_IF_ERROR(CheckStoreReachable());
   if (input.skip_duplicate) {
     if (const core::InstanceId existing = FindByContent(input.metadata.content_sha256)) {
       TeachResult duplicate;
@@ -136,8 +137,9 @@ core::StatusOr<TeachResult> KnowledgeEngine::CommitLocked(
   // only after the store has committed, so a failed commit leaves it untouched.
   core::Learner::TeachState after = learner_.StateAfterTeach(labels);
   const storage::LearnerState state{std::move(after.class_counts), after.taught};
-  AFF_ASSIGN_OR_RETURN(const core::InstanceId id,
-                       store_->CommitTeach(plan, candidate, metadata, state));
+  auto committed = store_->CommitTeach(plan, candidate, metadata, state);
+  NoteStore(committed.ok() ? core::Status::Ok() : committed.status());
+  AFF_ASSIGN_OR_RETURN(const core::InstanceId id, std::move(committed));
 
   TeachResult result;
   result.stored = plan.store;
@@ -162,6 +164,7 @@ core::StatusOr<TeachResult> KnowledgeEngine::CommitLocked(
 core::StatusOr<std::vector<core::InstanceId>> KnowledgeEngine::Forget(
     const ForgetRequest& request) {
   AFF_RETURN_IF_ERROR(CheckServing());
+  if (!request.dry_run) AFF_RETURN_IF_ERROR(CheckStoreReachable());
   std::unique_lock lock(mutex_);
   if (!store_) return core::Unavailable("the daemon is shutting down");
   std::vector<core::InstanceId> ids;
@@ -180,7 +183,7 @@ core::StatusOr<std::vector<core::InstanceId>> KnowledgeEngine::Forget(
     return core::InvalidArgument("give an id or a label to forget");
   }
   if (request.dry_run) return ids;
-  AFF_RETURN_IF_ERROR(store_->Remove(ids).status());
+  AFF_RETURN_IF_ERROR(NoteStore(store_->Remove(ids).status()));
   ForgetLocked(ids);
   return ids;
 }

@@ -129,6 +129,7 @@ struct EngineStatus {
   std::string store_path;  // empty once closed
   std::int64_t store_size_bytes = 0;
   int schema_version = 0;
+  std::string store_error;  // why the store cannot be reached; empty while it can (not degraded)
 };
 
 }  // namespace affordance::engine

@@ -5,6 +5,7 @@
 
 #include <ctime>
 #include <filesystem>
+#include <limits>
 #include <mutex>
 
 #include "config/manifest.h"
@@ -12,6 +13,7 @@
 #include "core/util/printable.h"
 #include "engine/calibration_state.h"
 #include "engine/sha256.h"
+#include "storage/postgres_locator.h"
 
 namespace affordance::engine {
 namespace {
@@ -30,20 +32,27 @@ KnowledgeEngine::KnowledgeEngine(server::DaemonConfig config,
       learner_(config_.learner),
       calibration_(config_.open_set) {}
 
-KnowledgeEngine::~KnowledgeEngine() = default;
+KnowledgeEngine::~KnowledgeEngine() { Close(); }
 
 core::Status KnowledgeEngine::Load() {
+  // The change sequence first: whatever is committed while loading is applied after (CatchUp;
+  // applying what LoadAll already read changes nothing).
+  AFF_ASSIGN_OR_RETURN(const storage::ChangeBatch head,
+                       store_->ChangesSince(std::numeric_limits<std::int64_t>::max()));
   AFF_ASSIGN_OR_RETURN(std::vector<storage::StoredInstance> stored, store_->LoadAll());
   AFF_ASSIGN_OR_RETURN(const storage::LearnerState state, store_->LoadLearnerState());
-  std::unique_lock lock(mutex_);
-  for (storage::StoredInstance& s : stored) {
-    metadata_[s.instance.id] = s.metadata;
-    learner_.Add(std::move(s.instance));
+  {
+    std::unique_lock lock(mutex_);
+    for (storage::StoredInstance& s : stored) {
+      metadata_[s.instance.id] = s.metadata;
+      learner_.Add(std::move(s.instance));
+    }
+    learner_.RestoreState(state.class_counts, state.taught);
+    LoadCalibration(*store_, learner_, &calibration_);
+    applied_seq_ = head.latest_seq;
+    ++generation_;
   }
-  learner_.RestoreState(state.class_counts, state.taught);
-  LoadCalibration(*store_, learner_, &calibration_);
-  ++generation_;
-  return core::Status::Ok();
+  return CatchUp();
 }
 
 core::Status KnowledgeEngine::SeedIfEmpty(const std::string& manifest_path,
@@ -103,6 +112,8 @@ core::Status KnowledgeEngine::DiscardPartialSeed() {
 }
 
 void KnowledgeEngine::Close() {
+  follow_stop_ = true;
+  if (follower_.joinable()) follower_.join();
   std::unique_lock lock(mutex_);
   store_.reset();
 }
@@ -148,11 +159,13 @@ EngineStatus KnowledgeEngine::GetStatus() const {
     status.store_path = store_->path();
     status.store_size_bytes = store_->SizeBytes();
   }
+  status.store_error = StoreHealth().message();
   return status;
 }
 
 core::StatusOr<BackupResult> KnowledgeEngine::Backup() {
   AFF_RETURN_IF_ERROR(CheckServing());
+  AFF_RETURN_IF_ERROR(CheckStoreReachable());
   const auto start = std::chrono::steady_clock::now();
   auto written = BackupIntoDirectory();
   if (!written.ok()) {
@@ -172,6 +185,10 @@ core::StatusOr<BackupResult> KnowledgeEngine::Backup() {
 }
 
 core::StatusOr<std::string> KnowledgeEngine::BackupIntoDirectory() {
+  if (config_.backup_directory.empty() && storage::IsPostgresLocator(store_->path())) {
+    return core::FailedPrecondition(
+        "a shared (PostgreSQL) store has no folder beside it: set backup_directory");
+  }
   const std::filesystem::path directory =
       config_.backup_directory.empty()
           ? std::filesystem::path(store_->path()).parent_path() / "backups"

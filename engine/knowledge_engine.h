@@ -16,6 +16,17 @@
 // kServing -> BeginShutdown() -> kStopping (new calls Unavailable; running similarity loops see
 // cancellation and answer Unavailable) -> Close().
 //
+// Fleets: daemons sharing one store (a PostgreSQL base) each follow it (StartFollowing): a
+// thread waits on the store's change feed and applies what other daemons committed (instances
+// added and removed, IB3 records, the learner state), so a Teach acknowledged by one daemon is
+// answered by the others within the feed's wake-up. Each daemon decides IB2's "store it or not"
+// on its own view: its in-memory base, which trails the database by at most that wake-up;
+// concurrent teaching loses nothing (every acknowledged commit is in the database, and every
+// daemon applies every commit), it may only keep an instance IB2 would have found redundant.
+// While the store cannot be reached the engine is degraded: Classify, List and Get answer from
+// memory, Teach, Forget and Backup answer Unavailable at once; the follower retries with
+// backoff and catches up when the store is back.
+//
 // Errors: InvalidArgument for bad input (labels, metadata, options, clouds), NotFound, and
 // FailedPrecondition when the knowledge base is empty; Cancelled when the caller's CancelFn turned
 // true, Unavailable while loading or stopping; the store's own codes for storage failures.
@@ -23,9 +34,11 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <shared_mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "config/daemon_config.h"
@@ -54,8 +67,15 @@ class KnowledgeEngine {
   bool stopping() const { return state_ == State::kStopping; }
   // Unavailable unless serving (loading, or shutting down).
   core::Status CheckServing() const;
-  // Closes the store; later calls that need it are Unavailable.
+  // Stops following and closes the store; later calls that need it are Unavailable.
   void Close();
+  // Follows the store's change feed from now on (after Load): waits at most `wait` per round,
+  // so Close returns within about that long.
+  void StartFollowing(std::chrono::milliseconds wait = std::chrono::milliseconds(250));
+  // Applies what the store holds beyond what this engine has applied; the follower's step.
+  core::Status CatchUp();
+  // The store's last error when its last call failed (unreachable server), else OK.
+  core::Status StoreHealth() const;
 
   // Describe, plan (IB2/IB3 under the shared lock), then commit durably and apply.
   core::StatusOr<TeachResult> Teach(TeachInput input, const core::CancelFn& cancelled);
@@ -115,6 +135,15 @@ class KnowledgeEngine {
   void ForgetLocked(const std::vector<core::InstanceId>& ids);
   core::StatusOr<std::string> BackupIntoDirectory();
   InstanceEntry EntryLocked(const std::shared_ptr<const core::Instance>& instance) const;
+  void FollowLoop(std::chrono::milliseconds wait);
+  // Records the outcome of a store call for StoreHealth; passes `status` through.
+  core::Status NoteStore(core::Status status) const;
+  // Unavailable while following a store that is unreachable (writes fail fast instead of
+  // timing out; the follower notices when it is back).
+  core::Status CheckStoreReachable() const;
+  // Applies `batch` (ids already held are skipped, so applying twice changes nothing) and the
+  // store's learner state; the caller holds the exclusive lock.
+  void ApplyChangesLocked(storage::ChangeBatch batch, const storage::LearnerState& state);
 
   const server::DaemonConfig config_;
   const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
@@ -126,6 +155,13 @@ class KnowledgeEngine {
   core::Calibration calibration_;                   // guarded; the open-set calibration of learner_
   std::map<core::InstanceId, storage::InstanceMetadata> metadata_;  // guarded
   std::uint64_t generation_ = 0;  // guarded; bumped by every knowledge base change
+  std::int64_t applied_seq_ = 0;  // guarded; the store's change sequence applied in memory
+
+  mutable std::mutex store_health_mutex_;
+  mutable core::Status store_health_;  // guarded by store_health_mutex_
+  std::atomic<bool> follow_stop_{false};
+  std::atomic<bool> following_{false};
+  std::thread follower_;
 };
 
 }  // namespace affordance::engine

@@ -26,6 +26,7 @@
 #include "server/notify.h"
 #include "server/peer_name.h"
 #include "server/tls_credentials.h"
+#include "storage/postgres_locator.h"
 
 namespace affordance::server {
 namespace {
@@ -250,6 +251,9 @@ class Daemon {
     const engine::KnowledgeEngine* engine = engine_.get();
     metrics_.AddGauge("affordanced_knowledge_base_instances", "Instances in the knowledge base.",
                       [engine] { return static_cast<double>(engine->size()); });
+    metrics_.AddGauge("affordanced_store_degraded",
+                      "1 while the knowledge base store cannot be reached (writes UNAVAILABLE).",
+                      [engine] { return engine->StoreHealth().ok() ? 0.0 : 1.0; });
     const ConnectionGate* gate = gate_.get();
     const auto listener_alive = [gate] {
       return gate == nullptr ||
@@ -313,6 +317,12 @@ class Daemon {
         NotifySystemd("STATUS=seeding from " + config_.seed_manifest);
       }
       ready = engine_->SeedIfEmpty(config_.seed_manifest, events_->stop);
+    }
+    // A shared base (PostgreSQL): other daemons commit to it too.
+    if (ready.ok() && storage::IsPostgresLocator(config_.store_path)) {
+      engine_->StartFollowing();
+      spdlog::info(
+          "following the shared knowledge base: commits of other daemons are applied as they land");
     }
     if (ready.ok() || events_->stop) return true;
     spdlog::critical("start-up failed: {}", ready.ToString());

@@ -136,6 +136,7 @@ void ToProto(const engine::EngineStatus& status, v1::GetStatusResponse* out) {
   out->set_learner(core::LearnerKindName(status.learner.learner));
   out->set_k(status.learner.k);
   out->set_instances(static_cast<std::int64_t>(status.instances));
+  out->set_store_error(status.store_error);
   for (const auto& [label, count] : status.labels) (*out->mutable_labels())[label] = count;
   if (!status.store_path.empty()) {
     out->set_store_path(status.store_path);

@@ -9,6 +9,7 @@
 #include "core/io/cloud_reader.h"
 #include "server/auth.h"
 #include "server/tls_credentials.h"
+#include "storage/postgres_locator.h"
 
 namespace affordance::server {
 namespace {
@@ -22,6 +23,7 @@ core::Status WithKey(const std::string& key, const core::Status& status) {
 // must be writable.
 core::Status CheckStoreLocation(const std::string& path) {
   namespace fs = std::filesystem;
+  if (storage::IsPostgresLocator(path)) return core::Status::Ok();  // reached when opened
   std::error_code error;
   if (fs::exists(path, error)) {
     if (fs::is_directory(path, error)) return core::InvalidArgument(path + " is a directory");

@@ -99,11 +99,17 @@ core::StatusOr<int> CheckPostgresSchema(pg::Connection& connection) {
 }
 
 core::Status MigratePostgres(pg::Connection& connection) {
+  // Daemons starting together on a new database migrate one at a time: a session lock (the key is
+  // the schema's application id, "AFKB") taken before the transaction, so that the transaction
+  // that re-reads the schema starts after the holder's commit and sees its tables (an advisory
+  // lock taken inside a transaction does not refresh what the catalog lookups there see).
+  AFF_RETURN_IF_ERROR(connection.Run("SELECT pg_advisory_lock($1)", {pg::Int(kApplicationId)}));
+  struct Unlock {
+    pg::Connection& connection;
+    ~Unlock() { (void)connection.Run("SELECT pg_advisory_unlock($1)", {pg::Int(kApplicationId)}); }
+  } unlock{connection};
   auto transaction = pg::Transaction::Begin(connection);
   if (!transaction.ok()) return transaction.status();
-  // Held until the transaction ends; the key is the schema's application id ("AFKB").
-  AFF_RETURN_IF_ERROR(
-      connection.Run("SELECT pg_advisory_xact_lock($1)", {pg::Int(kApplicationId)}));
   auto version = CheckPostgresSchema(connection);  // re-read under the lock
   if (!version.ok()) return version.status();
   AFF_RETURN_IF_ERROR(connection.RunScript(

@@ -373,6 +373,13 @@ bool Learner::Remove(InstanceId id) {
   return true;
 }
 
+bool Learner::UpdateRecord(InstanceId id, const ClassificationRecord& record) {
+  const auto it = position_.find(id);
+  if (it == position_.end()) return false;
+  entries_[it->second].record = record;
+  return true;
+}
+
 std::vector<InstanceId> Learner::IdsWithLabel(const std::string& label) const {
   std::vector<InstanceId> ids;
   for (const Entry& e : entries_)

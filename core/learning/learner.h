@@ -130,6 +130,9 @@ class Learner {
   void Add(Instance instance, IndexBuild build = IndexBuild::kLazy);
   // Removes by id; false if unknown.
   bool Remove(InstanceId id);
+  // Replaces an instance's IB3 record (one another learner sharing the knowledge base decided);
+  // false if the id is unknown.
+  bool UpdateRecord(InstanceId id, const ClassificationRecord& record);
   // Ids of the instances carrying the label.
   std::vector<InstanceId> IdsWithLabel(const std::string& label) const;
 

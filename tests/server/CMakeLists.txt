@@ -52,3 +52,13 @@ affordance_add_test(cli_test SOURCES cli_test.cc daemon_process.cc json_doc.cc
                     LIBS affordance_proto affordance_grpc_health_proto affordance_manifest
                          nlohmann_json::nlohmann_json)
 add_dependencies(cli_test affordanced affordance)
+
+# Two real daemons on one real PostgreSQL 15 server (tests/storage/postgres_server.h): sharing,
+# a daemon killed mid-import, the server stopped and started again.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)
+affordance_add_test(fleet_test SOURCES fleet_test.cc daemon_process.cc
+                                       ${PROJECT_SOURCE_DIR}/tests/storage/postgres_server.cc
+                    LIBS affordance_proto affordance_grpc_health_proto affordance_core
+                         PkgConfig::LIBPQ)
+add_dependencies(fleet_test affordanced)

@@ -142,11 +142,13 @@ Daemon::Daemon(const std::string& dir, const std::string& config_yaml)
   WriteFile(config_path_, config_yaml);
 }
 
-Daemon::~Daemon() {
-  if (pid_ > 0) {
-    kill(pid_, SIGKILL);
-    waitpid(pid_, nullptr, 0);
-  }
+Daemon::~Daemon() { Kill(); }
+
+void Daemon::Kill() {
+  if (pid_ <= 0) return;
+  kill(pid_, SIGKILL);
+  waitpid(pid_, nullptr, 0);
+  pid_ = -1;
 }
 
 void Daemon::Start(const std::vector<std::string>& extra_args) {

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "affordance/v1/affordance.grpc.pb.h"
@@ -68,11 +69,15 @@ class Daemon {
   // Waits for the process to end by itself; exit code or -1.
   int WaitExit(std::chrono::seconds timeout);
   bool running() const { return pid_ > 0; }
+  // SIGKILL and reap (a crash: nothing of the daemon's shutdown runs).
+  void Kill();
 
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
   int port() const { return port_; }
   void set_port(int port) { port_ = port; }
   const std::string& store_path() const { return store_path_; }
+  // Before Start: another store (a shared PostgreSQL URI, another daemon's file).
+  void set_store_path(std::string locator) { store_path_ = std::move(locator); }
   std::string log() const;  // the daemon's stderr so far
 
   std::shared_ptr<grpc::Channel> Channel() const;
