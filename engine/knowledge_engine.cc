@@ -166,6 +166,11 @@ EngineStatus KnowledgeEngine::GetStatus() const {
 core::StatusOr<BackupResult> KnowledgeEngine::Backup() {
   AFF_RETURN_IF_ERROR(CheckServing());
   AFF_RETURN_IF_ERROR(CheckStoreReachable());
+  if (config_.backup_directory.empty() && storage::IsPostgresLocator(config_.store_path)) {
+    return core::FailedPrecondition(
+        "a shared (PostgreSQL) store has no folder beside it for backups: set backup_directory "
+        "in the daemon's configuration");
+  }
   const auto start = std::chrono::steady_clock::now();
   auto written = BackupIntoDirectory();
   if (!written.ok()) {
@@ -185,10 +190,6 @@ core::StatusOr<BackupResult> KnowledgeEngine::Backup() {
 }
 
 core::StatusOr<std::string> KnowledgeEngine::BackupIntoDirectory() {
-  if (config_.backup_directory.empty() && storage::IsPostgresLocator(store_->path())) {
-    return core::FailedPrecondition(
-        "a shared (PostgreSQL) store has no folder beside it: set backup_directory");
-  }
   const std::filesystem::path directory =
       config_.backup_directory.empty()
           ? std::filesystem::path(store_->path()).parent_path() / "backups"

@@ -174,7 +174,7 @@ class Daemon {
     auto store = storage::KnowledgeStore::Open(config_.store_path, store_options);
     open_ms_ = MsSince(open_start);
     if (!store.ok()) {
-      spdlog::critical("cannot open knowledge store {}: {}", config_.store_path,
+      spdlog::critical("cannot open knowledge store {}: {}", storage::RedactLocator(config_.store_path),
                        store.status().ToString());
       return false;
     }
@@ -239,7 +239,7 @@ class Daemon {
     spdlog::info(
         "affordanced listening on {} (port {}, {}), store {}; {} server threads, {}",
         config_.listen, selected_port, config_.security.tls_cert_file.empty() ? "plaintext" : "TLS",
-        config_.store_path, threads,
+        storage::RedactLocator(config_.store_path), threads,
         gate_ ? "at most " + std::to_string(gate_->stats().max_connections) + " connections"
               : "descriptor limit " + std::to_string(DescriptorLimit()));
     AddGauges();

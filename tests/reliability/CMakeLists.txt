@@ -13,15 +13,13 @@ else()
 endif()
 
 affordance_add_test(reliability_unit_test SOURCES reliability_unit_test.cc
-                    ../server/daemon_process.cc
-                    LIBS affordance_daemon_support affordance_config affordance_proto
+                    LIBS affordance_daemon_harness affordance_daemon_support affordance_config affordance_proto
                          affordance_grpc_health_proto)
 
-add_library(affordance_reliability_harness STATIC reliable_daemon.cc ../server/daemon_process.cc
-                                                  ${PROJECT_SOURCE_DIR}/client/credentials.cc)
+add_library(affordance_reliability_harness STATIC reliability_helpers.cc)
 target_include_directories(affordance_reliability_harness PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(affordance_reliability_harness
-                      PUBLIC affordance_proto affordance_grpc_health_proto
+                      PUBLIC affordance_daemon_harness affordance_proto affordance_grpc_health_proto
                              affordance_grpc_reflection_proto affordance_manifest affordance_core
                       PRIVATE affordance_warnings)
 target_compile_definitions(affordance_reliability_harness

@@ -13,7 +13,7 @@
 #include <set>
 #include <thread>
 
-#include "reliable_daemon.h"
+#include "reliability_helpers.h"
 
 namespace affordance::testing {
 namespace {
@@ -42,7 +42,7 @@ TEST(CrashSafety, AcknowledgedTeachesSurviveFiftySigkills) {
   constexpr int kClients = 2;
   TempDir dir;
   // Small clouds: a 2 cm voxel keeps each Teach short, so kills land in every phase of it.
-  ReliableDaemon daemon(dir.path(),
+  Daemon daemon(dir.path(),
                         "seed_manifest: ''\nmetrics: {listen: ''}\n"
                         "pipeline: {preprocess: {voxel_leaf_m: 0.02}}\n");
   const auto clouds = SampleClouds();

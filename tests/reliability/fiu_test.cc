@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <set>
 
-#include "reliable_daemon.h"
+#include "reliability_helpers.h"
 
 namespace affordance::testing {
 namespace {
@@ -34,7 +34,7 @@ TEST(FaultInjection, FailedWritesAreRefusedAndNothingAcknowledgedIsLost) {
     GTEST_SKIP() << "fiu-run's LD_PRELOAD cannot run an AddressSanitizer build";
   }
   TempDir dir;
-  ReliableDaemon daemon(dir.path(),
+  Daemon daemon(dir.path(),
                         "seed_manifest: ''\nmetrics: {listen: ''}\n"
                         "pipeline: {preprocess: {voxel_leaf_m: 0.02}}\n");
   daemon.set_command_prefix({"fiu-run", "-x"});

@@ -25,7 +25,7 @@
 #include <thread>
 
 #include "grpc/health/v1/health.grpc.pb.h"
-#include "reliable_daemon.h"
+#include "reliability_helpers.h"
 
 namespace affordance::testing {
 namespace {
@@ -75,7 +75,7 @@ TEST_F(HostileTest, DescriptorExhaustionDoesNotDeafenTheListener) {
   own.rlim_cur = own.rlim_max;
   setrlimit(RLIMIT_NOFILE, &own);
 
-  ReliableDaemon daemon(dir_.path(), Seeded("log_level: warn\n"));
+  Daemon daemon(dir_.path(), Seeded("log_level: warn\n"));
   daemon.set_command_prefix({"prlimit", "--nofile=1024:1024"});
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
@@ -110,7 +110,7 @@ TEST_F(HostileTest, DescriptorExhaustionDoesNotDeafenTheListener) {
 // High: 12 classifying clients took every gRPC thread; calls and health checks got gRPC's own
 // "Server Threadpool Exhausted" and the daemon's admission limit never engaged.
 TEST_F(HostileTest, HealthAnswersWhileTwelveClientsClassify) {
-  ReliableDaemon daemon(dir_.path(), Seeded("log_level: error\n"));
+  Daemon daemon(dir_.path(), Seeded("log_level: error\n"));
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
   std::atomic<bool> stop{false};
@@ -169,7 +169,7 @@ TEST_F(HostileTest, HealthAnswersWhileTwelveClientsClassify) {
 // High: a 174-byte binary_compressed PCD declaring 5 M points made the daemon allocate and
 // zero-fill ~260 MB before it found the payload was 1 byte.
 TEST_F(HostileTest, CompressedBombsAreRefusedBeforeAllocation) {
-  ReliableDaemon daemon(dir_.path(), Seeded("log_level: error\n"));
+  Daemon daemon(dir_.path(), Seeded("log_level: error\n"));
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
   const std::string bomb = CompressedBombPcd();
@@ -207,11 +207,11 @@ TEST_F(HostileTest, CompressedBombsAreRefusedBeforeAllocation) {
 
 // High: two daemons started on one store file and served diverging views.
 TEST_F(HostileTest, SecondDaemonOnOneStoreExitsNamingTheHolder) {
-  ReliableDaemon first(dir_.path(), Seeded());
+  Daemon first(dir_.path(), Seeded());
   first.Start();
   ASSERT_TRUE(first.WaitServing()) << first.log();
   TempDir other_dir;
-  ReliableDaemon second(other_dir.path(), kQuiet);
+  Daemon second(other_dir.path(), kQuiet);
   second.set_store_path(first.store_path());
   second.Start();
   EXPECT_EQ(second.WaitExit(std::chrono::seconds(30)), 1) << second.log();
@@ -221,7 +221,7 @@ TEST_F(HostileTest, SecondDaemonOnOneStoreExitsNamingTheHolder) {
   EXPECT_EQ(FreshHealth(first.address()), "SERVING");
   // The lock goes with its holder, however it ends.
   first.Kill();
-  ReliableDaemon third(other_dir.path(), kQuiet);
+  Daemon third(other_dir.path(), kQuiet);
   third.set_store_path(first.store_path());
   third.Start();
   EXPECT_TRUE(third.WaitServing()) << third.log();
@@ -234,7 +234,7 @@ TEST_F(HostileTest, TheCameraNeedsTheCaptureRight) {
   const std::string tokens =
       "security: {read_token_file: read_token, write_token_file: write_token";
   const std::string camera_off = "capture: {enabled: false}\n";
-  auto kinect_calls = [&](ReliableDaemon& daemon, const std::string& token) {
+  auto kinect_calls = [&](Daemon& daemon, const std::string& token) {
     auto stub = v1::Affordance::NewStub(daemon.Channel(As(token)));
     std::vector<Code> codes;
     v1::ClassifyRequest classify;
@@ -254,7 +254,7 @@ TEST_F(HostileTest, TheCameraNeedsTheCaptureRight) {
   const std::vector<Code> denied(3, Code::PERMISSION_DENIED);
   const std::vector<Code> reached(3, Code::FAILED_PRECONDITION);  // capture disabled: past auth
   {
-    ReliableDaemon daemon(dir_.path(), Seeded(tokens + "}\n" + camera_off));
+    Daemon daemon(dir_.path(), Seeded(tokens + "}\n" + camera_off));
     daemon.Start();
     ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
     EXPECT_EQ(kinect_calls(daemon, "read_token"), denied);
@@ -270,7 +270,7 @@ TEST_F(HostileTest, TheCameraNeedsTheCaptureRight) {
     for (const char* f : {"read_token", "write_token"}) {
       std::filesystem::copy_file(dir_.File(f), other.File(f));
     }
-    ReliableDaemon daemon(other.path(),
+    Daemon daemon(other.path(),
                           Seeded(tokens + ", read_token_rights: [read, capture]}\n" + camera_off));
     daemon.Start();
     ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
@@ -289,7 +289,7 @@ TEST_F(HostileTest, TheCameraNeedsTheCaptureRight) {
 // Medium: refused labels, Forget labels, names, notes and Backup paths reached the log raw (a
 // forged "[critical]" line, a 1 MB line), and list/show printed escape sequences.
 TEST_F(HostileTest, ClientTextCannotForgeLogLinesOrReachTheTerminal) {
-  ReliableDaemon daemon(dir_.path(), Seeded());
+  Daemon daemon(dir_.path(), Seeded());
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
   auto stub = daemon.Stub();
@@ -356,7 +356,7 @@ TEST_F(HostileTest, ClientTextCannotForgeLogLinesOrReachTheTerminal) {
 // Medium: Backup wrote to any absolute path the daemon could write, and its errors told whether
 // a file existed (and leaked the daemon's pid in a temporary name).
 TEST_F(HostileTest, BackupsGoOnlyIntoTheBackupDirectory) {
-  ReliableDaemon daemon(dir_.path(), Seeded());
+  Daemon daemon(dir_.path(), Seeded());
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
   auto stub = daemon.Stub();
@@ -405,7 +405,7 @@ TEST_F(HostileTest, CheckConfigWarnsAboutAnOpenNonLoopbackListener) {
 // Low: every failed authentication was logged (7 200 lines for 7 200 tries).
 TEST_F(HostileTest, FailedAuthenticationIsLoggedRateLimited) {
   WriteFile(dir_.File("write_token"), "w-0123456789\n");
-  ReliableDaemon daemon(dir_.path(), Seeded("security: {write_token_file: write_token}\n"));
+  Daemon daemon(dir_.path(), Seeded("security: {write_token_file: write_token}\n"));
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
   auto stub = daemon.Stub();
@@ -427,7 +427,7 @@ TEST_F(HostileTest, FailedAuthenticationIsLoggedRateLimited) {
 // serving thread for hours).
 TEST_F(HostileTest, SlowMetricsClientDoesNotBlindTheEndpoint) {
   const int metrics_port = FreeLoopbackPort();
-  ReliableDaemon daemon(dir_.path(), "seed_manifest: " + SampleDir() +
+  Daemon daemon(dir_.path(), "seed_manifest: " + SampleDir() +
                                          "/manifest.csv\nmetrics: {listen: '127.0.0.1:" +
                                          std::to_string(metrics_port) + "'}\n");
   daemon.Start();
@@ -467,7 +467,7 @@ TEST_F(HostileTest, SlowMetricsClientDoesNotBlindTheEndpoint) {
 
 // Low: an empty (0-byte) store file was silently seeded as a new knowledge base.
 TEST_F(HostileTest, EmptyStoreFileIsRefused) {
-  ReliableDaemon daemon(dir_.path(), Seeded());
+  Daemon daemon(dir_.path(), Seeded());
   WriteFile(daemon.store_path(), "");
   daemon.Start();
   EXPECT_EQ(daemon.WaitExit(std::chrono::seconds(30)), 1) << daemon.log();
@@ -491,7 +491,7 @@ TEST_F(HostileTest, InterruptedSeedIsCompletedOnTheNextStart) {
   WriteFile(dir_.File("broken.pcd"), "not a cloud");
   broken += dir_.File("broken.pcd") + ",box\n";
   WriteFile(dir_.File("seed.csv"), broken);
-  ReliableDaemon daemon(dir_.path(), kQuiet + "seed_manifest: seed.csv\n");
+  Daemon daemon(dir_.path(), kQuiet + "seed_manifest: seed.csv\n");
   daemon.Start();
   EXPECT_EQ(daemon.WaitExit(std::chrono::seconds(60)), 1) << daemon.log();
   // The good rows alone complete the seed on the next start.
@@ -509,7 +509,7 @@ TEST_F(HostileTest, InterruptedSeedIsCompletedOnTheNextStart) {
 
 // Low: labels and metadata carried no checksum (a flipped label loaded silently).
 TEST_F(HostileTest, TamperedLabelIsFoundByVerifyAndRefusedAtStart) {
-  ReliableDaemon daemon(dir_.path(), Seeded());
+  Daemon daemon(dir_.path(), Seeded());
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
   daemon.Signal(SIGTERM);

@@ -13,7 +13,7 @@
 #include <mutex>
 #include <thread>
 
-#include "reliable_daemon.h"
+#include "reliability_helpers.h"
 
 namespace affordance::testing {
 namespace {
@@ -32,7 +32,7 @@ TEST(Load, SixteenClientsNoFailuresFlatMemory) {
   const int seconds = env ? std::max(8, std::atoi(env)) : 20;
   TempDir dir;
   // Room for every client: admission must not refuse anyone in this test.
-  ReliableDaemon daemon(dir.path(),
+  Daemon daemon(dir.path(),
                         "seed_manifest: " + SampleDir() +
                             "/manifest.csv\n"
                             "metrics: {listen: ''}\nserver_threads: 40\nlog_level: warn\n"

@@ -12,7 +12,7 @@
 #include <fstream>
 #include <regex>
 
-#include "reliable_daemon.h"
+#include "reliability_helpers.h"
 
 namespace affordance::testing {
 namespace {
@@ -60,7 +60,7 @@ double Sample(const std::string& text, const std::string& series) {
 TEST(Metrics, ScrapeReflectsTheCalls) {
   TempDir dir;
   const int metrics_port = FreeLoopbackPort();
-  ReliableDaemon daemon(dir.path(), MetricsConfig(metrics_port));
+  Daemon daemon(dir.path(), MetricsConfig(metrics_port));
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
   const auto clouds = SampleClouds();
@@ -116,11 +116,11 @@ TEST(Metrics, ScrapeReflectsTheCalls) {
 TEST(Metrics, TakenMetricsPortIsReportedAndTheDaemonStillServes) {
   TempDir dir;
   const int metrics_port = FreeLoopbackPort();
-  ReliableDaemon first(dir.path(), MetricsConfig(metrics_port));
+  Daemon first(dir.path(), MetricsConfig(metrics_port));
   first.Start();
   ASSERT_TRUE(first.WaitServing()) << first.log();
   TempDir other;
-  ReliableDaemon second(other.path(), MetricsConfig(metrics_port));
+  Daemon second(other.path(), MetricsConfig(metrics_port));
   second.Start();
   ASSERT_TRUE(second.WaitServing()) << second.log();
   EXPECT_NE(second.log().find("metrics: cannot listen"), std::string::npos) << second.log();
@@ -134,7 +134,7 @@ TEST(Metrics, TakenMetricsPortIsReportedAndTheDaemonStillServes) {
 TEST(Metrics, KinectConnectedIsZeroWhenNoDeviceOpens) {
   TempDir dir;
   const int metrics_port = FreeLoopbackPort();
-  ReliableDaemon daemon(dir.path(), MetricsConfig(metrics_port));
+  Daemon daemon(dir.path(), MetricsConfig(metrics_port));
   // The system libfreenect and no Kinect (none here, none in CI): the capture fails to open the
   // device and the gauge stays 0.
   daemon.Start();
@@ -175,9 +175,9 @@ TEST(Metrics, KinectConnectedIsOneAfterAFakenectCapture) {
     if (!line.empty()) fs::copy_file(recording + "/" + line, copy + "/" + line);
   }
   const int metrics_port = FreeLoopbackPort();
-  ReliableDaemon daemon(dir.path(), MetricsConfig(metrics_port));
-  daemon.Start(
-      {{"LD_LIBRARY_PATH", FAKENECT_LIB_DIR}, {"FAKENECT_PATH", copy}, {"FAKENECT_LOOP", "0"}});
+  Daemon daemon(dir.path(), MetricsConfig(metrics_port));
+  daemon.set_environment({{"LD_LIBRARY_PATH", FAKENECT_LIB_DIR}, {"FAKENECT_PATH", copy}, {"FAKENECT_LOOP", "0"}});
+  daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
   auto scraped = [&] { return ScrapeBody(metrics_port); };
   EXPECT_EQ(Sample(scraped(), "affordanced_kinect_connected"), 0);  // opened lazily

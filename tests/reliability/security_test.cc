@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "grpc/reflection/v1alpha/reflection.grpc.pb.h"
-#include "reliable_daemon.h"
+#include "reliability_helpers.h"
 
 namespace affordance::testing {
 namespace {
@@ -31,7 +31,7 @@ class SecurityTest : public ::testing::Test {
     if (!token_file.empty()) o.token_file = dir_.File(token_file);
     return o;
   }
-  grpc::StatusCode TeachAs(const ReliableDaemon& d, const std::string& token_file,
+  grpc::StatusCode TeachAs(const Daemon& d, const std::string& token_file,
                            std::string* message = nullptr) {
     auto stub = v1::Affordance::NewStub(d.Channel(As(token_file)));
     v1::TeachResponse response;
@@ -39,14 +39,14 @@ class SecurityTest : public ::testing::Test {
     if (message) *message = s.error_message();
     return s.error_code();
   }
-  grpc::StatusCode ClassifyAs(const ReliableDaemon& d, const std::string& token_file) {
+  grpc::StatusCode ClassifyAs(const Daemon& d, const std::string& token_file) {
     auto stub = v1::Affordance::NewStub(d.Channel(As(token_file)));
     v1::ClassifyRequest request;
     request.mutable_cloud()->set_file(clouds_[1]);
     v1::ClassifyResponse response;
     return stub->Classify(Deadline().get(), request, &response).error_code();
   }
-  std::int64_t Instances(const ReliableDaemon& d) {
+  std::int64_t Instances(const Daemon& d) {
     auto stub = v1::Affordance::NewStub(d.Channel(As("write_token")));
     v1::GetStatusResponse status;
     EXPECT_TRUE(stub->GetStatus(Deadline().get(), {}, &status).ok());
@@ -58,7 +58,7 @@ class SecurityTest : public ::testing::Test {
 };
 
 TEST_F(SecurityTest, TokensGateEveryLevelAndHealthAndReflectionStayOpen) {
-  ReliableDaemon daemon(dir_.path(),
+  Daemon daemon(dir_.path(),
                         "seed_manifest: ''\nmetrics: {listen: ''}\nsecurity:\n"
                         "  write_token_file: write_token\n"
                         "  read_token_file: read_token\n");
@@ -139,8 +139,9 @@ TEST_F(SecurityTest, TokensGateEveryLevelAndHealthAndReflectionStayOpen) {
 TEST_F(SecurityTest, SystemdCredentialsDirectorySuppliesTheTokens) {
   TempDir credentials;
   WriteFile(credentials.File("write_token"), kWrite);
-  ReliableDaemon daemon(dir_.path(), "seed_manifest: ''\nmetrics: {listen: ''}\n");
-  daemon.Start({{"CREDENTIALS_DIRECTORY", credentials.path()}});
+  Daemon daemon(dir_.path(), "seed_manifest: ''\nmetrics: {listen: ''}\n");
+  daemon.set_environment({{"CREDENTIALS_DIRECTORY", credentials.path()}});
+  daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
   EXPECT_EQ(TeachAs(daemon, ""), Code::UNAUTHENTICATED);
   EXPECT_EQ(TeachAs(daemon, "write_token"), Code::OK);
@@ -148,7 +149,7 @@ TEST_F(SecurityTest, SystemdCredentialsDirectorySuppliesTheTokens) {
 }
 
 TEST_F(SecurityTest, MissingTokenFileRefusesToStart) {
-  ReliableDaemon daemon(dir_.path(),
+  Daemon daemon(dir_.path(),
                         "seed_manifest: ''\nmetrics: {listen: ''}\n"
                         "security: {write_token_file: nowhere}\n");
   daemon.Start();
@@ -177,7 +178,7 @@ TEST_F(SecurityTest, TlsAndMutualTls) {
   tls.tls_server_name = "localhost";
   tls.token_file = dir_.File("write_token");
   {
-    ReliableDaemon daemon(dir_.path(),
+    Daemon daemon(dir_.path(),
                           "seed_manifest: ''\nmetrics: {listen: ''}\nsecurity:\n"
                           "  write_token_file: write_token\n"
                           "  tls_cert_file: server.pem\n"
@@ -201,7 +202,7 @@ TEST_F(SecurityTest, TlsAndMutualTls) {
   }
   {
     TempDir other;
-    ReliableDaemon daemon(other.path(),
+    Daemon daemon(other.path(),
                           "seed_manifest: ''\nmetrics: {listen: ''}\nsecurity:\n"
                           "  tls_cert_file: " +
                               dir_.File("server.pem") + "\n" +
@@ -234,7 +235,7 @@ TEST_F(SecurityTest, TlsAndMutualTls) {
 }
 
 TEST_F(SecurityTest, PerPeerLimitRefusesExcessWithResourceExhausted) {
-  ReliableDaemon daemon(dir_.path(),
+  Daemon daemon(dir_.path(),
                         "seed_manifest: ''\nmetrics: {listen: ''}\n"
                         "limits: {max_concurrent_per_peer: 1}\n");
   daemon.Start();

@@ -9,7 +9,7 @@
 #include <set>
 #include <thread>
 
-#include "reliable_daemon.h"
+#include "reliability_helpers.h"
 
 namespace affordance::testing {
 namespace {
@@ -19,7 +19,7 @@ using Clock = std::chrono::steady_clock;
 TEST(GracefulShutdown, SigtermUnderLoadExitsZeroAndKeepsTheKnowledgeBase) {
   constexpr int kGraceS = 5;
   TempDir dir;
-  ReliableDaemon daemon(dir.path(), "seed_manifest: " + SampleDir() + "/manifest.csv\n" +
+  Daemon daemon(dir.path(), "seed_manifest: " + SampleDir() + "/manifest.csv\n" +
                                         "metrics: {listen: ''}\nserver_threads: 24\n" +
                                         "limits: {max_concurrent_requests: 16, shutdown_grace_s: " +
                                         std::to_string(kGraceS) + "}\n");

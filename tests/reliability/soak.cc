@@ -28,7 +28,7 @@
 #include <vector>
 
 #include "grpc/health/v1/health.grpc.pb.h"
-#include "reliable_daemon.h"
+#include "reliability_helpers.h"
 
 namespace affordance::testing {
 namespace {
@@ -52,7 +52,7 @@ int Run(int seconds, long rss_bound_mb, int probe_deadline_s) {
   own.rlim_cur = own.rlim_max;
   setrlimit(RLIMIT_NOFILE, &own);
   TempDir dir;
-  ReliableDaemon daemon(dir.path(), "seed_manifest: " + SampleDir() +
+  Daemon daemon(dir.path(), "seed_manifest: " + SampleDir() +
                                         "/manifest.csv\nmetrics: {listen: ''}\nlog_level: error\n");
   daemon.set_command_prefix({"prlimit", "--nofile=1024:1024"});
   daemon.Start();

@@ -12,7 +12,7 @@
 #include <fstream>
 #include <regex>
 
-#include "reliable_daemon.h"
+#include "reliability_helpers.h"
 
 namespace affordance::testing {
 namespace {
@@ -70,9 +70,10 @@ TEST(Systemd, NotifiesReadyWatchdogAndStopping) {
   TempDir dir;
   NotifySocket notify(dir.File("notify.sock"));
   ASSERT_TRUE(notify.bound());
-  ReliableDaemon daemon(dir.path(), kConfig);
+  Daemon daemon(dir.path(), kConfig);
   // WATCHDOG_PID is omitted: sd_watchdog_enabled then accepts any pid.
-  daemon.Start({{"NOTIFY_SOCKET", dir.File("notify.sock")}, {"WATCHDOG_USEC", "400000"}});
+  daemon.set_environment({{"NOTIFY_SOCKET", dir.File("notify.sock")}, {"WATCHDOG_USEC", "400000"}});
+  daemon.Start();
   auto messages = notify.ReadUntil("READY=1", std::chrono::seconds(60));
   ASSERT_TRUE(Contains(messages, "READY=1")) << daemon.log();
   // Ready means serving: health answers SERVING at once.
@@ -96,8 +97,9 @@ TEST(Systemd, NotifiesReadyWatchdogAndStopping) {
 TEST(Systemd, NoWatchdogPingsUnlessAsked) {
   TempDir dir;
   NotifySocket notify(dir.File("notify.sock"));
-  ReliableDaemon daemon(dir.path(), kConfig);
-  daemon.Start({{"NOTIFY_SOCKET", dir.File("notify.sock")}});
+  Daemon daemon(dir.path(), kConfig);
+  daemon.set_environment({{"NOTIFY_SOCKET", dir.File("notify.sock")}});
+  daemon.Start();
   ASSERT_TRUE(Contains(notify.ReadUntil("READY=1", std::chrono::seconds(60)), "READY=1"));
   notify.ReadUntil("never", std::chrono::seconds(1));
   EXPECT_EQ(notify.Count("WATCHDOG=1"), 0);
@@ -108,8 +110,9 @@ TEST(Systemd, NoWatchdogPingsUnlessAsked) {
 TEST(Systemd, JournalStreamOfAnotherFileKeepsStderrLogging) {
   // $JOURNAL_STREAM naming a different file than stderr (e.g. inherited) must not swallow logs.
   TempDir dir;
-  ReliableDaemon daemon(dir.path(), kConfig);
-  daemon.Start({{"JOURNAL_STREAM", "1:1"}});
+  Daemon daemon(dir.path(), kConfig);
+  daemon.set_environment({{"JOURNAL_STREAM", "1:1"}});
+  daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
   daemon.Signal(SIGTERM);
   EXPECT_EQ(daemon.WaitExit(std::chrono::seconds(30)), 0);

@@ -3,14 +3,26 @@
 # gRPC client and the real `affordance` CLI.
 find_package(nlohmann_json REQUIRED)
 
+# The one daemon harness (daemon_process.h) of every suite that starts affordanced: processes,
+# environment, signals, channels with TLS and tokens (client/credentials.cc), the CLI.
+add_library(affordance_daemon_harness STATIC daemon_process.cc
+                                             ${PROJECT_SOURCE_DIR}/client/credentials.cc)
+target_include_directories(affordance_daemon_harness PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(affordance_daemon_harness
+                      PUBLIC affordance_proto affordance_grpc_health_proto affordance_core
+                      PRIVATE affordance_warnings)
+target_compile_definitions(affordance_daemon_harness
+                           PRIVATE TEST_DATA_DIR="${AFFORDANCE_TEST_DATA_DIR}"
+                                   BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+
 affordance_add_test(server_unit_test SOURCES server_unit_test.cc
                     LIBS affordance_server affordance_config)
 
 # HealthService on an in-process gRPC server over loopback.
 affordance_add_test(health_service_test SOURCES health_service_test.cc LIBS affordance_server)
 
-affordance_add_test(daemon_test SOURCES daemon_test.cc daemon_process.cc
-                    LIBS affordance_proto affordance_grpc_health_proto
+affordance_add_test(daemon_test SOURCES daemon_test.cc
+                    LIBS affordance_daemon_harness affordance_proto affordance_grpc_health_proto
                          affordance_grpc_reflection_proto affordance_manifest affordance_core
                          nlohmann_json::nlohmann_json)
 add_dependencies(daemon_test affordanced affordance)
@@ -19,8 +31,8 @@ add_dependencies(daemon_test affordanced affordance)
 if(NOT DEFINED AFFORDANCE_FAKENECT_LIB_DIR)
   set(AFFORDANCE_FAKENECT_LIB_DIR /usr/lib/x86_64-linux-gnu/fakenect)
 endif()
-affordance_add_test(scene_daemon_test SOURCES scene_daemon_test.cc daemon_process.cc json_doc.cc
-                    LIBS affordance_proto affordance_grpc_health_proto affordance_manifest
+affordance_add_test(scene_daemon_test SOURCES scene_daemon_test.cc json_doc.cc
+                    LIBS affordance_daemon_harness affordance_proto affordance_grpc_health_proto affordance_manifest
                          affordance_core nlohmann_json::nlohmann_json)
 target_compile_definitions(scene_daemon_test PRIVATE
                            FAKENECT_LIB_DIR="${AFFORDANCE_FAKENECT_LIB_DIR}")
@@ -31,25 +43,25 @@ affordance_add_test(scene_server_unit_test SOURCES kinect_camera_test.cc scene_c
                     LIBS affordance_server affordance_config)
 
 # Classify / Teach with several views of one object (fused by registration) on the real daemon.
-affordance_add_test(view_daemon_test SOURCES view_daemon_test.cc daemon_process.cc
-                    LIBS affordance_proto affordance_grpc_health_proto affordance_manifest
+affordance_add_test(view_daemon_test SOURCES view_daemon_test.cc
+                    LIBS affordance_daemon_harness affordance_proto affordance_grpc_health_proto affordance_manifest
                          affordance_core nlohmann_json::nlohmann_json)
 add_dependencies(view_daemon_test affordanced affordance)
 
 # Teaching from a mesh file (rendered views with their provenance) on the real daemon.
-affordance_add_test(mesh_daemon_test SOURCES mesh_daemon_test.cc daemon_process.cc
-                    LIBS affordance_proto affordance_grpc_health_proto affordance_manifest
+affordance_add_test(mesh_daemon_test SOURCES mesh_daemon_test.cc
+                    LIBS affordance_daemon_harness affordance_proto affordance_grpc_health_proto affordance_manifest
                          affordance_core nlohmann_json::nlohmann_json)
 add_dependencies(mesh_daemon_test affordanced affordance)
 # Open-set answers (unknown, calibrated confidence, persisted calibration) on the real daemon.
-affordance_add_test(open_set_daemon_test SOURCES open_set_daemon_test.cc daemon_process.cc
-                    LIBS affordance_proto affordance_grpc_health_proto affordance_manifest
+affordance_add_test(open_set_daemon_test SOURCES open_set_daemon_test.cc
+                    LIBS affordance_daemon_harness affordance_proto affordance_grpc_health_proto affordance_manifest
                          affordance_core nlohmann_json::nlohmann_json)
 add_dependencies(open_set_daemon_test affordanced affordance)
 # The CLI and the daemon's command line as a user meets them (real binaries; docs/CLI.md).
-affordance_add_test(cli_test SOURCES cli_test.cc daemon_process.cc json_doc.cc
+affordance_add_test(cli_test SOURCES cli_test.cc json_doc.cc
                                       ${PROJECT_SOURCE_DIR}/client/server_address.cc
-                    LIBS affordance_proto affordance_grpc_health_proto affordance_manifest
+                    LIBS affordance_daemon_harness affordance_proto affordance_grpc_health_proto affordance_manifest
                          nlohmann_json::nlohmann_json)
 add_dependencies(cli_test affordanced affordance)
 
@@ -57,8 +69,8 @@ add_dependencies(cli_test affordanced affordance)
 # a daemon killed mid-import, the server stopped and started again.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)
-affordance_add_test(fleet_test SOURCES fleet_test.cc daemon_process.cc
+affordance_add_test(fleet_test SOURCES fleet_test.cc
                                        ${PROJECT_SOURCE_DIR}/tests/storage/postgres_server.cc
-                    LIBS affordance_proto affordance_grpc_health_proto affordance_core
+                    LIBS affordance_daemon_harness affordance_proto affordance_grpc_health_proto affordance_core
                          PkgConfig::LIBPQ)
 add_dependencies(fleet_test affordanced)

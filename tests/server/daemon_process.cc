@@ -58,7 +58,7 @@ pid_t Spawn(const std::vector<std::string>& argv, const std::string& out_path,
     std::vector<char*> args;
     for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
-    execv(args[0], args.data());
+    execvp(args[0], args.data());  // a command prefix (fiu-run) is found on PATH
     _exit(127);
   }
   return pid;
@@ -152,15 +152,20 @@ void Daemon::Kill() {
 }
 
 void Daemon::Start(const std::vector<std::string>& extra_args) {
-  std::vector<std::string> argv = {std::string(BIN_DIR) + "/affordanced",
-                                   "--config",
-                                   config_path_,
-                                   "--listen",
-                                   address(),
-                                   "--store",
-                                   store_path_};
+  std::vector<std::string> argv = prefix_;
+  for (const std::string& a :
+       {std::string(BIN_DIR) + "/affordanced", std::string("--config"), config_path_,
+        std::string("--listen"), address(), std::string("--store"), store_path_}) {
+    argv.push_back(a);
+  }
   argv.insert(argv.end(), extra_args.begin(), extra_args.end());
-  pid_ = Spawn(argv, dir_ + "/affordanced.out", log_path_);
+  // Only what the test asks for of the systemd environment reaches the daemon.
+  ProcessInput input;
+  for (const char* name :
+       {"NOTIFY_SOCKET", "WATCHDOG_USEC", "WATCHDOG_PID", "JOURNAL_STREAM", "CREDENTIALS_DIRECTORY"})
+    input.env[name] = std::nullopt;
+  for (const auto& [name, value] : env_) input.env[name] = value;
+  pid_ = Spawn(argv, dir_ + "/affordanced.out", log_path_, input);
 }
 
 bool Daemon::WaitServing(std::chrono::seconds timeout) {
@@ -189,7 +194,7 @@ int Daemon::Stop(std::chrono::seconds timeout) {
   return code;
 }
 
-int Daemon::WaitExit(std::chrono::seconds timeout) {
+int Daemon::WaitExit(std::chrono::milliseconds timeout) {
   if (pid_ <= 0) return -1;
   const int code = WaitPid(pid_, timeout);
   if (code != -2) pid_ = -1;
@@ -198,10 +203,26 @@ int Daemon::WaitExit(std::chrono::seconds timeout) {
 
 std::string Daemon::log() const { return ReadFile(log_path_); }
 
-std::shared_ptr<grpc::Channel> Daemon::Channel() const {
+std::shared_ptr<grpc::Channel> Daemon::Channel(const client::CredentialOptions& options) const {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(-1);
-  return grpc::CreateCustomChannel(address(), grpc::InsecureChannelCredentials(), args);
+  std::string error;
+  auto channel = client::CreateChannel(address(), options, args, &error);
+  if (!channel) throw std::runtime_error(error);
+  return channel;
+}
+
+void Daemon::Signal(int signal) const {
+  if (pid_ > 0) kill(pid_, signal);
+}
+
+long Daemon::RssKb() const {
+  std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  }
+  return -1;
 }
 
 std::unique_ptr<v1::Affordance::Stub> Daemon::Stub() const {

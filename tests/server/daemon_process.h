@@ -1,6 +1,8 @@
 #pragma once
-// Test helper: runs the real affordanced binary (BIN_DIR) as a child process on a free loopback
-// port with its own temporary directory, store and config, and the real `affordance` CLI.
+// The one daemon test harness: runs the real affordanced binary (BIN_DIR) as a child process on a
+// free loopback port with its own temporary directory, store and config, its own environment
+// (NOTIFY_SOCKET, WATCHDOG_USEC, ...), signals, pid and RSS, and channels that may carry TLS and
+// a token (client/credentials.h); and the real `affordance` CLI.
 #include <grpcpp/grpcpp.h>
 #include <sys/types.h>
 
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "affordance/v1/affordance.grpc.pb.h"
+#include "client/credentials.h"
 
 namespace affordance::testing {
 
@@ -60,14 +63,24 @@ class Daemon {
   Daemon(const std::string& dir, const std::string& config_yaml);
   ~Daemon();  // SIGKILLs a daemon still running
 
-  // Starts the process; does not wait.
+  // Starts the process (with set_environment's variables; the systemd ones only when set there);
+  // does not wait.
   void Start(const std::vector<std::string>& extra_args = {});
+  void set_environment(std::vector<std::pair<std::string, std::string>> env) {
+    env_ = std::move(env);
+  }
+  // Runs the daemon through a wrapper that execs it (same pid), e.g. {"fiu-run", "-x"}.
+  void set_command_prefix(std::vector<std::string> prefix) { prefix_ = std::move(prefix); }
   // Waits until the standard health check answers SERVING; false on timeout or exit.
   bool WaitServing(std::chrono::seconds timeout = std::chrono::seconds(60));
   // SIGTERM, then waits for the exit; returns the exit code (-1: had to be killed / by signal).
   int Stop(std::chrono::seconds timeout = std::chrono::seconds(30));
-  // Waits for the process to end by itself; exit code or -1.
-  int WaitExit(std::chrono::seconds timeout);
+  // Waits for the process to end by itself: exit code, -1 when killed by a signal, -2 on timeout
+  // (still running).
+  int WaitExit(std::chrono::milliseconds timeout);
+  void Signal(int signal) const;
+  pid_t pid() const { return pid_; }
+  long RssKb() const;  // VmRSS of the running daemon, -1 when unknown
   bool running() const { return pid_ > 0; }
   // SIGKILL and reap (a crash: nothing of the daemon's shutdown runs).
   void Kill();
@@ -80,7 +93,10 @@ class Daemon {
   void set_store_path(std::string locator) { store_path_ = std::move(locator); }
   std::string log() const;  // the daemon's stderr so far
 
-  std::shared_ptr<grpc::Channel> Channel() const;
+  // Channels with the set_channel_options credentials (default: plaintext, no token).
+  void set_channel_options(client::CredentialOptions options) { channel_options_ = options; }
+  std::shared_ptr<grpc::Channel> Channel(const client::CredentialOptions& options) const;
+  std::shared_ptr<grpc::Channel> Channel() const { return Channel(channel_options_); }
   std::unique_ptr<v1::Affordance::Stub> Stub() const;
   // "SERVING", "NOT_SERVING", or the gRPC error code name.
   std::string Health() const;
@@ -94,6 +110,9 @@ class Daemon {
   std::string log_path_;
   int port_ = 0;
   pid_t pid_ = -1;
+  std::vector<std::pair<std::string, std::string>> env_;
+  std::vector<std::string> prefix_;
+  client::CredentialOptions channel_options_;
 };
 
 }  // namespace affordance::testing
