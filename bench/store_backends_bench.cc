@@ -1,12 +1,12 @@
 // (g) store_backends: the knowledge base on PostgreSQL (ours: the fleet backend) beside the
 // SQLite file (baseline: the embedded default), same instances, same run. Rows per size N
-// (1 000; quick: 200): the p50 of a durable Teach commit (CommitTeach of one new instance while
-// the base grows from 0 to N), LoadAll of the N instances (median of repeats), and the change
-// feed's wake-up: a second store waits (WaitForChange) while the first commits, timed from the
-// commit's acknowledgement to the wake-up (PostgreSQL LISTEN/NOTIFY, SQLite polling).
-// The server is a throwaway PostgreSQL 15 that scripts/pg-sandbox starts in a temporary
-// directory (fsync on, Unix socket, as nobody under root) and stops at the end; without
-// PostgreSQL installed the case is skipped. Instances: bench/knowledge_base.h's pool.
+// (1 000 and 10 000, --max-instances caps; quick: 200): the p50 of a durable Teach commit
+// (CommitTeach of one new instance while the base grows from 0 to N), LoadAll of the N instances
+// (median of repeats), and the change feed's wake-up: a second store waits (WaitForChange) while
+// the first commits, timed from the commit's acknowledgement to the wake-up (PostgreSQL
+// LISTEN/NOTIFY, SQLite polling). The server is a throwaway PostgreSQL 15 that scripts/pg-sandbox
+// starts in a temporary directory (fsync on, Unix socket, as nobody under root) and stops at the
+// end; without PostgreSQL installed the case is skipped. Instances: bench/knowledge_base.h's pool.
 #include <stdlib.h>
 
 #include <atomic>
@@ -103,8 +103,8 @@ BackendFigures Measure(const std::string& locator, const KnowledgeBasePool& pool
 
 void StoreBackendsCase(const Options& options, std::vector<CaseResult>* results,
                        std::vector<std::string>* notes) {
-  const std::size_t n = options.quick ? 200 : 1000;
-  if (options.max_instances && n > options.max_instances) return;
+  const std::vector<std::size_t> sizes =
+      options.quick ? std::vector<std::size_t>{200} : std::vector<std::size_t>{1000, 10000};
   std::string why;
   const KnowledgeBasePool& pool = SharedPool(options, options.quick ? 40 : 120, 0, &why);
   if (pool.described.empty()) {
@@ -124,11 +124,18 @@ void StoreBackendsCase(const Options& options, std::vector<CaseResult>* results,
   if (uri.empty()) {
     notes->push_back("store_backends: skipped (no PostgreSQL 15: scripts/pg-sandbox failed)");
   } else {
-    const BackendFigures sqlite = Measure((dir / "kb.db").string(), pool, n, options.repeats());
-    const BackendFigures postgres = Measure(uri, pool, n, options.repeats());
-    if (!sqlite.error.empty() || !postgres.error.empty()) {
-      notes->push_back("store_backends: " + sqlite.error + postgres.error);
-    } else {
+    for (std::size_t n : sizes) {
+      if (options.max_instances && n > options.max_instances) continue;
+      const std::string database = "bench_" + std::to_string(n);
+      const std::string locator =
+          FirstLine(sandbox + " start " + server_dir + " " + database);  // a fresh database
+      const BackendFigures sqlite =
+          Measure((dir / (database + ".db")).string(), pool, n, options.repeats());
+      const BackendFigures postgres = Measure(locator, pool, n, options.repeats());
+      if (!sqlite.error.empty() || !postgres.error.empty()) {
+        notes->push_back("store_backends: " + sqlite.error + postgres.error);
+        continue;
+      }
       const std::string size = std::to_string(n);
       const struct {
         const char* name;

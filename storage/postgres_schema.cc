@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "storage/schema.h"
+#include "storage/stored_instance.h"
 
 namespace affordance::storage {
 namespace {
@@ -65,12 +66,6 @@ const std::vector<const char*>& Migrations() {
       )sql",
   };
   return kMigrations;
-}
-
-std::int64_t NowUnixMs() {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
 }
 
 }  // namespace

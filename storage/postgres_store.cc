@@ -26,12 +26,6 @@ using core::StatusOr;
 constexpr const char* kChannel = "affordance_changes";
 constexpr const char* kReadTransaction = "BEGIN ISOLATION LEVEL REPEATABLE READ READ ONLY";
 
-std::int64_t NowUnixMs() {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 Status Prefixed(const std::string& shown, const Status& status) {
   return Status(status.code(), shown + ": " + status.message());
 }

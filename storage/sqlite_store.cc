@@ -28,12 +28,6 @@ using sqlite::ScopedReset;
 using sqlite::Statement;
 using sqlite::Transaction;
 
-std::int64_t NowUnixMs() {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 bool FileExists(const std::string& path) {
   struct stat info;
   return ::lstat(path.c_str(), &info) == 0;

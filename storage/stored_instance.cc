@@ -1,6 +1,7 @@
 #include "storage/stored_instance.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 
 #include "storage/crc32.h"
@@ -48,6 +49,12 @@ core::StatusOr<std::vector<std::string>> NormalizedLabels(const std::vector<std:
   std::sort(sorted.begin(), sorted.end());
   sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
   return sorted;
+}
+
+std::int64_t NowUnixMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
 core::Status InstanceError(core::InstanceId id, const core::Status& status) {

@@ -27,6 +27,9 @@ std::uint32_t InstanceChecksum(const StoredInstance& stored);
 // The labels of a new instance, sorted and unique; InvalidArgument when none or one is empty.
 core::StatusOr<std::vector<std::string>> NormalizedLabels(const std::vector<std::string>& labels);
 
+// Wall-clock milliseconds since the Unix epoch (created_ms of a new instance).
+std::int64_t NowUnixMs();
+
 // "instance <id>: <message>", same code.
 core::Status InstanceError(core::InstanceId id, const core::Status& status);
 
