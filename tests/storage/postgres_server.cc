@@ -55,11 +55,20 @@ bool PostgresServer::Init(std::string* why_not) {
                  " --auth=trust --encoding=UTF8 --no-sync >" + directory_ + "/initdb.log 2>&1");
   if (failure.empty() && !Start())
     failure = "the server did not start (see " + directory_ + "/log)";
+  if (failure.empty()) StartWatchdog();
   if (!failure.empty()) {
     *why_not = "cannot start a test PostgreSQL server: " + failure;
     return false;
   }
   return true;
+}
+
+void PostgresServer::StartWatchdog() const {
+  // Detached, every descriptor closed (ctest waits for whoever holds the test's output).
+  const std::string pid = std::to_string(::getpid());
+  RunAsOwner("(while [ -d /proc/" + pid + " ]; do sleep 1; done; " + kBin + "/pg_ctl -D " +
+             directory_ + "/data -s -m immediate stop; rm -rf " + directory_ +
+             ") </dev/null >/dev/null 2>&1 &");
 }
 
 bool PostgresServer::Start() {

@@ -2,7 +2,8 @@
 // A real PostgreSQL 15 server for the storage suites: initdb into a temporary directory, the
 // server listening on a Unix socket there only (listen_addresses=''), run as `nobody` when the
 // tests run as root, stopped (and the directory removed) when the process exits. Never a system
-// service. Tests call Shared() and GTEST_SKIP with its reason when the binaries are absent.
+// service, and never outliving the test process (a watchdog stops it when the process is gone).
+// Tests call Shared() and GTEST_SKIP with its reason when the binaries are absent.
 #include <memory>
 #include <string>
 
@@ -34,6 +35,9 @@ class PostgresServer {
   PostgresServer() = default;
   bool Init(std::string* why_not);
   std::string RunAsOwner(const std::string& command) const;  // "" or the failure
+  // Stops the server and removes its directory once this process is gone, however it ended
+  // (a crash or a kill skips the destructor).
+  void StartWatchdog() const;
 
   std::string directory_;  // data/, the socket and the log live here
   bool as_nobody_ = false;
