@@ -177,7 +177,7 @@ core::StatusOr<core::DepthFrame> FreenectSource::Next(std::chrono::milliseconds 
     s.has_ready = false;
     return std::move(s.ready);
   }
-  if (!s.failure.ok()) return s.failure;
+  AFF_RETURN_IF_ERROR(s.failure);
   return core::Unavailable("no frame from the Kinect within " + std::to_string(timeout.count()) +
                            " ms");
 }

@@ -33,10 +33,9 @@ namespace affordance::client {
 core::StatusOr<std::vector<MeshViewUpload>> RenderMeshForTeach(const std::string& path,
                                                                const MeshSampling& sampling,
                                                                std::uint64_t seed) {
-  auto mesh = mesh::LoadMesh(path, sampling.load);
-  if (!mesh.ok()) return mesh.status();
-  auto views = core::RenderMeshViews(*mesh, sampling.render, seed);
-  if (!views.ok()) return views.status();
+  AFF_ASSIGN_OR_RETURN(const core::TriangleMesh mesh, mesh::LoadMesh(path, sampling.load));
+  AFF_ASSIGN_OR_RETURN(const std::vector<core::MeshView> views,
+                       core::RenderMeshViews(mesh, sampling.render, seed));
   std::ifstream in(path, std::ios::binary);
   std::uint64_t hash = 14695981039346656037ull;  // FNV-1a 64
   for (char c; in.get(c);) hash = (hash ^ static_cast<unsigned char>(c)) * 1099511628211ull;
@@ -44,14 +43,14 @@ core::StatusOr<std::vector<MeshViewUpload>> RenderMeshForTeach(const std::string
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
   std::vector<MeshViewUpload> uploads;
-  for (std::size_t i = 0; i < views->size(); ++i) {
-    const core::MeshView& view = (*views)[i];
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    const core::MeshView& view = views[i];
     const Eigen::Vector3f t = view.camera_from_mesh.translation();
     const Eigen::Quaternionf q(view.camera_from_mesh.linear());
     char note[200];
     std::snprintf(note, sizeof note,
                   "view %zu of %zu, camera_from_mesh t=(%.4f %.4f %.4f) m q=(%.5f %.5f %.5f %.5f)",
-                  i + 1, views->size(), t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z());
+                  i + 1, views.size(), t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z());
     uploads.push_back({core::WritePcd(view.cloud), name, "mesh:" + name + " fnv1a64:" + hex, note});
   }
   return uploads;

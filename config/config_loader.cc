@@ -406,7 +406,7 @@ StatusOr<server::DaemonConfig> ParseDaemonConfig(const std::string& yaml_text,
   ReadCapture(top.Child("capture"), &config.capture);
   ReadOpenSet(top.Child("open_set"), &config.open_set);
   top.Finish();
-  if (!error.ok()) return error;
+  AFF_RETURN_IF_ERROR(error);
   config.store_path = Resolve(base_dir, config.store_path);
   config.seed_manifest = Resolve(base_dir, config.seed_manifest);
   config.backup_directory = Resolve(base_dir, config.backup_directory);

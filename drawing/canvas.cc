@@ -23,18 +23,17 @@ core::StatusOr<FileFormat> FormatForPath(const std::string& path) {
 
 core::StatusOr<std::unique_ptr<Canvas>> Canvas::Create(const std::string& path, int width,
                                                        int height) {
-  auto format = FormatForPath(path);
-  if (!format.ok()) return format.status();
+  AFF_ASSIGN_OR_RETURN(const FileFormat format, FormatForPath(path));
   if (width < 1 || height < 1 || width > 16384 || height > 16384) {
     return core::InvalidArgument("canvas size must be within 1..16384 pixels");
   }
   std::unique_ptr<Canvas> canvas(new Canvas());
   canvas->path_ = path;
   canvas->partial_path_ = path + ".partial";
-  canvas->format_ = *format;
+  canvas->format_ = format;
   canvas->width_ = width;
   canvas->height_ = height;
-  switch (*format) {
+  switch (format) {
     case FileFormat::kPng:
       canvas->surface_ = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
       break;

@@ -77,9 +77,8 @@ core::Status DrawConfusion(const core::EvalReport& r, const std::string& path) {
   const double top = 130;
   const int width = static_cast<int>(std::max(left + n * cell + 30, title_w + 30));
   const int height = static_cast<int>(top + n * cell + 50);
-  auto canvas = Canvas::Create(path, width, height);
-  if (!canvas.ok()) return canvas.status();
-  cairo_t* cr = (*canvas)->cr();
+  AFF_ASSIGN_OR_RETURN(const std::unique_ptr<Canvas> canvas, Canvas::Create(path, width, height));
+  cairo_t* cr = canvas->cr();
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
@@ -138,7 +137,7 @@ core::Status DrawConfusion(const core::EvalReport& r, const std::string& path) {
   Font(cr, 11);
   cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
   Text(cr, 12, height - 14, "cells: objects (share of the true label's row)");
-  return (*canvas)->Finish();
+  return canvas->Finish();
 }
 
 core::Status DrawMethodComparison(const std::vector<core::EvalReport>& reports, float voxel_m,
@@ -156,9 +155,8 @@ core::Status DrawMethodComparison(const std::vector<core::EvalReport>& reports, 
   const double top = 96, plot_h = reports.size() * (bar + gap);
   const int width = static_cast<int>(left + plot_w + 230);
   const int height = static_cast<int>(top + plot_h + 70);
-  auto canvas = Canvas::Create(path, width, height);
-  if (!canvas.ok()) return canvas.status();
-  cairo_t* cr = (*canvas)->cr();
+  AFF_ASSIGN_OR_RETURN(const std::unique_ptr<Canvas> canvas, Canvas::Create(path, width, height));
+  cairo_t* cr = canvas->cr();
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   static const double kColours[][3] = {{0.12, 0.47, 0.71}, {1.0, 0.5, 0.05},  {0.17, 0.63, 0.17},
@@ -222,7 +220,7 @@ core::Status DrawMethodComparison(const std::vector<core::EvalReport>& reports, 
     Text(cr, x + 19, top - 14, learner);
     x += 30 + TextWidth(cr, learner);
   }
-  return (*canvas)->Finish();
+  return canvas->Finish();
 }
 
 }  // namespace affordance::drawing

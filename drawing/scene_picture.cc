@@ -152,8 +152,7 @@ core::Status DrawScenePicture(const core::Cloud& cloud, const core::SceneSegment
                               const std::vector<std::string>& captions, const std::string& path,
                               ScenePictureOptions o) {
   AFF_RETURN_IF_ERROR(CheckOptions(o));
-  auto format = FormatForPath(path);
-  if (!format.ok()) return format.status();
+  AFF_RETURN_IF_ERROR(FormatForPath(path).status());
   const bool has_support = segmentation.has_support && segmentation.support.normal.norm() > 0;
   if (has_support && o.up.norm() == 0) o.up = segmentation.support.normal;
   const ViewFrame frame = MakeFrame(o.up);
@@ -236,9 +235,9 @@ core::Status DrawScenePicture(const core::Cloud& cloud, const core::SceneSegment
     }
   }
 
-  auto canvas = Canvas::Create(path, static_cast<int>(2 * pw + gap), o.panel_height);
-  if (!canvas.ok()) return canvas.status();
-  cairo_t* cr = (*canvas)->cr();
+  AFF_ASSIGN_OR_RETURN(const std::unique_ptr<Canvas> canvas,
+                       Canvas::Create(path, static_cast<int>(2 * pw + gap), o.panel_height));
+  cairo_t* cr = canvas->cr();
   cairo_set_source_rgb(cr, 0.35, 0.35, 0.38);
   cairo_paint(cr);
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
@@ -305,7 +304,7 @@ core::Status DrawScenePicture(const core::Cloud& cloud, const core::SceneSegment
     }
     cairo_restore(cr);
   }
-  return (*canvas)->Finish();
+  return canvas->Finish();
 }
 
 }  // namespace affordance::drawing

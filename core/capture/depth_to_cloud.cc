@@ -143,9 +143,8 @@ StatusOr<std::vector<DepthFrame>> GrabFrames(FrameSource& source, int count,
   std::vector<DepthFrame> frames;
   frames.reserve(static_cast<std::size_t>(count));
   for (int i = 0; i < count; ++i) {
-    StatusOr<DepthFrame> frame = source.Next(timeout);
-    if (!frame.ok()) return frame.status();
-    frames.push_back(std::move(frame).value());
+    AFF_ASSIGN_OR_RETURN(DepthFrame frame, source.Next(timeout));
+    frames.push_back(std::move(frame));
   }
   return frames;
 }

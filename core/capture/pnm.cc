@@ -72,9 +72,7 @@ Status CheckPayload(std::string_view bytes, const PnmHeader& h, std::size_t samp
 }  // namespace
 
 StatusOr<GrayImage16> ParsePgm16(std::string_view bytes) {
-  StatusOr<PnmHeader> header = ParseHeader(bytes, "P5");
-  if (!header.ok()) return header.status();
-  const PnmHeader& h = *header;
+  AFF_ASSIGN_OR_RETURN(const PnmHeader h, ParseHeader(bytes, "P5"));
   const std::size_t sample_bytes = h.maxval > 255 ? 2 : 1;
   AFF_RETURN_IF_ERROR(CheckPayload(bytes, h, sample_bytes, 1));
   GrayImage16 image;
@@ -91,9 +89,7 @@ StatusOr<GrayImage16> ParsePgm16(std::string_view bytes) {
 }
 
 StatusOr<RgbImage8> ParsePpm8(std::string_view bytes) {
-  StatusOr<PnmHeader> header = ParseHeader(bytes, "P6");
-  if (!header.ok()) return header.status();
-  const PnmHeader& h = *header;
+  AFF_ASSIGN_OR_RETURN(const PnmHeader h, ParseHeader(bytes, "P6"));
   if (h.maxval > 255) return InvalidArgument("only 8-bit PPM is supported");
   AFF_RETURN_IF_ERROR(CheckPayload(bytes, h, 1, 3));
   RgbImage8 image;

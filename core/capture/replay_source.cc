@@ -41,9 +41,8 @@ bool ParseIndexLine(const std::string& line, IndexLine* out) {
 }  // namespace
 
 StatusOr<DepthFrame> ReadDepthPgmFile(const std::string& path) {
-  StatusOr<std::string> bytes = ReadFileBytes(path);
-  if (!bytes.ok()) return bytes.status();
-  StatusOr<GrayImage16> image = ParsePgm16(*bytes);
+  AFF_ASSIGN_OR_RETURN(std::string bytes, ReadFileBytes(path));
+  StatusOr<GrayImage16> image = ParsePgm16(bytes);
   if (!image.ok()) return Status(image.status().code(), path + ": " + image.status().message());
   DepthFrame frame;
   frame.width = image->width;
@@ -55,10 +54,9 @@ StatusOr<DepthFrame> ReadDepthPgmFile(const std::string& path) {
 
 StatusOr<std::unique_ptr<ReplaySource>> ReplaySource::Open(const std::string& directory,
                                                            const ReplayOptions& options) {
-  StatusOr<std::string> index = ReadFileBytes(directory + "/INDEX.txt", 16u << 20);
-  if (!index.ok()) return index.status();
+  AFF_ASSIGN_OR_RETURN(std::string index, ReadFileBytes(directory + "/INDEX.txt", 16u << 20));
   std::vector<IndexLine> depth, rgb;
-  std::istringstream lines(*index);
+  std::istringstream lines(index);
   std::string line;
   int number = 0;
   while (std::getline(lines, line)) {
@@ -95,22 +93,20 @@ StatusOr<DepthFrame> ReplaySource::Next(std::chrono::milliseconds /*timeout*/) {
     next_ = 0;
   }
   const Entry& entry = frames_[next_++];  // a bad file is skipped on the next call
-  StatusOr<DepthFrame> frame = ReadDepthPgmFile(directory_ + "/" + entry.depth_file);
-  if (!frame.ok()) return frame.status();
+  AFF_ASSIGN_OR_RETURN(DepthFrame frame, ReadDepthPgmFile(directory_ + "/" + entry.depth_file));
   if (options_.with_rgb && !entry.rgb_file.empty()) {
     const std::string path = directory_ + "/" + entry.rgb_file;
-    StatusOr<std::string> bytes = ReadFileBytes(path);
-    if (!bytes.ok()) return bytes.status();
-    StatusOr<RgbImage8> rgb = ParsePpm8(*bytes);
+    AFF_ASSIGN_OR_RETURN(std::string bytes, ReadFileBytes(path));
+    StatusOr<RgbImage8> rgb = ParsePpm8(bytes);
     if (!rgb.ok()) return Status(rgb.status().code(), path + ": " + rgb.status().message());
-    if (rgb->width != frame->width || rgb->height != frame->height) {
+    if (rgb->width != frame.width || rgb->height != frame.height) {
       return InvalidArgument(path + ": colour size differs from the depth frame");
     }
-    frame->rgb = std::move(rgb->pixels);
+    frame.rgb = std::move(rgb->pixels);
   }
-  frame->intrinsics = options_.intrinsics;
-  frame->timestamp_us = static_cast<std::int64_t>(std::llround(entry.seconds * 1e6));
-  frame->device_timestamp = entry.device_timestamp;
+  frame.intrinsics = options_.intrinsics;
+  frame.timestamp_us = static_cast<std::int64_t>(std::llround(entry.seconds * 1e6));
+  frame.device_timestamp = entry.device_timestamp;
   return frame;
 }
 

@@ -206,20 +206,19 @@ StatusOr<CropEvalReport> EvaluateCrops(const std::string& index_csv,
   if (!(options.margin_m >= 0)) return InvalidArgument("the crop margin must be >= 0");
   if (options.label_divisor == 0) return InvalidArgument("label_divisor must be positive");
   AFF_RETURN_IF_ERROR(options.eval.pipeline.isolation.Validate());
-  StatusOr<std::vector<ManifestEntry>> entries = ReadManifest(index_csv);
-  if (!entries.ok()) return entries.status();
+  AFF_ASSIGN_OR_RETURN(std::vector<ManifestEntry> entries, ReadManifest(index_csv));
   const std::string frames_dir = !options.frames_dir.empty() ? options.frames_dir
                                  : index_csv.find('/') == std::string::npos
                                      ? std::string("frames")
                                      : index_csv.substr(0, index_csv.rfind('/')) + "/frames";
 
-  std::vector<CropTrial> trials(entries->size());
+  std::vector<CropTrial> trials(entries.size());
   std::map<std::string, std::vector<std::size_t>> by_frame;
-  for (std::size_t i = 0; i < entries->size(); ++i) {
-    const auto key = FrameOf((*entries)[i].path);
-    if (!key) return InvalidArgument((*entries)[i].path + ": expected <frame>_obj<k>.pcd");
-    trials[i].path = (*entries)[i].path;
-    trials[i].labels = (*entries)[i].labels;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const auto key = FrameOf(entries[i].path);
+    if (!key) return InvalidArgument(entries[i].path + ": expected <frame>_obj<k>.pcd");
+    trials[i].path = entries[i].path;
+    trials[i].labels = entries[i].labels;
     trials[i].frame = *key;
     by_frame[*key].push_back(i);
   }

@@ -122,14 +122,13 @@ std::map<std::uint32_t, std::size_t> MatchObjects(const std::vector<std::uint32_
 }  // namespace
 
 StatusOr<std::vector<std::string>> ReadSceneManifest(const std::string& csv_path) {
-  StatusOr<Csv> csv = ReadCsv(csv_path);
-  if (!csv.ok()) return csv.status();
-  const long file = csv->Column("file");
+  AFF_ASSIGN_OR_RETURN(Csv csv, ReadCsv(csv_path));
+  const long file = csv.Column("file");
   if (file < 0) return InvalidArgument(csv_path + " needs a header with a `file` column");
   const std::string base = DirectoryOf(csv_path);
   std::vector<std::string> paths;
-  for (std::size_t r = 0; r < csv->rows.size(); ++r) {
-    const auto& row = csv->rows[r];
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    const auto& row = csv.rows[r];
     if (static_cast<long>(row.size()) <= file || row[file].empty()) {
       return InvalidArgument(csv_path + " line " + std::to_string(r + 2) + ": no file");
     }
@@ -139,16 +138,15 @@ StatusOr<std::vector<std::string>> ReadSceneManifest(const std::string& csv_path
 }
 
 StatusOr<ObjectLabels> ReadObjectLabels(const std::string& csv_path) {
-  StatusOr<Csv> csv = ReadCsv(csv_path);
-  if (!csv.ok()) return csv.status();
-  const long frame = csv->Column("frame"), object = csv->Column("object"),
-             label = csv->Column("label");
+  AFF_ASSIGN_OR_RETURN(Csv csv, ReadCsv(csv_path));
+  const long frame = csv.Column("frame"), object = csv.Column("object"),
+             label = csv.Column("label");
   if (frame < 0 || object < 0 || label < 0) {
     return InvalidArgument(csv_path + " needs `frame`, `object` and `label` columns");
   }
   ObjectLabels result;
-  for (std::size_t r = 0; r < csv->rows.size(); ++r) {
-    const auto& row = csv->rows[r];
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    const auto& row = csv.rows[r];
     const std::string where = csv_path + " line " + std::to_string(r + 2);
     if (static_cast<long>(row.size()) <= std::max({frame, object, label})) {
       return InvalidArgument(where + ": too few columns");
@@ -196,17 +194,15 @@ SceneClassification ClassifySegments(const Cloud& cloud, SceneSegmentation segme
 StatusOr<SceneClassification> ClassifyScene(const Cloud& cloud, const SceneConfig& scene,
                                             const PipelineConfig& pipeline,
                                             const Learner& learner) {
-  StatusOr<SceneSegmentation> segmentation = SegmentScene(cloud, scene);
-  if (!segmentation.ok()) return segmentation.status();
-  return ClassifySegments(cloud, std::move(segmentation).value(), pipeline, learner);
+  AFF_ASSIGN_OR_RETURN(SceneSegmentation segmentation, SegmentScene(cloud, scene));
+  return ClassifySegments(cloud, std::move(segmentation), pipeline, learner);
 }
 
 StatusOr<SceneClassification> ClassifyScene(std::string_view bytes, const SceneConfig& scene,
                                             const PipelineConfig& pipeline, const Learner& learner,
                                             const ReadLimits& limits) {
-  StatusOr<Cloud> cloud = ReadCloud(bytes, limits);
-  if (!cloud.ok()) return cloud.status();
-  return ClassifyScene(*cloud, scene, pipeline, learner);
+  AFF_ASSIGN_OR_RETURN(Cloud cloud, ReadCloud(bytes, limits));
+  return ClassifyScene(cloud, scene, pipeline, learner);
 }
 
 StatusOr<SceneEvalReport> EvaluateScenes(const std::vector<std::string>& frames,

@@ -215,16 +215,15 @@ StatusOr<Cloud> DecodeAscii(const PcdHeader& h, std::string_view payload) {
 }  // namespace
 
 StatusOr<Cloud> ReadPcd(std::string_view bytes, const ReadLimits& limits) {
-  StatusOr<PcdHeader> header = io::ParsePcdHeader(bytes, limits);
-  if (!header.ok()) return header.status();
-  const std::string_view payload = bytes.substr(header->data_offset);
-  switch (header->data) {
+  AFF_ASSIGN_OR_RETURN(PcdHeader header, io::ParsePcdHeader(bytes, limits));
+  const std::string_view payload = bytes.substr(header.data_offset);
+  switch (header.data) {
     case io::PcdData::kAscii:
-      return DecodeAscii(*header, payload);
+      return DecodeAscii(header, payload);
     case io::PcdData::kBinary:
-      return DecodeBinary(*header, payload);
+      return DecodeBinary(header, payload);
     case io::PcdData::kBinaryCompressed:
-      return DecodeCompressed(*header, payload, limits);
+      return DecodeCompressed(header, payload, limits);
   }
   return Internal("PCD: unhandled DATA encoding");
 }

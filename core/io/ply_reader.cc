@@ -144,9 +144,7 @@ Status ReadAsciiBody(const PlyHeader& h, std::string_view body, Cloud* cloud) {
 }  // namespace
 
 StatusOr<Cloud> ReadPly(std::string_view bytes, const ReadLimits& limits) {
-  StatusOr<PlyHeader> header = io::ParsePlyHeader(bytes, limits);
-  if (!header.ok()) return header.status();
-  const PlyHeader& h = *header;
+  AFF_ASSIGN_OR_RETURN(const PlyHeader h, io::ParsePlyHeader(bytes, limits));
   const std::size_t vertices = static_cast<std::size_t>(h.elements[h.vertex].count);
   Cloud cloud;
   cloud.width = static_cast<std::uint32_t>(vertices);  // <= max_points (checked)

@@ -3,18 +3,13 @@
 namespace affordance::core {
 
 StatusOr<Representation> Describe(const Cloud& cloud, const PipelineConfig& config) {
-  StatusOr<Points> points = Preprocess(cloud, config.preprocess);
-  if (!points.ok()) return points.status();
   Representation rep;
-  rep.cloud = std::move(points).value();
+  AFF_ASSIGN_OR_RETURN(rep.cloud, Preprocess(cloud, config.preprocess));
   if (config.isolation.enabled) {
-    StatusOr<IsolatedObject> object = IsolateObject(rep.cloud, config.isolation);
-    if (!object.ok()) return object.status();
-    rep.cloud = std::move(object->points);
+    AFF_ASSIGN_OR_RETURN(IsolatedObject object, IsolateObject(rep.cloud, config.isolation));
+    rep.cloud = std::move(object.points);
   }
-  StatusOr<std::vector<Primitive>> primitives = ComputePrimGeom(rep.cloud, config.primgeom);
-  if (!primitives.ok()) return primitives.status();
-  rep.primitives = std::move(primitives).value();
+  AFF_ASSIGN_OR_RETURN(rep.primitives, ComputePrimGeom(rep.cloud, config.primgeom));
   rep.descriptor = ComputeShapeDescriptor(rep.cloud, config.descriptor);
   if (rep.descriptor.empty()) return InvalidArgument("too few points for a shape descriptor");
   rep.BuildIndex();

@@ -129,7 +129,7 @@ float MetresToKinectDisparity(float depth_m) {
 StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
                                         const Eigen::Isometry3f& camera_from_world,
                                         const KinectModelConfig& config, std::uint64_t seed) {
-  if (Status st = config.Validate(); !st.ok()) return st;
+  AFF_RETURN_IF_ERROR(config.Validate());
   for (const PlacedMesh& placed : scene)
     if (placed.mesh == nullptr) return InvalidArgument("virtual Kinect: scene holds no mesh");
   const ImageSize size = config.size;
@@ -214,9 +214,8 @@ StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
 }
 
 StatusOr<Cloud> SimulatedCloud(const SimulatedFrame& simulated, const KinectModelConfig& config) {
-  auto cloud = DepthToCloud(simulated.frame, config.intrinsics);
-  if (!cloud.ok()) return cloud.status();
-  cloud->label = simulated.id;
+  AFF_ASSIGN_OR_RETURN(Cloud cloud, DepthToCloud(simulated.frame, config.intrinsics));
+  cloud.label = simulated.id;
   return cloud;
 }
 

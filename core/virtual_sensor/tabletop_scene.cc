@@ -21,13 +21,13 @@ Status TabletopSceneConfig::Validate() const {
     return InvalidArgument("tabletop scene: stack_probability must be in [0, 1]");
   ViewSamplingConfig views;
   views.tabletop = view;
-  if (Status st = views.Validate(); !st.ok()) return st;
+  AFF_RETURN_IF_ERROR(views.Validate());
   return sensor.Validate();
 }
 
 StatusOr<TabletopScene> GenerateTabletopScene(const TabletopSceneConfig& config,
                                               std::uint64_t seed) {
-  if (Status st = config.Validate(); !st.ok()) return st;
+  AFF_RETURN_IF_ERROR(config.Validate());
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<float> unit(0.f, 1.f);
   auto between = [&](float lo, float hi) { return lo + (hi - lo) * unit(rng); };
@@ -118,11 +118,9 @@ StatusOr<TabletopScene> GenerateTabletopScene(const TabletopSceneConfig& config,
   const Eigen::Vector3f eye(distance * std::cos(azimuth), distance * std::sin(azimuth),
                             between(config.view.height_min_m, config.view.height_max_m));
   scene.camera_from_world = LookAt(eye, Eigen::Vector3f::Zero());
-  auto frame = SimulateKinect(scene.placed, scene.camera_from_world, config.sensor, rng());
-  if (!frame.ok()) return frame.status();
-  auto cloud = SimulatedCloud(*frame, config.sensor);
-  if (!cloud.ok()) return cloud.status();
-  scene.cloud = std::move(cloud).value();
+  AFF_ASSIGN_OR_RETURN(const SimulatedFrame frame,
+                       SimulateKinect(scene.placed, scene.camera_from_world, config.sensor, rng()));
+  AFF_ASSIGN_OR_RETURN(scene.cloud, SimulatedCloud(frame, config.sensor));
   return scene;
 }
 

@@ -20,8 +20,8 @@ Status CheckRange(const ViewRange& r, const char* name) {
 Status ViewSamplingConfig::Validate() const {
   if (views_per_mesh < 1 || views_per_mesh > 1000)
     return InvalidArgument("view sampling: views_per_mesh must be in 1..1000");
-  if (Status st = CheckRange(tabletop, "tabletop"); !st.ok()) return st;
-  if (Status st = CheckRange(furniture, "furniture"); !st.ok()) return st;
+  AFF_RETURN_IF_ERROR(CheckRange(tabletop, "tabletop"));
+  AFF_RETURN_IF_ERROR(CheckRange(furniture, "furniture"));
   if (!(furniture_min_height_m > 0))
     return InvalidArgument("view sampling: furniture_min_height_m must be positive");
   if (!(aim_jitter_m >= 0 && aim_jitter_m <= 1 && roll_jitter_deg >= 0 && roll_jitter_deg <= 45))
@@ -47,7 +47,7 @@ Eigen::Isometry3f LookAt(const Eigen::Vector3f& eye, const Eigen::Vector3f& targ
 StatusOr<std::vector<Eigen::Isometry3f>> SampleViews(const MeshBounds& bounds,
                                                      const ViewSamplingConfig& config,
                                                      std::uint64_t seed) {
-  if (Status st = config.Validate(); !st.ok()) return st;
+  AFF_RETURN_IF_ERROR(config.Validate());
   const bool furniture = bounds.size().z() >= config.furniture_min_height_m;
   const ViewRange& range = furniture ? config.furniture : config.tabletop;
   std::mt19937_64 rng(seed);
