@@ -25,8 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "core/primgeom/euclidean_clusters.h"
 #include "core/primgeom/primgeom.h"
+#include "core/search/euclidean_clusters.h"
 #include "core/search/kdtree.h"
 
 namespace {
@@ -159,7 +159,7 @@ void Report(const char* name, const std::vector<Object>& objects, const PrimGeom
     }
     const affordance::core::KdTree tree(o.points);
     const int clusters = static_cast<int>(
-        affordance::core::primgeom::ExtractEuclideanClusters(
+        affordance::core::ExtractEuclideanClusters(
             tree, config.cluster_tolerance_m, config.min_cluster_points, config.max_cluster_points)
             .size());
     Tally& t = tallies[o.label];
@@ -238,7 +238,7 @@ int main(int argc, char** argv) {
     auto result = ComputePrimGeom(o.points, study);
     ours += Seconds(t0, Clock::now());
     const affordance::core::KdTree tree(o.points);
-    const auto clusters = affordance::core::primgeom::ExtractEuclideanClusters(
+    const auto clusters = affordance::core::ExtractEuclideanClusters(
         tree, study.cluster_tolerance_m, study.min_cluster_points, study.max_cluster_points);
     t0 = Clock::now();
     const int pcl_clusters = PclPipeline(o.cloud, study);

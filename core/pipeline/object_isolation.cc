@@ -8,8 +8,8 @@
 #include <limits>
 #include <vector>
 
-#include "core/scene/euclidean_clusters.h"
 #include "core/scene/plane_ransac.h"
+#include "core/search/euclidean_clusters.h"
 
 namespace affordance::core {
 namespace {
@@ -33,7 +33,7 @@ Indices PickCluster(const Points& points, const Indices& subset, const Point& ce
   Points part;
   part.reserve(subset.size());
   for (std::uint32_t i : subset) part.push_back(points[i]);
-  const auto clusters = scene_internal::EuclideanClusters(part, c.cluster_tolerance_m);
+  const auto clusters = EuclideanComponents(part, c.cluster_tolerance_m);
   const Indices* chosen = nullptr;
   float best = std::numeric_limits<float>::infinity();
   const double min_size = c.min_cluster_fraction * static_cast<double>(part.size());

@@ -54,7 +54,7 @@ struct IsolationConfig {
 };
 
 struct IsolatedObject {
-  Points points;  // the object
+  Points points;  // the object, in the order of the input points
   std::size_t input_points = 0;
   int planes_removed = 0;
   bool fell_back = false;  // too little was left: `points` is the input

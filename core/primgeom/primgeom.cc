@@ -7,13 +7,13 @@
 #include <memory>
 
 #include "core/primgeom/convex_hull.h"
-#include "core/primgeom/euclidean_clusters.h"
-#include "core/primgeom/normals.h"
 #include "core/primgeom/ransac.h"
 #include "core/primgeom/shape_model.h"
 #include "core/primgeom/shape_stats.h"
 #include "core/primgeom/type_selection.h"
+#include "core/search/euclidean_clusters.h"
 #include "core/search/kdtree.h"
+#include "core/search/normals.h"
 
 namespace affordance::core {
 namespace {
@@ -151,12 +151,12 @@ StatusOr<std::vector<Primitive>> ComputePrimGeom(const Points& points,
   if (finite.empty()) return InvalidArgument("ComputePrimGeom: no finite point");
 
   const KdTree tree(std::move(finite));
-  const auto clusters = primgeom::ExtractEuclideanClusters(
+  const auto clusters = ExtractEuclideanClusters(
       tree, config.cluster_tolerance_m, config.min_cluster_points, config.max_cluster_points);
   // Normals only where a model is fitted: points of clusters too small to keep need none.
   std::vector<int> clustered;
   for (const auto& c : clusters) clustered.insert(clustered.end(), c.begin(), c.end());
-  const Points normals = primgeom::EstimateNormals(tree, config.normal_neighbours, clustered);
+  const Points normals = EstimateNormals(tree, config.normal_neighbours, clustered);
   const OrientedPoints cloud{tree.points(), normals};
   const Models models(config);
   std::vector<Primitive> primitives;

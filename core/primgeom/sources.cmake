@@ -1,8 +1,7 @@
 list(APPEND AFFORDANCE_CORE_SOURCES
      primgeom/primitive.cc
      primgeom/primgeom.cc
-     primgeom/normals.cc
-     primgeom/euclidean_clusters.cc
+    
      primgeom/shape_model.cc
      primgeom/plane_model.cc
      primgeom/sphere_model.cc

@@ -8,11 +8,11 @@
 
 #include "core/scene/containment_merge.h"
 #include "core/scene/convex_segments.h"
-#include "core/scene/euclidean_clusters.h"
 #include "core/scene/occlusion_merge.h"
 #include "core/scene/plane_ransac.h"
 #include "core/scene/support_hull.h"
 #include "core/scene/voxel_grid.h"
+#include "core/search/euclidean_clusters.h"
 
 namespace affordance::core {
 namespace {
@@ -151,9 +151,8 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
   }
   if (valid.empty()) return InvalidArgument("cloud has no finite point within max_depth");
 
-  StatusOr<VoxelGrid> grid_or = scene_internal::BuildVoxelGrid(points, valid, config.voxel_size);
-  if (!grid_or.ok()) return grid_or.status();
-  const VoxelGrid& grid = *grid_or;
+  AFF_ASSIGN_OR_RETURN(const VoxelGrid grid,
+                       scene_internal::BuildVoxelGrid(points, valid, config.voxel_size));
   const std::size_t voxels = grid.centroids.size();
 
   SceneSegmentation result;
@@ -200,7 +199,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     }
   }
   const float max_colour_sq = config.max_colour_distance * config.max_colour_distance;
-  std::function<bool(std::uint32_t, std::uint32_t)> linkable;
+  LinkPredicate linkable;
   if (use_colour && config.max_colour_distance > 0) {
     linkable = [&](std::uint32_t a, std::uint32_t b) {
       return (colour[a] - colour[b]).squaredNorm() <= max_colour_sq;
@@ -224,7 +223,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     clusters =
         scene_internal::ConvexSegments(kept, Eigen::Vector3f::Zero(), options, junction_colour);
   } else {
-    clusters = scene_internal::EuclideanClusters(kept, config.cluster_tolerance, linkable);
+    clusters = EuclideanComponents(kept, config.cluster_tolerance, linkable);
   }
   std::vector<std::vector<std::uint32_t>> segments;  // input indices per cluster
   segments.reserve(clusters.size());
@@ -271,9 +270,8 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
 }
 
 StatusOr<std::vector<SceneObject>> ExtractObjects(const Cloud& cloud, const SceneConfig& config) {
-  StatusOr<SceneSegmentation> scene = SegmentScene(cloud, config);
-  if (!scene.ok()) return scene.status();
-  return std::move(scene).value().objects;
+  AFF_ASSIGN_OR_RETURN(SceneSegmentation scene, SegmentScene(cloud, config));
+  return std::move(scene.objects);
 }
 
 }  // namespace affordance::core

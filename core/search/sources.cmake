@@ -1,1 +1,1 @@
-list(APPEND AFFORDANCE_CORE_SOURCES search/kdtree.cc search/normals.cc)
+list(APPEND AFFORDANCE_CORE_SOURCES search/kdtree.cc search/normals.cc search/euclidean_clusters.cc)

@@ -8,20 +8,23 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/sample_consensus/sac_model_sphere.h>
 #include <pcl/search/kdtree.h>
+#include <pcl/segmentation/conditional_euclidean_clustering.h>
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/surface/convex_hull.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <set>
 
 #include "core/primgeom/convex_hull.h"
-#include "core/primgeom/euclidean_clusters.h"
-#include "core/primgeom/normals.h"
 #include "core/primgeom/shape_model.h"
+#include "core/search/euclidean_clusters.h"
 #include "core/search/kdtree.h"
+#include "core/search/normals.h"
 
 namespace affordance::core::primgeom {
 namespace {
@@ -99,6 +102,54 @@ TEST(PrimGeomVsPcl, EuclideanClustersIdenticalToPclOnADenseCloud) {
   int most_clusters = 0;
   ExpectClustersAsPcl(cloud, {0.02f, 0.004f}, &most_clusters);
   EXPECT_GE(most_clusters, 1);
+}
+
+bool SameIntensity(const pcl::PointXYZI& a, const pcl::PointXYZI& b, float /*squared_distance*/) {
+  return a.intensity == b.intensity;
+}
+
+// With a link predicate (here: the same 5 cm stripe along x, as a colour test would be), the
+// components equal pcl::ConditionalEuclideanClustering's under the same condition.
+void ExpectLinkedComponentsAsPcl(const CloudXYZ::Ptr& cloud, float tolerance) {
+  pcl::PointCloud<pcl::PointXYZI>::Ptr striped(new pcl::PointCloud<pcl::PointXYZI>);
+  std::vector<int> stripe;
+  for (const auto& p : *cloud) {
+    stripe.push_back(static_cast<int>(std::floor(p.x / 0.05f)));
+    pcl::PointXYZI q;
+    q.getVector3fMap() = p.getVector3fMap();
+    q.intensity = static_cast<float>(stripe.back());
+    striped->push_back(q);
+  }
+  pcl::ConditionalEuclideanClustering<pcl::PointXYZI> cec;
+  cec.setInputCloud(striped);
+  cec.setConditionFunction(&SameIntensity);
+  cec.setClusterTolerance(tolerance);
+  cec.setMinClusterSize(1);
+  cec.setMaxClusterSize(std::numeric_limits<int>::max());
+  pcl::IndicesClusters reference;
+  cec.segment(reference);
+  std::set<std::vector<std::uint32_t>> expected;
+  for (const auto& r : reference) {
+    std::vector<std::uint32_t> v(r.indices.begin(), r.indices.end());
+    std::sort(v.begin(), v.end());
+    expected.insert(v);
+  }
+  const auto ours =
+      EuclideanComponents(ToPoints(*cloud), tolerance,
+                          [&](std::uint32_t a, std::uint32_t b) { return stripe[a] == stripe[b]; });
+  EXPECT_EQ(std::set<std::vector<std::uint32_t>>(ours.begin(), ours.end()), expected)
+      << "tolerance " << tolerance;
+  EXPECT_GT(ours.size(), EuclideanComponents(ToPoints(*cloud), tolerance).size())
+      << "the stripes should cut some components";
+  for (std::size_t i = 1; i < ours.size(); ++i) EXPECT_LT(ours[i - 1].front(), ours[i].front());
+}
+
+// The grid path (1 cm frame) and the radius-search path (2 mm object).
+TEST(PrimGeomVsPcl, LinkedComponentsIdenticalToPclConditionalClustering) {
+  LOAD_OR_SKIP(frame, "osd/learn/frames/learn0.pcd", 0.01f);
+  ExpectLinkedComponentsAsPcl(frame, 0.02f);
+  LOAD_OR_SKIP(dense, "osd/learn/objects/learn0_obj1.pcd", 0.002f);
+  ExpectLinkedComponentsAsPcl(dense, 0.02f);
 }
 
 TEST(PrimGeomVsPcl, NormalsMatchPclNormalEstimation) {

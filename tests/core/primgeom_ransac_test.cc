@@ -5,9 +5,9 @@
 #include <memory>
 #include <random>
 
-#include "core/primgeom/normals.h"
 #include "core/primgeom/ransac.h"
 #include "core/search/kdtree.h"
+#include "core/search/normals.h"
 #include "primgeom_synthetic.h"
 
 namespace affordance::core::primgeom {

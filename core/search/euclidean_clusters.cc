@@ -3,15 +3,16 @@
 //   cells around it, so each pair of adjacent cells is compared once and joined by union-find;
 // - region growing over kd-tree radius searches (PCL's algorithm), for clouds whose points crowd
 //   the cells (dense raw scans), where comparing all pairs of two cells would cost more.
-// Both return the components in PCL's order (see the header).
-#include "core/primgeom/euclidean_clusters.h"
+// Both give every point the label of its component; a link predicate, when given, must also
+// hold for a pair to be joined.
+#include "core/search/euclidean_clusters.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
 
-namespace affordance::core::primgeom {
+namespace affordance::core {
 namespace {
 
 // Mean points per occupied cell above which the grid gives way to radius searches.
@@ -58,7 +59,8 @@ struct CellPoint {
 
 // Component label (its smallest point index) of every point, or empty when the grid does not
 // suit this cloud.
-std::vector<int> GridComponents(const Points& points, float tolerance) {
+std::vector<int> GridComponents(const Points& points, float tolerance,
+                                const LinkPredicate& linkable) {
   std::vector<CellPoint> sorted(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     std::int64_t c[3];
@@ -86,7 +88,8 @@ std::vector<int> GridComponents(const Points& points, float tolerance) {
   const float squared_tolerance = tolerance * tolerance;
   DisjointSets sets(points.size());
   auto within = [&](std::size_t i, std::size_t j) {
-    return (cell_ordered[j] - cell_ordered[i]).squaredNorm() <= squared_tolerance;
+    return (cell_ordered[j] - cell_ordered[i]).squaredNorm() <= squared_tolerance &&
+           (!linkable || linkable(sorted[i].index, sorted[j].index));
   };
   // Pass 1, inside each cell. A cell is `whole` when its points then form one component.
   const std::size_t cells = keys.size();
@@ -140,7 +143,8 @@ std::vector<int> GridComponents(const Points& points, float tolerance) {
 }
 
 // The same labels by region growing from each unvisited point over radius searches.
-std::vector<int> RadiusComponents(const KdTree& tree, float tolerance) {
+std::vector<int> RadiusComponents(const KdTree& tree, float tolerance,
+                                  const LinkPredicate& linkable) {
   const Points& points = tree.points();
   std::vector<int> label(points.size(), -1);
   std::vector<int> queue, neighbours;
@@ -151,7 +155,7 @@ std::vector<int> RadiusComponents(const KdTree& tree, float tolerance) {
     for (std::size_t head = 0; head < queue.size(); ++head) {
       tree.Radius(points[queue[head]], tolerance, &neighbours);
       for (int j : neighbours) {
-        if (label[j] >= 0) continue;
+        if (label[j] >= 0 || (linkable && !linkable(queue[head], j))) continue;
         label[j] = static_cast<int>(seed);
         queue.push_back(j);
       }
@@ -160,32 +164,49 @@ std::vector<int> RadiusComponents(const KdTree& tree, float tolerance) {
   return label;
 }
 
-}  // namespace
-
-std::vector<std::vector<int>> ExtractEuclideanClusters(const KdTree& tree, float tolerance,
-                                                       int min_size, int max_size) {
-  const Points& points = tree.points();
-  std::vector<int> label = GridComponents(points, tolerance);
-  if (label.empty() && !points.empty()) label = RadiusComponents(tree, tolerance);
-  // Members in index order; components in the order of their smallest member (PCL's seeds).
-  std::vector<int> slot(points.size(), -1);
-  std::vector<std::vector<int>> components;
-  for (std::size_t i = 0; i < points.size(); ++i) {
+// Components from labels (each the smallest index of its component): members ascending,
+// components in the order of their smallest member.
+std::vector<std::vector<std::uint32_t>> Group(const std::vector<int>& label) {
+  std::vector<int> slot(label.size(), -1);
+  std::vector<std::vector<std::uint32_t>> components;
+  for (std::size_t i = 0; i < label.size(); ++i) {
     int& s = slot[label[i]];
     if (s < 0) {
       s = static_cast<int>(components.size());
       components.emplace_back();
     }
-    components[s].push_back(static_cast<int>(i));
+    components[s].push_back(static_cast<std::uint32_t>(i));
   }
+  return components;
+}
+
+}  // namespace
+
+std::vector<std::vector<std::uint32_t>> EuclideanComponents(const KdTree& tree, float tolerance,
+                                                            const LinkPredicate& linkable) {
+  std::vector<int> label = GridComponents(tree.points(), tolerance, linkable);
+  if (label.empty() && tree.size() > 0) label = RadiusComponents(tree, tolerance, linkable);
+  return Group(label);
+}
+
+std::vector<std::vector<std::uint32_t>> EuclideanComponents(const Points& points, float tolerance,
+                                                            const LinkPredicate& linkable) {
+  std::vector<int> label = GridComponents(points, tolerance, linkable);
+  if (label.empty() && !points.empty())
+    label = RadiusComponents(KdTree(points), tolerance, linkable);
+  return Group(label);
+}
+
+std::vector<std::vector<int>> ExtractEuclideanClusters(const KdTree& tree, float tolerance,
+                                                       int min_size, int max_size) {
   std::vector<std::vector<int>> clusters;
-  for (std::vector<int>& c : components) {
+  for (const std::vector<std::uint32_t>& c : EuclideanComponents(tree, tolerance)) {
     const int size = static_cast<int>(c.size());
-    if (size >= min_size && size <= max_size) clusters.push_back(std::move(c));
+    if (size >= min_size && size <= max_size) clusters.emplace_back(c.begin(), c.end());
   }
   std::stable_sort(clusters.begin(), clusters.end(),
                    [](const auto& a, const auto& b) { return a.size() > b.size(); });
   return clusters;
 }
 
-}  // namespace affordance::core::primgeom
+}  // namespace affordance::core
