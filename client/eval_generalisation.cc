@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/eval/crop_evaluation.h"
-#include "core/eval/manifest.h"
+#include "core/io/manifest.h"
 #include "core/eval/scene_evaluation.h"
 #include "core/eval/sensor_evaluation.h"
 

@@ -15,7 +15,7 @@ std::vector<core::Sample> DescribeEntries(const std::vector<core::ManifestEntry>
                                           std::vector<std::string>* skipped) {
   std::vector<core::ManifestEntry> clouds, mesh_files;
   for (const core::ManifestEntry& e : entries)
-    (mesh::IsMeshFile(e.path) ? mesh_files : clouds).push_back(e);
+    (mesh::IsMeshFile(e.file) ? mesh_files : clouds).push_back(e);
   std::vector<core::Sample> samples = core::DescribeAll(clouds, options, skipped);
   if (mesh_files.empty()) return samples;
   const mesh::MeshLoadOptions load = meshes.load;

@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "core/eval/manifest.h"
 #include "core/geometry/neighbourhood_pca.h"
 #include "core/io/cloud_reader.h"
+#include "core/io/manifest.h"
 #include "core/pipeline/pipeline.h"
 #include "core/search/kdtree.h"
 #include "core/util/parallel_for.h"
@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
   std::map<std::pair<std::string, std::string>, std::vector<CloudStats>> groups;
   std::mutex mutex;
   affordance::core::ParallelFor(real->size(), threads, [&](std::size_t i) {
-    auto cloud = affordance::core::ReadCloudFile((*real)[i].path);
+    auto cloud = affordance::core::ReadCloudFile((*real)[i].file);
     if (!cloud.ok()) return;
     Points finite;
     for (const Point& p : cloud->points)
@@ -148,13 +148,13 @@ int main(int argc, char** argv) {
     CloudStats s = Measure(finite, pipeline);
     std::lock_guard<std::mutex> lock(mutex);
     if (list)
-      std::printf("%s %s %.2f m %.0f x %.0f x %.0f cm %s\n", (*real)[i].path.c_str(),
+      std::printf("%s %s %.2f m %.0f x %.0f x %.0f cm %s\n", (*real)[i].file.c_str(),
                   (*real)[i].labels.front().c_str(), s.distance_m, s.extents_cm[0], s.extents_cm[1],
                   s.extents_cm[2], s.dominant.c_str());
     groups[{"real", (*real)[i].labels.front()}].push_back(std::move(s));
   });
   affordance::core::ParallelFor(meshes->size(), threads, [&](std::size_t i) {
-    auto mesh = affordance::mesh::LoadMesh((*meshes)[i].path);
+    auto mesh = affordance::mesh::LoadMesh((*meshes)[i].file);
     if (!mesh.ok()) return;
     auto views = affordance::core::RenderMeshViews(*mesh, render, 7919 + i);
     if (!views.ok()) return;

@@ -27,8 +27,8 @@
 #include <string>
 #include <vector>
 
-#include "core/eval/manifest.h"
 #include "core/io/cloud_reader.h"
+#include "core/io/csv_table.h"
 #include "core/scene/scene.h"
 #include "core/scene/segmentation_metrics.h"
 #include "tools/scene_baselines.h"
@@ -172,21 +172,16 @@ std::vector<Frame> LearnFrames(const std::string& dir) {
 
 std::vector<Frame> ValidationFrames(const std::string& csv) {
   std::vector<Frame> frames;
-  std::ifstream in(csv);
-  std::string line;
-  if (!std::getline(in, line)) return frames;
-  const auto header = affordance::core::SplitCsvLine(line);
-  const auto col = [&](const std::string& n) {
-    return std::find(header.begin(), header.end(), n) - header.begin();
-  };
-  const auto file = col("file"), group = col("group");
-  const std::string base = fs::path(csv).parent_path().string();
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const auto row = affordance::core::SplitCsvLine(line);
-    if (file >= static_cast<long>(row.size())) continue;
-    const std::string g = group < static_cast<long>(row.size()) ? row[group] : "";
-    frames.push_back({base + "/" + row[file], "validation", g});
+  const auto table = affordance::core::ReadCsvTable(csv);
+  if (!table.ok()) return frames;
+  const int file = table->Column({"file"}), group = table->Column({"group"});
+  if (file < 0) return frames;
+  const std::string folder = affordance::core::FolderOf(csv);
+  for (const auto& row : table->rows) {
+    if (file >= static_cast<int>(row.fields.size())) continue;
+    const std::string g =
+        group >= 0 && group < static_cast<int>(row.fields.size()) ? row.fields[group] : "";
+    frames.push_back({affordance::core::ResolveAgainst(folder, row.fields[file]), "validation", g});
   }
   return frames;
 }

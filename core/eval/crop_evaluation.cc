@@ -215,9 +215,9 @@ StatusOr<CropEvalReport> EvaluateCrops(const std::string& index_csv,
   std::vector<CropTrial> trials(entries.size());
   std::map<std::string, std::vector<std::size_t>> by_frame;
   for (std::size_t i = 0; i < entries.size(); ++i) {
-    const auto key = FrameOf(entries[i].path);
-    if (!key) return InvalidArgument(entries[i].path + ": expected <frame>_obj<k>.pcd");
-    trials[i].path = entries[i].path;
+    const auto key = FrameOf(entries[i].file);
+    if (!key) return InvalidArgument(entries[i].file + ": expected <frame>_obj<k>.pcd");
+    trials[i].path = entries[i].file;
     trials[i].labels = entries[i].labels;
     trials[i].frame = *key;
     by_frame[*key].push_back(i);

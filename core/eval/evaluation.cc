@@ -91,17 +91,17 @@ std::vector<Sample> DescribeAll(const std::vector<ManifestEntry>& entries,
   std::vector<std::optional<Sample>> described(entries.size());
   std::vector<std::string> errors(entries.size());
   ParallelFor(entries.size(), options.threads, [&](std::size_t i) {
-    StatusOr<Cloud> cloud = ReadCloudFile(entries[i].path, options.read_limits);
+    StatusOr<Cloud> cloud = ReadCloudFile(entries[i].file, options.read_limits);
     if (!cloud.ok()) {
-      errors[i] = entries[i].path + ": " + cloud.status().ToString();
+      errors[i] = entries[i].file + ": " + cloud.status().ToString();
       return;
     }
     StatusOr<Representation> rep = Describe(*cloud, options.pipeline);
     if (!rep.ok()) {
-      errors[i] = entries[i].path + ": " + rep.status().ToString();
+      errors[i] = entries[i].file + ": " + rep.status().ToString();
       return;
     }
-    described[i] = Sample{entries[i].path, entries[i].labels, std::move(rep).value()};
+    described[i] = Sample{entries[i].file, entries[i].labels, std::move(rep).value()};
   });
   std::vector<Sample> samples;
   for (std::size_t i = 0; i < entries.size(); ++i) {

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "core/eval/manifest.h"
 #include "core/eval/open_set_metrics.h"
 #include "core/io/cloud_reader.h"
+#include "core/io/manifest.h"
 #include "core/learning/learner.h"
 #include "core/learning/open_set.h"
 #include "core/pipeline/pipeline.h"

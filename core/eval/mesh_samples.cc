@@ -12,18 +12,18 @@ std::vector<Sample> DescribeMeshViews(const std::vector<ManifestEntry>& entries,
   std::vector<std::vector<std::string>> errors(entries.size());
   ParallelFor(entries.size(), options.threads, [&](std::size_t i) {
     const ManifestEntry& entry = entries[i];
-    StatusOr<TriangleMesh> mesh = read(entry.path);
+    StatusOr<TriangleMesh> mesh = read(entry.file);
     if (!mesh.ok()) {
-      errors[i].push_back(entry.path + ": " + mesh.status().ToString());
+      errors[i].push_back(entry.file + ": " + mesh.status().ToString());
       return;
     }
     auto views = RenderMeshViews(*mesh, render, std::uint64_t{options.seed} * 7919 + i);
     if (!views.ok()) {
-      errors[i].push_back(entry.path + ": " + views.status().ToString());
+      errors[i].push_back(entry.file + ": " + views.status().ToString());
       return;
     }
     for (std::size_t v = 0; v < views->size(); ++v) {
-      const std::string name = entry.path + "#view" + std::to_string(v);
+      const std::string name = entry.file + "#view" + std::to_string(v);
       StatusOr<Representation> rep = Describe((*views)[v].cloud, options.pipeline);
       if (rep.ok())
         described[i].push_back(Sample{name, entry.labels, std::move(rep).value()});

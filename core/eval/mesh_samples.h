@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "core/eval/evaluation.h"
-#include "core/eval/manifest.h"
+#include "core/io/manifest.h"
 #include "core/virtual_sensor/mesh_views.h"
 
 namespace affordance::core {

@@ -7,7 +7,8 @@
 #include <iterator>
 
 #include "core/eval/evaluation.h"
-#include "core/eval/manifest.h"
+#include "core/io/csv_table.h"
+#include "core/learning/label_rule.h"
 
 namespace affordance::core {
 namespace {
@@ -24,40 +25,11 @@ double Percentile(std::vector<double> v, double q) {
   return v[std::min(v.size(), std::max<std::size_t>(rank, 1)) - 1];
 }
 
-std::string DirectoryOf(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? "." : path.substr(0, slash);
-}
-
 std::string Stem(const std::string& path) {
   const auto slash = path.find_last_of('/');
   std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
   const auto dot = name.find_last_of('.');
   return dot == std::string::npos ? name : name.substr(0, dot);
-}
-
-// Reads the CSV header and returns the column of each wanted name (-1 if absent).
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  long Column(const std::string& name) const {
-    const auto it = std::find(header.begin(), header.end(), name);
-    return it == header.end() ? -1 : static_cast<long>(it - header.begin());
-  }
-};
-
-StatusOr<Csv> ReadCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return NotFound("cannot open " + path);
-  Csv csv;
-  std::string line;
-  if (!std::getline(in, line)) return InvalidArgument(path + " is empty");
-  csv.header = SplitCsvLine(line);
-  while (std::getline(in, line)) {
-    if (line.find_first_not_of(" \t\r\n") == std::string::npos) continue;
-    csv.rows.push_back(SplitCsvLine(line));
-  }
-  return csv;
 }
 
 StatusOr<std::string> ReadBytes(const std::string& path, std::size_t max_bytes) {
@@ -71,22 +43,6 @@ StatusOr<std::string> ReadBytes(const std::string& path, std::size_t max_bytes) 
   std::string bytes(static_cast<std::size_t>(size), '\0');
   if (!in.read(&bytes[0], size)) return InvalidArgument("cannot read " + path);
   return bytes;
-}
-
-std::vector<std::string> SplitLabels(const std::string& field) {
-  std::vector<std::string> labels;
-  std::size_t start = 0;
-  while (start <= field.size()) {
-    const std::size_t end = std::min(field.find(';', start), field.size());
-    std::string label = field.substr(start, end - start);
-    label.erase(0, label.find_first_not_of(" \t"));
-    label.erase(label.find_last_not_of(" \t") + 1);
-    if (!label.empty()) labels.push_back(label);
-    start = end + 1;
-  }
-  std::sort(labels.begin(), labels.end());
-  labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
-  return labels;
 }
 
 // Ground-truth id (label / divisor) -> index of the segment with the best IoU >= threshold.
@@ -122,43 +78,39 @@ std::map<std::uint32_t, std::size_t> MatchObjects(const std::vector<std::uint32_
 }  // namespace
 
 StatusOr<std::vector<std::string>> ReadSceneManifest(const std::string& csv_path) {
-  AFF_ASSIGN_OR_RETURN(Csv csv, ReadCsv(csv_path));
-  const long file = csv.Column("file");
+  AFF_ASSIGN_OR_RETURN(const CsvTable csv, ReadCsvTable(csv_path));
+  const int file = csv.Column({"file"});
   if (file < 0) return InvalidArgument(csv_path + " needs a header with a `file` column");
-  const std::string base = DirectoryOf(csv_path);
+  const std::string folder = FolderOf(csv_path);
   std::vector<std::string> paths;
-  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
-    const auto& row = csv.rows[r];
-    if (static_cast<long>(row.size()) <= file || row[file].empty()) {
-      return InvalidArgument(csv_path + " line " + std::to_string(r + 2) + ": no file");
-    }
-    paths.push_back(row[file].front() == '/' ? row[file] : base + "/" + row[file]);
+  for (const CsvTable::Row& row : csv.rows) {
+    if (static_cast<int>(row.fields.size()) <= file || row.fields[file].empty())
+      return csv.Error(row.line, "no file");
+    paths.push_back(ResolveAgainst(folder, row.fields[file]));
   }
   return paths;
 }
 
 StatusOr<ObjectLabels> ReadObjectLabels(const std::string& csv_path) {
-  AFF_ASSIGN_OR_RETURN(Csv csv, ReadCsv(csv_path));
-  const long frame = csv.Column("frame"), object = csv.Column("object"),
-             label = csv.Column("label");
+  AFF_ASSIGN_OR_RETURN(const CsvTable csv, ReadCsvTable(csv_path));
+  const int frame = csv.Column({"frame"}), object = csv.Column({"object"}),
+            label = csv.Column({"label"});
   if (frame < 0 || object < 0 || label < 0) {
     return InvalidArgument(csv_path + " needs `frame`, `object` and `label` columns");
   }
   ObjectLabels result;
-  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
-    const auto& row = csv.rows[r];
-    const std::string where = csv_path + " line " + std::to_string(r + 2);
-    if (static_cast<long>(row.size()) <= std::max({frame, object, label})) {
-      return InvalidArgument(where + ": too few columns");
-    }
-    std::vector<std::string> labels = SplitLabels(row[label]);
-    if (labels.empty()) continue;
+  for (const CsvTable::Row& row : csv.rows) {
+    if (static_cast<int>(row.fields.size()) <= std::max({frame, object, label}))
+      return csv.Error(row.line, "too few columns");
+    StatusOr<std::vector<std::string>> labels = ParseLabelList(row.fields[label]);
+    if (!labels.ok()) return csv.Error(row.line, labels.status().message());
+    if (labels->empty()) continue;
+    const std::string& id = row.fields[object];
     char* end = nullptr;
-    const long k = std::strtol(row[object].c_str(), &end, 10);
-    if (row[object].empty() || *end != '\0' || k < 0 || k > 1000000) {
-      return InvalidArgument(where + ": bad object id '" + row[object] + "'");
-    }
-    result[{Stem(row[frame]), static_cast<int>(k)}] = std::move(labels);
+    const long k = std::strtol(id.c_str(), &end, 10);
+    if (id.empty() || *end != '\0' || k < 0 || k > 1000000)
+      return csv.Error(row.line, "bad object id '" + id + "'");
+    result[{Stem(row.fields[frame]), static_cast<int>(k)}] = std::move(labels).value();
   }
   return result;
 }

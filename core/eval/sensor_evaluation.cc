@@ -27,15 +27,15 @@ SensorTrial RunTrial(const ManifestEntry& entry, std::size_t index,
                      const SensorEvalOptions& options) {
   SensorTrial trial;
   trial.labels = entry.labels;
-  StatusOr<Cloud> cloud = ReadCloudFile(entry.path, options.eval.read_limits);
+  StatusOr<Cloud> cloud = ReadCloudFile(entry.file, options.eval.read_limits);
   if (!cloud.ok()) {
-    trial.error = entry.path + ": " + cloud.status().ToString();
+    trial.error = entry.file + ": " + cloud.status().ToString();
     return trial;
   }
   const Points full =
       FinitePoints(cloud->points, options.eval.pipeline.preprocess.max_abs_coordinate_m);
   if (full.empty()) {
-    trial.error = entry.path + ": no valid point";
+    trial.error = entry.file + ": no valid point";
     return trial;
   }
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -51,7 +51,7 @@ SensorTrial RunTrial(const ManifestEntry& entry, std::size_t index,
   trial.view_share = double(view.size()) / double(full.size());
   trial.kinect_share = view.empty() ? 0.0 : double(noisy.size()) / double(view.size());
   const Points half = Resample(view, 0.5f, seed), twice = Resample(view, 2.f, seed);
-  trial.error = DescribeVariants(entry.path, {&full, &view, &noisy, &half, &twice}, kConditionNames,
+  trial.error = DescribeVariants(entry.file, {&full, &view, &noisy, &half, &twice}, kConditionNames,
                                  options.eval.pipeline, trial.described);
   return trial;
 }

@@ -80,9 +80,9 @@ ObjectTrial RunTrial(const ManifestEntry& entry, std::size_t index,
                      const ViewFusionEvalOptions& options) {
   ObjectTrial trial;
   trial.labels = entry.labels;
-  StatusOr<Cloud> cloud = ReadCloudFile(entry.path, options.eval.read_limits);
+  StatusOr<Cloud> cloud = ReadCloudFile(entry.file, options.eval.read_limits);
   if (!cloud.ok()) {
-    trial.error = entry.path + ": " + cloud.status().ToString();
+    trial.error = entry.file + ": " + cloud.status().ToString();
     return trial;
   }
   const Points full =
@@ -112,7 +112,7 @@ ObjectTrial RunTrial(const ManifestEntry& entry, std::size_t index,
   Points concatenated = first;
   concatenated.insert(concatenated.end(), moved.begin(), moved.end());
 
-  trial.error = DescribeVariants(entry.path, {&full, &first, &fused_points, &concatenated},
+  trial.error = DescribeVariants(entry.file, {&full, &first, &fused_points, &concatenated},
                                  kVariantNames, options.eval.pipeline, trial.variants);
   return trial;
 }

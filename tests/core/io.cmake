@@ -4,6 +4,7 @@ affordance_add_test(io_test
                             ${CMAKE_CURRENT_SOURCE_DIR}/io_roundtrip_test.cc
                             ${CMAKE_CURRENT_SOURCE_DIR}/io_ply_test.cc
                             ${CMAKE_CURRENT_SOURCE_DIR}/io_malformed_test.cc
+                            ${CMAKE_CURRENT_SOURCE_DIR}/io_manifest_test.cc
                     LIBS affordance_core)
 affordance_add_test(io_pcl_reference_test
                     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/io_pcl_reference_test.cc

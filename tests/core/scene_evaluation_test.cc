@@ -14,7 +14,7 @@
 #include <string>
 
 #include "core/eval/evaluation.h"
-#include "core/eval/manifest.h"
+#include "core/io/manifest.h"
 
 namespace affordance::core {
 namespace {
@@ -107,7 +107,7 @@ TEST(EvaluateScenes, TeachEvenFramesClassifyOddFramesEndToEnd) {
   ASSERT_TRUE(entries.ok()) << entries.status().ToString();
   std::vector<ManifestEntry> even, all = *entries;
   for (const ManifestEntry& e : all) {
-    if (FrameNumber(e.path) % 2 == 0) even.push_back(e);
+    if (FrameNumber(e.file) % 2 == 0) even.push_back(e);
   }
   EvalOptions eval;
   eval.threads = 2;
