@@ -8,12 +8,12 @@ endif()
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
-add_executable(affordance main.cc connection.cc credentials.cc teach_commands.cc admin_commands.cc
+add_executable(affordance main.cc connection.cc grpc_status.cc credentials.cc teach_commands.cc admin_commands.cc
                           scene_commands.cc server_address.cc help_text.cc mesh_entries.cc)
 # affordance_core: reading clouds and rendering scenes client-side (classify --scene --render);
 # affordance_mesh: mesh files rendered by the virtual Kinect (teach, import, eval --train).
 target_link_libraries(affordance PRIVATE affordance_proto affordance_grpc_health_proto
-                      affordance_manifest affordance_core affordance_buildinfo affordance_drawing
+                      affordance_manifest affordance_config affordance_core affordance_buildinfo affordance_drawing
                       affordance_mesh CLI11::CLI11
                       nlohmann_json::nlohmann_json affordance_warnings)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_command.cc)

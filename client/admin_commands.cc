@@ -48,7 +48,7 @@ json SummaryJson(const v1::InstanceSummary& s) {
 }
 
 // Fetches one page, or all of them; stops at the first error.
-grpc::Status FetchInstances(v1::Affordance::Stub& stub, const GlobalOptions& global,
+core::Status FetchInstances(v1::Affordance::Stub& stub, const GlobalOptions& global,
                             const std::string& label, bool all, int page_size,
                             std::vector<v1::InstanceSummary>* out, std::int64_t* total) {
   std::string token;
@@ -59,13 +59,12 @@ grpc::Status FetchInstances(v1::Affordance::Stub& stub, const GlobalOptions& glo
     request.set_page_token(token);
     v1::ListInstancesResponse response;
     auto context = MakeContext(global);
-    grpc::Status status = stub.ListInstances(context.get(), request, &response);
-    if (!status.ok()) return status;
+    AFF_RETURN_IF_ERROR(FromGrpc(stub.ListInstances(context.get(), request, &response)));
     for (const auto& s : response.instances()) out->push_back(s);
     *total = response.total();
     token = response.next_page_token();
   } while (all && !token.empty());
-  return grpc::Status::OK;
+  return core::Status::Ok();
 }
 
 // Forget's answer: {"removed":[ids],"dry_run":B}, or "forgot N instance(s): ids".
@@ -87,8 +86,8 @@ int ForgetMesh(const GlobalOptions& global, const std::string& mesh, bool dry_ru
   auto stub = MakeStub(global);
   std::vector<v1::InstanceSummary> instances;
   std::int64_t total = 0;
-  grpc::Status status = FetchInstances(*stub, global, "", true, 1000, &instances, &total);
-  if (!status.ok()) return ReportError(status);
+  const core::Status fetched = FetchInstances(*stub, global, "", true, 1000, &instances, &total);
+  if (!fetched.ok()) return ReportError(fetched);
   const std::string prefix = "mesh:" + std::filesystem::path(mesh).filename().string() + " ";
   std::vector<std::int64_t> removed;
   for (const v1::InstanceSummary& s : instances) {
@@ -98,7 +97,7 @@ int ForgetMesh(const GlobalOptions& global, const std::string& mesh, bool dry_ru
     request.set_dry_run(dry_run);
     v1::ForgetResponse response;
     auto context = MakeContext(global);
-    status = stub->Forget(context.get(), request, &response);
+    const grpc::Status status = stub->Forget(context.get(), request, &response);
     if (!status.ok()) return ReportError(status);
     removed.insert(removed.end(), response.removed().begin(), response.removed().end());
   }
@@ -129,8 +128,8 @@ int RunForget(const GlobalOptions& global, const ForgetOptions& options) {
 int RunList(const GlobalOptions& global, const ListOptions& options) {
   std::vector<v1::InstanceSummary> instances;
   std::int64_t total = 0;
-  grpc::Status status = FetchInstances(*MakeStub(global), global, options.label, options.all,
-                                       options.page_size, &instances, &total);
+  const core::Status status = FetchInstances(*MakeStub(global), global, options.label, options.all,
+                                             options.page_size, &instances, &total);
   if (!status.ok()) return ReportError(status);
   if (global.json) {
     json list = json::array();
@@ -265,13 +264,13 @@ int RunExport(const GlobalOptions& global, const std::string& directory) {
   auto stub = MakeStub(global);
   std::vector<v1::InstanceSummary> instances;
   std::int64_t total = 0;
-  grpc::Status status = FetchInstances(*stub, global, "", true, 1000, &instances, &total);
-  if (!status.ok()) return ReportError(status);
+  const core::Status fetched = FetchInstances(*stub, global, "", true, 1000, &instances, &total);
+  if (!fetched.ok()) return ReportError(fetched);
   std::error_code error;
   std::filesystem::create_directories(directory, error);
   if (error) {
-    return ReportError(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
-                                    "cannot create " + directory + ": " + error.message()));
+    return ReportError(
+        core::InvalidArgument("cannot create " + directory + ": " + error.message()));
   }
   std::ofstream manifest(std::filesystem::path(directory) / "manifest.csv");
   manifest << "file,label\n";
@@ -282,21 +281,21 @@ int RunExport(const GlobalOptions& global, const std::string& directory) {
     request.set_include_cloud(true);
     v1::GetInstanceResponse response;
     auto context = MakeContext(global);
-    status = stub->GetInstance(context.get(), request, &response);
+    const grpc::Status status = stub->GetInstance(context.get(), request, &response);
     if (status.error_code() == grpc::StatusCode::NOT_FOUND) continue;  // forgotten meanwhile
     if (!status.ok()) return ReportError(status);
     const std::string file = "instance_" + std::to_string(summary.id()) + ".pcd";
     std::ofstream out(std::filesystem::path(directory) / file, std::ios::binary);
     out << response.cloud_pcd();
     if (!out) {
-      return ReportError(grpc::Status(grpc::StatusCode::INTERNAL, "cannot write " + file));
+      return ReportError(core::Internal("cannot write " + file));
     }
     manifest << file << "," << JoinLabels(response.instance().labels()) << "\n";
     ++written;
   }
   manifest.flush();
   if (!manifest) {
-    return ReportError(grpc::Status(grpc::StatusCode::INTERNAL, "cannot write manifest.csv"));
+    return ReportError(core::Internal("cannot write manifest.csv"));
   }
   if (global.json) {
     std::cout << json{{"exported_count", written}, {"directory", directory}}.dump() << "\n";

@@ -10,62 +10,24 @@
 
 namespace affordance::client {
 
-int ExitCodeFor(grpc::StatusCode code) {
+int ExitCodeFor(core::StatusCode code) {
+  using C = core::StatusCode;
   switch (code) {
-    case grpc::StatusCode::OK:
+    case C::kOk:
       return kExitOk;
-    case grpc::StatusCode::INVALID_ARGUMENT:
+    case C::kInvalidArgument:
       return kExitBadInput;
-    case grpc::StatusCode::UNAVAILABLE:
+    case C::kUnavailable:
       return kExitUnavailable;
-    case grpc::StatusCode::NOT_FOUND:
+    case C::kNotFound:
       return kExitNotFound;
-    case grpc::StatusCode::DEADLINE_EXCEEDED:
+    case C::kDeadlineExceeded:
       return kExitDeadline;
-    case grpc::StatusCode::UNAUTHENTICATED:
-    case grpc::StatusCode::PERMISSION_DENIED:
+    case C::kUnauthenticated:
+    case C::kPermissionDenied:
       return kExitDenied;
     default:
       return kExitOther;
-  }
-}
-
-const char* CodeName(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::OK:
-      return "OK";
-    case grpc::StatusCode::CANCELLED:
-      return "CANCELLED";
-    case grpc::StatusCode::INVALID_ARGUMENT:
-      return "INVALID_ARGUMENT";
-    case grpc::StatusCode::DEADLINE_EXCEEDED:
-      return "DEADLINE_EXCEEDED";
-    case grpc::StatusCode::NOT_FOUND:
-      return "NOT_FOUND";
-    case grpc::StatusCode::ALREADY_EXISTS:
-      return "ALREADY_EXISTS";
-    case grpc::StatusCode::PERMISSION_DENIED:
-      return "PERMISSION_DENIED";
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
-      return "RESOURCE_EXHAUSTED";
-    case grpc::StatusCode::FAILED_PRECONDITION:
-      return "FAILED_PRECONDITION";
-    case grpc::StatusCode::ABORTED:
-      return "ABORTED";
-    case grpc::StatusCode::OUT_OF_RANGE:
-      return "OUT_OF_RANGE";
-    case grpc::StatusCode::UNIMPLEMENTED:
-      return "UNIMPLEMENTED";
-    case grpc::StatusCode::INTERNAL:
-      return "INTERNAL";
-    case grpc::StatusCode::UNAVAILABLE:
-      return "UNAVAILABLE";
-    case grpc::StatusCode::DATA_LOSS:
-      return "DATA_LOSS";
-    case grpc::StatusCode::UNAUTHENTICATED:
-      return "UNAUTHENTICATED";
-    default:
-      return "UNKNOWN";
   }
 }
 
@@ -99,7 +61,7 @@ std::shared_ptr<grpc::Channel> MakeChannel(const GlobalOptions& options) {
   credentials.tls_key_file = options.tls_key;
   std::string error;
   auto channel = client::CreateChannel(options.server, credentials, args, &error);
-  if (!channel) std::exit(ReportError(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, error)));
+  if (!channel) std::exit(ReportError(core::InvalidArgument(error)));
   return channel;
 }
 
@@ -127,9 +89,9 @@ void PrintError(const std::string& code, const std::string& message, bool json_d
 
 void SetJsonErrors(bool json) { json_errors = json; }
 
-int ReportError(const grpc::Status& status, bool json_document) {
-  PrintError(CodeName(status.error_code()), status.error_message(), json_document);
-  return ExitCodeFor(status.error_code());
+int ReportError(const core::Status& status, bool json_document) {
+  PrintError(core::StatusCodeName(status.code()), status.message(), json_document);
+  return ExitCodeFor(status.code());
 }
 
 int ReportUsage(const std::string& message) {
@@ -137,20 +99,25 @@ int ReportUsage(const std::string& message) {
   return kExitUsage;
 }
 
-grpc::Status ReadFileBytes(const std::string& path, std::string* bytes) {
+core::Status ReadFileBytes(const std::string& path, std::string* bytes) {
   if (path == "-") {
     std::ostringstream data;
     data << std::cin.rdbuf();
     *bytes = std::move(data).str();
-    if (std::cin.bad()) return grpc::Status(grpc::StatusCode::NOT_FOUND, "cannot read stdin");
-    return grpc::Status::OK;
+    if (std::cin.bad()) return core::NotFound("cannot read stdin");
+    return core::Status::Ok();
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) return grpc::Status(grpc::StatusCode::NOT_FOUND, "cannot read " + path);
+  if (!in) return core::NotFound("cannot read " + path);
   std::ostringstream data;
   data << in.rdbuf();
   *bytes = std::move(data).str();
-  return grpc::Status::OK;
+  return core::Status::Ok();
+}
+
+core::Status AsBadInput(const core::Status& status) {
+  if (status.ok() || status.code() == core::StatusCode::kNotFound) return status;
+  return core::InvalidArgument(status.message());
 }
 
 }  // namespace affordance::client

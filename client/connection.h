@@ -7,6 +7,8 @@
 #include <string>
 
 #include "affordance/v1/affordance.grpc.pb.h"
+#include "client/grpc_status.h"
+#include "core/status.h"
 
 namespace affordance::client {
 
@@ -15,7 +17,7 @@ enum ExitCode : int {
   kExitOk = 0,
   kExitOther = 1,
   kExitUsage = 2,
-  kExitBadInput = 3,     // INVALID_ARGUMENT
+  kExitBadInput = 3,     // INVALID_ARGUMENT (also a local file the client cannot use)
   kExitUnavailable = 4,  // the daemon cannot be reached or is not ready
   kExitNotFound = 5,     // NOT_FOUND (also an unreadable local file)
   kExitDeadline = 6,     // DEADLINE_EXCEEDED
@@ -31,8 +33,7 @@ struct GlobalOptions {
   std::string tls_cert, tls_key;  // client certificate and key (mTLS)
 };
 
-int ExitCodeFor(grpc::StatusCode code);
-const char* CodeName(grpc::StatusCode code);
+int ExitCodeFor(core::StatusCode code);
 
 std::shared_ptr<grpc::Channel> MakeChannel(const GlobalOptions& options);
 std::unique_ptr<v1::Affordance::Stub> MakeStub(const GlobalOptions& options);
@@ -41,16 +42,22 @@ std::unique_ptr<grpc::ClientContext> MakeContext(const GlobalOptions& options);
 
 // With --json, errors are also printed to stdout as {"error":{"code":C,"message":M}}.
 void SetJsonErrors(bool json);
-// Prints "affordance: CODE: message" to stderr (and the JSON error document with --json unless
-// `json_document` is false, for a command that reports the error inside its own document) and
-// returns the exit code for it.
-int ReportError(const grpc::Status& status, bool json_document = true);
+// Prints "affordance: CODE: message" to stderr (CODE: core::StatusCodeName), and the JSON error
+// document with --json unless `json_document` is false (for a command that reports the error
+// inside its own document); returns the exit code for it.
+int ReportError(const core::Status& status, bool json_document = true);
+// A daemon's answer, through FromGrpc (client/grpc_status.h).
+inline int ReportError(const grpc::Status& status, bool json_document = true) {
+  return ReportError(FromGrpc(status), json_document);
+}
 // A usage error found after parsing ("classify: no input"): like ReportError with code USAGE,
 // returns kExitUsage.
 int ReportUsage(const std::string& message);
 
-// Reads a whole file, or standard input for "-". NOT_FOUND (as a grpc::Status, for uniform
-// reporting) when unreadable.
-grpc::Status ReadFileBytes(const std::string& path, std::string* bytes);
+// Reads a whole file, or standard input for "-"; NotFound when unreadable.
+core::Status ReadFileBytes(const std::string& path, std::string* bytes);
+// A local input file the client could not use (a manifest, a mesh): NotFound stays NotFound,
+// any other error is the user's bad input, InvalidArgument (exit code 3).
+core::Status AsBadInput(const core::Status& status);
 
 }  // namespace affordance::client

@@ -135,28 +135,26 @@ core::SceneSegmentation ToSegmentation(const v1::ClassifySceneResponse& r) {
   return s;
 }
 
-grpc::Status Invalid(const std::string& message) {
-  return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, message);
-}
+core::Status Invalid(const std::string& message) { return core::InvalidArgument(message); }
 
 // Writes bytes through "<path>.tmp" renamed into place.
-grpc::Status WriteFileAtomically(const std::string& path, const std::string& bytes) {
+core::Status WriteFileAtomically(const std::string& path, const std::string& bytes) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     out.flush();
     if (!out) {
-      return grpc::Status(grpc::StatusCode::NOT_FOUND, "cannot write " + tmp);
+      return core::NotFound("cannot write " + tmp);
     }
   }
   std::error_code error;
   fs::rename(tmp, path, error);
-  if (error) return grpc::Status(grpc::StatusCode::NOT_FOUND, "cannot write " + path);
-  return grpc::Status::OK;
+  if (error) return core::NotFound("cannot write " + path);
+  return core::Status::Ok();
 }
 
-grpc::Status Render(const std::string& cloud_bytes, const v1::ClassifySceneResponse& r,
+core::Status Render(const std::string& cloud_bytes, const v1::ClassifySceneResponse& r,
                     const std::string& picture_path) {
   core::ReadLimits limits;
   limits.max_bytes = std::max<std::size_t>(limits.max_bytes, cloud_bytes.size());
@@ -169,11 +167,9 @@ grpc::Status Render(const std::string& cloud_bytes, const v1::ClassifySceneRespo
   for (int k = 0; k < r.objects_size(); ++k) captions.push_back(PictureCaption(k, r.objects(k)));
   const core::Status drawn =
       drawing::DrawScenePicture(*cloud, ToSegmentation(r), captions, picture_path);
-  if (drawn.code() == core::StatusCode::kNotFound) {
-    return grpc::Status(grpc::StatusCode::NOT_FOUND, drawn.message());
-  }
+  if (drawn.code() == core::StatusCode::kNotFound) return drawn;
   if (!drawn.ok()) return Invalid("cannot render: " + drawn.message());
-  return grpc::Status::OK;
+  return core::Status::Ok();
 }
 
 }  // namespace
@@ -196,7 +192,7 @@ int RunClassifyScene(const GlobalOptions& global, const ClassifyOptions& options
     request.set_include_cloud(!options.render.empty());
   } else {
     source = options.files.front();
-    grpc::Status read = ReadFileBytes(source, request.mutable_cloud()->mutable_file());
+    const core::Status read = ReadFileBytes(source, request.mutable_cloud()->mutable_file());
     if (!read.ok()) return ReportError(read);
   }
   request.mutable_options()->set_similarity(options.similarity);
@@ -210,7 +206,7 @@ int RunClassifyScene(const GlobalOptions& global, const ClassifyOptions& options
 
   if (!options.render.empty()) {
     const std::string& bytes = options.kinect ? response.cloud_pcd() : request.cloud().file();
-    grpc::Status rendered = Render(bytes, response, options.render);
+    const core::Status rendered = Render(bytes, response, options.render);
     if (!rendered.ok()) return ReportError(rendered);
   }
   if (global.json) {
@@ -231,10 +227,10 @@ int RunCapture(const GlobalOptions& global, const CaptureOptions& options) {
   auto stub = MakeStub(global);
   v1::CaptureResponse response;
   auto context = MakeContext(global);
-  grpc::Status status = stub->Capture(context.get(), request, &response);
+  const grpc::Status status = stub->Capture(context.get(), request, &response);
   if (!status.ok()) return ReportError(status);
-  status = WriteFileAtomically(options.out, response.cloud_pcd());
-  if (!status.ok()) return ReportError(status);
+  const core::Status written = WriteFileAtomically(options.out, response.cloud_pcd());
+  if (!written.ok()) return ReportError(written);
   if (global.json) {
     json out = {{"file", options.out},
                 {"width", response.width()},
@@ -259,13 +255,13 @@ int RunRecord(const GlobalOptions& global, const RecordOptions& options) {
   std::error_code error;
   fs::create_directories(options.directory, error);
   if (error) {
-    return ReportError(grpc::Status(grpc::StatusCode::NOT_FOUND,
-                                    "cannot create " + options.directory + ": " + error.message()));
+    return ReportError(
+        core::NotFound("cannot create " + options.directory + ": " + error.message()));
   }
   const std::string manifest_path = (fs::path(options.directory) / "manifest.csv").string();
   std::ofstream manifest(manifest_path, std::ios::trunc);
   if (!manifest) {
-    return ReportError(grpc::Status(grpc::StatusCode::NOT_FOUND, "cannot write " + manifest_path));
+    return ReportError(core::NotFound("cannot write " + manifest_path));
   }
   // Written line by line, so that an interrupted recording still lists the frames it has.
   manifest << "file,timestamp_us,device_timestamp,valid_points,frames\n" << std::flush;
@@ -280,7 +276,7 @@ int RunRecord(const GlobalOptions& global, const RecordOptions& options) {
     request.mutable_kinect()->set_frames(options.average);
     v1::CaptureResponse response;
     auto context = MakeContext(global);
-    grpc::Status status = stub->Capture(context.get(), request, &response);
+    const grpc::Status status = stub->Capture(context.get(), request, &response);
     if (!status.ok()) {
       if (tty) std::fprintf(stderr, "\n");
       std::fprintf(stderr, "recorded %d of %d frames\n", recorded, options.count);
@@ -288,9 +284,9 @@ int RunRecord(const GlobalOptions& global, const RecordOptions& options) {
     }
     char name[32];
     std::snprintf(name, sizeof name, "frame_%04d.pcd", i);
-    status =
+    const core::Status written =
         WriteFileAtomically((fs::path(options.directory) / name).string(), response.cloud_pcd());
-    if (!status.ok()) return ReportError(status);
+    if (!written.ok()) return ReportError(written);
     manifest << name << "," << response.timestamp_us() << "," << response.device_timestamp() << ","
              << response.valid_points() << "," << response.frames() << "\n"
              << std::flush;

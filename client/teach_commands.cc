@@ -17,8 +17,8 @@ namespace {
 
 using nlohmann::json;
 
-json ErrorJson(const grpc::Status& status) {
-  return {{"code", CodeName(status.error_code())}, {"message", status.error_message()}};
+json ErrorJson(const core::Status& status) {
+  return {{"code", core::StatusCodeName(status.code())}, {"message", status.message()}};
 }
 
 json ClassifyJson(const std::string& file, const v1::ClassifyResponse& r) {
@@ -88,24 +88,22 @@ void PrintClassify(const std::string& file, const v1::ClassifyResponse& r) {
 }
 
 // Further views of one object (`--view FILE`), read into the request's `views`.
-grpc::Status AddViews(const std::vector<std::string>& files,
+core::Status AddViews(const std::vector<std::string>& files,
                       google::protobuf::RepeatedPtrField<v1::Cloud>* views) {
   for (const std::string& file : files) {
-    grpc::Status read = ReadFileBytes(file, views->Add()->mutable_file());
-    if (!read.ok()) return read;
+    AFF_RETURN_IF_ERROR(ReadFileBytes(file, views->Add()->mutable_file()));
   }
-  return grpc::Status::OK;
+  return core::Status::Ok();
 }
 
-grpc::Status TeachBytes(v1::Affordance::Stub& stub, const GlobalOptions& global,
+core::Status TeachBytes(v1::Affordance::Stub& stub, const GlobalOptions& global,
                         std::string cloud_bytes, const std::vector<std::string>& labels,
                         bool force_store, const std::string& name, const std::string& source,
                         const std::string& note, v1::TeachResponse* response,
                         const std::vector<std::string>& views = {}, bool skip_duplicate = false) {
   v1::TeachRequest request;
   *request.mutable_cloud()->mutable_file() = std::move(cloud_bytes);
-  grpc::Status read = AddViews(views, request.mutable_views());
-  if (!read.ok()) return read;
+  AFF_RETURN_IF_ERROR(AddViews(views, request.mutable_views()));
   for (const std::string& label : labels) request.add_labels(label);
   request.set_force_store(force_store);
   request.set_name(name);
@@ -113,17 +111,16 @@ grpc::Status TeachBytes(v1::Affordance::Stub& stub, const GlobalOptions& global,
   request.set_note(note);
   request.set_skip_duplicate(skip_duplicate);
   auto context = MakeContext(global);
-  return stub.Teach(context.get(), request, response);
+  return FromGrpc(stub.Teach(context.get(), request, response));
 }
 
-grpc::Status TeachOne(v1::Affordance::Stub& stub, const GlobalOptions& global,
+core::Status TeachOne(v1::Affordance::Stub& stub, const GlobalOptions& global,
                       const std::string& file, const std::vector<std::string>& labels,
                       bool force_store, const std::string& name, const std::string& source,
                       const std::string& note, v1::TeachResponse* response,
                       const std::vector<std::string>& views = {}, bool skip_duplicate = false) {
   std::string bytes;
-  grpc::Status read = ReadFileBytes(file, &bytes);
-  if (!read.ok()) return read;
+  AFF_RETURN_IF_ERROR(ReadFileBytes(file, &bytes));
   return TeachBytes(stub, global, std::move(bytes), labels, force_store, name, source, note,
                     response, views, skip_duplicate);
 }
@@ -158,7 +155,7 @@ int RunClassify(const GlobalOptions& global, const ClassifyOptions& options) {
   for (const std::string& file : inputs) {
     v1::ClassifyRequest request;
     v1::ClassifyResponse response;
-    grpc::Status status;
+    core::Status status;
     if (options.kinect) {
       request.set_source(v1::CLOUD_SOURCE_KINECT);
       request.mutable_kinect()->set_frames(options.frames);
@@ -170,10 +167,10 @@ int RunClassify(const GlobalOptions& global, const ClassifyOptions& options) {
       request.mutable_options()->set_similarity(options.similarity);
       request.mutable_options()->set_k(options.k);
       auto context = MakeContext(global);
-      status = stub->Classify(context.get(), request, &response);
+      status = FromGrpc(stub->Classify(context.get(), request, &response));
     }
     if (!status.ok()) {
-      if (exit_code == kExitOk) exit_code = ExitCodeFor(status.error_code());
+      if (exit_code == kExitOk) exit_code = ExitCodeFor(status.code());
       if (global.json) {
         results.push_back({{"file", file}, {"error", ErrorJson(status)}});
       } else {
@@ -196,25 +193,20 @@ namespace {
 
 // `teach --label L model.obj`: every rendered view taught as an instance with its provenance.
 // Renders a mesh file and teaches each view with its provenance; the ids stored go to `ids`.
-grpc::Status TeachMeshViews(v1::Affordance::Stub& stub, const GlobalOptions& global,
+core::Status TeachMeshViews(v1::Affordance::Stub& stub, const GlobalOptions& global,
                             const std::string& file, const std::vector<std::string>& labels,
                             bool force_store, const MeshSampling& sampling, std::size_t* views,
                             std::vector<std::int64_t>* ids) {
   auto uploads = RenderMeshForTeach(file, sampling, 1);
-  if (!uploads.ok())
-    return grpc::Status(uploads.status().code() == core::StatusCode::kNotFound
-                            ? grpc::StatusCode::NOT_FOUND
-                            : grpc::StatusCode::INVALID_ARGUMENT,
-                        uploads.status().message());
+  if (!uploads.ok()) return AsBadInput(uploads.status());
   *views = uploads->size();
   for (MeshViewUpload& view : *uploads) {
     v1::TeachResponse response;
-    grpc::Status status = TeachBytes(stub, global, std::move(view.pcd), labels, force_store,
-                                     view.name, view.source, view.note, &response);
-    if (!status.ok()) return status;
+    AFF_RETURN_IF_ERROR(TeachBytes(stub, global, std::move(view.pcd), labels, force_store,
+                                   view.name, view.source, view.note, &response));
     if (response.stored()) ids->push_back(response.id());
   }
-  return grpc::Status::OK;
+  return core::Status::Ok();
 }
 
 int RunTeachMesh(const GlobalOptions& global, const TeachOptions& options) {
@@ -225,7 +217,7 @@ int RunTeachMesh(const GlobalOptions& global, const TeachOptions& options) {
   auto stub = MakeStub(global);
   std::size_t views = 0;
   std::vector<std::int64_t> ids;
-  const grpc::Status status = TeachMeshViews(*stub, global, options.file, options.labels,
+  const core::Status status = TeachMeshViews(*stub, global, options.file, options.labels,
                                              options.force_store, sampling, &views, &ids);
   if (!status.ok()) return ReportError(status);
   if (global.json) {
@@ -246,7 +238,7 @@ int RunTeach(const GlobalOptions& global, const TeachOptions& options) {
   }
   auto stub = MakeStub(global);
   v1::TeachResponse response;
-  grpc::Status status =
+  const core::Status status =
       TeachOne(*stub, global, options.file, options.labels, options.force_store, options.name,
                options.source, options.note, &response, options.views);
   if (!status.ok()) return ReportError(status);
@@ -269,12 +261,7 @@ int RunTeach(const GlobalOptions& global, const TeachOptions& options) {
 
 int RunImport(const GlobalOptions& global, const ImportOptions& options) {
   auto entries = config::ReadManifestFile(options.manifest);
-  if (!entries.ok()) {
-    const auto code = entries.status().code() == core::StatusCode::kNotFound
-                          ? grpc::StatusCode::NOT_FOUND
-                          : grpc::StatusCode::INVALID_ARGUMENT;
-    return ReportError(grpc::Status(code, entries.status().message()));
-  }
+  if (!entries.ok()) return ReportError(AsBadInput(entries.status()));
   auto stub = MakeStub(global);
   const bool tty = isatty(STDERR_FILENO) != 0;
   int stored = 0, taught = 0, exit_code = kExitOk;
@@ -284,7 +271,7 @@ int RunImport(const GlobalOptions& global, const ImportOptions& options) {
     const config::ManifestEntry& entry = (*entries)[i];
     if (tty) std::fprintf(stderr, "\r[%zu/%zu] %s\033[K", i + 1, total, entry.file.c_str());
     v1::TeachResponse response;
-    grpc::Status status;
+    core::Status status;
     if (mesh::IsMeshFile(entry.file)) {  // every rendered view (default sampling) is taught
       std::size_t views = 0;
       std::vector<std::int64_t> ids;
@@ -297,12 +284,12 @@ int RunImport(const GlobalOptions& global, const ImportOptions& options) {
                         "import:" + options.manifest, "", &response, {}, !options.allow_duplicates);
     }
     if (!status.ok()) {
-      if (exit_code == kExitOk) exit_code = ExitCodeFor(status.error_code());
+      if (exit_code == kExitOk) exit_code = ExitCodeFor(status.code());
       if (tty) std::fprintf(stderr, "\n");
       std::cerr << entry.file << ": ";
       ReportError(status, /*json_document=*/false);
       failed.push_back({{"file", entry.file}, {"error", ErrorJson(status)}});
-      if (status.error_code() == grpc::StatusCode::UNAVAILABLE) break;  // no point going on
+      if (status.code() == core::StatusCode::kUnavailable) break;  // no point going on
       continue;
     }
     if (response.duplicate_of() != 0) {

@@ -19,8 +19,18 @@ enum class StatusCode {
   kDeadlineExceeded,    // ran out of time
   kDataLoss,            // stored data is corrupt (checksum)
   kInternal,            // a bug
+  // The rest of gRPC's canonical codes, so that an adapter (the CLI reading a daemon's answer)
+  // can carry any of them as a Status and name it with StatusCodeName.
+  kUnknown,
+  kAlreadyExists,
+  kPermissionDenied,  // authenticated but not allowed (a read-only token writing)
+  kAborted,
+  kOutOfRange,
+  kUnimplemented,
+  kUnauthenticated,  // no or a wrong credential
 };
 
+// The canonical name of `code` ("INVALID_ARGUMENT"), the one table of status code names.
 const char* StatusCodeName(StatusCode code);
 
 class [[nodiscard]] Status {
