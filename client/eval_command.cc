@@ -14,6 +14,7 @@
 #include "client/eval_report.h"
 #include "client/mesh_entries.h"
 #include "client/option_checks.h"
+#include "config/config_loader.h"
 #include "core/eval/evaluation.h"
 #include "core/eval/scene_evaluation.h"
 #include "core/eval/view_fusion_evaluation.h"
@@ -55,7 +56,34 @@ struct EvalArgs {
   std::string isolation_pick = "largest";
   core::OpenSetConfig open_set;
   bool no_open_set = false;
+  // --config FILE: the daemon's configuration, loaded and validated as the daemon does; then the
+  // options below come from it and the flags that would change them are refused (`overriding`).
+  std::string config_file;
+  std::vector<std::string> overriding;
+  core::SceneConfig scene;        // --scenes
+  core::ViewFusionConfig fusion;  // --views
 };
+
+// The flags that shape what is measured (pipeline, learner, open set): with --config the file
+// decides them, as it does for the daemon.
+constexpr const char* kModelFlags[] = {"--similarity",       "--rerank",
+                                       "--learner",          "--k",
+                                       "--shortlist",        "--voxel",
+                                       "--max-primitives",   "--optimal-pairing",
+                                       "--study-primgeom",   "--no-isolation",
+                                       "--isolation-pick",   "--no-open-set",
+                                       "--per-label-scale",  "--novelty-neighbours",
+                                       "--novelty-quantile", "--novelty-factor",
+                                       "--min-agreement",    "--min-confidence",
+                                       "--novel-weight"};
+
+// What the daemon configured by `path` would run: its file, through the daemon's loader and its
+// validation (config::ValidateDaemonConfig).
+core::StatusOr<server::DaemonConfig> LoadCheckedDaemonConfig(const std::string& path) {
+  AFF_ASSIGN_OR_RETURN(server::DaemonConfig config, config::LoadDaemonConfigFile(path));
+  AFF_RETURN_IF_ERROR(config::ValidateDaemonConfig(config));
+  return config;
+}
 
 nlohmann::json ToJson(const EvalReport& r) {
   nlohmann::json j;
@@ -167,6 +195,8 @@ int RunScenes(const EvalArgs& args, const EvalOptions& options) {
   if (!frames.ok()) return fail(frames.status());
   core::SceneEvalOptions scene_options;
   scene_options.pipeline = options.pipeline;
+  scene_options.scene = args.scene;
+  scene_options.read_limits = options.read_limits;
   std::unique_ptr<core::Learner> learner;
   std::optional<core::ObjectLabels> labels;
   if (!args.train.empty()) {
@@ -221,6 +251,7 @@ int RunViews(const EvalArgs& args, const EvalOptions& options) {
   if (!entries.ok()) return Fail(args, entries.status());
   core::ViewFusionEvalOptions view_options;
   view_options.eval = options;
+  view_options.fusion = args.fusion;
   if (args.cv > 0) view_options.folds = args.cv;
   view_options.max_rotation_deg = args.view_max_rotation_deg;
   view_options.min_rotation_deg =
@@ -247,7 +278,19 @@ int RunViews(const EvalArgs& args, const EvalOptions& options) {
   return 0;
 }
 
-int Run(const EvalArgs& args) {
+int Run(EvalArgs args) {
+  std::optional<server::DaemonConfig> daemon;
+  if (!args.config_file.empty()) {
+    if (!args.overriding.empty()) {
+      std::cerr << "eval: --config sets the pipeline, learner and open set as the daemon runs "
+                   "them; "
+                << args.overriding.front() << " cannot be given with it\n";
+      return 2;
+    }
+    auto loaded = LoadCheckedDaemonConfig(args.config_file);
+    if (!loaded.ok()) return Fail(args, loaded.status());
+    daemon = std::move(loaded).value();
+  }
   EvalOptions options;
   options.pipeline.preprocess.voxel_leaf_m = args.voxel;
   if (args.study_primgeom) {
@@ -281,6 +324,15 @@ int Run(const EvalArgs& args) {
   options.pipeline.isolation.enabled = !args.no_isolation;
   if (args.isolation_pick == "centred")
     options.pipeline.isolation.pick = core::IsolationPick::kCentred;
+  if (daemon) {
+    options.pipeline = daemon->pipeline;
+    options.learner = daemon->learner;
+    options.open_set = daemon->open_set;
+    options.read_limits.max_points = daemon->limits.max_points;
+    options.read_limits.max_bytes = daemon->limits.max_cloud_bytes;
+    args.scene = daemon->scene;
+    args.fusion = daemon->fusion;
+  }
   if (args.sensors) {
     if (args.train.empty()) {
       std::cerr << "eval: --sensors needs --train\n";
@@ -504,7 +556,15 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   eval->add_option("--report", args->report_dir, "Write report.md, confusion.svg, methods.svg");
   eval->add_flag("--json", args->json, "One JSON object on stdout");
-  eval->callback([args, exit_code]() { *exit_code = Run(*args); });
+  eval->add_option("--config", args->config_file,
+                   "The daemon's configuration file (affordanced.yaml): pipeline, learner, open "
+                   "set, scene and fusion as the daemon would run them, validated as at its "
+                   "start-up");
+  eval->callback([args, exit_code, eval]() {
+    for (const char* flag : kModelFlags)
+      if (eval->count(flag) > 0) args->overriding.push_back(flag);
+    *exit_code = Run(*args);
+  });
 }
 
 }  // namespace affordance::client

@@ -6,6 +6,6 @@ find_package(yaml-cpp REQUIRED)
 add_library(affordance_manifest INTERFACE)
 target_link_libraries(affordance_manifest INTERFACE affordance_core)
 
-add_library(affordance_config STATIC config_loader.cc)
+add_library(affordance_config STATIC config_loader.cc daemon_config.cc)
 target_link_libraries(affordance_config PUBLIC affordance_core affordance_manifest
                       PRIVATE yaml-cpp affordance_warnings)

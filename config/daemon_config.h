@@ -1,6 +1,8 @@
 #pragma once
 // Everything affordanced is configured with, as plain values. config/config_loader.h fills it
 // from YAML and flags; core's structs are embedded as they are, so the core stays free of YAML.
+// Every part validates itself (Validate(), or core::ValidateLearnerConfig), naming a bad field by
+// its key in the configuration file; config::ValidateDaemonConfig composes them.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -12,6 +14,7 @@
 #include "core/learning/open_set.h"
 #include "core/pipeline/pipeline.h"
 #include "core/scene/scene.h"
+#include "core/status.h"
 
 namespace affordance::server {
 
@@ -32,6 +35,7 @@ struct Limits {
   int max_connections = 0;
   int connection_silent_timeout_ms = 10'000;
   int connection_idle_ms = 300'000;
+  core::Status Validate() const;  // "limits.<key>: why"
 };
 
 // Authentication and transport security. Tokens are read from files only (never flags): the keys
@@ -47,11 +51,13 @@ struct SecurityConfig {
   // (teach, forget, backup) and capture (anything that reads the Kinect).
   std::vector<std::string> read_token_rights = {"read"};
   std::vector<std::string> write_token_rights = {"read", "write", "capture"};
+  core::Status Validate() const;  // "security.<key>: why" (the files are read at start-up)
 };
 
 // Prometheus text exposition over HTTP/1.0 (GET /metrics).
 struct MetricsConfig {
   std::string listen = "127.0.0.1:9464";  // HOST:PORT; empty disables
+  core::Status Validate() const;          // "metrics.listen: why"
 };
 
 // The daemon's Kinect (capture::FreenectSource), opened on first use.
@@ -65,6 +71,7 @@ struct CaptureConfig {
   int max_wait_ms = 10000;          // waiting for another capture; then RESOURCE_EXHAUSTED
   float min_valid_fraction = 0.5f;  // averaging: a pixel needs a reading in this share of frames
   core::CameraIntrinsics intrinsics = core::CameraIntrinsics::KinectV1();
+  core::Status Validate() const;  // "capture.<key>: why"
 };
 
 struct DaemonConfig {

@@ -117,4 +117,9 @@ float DescriptorDistance(const std::vector<float>& a, const std::vector<float>& 
          0.5f * l1(kVariationBegin, kVariationEnd) + 0.5f * l1(kAxisBegin, kAxisEnd);
 }
 
+Status DescriptorConfig::Validate() const {
+  if (pair_samples < 1) return InvalidArgument("descriptor.pair_samples: must be >= 1");
+  return Status::Ok();
+}
+
 }  // namespace affordance::core

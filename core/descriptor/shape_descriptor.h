@@ -3,12 +3,15 @@
 #include <vector>
 
 #include "core/cloud.h"
+#include "core/status.h"
 
 namespace affordance::core {
 
 struct DescriptorConfig {
   int pair_samples = 20000;  // random point pairs/triples sampled for the distributions
   unsigned random_seed = 7;
+  // InvalidArgument naming the field by its configuration key ("descriptor.pair_samples: ...").
+  Status Validate() const;
 };
 
 // Fixed-length vector; see shape_descriptor.cc for the layout. Empty input -> empty vector.

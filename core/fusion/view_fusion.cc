@@ -89,4 +89,16 @@ double RotationErrorDeg(const Eigen::Matrix4f& a, const Eigen::Matrix4f& b) {
   return std::acos(cosine) * 180.0 / M_PI;
 }
 
+Status ViewFusionConfig::Validate() const {
+  const auto fail = [](const char* key, const char* why) {
+    return InvalidArgument(std::string("fusion.") + key + ": " + why);
+  };
+  if (max_views < 1 || max_views > 64) return fail("max_views", "must be in [1, 64]");
+  if (!(registration_leaf_m >= 0)) return fail("registration_leaf_m", "must be >= 0");
+  if (!(merge_leaf_m >= 0)) return fail("merge_leaf_m", "must be >= 0");
+  if (!(min_overlap >= 0 && min_overlap <= 1)) return fail("min_overlap", "must be in [0, 1]");
+  if (!(overlap.inlier_distance_m > 0)) return fail("inlier_distance_m", "must be positive");
+  return Status::Ok();
+}
+
 }  // namespace affordance::core

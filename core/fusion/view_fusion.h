@@ -31,6 +31,8 @@ struct ViewFusionConfig {
   std::size_t max_views = 8;
   std::size_t min_points_per_view = 10;  // valid (finite) points
   OverlapIcpConfig overlap;              // the refinement (trimmed ICP, partial overlap)
+  // InvalidArgument naming the field by its configuration key ("fusion.max_views: ...").
+  Status Validate() const;
 };
 
 struct ViewAlignment {

@@ -36,7 +36,7 @@ StatusOr<std::vector<ManifestEntry>> EntriesOf(const CsvTable& table, const std:
   }
   if (entries.empty()) {
     return InvalidArgument(table.name +
-                           ": no labelled entries (a header \"file,label\" and one line per "
+                           ": no entries (a header \"file,label\" and one line per labelled "
                            "object are expected)");
   }
   return entries;

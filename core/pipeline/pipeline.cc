@@ -2,6 +2,14 @@
 
 namespace affordance::core {
 
+Status PipelineConfig::Validate() const {
+  for (const Status& st :
+       {preprocess.Validate(), primgeom.Validate(), descriptor.Validate(), isolation.Validate()}) {
+    if (!st.ok()) return Status(st.code(), "pipeline." + st.message());
+  }
+  return Status::Ok();
+}
+
 StatusOr<Representation> Describe(const Cloud& cloud, const PipelineConfig& config) {
   Representation rep;
   AFF_ASSIGN_OR_RETURN(rep.cloud, Preprocess(cloud, config.preprocess));

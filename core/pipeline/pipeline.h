@@ -14,6 +14,9 @@ struct PipelineConfig {
   PrimGeomConfig primgeom;
   DescriptorConfig descriptor;
   IsolationConfig isolation;  // after preprocessing: the object is cut out of its crop
+  // Each part's Validate, its message under "pipeline." ("pipeline.primgeom.ransac_iterations:
+  // must be >= 1"): the key of the field in the daemon's configuration file.
+  Status Validate() const;
 };
 
 // Preprocess, object isolation (when enabled), PrimGeom, descriptor, kd-tree. Errors from

@@ -132,4 +132,16 @@ StatusOr<Points> Preprocess(const Cloud& cloud, const PreprocessConfig& config) 
   return points;
 }
 
+Status PreprocessConfig::Validate() const {
+  const auto fail = [](const char* key, const char* why) {
+    return InvalidArgument(std::string("preprocess.") + key + ": " + why);
+  };
+  if (!(voxel_leaf_m >= 0)) return fail("voxel_leaf_m", "must be >= 0");
+  if (outlier_neighbours < 1) return fail("outlier_neighbours", "must be >= 1");
+  if (crop && (crop->min_m.array() >= crop->max_m.array()).any())
+    return fail("crop", "min_m must be below max_m on every axis");
+  if (!(max_extent_m > 0)) return fail("max_extent_m", "must be positive");
+  return Status::Ok();
+}
+
 }  // namespace affordance::core

@@ -15,15 +15,17 @@ struct CropBox {
 };
 
 struct PreprocessConfig {
-  float voxel_leaf_m = 0.01f;        // the study's 1 cm; 0 disables downsampling
-  bool remove_outliers = false;      // statistical outlier removal (mean k-NN distance)
+  float voxel_leaf_m = 0.01f;    // the study's 1 cm; 0 disables downsampling
+  bool remove_outliers = false;  // statistical outlier removal (mean k-NN distance)
   int outlier_neighbours = 16;
-  float outlier_stddev = 2.0f;       // drop points whose mean distance > mean + stddev * sigma
-  std::optional<CropBox> crop;       // keep only points inside
+  float outlier_stddev = 2.0f;         // drop points whose mean distance > mean + stddev * sigma
+  std::optional<CropBox> crop;         // keep only points inside
   float max_abs_coordinate_m = 100.f;  // points beyond are treated as invalid readings
-  float max_extent_m = 50.f;         // bounding-box diagonal above this is refused
-  std::size_t min_points = 10;       // fewer valid points than this is refused
+  float max_extent_m = 50.f;           // bounding-box diagonal above this is refused
+  std::size_t min_points = 10;         // fewer valid points than this is refused
   std::size_t max_points = 5'000'000;
+  // InvalidArgument naming the field by its configuration key ("preprocess.voxel_leaf_m: ...").
+  Status Validate() const;
 };
 
 // Points that are finite and within max_abs_coordinate_m.

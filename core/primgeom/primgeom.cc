@@ -21,27 +21,6 @@ namespace {
 using primgeom::Candidate;
 using primgeom::OrientedPoints;
 
-Status Validate(const PrimGeomConfig& c) {
-  if (!(c.cluster_tolerance_m > 0) || !std::isfinite(c.cluster_tolerance_m)) {
-    return InvalidArgument("cluster_tolerance_m must be positive");
-  }
-  if (c.min_cluster_points < 1 || c.max_cluster_points < c.min_cluster_points) {
-    return InvalidArgument("need 1 <= min_cluster_points <= max_cluster_points");
-  }
-  if (c.max_primitives_per_cluster < 1 || c.min_primitive_points < 1) {
-    return InvalidArgument("max_primitives_per_cluster and min_primitive_points must be >= 1");
-  }
-  if (c.ransac_iterations < 1 || !(c.distance_threshold_m > 0) || c.normal_neighbours < 3) {
-    return InvalidArgument(
-        "need ransac_iterations >= 1, distance_threshold_m > 0, "
-        "normal_neighbours >= 3");
-  }
-  if (!(c.normal_distance_weight >= 0 && c.normal_distance_weight <= 1)) {
-    return InvalidArgument("normal_distance_weight must be in [0, 1]");
-  }
-  return Status::Ok();
-}
-
 // The four models as configured, and their purely Euclidean variants (same order, indexed by
 // PrimitiveType) which decide what a winner removes in sequential extraction.
 struct Models {
@@ -142,7 +121,7 @@ PrimGeomConfig StudyPrimGeomConfig() {
 StatusOr<std::vector<Primitive>> ComputePrimGeom(const Points& points,
                                                  const PrimGeomConfig& config) {
   if (points.empty()) return InvalidArgument("ComputePrimGeom: empty cloud");
-  AFF_RETURN_IF_ERROR(Validate(config));
+  AFF_RETURN_IF_ERROR(config.Validate());
   Points finite;
   finite.reserve(points.size());
   for (const Point& p : points) {
@@ -165,6 +144,24 @@ StatusOr<std::vector<Primitive>> ComputePrimGeom(const Points& points,
                config, &primitives);
   }
   return primitives;
+}
+
+Status PrimGeomConfig::Validate() const {
+  const auto fail = [](const char* key, const char* why) {
+    return InvalidArgument(std::string("primgeom.") + key + ": " + why);
+  };
+  if (!(cluster_tolerance_m > 0) || !std::isfinite(cluster_tolerance_m))
+    return fail("cluster_tolerance_m", "must be positive");
+  if (min_cluster_points < 1 || max_cluster_points < min_cluster_points)
+    return fail("min_cluster_points", "must be >= 1 and <= max_cluster_points");
+  if (max_primitives_per_cluster < 1) return fail("max_primitives_per_cluster", "must be >= 1");
+  if (min_primitive_points < 1) return fail("min_primitive_points", "must be >= 1");
+  if (ransac_iterations < 1) return fail("ransac_iterations", "must be >= 1");
+  if (!(distance_threshold_m > 0)) return fail("distance_threshold_m", "must be positive");
+  if (normal_neighbours < 3) return fail("normal_neighbours", "must be >= 3");
+  if (!(normal_distance_weight >= 0 && normal_distance_weight <= 1))
+    return fail("normal_distance_weight", "must be in [0, 1]");
+  return Status::Ok();
 }
 
 }  // namespace affordance::core

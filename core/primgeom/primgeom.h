@@ -48,6 +48,8 @@ struct PrimGeomConfig {
   float min_cone_half_angle_rad = 0.0873f;  // 5 degrees
   float max_cone_half_angle_rad = 1.3963f;  // 80 degrees
   float max_apex_to_extent = 2.0f;
+  // InvalidArgument naming the field by its configuration key ("primgeom.ransac_iterations: ...").
+  Status Validate() const;
 };
 
 // The study's settings (Section 4.2.2): 2 cm / 300 points, one primitive per cluster, the type

@@ -274,4 +274,20 @@ StatusOr<std::vector<SceneObject>> ExtractObjects(const Cloud& cloud, const Scen
   return std::move(scene.objects);
 }
 
+Status SceneConfig::Validate() const {
+  const auto fail = [](const char* key, const char* why) {
+    return InvalidArgument(std::string("scene.") + key + ": " + why);
+  };
+  if (!(max_depth > 0)) return fail("max_depth_m", "must be positive");
+  if (!(voxel_size >= 0)) return fail("voxel_size_m", "must be >= 0");
+  if (!(plane_distance > 0)) return fail("support.distance_m", "must be positive");
+  if (plane_iterations < 1) return fail("support.iterations", "must be >= 1");
+  if (!(min_height >= 0) || !(max_height > min_height))
+    return fail("support.min_height_m", "must be >= 0 and below max_height_m");
+  if (!(cluster_tolerance > 0)) return fail("clustering.tolerance_m", "must be positive");
+  if (min_object_points < 1 || max_object_points < min_object_points)
+    return fail("min_object_points", "must be >= 1 and <= max_object_points");
+  return Status::Ok();
+}
+
 }  // namespace affordance::core

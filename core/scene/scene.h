@@ -74,6 +74,8 @@ struct SceneConfig {
   int min_object_points = 300;       // full-resolution input points per object
   int max_object_points = 200000;
   std::uint32_t seed = 42;  // RANSAC: the result is deterministic for a given seed
+  // InvalidArgument naming the field by its configuration key ("scene.support.distance_m: ...").
+  Status Validate() const;
 };
 
 struct OrientedBox {
