@@ -5,9 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include "core/eval/crop_evaluation.h"
-#include "core/io/manifest.h"
 #include "core/eval/scene_evaluation.h"
 #include "core/eval/sensor_evaluation.h"
+#include "core/io/manifest.h"
 
 namespace affordance::client {
 namespace {

@@ -88,7 +88,7 @@ TEST(Manifest, BadRowsAreRefusedNamingTheLine) {
            Case{"file,label\nc.pcd, ;\n", "m.csv line 2: no label"},
            Case{"file,frame\na.pcd,f0\n", "m.csv line 1: the header names no label column"},
            Case{"file,label\n\"a.pcd,box\n", "m.csv line 2: unterminated quote"},
-           Case{"file,label\na.pcd,\n", "m.csv: no labelled entries"},
+           Case{"file,label\na.pcd,\n", "m.csv: no entries"},
            Case{"# only a comment\n", "m.csv is empty"},
        }) {
     const Status st = Refusal(c.text);
