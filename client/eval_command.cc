@@ -18,6 +18,7 @@
 #include "core/eval/evaluation.h"
 #include "core/eval/scene_evaluation.h"
 #include "core/eval/view_fusion_evaluation.h"
+#include "core/learning/learner_config_check.h"
 
 namespace affordance::client {
 namespace {
@@ -317,13 +318,18 @@ int Run(EvalArgs args) {
   options.threads = args.threads;
   options.open_set = args.open_set;
   options.open_set.enabled = !args.no_open_set;
-  if (const core::Status st = options.open_set.Validate(); !st.ok()) {
-    std::cerr << "eval: " << st.ToString() << "\n";
-    return 2;
-  }
   options.pipeline.isolation.enabled = !args.no_isolation;
   if (args.isolation_pick == "centred")
     options.pipeline.isolation.pick = core::IsolationPick::kCentred;
+  // The checks the daemon's start-up runs on these parts (a file's were run on loading it).
+  for (const core::Status& st :
+       {options.pipeline.Validate(), core::ValidateLearnerConfig(options.learner),
+        options.open_set.Validate()}) {
+    if (!st.ok()) {
+      std::cerr << "eval: " << st.ToString() << "\n";
+      return 2;
+    }
+  }
   if (daemon) {
     options.pipeline = daemon->pipeline;
     options.learner = daemon->learner;
