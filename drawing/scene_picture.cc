@@ -193,7 +193,7 @@ core::Status DrawScenePicture(const core::Cloud& cloud, const core::SceneSegment
     return kTitleBand + 0.5 * usable - (upwards - centre) / scale;
   };
 
-  const double gap = 6;
+  const double gap = kScenePanelGap;
   View views[2] = {
       {"Top view (from above, far side up)", 0, PointLayer(o.panel_width, o.panel_height)},
       {"Front view (from the sensor)", pw + gap, PointLayer(o.panel_width, o.panel_height)}};

@@ -21,6 +21,10 @@
 
 namespace affordance::drawing {
 
+// The picture is the two views side by side, kScenePanelGap apart: 2 * panel_width +
+// kScenePanelGap wide, panel_height high.
+inline constexpr int kScenePanelGap = 6;
+
 struct ScenePictureOptions {
   int panel_width = 560;  // pixels (points for SVG/PDF) per view
   int panel_height = 460;

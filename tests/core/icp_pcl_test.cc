@@ -56,7 +56,7 @@ struct Pair {
 };
 
 // Same-shape and cross-shape pairs: on every pair ours must end within 5 % of PCL's error or
-// below it (issue 5's per-pair target), and so must the total.
+// below it (the accuracy ICP is held to on every pair), and so must the total.
 TEST(IcpVersusPcl, ErrorWithinFivePercentOfPclOverRealPairs) {
   const Pair pairs[] = {{"learn7_obj2.pcd", "learn14_obj3.pcd"},
                         {"learn33_obj5.pcd", "learn39_obj3.pcd"},

@@ -139,7 +139,11 @@ TEST_P(RepositoryFixture, ReadsAndSurvivesReencoding) {
   const std::string path = std::string(TEST_DATA_DIR) + "/io/" + GetParam();
   StatusOr<Cloud> cloud = ReadCloudFile(path);
   ASSERT_TRUE(cloud.ok()) << cloud.status().ToString();
-  EXPECT_GT(cloud->size(), 0u);
+  // As many points as the file's own header declares (its POINTS line).
+  const std::string bytes = ReadAll(path);
+  const auto points_line = bytes.find("\nPOINTS ");
+  ASSERT_NE(points_line, std::string::npos);
+  EXPECT_EQ(cloud->size(), std::stoul(bytes.substr(points_line + 8)));
   EXPECT_EQ(cloud->size(), std::size_t{cloud->width} * cloud->height);
   StatusOr<Cloud> from_bytes = ReadCloud(ReadAll(path));
   ASSERT_TRUE(from_bytes.ok());

@@ -7,6 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 namespace affordance::drawing {
 namespace {
@@ -76,7 +79,17 @@ TEST_F(EvalPicturesTest, ConfusionShowsEveryCellIncludingEmptyOnes) {
   // Two diagonal cells (green), one off-diagonal error cell (red), one empty cell (white, framed).
   EXPECT_GT(CountColour(File("confusion.png"), 0xffffff), 70 * 70);
   ASSERT_TRUE(DrawConfusion(r, File("confusion.pdf")).ok());
-  EXPECT_GT(fs::file_size(File("confusion.pdf")), 1000u);
+  // The same picture as a one-page PDF of the PNG's size (points for pixels).
+  cairo_surface_t* png = cairo_image_surface_create_from_png(File("confusion.png").c_str());
+  const std::string media_box = "/MediaBox [ 0 0 " +
+                                std::to_string(cairo_image_surface_get_width(png)) + " " +
+                                std::to_string(cairo_image_surface_get_height(png)) + " ]";
+  cairo_surface_destroy(png);
+  std::ifstream pdf_file(File("confusion.pdf"), std::ios::binary);
+  const std::string pdf((std::istreambuf_iterator<char>(pdf_file)), {});
+  EXPECT_EQ(pdf.rfind("%PDF-", 0), 0u);
+  EXPECT_NE(pdf.find(media_box), std::string::npos) << media_box;
+  EXPECT_NE(pdf.find("%%EOF"), std::string::npos);
   core::EvalReport empty;
   EXPECT_EQ(DrawConfusion(empty, File("empty.png")).code(), core::StatusCode::kInvalidArgument);
   EXPECT_EQ(DrawConfusion(r, File("confusion.gif")).code(), core::StatusCode::kInvalidArgument);

@@ -78,7 +78,7 @@ TEST_F(ScenePictureTest, PngShowsEveryObjectInItsColourInBothViewsAndTheSupportP
   const int width = cairo_image_surface_get_width(png),
             height = cairo_image_surface_get_height(png);
   EXPECT_EQ(height, options.panel_height);
-  EXPECT_GT(width, 2 * options.panel_width);
+  EXPECT_EQ(width, 2 * options.panel_width + kScenePanelGap);
   const unsigned char* data = cairo_image_surface_get_data(png);
   const int stride = cairo_image_surface_get_stride(png);
   // Pixels of each object's colour (and of the support tint) per view, and their mean column.

@@ -1,16 +1,19 @@
 // Crash safety: a client teaches in a loop while the daemon is SIGKILLed at random moments, at
 // least 50 times (AFFORDANCE_CRASH_KILLS overrides: the sanitizer suite uses fewer, see
-// docs/RELIABILITY.md). After every kill: PRAGMA integrity_check is ok, the restarted daemon lists
-// every acknowledged Teach, and an instance nobody saw acknowledged is either absent or whole.
+// docs/RELIABILITY.md); the kill delays' seed is printed, AFFORDANCE_CRASH_SEED sets it. After
+// every kill: PRAGMA integrity_check is ok, the restarted daemon lists every acknowledged Teach,
+// and an instance nobody saw acknowledged is either absent or whole.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #include <random>
 #include <set>
+#include <string>
 #include <thread>
 
 #include "reliable_daemon.h"
@@ -47,7 +50,16 @@ TEST(CrashSafety, AcknowledgedTeachesSurviveFiftySigkills) {
                         "pipeline: {preprocess: {voxel_leaf_m: 0.02}}\n");
   const auto clouds = SampleClouds();
   ASSERT_FALSE(clouds.empty());
-  std::mt19937 random(20240613);
+  // The kill delays come from one seed, printed (and on a failure, traced) so that a run can be
+  // replayed with AFFORDANCE_CRASH_SEED.
+  const char* seed_env = std::getenv("AFFORDANCE_CRASH_SEED");
+  const unsigned seed =
+      seed_env ? static_cast<unsigned>(std::strtoul(seed_env, nullptr, 10)) : 20240613u;
+  std::printf("crash test: seed %u (AFFORDANCE_CRASH_SEED=%u replays its kill delays)\n", seed,
+              seed);
+  RecordProperty("seed", static_cast<int>(seed));
+  SCOPED_TRACE("AFFORDANCE_CRASH_SEED=" + std::to_string(seed));
+  std::mt19937 random(seed);
   std::uniform_int_distribution<int> kill_after_ms(20, 400);
 
   std::set<std::int64_t> known;  // acknowledged, or found whole after a kill
