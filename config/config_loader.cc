@@ -9,8 +9,6 @@
 #include <set>
 #include <sstream>
 
-#include "core/util/printable.h"
-
 namespace affordance::config {
 namespace {
 
@@ -407,7 +405,7 @@ StatusOr<server::DaemonConfig> ParseDaemonConfig(const std::string& yaml_text,
   ReadCapture(top.Child("capture"), &config.capture);
   ReadOpenSet(top.Child("open_set"), &config.open_set);
   top.Finish();
-  if (!error.ok()) return error;
+  AFF_RETURN_IF_ERROR(error);
   config.store_path = Resolve(base_dir, config.store_path);
   config.seed_manifest = Resolve(base_dir, config.seed_manifest);
   config.backup_directory = Resolve(base_dir, config.backup_directory);
@@ -431,152 +429,6 @@ StatusOr<server::DaemonConfig> LoadDaemonConfigFile(const std::string& path) {
     return Status(config.status().code(), path + ": " + config.status().message());
   }
   return config;
-}
-
-Status ValidateDaemonConfig(const server::DaemonConfig& c) {
-  auto fail = [](const std::string& key, const std::string& why) {
-    return core::InvalidArgument(key + ": " + why);
-  };
-  const auto colon = c.listen.rfind(':');
-  if (c.listen.empty() || colon == std::string::npos || colon + 1 >= c.listen.size()) {
-    return fail("listen", "expected HOST:PORT (or unix:PATH), got '" + c.listen + "'");
-  }
-  if (c.store_path.empty()) return fail("store", "must not be empty");
-  if (c.server_threads < 2) return fail("server_threads", "must be at least 2");
-  static const std::set<std::string> kLevels = {"trace", "debug",    "info", "warn",
-                                                "error", "critical", "off"};
-  if (!kLevels.count(c.log_level)) {
-    return fail("log_level", "expected trace|debug|info|warn|error|critical|off");
-  }
-  const server::Limits& l = c.limits;
-  if (l.max_cloud_bytes < 1024 || l.max_cloud_bytes > (1u << 30)) {
-    return fail("limits.max_cloud_bytes", "must be within [1 KiB, 1 GiB]");
-  }
-  if (l.max_points == 0) return fail("limits.max_points", "must be positive");
-  if (l.max_concurrent_requests < 1) return fail("limits.max_concurrent_requests", "must be >= 1");
-  if (l.max_labels < 1) return fail("limits.max_labels", "must be >= 1");
-  if (l.max_label_length < 1) return fail("limits.max_label_length", "must be >= 1");
-  if (l.shutdown_grace_s < 0) return fail("limits.shutdown_grace_s", "must be >= 0");
-  if (l.max_concurrent_per_peer < 0) {
-    return fail("limits.max_concurrent_per_peer", "must be >= 0 (0 = no per-peer limit)");
-  }
-  if (l.max_connections < 0) {
-    return fail("limits.max_connections", "must be >= 0 (0 = from the descriptor limit)");
-  }
-  if (l.connection_silent_timeout_ms < 100) {
-    return fail("limits.connection_silent_timeout_ms", "must be >= 100");
-  }
-  if (l.connection_idle_ms < 1000) return fail("limits.connection_idle_ms", "must be >= 1000");
-  const server::SecurityConfig& sec = c.security;
-  if (sec.tls_cert_file.empty() != sec.tls_key_file.empty()) {
-    return fail("security.tls_cert_file", "tls_cert_file and tls_key_file go together");
-  }
-  static const std::set<std::string> kRights = {"read", "write", "capture"};
-  for (const auto* rights : {&sec.read_token_rights, &sec.write_token_rights}) {
-    for (const std::string& right : *rights) {
-      if (!kRights.count(right)) {
-        return fail(rights == &sec.read_token_rights ? "security.read_token_rights"
-                                                     : "security.write_token_rights",
-                    "expected read, write or capture, got '" + core::Printable(right, 32) + "'");
-      }
-    }
-  }
-  const auto grants = [](const std::vector<std::string>& rights, const char* right) {
-    return std::find(rights.begin(), rights.end(), right) != rights.end();
-  };
-  if (!grants(sec.read_token_rights, "read")) {
-    return fail("security.read_token_rights", "must include read");
-  }
-  if (!grants(sec.write_token_rights, "read") || !grants(sec.write_token_rights, "write")) {
-    return fail("security.write_token_rights", "must include read and write");
-  }
-  if (!sec.tls_client_ca_file.empty() && sec.tls_cert_file.empty()) {
-    return fail("security.tls_client_ca_file", "mutual TLS needs tls_cert_file and tls_key_file");
-  }
-  if (!c.metrics.listen.empty()) {
-    const auto mcolon = c.metrics.listen.rfind(':');
-    if (mcolon == std::string::npos || mcolon == 0 || mcolon + 1 >= c.metrics.listen.size()) {
-      return fail("metrics.listen", "expected HOST:PORT or empty, got '" + c.metrics.listen + "'");
-    }
-  }
-  const core::PreprocessConfig& p = c.pipeline.preprocess;
-  if (p.voxel_leaf_m < 0) return fail("pipeline.preprocess.voxel_leaf_m", "must be >= 0");
-  if (p.outlier_neighbours < 1) {
-    return fail("pipeline.preprocess.outlier_neighbours", "must be >= 1");
-  }
-  if (p.crop && (p.crop->min_m.array() >= p.crop->max_m.array()).any()) {
-    return fail("pipeline.preprocess.crop", "min_m must be below max_m on every axis");
-  }
-  if (p.max_extent_m <= 0) return fail("pipeline.preprocess.max_extent_m", "must be positive");
-  const core::PrimGeomConfig& g = c.pipeline.primgeom;
-  if (g.cluster_tolerance_m <= 0) {
-    return fail("pipeline.primgeom.cluster_tolerance_m", "must be positive");
-  }
-  if (g.min_cluster_points < 1 || g.max_cluster_points < g.min_cluster_points) {
-    return fail("pipeline.primgeom.min_cluster_points", "must be >= 1 and <= max_cluster_points");
-  }
-  if (g.ransac_iterations < 1) return fail("pipeline.primgeom.ransac_iterations", "must be >= 1");
-  if (g.distance_threshold_m <= 0) {
-    return fail("pipeline.primgeom.distance_threshold_m", "must be positive");
-  }
-  if (c.pipeline.descriptor.pair_samples < 1) {
-    return fail("pipeline.descriptor.pair_samples", "must be >= 1");
-  }
-  if (const Status st = c.pipeline.isolation.Validate(); !st.ok()) {
-    return core::InvalidArgument("pipeline." + st.message());
-  }
-  const core::LearnerConfig& n = c.learner;
-  if (n.k < 1) return fail("learner.k", "must be >= 1");
-  if (n.shortlist < 1) return fail("learner.shortlist", "must be >= 1");
-  if (n.threads < 1) return fail("learner.threads", "must be >= 1");
-  if (n.rerank == core::SimilarityKind::kCascade) {
-    return fail("learner.rerank", "cannot itself be cascade");
-  }
-  if (n.similarity_config.icp.max_iterations < 1) {
-    return fail("learner.similarity_config.icp.max_iterations", "must be >= 1");
-  }
-  if (n.similarity_config.icp_error_scale_m <= 0) {
-    return fail("learner.similarity_config.icp_error_scale_m", "must be positive");
-  }
-  const core::ViewFusionConfig& f = c.fusion;
-  if (f.max_views < 1 || f.max_views > 64) return fail("fusion.max_views", "must be in [1, 64]");
-  if (!(f.registration_leaf_m >= 0)) return fail("fusion.registration_leaf_m", "must be >= 0");
-  if (!(f.merge_leaf_m >= 0)) return fail("fusion.merge_leaf_m", "must be >= 0");
-  if (!(f.min_overlap >= 0 && f.min_overlap <= 1))
-    return fail("fusion.min_overlap", "must be in [0, 1]");
-  if (!(f.overlap.inlier_distance_m > 0))
-    return fail("fusion.inlier_distance_m", "must be positive");
-  if (n.similarity_config.descriptor_scale <= 0) {
-    return fail("learner.similarity_config.descriptor_scale", "must be positive");
-  }
-  const core::SceneConfig& sc = c.scene;
-  if (!(sc.max_depth > 0)) return fail("scene.max_depth_m", "must be positive");
-  if (sc.voxel_size < 0) return fail("scene.voxel_size_m", "must be >= 0");
-  if (!(sc.plane_distance > 0)) return fail("scene.support.distance_m", "must be positive");
-  if (sc.plane_iterations < 1) return fail("scene.support.iterations", "must be >= 1");
-  if (sc.min_height < 0 || sc.max_height <= sc.min_height) {
-    return fail("scene.support.min_height_m", "must be >= 0 and below max_height_m");
-  }
-  if (!(sc.cluster_tolerance > 0)) return fail("scene.clustering.tolerance_m", "must be positive");
-  if (sc.min_object_points < 1 || sc.max_object_points < sc.min_object_points) {
-    return fail("scene.min_object_points", "must be >= 1 and <= max_object_points");
-  }
-  AFF_RETURN_IF_ERROR(c.open_set.Validate());
-  const server::CaptureConfig& cap = c.capture;
-  if (cap.device_index < 0) return fail("capture.device_index", "must be >= 0");
-  if (cap.max_frames < 1) return fail("capture.max_frames", "must be >= 1");
-  if (cap.frames < 1 || cap.frames > cap.max_frames) {
-    return fail("capture.frames", "must be within [1, max_frames]");
-  }
-  if (cap.frame_timeout_ms < 1) return fail("capture.frame_timeout_ms", "must be >= 1");
-  if (cap.max_wait_ms < 0) return fail("capture.max_wait_ms", "must be >= 0");
-  if (!(cap.min_valid_fraction > 0) || cap.min_valid_fraction > 1) {
-    return fail("capture.min_valid_fraction", "must be within (0, 1]");
-  }
-  if (!(cap.intrinsics.fx > 0) || !(cap.intrinsics.fy > 0)) {
-    return fail("capture.intrinsics", "focal lengths must be positive");
-  }
-  return Status::Ok();
 }
 
 bool IsLoopbackAddress(const std::string& address) {
