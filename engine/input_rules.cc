@@ -2,18 +2,10 @@
 
 #include <algorithm>
 
+#include "core/learning/label_rule.h"
 #include "core/util/printable.h"
 
 namespace affordance::engine {
-namespace {
-
-bool LabelCharOk(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-         c == '-' || c == '.' || c == ':';
-}
-
-}  // namespace
-
 core::Status ValidateLabels(const LabelLimits& limits, std::vector<std::string>* labels) {
   if (labels->empty()) return core::InvalidArgument("at least one label is required");
   if (static_cast<int>(labels->size()) > limits.max_labels) {
@@ -26,7 +18,7 @@ core::Status ValidateLabels(const LabelLimits& limits, std::vector<std::string>*
       return core::InvalidArgument("label longer than " + std::to_string(limits.max_label_length) +
                                    " bytes");
     }
-    if (!std::all_of(label.begin(), label.end(), LabelCharOk)) {
+    if (!std::all_of(label.begin(), label.end(), core::IsLabelCharacter)) {
       return core::InvalidArgument("label '" + core::Printable(label, 64) +
                                    "' has characters outside [A-Za-z0-9_.:-]");
     }

@@ -8,14 +8,14 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 # Authorization, metrics and systemd pieces: small and free of the service, for unit tests.
-add_library(affordance_daemon_support STATIC auth.cc metrics.cc metrics_http.cc
+add_library(affordance_daemon_support STATIC auth.cc metrics.cc metrics_http.cc status_mapping.cc
                                              metrics_interceptor.cc notify.cc tls_credentials.cc
                                              peer_name.cc connection_gate.cc)
 target_link_libraries(affordance_daemon_support
                       PUBLIC affordance_config affordance_core gRPC::grpc++ PkgConfig::LIBSYSTEMD
-                      PRIVATE affordance_warnings)
+                      PRIVATE spdlog::spdlog affordance_warnings)
 
-add_library(affordance_server STATIC status_mapping.cc cloud_decode.cc proto_convert.cc
+add_library(affordance_server STATIC cloud_decode.cc proto_convert.cc
                                      engine_messages.cc health_service.cc affordance_service.cc
                                      kinect_camera.cc request_clouds.cc retry_hints.cc view_upload.cc daemon.cc startup_check.cc
                                      content_hash.cc)

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "server/status_mapping.h"
+
 namespace affordance::server {
 namespace {
 
@@ -43,28 +45,6 @@ void SetKinectConnected(bool connected) { kinect_connected.store(connected); }
 
 bool KinectConnected() { return kinect_connected.load(); }
 
-const char* StatusCodeName(grpc::StatusCode code) {
-  static const char* const kNames[] = {"OK",
-                                       "CANCELLED",
-                                       "UNKNOWN",
-                                       "INVALID_ARGUMENT",
-                                       "DEADLINE_EXCEEDED",
-                                       "NOT_FOUND",
-                                       "ALREADY_EXISTS",
-                                       "PERMISSION_DENIED",
-                                       "RESOURCE_EXHAUSTED",
-                                       "FAILED_PRECONDITION",
-                                       "ABORTED",
-                                       "OUT_OF_RANGE",
-                                       "UNIMPLEMENTED",
-                                       "INTERNAL",
-                                       "UNAVAILABLE",
-                                       "DATA_LOSS",
-                                       "UNAUTHENTICATED"};
-  const int i = static_cast<int>(code);
-  return i >= 0 && i < 17 ? kNames[i] : "UNKNOWN";
-}
-
 void Metrics::CallFinished(std::string_view method, grpc::StatusCode code, double seconds) {
   in_flight_.fetch_sub(1);
   const std::string name(MethodLabel(method));
@@ -101,7 +81,7 @@ std::string Metrics::Render() const {
         << "# TYPE affordanced_requests_total counter\n";
     for (const auto& [key, count] : requests_) {
       out << "affordanced_requests_total{method=\"" << Escape(key.first) << "\",code=\""
-          << StatusCodeName(static_cast<grpc::StatusCode>(key.second)) << "\"} " << count << "\n";
+          << GrpcCodeName(static_cast<grpc::StatusCode>(key.second)) << "\"} " << count << "\n";
     }
     std::uint64_t rejected = 0;
     for (const auto& [key, count] : requests_) {

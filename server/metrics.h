@@ -58,7 +58,4 @@ class Metrics {
 void SetKinectConnected(bool connected);
 bool KinectConnected();
 
-// The name Prometheus shows for a status code ("RESOURCE_EXHAUSTED").
-const char* StatusCodeName(grpc::StatusCode code);
-
 }  // namespace affordance::server

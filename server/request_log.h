@@ -14,6 +14,7 @@
 #include "core/util/printable.h"
 #include "server/metrics.h"
 #include "server/peer_name.h"
+#include "server/status_mapping.h"
 
 namespace affordance::server {
 
@@ -76,7 +77,7 @@ class RequestLog {
     if (repeatable && !LogThrottle::Refusals().Admit()) return status;
     const auto level = status.ok() ? spdlog::level::info : spdlog::level::warn;
     spdlog::log(level, "{} peer={} status={} ms={:.1f} points={}{}{}", method_, peer_,
-                StatusCodeName(code), ms, points_, status.ok() ? "" : " error=",
+                GrpcCodeName(code), ms, points_, status.ok() ? "" : " error=",
                 core::Printable(status.error_message(), 512, /*escape_backslash=*/false));
     return status;
   }

@@ -27,8 +27,30 @@ grpc::StatusCode ToGrpcCode(core::StatusCode code) {
       return grpc::StatusCode::DATA_LOSS;
     case C::kInternal:
       return grpc::StatusCode::INTERNAL;
+    case C::kUnknown:
+      return grpc::StatusCode::UNKNOWN;
+    case C::kAlreadyExists:
+      return grpc::StatusCode::ALREADY_EXISTS;
+    case C::kPermissionDenied:
+      return grpc::StatusCode::PERMISSION_DENIED;
+    case C::kAborted:
+      return grpc::StatusCode::ABORTED;
+    case C::kOutOfRange:
+      return grpc::StatusCode::OUT_OF_RANGE;
+    case C::kUnimplemented:
+      return grpc::StatusCode::UNIMPLEMENTED;
+    case C::kUnauthenticated:
+      return grpc::StatusCode::UNAUTHENTICATED;
   }
   return grpc::StatusCode::INTERNAL;  // an unknown code is a bug
+}
+
+const char* GrpcCodeName(grpc::StatusCode code) {
+  for (int c = 0; c <= static_cast<int>(core::StatusCode::kUnauthenticated); ++c) {
+    const auto core_code = static_cast<core::StatusCode>(c);
+    if (ToGrpcCode(core_code) == code) return core::StatusCodeName(core_code);
+  }
+  return core::StatusCodeName(core::StatusCode::kUnknown);
 }
 
 grpc::Status ToGrpcStatus(const core::Status& status) {

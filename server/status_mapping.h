@@ -9,5 +9,7 @@ namespace affordance::server {
 
 grpc::StatusCode ToGrpcCode(core::StatusCode code);
 grpc::Status ToGrpcStatus(const core::Status& status);
+// The canonical name of a gRPC code, from core::StatusCodeName (the one table of names).
+const char* GrpcCodeName(grpc::StatusCode code);
 
 }  // namespace affordance::server

@@ -123,8 +123,8 @@ class Learner {
                             bool force_store = false);
 
   // Adds a stored instance as it is (loading a knowledge base). kLazy: its kd-tree, if missing,
-  // is built on first use by an indexed similarity; kEager: built now (the former behaviour,
-  // kept as the baseline of bench/startup and for callers that want the cost paid up front).
+  // is built on first use by an indexed similarity; kEager: built now (the baseline of
+  // bench/startup, and for callers that want the cost paid up front).
   enum class IndexBuild { kLazy, kEager };
   // An instance with an id already held replaces it.
   void Add(Instance instance, IndexBuild build = IndexBuild::kLazy);
