@@ -2,15 +2,9 @@
 
 #include <chrono>
 
+#include "engine/ms_since.h"
+
 namespace affordance::engine {
-namespace {
-
-double MsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
-}  // namespace
 
 core::StatusOr<core::Representation> DescribeTimed(const core::Cloud& cloud,
                                                    const core::PipelineConfig& config,

@@ -4,15 +4,10 @@
 
 #include "engine/describe_timed.h"
 #include "engine/knowledge_engine.h"
+#include "engine/ms_since.h"
 
 namespace affordance::engine {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double MsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 core::Cloud ObjectCloud(const core::Cloud& cloud, const core::SceneObject& object) {
   core::Cloud part;

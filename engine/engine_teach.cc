@@ -5,15 +5,10 @@
 #include "engine/describe_timed.h"
 #include "engine/input_rules.h"
 #include "engine/knowledge_engine.h"
+#include "engine/ms_since.h"
 
 namespace affordance::engine {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double MsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 std::int64_t NowUnixMs() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(

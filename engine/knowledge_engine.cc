@@ -12,18 +12,11 @@
 #include "core/io/cloud_reader.h"
 #include "core/util/printable.h"
 #include "engine/calibration_state.h"
+#include "engine/ms_since.h"
 #include "engine/sha256.h"
 #include "storage/postgres_locator.h"
 
 namespace affordance::engine {
-namespace {
-
-double MsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
-}  // namespace
 
 KnowledgeEngine::KnowledgeEngine(server::DaemonConfig config,
                                  std::unique_ptr<storage::KnowledgeStore> store)

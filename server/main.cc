@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
   bool check_config = false;
   app.add_option("--config", config_path, "YAML configuration file")->check(CLI::ExistingFile);
   app.add_option("--listen", listen, "HOST:PORT to listen on (overrides the file)");
-  app.add_option("--store", store, "knowledge base file (overrides the file)");
+  app.add_option("--store", store,
+                 "knowledge base: a SQLite file, or a postgresql:// URI (overrides the file)");
   app.add_option("--seed-manifest", seed_manifest,
                  "CSV file,label taught when the store is empty (overrides the file)");
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|critical|off");
