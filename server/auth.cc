@@ -57,9 +57,7 @@ core::Status LoadOne(const std::string& configured, const char* credentials_dir,
     if (stat(candidate.c_str(), &st) == 0) path = candidate;
   }
   if (path.empty()) return core::Status::Ok();
-  auto token = ReadToken(path);
-  if (!token.ok()) return token.status();
-  *out = std::move(token).value();
+  AFF_ASSIGN_OR_RETURN(*out, ReadToken(path));
   return core::Status::Ok();
 }
 
@@ -103,12 +101,8 @@ bool ConstantTimeEquals(std::string_view a, std::string_view b) {
 
 core::StatusOr<Tokens> LoadTokens(const SecurityConfig& security, const char* credentials_dir) {
   Tokens tokens;
-  auto read_rights = ParseRights(security.read_token_rights);
-  if (!read_rights.ok()) return read_rights.status();
-  auto write_rights = ParseRights(security.write_token_rights);
-  if (!write_rights.ok()) return write_rights.status();
-  tokens.read_rights = *read_rights;
-  tokens.write_rights = *write_rights;
+  AFF_ASSIGN_OR_RETURN(tokens.read_rights, ParseRights(security.read_token_rights));
+  AFF_ASSIGN_OR_RETURN(tokens.write_rights, ParseRights(security.write_token_rights));
   AFF_RETURN_IF_ERROR(
       LoadOne(security.write_token_file, credentials_dir, "write_token", &tokens.write));
   AFF_RETURN_IF_ERROR(

@@ -131,20 +131,18 @@ core::StatusOr<std::unique_ptr<ConnectionGate>> ConnectionGate::Listen(
     const std::string& address, ConnectionGateOptions options) {
   constexpr std::string_view kUnix = "unix:";
   if (address.rfind(kUnix, 0) == 0) {
-    auto fd = ListenUnix(address.substr(kUnix.size()));
-    if (!fd.ok()) return fd.status();
+    AFF_ASSIGN_OR_RETURN(const int fd, ListenUnix(address.substr(kUnix.size())));
     return std::unique_ptr<ConnectionGate>(
-        new ConnectionGate(*fd, 0, address, /*tcp=*/false, options));
+        new ConnectionGate(fd, 0, address, /*tcp=*/false, options));
   }
-  auto hp = SplitHostPort(address);
-  if (!hp.ok()) return hp.status();
+  AFF_ASSIGN_OR_RETURN(const HostPort hp, SplitHostPort(address));
   addrinfo hints{};
   hints.ai_family = AF_UNSPEC;
   hints.ai_socktype = SOCK_STREAM;
   hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
   addrinfo* found = nullptr;
-  const char* host = hp->host.empty() ? nullptr : hp->host.c_str();
-  if (const int rc = getaddrinfo(host, hp->port.c_str(), &hints, &found); rc != 0) {
+  const char* host = hp.host.empty() ? nullptr : hp.host.c_str();
+  if (const int rc = getaddrinfo(host, hp.port.c_str(), &hints, &found); rc != 0) {
     return core::InvalidArgument("cannot resolve '" + address + "': " + gai_strerror(rc));
   }
   std::string why = "no address";
@@ -172,7 +170,7 @@ core::StatusOr<std::unique_ptr<ConnectionGate>> ConnectionGate::Listen(
   const int port = bound.ss_family == AF_INET6
                        ? ntohs(reinterpret_cast<sockaddr_in6*>(&bound)->sin6_port)
                        : ntohs(reinterpret_cast<sockaddr_in*>(&bound)->sin_port);
-  std::string local_host = hp->host;
+  std::string local_host = hp.host;
   if (local_host.empty() || local_host == "0.0.0.0") local_host = "127.0.0.1";
   if (local_host == "::") local_host = "::1";
   const bool v6 = local_host.find(':') != std::string::npos;

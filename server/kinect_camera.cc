@@ -23,9 +23,8 @@ FrameSourceFactory FreenectSourceFactory(const CaptureConfig& config) {
   options.with_rgb = config.with_rgb;
   options.intrinsics = config.intrinsics;
   return [options]() -> core::StatusOr<std::unique_ptr<core::FrameSource>> {
-    auto source = capture::FreenectSource::Open(options);
-    if (!source.ok()) return source.status();
-    return std::unique_ptr<core::FrameSource>(std::move(source).value());
+    AFF_ASSIGN_OR_RETURN(auto source, capture::FreenectSource::Open(options));
+    return std::unique_ptr<core::FrameSource>(std::move(source));
   };
 }
 
@@ -87,17 +86,17 @@ core::StatusOr<CapturedCloud> KinectCamera::Capture(int frames, int frame_timeou
   }
   core::AveragingOptions averaging;
   averaging.min_valid_fraction = config_.min_valid_fraction;
-  auto cloud = grabbed->size() == 1
-                   ? core::DepthToCloud(grabbed->front(), config_.intrinsics)
-                   : core::DepthToCloudAveraged(*grabbed, config_.intrinsics, averaging);
-  if (!cloud.ok()) return cloud.status();
+  AFF_ASSIGN_OR_RETURN(core::Cloud cloud,
+                       grabbed->size() == 1
+                           ? core::DepthToCloud(grabbed->front(), config_.intrinsics)
+                           : core::DepthToCloudAveraged(*grabbed, config_.intrinsics, averaging));
 
   CapturedCloud out;
   out.frames = frames;
   out.timestamp_us = grabbed->back().timestamp_us;
   out.device_timestamp = grabbed->back().device_timestamp;
-  for (const core::Point& p : cloud->points) out.valid_points += p.allFinite() ? 1 : 0;
-  out.cloud = std::move(cloud).value();
+  for (const core::Point& p : cloud.points) out.valid_points += p.allFinite() ? 1 : 0;
+  out.cloud = std::move(cloud);
   out.capture_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   return out;
 }

@@ -46,12 +46,12 @@ core::Status CheckStoreLocation(const std::string& path) {
 
 core::Status CheckSeedManifest(const DaemonConfig& config) {
   if (config.seed_manifest.empty()) return core::Status::Ok();
-  auto entries = config::ReadManifestFile(config.seed_manifest);
-  if (!entries.ok()) return entries.status();
+  AFF_ASSIGN_OR_RETURN(const std::vector<config::ManifestEntry> entries,
+                       config::ReadManifestFile(config.seed_manifest));
   core::ReadLimits limits;
   limits.max_points = config.limits.max_points;
   limits.max_bytes = config.limits.max_cloud_bytes;
-  for (const config::ManifestEntry& entry : *entries) {
+  for (const config::ManifestEntry& entry : entries) {
     auto cloud = core::ReadCloudFile(entry.file, limits);
     if (!cloud.ok()) {
       return core::Status(cloud.status().code(), config.seed_manifest + " line " +

@@ -24,20 +24,16 @@ core::StatusOr<std::string> ReadPem(const std::string& path, const char* what) {
 core::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
     const SecurityConfig& security) {
   if (security.tls_cert_file.empty()) return grpc::InsecureServerCredentials();
-  auto cert = ReadPem(security.tls_cert_file, "TLS certificate");
-  if (!cert.ok()) return cert.status();
-  auto key = ReadPem(security.tls_key_file, "TLS key");
-  if (!key.ok()) return key.status();
+  AFF_ASSIGN_OR_RETURN(std::string cert, ReadPem(security.tls_cert_file, "TLS certificate"));
+  AFF_ASSIGN_OR_RETURN(std::string key, ReadPem(security.tls_key_file, "TLS key"));
   const bool mutual = !security.tls_client_ca_file.empty();
   grpc::SslServerCredentialsOptions options(
       mutual ? GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY
              : GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE);
   if (mutual) {
-    auto ca = ReadPem(security.tls_client_ca_file, "client CA");
-    if (!ca.ok()) return ca.status();
-    options.pem_root_certs = *ca;
+    AFF_ASSIGN_OR_RETURN(options.pem_root_certs, ReadPem(security.tls_client_ca_file, "client CA"));
   }
-  options.pem_key_cert_pairs.push_back({*key, *cert});
+  options.pem_key_cert_pairs.push_back({std::move(key), std::move(cert)});
   return grpc::SslServerCredentials(options);
 }
 
