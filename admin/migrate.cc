@@ -41,29 +41,24 @@ core::StatusOr<MigrateReport> MigrateStore(const std::string& from, const std::s
   storage::StoreOptions reading;
   reading.read_only = true;
   reading.create_if_missing = false;
-  auto source = storage::KnowledgeStore::Open(from, reading);
-  if (!source.ok()) return source.status();
+  AFF_ASSIGN_OR_RETURN(const auto source, storage::KnowledgeStore::Open(from, reading));
   storage::StoreOptions writing;
   writing.exclusive = true;  // no daemon may write the target meanwhile (SQLite)
-  auto target = storage::KnowledgeStore::Open(to, writing);
-  if (!target.ok()) return target.status();
+  AFF_ASSIGN_OR_RETURN(const auto target, storage::KnowledgeStore::Open(to, writing));
 
-  auto snapshot = (*source)->Export();
-  if (!snapshot.ok()) return snapshot.status();
-  AFF_RETURN_IF_ERROR((*target)->Import(*snapshot));
-  auto copy = (*target)->Export();
-  if (!copy.ok()) return copy.status();
-  AFF_RETURN_IF_ERROR(CompareCopies(*snapshot, *copy));
-  auto count = (*target)->Count();
-  if (!count.ok()) return count.status();
-  if (*count != static_cast<std::int64_t>(snapshot->instances.size())) {
-    return Differs("the target counts " + std::to_string(*count) + " instances");
+  AFF_ASSIGN_OR_RETURN(const storage::StoreSnapshot snapshot, source->Export());
+  AFF_RETURN_IF_ERROR(target->Import(snapshot));
+  AFF_ASSIGN_OR_RETURN(const storage::StoreSnapshot copy, target->Export());
+  AFF_RETURN_IF_ERROR(CompareCopies(snapshot, copy));
+  AFF_ASSIGN_OR_RETURN(const std::int64_t count, target->Count());
+  if (count != static_cast<std::int64_t>(snapshot.instances.size())) {
+    return Differs("the target counts " + std::to_string(count) + " instances");
   }
   MigrateReport report;
-  report.instances = *count;
-  report.markers = snapshot->markers.size();
-  report.from = (*source)->locator();
-  report.to = (*target)->locator();
+  report.instances = count;
+  report.markers = snapshot.markers.size();
+  report.from = source->locator();
+  report.to = target->locator();
   return report;
 }
 
