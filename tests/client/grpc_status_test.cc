@@ -34,9 +34,11 @@ TEST(FromGrpc, KeepsTheMessageAndOk) {
 }
 
 TEST(FromGrpc, ACodeOutsideGrpcsIsUnknown) {
-  EXPECT_EQ(FromGrpcCode(static_cast<grpc::StatusCode>(99)), core::StatusCode::kUnknown);
-  EXPECT_EQ(FromGrpc(grpc::Status(static_cast<grpc::StatusCode>(99), "odd")).ToString(),
-            "UNKNOWN: odd");
+  // 20: no canonical code, yet within the enum's range of values (99 would be undefined
+  // behaviour to form, and UBSan says so).
+  const auto odd = static_cast<grpc::StatusCode>(20);
+  EXPECT_EQ(FromGrpcCode(odd), core::StatusCode::kUnknown);
+  EXPECT_EQ(FromGrpc(grpc::Status(odd, "odd")).ToString(), "UNKNOWN: odd");
 }
 
 }  // namespace

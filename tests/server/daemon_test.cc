@@ -364,9 +364,11 @@ TEST_F(DaemonTest, KinectSizedFramesPassWithDefaultLimits) {
 }
 
 TEST_F(DaemonTest, HealthIsNotServingWhileSeedingThenServing) {
-  // A seed manifest long enough to watch (the sample objects, many times over).
+  // A seed manifest long enough to watch (the sample objects, ten times over: seconds in a
+  // release build, a minute or more under ASan, hence the generous bound below).
+  constexpr int kRepeats = 10;
   std::string manifest = "file,label\n";
-  for (int i = 0; i < 40; ++i) {
+  for (int i = 0; i < kRepeats; ++i) {
     for (const auto& e : Manifest("manifest.csv")) manifest += e.file + "," + e.labels[0] + "\n";
   }
   WriteFile(dir_.File("long.csv"), manifest);
@@ -374,7 +376,7 @@ TEST_F(DaemonTest, HealthIsNotServingWhileSeedingThenServing) {
   daemon.Start();
   std::vector<std::string> seen;
   grpc::StatusCode while_loading = grpc::StatusCode::OK;
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(400);
   while (std::chrono::steady_clock::now() < end) {
     const std::string h = daemon.Health();
     if (seen.empty() || seen.back() != h) seen.push_back(h);
@@ -391,7 +393,7 @@ TEST_F(DaemonTest, HealthIsNotServingWhileSeedingThenServing) {
       << "never observed NOT_SERVING before SERVING";
   // Calls are refused while loading (the seeding takes seconds); afterwards all seeds are there.
   EXPECT_EQ(while_loading, grpc::StatusCode::UNAVAILABLE);
-  EXPECT_EQ(CountInstances(*daemon.Stub()), 40 * 8);
+  EXPECT_EQ(CountInstances(*daemon.Stub()), kRepeats * 8);
   EXPECT_EQ(daemon.Stop(), 0) << daemon.log();
 }
 
