@@ -174,8 +174,8 @@ class Daemon {
     auto store = storage::KnowledgeStore::Open(config_.store_path, store_options);
     open_ms_ = MsSince(open_start);
     if (!store.ok()) {
-      spdlog::critical("cannot open knowledge store {}: {}", storage::RedactLocator(config_.store_path),
-                       store.status().ToString());
+      spdlog::critical("cannot open knowledge store {}: {}",
+                       storage::RedactLocator(config_.store_path), store.status().ToString());
       return false;
     }
     engine_ = std::make_unique<engine::KnowledgeEngine>(config_, std::move(store).value());

@@ -13,7 +13,7 @@ else()
 endif()
 
 affordance_add_test(reliability_unit_test SOURCES reliability_unit_test.cc
-                    LIBS affordance_daemon_harness affordance_daemon_support affordance_config affordance_proto
+                    LIBS affordance_reliability_harness affordance_daemon_support affordance_config affordance_proto
                          affordance_grpc_health_proto)
 
 add_library(affordance_reliability_harness STATIC reliability_helpers.cc)

@@ -46,8 +46,8 @@ TEST(CrashSafety, AcknowledgedTeachesSurviveFiftySigkills) {
   TempDir dir;
   // Small clouds: a 2 cm voxel keeps each Teach short, so kills land in every phase of it.
   Daemon daemon(dir.path(),
-                        "seed_manifest: ''\nmetrics: {listen: ''}\n"
-                        "pipeline: {preprocess: {voxel_leaf_m: 0.02}}\n");
+                "seed_manifest: ''\nmetrics: {listen: ''}\n"
+                "pipeline: {preprocess: {voxel_leaf_m: 0.02}}\n");
   const auto clouds = SampleClouds();
   ASSERT_FALSE(clouds.empty());
   // The kill delays come from one seed, printed (and on a failure, traced) so that a run can be

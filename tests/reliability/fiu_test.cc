@@ -35,8 +35,8 @@ TEST(FaultInjection, FailedWritesAreRefusedAndNothingAcknowledgedIsLost) {
   }
   TempDir dir;
   Daemon daemon(dir.path(),
-                        "seed_manifest: ''\nmetrics: {listen: ''}\n"
-                        "pipeline: {preprocess: {voxel_leaf_m: 0.02}}\n");
+                "seed_manifest: ''\nmetrics: {listen: ''}\n"
+                "pipeline: {preprocess: {voxel_leaf_m: 0.02}}\n");
   daemon.set_command_prefix({"fiu-run", "-x"});
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();

@@ -271,7 +271,7 @@ TEST_F(HostileTest, TheCameraNeedsTheCaptureRight) {
       std::filesystem::copy_file(dir_.File(f), other.File(f));
     }
     Daemon daemon(other.path(),
-                          Seeded(tokens + ", read_token_rights: [read, capture]}\n" + camera_off));
+                  Seeded(tokens + ", read_token_rights: [read, capture]}\n" + camera_off));
     daemon.Start();
     ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
     auto stub = v1::Affordance::NewStub(daemon.Channel([&] {
@@ -428,8 +428,8 @@ TEST_F(HostileTest, FailedAuthenticationIsLoggedRateLimited) {
 TEST_F(HostileTest, SlowMetricsClientDoesNotBlindTheEndpoint) {
   const int metrics_port = FreeLoopbackPort();
   Daemon daemon(dir_.path(), "seed_manifest: " + SampleDir() +
-                                         "/manifest.csv\nmetrics: {listen: '127.0.0.1:" +
-                                         std::to_string(metrics_port) + "'}\n");
+                                 "/manifest.csv\nmetrics: {listen: '127.0.0.1:" +
+                                 std::to_string(metrics_port) + "'}\n");
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
   std::atomic<bool> stop{false};

@@ -32,12 +32,11 @@ TEST(Load, SixteenClientsNoFailuresFlatMemory) {
   const int seconds = env ? std::max(8, std::atoi(env)) : 20;
   TempDir dir;
   // Room for every client: admission must not refuse anyone in this test.
-  Daemon daemon(dir.path(),
-                        "seed_manifest: " + SampleDir() +
-                            "/manifest.csv\n"
-                            "metrics: {listen: ''}\nserver_threads: 40\nlog_level: warn\n"
-                            "limits: {max_concurrent_requests: 32}\n"
-                            "pipeline: {preprocess: {voxel_leaf_m: 0.02}}\n");
+  Daemon daemon(dir.path(), "seed_manifest: " + SampleDir() +
+                                "/manifest.csv\n"
+                                "metrics: {listen: ''}\nserver_threads: 40\nlog_level: warn\n"
+                                "limits: {max_concurrent_requests: 32}\n"
+                                "pipeline: {preprocess: {voxel_leaf_m: 0.02}}\n");
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
   const auto clouds = SampleClouds();

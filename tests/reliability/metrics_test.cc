@@ -176,7 +176,8 @@ TEST(Metrics, KinectConnectedIsOneAfterAFakenectCapture) {
   }
   const int metrics_port = FreeLoopbackPort();
   Daemon daemon(dir.path(), MetricsConfig(metrics_port));
-  daemon.set_environment({{"LD_LIBRARY_PATH", FAKENECT_LIB_DIR}, {"FAKENECT_PATH", copy}, {"FAKENECT_LOOP", "0"}});
+  daemon.set_environment(
+      {{"LD_LIBRARY_PATH", FAKENECT_LIB_DIR}, {"FAKENECT_PATH", copy}, {"FAKENECT_LOOP", "0"}});
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
   auto scraped = [&] { return ScrapeBody(metrics_port); };

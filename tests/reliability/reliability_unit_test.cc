@@ -16,6 +16,7 @@
 #include "config/config_loader.h"
 #include "core/util/printable.h"
 #include "grpc/health/v1/health.grpc.pb.h"
+#include "reliability_helpers.h"
 #include "server/auth.h"
 #include "server/connection_gate.h"
 #include "server/metrics.h"
@@ -378,15 +379,8 @@ TEST(Metrics, KinectConnectedGaugeFollowsTheProcessWideState) {
 
 // One HTTP exchange with 127.0.0.1:port; returns the whole response.
 std::string HttpExchange(int port, const std::string& request) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<std::uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
-    close(fd);
-    return "connect failed";
-  }
+  const int fd = testing::ConnectRaw(port);
+  if (fd < 0) return "connect failed";
   if (!request.empty()) (void)!send(fd, request.data(), request.size(), MSG_NOSIGNAL);
   shutdown(fd, SHUT_WR);
   std::string response;

@@ -59,9 +59,9 @@ class SecurityTest : public ::testing::Test {
 
 TEST_F(SecurityTest, TokensGateEveryLevelAndHealthAndReflectionStayOpen) {
   Daemon daemon(dir_.path(),
-                        "seed_manifest: ''\nmetrics: {listen: ''}\nsecurity:\n"
-                        "  write_token_file: write_token\n"
-                        "  read_token_file: read_token\n");
+                "seed_manifest: ''\nmetrics: {listen: ''}\nsecurity:\n"
+                "  write_token_file: write_token\n"
+                "  read_token_file: read_token\n");
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();  // health needs no token
 
@@ -150,8 +150,8 @@ TEST_F(SecurityTest, SystemdCredentialsDirectorySuppliesTheTokens) {
 
 TEST_F(SecurityTest, MissingTokenFileRefusesToStart) {
   Daemon daemon(dir_.path(),
-                        "seed_manifest: ''\nmetrics: {listen: ''}\n"
-                        "security: {write_token_file: nowhere}\n");
+                "seed_manifest: ''\nmetrics: {listen: ''}\n"
+                "security: {write_token_file: nowhere}\n");
   daemon.Start();
   EXPECT_EQ(daemon.WaitExit(std::chrono::seconds(30)), 1);
   EXPECT_NE(daemon.log().find("cannot read token file"), std::string::npos) << daemon.log();
@@ -179,10 +179,10 @@ TEST_F(SecurityTest, TlsAndMutualTls) {
   tls.token_file = dir_.File("write_token");
   {
     Daemon daemon(dir_.path(),
-                          "seed_manifest: ''\nmetrics: {listen: ''}\nsecurity:\n"
-                          "  write_token_file: write_token\n"
-                          "  tls_cert_file: server.pem\n"
-                          "  tls_key_file: server.key\n");
+                  "seed_manifest: ''\nmetrics: {listen: ''}\nsecurity:\n"
+                  "  write_token_file: write_token\n"
+                  "  tls_cert_file: server.pem\n"
+                  "  tls_key_file: server.key\n");
     daemon.set_channel_options(tls);
     daemon.Start();
     ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
@@ -203,11 +203,11 @@ TEST_F(SecurityTest, TlsAndMutualTls) {
   {
     TempDir other;
     Daemon daemon(other.path(),
-                          "seed_manifest: ''\nmetrics: {listen: ''}\nsecurity:\n"
-                          "  tls_cert_file: " +
-                              dir_.File("server.pem") + "\n" +
-                              "  tls_key_file: " + dir_.File("server.key") + "\n" +
-                              "  tls_client_ca_file: " + dir_.File("client.pem") + "\n");
+                  "seed_manifest: ''\nmetrics: {listen: ''}\nsecurity:\n"
+                  "  tls_cert_file: " +
+                      dir_.File("server.pem") + "\n" +
+                      "  tls_key_file: " + dir_.File("server.key") + "\n" +
+                      "  tls_client_ca_file: " + dir_.File("client.pem") + "\n");
     client::CredentialOptions mutual = tls;
     mutual.token_file.clear();
     mutual.tls_cert_file = dir_.File("client.pem");
@@ -236,8 +236,8 @@ TEST_F(SecurityTest, TlsAndMutualTls) {
 
 TEST_F(SecurityTest, PerPeerLimitRefusesExcessWithResourceExhausted) {
   Daemon daemon(dir_.path(),
-                        "seed_manifest: ''\nmetrics: {listen: ''}\n"
-                        "limits: {max_concurrent_per_peer: 1}\n");
+                "seed_manifest: ''\nmetrics: {listen: ''}\n"
+                "limits: {max_concurrent_per_peer: 1}\n");
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
   auto stub = daemon.Stub();

@@ -20,9 +20,9 @@ TEST(GracefulShutdown, SigtermUnderLoadExitsZeroAndKeepsTheKnowledgeBase) {
   constexpr int kGraceS = 5;
   TempDir dir;
   Daemon daemon(dir.path(), "seed_manifest: " + SampleDir() + "/manifest.csv\n" +
-                                        "metrics: {listen: ''}\nserver_threads: 24\n" +
-                                        "limits: {max_concurrent_requests: 16, shutdown_grace_s: " +
-                                        std::to_string(kGraceS) + "}\n");
+                                "metrics: {listen: ''}\nserver_threads: 24\n" +
+                                "limits: {max_concurrent_requests: 16, shutdown_grace_s: " +
+                                std::to_string(kGraceS) + "}\n");
   daemon.Start();
   ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
   const auto clouds = SampleClouds();

@@ -53,7 +53,7 @@ int Run(int seconds, long rss_bound_mb, int probe_deadline_s) {
   setrlimit(RLIMIT_NOFILE, &own);
   TempDir dir;
   Daemon daemon(dir.path(), "seed_manifest: " + SampleDir() +
-                                        "/manifest.csv\nmetrics: {listen: ''}\nlog_level: error\n");
+                                "/manifest.csv\nmetrics: {listen: ''}\nlog_level: error\n");
   daemon.set_command_prefix({"prlimit", "--nofile=1024:1024"});
   daemon.Start();
   if (!daemon.WaitServing()) {

@@ -161,8 +161,8 @@ void Daemon::Start(const std::vector<std::string>& extra_args) {
   argv.insert(argv.end(), extra_args.begin(), extra_args.end());
   // Only what the test asks for of the systemd environment reaches the daemon.
   ProcessInput input;
-  for (const char* name :
-       {"NOTIFY_SOCKET", "WATCHDOG_USEC", "WATCHDOG_PID", "JOURNAL_STREAM", "CREDENTIALS_DIRECTORY"})
+  for (const char* name : {"NOTIFY_SOCKET", "WATCHDOG_USEC", "WATCHDOG_PID", "JOURNAL_STREAM",
+                           "CREDENTIALS_DIRECTORY"})
     input.env[name] = std::nullopt;
   for (const auto& [name, value] : env_) input.env[name] = value;
   pid_ = Spawn(argv, dir_ + "/affordanced.out", log_path_, input);
