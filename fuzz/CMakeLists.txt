@@ -9,11 +9,14 @@ endif()
 
 # The code under test is compiled into each fuzzer with coverage instrumentation and sanitizers;
 # linking the ordinary (uninstrumented) affordance_core would leave libFuzzer blind to its
-# branches and ASan blind to its memory accesses. core/io needs only core/status from the rest.
+# branches and ASan blind to its memory accesses. core/io needs only core/status and the label
+# rule (the manifest reader's, with core/util/printable) from the rest.
 set(AFFORDANCE_CORE_SOURCES "")
 include(${PROJECT_SOURCE_DIR}/core/io/sources.cmake)
 list(TRANSFORM AFFORDANCE_CORE_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/core/)
-set(AFFORDANCE_FUZZ_IO_SOURCES ${AFFORDANCE_CORE_SOURCES} ${PROJECT_SOURCE_DIR}/core/status.cc)
+set(AFFORDANCE_FUZZ_IO_SOURCES ${AFFORDANCE_CORE_SOURCES} ${PROJECT_SOURCE_DIR}/core/status.cc
+                               ${PROJECT_SOURCE_DIR}/core/learning/label_rule.cc
+                               ${PROJECT_SOURCE_DIR}/core/util/printable.cc)
 
 set(AFFORDANCE_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
                           -fno-omit-frame-pointer -g)
