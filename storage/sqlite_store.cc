@@ -82,6 +82,16 @@ Status RunCheck(Database& db, const std::string& pragma) {
   return core::DataLoss(pragma + " failed: " + findings);
 }
 
+// The first column of every row a bound statement answers, as instance ids.
+core::StatusOr<std::vector<core::InstanceId>> ColumnIds(Statement& statement) {
+  std::vector<core::InstanceId> ids;
+  for (;;) {
+    AFF_ASSIGN_OR_RETURN(const bool row, statement.Step());
+    if (!row) return ids;
+    ids.push_back(statement.ColumnInt64(0));
+  }
+}
+
 }  // namespace
 
 struct SqliteStore::Impl {
@@ -296,13 +306,7 @@ struct SqliteStore::Impl {
     auto statement = Statement::Prepare(db.get(), kRemovedSinceSql);
     if (!statement.ok()) return statement.status();
     AFF_RETURN_IF_ERROR(statement->BindInt64(1, seq));
-    std::vector<core::InstanceId> ids;
-    for (;;) {
-      auto row = statement->Step();
-      if (!row.ok()) return row.status();
-      if (!*row) return ids;
-      ids.push_back(statement->ColumnInt64(0));
-    }
+    return ColumnIds(*statement);
   }
 
   StatusOr<std::string> ReadStateValue(const std::string& key) {
@@ -499,13 +503,7 @@ StatusOr<std::vector<core::InstanceId>> SqliteStore::ListIds(const ListQuery& qu
   AFF_RETURN_IF_ERROR(statement->BindInt64(1, query.after_id));
   AFF_RETURN_IF_ERROR(statement->BindInt64(2, query.limit > 0 ? query.limit : -1));
   if (!query.label.empty()) AFF_RETURN_IF_ERROR(statement->BindText(3, query.label));
-  std::vector<core::InstanceId> ids;
-  for (;;) {
-    auto row = statement->Step();
-    if (!row.ok()) return row.status();
-    if (!*row) return ids;
-    ids.push_back(statement->ColumnInt64(0));
-  }
+  return ColumnIds(*statement);
 }
 
 StatusOr<std::int64_t> SqliteStore::Count() const {
