@@ -406,13 +406,8 @@ Status PostgresStore::IntegrityCheck() const {
   // wrong is an instance without its labels or its three blobs.
   auto c = impl_->pool->Acquire();
   if (!c.ok()) return c.status();
-  auto incomplete = (*c)->QueryInt(kIncompleteInstancesSql);
-  if (!incomplete.ok()) return incomplete.status();
-  if (*incomplete != 0) {
-    return core::DataLoss(std::to_string(*incomplete) +
-                          " instances miss their labels or representations");
-  }
-  return Status::Ok();
+  AFF_ASSIGN_OR_RETURN(const std::int64_t incomplete, (*c)->QueryInt(kIncompleteInstancesSql));
+  return IncompleteInstancesFinding(incomplete);
 }
 
 Status PostgresStore::Backup(const std::string& destination_path) const {

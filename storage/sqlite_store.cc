@@ -658,13 +658,8 @@ Status SqliteStore::IntegrityCheck() const {
   if (*orphans != 0) {
     return core::DataLoss(std::to_string(*orphans) + " rows reference missing instances");
   }
-  auto incomplete = impl_->db.QueryInt(kIncompleteInstancesSql);
-  if (!incomplete.ok()) return incomplete.status();
-  if (*incomplete != 0) {
-    return core::DataLoss(std::to_string(*incomplete) +
-                          " instances miss their labels or representations");
-  }
-  return Status::Ok();
+  AFF_ASSIGN_OR_RETURN(const std::int64_t incomplete, impl_->db.QueryInt(kIncompleteInstancesSql));
+  return IncompleteInstancesFinding(incomplete);
 }
 
 Status SqliteStore::Backup(const std::string& destination_path) const {

@@ -116,4 +116,9 @@ core::Status FinishLoaded(StoredInstance* stored, unsigned kinds_seen) {
   return core::Status::Ok();
 }
 
+core::Status IncompleteInstancesFinding(std::int64_t count) {
+  if (count == 0) return core::Status::Ok();
+  return core::DataLoss(std::to_string(count) + " instances miss their labels or representations");
+}
+
 }  // namespace affordance::storage

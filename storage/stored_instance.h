@@ -50,4 +50,8 @@ core::Status DecodeStoredBlob(std::string_view kind_name, std::int64_t format_ve
 // stored_cloud_points.
 core::Status FinishLoaded(StoredInstance* stored, unsigned kinds_seen);
 
+// IntegrityCheck's finding for `count` instances without their labels or their three blobs
+// (kIncompleteInstancesSql, both backends): OK for none, else DataLoss.
+core::Status IncompleteInstancesFinding(std::int64_t count);
+
 }  // namespace affordance::storage
