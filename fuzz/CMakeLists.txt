@@ -48,5 +48,6 @@ endif()
 # Mesh files: assimp (not instrumented) behind the loader's own checks (instrumented).
 find_package(assimp REQUIRED)
 affordance_add_fuzzer(fuzz_mesh_loader ${PROJECT_SOURCE_DIR}/mesh/mesh_loader.cc
+                      ${PROJECT_SOURCE_DIR}/mesh/declared_counts.cc
                       ${PROJECT_SOURCE_DIR}/core/virtual_sensor/triangle_mesh.cc)
 target_link_libraries(fuzz_mesh_loader PRIVATE assimp::assimp)

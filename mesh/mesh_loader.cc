@@ -12,11 +12,10 @@
 #include <iterator>
 #include <memory>
 #include <set>
-#include <sstream>
 #include <system_error>
 #include <vector>
 
-#include "core/io/ply_header.h"
+#include "mesh/declared_counts.h"
 
 namespace affordance::mesh {
 namespace {
@@ -80,59 +79,9 @@ bool KeepOnlyReadersFor(const std::string& extension, Assimp::Importer* importer
   return kept;
 }
 
-bool StartsWithNoCase(const std::string& bytes, const std::string& prefix) {
-  if (bytes.size() < prefix.size()) return false;
-  for (std::size_t i = 0; i < prefix.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(bytes[i])) != prefix[i]) return false;
-  return true;
-}
-
 std::string ReadAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-// Element counts declared in a header must fit in the file and the limits before assimp sees them
-// (it reserves what the header declares). PLY (by extension or a magic in any case): the core's
-// strict header parser, which also refuses headers assimp's reader loops on; OFF (any "...OFF"
-// magic): "vertices faces edges", each vertex taking at least "0 0 0\n".
-core::Status CheckDeclaredCounts(const std::string& bytes, const std::string& extension,
-                                 const MeshLoadOptions& options) {
-  if (extension == ".ply" || StartsWithNoCase(bytes, "ply")) {
-    core::ReadLimits limits;
-    limits.max_points = options.limits.max_vertices;
-    limits.max_bytes = options.max_file_bytes;
-    auto header = core::io::ParsePlyHeader(bytes, limits);
-    return header.ok() ? core::Status::Ok() : header.status();
-  }
-  std::istringstream in(bytes.substr(0, 4096));
-  std::string line;
-  bool magic = false;
-  for (int lines = 0; lines < 100 && std::getline(in, line); ++lines) {
-    const std::size_t first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    std::istringstream words(line.substr(first));
-    std::string word;
-    if (!magic) {
-      words >> word;
-      if (word.size() < 3 || word.compare(word.size() - 3, 3, "OFF") != 0)
-        return core::Status::Ok();
-      magic = true;
-    }
-    double vertices = 0, faces = 0;
-    if (!(words >> vertices)) continue;  // the counts on the next line
-    words >> faces;
-    if (vertices > static_cast<double>(options.limits.max_vertices) ||
-        faces > static_cast<double>(options.limits.max_triangles))
-      return core::ResourceExhausted("OFF declares " + std::to_string(vertices) + " vertices and " +
-                                     std::to_string(faces) + " faces, more than the limits");
-    if (vertices * 6 > static_cast<double>(bytes.size()) ||
-        faces * 8 > static_cast<double>(bytes.size()))
-      return core::InvalidArgument("OFF declares more vertices or faces than its " +
-                                   std::to_string(bytes.size()) + " bytes can hold");
-    return core::Status::Ok();
-  }
-  return core::Status::Ok();
 }
 
 }  // namespace

@@ -85,6 +85,19 @@ TEST(MeshLoaderTest, RejectsBadMeshesWithAClearError) {
             core::StatusCode::kResourceExhausted);
   EXPECT_EQ(LoadMesh(kDir + "bad_huge_count.off").status().code(),
             core::StatusCode::kResourceExhausted);
+  // Counts glued to the magic, and counts behind comments and a dimension: assimp's OFF reader
+  // reads both (the first made it allocate 32 GB; found by fuzz_mesh_loader).
+  for (const char* file : {"bad_glued_count.off", "bad_commented_count.off"}) {
+    const auto status = LoadMesh(kDir + file).status();
+    EXPECT_EQ(status.code(), core::StatusCode::kResourceExhausted) << file;
+    EXPECT_NE(status.message().find("more than the limits"), std::string::npos) << status.message();
+  }
+  MeshLoadOptions roomy;
+  roomy.limits.max_vertices = 100000000;
+  roomy.limits.max_triangles = 100000000;
+  const auto too_small = LoadMesh(kDir + "bad_commented_count.off", roomy).status();
+  EXPECT_EQ(too_small.code(), core::StatusCode::kInvalidArgument);
+  EXPECT_NE(too_small.message().find("bytes can hold"), std::string::npos) << too_small.message();
   // The same OFF bytes named .obj: assimp falls back to reading them as OFF.
   EXPECT_EQ(LoadMesh(kDir + "bad_huge_count_off_in.obj").status().code(),
             core::StatusCode::kResourceExhausted);
