@@ -299,25 +299,25 @@ void ReadLearner(MapReader m, core::LearnerConfig* l) {
 }
 
 void ReadScene(MapReader m, core::SceneConfig* s) {
-  m.Float("max_depth_m", &s->max_depth);
-  m.Float("voxel_size_m", &s->voxel_size);
+  m.Float("max_depth_m", &s->max_depth_m);
+  m.Float("voxel_size_m", &s->voxel_size_m);
   MapReader support = m.Child("support");
-  support.Float("distance_m", &s->plane_distance);
+  support.Float("distance_m", &s->plane_distance_m);
   support.Int("iterations", &s->plane_iterations);
   support.Float("min_fraction", &s->min_plane_fraction);
   support.Vector3("up_hint", &s->up_hint);
   support.Float("max_tilt_deg", &s->max_support_tilt_deg);
   support.Int("max_candidates", &s->max_plane_candidates);
-  support.Float("min_height_m", &s->min_height);
-  support.Float("max_height_m", &s->max_height);
+  support.Float("min_height_m", &s->min_height_m);
+  support.Float("max_height_m", &s->max_height_m);
   support.Bool("restrict_to_hull", &s->restrict_to_support_hull);
-  support.Float("hull_margin_m", &s->hull_margin);
+  support.Float("hull_margin_m", &s->hull_margin_m);
   support.Finish();
   MapReader cluster = m.Child("clustering");
-  cluster.Float("tolerance_m", &s->cluster_tolerance);
+  cluster.Float("tolerance_m", &s->cluster_tolerance_m);
   cluster.Float("max_colour_distance", &s->max_colour_distance);
   cluster.Bool("split_concave", &s->split_concave);
-  cluster.Float("normal_radius_m", &s->normal_radius);
+  cluster.Float("normal_radius_m", &s->normal_radius_m);
   cluster.Float("smooth_angle_deg", &s->smooth_angle_deg);
   cluster.Float("curvature_threshold", &s->curvature_threshold);
   cluster.Float("concave_angle_deg", &s->concave_angle_deg);
@@ -326,8 +326,8 @@ void ReadScene(MapReader m, core::SceneConfig* s) {
   cluster.Finish();
   MapReader occlusion = m.Child("occlusion");
   occlusion.Bool("merge", &s->merge_occluded);
-  occlusion.Float("occluder_margin_m", &s->occluder_margin);
-  occlusion.Float("depth_step_m", &s->occlusion_depth_step);
+  occlusion.Float("occluder_margin_m", &s->occluder_margin_m);
+  occlusion.Float("depth_step_m", &s->occlusion_depth_step_m);
   occlusion.Float("depth_slope", &s->occlusion_depth_slope);
   occlusion.Int("max_gap_pixels", &s->occlusion_max_gap_pixels);
   occlusion.Int("min_votes", &s->occlusion_min_votes);

@@ -194,9 +194,18 @@ core::Status DrawScenePicture(const core::Cloud& cloud, const core::SceneSegment
   };
 
   const double gap = kScenePanelGap;
-  View views[2] = {
-      {"Top view (from above, far side up)", 0, PointLayer(o.panel_width, o.panel_height)},
-      {"Front view (from the sensor)", pw + gap, PointLayer(o.panel_width, o.panel_height)}};
+  View views[2] = {{"Top view (from above, far side up)",
+                    0,
+                    PointLayer(o.panel_width, o.panel_height),
+                    {},
+                    {},
+                    {}},
+                   {"Front view (from the sensor)",
+                    pw + gap,
+                    PointLayer(o.panel_width, o.panel_height),
+                    {},
+                    {},
+                    {}}};
   for (View& v : views) {
     v.anchor_x_sum.assign(objects.size(), 0);
     v.anchor_top.assign(objects.size(), INFINITY);

@@ -55,8 +55,7 @@ void KnowledgeEngine::FollowLoop(std::chrono::milliseconds wait) {
     }
     auto changed = store_->WaitForChange(seq, static_cast<int>(wait.count()));
     core::Status status = changed.ok() && *changed ? CatchUp() : changed.status();
-    NoteStore(status);
-    if (status.ok()) {
+    if (NoteStore(status).ok()) {
       backoff_ms = kMinBackoffMs;
       continue;
     }

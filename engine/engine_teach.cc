@@ -133,8 +133,8 @@ core::StatusOr<TeachResult> KnowledgeEngine::CommitLocked(
   core::Learner::TeachState after = learner_.StateAfterTeach(labels);
   const storage::LearnerState state{std::move(after.class_counts), after.taught};
   auto committed = store_->CommitTeach(plan, candidate, metadata, state);
-  NoteStore(committed.ok() ? core::Status::Ok() : committed.status());
-  AFF_ASSIGN_OR_RETURN(const core::InstanceId id, std::move(committed));
+  AFF_RETURN_IF_ERROR(NoteStore(committed.status()));
+  const core::InstanceId id = *committed;
 
   TeachResult result;
   result.stored = plan.store;

@@ -3,6 +3,7 @@
 #include <thread>
 
 #include "core/io/pcd_writer.h"
+#include "engine/ms_since.h"
 #include "server/cloud_decode.h"
 #include "server/content_hash.h"
 #include "server/engine_messages.h"
@@ -18,11 +19,8 @@
 namespace affordance::server {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double MsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
+using engine::Clock;
+using engine::MsSince;
 
 // Privilege follows what a call touches: frames from the Kinect need the capture right.
 Access AccessFor(v1::CloudSource source) {

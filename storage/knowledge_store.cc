@@ -10,13 +10,11 @@ namespace affordance::storage {
 core::StatusOr<std::unique_ptr<KnowledgeStore>> KnowledgeStore::Open(const std::string& locator,
                                                                      const StoreOptions& options) {
   if (IsPostgresLocator(locator)) {
-    auto store = PostgresStore::Open(locator, options);
-    if (!store.ok()) return store.status();
-    return std::unique_ptr<KnowledgeStore>(std::move(store).value());
+    AFF_ASSIGN_OR_RETURN(auto store, PostgresStore::Open(locator, options));
+    return std::unique_ptr<KnowledgeStore>(std::move(store));
   }
-  auto store = SqliteStore::Open(locator, options);
-  if (!store.ok()) return store.status();
-  return std::unique_ptr<KnowledgeStore>(std::move(store).value());
+  AFF_ASSIGN_OR_RETURN(auto store, SqliteStore::Open(locator, options));
+  return std::unique_ptr<KnowledgeStore>(std::move(store));
 }
 
 KnowledgeStore::~KnowledgeStore() = default;

@@ -120,10 +120,9 @@ core::Status Connection::Run(const std::string& sql, const std::vector<Param>& p
 
 core::StatusOr<std::int64_t> Connection::QueryInt(const std::string& sql,
                                                   const std::vector<Param>& params) {
-  auto result = Exec(sql, params);
-  if (!result.ok()) return result.status();
-  if (result->rows() == 0 || result->IsNull(0, 0)) return core::NotFound("no row: " + sql);
-  return result->Int64(0, 0);
+  AFF_ASSIGN_OR_RETURN(auto result, Exec(sql, params));
+  if (result.rows() == 0 || result.IsNull(0, 0)) return core::NotFound("no row: " + sql);
+  return result.Int64(0, 0);
 }
 
 core::Status Connection::RunScript(const std::string& sql) {

@@ -73,24 +73,23 @@ const std::vector<const char*>& Migrations() {
 int PostgresMigrationCount() { return static_cast<int>(Migrations().size()); }
 
 core::StatusOr<int> CheckPostgresSchema(pg::Connection& connection) {
-  auto tables = connection.Exec(
-      "SELECT to_regclass('schema_versions') IS NOT NULL, to_regclass('instances') IS NOT NULL");
-  if (!tables.ok()) return tables.status();
-  if (tables->Int64(0, 0) == 0) {
-    if (tables->Int64(0, 1) != 0) {
+  AFF_ASSIGN_OR_RETURN(auto tables, connection.Exec("SELECT to_regclass('schema_versions') IS NOT "
+                                                    "NULL, to_regclass('instances') IS NOT NULL"));
+  if (tables.Int64(0, 0) == 0) {
+    if (tables.Int64(0, 1) != 0) {
       return core::FailedPrecondition(
           "not an affordance knowledge base (it has an instances table but no schema_versions)");
     }
     return 0;
   }
-  auto version = connection.QueryInt("SELECT coalesce(max(version), 0) FROM schema_versions");
-  if (!version.ok()) return version.status();
-  if (*version > CurrentSchemaVersion()) {
-    return core::FailedPrecondition("database schema v" + std::to_string(*version) +
+  AFF_ASSIGN_OR_RETURN(
+      auto version, connection.QueryInt("SELECT coalesce(max(version), 0) FROM schema_versions"));
+  if (version > CurrentSchemaVersion()) {
+    return core::FailedPrecondition("database schema v" + std::to_string(version) +
                                     " is newer than this binary (v" +
                                     std::to_string(CurrentSchemaVersion()) + ")");
   }
-  return static_cast<int>(*version);
+  return static_cast<int>(version);
 }
 
 core::Status MigratePostgres(pg::Connection& connection) {
@@ -103,8 +102,7 @@ core::Status MigratePostgres(pg::Connection& connection) {
     pg::Connection& connection;
     ~Unlock() { (void)connection.Run("SELECT pg_advisory_unlock($1)", {pg::Int(kApplicationId)}); }
   } unlock{connection};
-  auto transaction = pg::Transaction::Begin(connection);
-  if (!transaction.ok()) return transaction.status();
+  AFF_ASSIGN_OR_RETURN(auto transaction, pg::Transaction::Begin(connection));
   auto version = CheckPostgresSchema(connection);  // re-read under the lock
   if (!version.ok()) return version.status();
   AFF_RETURN_IF_ERROR(connection.RunScript(
@@ -116,7 +114,7 @@ core::Status MigratePostgres(pg::Connection& connection) {
         connection.Run("INSERT INTO schema_versions(version, applied_ms) VALUES($1, $2)",
                        {pg::Int(step + 1), pg::Int(NowUnixMs())}));
   }
-  return transaction->Commit();
+  return transaction.Commit();
 }
 
 }  // namespace affordance::storage

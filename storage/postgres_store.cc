@@ -40,6 +40,22 @@ std::string SessionSetup(const StoreOptions& options) {
   return setup;
 }
 
+// One write: a pooled connection, a transaction on it and the change sequence the write takes.
+// Taking the sequence locks the change head until commit, so concurrent writers commit in sequence
+// order and a follower reading ChangesSince never skips one.
+struct Write {
+  pg::Pool::Lease connection;
+  pg::Transaction transaction;
+  std::int64_t seq;
+};
+
+StatusOr<Write> BeginWrite(pg::Pool& pool) {
+  AFF_ASSIGN_OR_RETURN(auto connection, pool.Acquire());
+  AFF_ASSIGN_OR_RETURN(auto transaction, pg::Transaction::Begin(*connection));
+  AFF_ASSIGN_OR_RETURN(auto seq, connection->QueryInt(kBumpChangeSql));
+  return Write{std::move(connection), std::move(transaction), seq};
+}
+
 std::vector<pg::Param> Bound(Selection selection, std::int64_t bound) {
   if (selection == Selection::kAll) return {};
   return {pg::Int(bound)};
@@ -49,46 +65,46 @@ std::vector<pg::Param> Bound(Selection selection, std::int64_t bound) {
 StatusOr<std::vector<StoredInstance>> LoadRows(pg::Connection& c, Selection selection,
                                                std::int64_t bound) {
   const std::vector<pg::Param> params = Bound(selection, bound);
-  auto rows =
-      c.Exec(kSelectInstancesSql + SelectionCondition(selection, "id") + " ORDER BY id", params);
-  if (!rows.ok()) return rows.status();
-  std::vector<StoredInstance> result(static_cast<std::size_t>(rows->rows()));
+  AFF_ASSIGN_OR_RETURN(
+      auto rows,
+      c.Exec(kSelectInstancesSql + SelectionCondition(selection, "id") + " ORDER BY id", params));
+  std::vector<StoredInstance> result(static_cast<std::size_t>(rows.rows()));
   std::vector<std::optional<std::int64_t>> metadata_crcs;
-  for (int r = 0; r < rows->rows(); ++r) {
+  for (int r = 0; r < rows.rows(); ++r) {
     StoredInstance& stored = result[static_cast<std::size_t>(r)];
-    stored.instance.id = rows->Int64(r, 0);
-    stored.metadata.created_unix_ms = rows->Int64(r, 1);
-    stored.metadata.name = std::string(rows->Bytes(r, 2));
-    stored.metadata.source = std::string(rows->Bytes(r, 3));
-    stored.metadata.note = std::string(rows->Bytes(r, 4));
-    stored.instance.record.attempts = static_cast<int>(rows->Int64(r, 5));
-    stored.instance.record.successes = static_cast<int>(rows->Int64(r, 6));
-    metadata_crcs.push_back(rows->IsNull(r, 7) ? std::nullopt
-                                               : std::optional<std::int64_t>(rows->Int64(r, 7)));
-    stored.metadata.content_sha256 = std::string(rows->Bytes(r, 8));
+    stored.instance.id = rows.Int64(r, 0);
+    stored.metadata.created_unix_ms = rows.Int64(r, 1);
+    stored.metadata.name = std::string(rows.Bytes(r, 2));
+    stored.metadata.source = std::string(rows.Bytes(r, 3));
+    stored.metadata.note = std::string(rows.Bytes(r, 4));
+    stored.instance.record.attempts = static_cast<int>(rows.Int64(r, 5));
+    stored.instance.record.successes = static_cast<int>(rows.Int64(r, 6));
+    metadata_crcs.push_back(rows.IsNull(r, 7) ? std::nullopt
+                                              : std::optional<std::int64_t>(rows.Int64(r, 7)));
+    stored.metadata.content_sha256 = std::string(rows.Bytes(r, 8));
   }
-  auto labels = c.Exec(kSelectLabelsSql + SelectionCondition(selection, "instance_id") +
-                           " ORDER BY instance_id, label",
-                       params);
-  if (!labels.ok()) return labels.status();
-  for (int r = 0; r < labels->rows(); ++r) {
-    if (StoredInstance* stored = FindLoaded(result, labels->Int64(r, 0))) {
-      stored->instance.labels.emplace_back(labels->Bytes(r, 1));
+  AFF_ASSIGN_OR_RETURN(auto labels,
+                       c.Exec(kSelectLabelsSql + SelectionCondition(selection, "instance_id") +
+                                  " ORDER BY instance_id, label",
+                              params));
+  for (int r = 0; r < labels.rows(); ++r) {
+    if (StoredInstance* stored = FindLoaded(result, labels.Int64(r, 0))) {
+      stored->instance.labels.emplace_back(labels.Bytes(r, 1));
     }
   }
   for (std::size_t i = 0; i < result.size(); ++i) {
     AFF_RETURN_IF_ERROR(VerifyMetadata(result[i], metadata_crcs[i]));
   }
-  auto blobs = c.Exec(
-      kSelectBlobsSql + SelectionCondition(selection, "instance_id") + " ORDER BY instance_id",
-      params);
-  if (!blobs.ok()) return blobs.status();
+  AFF_ASSIGN_OR_RETURN(auto blobs,
+                       c.Exec(kSelectBlobsSql + SelectionCondition(selection, "instance_id") +
+                                  " ORDER BY instance_id",
+                              params));
   std::vector<unsigned> kinds_seen(result.size(), 0);
-  for (int r = 0; r < blobs->rows(); ++r) {
-    StoredInstance* stored = FindLoaded(result, blobs->Int64(r, 0));
+  for (int r = 0; r < blobs.rows(); ++r) {
+    StoredInstance* stored = FindLoaded(result, blobs.Int64(r, 0));
     if (stored == nullptr) continue;
-    AFF_RETURN_IF_ERROR(DecodeStoredBlob(blobs->Bytes(r, 1), blobs->Int64(r, 2), blobs->Int64(r, 3),
-                                         blobs->Bytes(r, 4), stored,
+    AFF_RETURN_IF_ERROR(DecodeStoredBlob(blobs.Bytes(r, 1), blobs.Int64(r, 2), blobs.Int64(r, 3),
+                                         blobs.Bytes(r, 4), stored,
                                          &kinds_seen[stored - result.data()]));
   }
   for (std::size_t i = 0; i < result.size(); ++i) {
@@ -99,17 +115,16 @@ StatusOr<std::vector<StoredInstance>> LoadRows(pg::Connection& c, Selection sele
 
 // The value of a learner_state key; "" when absent.
 StatusOr<std::string> ReadStateValue(pg::Connection& c, const std::string& key) {
-  auto rows = c.Exec("SELECT value FROM learner_state WHERE key = $1", {pg::Text(key)});
-  if (!rows.ok()) return rows.status();
-  if (rows->rows() == 0) return std::string();
-  return std::string(rows->Bytes(0, 0));
+  AFF_ASSIGN_OR_RETURN(auto rows,
+                       c.Exec("SELECT value FROM learner_state WHERE key = $1", {pg::Text(key)}));
+  if (rows.rows() == 0) return std::string();
+  return std::string(rows.Bytes(0, 0));
 }
 
 StatusOr<LearnerState> ReadLearnerState(pg::Connection& c) {
-  auto value = ReadStateValue(c, kLearnerStateKey);
-  if (!value.ok()) return value.status();
-  if (value->empty()) return LearnerState{};
-  return DecodeLearnerState(*value);
+  AFF_ASSIGN_OR_RETURN(auto value, ReadStateValue(c, kLearnerStateKey));
+  if (value.empty()) return LearnerState{};
+  return DecodeLearnerState(value);
 }
 
 Status WriteStateValue(pg::Connection& c, const std::string& key, const std::string& value) {
@@ -196,20 +211,18 @@ StatusOr<core::InstanceId> InsertInstance(pg::Connection& c, std::int64_t seq, c
 
 // Deletes one instance; records its removal at `seq` when it existed. Returns 1 or 0.
 StatusOr<int> DeleteInstance(pg::Connection& c, std::int64_t seq, core::InstanceId id) {
-  auto deleted = c.Exec("DELETE FROM instances WHERE id = $1", {pg::Int(id)});
-  if (!deleted.ok()) return deleted.status();
-  if (deleted->Affected() == 0) return 0;
+  AFF_ASSIGN_OR_RETURN(auto deleted, c.Exec("DELETE FROM instances WHERE id = $1", {pg::Int(id)}));
+  if (deleted.Affected() == 0) return 0;
   AFF_RETURN_IF_ERROR(RecordChange(c, seq, id, "remove"));
   return 1;
 }
 
 StatusOr<std::vector<core::InstanceId>> Ids(pg::Connection& c, const std::string& sql,
                                             const std::vector<pg::Param>& params) {
-  auto rows = c.Exec(sql, params);
-  if (!rows.ok()) return rows.status();
+  AFF_ASSIGN_OR_RETURN(auto rows, c.Exec(sql, params));
   std::vector<core::InstanceId> ids;
-  ids.reserve(static_cast<std::size_t>(rows->rows()));
-  for (int r = 0; r < rows->rows(); ++r) ids.push_back(rows->Int64(r, 0));
+  ids.reserve(static_cast<std::size_t>(rows.rows()));
+  for (int r = 0; r < rows.rows(); ++r) ids.push_back(rows.Int64(r, 0));
   return ids;
 }
 
@@ -257,51 +270,40 @@ StatusOr<std::unique_ptr<PostgresStore>> PostgresStore::Open(const std::string& 
 PostgresStore::~PostgresStore() = default;
 
 StatusOr<std::vector<StoredInstance>> PostgresStore::LoadAll() const {
-  auto c = impl_->pool->Acquire();
-  if (!c.ok()) return c.status();
-  auto transaction = pg::Transaction::Begin(**c, kReadTransaction);
-  if (!transaction.ok()) return transaction.status();
-  return LoadRows(**c, Selection::kAll, 0);
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
+  AFF_ASSIGN_OR_RETURN(auto transaction, pg::Transaction::Begin(*c, kReadTransaction));
+  return LoadRows(*c, Selection::kAll, 0);
 }
 
 StatusOr<std::optional<StoredInstance>> PostgresStore::Get(core::InstanceId id) const {
   if (id <= 0) return std::optional<StoredInstance>();
-  auto c = impl_->pool->Acquire();
-  if (!c.ok()) return c.status();
-  auto transaction = pg::Transaction::Begin(**c, kReadTransaction);
-  if (!transaction.ok()) return transaction.status();
-  auto loaded = LoadRows(**c, Selection::kOne, id);
-  if (!loaded.ok()) return loaded.status();
-  if (loaded->empty()) return std::optional<StoredInstance>();
-  return std::optional<StoredInstance>(std::move(loaded->front()));
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
+  AFF_ASSIGN_OR_RETURN(auto transaction, pg::Transaction::Begin(*c, kReadTransaction));
+  AFF_ASSIGN_OR_RETURN(auto loaded, LoadRows(*c, Selection::kOne, id));
+  if (loaded.empty()) return std::optional<StoredInstance>();
+  return std::optional<StoredInstance>(std::move(loaded.front()));
 }
 
 StatusOr<LearnerState> PostgresStore::LoadLearnerState() const {
-  auto c = impl_->pool->Acquire();
-  if (!c.ok()) return c.status();
-  return ReadLearnerState(**c);
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
+  return ReadLearnerState(*c);
 }
 
 Status PostgresStore::SetMarker(const std::string& key, const std::string& value) {
   if (key.empty() || key == kLearnerStateKey) return core::InvalidArgument("reserved marker key");
-  auto c = impl_->pool->Acquire();
-  if (!c.ok()) return c.status();
-  auto transaction = pg::Transaction::Begin(**c);
-  if (!transaction.ok()) return transaction.status();
-  auto seq = (*c)->QueryInt(kBumpChangeSql);
-  if (!seq.ok()) return seq.status();
+  AFF_ASSIGN_OR_RETURN(Write write, BeginWrite(*impl_->pool));
+  pg::Connection& c = *write.connection;
   const std::string stored_key = kMarkerPrefix + key;
   AFF_RETURN_IF_ERROR(
-      value.empty() ? (*c)->Run("DELETE FROM learner_state WHERE key = $1", {pg::Text(stored_key)})
-                    : WriteStateValue(**c, stored_key, value));
-  AFF_RETURN_IF_ERROR(Notify(**c, *seq));
-  return transaction->Commit();
+      value.empty() ? c.Run("DELETE FROM learner_state WHERE key = $1", {pg::Text(stored_key)})
+                    : WriteStateValue(c, stored_key, value));
+  AFF_RETURN_IF_ERROR(Notify(c, write.seq));
+  return write.transaction.Commit();
 }
 
 StatusOr<std::string> PostgresStore::GetMarker(const std::string& key) const {
-  auto c = impl_->pool->Acquire();
-  if (!c.ok()) return c.status();
-  return ReadStateValue(**c, kMarkerPrefix + key);
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
+  return ReadStateValue(*c, kMarkerPrefix + key);
 }
 
 StatusOr<core::InstanceId> PostgresStore::CommitTeach(const core::TeachPlan& plan,
@@ -311,92 +313,79 @@ StatusOr<core::InstanceId> PostgresStore::CommitTeach(const core::TeachPlan& pla
   std::vector<std::string> labels;
   std::vector<EncodedBlob> blobs;
   if (plan.store) {
-    auto normalized = NormalizedLabels(candidate.labels);
-    if (!normalized.ok()) return normalized.status();
-    labels = std::move(normalized).value();
+    AFF_ASSIGN_OR_RETURN(auto normalized, NormalizedLabels(candidate.labels));
+    labels = std::move(normalized);
     blobs = EncodeRepresentation(candidate.representation);
   }
   const std::string encoded_state = EncodeLearnerState(state);
 
-  auto c = impl_->pool->Acquire();
-  if (!c.ok()) return c.status();
-  auto transaction = pg::Transaction::Begin(**c);
-  if (!transaction.ok()) return transaction.status();
-  // Locks the change head until commit: concurrent commits take sequences in commit order.
-  auto seq = (*c)->QueryInt(kBumpChangeSql);
-  if (!seq.ok()) return seq.status();
+  AFF_ASSIGN_OR_RETURN(Write write, BeginWrite(*impl_->pool));
+  pg::Connection& c = *write.connection;
   core::InstanceId id = 0;
   if (plan.store) {
-    auto inserted = InsertInstance(**c, *seq, 0, labels, metadata, plan.new_record, blobs);
-    if (!inserted.ok()) return inserted.status();
-    id = *inserted;
+    AFF_ASSIGN_OR_RETURN(auto inserted,
+                         InsertInstance(c, write.seq, 0, labels, metadata, plan.new_record, blobs));
+    id = inserted;
   }
   for (const auto& [update_id, record] : plan.record_updates) {
-    auto updated =
-        (*c)->Exec("UPDATE instances SET attempts = $2, successes = $3 WHERE id = $1",
-                   {pg::Int(update_id), pg::Int(record.attempts), pg::Int(record.successes)});
-    if (!updated.ok()) return updated.status();
-    if (updated->Affected() > 0) AFF_RETURN_IF_ERROR(RecordChange(**c, *seq, update_id, "record"));
+    AFF_ASSIGN_OR_RETURN(
+        auto updated,
+        c.Exec("UPDATE instances SET attempts = $2, successes = $3 WHERE id = $1",
+               {pg::Int(update_id), pg::Int(record.attempts), pg::Int(record.successes)}));
+    if (updated.Affected() > 0)
+      AFF_RETURN_IF_ERROR(RecordChange(c, write.seq, update_id, "record"));
   }
   for (core::InstanceId drop : plan.drops) {
-    auto dropped = DeleteInstance(**c, *seq, drop);
-    if (!dropped.ok()) return dropped.status();
+    AFF_RETURN_IF_ERROR(DeleteInstance(c, write.seq, drop).status());
   }
-  AFF_RETURN_IF_ERROR((*c)->Run(
+  AFF_RETURN_IF_ERROR(c.Run(
       "WITH state AS (INSERT INTO learner_state(key, value) VALUES($1, $2) ON CONFLICT(key) DO "
       "UPDATE SET value = EXCLUDED.value) SELECT pg_notify($3, $4)",
-      {pg::Text(kLearnerStateKey), pg::Bytes(encoded_state), pg::Text(kChannel), pg::Int(*seq)}));
-  AFF_RETURN_IF_ERROR(transaction->Commit());
+      {pg::Text(kLearnerStateKey), pg::Bytes(encoded_state), pg::Text(kChannel),
+       pg::Int(write.seq)}));
+  AFF_RETURN_IF_ERROR(write.transaction.Commit());
   return id;
 }
 
 StatusOr<int> PostgresStore::Remove(const std::vector<core::InstanceId>& ids) {
-  auto c = impl_->pool->Acquire();
-  if (!c.ok()) return c.status();
-  auto transaction = pg::Transaction::Begin(**c);
-  if (!transaction.ok()) return transaction.status();
-  auto seq = (*c)->QueryInt(kBumpChangeSql);
-  if (!seq.ok()) return seq.status();
+  AFF_ASSIGN_OR_RETURN(Write write, BeginWrite(*impl_->pool));
+  pg::Connection& c = *write.connection;
   int removed = 0;
   for (core::InstanceId id : ids) {
-    auto dropped = DeleteInstance(**c, *seq, id);
-    if (!dropped.ok()) return dropped.status();
-    removed += *dropped;
+    AFF_ASSIGN_OR_RETURN(auto dropped, DeleteInstance(c, write.seq, id));
+    removed += dropped;
   }
-  AFF_RETURN_IF_ERROR(Notify(**c, *seq));
-  AFF_RETURN_IF_ERROR(transaction->Commit());
+  AFF_RETURN_IF_ERROR(Notify(c, write.seq));
+  AFF_RETURN_IF_ERROR(write.transaction.Commit());
   return removed;
 }
 
 StatusOr<std::vector<core::InstanceId>> PostgresStore::ListIds(const ListQuery& query) const {
-  auto c = impl_->pool->Acquire();
-  if (!c.ok()) return c.status();
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
   const std::int64_t limit =
       query.limit > 0 ? query.limit : std::numeric_limits<std::int64_t>::max();
   if (query.label.empty()) {
-    return Ids(**c, "SELECT id FROM instances WHERE id > $1 ORDER BY id LIMIT $2",
+    return Ids(*c, "SELECT id FROM instances WHERE id > $1 ORDER BY id LIMIT $2",
                {pg::Int(query.after_id), pg::Int(limit)});
   }
-  return Ids(**c,
+  return Ids(*c,
              "SELECT instance_id FROM instance_labels WHERE label = $3 AND instance_id > $1 "
              "ORDER BY instance_id LIMIT $2",
              {pg::Int(query.after_id), pg::Int(limit), pg::Text(query.label)});
 }
 
 StatusOr<std::int64_t> PostgresStore::Count() const {
-  auto c = impl_->pool->Acquire();
-  if (!c.ok()) return c.status();
-  return (*c)->QueryInt("SELECT count(*) FROM instances");
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
+  return c->QueryInt("SELECT count(*) FROM instances");
 }
 
 StatusOr<std::map<std::string, int>> PostgresStore::CountByLabel() const {
-  auto c = impl_->pool->Acquire();
-  if (!c.ok()) return c.status();
-  auto rows = (*c)->Exec("SELECT label, count(*) FROM instance_labels GROUP BY label");
-  if (!rows.ok()) return rows.status();
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
+  AFF_ASSIGN_OR_RETURN(auto rows,
+                       c->Exec("SELECT label, count(*) FROM instance_labels GROUP BY label"));
   std::map<std::string, int> counts;
-  for (int r = 0; r < rows->rows(); ++r) {
-    counts[std::string(rows->Bytes(r, 0))] = static_cast<int>(rows->Int64(r, 1));
+  for (int r = 0; r < rows.rows(); ++r) {
+    counts[std::string(rows.Bytes(r, 0))] = static_cast<int>(rows.Int64(r, 1));
   }
   return counts;
 }
@@ -404,9 +393,8 @@ StatusOr<std::map<std::string, int>> PostgresStore::CountByLabel() const {
 Status PostgresStore::IntegrityCheck() const {
   // Foreign keys and CHECK constraints hold by construction on a server; what can still be
   // wrong is an instance without its labels or its three blobs.
-  auto c = impl_->pool->Acquire();
-  if (!c.ok()) return c.status();
-  AFF_ASSIGN_OR_RETURN(const std::int64_t incomplete, (*c)->QueryInt(kIncompleteInstancesSql));
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
+  AFF_ASSIGN_OR_RETURN(const std::int64_t incomplete, c->QueryInt(kIncompleteInstancesSql));
   return IncompleteInstancesFinding(incomplete);
 }
 
@@ -415,11 +403,9 @@ Status PostgresStore::Backup(const std::string& destination_path) const {
   // knowledge base any daemon or affordance-admin opens. The server's own tools (pg_dump,
   // WAL archiving) remain the way to back the database itself up.
   return WriteBackupFile(destination_path, [this](const std::string& partial) {
-    auto snapshot = Export();
-    if (!snapshot.ok()) return snapshot.status();
-    auto copy = SqliteStore::Open(partial, StoreOptions{});
-    if (!copy.ok()) return copy.status();
-    return (*copy)->Import(*snapshot);  // durable when it returns; closing checkpoints the WAL
+    AFF_ASSIGN_OR_RETURN(auto snapshot, Export());
+    AFF_ASSIGN_OR_RETURN(auto copy, SqliteStore::Open(partial, StoreOptions{}));
+    return (copy)->Import(snapshot);  // durable when it returns; closing checkpoints the WAL
   });
 }
 
@@ -431,27 +417,21 @@ std::int64_t PostgresStore::SizeBytes() const {
 }
 
 StatusOr<ChangeBatch> PostgresStore::ChangesSince(std::int64_t seq) const {
-  auto c = impl_->pool->Acquire();
-  if (!c.ok()) return c.status();
-  auto transaction = pg::Transaction::Begin(**c, kReadTransaction);
-  if (!transaction.ok()) return transaction.status();
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
+  AFF_ASSIGN_OR_RETURN(auto transaction, pg::Transaction::Begin(*c, kReadTransaction));
   ChangeBatch batch;
-  auto latest = (*c)->QueryInt(kLatestChangeSql);
-  if (!latest.ok()) return latest.status();
-  batch.latest_seq = *latest;
+  AFF_ASSIGN_OR_RETURN(auto latest, c->QueryInt(kLatestChangeSql));
+  batch.latest_seq = latest;
   if (batch.latest_seq <= seq) return batch;
-  auto added = LoadRows(**c, Selection::kAddedSince, seq);
-  if (!added.ok()) return added.status();
-  batch.added = std::move(added).value();
-  auto removed = Ids(**c, kRemovedSinceSql, {pg::Int(seq)});
-  if (!removed.ok()) return removed.status();
-  batch.removed = std::move(removed).value();
-  auto records = (*c)->Exec(kRecordsSinceSql, {pg::Int(seq)});
-  if (!records.ok()) return records.status();
-  for (int r = 0; r < records->rows(); ++r) {
+  AFF_ASSIGN_OR_RETURN(auto added, LoadRows(*c, Selection::kAddedSince, seq));
+  batch.added = std::move(added);
+  AFF_ASSIGN_OR_RETURN(auto removed, Ids(*c, kRemovedSinceSql, {pg::Int(seq)}));
+  batch.removed = std::move(removed);
+  AFF_ASSIGN_OR_RETURN(auto records, c->Exec(kRecordsSinceSql, {pg::Int(seq)}));
+  for (int r = 0; r < records.rows(); ++r) {
     batch.record_updates.push_back(
-        {records->Int64(r, 0),
-         {static_cast<int>(records->Int64(r, 1)), static_cast<int>(records->Int64(r, 2))}});
+        {records.Int64(r, 0),
+         {static_cast<int>(records.Int64(r, 1)), static_cast<int>(records.Int64(r, 2))}});
   }
   return batch;
 }
@@ -464,10 +444,10 @@ StatusOr<bool> PostgresStore::WaitForChange(std::int64_t seq, int timeout_ms) co
     return status;
   };
   if (listener == nullptr) {
-    auto connected = pg::Connection::Connect(impl_->uri, shown_, impl_->options.connect_timeout_s,
-                                             SessionSetup(impl_->options));
-    if (!connected.ok()) return connected.status();
-    listener = std::move(connected).value();
+    AFF_ASSIGN_OR_RETURN(auto connected, pg::Connection::Connect(impl_->uri, shown_,
+                                                                 impl_->options.connect_timeout_s,
+                                                                 SessionSetup(impl_->options)));
+    listener = std::move(connected);
     Status listening = listener->RunScript(std::string("LISTEN ") + kChannel);
     if (!listening.ok()) return fail(listening);
   }
@@ -500,27 +480,23 @@ StatusOr<bool> PostgresStore::WaitForChange(std::int64_t seq, int timeout_ms) co
 }
 
 StatusOr<StoreSnapshot> PostgresStore::Export() const {
-  auto c = impl_->pool->Acquire();
-  if (!c.ok()) return c.status();
-  auto transaction = pg::Transaction::Begin(**c, kReadTransaction);
-  if (!transaction.ok()) return transaction.status();
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
+  AFF_ASSIGN_OR_RETURN(auto transaction, pg::Transaction::Begin(*c, kReadTransaction));
   StoreSnapshot snapshot;
-  auto instances = LoadRows(**c, Selection::kAll, 0);
-  if (!instances.ok()) return instances.status();
-  snapshot.instances = std::move(instances).value();
-  auto state = ReadLearnerState(**c);
-  if (!state.ok()) return state.status();
-  snapshot.state = std::move(state).value();
-  auto markers = (*c)->Exec(kMarkersSql);
-  if (!markers.ok()) return markers.status();
-  for (int r = 0; r < markers->rows(); ++r) {
-    snapshot.markers[std::string(markers->Bytes(r, 0))] = std::string(markers->Bytes(r, 1));
+  AFF_ASSIGN_OR_RETURN(auto instances, LoadRows(*c, Selection::kAll, 0));
+  snapshot.instances = std::move(instances);
+  AFF_ASSIGN_OR_RETURN(auto state, ReadLearnerState(*c));
+  snapshot.state = std::move(state);
+  AFF_ASSIGN_OR_RETURN(auto markers, c->Exec(kMarkersSql));
+  for (int r = 0; r < markers.rows(); ++r) {
+    snapshot.markers[std::string(markers.Bytes(r, 0))] = std::string(markers.Bytes(r, 1));
   }
-  auto last = (*c)->QueryInt(
-      "SELECT greatest(coalesce(pg_sequence_last_value(pg_get_serial_sequence('instances', "
-      "'id')::regclass), 0), coalesce((SELECT max(id) FROM instances), 0))");
-  if (!last.ok()) return last.status();
-  snapshot.last_assigned_id = *last;
+  AFF_ASSIGN_OR_RETURN(
+      auto last,
+      c->QueryInt(
+          "SELECT greatest(coalesce(pg_sequence_last_value(pg_get_serial_sequence('instances', "
+          "'id')::regclass), 0), coalesce((SELECT max(id) FROM instances), 0))"));
+  snapshot.last_assigned_id = last;
   return snapshot;
 }
 
@@ -531,36 +507,31 @@ Status PostgresStore::Import(const StoreSnapshot& snapshot) {
     if (!normalized.ok()) return InstanceError(s.instance.id, normalized.status());
     labels.push_back(std::move(normalized).value());
   }
-  auto c = impl_->pool->Acquire();
-  if (!c.ok()) return c.status();
-  auto transaction = pg::Transaction::Begin(**c);
-  if (!transaction.ok()) return transaction.status();
-  auto seq = (*c)->QueryInt(kBumpChangeSql);  // also keeps other writers out until commit
-  if (!seq.ok()) return seq.status();
-  auto held = (*c)->QueryInt(kHeldRowsSql);
-  if (!held.ok()) return held.status();
-  if (*held != 0) {
+  AFF_ASSIGN_OR_RETURN(Write write, BeginWrite(*impl_->pool));
+  pg::Connection& c = *write.connection;
+  AFF_ASSIGN_OR_RETURN(auto held, c.QueryInt(kHeldRowsSql));
+  if (held != 0) {
     return core::FailedPrecondition(shown_ + " is not empty: import only into a new store");
   }
   for (std::size_t i = 0; i < snapshot.instances.size(); ++i) {
     const StoredInstance& s = snapshot.instances[i];
     auto inserted =
-        InsertInstance(**c, *seq, s.instance.id, labels[i], s.metadata, s.instance.record,
+        InsertInstance(c, write.seq, s.instance.id, labels[i], s.metadata, s.instance.record,
                        EncodeRepresentation(s.instance.representation));
     if (!inserted.ok()) return InstanceError(s.instance.id, inserted.status());
   }
   for (const auto& [key, value] : snapshot.markers) {
-    if (!value.empty()) AFF_RETURN_IF_ERROR(WriteStateValue(**c, kMarkerPrefix + key, value));
+    if (!value.empty()) AFF_RETURN_IF_ERROR(WriteStateValue(c, kMarkerPrefix + key, value));
   }
-  AFF_RETURN_IF_ERROR(WriteStateValue(**c, kLearnerStateKey, EncodeLearnerState(snapshot.state)));
+  AFF_RETURN_IF_ERROR(WriteStateValue(c, kLearnerStateKey, EncodeLearnerState(snapshot.state)));
   // The sequence continues after every id the source ever assigned.
-  AFF_RETURN_IF_ERROR((*c)->Run(
+  AFF_RETURN_IF_ERROR(c.Run(
       "SELECT setval(pg_get_serial_sequence('instances', 'id'), greatest($1::bigint, "
       "coalesce((SELECT max(id) FROM instances), 0), 1), $1::bigint > 0 OR EXISTS(SELECT 1 FROM "
       "instances))",
       {pg::Int(snapshot.last_assigned_id)}));
-  AFF_RETURN_IF_ERROR(Notify(**c, *seq));
-  return transaction->Commit();
+  AFF_RETURN_IF_ERROR(Notify(c, write.seq));
+  return write.transaction.Commit();
 }
 
 }  // namespace affordance::storage

@@ -269,21 +269,18 @@ core::Status DecodeInto(BlobKind kind, std::string_view bytes, int format_versio
                         core::Representation* representation) {
   switch (kind) {
     case BlobKind::kCloud: {
-      auto cloud = DecodeCloud(bytes, format_version);
-      if (!cloud.ok()) return cloud.status();
-      representation->cloud = std::move(cloud).value();
+      AFF_ASSIGN_OR_RETURN(auto cloud, DecodeCloud(bytes, format_version));
+      representation->cloud = std::move(cloud);
       return core::Status::Ok();
     }
     case BlobKind::kPrimitives: {
-      auto primitives = DecodePrimitives(bytes, format_version);
-      if (!primitives.ok()) return primitives.status();
-      representation->primitives = std::move(primitives).value();
+      AFF_ASSIGN_OR_RETURN(auto primitives, DecodePrimitives(bytes, format_version));
+      representation->primitives = std::move(primitives);
       return core::Status::Ok();
     }
     case BlobKind::kDescriptor: {
-      auto descriptor = DecodeDescriptor(bytes, format_version);
-      if (!descriptor.ok()) return descriptor.status();
-      representation->descriptor = std::move(descriptor).value();
+      AFF_ASSIGN_OR_RETURN(auto descriptor, DecodeDescriptor(bytes, format_version));
+      representation->descriptor = std::move(descriptor);
       return core::Status::Ok();
     }
   }

@@ -79,38 +79,35 @@ core::Status NewerThanBinary(std::int64_t version) {
 int CurrentSchemaVersion() { return static_cast<int>(Migrations().size()); }
 
 core::StatusOr<int> CheckSchema(sqlite::Database& db) {
-  auto version = db.QueryInt("PRAGMA user_version");
-  if (!version.ok()) return version.status();
-  if (*version > CurrentSchemaVersion()) return NewerThanBinary(*version);
-  if (*version < 0) return core::FailedPrecondition("negative schema version");
-  auto application = db.QueryInt("PRAGMA application_id");
-  if (!application.ok()) return application.status();
-  if (*version > 0 && *application != kApplicationId) {
+  AFF_ASSIGN_OR_RETURN(auto version, db.QueryInt("PRAGMA user_version"));
+  if (version > CurrentSchemaVersion()) return NewerThanBinary(version);
+  if (version < 0) return core::FailedPrecondition("negative schema version");
+  AFF_ASSIGN_OR_RETURN(auto application, db.QueryInt("PRAGMA application_id"));
+  if (version > 0 && application != kApplicationId) {
     return core::FailedPrecondition("not an affordance knowledge base (application_id " +
-                                    std::to_string(*application) + ")");
+                                    std::to_string(application) + ")");
   }
-  if (*version == 0) {
-    auto tables = db.QueryInt("SELECT count(*) FROM sqlite_schema WHERE type = 'table'");
-    if (!tables.ok()) return tables.status();
-    if (*tables > 0) {
+  if (version == 0) {
+    AFF_ASSIGN_OR_RETURN(auto tables,
+                         db.QueryInt("SELECT count(*) FROM sqlite_schema WHERE type = 'table'"));
+    if (tables > 0) {
       return core::FailedPrecondition(
           "not an affordance knowledge base (it has tables but no schema version)");
     }
   }
-  return static_cast<int>(*version);
+  return static_cast<int>(version);
 }
 
 core::Status Migrate(sqlite::Database& db) {
   for (;;) {
-    auto transaction = sqlite::Transaction::BeginImmediate(db);
-    if (!transaction.ok()) return transaction.status();
+    AFF_ASSIGN_OR_RETURN(auto transaction, sqlite::Transaction::BeginImmediate(db));
     auto version = CheckSchema(db);  // re-read under the write lock
     if (!version.ok()) return version.status();
-    if (*version == CurrentSchemaVersion()) return transaction->Commit();
+    if (*version == CurrentSchemaVersion()) return transaction.Commit();
     AFF_RETURN_IF_ERROR(db.Exec(Migrations()[*version]));
     AFF_RETURN_IF_ERROR(db.Exec("PRAGMA application_id = " + std::to_string(kApplicationId)));
     AFF_RETURN_IF_ERROR(db.Exec("PRAGMA user_version = " + std::to_string(*version + 1)));
-    AFF_RETURN_IF_ERROR(transaction->Commit());
+    AFF_RETURN_IF_ERROR(transaction.Commit());
   }
 }
 

@@ -56,21 +56,17 @@ core::Status Database::Exec(const std::string& sql) {
 }
 
 core::StatusOr<std::int64_t> Database::QueryInt(const std::string& sql) {
-  auto statement = Statement::Prepare(db_.get(), sql);
-  if (!statement.ok()) return statement.status();
-  auto row = statement->Step();
-  if (!row.ok()) return row.status();
-  if (!*row) return core::NotFound(sql + ": no row");
-  return statement->ColumnInt64(0);
+  AFF_ASSIGN_OR_RETURN(auto statement, Statement::Prepare(db_.get(), sql));
+  AFF_ASSIGN_OR_RETURN(auto row, statement.Step());
+  if (!row) return core::NotFound(sql + ": no row");
+  return statement.ColumnInt64(0);
 }
 
 core::StatusOr<std::string> Database::QueryText(const std::string& sql) {
-  auto statement = Statement::Prepare(db_.get(), sql);
-  if (!statement.ok()) return statement.status();
-  auto row = statement->Step();
-  if (!row.ok()) return row.status();
-  if (!*row) return core::NotFound(sql + ": no row");
-  return std::string(statement->ColumnText(0));
+  AFF_ASSIGN_OR_RETURN(auto statement, Statement::Prepare(db_.get(), sql));
+  AFF_ASSIGN_OR_RETURN(auto row, statement.Step());
+  if (!row) return core::NotFound(sql + ": no row");
+  return std::string(statement.ColumnText(0));
 }
 
 void Statement::Finalizer::operator()(sqlite3_stmt* statement) const {
@@ -121,9 +117,8 @@ core::StatusOr<bool> Statement::Step() {
 core::Status Statement::Run() {
   ScopedReset reset(*this);
   for (;;) {
-    auto row = Step();
-    if (!row.ok()) return row.status();
-    if (!*row) return core::Status::Ok();
+    AFF_ASSIGN_OR_RETURN(auto row, Step());
+    if (!row) return core::Status::Ok();
   }
 }
 

@@ -50,31 +50,27 @@ Status ConfigureConnection(Database& db, const StoreOptions& options) {
     // gets them by VACUUM in rollback-journal mode (WAL cannot change the page size).
     AFF_RETURN_IF_ERROR(
         db.Exec("PRAGMA page_size = " + std::to_string(options.new_file_page_size)));
-    auto mode = db.QueryText("PRAGMA journal_mode = WAL");
-    if (!mode.ok()) return mode.status();
-    if (*mode != "wal")
-      return core::FailedPrecondition("cannot enable WAL (journal_mode " + *mode + ")");
+    AFF_ASSIGN_OR_RETURN(auto mode, db.QueryText("PRAGMA journal_mode = WAL"));
+    if (mode != "wal")
+      return core::FailedPrecondition("cannot enable WAL (journal_mode " + mode + ")");
   }
   AFF_RETURN_IF_ERROR(
       db.Exec(options.durable ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = OFF"));
   AFF_RETURN_IF_ERROR(db.Exec("PRAGMA foreign_keys = ON"));
-  auto foreign_keys = db.QueryInt("PRAGMA foreign_keys");
-  if (!foreign_keys.ok()) return foreign_keys.status();
-  if (*foreign_keys != 1) return core::FailedPrecondition("SQLite without foreign key support");
+  AFF_ASSIGN_OR_RETURN(auto foreign_keys, db.QueryInt("PRAGMA foreign_keys"));
+  if (foreign_keys != 1) return core::FailedPrecondition("SQLite without foreign key support");
   return Status::Ok();
 }
 
 // Runs an integrity pragma; DataLoss with its first findings unless it answers "ok".
 Status RunCheck(Database& db, const std::string& pragma) {
-  auto statement = Statement::Prepare(db.get(), pragma);
-  if (!statement.ok()) return statement.status();
+  AFF_ASSIGN_OR_RETURN(auto statement, Statement::Prepare(db.get(), pragma));
   std::string findings;
   int rows = 0;
   for (;;) {
-    auto row = statement->Step();
-    if (!row.ok()) return row.status();
-    if (!*row) break;
-    const std::string_view text = statement->ColumnText(0);
+    AFF_ASSIGN_OR_RETURN(auto row, statement.Step());
+    if (!row) break;
+    const std::string_view text = statement.ColumnText(0);
     if (rows++ == 0 && text == "ok") continue;
     if (rows <= 5) findings += (findings.empty() ? "" : "; ") + std::string(text);
   }
@@ -123,9 +119,8 @@ struct SqliteStore::Impl {
          "INSERT OR IGNORE INTO changes(seq, instance_id, kind) VALUES(?1, ?2, ?3)"},
     };
     for (const Spec& spec : specs) {
-      auto statement = Statement::Prepare(db.get(), spec.sql);
-      if (!statement.ok()) return statement.status();
-      *spec.statement = std::move(statement).value();
+      AFF_ASSIGN_OR_RETURN(auto statement, Statement::Prepare(db.get(), spec.sql));
+      *spec.statement = std::move(statement);
     }
     return Status::Ok();
   }
@@ -133,9 +128,8 @@ struct SqliteStore::Impl {
   // Takes the next change sequence (inside the caller's write transaction).
   StatusOr<std::int64_t> BumpChange() {
     ScopedReset reset(bump_change);
-    auto row = bump_change.Step();
-    if (!row.ok()) return row.status();
-    if (!*row) return core::Internal("change_head has no row");
+    AFF_ASSIGN_OR_RETURN(auto row, bump_change.Step());
+    if (!row) return core::Internal("change_head has no row");
     return bump_change.ColumnInt64(0);
   }
 
@@ -187,41 +181,40 @@ struct SqliteStore::Impl {
 
   // Rows written before schema v2 have no metadata checksum: compute and store theirs.
   Status StampMetadataChecksums() {
-    auto transaction = Transaction::BeginImmediate(db);
-    if (!transaction.ok()) return transaction.status();
-    auto rows = Statement::Prepare(
-        db.get(),
-        "SELECT i.id, i.created_ms, i.name, i.source, i.note, group_concat(l.label, char(0)) "
-        "FROM instances i LEFT JOIN instance_labels l ON l.instance_id = i.id "
-        "WHERE i.metadata_crc32 IS NULL GROUP BY i.id");
-    if (!rows.ok()) return rows.status();
+    AFF_ASSIGN_OR_RETURN(auto transaction, Transaction::BeginImmediate(db));
+    AFF_ASSIGN_OR_RETURN(
+        auto rows,
+        Statement::Prepare(
+            db.get(),
+            "SELECT i.id, i.created_ms, i.name, i.source, i.note, group_concat(l.label, char(0)) "
+            "FROM instances i LEFT JOIN instance_labels l ON l.instance_id = i.id "
+            "WHERE i.metadata_crc32 IS NULL GROUP BY i.id"));
     std::vector<std::pair<core::InstanceId, std::uint32_t>> stamps;
     for (;;) {
-      auto row = rows->Step();
-      if (!row.ok()) return row.status();
-      if (!*row) break;
+      AFF_ASSIGN_OR_RETURN(auto row, rows.Step());
+      if (!row) break;
       std::vector<std::string> labels;
-      const std::string_view joined = rows->ColumnText(5);
+      const std::string_view joined = rows.ColumnText(5);
       for (std::size_t start = 0; start < joined.size();) {
         const std::size_t end = std::min(joined.find('\0', start), joined.size());
         labels.emplace_back(joined.substr(start, end - start));
         start = end + 1;
       }
       stamps.emplace_back(
-          rows->ColumnInt64(0),
-          MetadataCrc(rows->ColumnInt64(1), std::string(rows->ColumnText(2)),
-                      std::string(rows->ColumnText(3)), std::string(rows->ColumnText(4)), labels));
+          rows.ColumnInt64(0),
+          MetadataCrc(rows.ColumnInt64(1), std::string(rows.ColumnText(2)),
+                      std::string(rows.ColumnText(3)), std::string(rows.ColumnText(4)), labels));
     }
     if (stamps.empty()) return Status::Ok();
-    auto update =
-        Statement::Prepare(db.get(), "UPDATE instances SET metadata_crc32 = ?2 WHERE id = ?1");
-    if (!update.ok()) return update.status();
+    AFF_ASSIGN_OR_RETURN(
+        auto update,
+        Statement::Prepare(db.get(), "UPDATE instances SET metadata_crc32 = ?2 WHERE id = ?1"));
     for (const auto& [id, crc] : stamps) {
-      AFF_RETURN_IF_ERROR(update->BindInt64(1, id));
-      AFF_RETURN_IF_ERROR(update->BindInt64(2, crc));
-      AFF_RETURN_IF_ERROR(update->Run());
+      AFF_RETURN_IF_ERROR(update.BindInt64(1, id));
+      AFF_RETURN_IF_ERROR(update.BindInt64(2, crc));
+      AFF_RETURN_IF_ERROR(update.Run());
     }
-    return transaction->Commit();
+    return transaction.Commit();
   }
 
   // Loads the selected instances, ordered by id, inside the caller's transaction; `bound` is ?1
@@ -238,55 +231,52 @@ struct SqliteStore::Impl {
 
     std::vector<StoredInstance> result;
     std::vector<std::optional<std::int64_t>> metadata_crcs;  // per result row; null before v2
-    auto instances =
-        prepare(kSelectInstancesSql + SelectionCondition(selection, "id") + " ORDER BY id");
-    if (!instances.ok()) return instances.status();
+    AFF_ASSIGN_OR_RETURN(
+        auto instances,
+        prepare(kSelectInstancesSql + SelectionCondition(selection, "id") + " ORDER BY id"));
     for (;;) {
-      auto row = instances->Step();
-      if (!row.ok()) return row.status();
-      if (!*row) break;
+      AFF_ASSIGN_OR_RETURN(auto row, instances.Step());
+      if (!row) break;
       StoredInstance stored;
-      stored.instance.id = instances->ColumnInt64(0);
-      stored.metadata.created_unix_ms = instances->ColumnInt64(1);
-      stored.metadata.name = std::string(instances->ColumnText(2));
-      stored.metadata.source = std::string(instances->ColumnText(3));
-      stored.metadata.note = std::string(instances->ColumnText(4));
-      stored.instance.record.attempts = static_cast<int>(instances->ColumnInt64(5));
-      stored.instance.record.successes = static_cast<int>(instances->ColumnInt64(6));
-      metadata_crcs.push_back(instances->ColumnIsNull(7)
+      stored.instance.id = instances.ColumnInt64(0);
+      stored.metadata.created_unix_ms = instances.ColumnInt64(1);
+      stored.metadata.name = std::string(instances.ColumnText(2));
+      stored.metadata.source = std::string(instances.ColumnText(3));
+      stored.metadata.note = std::string(instances.ColumnText(4));
+      stored.instance.record.attempts = static_cast<int>(instances.ColumnInt64(5));
+      stored.instance.record.successes = static_cast<int>(instances.ColumnInt64(6));
+      metadata_crcs.push_back(instances.ColumnIsNull(7)
                                   ? std::nullopt
-                                  : std::optional<std::int64_t>(instances->ColumnInt64(7)));
-      stored.metadata.content_sha256 = std::string(instances->ColumnText(8));
+                                  : std::optional<std::int64_t>(instances.ColumnInt64(7)));
+      stored.metadata.content_sha256 = std::string(instances.ColumnText(8));
       result.push_back(std::move(stored));
     }
 
-    auto labels = prepare(kSelectLabelsSql + SelectionCondition(selection, "instance_id") +
-                          " ORDER BY instance_id, label");
-    if (!labels.ok()) return labels.status();
+    AFF_ASSIGN_OR_RETURN(auto labels,
+                         prepare(kSelectLabelsSql + SelectionCondition(selection, "instance_id") +
+                                 " ORDER BY instance_id, label"));
     for (;;) {
-      auto row = labels->Step();
-      if (!row.ok()) return row.status();
-      if (!*row) break;
-      if (StoredInstance* stored = FindLoaded(result, labels->ColumnInt64(0))) {
-        stored->instance.labels.emplace_back(labels->ColumnText(1));
+      AFF_ASSIGN_OR_RETURN(auto row, labels.Step());
+      if (!row) break;
+      if (StoredInstance* stored = FindLoaded(result, labels.ColumnInt64(0))) {
+        stored->instance.labels.emplace_back(labels.ColumnText(1));
       }
     }
     for (std::size_t i = 0; i < result.size(); ++i) {
       AFF_RETURN_IF_ERROR(VerifyMetadata(result[i], metadata_crcs[i]));
     }
 
-    auto blobs = prepare(kSelectBlobsSql + SelectionCondition(selection, "instance_id") +
-                         " ORDER BY instance_id");
-    if (!blobs.ok()) return blobs.status();
+    AFF_ASSIGN_OR_RETURN(auto blobs,
+                         prepare(kSelectBlobsSql + SelectionCondition(selection, "instance_id") +
+                                 " ORDER BY instance_id"));
     std::vector<unsigned> kinds_seen(result.size(), 0);
     for (;;) {
-      auto row = blobs->Step();
-      if (!row.ok()) return row.status();
-      if (!*row) break;
-      StoredInstance* stored = FindLoaded(result, blobs->ColumnInt64(0));
+      AFF_ASSIGN_OR_RETURN(auto row, blobs.Step());
+      if (!row) break;
+      StoredInstance* stored = FindLoaded(result, blobs.ColumnInt64(0));
       if (stored == nullptr) continue;
-      AFF_RETURN_IF_ERROR(DecodeStoredBlob(blobs->ColumnText(1), blobs->ColumnInt64(2),
-                                           blobs->ColumnInt64(3), blobs->ColumnBlob(4), stored,
+      AFF_RETURN_IF_ERROR(DecodeStoredBlob(blobs.ColumnText(1), blobs.ColumnInt64(2),
+                                           blobs.ColumnInt64(3), blobs.ColumnBlob(4), stored,
                                            &kinds_seen[stored - result.data()]));
     }
     for (std::size_t i = 0; i < result.size(); ++i) {
@@ -296,27 +286,25 @@ struct SqliteStore::Impl {
   }
 
   StatusOr<std::vector<StoredInstance>> Load(Selection selection, std::int64_t bound) {
-    auto transaction = Transaction::BeginRead(db);
-    if (!transaction.ok()) return transaction.status();
+    AFF_ASSIGN_OR_RETURN(auto transaction, Transaction::BeginRead(db));
     return LoadRows(selection, bound);  // the read transaction ends (nothing was written)
   }
 
   // The ids removed after change `seq`, ascending.
   StatusOr<std::vector<core::InstanceId>> RemovedIds(std::int64_t seq) {
-    auto statement = Statement::Prepare(db.get(), kRemovedSinceSql);
-    if (!statement.ok()) return statement.status();
-    AFF_RETURN_IF_ERROR(statement->BindInt64(1, seq));
-    return ColumnIds(*statement);
+    AFF_ASSIGN_OR_RETURN(auto statement, Statement::Prepare(db.get(), kRemovedSinceSql));
+    AFF_RETURN_IF_ERROR(statement.BindInt64(1, seq));
+    return ColumnIds(statement);
   }
 
   StatusOr<std::string> ReadStateValue(const std::string& key) {
-    auto statement = Statement::Prepare(db.get(), "SELECT value FROM learner_state WHERE key = ?1");
-    if (!statement.ok()) return statement.status();
-    AFF_RETURN_IF_ERROR(statement->BindText(1, key));
-    auto row = statement->Step();
-    if (!row.ok()) return row.status();
-    if (!*row) return std::string();
-    return std::string(statement->ColumnBlob(0));
+    AFF_ASSIGN_OR_RETURN(
+        auto statement,
+        Statement::Prepare(db.get(), "SELECT value FROM learner_state WHERE key = ?1"));
+    AFF_RETURN_IF_ERROR(statement.BindText(1, key));
+    AFF_ASSIGN_OR_RETURN(auto row, statement.Step());
+    if (!row) return std::string();
+    return std::string(statement.ColumnBlob(0));
   }
 };
 
@@ -328,9 +316,8 @@ StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::string& path
   }
   std::unique_ptr<StoreLock> lock;
   if (options.exclusive && !options.read_only) {
-    auto acquired = StoreLock::Acquire(path);
-    if (!acquired.ok()) return acquired.status();
-    lock = std::move(acquired).value();
+    AFF_ASSIGN_OR_RETURN(auto acquired, StoreLock::Acquire(path));
+    lock = std::move(acquired);
   }
   std::error_code size_error;
   if (FileExists(path) && std::filesystem::file_size(path, size_error) == 0 && !size_error) {
@@ -343,17 +330,16 @@ StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::string& path
   if (!options.read_only && options.create_if_missing) flags |= SQLITE_OPEN_CREATE;
   flags |= SQLITE_OPEN_NOMUTEX;  // Impl::mu serialises the connection's users
 
-  auto db = Database::Open(path, flags);
-  if (!db.ok()) return db.status();
-  const int rc = sqlite3_busy_timeout(db->get(), options.busy_timeout_ms);
-  if (rc != SQLITE_OK) return sqlite::ToStatus(rc, db->get(), "busy_timeout");
+  AFF_ASSIGN_OR_RETURN(auto db, Database::Open(path, flags));
+  const int rc = sqlite3_busy_timeout(db.get(), options.busy_timeout_ms);
+  if (rc != SQLITE_OK) return sqlite::ToStatus(rc, db.get(), "busy_timeout");
   // Refuse a newer (or foreign) schema before changing anything in the file.
-  auto version = CheckSchema(*db);
+  auto version = CheckSchema(db);
   if (!version.ok())
     return Status(version.status().code(), path + ": " + version.status().message());
-  AFF_RETURN_IF_ERROR(ConfigureConnection(*db, options));
+  AFF_RETURN_IF_ERROR(ConfigureConnection(db, options));
   if (options.quick_check_on_open) {
-    Status check = RunCheck(*db, "PRAGMA quick_check");
+    Status check = RunCheck(db, "PRAGMA quick_check");
     if (!check.ok()) return Status(check.code(), path + ": " + check.message());
   }
   if (*version < CurrentSchemaVersion()) {
@@ -362,7 +348,7 @@ StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::string& path
           path + ": database schema v" + std::to_string(*version) + " needs migrating to v" +
           std::to_string(CurrentSchemaVersion()) + "; open it read-write once");
     }
-    Status migrated = Migrate(*db);
+    Status migrated = Migrate(db);
     if (!migrated.ok()) return Status(migrated.code(), path + ": " + migrated.message());
   }
 
@@ -370,7 +356,7 @@ StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::string& path
   store->path_ = path;
   store->impl_ = std::make_unique<Impl>();
   store->impl_->options = options;
-  store->impl_->db = std::move(db).value();
+  store->impl_->db = std::move(db);
   store->impl_->lock = std::move(lock);
   AFF_RETURN_IF_ERROR(store->impl_->Prepare());
   if (!options.read_only) AFF_RETURN_IF_ERROR(store->impl_->StampMetadataChecksums());
@@ -387,36 +373,31 @@ StatusOr<std::vector<StoredInstance>> SqliteStore::LoadAll() const {
 StatusOr<std::optional<StoredInstance>> SqliteStore::Get(core::InstanceId id) const {
   if (id <= 0) return std::optional<StoredInstance>();
   std::lock_guard<std::mutex> lock(impl_->mu);
-  auto loaded = impl_->Load(Selection::kOne, id);
-  if (!loaded.ok()) return loaded.status();
-  if (loaded->empty()) return std::optional<StoredInstance>();
-  return std::optional<StoredInstance>(std::move(loaded->front()));
+  AFF_ASSIGN_OR_RETURN(auto loaded, impl_->Load(Selection::kOne, id));
+  if (loaded.empty()) return std::optional<StoredInstance>();
+  return std::optional<StoredInstance>(std::move(loaded.front()));
 }
 
 StatusOr<LearnerState> SqliteStore::LoadLearnerState() const {
   std::lock_guard<std::mutex> lock(impl_->mu);
-  auto value = impl_->ReadStateValue(kLearnerStateKey);
-  if (!value.ok()) return value.status();
-  if (value->empty()) return LearnerState{};
-  return DecodeLearnerState(*value);
+  AFF_ASSIGN_OR_RETURN(auto value, impl_->ReadStateValue(kLearnerStateKey));
+  if (value.empty()) return LearnerState{};
+  return DecodeLearnerState(value);
 }
 
 Status SqliteStore::SetMarker(const std::string& key, const std::string& value) {
   if (key.empty() || key == kLearnerStateKey) return core::InvalidArgument("reserved marker key");
   std::lock_guard<std::mutex> lock(impl_->mu);
-  auto transaction = Transaction::BeginImmediate(impl_->db);
-  if (!transaction.ok()) return transaction.status();
+  AFF_ASSIGN_OR_RETURN(auto transaction, Transaction::BeginImmediate(impl_->db));
   const std::string sql = value.empty() ? "DELETE FROM learner_state WHERE key = ?1"
                                         : "INSERT OR REPLACE INTO learner_state(key, value) "
                                           "VALUES(?1, CAST(?2 AS BLOB))";
-  auto statement = Statement::Prepare(impl_->db.get(), sql.c_str());
-  if (!statement.ok()) return statement.status();
-  AFF_RETURN_IF_ERROR(statement->BindText(1, std::string(kMarkerPrefix) + key));
-  if (!value.empty()) AFF_RETURN_IF_ERROR(statement->BindText(2, value));
-  AFF_RETURN_IF_ERROR(statement->Run());
-  auto seq = impl_->BumpChange();
-  if (!seq.ok()) return seq.status();
-  return transaction->Commit();
+  AFF_ASSIGN_OR_RETURN(auto statement, Statement::Prepare(impl_->db.get(), sql.c_str()));
+  AFF_RETURN_IF_ERROR(statement.BindText(1, std::string(kMarkerPrefix) + key));
+  if (!value.empty()) AFF_RETURN_IF_ERROR(statement.BindText(2, value));
+  AFF_RETURN_IF_ERROR(statement.Run());
+  AFF_RETURN_IF_ERROR(impl_->BumpChange().status());
+  return transaction.Commit();
 }
 
 StatusOr<std::string> SqliteStore::GetMarker(const std::string& key) const {
@@ -431,24 +412,21 @@ StatusOr<core::InstanceId> SqliteStore::CommitTeach(const core::TeachPlan& plan,
   std::vector<std::string> labels;
   std::vector<EncodedBlob> blobs;
   if (plan.store) {
-    auto normalized = NormalizedLabels(candidate.labels);
-    if (!normalized.ok()) return normalized.status();
-    labels = std::move(normalized).value();
+    AFF_ASSIGN_OR_RETURN(auto normalized, NormalizedLabels(candidate.labels));
+    labels = std::move(normalized);
     blobs = EncodeRepresentation(candidate.representation);  // before taking the lock
   }
   const std::string encoded_state = EncodeLearnerState(state);
 
   std::lock_guard<std::mutex> lock(impl_->mu);
-  auto transaction = Transaction::BeginImmediate(impl_->db);
-  if (!transaction.ok()) return transaction.status();
-  auto seq = impl_->BumpChange();
-  if (!seq.ok()) return seq.status();
+  AFF_ASSIGN_OR_RETURN(auto transaction, Transaction::BeginImmediate(impl_->db));
+  AFF_ASSIGN_OR_RETURN(auto seq, impl_->BumpChange());
   core::InstanceId id = 0;
   if (plan.store) {
-    auto inserted = impl_->InsertInstance(0, labels, metadata, plan.new_record, blobs);
-    if (!inserted.ok()) return inserted.status();
-    id = *inserted;
-    AFF_RETURN_IF_ERROR(impl_->RecordChange(*seq, id, "add"));
+    AFF_ASSIGN_OR_RETURN(auto inserted,
+                         impl_->InsertInstance(0, labels, metadata, plan.new_record, blobs));
+    id = inserted;
+    AFF_RETURN_IF_ERROR(impl_->RecordChange(seq, id, "add"));
   }
   for (const auto& [update_id, record] : plan.record_updates) {
     AFF_RETURN_IF_ERROR(impl_->update_record.BindInt64(1, update_id));
@@ -456,38 +434,36 @@ StatusOr<core::InstanceId> SqliteStore::CommitTeach(const core::TeachPlan& plan,
     AFF_RETURN_IF_ERROR(impl_->update_record.BindInt64(3, record.successes));
     AFF_RETURN_IF_ERROR(impl_->update_record.Run());
     if (sqlite3_changes(impl_->db.get()) > 0) {
-      AFF_RETURN_IF_ERROR(impl_->RecordChange(*seq, update_id, "record"));
+      AFF_RETURN_IF_ERROR(impl_->RecordChange(seq, update_id, "record"));
     }
   }
   for (core::InstanceId drop : plan.drops) {
     AFF_RETURN_IF_ERROR(impl_->delete_instance.BindInt64(1, drop));
     AFF_RETURN_IF_ERROR(impl_->delete_instance.Run());
     if (sqlite3_changes(impl_->db.get()) > 0) {
-      AFF_RETURN_IF_ERROR(impl_->RecordChange(*seq, drop, "remove"));
+      AFF_RETURN_IF_ERROR(impl_->RecordChange(seq, drop, "remove"));
     }
   }
   AFF_RETURN_IF_ERROR(impl_->upsert_state.BindText(1, kLearnerStateKey));
   AFF_RETURN_IF_ERROR(impl_->upsert_state.BindBlob(2, encoded_state));
   AFF_RETURN_IF_ERROR(impl_->upsert_state.Run());
-  AFF_RETURN_IF_ERROR(transaction->Commit());
+  AFF_RETURN_IF_ERROR(transaction.Commit());
   return id;
 }
 
 StatusOr<int> SqliteStore::Remove(const std::vector<core::InstanceId>& ids) {
   std::lock_guard<std::mutex> lock(impl_->mu);
-  auto transaction = Transaction::BeginImmediate(impl_->db);
-  if (!transaction.ok()) return transaction.status();
-  auto seq = impl_->BumpChange();
-  if (!seq.ok()) return seq.status();
+  AFF_ASSIGN_OR_RETURN(auto transaction, Transaction::BeginImmediate(impl_->db));
+  AFF_ASSIGN_OR_RETURN(auto seq, impl_->BumpChange());
   int removed = 0;
   for (core::InstanceId id : ids) {
     AFF_RETURN_IF_ERROR(impl_->delete_instance.BindInt64(1, id));
     AFF_RETURN_IF_ERROR(impl_->delete_instance.Run());
     const int changed = sqlite3_changes(impl_->db.get());
     removed += changed;
-    if (changed > 0) AFF_RETURN_IF_ERROR(impl_->RecordChange(*seq, id, "remove"));
+    if (changed > 0) AFF_RETURN_IF_ERROR(impl_->RecordChange(seq, id, "remove"));
   }
-  AFF_RETURN_IF_ERROR(transaction->Commit());
+  AFF_RETURN_IF_ERROR(transaction.Commit());
   return removed;
 }
 
@@ -498,12 +474,11 @@ StatusOr<std::vector<core::InstanceId>> SqliteStore::ListIds(const ListQuery& qu
           ? "SELECT id FROM instances WHERE id > ?1 ORDER BY id LIMIT ?2"
           : "SELECT instance_id FROM instance_labels WHERE label = ?3 AND instance_id > ?1 "
             "ORDER BY instance_id LIMIT ?2";
-  auto statement = Statement::Prepare(impl_->db.get(), sql);
-  if (!statement.ok()) return statement.status();
-  AFF_RETURN_IF_ERROR(statement->BindInt64(1, query.after_id));
-  AFF_RETURN_IF_ERROR(statement->BindInt64(2, query.limit > 0 ? query.limit : -1));
-  if (!query.label.empty()) AFF_RETURN_IF_ERROR(statement->BindText(3, query.label));
-  return ColumnIds(*statement);
+  AFF_ASSIGN_OR_RETURN(auto statement, Statement::Prepare(impl_->db.get(), sql));
+  AFF_RETURN_IF_ERROR(statement.BindInt64(1, query.after_id));
+  AFF_RETURN_IF_ERROR(statement.BindInt64(2, query.limit > 0 ? query.limit : -1));
+  if (!query.label.empty()) AFF_RETURN_IF_ERROR(statement.BindText(3, query.label));
+  return ColumnIds(statement);
 }
 
 StatusOr<std::int64_t> SqliteStore::Count() const {
@@ -513,43 +488,37 @@ StatusOr<std::int64_t> SqliteStore::Count() const {
 
 StatusOr<std::map<std::string, int>> SqliteStore::CountByLabel() const {
   std::lock_guard<std::mutex> lock(impl_->mu);
-  auto statement = Statement::Prepare(impl_->db.get(),
-                                      "SELECT label, count(*) FROM instance_labels GROUP BY label");
-  if (!statement.ok()) return statement.status();
+  AFF_ASSIGN_OR_RETURN(
+      auto statement,
+      Statement::Prepare(impl_->db.get(),
+                         "SELECT label, count(*) FROM instance_labels GROUP BY label"));
   std::map<std::string, int> counts;
   for (;;) {
-    auto row = statement->Step();
-    if (!row.ok()) return row.status();
-    if (!*row) return counts;
-    counts[std::string(statement->ColumnText(0))] = static_cast<int>(statement->ColumnInt64(1));
+    AFF_ASSIGN_OR_RETURN(auto row, statement.Step());
+    if (!row) return counts;
+    counts[std::string(statement.ColumnText(0))] = static_cast<int>(statement.ColumnInt64(1));
   }
 }
 
 StatusOr<ChangeBatch> SqliteStore::ChangesSince(std::int64_t seq) const {
   std::lock_guard<std::mutex> lock(impl_->mu);
-  auto transaction = Transaction::BeginRead(impl_->db);
-  if (!transaction.ok()) return transaction.status();
+  AFF_ASSIGN_OR_RETURN(auto transaction, Transaction::BeginRead(impl_->db));
   ChangeBatch batch;
-  auto latest = impl_->db.QueryInt(kLatestChangeSql);
-  if (!latest.ok()) return latest.status();
-  batch.latest_seq = *latest;
+  AFF_ASSIGN_OR_RETURN(auto latest, impl_->db.QueryInt(kLatestChangeSql));
+  batch.latest_seq = latest;
   if (batch.latest_seq <= seq) return batch;
-  auto added = impl_->LoadRows(Selection::kAddedSince, seq);
-  if (!added.ok()) return added.status();
-  batch.added = std::move(added).value();
-  auto removed = impl_->RemovedIds(seq);
-  if (!removed.ok()) return removed.status();
-  batch.removed = std::move(removed).value();
-  auto records = Statement::Prepare(impl_->db.get(), kRecordsSinceSql);
-  if (!records.ok()) return records.status();
-  AFF_RETURN_IF_ERROR(records->BindInt64(1, seq));
+  AFF_ASSIGN_OR_RETURN(auto added, impl_->LoadRows(Selection::kAddedSince, seq));
+  batch.added = std::move(added);
+  AFF_ASSIGN_OR_RETURN(auto removed, impl_->RemovedIds(seq));
+  batch.removed = std::move(removed);
+  AFF_ASSIGN_OR_RETURN(auto records, Statement::Prepare(impl_->db.get(), kRecordsSinceSql));
+  AFF_RETURN_IF_ERROR(records.BindInt64(1, seq));
   for (;;) {
-    auto row = records->Step();
-    if (!row.ok()) return row.status();
-    if (!*row) break;
+    AFF_ASSIGN_OR_RETURN(auto row, records.Step());
+    if (!row) break;
     batch.record_updates.push_back(
-        {records->ColumnInt64(0),
-         {static_cast<int>(records->ColumnInt64(1)), static_cast<int>(records->ColumnInt64(2))}});
+        {records.ColumnInt64(0),
+         {static_cast<int>(records.ColumnInt64(1)), static_cast<int>(records.ColumnInt64(2))}});
   }
   return batch;
 }
@@ -571,32 +540,27 @@ StatusOr<bool> SqliteStore::WaitForChange(std::int64_t seq, int timeout_ms) cons
 
 StatusOr<StoreSnapshot> SqliteStore::Export() const {
   std::lock_guard<std::mutex> lock(impl_->mu);
-  auto transaction = Transaction::BeginRead(impl_->db);
-  if (!transaction.ok()) return transaction.status();
+  AFF_ASSIGN_OR_RETURN(auto transaction, Transaction::BeginRead(impl_->db));
   StoreSnapshot snapshot;
-  auto instances = impl_->LoadRows(Selection::kAll, 0);
-  if (!instances.ok()) return instances.status();
-  snapshot.instances = std::move(instances).value();
-  auto state = impl_->ReadStateValue(kLearnerStateKey);
-  if (!state.ok()) return state.status();
-  if (!state->empty()) {
-    auto decoded = DecodeLearnerState(*state);
-    if (!decoded.ok()) return decoded.status();
-    snapshot.state = std::move(decoded).value();
+  AFF_ASSIGN_OR_RETURN(auto instances, impl_->LoadRows(Selection::kAll, 0));
+  snapshot.instances = std::move(instances);
+  AFF_ASSIGN_OR_RETURN(auto state, impl_->ReadStateValue(kLearnerStateKey));
+  if (!state.empty()) {
+    AFF_ASSIGN_OR_RETURN(auto decoded, DecodeLearnerState(state));
+    snapshot.state = std::move(decoded);
   }
-  auto markers = Statement::Prepare(impl_->db.get(), kMarkersSql);
-  if (!markers.ok()) return markers.status();
+  AFF_ASSIGN_OR_RETURN(auto markers, Statement::Prepare(impl_->db.get(), kMarkersSql));
   for (;;) {
-    auto row = markers->Step();
-    if (!row.ok()) return row.status();
-    if (!*row) break;
-    snapshot.markers[std::string(markers->ColumnText(0))] = std::string(markers->ColumnBlob(1));
+    AFF_ASSIGN_OR_RETURN(auto row, markers.Step());
+    if (!row) break;
+    snapshot.markers[std::string(markers.ColumnText(0))] = std::string(markers.ColumnBlob(1));
   }
-  auto last = impl_->db.QueryInt(
-      "SELECT max(coalesce((SELECT seq FROM sqlite_sequence WHERE name = 'instances'), 0), "
-      "coalesce((SELECT max(id) FROM instances), 0))");
-  if (!last.ok()) return last.status();
-  snapshot.last_assigned_id = *last;
+  AFF_ASSIGN_OR_RETURN(
+      auto last,
+      impl_->db.QueryInt(
+          "SELECT max(coalesce((SELECT seq FROM sqlite_sequence WHERE name = 'instances'), 0), "
+          "coalesce((SELECT max(id) FROM instances), 0))"));
+  snapshot.last_assigned_id = last;
   return snapshot;
 }
 
@@ -608,21 +572,18 @@ Status SqliteStore::Import(const StoreSnapshot& snapshot) {
     labels.push_back(std::move(normalized).value());
   }
   std::lock_guard<std::mutex> lock(impl_->mu);
-  auto transaction = Transaction::BeginImmediate(impl_->db);
-  if (!transaction.ok()) return transaction.status();
-  auto held = impl_->db.QueryInt(kHeldRowsSql);
-  if (!held.ok()) return held.status();
-  if (*held != 0) {
+  AFF_ASSIGN_OR_RETURN(auto transaction, Transaction::BeginImmediate(impl_->db));
+  AFF_ASSIGN_OR_RETURN(auto held, impl_->db.QueryInt(kHeldRowsSql));
+  if (held != 0) {
     return core::FailedPrecondition(path_ + " is not empty: import only into a new store");
   }
-  auto seq = impl_->BumpChange();
-  if (!seq.ok()) return seq.status();
+  AFF_ASSIGN_OR_RETURN(auto seq, impl_->BumpChange());
   for (std::size_t i = 0; i < snapshot.instances.size(); ++i) {
     const StoredInstance& s = snapshot.instances[i];
     auto inserted = impl_->InsertInstance(s.instance.id, labels[i], s.metadata, s.instance.record,
                                           EncodeRepresentation(s.instance.representation));
     if (!inserted.ok()) return InstanceError(s.instance.id, inserted.status());
-    AFF_RETURN_IF_ERROR(impl_->RecordChange(*seq, *inserted, "add"));
+    AFF_RETURN_IF_ERROR(impl_->RecordChange(seq, *inserted, "add"));
   }
   for (const auto& [key, value] : snapshot.markers) {
     if (value.empty()) continue;
@@ -634,29 +595,31 @@ Status SqliteStore::Import(const StoreSnapshot& snapshot) {
   AFF_RETURN_IF_ERROR(impl_->upsert_state.BindBlob(2, EncodeLearnerState(snapshot.state)));
   AFF_RETURN_IF_ERROR(impl_->upsert_state.Run());
   // AUTOINCREMENT's high-water mark: ids up to last_assigned_id were used in the source.
-  auto floor = Statement::Prepare(
-      impl_->db.get(),
-      "INSERT INTO sqlite_sequence(name, seq) SELECT 'instances', ?1 WHERE NOT EXISTS("
-      "SELECT 1 FROM sqlite_sequence WHERE name = 'instances')");
-  if (!floor.ok()) return floor.status();
-  AFF_RETURN_IF_ERROR(floor->BindInt64(1, snapshot.last_assigned_id));
-  AFF_RETURN_IF_ERROR(floor->Run());
-  auto raise = Statement::Prepare(
-      impl_->db.get(), "UPDATE sqlite_sequence SET seq = max(seq, ?1) WHERE name = 'instances'");
-  if (!raise.ok()) return raise.status();
-  AFF_RETURN_IF_ERROR(raise->BindInt64(1, snapshot.last_assigned_id));
-  AFF_RETURN_IF_ERROR(raise->Run());
-  return transaction->Commit();
+  AFF_ASSIGN_OR_RETURN(
+      auto floor,
+      Statement::Prepare(
+          impl_->db.get(),
+          "INSERT INTO sqlite_sequence(name, seq) SELECT 'instances', ?1 WHERE NOT EXISTS("
+          "SELECT 1 FROM sqlite_sequence WHERE name = 'instances')"));
+  AFF_RETURN_IF_ERROR(floor.BindInt64(1, snapshot.last_assigned_id));
+  AFF_RETURN_IF_ERROR(floor.Run());
+  AFF_ASSIGN_OR_RETURN(
+      auto raise,
+      Statement::Prepare(impl_->db.get(),
+                         "UPDATE sqlite_sequence SET seq = max(seq, ?1) WHERE name = 'instances'"));
+  AFF_RETURN_IF_ERROR(raise.BindInt64(1, snapshot.last_assigned_id));
+  AFF_RETURN_IF_ERROR(raise.Run());
+  return transaction.Commit();
 }
 
 Status SqliteStore::IntegrityCheck() const {
   std::lock_guard<std::mutex> lock(impl_->mu);
   AFF_RETURN_IF_ERROR(RunCheck(impl_->db, "PRAGMA integrity_check"));
   // foreign_key_check answers one row per orphan and nothing when all is well.
-  auto orphans = impl_->db.QueryInt("SELECT count(*) FROM pragma_foreign_key_check");
-  if (!orphans.ok()) return orphans.status();
-  if (*orphans != 0) {
-    return core::DataLoss(std::to_string(*orphans) + " rows reference missing instances");
+  AFF_ASSIGN_OR_RETURN(auto orphans,
+                       impl_->db.QueryInt("SELECT count(*) FROM pragma_foreign_key_check"));
+  if (orphans != 0) {
+    return core::DataLoss(std::to_string(orphans) + " rows reference missing instances");
   }
   AFF_ASSIGN_OR_RETURN(const std::int64_t incomplete, impl_->db.QueryInt(kIncompleteInstancesSql));
   return IncompleteInstancesFinding(incomplete);
@@ -665,13 +628,12 @@ Status SqliteStore::IntegrityCheck() const {
 Status SqliteStore::Backup(const std::string& destination_path) const {
   return WriteBackupFile(destination_path, [this](const std::string& partial) {
     // Its own read-only connection: a WAL reader, so the writer is never blocked by the copy.
-    auto db = Database::Open(path_, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
-    if (!db.ok()) return db.status();
-    sqlite3_busy_timeout(db->get(), impl_->options.busy_timeout_ms);
-    auto vacuum = Statement::Prepare(db->get(), "VACUUM INTO ?1");
-    if (!vacuum.ok()) return vacuum.status();
-    AFF_RETURN_IF_ERROR(vacuum->BindText(1, partial));
-    return vacuum->Run();
+    AFF_ASSIGN_OR_RETURN(auto db,
+                         Database::Open(path_, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX));
+    sqlite3_busy_timeout(db.get(), impl_->options.busy_timeout_ms);
+    AFF_ASSIGN_OR_RETURN(auto vacuum, Statement::Prepare(db.get(), "VACUUM INTO ?1"));
+    AFF_RETURN_IF_ERROR(vacuum.BindText(1, partial));
+    return vacuum.Run();
   });
 }
 

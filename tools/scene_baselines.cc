@@ -72,7 +72,7 @@ TableCut CutAboveTable(const CloudT::Ptr& valid, const core::SceneConfig& cuts, 
   sac.setOptimizeCoefficients(true);
   sac.setModelType(pcl::SACMODEL_PLANE);
   sac.setMethodType(pcl::SAC_RANSAC);
-  sac.setDistanceThreshold(cuts.plane_distance);
+  sac.setDistanceThreshold(cuts.plane_distance_m);
   sac.setMaxIterations(cuts.plane_iterations);
   sac.setInputCloud(cut.voxels);
   sac.segment(*inliers, *plane);
@@ -95,7 +95,7 @@ TableCut CutAboveTable(const CloudT::Ptr& valid, const core::SceneConfig& cuts, 
   prism.setInputCloud(cut.voxels);
   prism.setInputPlanarHull(hull);
   // The prism keeps (min, max]; SegmentScene keeps min_height < h <= max_height.
-  prism.setHeightLimits(cuts.min_height, cuts.max_height);
+  prism.setHeightLimits(cuts.min_height_m, cuts.max_height_m);
   pcl::PointIndices above;
   prism.segment(above);
   for (int v : above.indices) cut.in_prism[static_cast<std::size_t>(v)] = true;
@@ -124,7 +124,7 @@ Segments FromLabels(const std::vector<std::uint32_t>& label_of_valid,
 
 Segments PclTabletop(const core::Cloud& cloud, const core::SceneConfig& cuts,
                      const TabletopOptions& options) {
-  const ValidPoints valid = Valid(cloud, cuts.max_depth);
+  const ValidPoints valid = Valid(cloud, cuts.max_depth_m);
   if (valid.cloud->empty()) return {};
   const TableCut cut = CutAboveTable(valid.cloud, cuts, options.voxel_size);
   pcl::IndicesPtr objects(new pcl::Indices);
@@ -154,7 +154,7 @@ Segments PclTabletop(const core::Cloud& cloud, const core::SceneConfig& cuts,
 }
 
 Segments PclLccp(const core::Cloud& cloud, const core::SceneConfig& cuts, const LccpOptions& o) {
-  const ValidPoints valid = Valid(cloud, cuts.max_depth);
+  const ValidPoints valid = Valid(cloud, cuts.max_depth_m);
   if (valid.cloud->empty()) return {};
   const TableCut cut = CutAboveTable(valid.cloud, cuts, o.cut_voxel_size);
   CloudT::Ptr kept(new CloudT);

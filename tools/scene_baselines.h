@@ -1,8 +1,8 @@
 #pragma once
 // Stock-PCL raw-scene segmenters, the peers our core/scene is measured against (tools only,
 // never linked into the daemon). Both take the same range and height cuts as SegmentScene
-// (SceneConfig::max_depth, min_height, max_height, min/max_object_points) and return segments as
-// indices into the input cloud, so core's EvaluateSegmentation scores all methods alike.
+// (SceneConfig::max_depth_m, min_height_m, max_height_m, min/max_object_points) and return segments
+// as indices into the input cloud, so core's EvaluateSegmentation scores all methods alike.
 //
 // Shared cut (PCL's textbook tabletop front end): points with z <= max_depth; VoxelGrid with
 // voxel_size (leaf layout kept, to map every point to its voxel); SACSegmentation plane

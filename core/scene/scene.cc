@@ -20,45 +20,6 @@ namespace {
 using scene_internal::PlaneFit;
 using scene_internal::VoxelGrid;
 
-Status CheckConfig(const SceneConfig& c) {
-  if (!(c.max_depth > 0)) return InvalidArgument("max_depth must be > 0");
-  if (!(c.voxel_size >= 0)) return InvalidArgument("voxel_size must be >= 0");
-  if (!(c.plane_distance > 0) || c.plane_iterations <= 0 || c.max_plane_candidates <= 0) {
-    return InvalidArgument("plane search needs distance > 0, iterations > 0, candidates > 0");
-  }
-  if (!(c.min_plane_fraction > 0 && c.min_plane_fraction <= 1)) {
-    return InvalidArgument("min_plane_fraction must be in (0, 1]");
-  }
-  if (!(c.min_height < c.max_height)) return InvalidArgument("min_height must be < max_height");
-  if (!(c.cluster_tolerance > 0)) return InvalidArgument("cluster_tolerance must be > 0");
-  if (c.min_object_points < 1 || c.max_object_points < c.min_object_points) {
-    return InvalidArgument("need 1 <= min_object_points <= max_object_points");
-  }
-  if (!(c.max_colour_distance >= 0) || !(c.junction_colour_distance >= 0)) {
-    return InvalidArgument("colour distances must be >= 0");
-  }
-  if (!c.up_hint.allFinite()) return InvalidArgument("up_hint must be finite");
-  if (c.split_concave &&
-      (!(c.normal_radius > 0) || !(c.smooth_angle_deg > 0) || !(c.concave_angle_deg >= 0) ||
-       c.junction_strip_hops < 0 || c.min_segment_voxels < 0)) {
-    return InvalidArgument(
-        "split_concave needs normal_radius > 0, smooth_angle_deg > 0, concave_angle_deg >= 0, "
-        "junction_strip_hops >= 0, min_segment_voxels >= 0");
-  }
-  if (c.merge_occluded && (!(c.occluder_margin >= 0) || !(c.occlusion_depth_step >= 0) ||
-                           !(c.occlusion_depth_slope >= 0) || c.occlusion_max_gap_pixels < 1 ||
-                           c.occlusion_min_votes < 1)) {
-    return InvalidArgument(
-        "merge_occluded needs margins >= 0, occlusion_max_gap_pixels >= 1, "
-        "occlusion_min_votes >= 1");
-  }
-  if (c.merge_contained && (!(c.containment_fraction > 0 && c.containment_fraction <= 1) ||
-                            !(c.containment_margin >= 0))) {
-    return InvalidArgument("merge_contained needs containment_fraction in (0, 1], margin >= 0");
-  }
-  return Status::Ok();
-}
-
 // Support plane: the largest of up to max_plane_candidates RANSAC planes that satisfies the
 // up_hint (any, without a hint). Normal oriented to the sensor (origin) side.
 std::optional<PlaneFit> FindSupport(const Points& centroids, const SceneConfig& c) {
@@ -69,7 +30,7 @@ std::optional<PlaneFit> FindSupport(const Points& centroids, const SceneConfig& 
   const bool hinted = c.up_hint.norm() > 0;
   const float min_cos = std::cos(c.max_support_tilt_deg * static_cast<float>(M_PI) / 180.0f);
   scene_internal::PlaneRansacOptions options;
-  options.distance = c.plane_distance;
+  options.distance = c.plane_distance_m;
   options.iterations = c.plane_iterations;
   options.seed = c.seed;
   for (int k = 0; k < c.max_plane_candidates; ++k) {
@@ -136,7 +97,7 @@ OrientedBox FitOrientedBox(const Points& points, const std::vector<std::uint32_t
 }
 
 StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& config) {
-  AFF_RETURN_IF_ERROR(CheckConfig(config));
+  AFF_RETURN_IF_ERROR(config.Validate());
   if (cloud.organized() && cloud.points.size() != std::size_t{cloud.width} * cloud.height) {
     return InvalidArgument("organized cloud holds " + std::to_string(cloud.points.size()) +
                            " points for " + std::to_string(cloud.width) + "x" +
@@ -147,12 +108,12 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
   std::vector<std::uint32_t> valid;
   valid.reserve(points.size());
   for (std::uint32_t i = 0; i < points.size(); ++i) {
-    if (points[i].allFinite() && points[i].z() <= config.max_depth) valid.push_back(i);
+    if (points[i].allFinite() && points[i].z() <= config.max_depth_m) valid.push_back(i);
   }
-  if (valid.empty()) return InvalidArgument("cloud has no finite point within max_depth");
+  if (valid.empty()) return InvalidArgument("cloud has no finite point within max_depth_m");
 
   AFF_ASSIGN_OR_RETURN(const VoxelGrid grid,
-                       scene_internal::BuildVoxelGrid(points, valid, config.voxel_size));
+                       scene_internal::BuildVoxelGrid(points, valid, config.voxel_size_m));
   const std::size_t voxels = grid.centroids.size();
 
   SceneSegmentation result;
@@ -168,9 +129,9 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     const scene_internal::SupportHull hull(grid.centroids, support->inliers, support->plane.normal);
     for (std::size_t v = 0; v < voxels; ++v) {
       const float h = support->plane.Distance(grid.centroids[v]);
-      keep[v] = h > config.min_height && h <= config.max_height &&
+      keep[v] = h > config.min_height_m && h <= config.max_height_m &&
                 (!config.restrict_to_support_hull ||
-                 hull.Contains(grid.centroids[v], config.hull_margin));
+                 hull.Contains(grid.centroids[v], config.hull_margin_m));
     }
   }
 
@@ -208,8 +169,8 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
   std::vector<std::vector<std::uint32_t>> clusters;
   if (config.split_concave) {
     scene_internal::ConvexSegmentOptions options;
-    options.neighbour_radius = config.cluster_tolerance;
-    options.normal_radius = config.normal_radius;
+    options.neighbour_radius = config.cluster_tolerance_m;
+    options.normal_radius = config.normal_radius_m;
     options.smooth_angle_deg = config.smooth_angle_deg;
     options.curvature_threshold = config.curvature_threshold;
     options.concave_angle_deg = config.concave_angle_deg;
@@ -223,7 +184,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     clusters =
         scene_internal::ConvexSegments(kept, Eigen::Vector3f::Zero(), options, junction_colour);
   } else {
-    clusters = EuclideanComponents(kept, config.cluster_tolerance, linkable);
+    clusters = EuclideanComponents(kept, config.cluster_tolerance_m, linkable);
   }
   std::vector<std::vector<std::uint32_t>> segments;  // input indices per cluster
   segments.reserve(clusters.size());
@@ -238,8 +199,8 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
   }
   if (config.merge_occluded && cloud.organized()) {
     scene_internal::OcclusionMergeOptions options;
-    options.occluder_margin = config.occluder_margin;
-    options.depth_step = config.occlusion_depth_step;
+    options.occluder_margin = config.occluder_margin_m;
+    options.depth_step = config.occlusion_depth_step_m;
     options.depth_slope = config.occlusion_depth_slope;
     options.max_gap_pixels = config.occlusion_max_gap_pixels;
     options.min_votes = config.occlusion_min_votes;
@@ -248,7 +209,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
   if (config.merge_contained && result.has_support) {
     scene_internal::ContainmentMergeOptions options;
     options.fraction = config.containment_fraction;
-    options.margin = config.containment_margin;
+    options.margin = config.containment_margin_m;
     MergeGroups(scene_internal::ContainmentGroups(points, segments, result.support, options),
                 &segments);
   }
@@ -278,13 +239,36 @@ Status SceneConfig::Validate() const {
   const auto fail = [](const char* key, const char* why) {
     return InvalidArgument(std::string("scene.") + key + ": " + why);
   };
-  if (!(max_depth > 0)) return fail("max_depth_m", "must be positive");
-  if (!(voxel_size >= 0)) return fail("voxel_size_m", "must be >= 0");
-  if (!(plane_distance > 0)) return fail("support.distance_m", "must be positive");
+  if (!(max_depth_m > 0)) return fail("max_depth_m", "must be positive");
+  if (!(voxel_size_m >= 0)) return fail("voxel_size_m", "must be >= 0");
+  if (!(plane_distance_m > 0)) return fail("support.distance_m", "must be positive");
   if (plane_iterations < 1) return fail("support.iterations", "must be >= 1");
-  if (!(min_height >= 0) || !(max_height > min_height))
+  if (max_plane_candidates < 1) return fail("support.max_candidates", "must be >= 1");
+  if (!(min_plane_fraction > 0 && min_plane_fraction <= 1))
+    return fail("support.min_fraction", "must be in (0, 1]");
+  if (!up_hint.allFinite()) return fail("support.up_hint", "must be finite");
+  if (!(min_height_m >= 0) || !(max_height_m > min_height_m))
     return fail("support.min_height_m", "must be >= 0 and below max_height_m");
-  if (!(cluster_tolerance > 0)) return fail("clustering.tolerance_m", "must be positive");
+  if (!(cluster_tolerance_m > 0)) return fail("clustering.tolerance_m", "must be positive");
+  if (!(max_colour_distance >= 0)) return fail("clustering.max_colour_distance", "must be >= 0");
+  if (!(junction_colour_distance >= 0)) return fail("junction_colour_distance", "must be >= 0");
+  if (split_concave) {
+    if (!(normal_radius_m > 0)) return fail("clustering.normal_radius_m", "must be positive");
+    if (!(smooth_angle_deg > 0)) return fail("clustering.smooth_angle_deg", "must be positive");
+    if (!(concave_angle_deg >= 0)) return fail("clustering.concave_angle_deg", "must be >= 0");
+    if (junction_strip_hops < 0) return fail("clustering.junction_strip_hops", "must be >= 0");
+    if (min_segment_voxels < 0) return fail("clustering.min_segment_voxels", "must be >= 0");
+  }
+  if (merge_occluded) {
+    if (!(occluder_margin_m >= 0)) return fail("occlusion.occluder_margin_m", "must be >= 0");
+    if (!(occlusion_depth_step_m >= 0)) return fail("occlusion.depth_step_m", "must be >= 0");
+    if (!(occlusion_depth_slope >= 0)) return fail("occlusion.depth_slope", "must be >= 0");
+    if (occlusion_max_gap_pixels < 1) return fail("occlusion.max_gap_pixels", "must be >= 1");
+    if (occlusion_min_votes < 1) return fail("occlusion.min_votes", "must be >= 1");
+  }
+  if (merge_contained &&
+      (!(containment_fraction > 0 && containment_fraction <= 1) || !(containment_margin_m >= 0)))
+    return fail("containment", "needs a fraction in (0, 1] and a margin >= 0");
   if (min_object_points < 1 || max_object_points < min_object_points)
     return fail("min_object_points", "must be >= 1 and <= max_object_points");
   return Status::Ok();

@@ -3,7 +3,7 @@
 // standing on the dominant supporting plane (the table), as in the study's preprocessing of a
 // scene into object point clouds. Pure function of its input, thread-safe.
 //
-// Method: drop non-finite points and points deeper than max_depth (background); voxelise (keeping
+// Method: drop non-finite points and points deeper than max_depth_m (background); voxelise (keeping
 // the map back to input indices); RANSAC the dominant plane (the support); keep voxels in a
 // height band above it and over its 2-D convex hull; cluster the kept voxels (Euclidean, or split
 // at concave junctions, split_concave); on an organized cloud re-join the parts of an object that
@@ -20,10 +20,10 @@
 namespace affordance::core {
 
 struct SceneConfig {
-  float max_depth = 2.0f;     // points with z (along the optical axis) beyond this are background
-  float voxel_size = 0.005f;  // leaf (m) for plane search and clustering; 0 = no voxelisation
+  float max_depth_m = 2.0f;     // points with z (along the optical axis) beyond this are background
+  float voxel_size_m = 0.005f;  // leaf (m) for plane search and clustering; 0 = no voxelisation
   // Support plane (RANSAC on voxel centroids).
-  float plane_distance = 0.012f;  // inlier distance (m)
+  float plane_distance_m = 0.012f;  // inlier distance (m)
   int plane_iterations = 300;
   float min_plane_fraction = 0.10f;  // of the valid voxels; below it there is no support plane
   // If non-zero: the support's normal must lie within max_support_tilt_deg of this direction
@@ -31,20 +31,20 @@ struct SceneConfig {
   Eigen::Vector3f up_hint = Eigen::Vector3f::Zero();
   float max_support_tilt_deg = 60.0f;
   int max_plane_candidates = 3;
-  // Height band above the support (m); points below min_height belong to the table.
-  float min_height = 0.015f;
-  float max_height = 0.50f;
+  // Height band above the support (m); points below min_height_m belong to the table.
+  float min_height_m = 0.015f;
+  float max_height_m = 0.50f;
   bool restrict_to_support_hull = true;  // keep only what stands over the support's convex hull
-  float hull_margin = 0.02f;             // (m) the hull is grown by this
+  float hull_margin_m = 0.02f;           // (m) the hull is grown by this
   // Euclidean clustering of the kept voxels.
-  float cluster_tolerance = 0.012f;  // (m) neighbour distance between voxel centroids
+  float cluster_tolerance_m = 0.012f;  // (m) neighbour distance between voxel centroids
   // If > 0 and the cloud has colour: neighbours are linked only when their mean voxel colours
   // differ by at most this (Euclidean distance in 0..255 RGB) -- separates touching objects.
   float max_colour_distance = 0.0f;
   // Splitting clusters at concave junctions (touching and stacked objects; see
   // core/scene/convex_segments.h). Off: plain Euclidean clusters.
   bool split_concave = true;
-  float normal_radius = 0.015f;       // (m) PCA neighbourhood of a voxel normal
+  float normal_radius_m = 0.015f;     // (m) PCA neighbourhood of a voxel normal
   float smooth_angle_deg = 8.0f;      // patch growing: max normal change between neighbours
   float curvature_threshold = 0.04f;  // voxels curvier than this do not grow a patch further
   float concave_angle_deg = 10.0f;    // concave junctions whose normals differ more are cut
@@ -61,17 +61,17 @@ struct SceneConfig {
   // Re-joining parts of an object cut by an occluder in front of it, on the organized image
   // (see core/scene/occlusion_merge.h). Ignored for unorganized clouds.
   bool merge_occluded = true;
-  float occluder_margin = 0.02f;       // (m) occluder pixels are at least this much nearer
-  float occlusion_depth_step = 0.02f;  // (m) depth difference allowed across the occluded gap
-  float occlusion_depth_slope = 0.5f;  // ... plus this times the lateral 3-D gap
+  float occluder_margin_m = 0.02f;       // (m) occluder pixels are at least this much nearer
+  float occlusion_depth_step_m = 0.02f;  // (m) depth difference allowed across the occluded gap
+  float occlusion_depth_slope = 0.5f;    // ... plus this times the lateral 3-D gap
   int occlusion_max_gap_pixels = 120;
   int occlusion_min_votes = 12;  // image rows/columns that must support a merge (learn frames)
   // Joining the inside of an open container to its outside (core/scene/containment_merge.h):
   // a segment mostly within a larger one's footprint on the support and not above its top.
   bool merge_contained = true;
   float containment_fraction = 0.7f;
-  float containment_margin = 0.02f;  // (m)
-  int min_object_points = 300;       // full-resolution input points per object
+  float containment_margin_m = 0.02f;  // (m)
+  int min_object_points = 300;         // full-resolution input points per object
   int max_object_points = 200000;
   std::uint32_t seed = 42;  // RANSAC: the result is deterministic for a given seed
   // InvalidArgument naming the field by its configuration key ("scene.support.distance_m: ...").
@@ -94,7 +94,7 @@ struct SceneObject {
 struct SupportPlane {
   Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();  // unit, pointing to the sensor's side
   float offset = 0;                                   // normal . p + offset = signed height
-  std::size_t inlier_points = 0;                      // input points within plane_distance
+  std::size_t inlier_points = 0;                      // input points within plane_distance_m
   float SignedHeight(const Eigen::Vector3f& p) const { return normal.dot(p) + offset; }
 };
 
@@ -105,7 +105,7 @@ struct SceneSegmentation {
 };
 
 // InvalidArgument for a bad config, an organized cloud whose size is not width*height, or a cloud
-// without any valid point; ResourceExhausted when the valid extent is too large for voxel_size.
+// without any valid point; ResourceExhausted when the valid extent is too large for voxel_size_m.
 StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& config = {});
 StatusOr<std::vector<SceneObject>> ExtractObjects(const Cloud& cloud,
                                                   const SceneConfig& config = {});

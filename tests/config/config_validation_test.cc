@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <functional>
 #include <sstream>
 #include <string>
@@ -56,9 +57,15 @@ std::vector<BadField> BadFields() {
        [](const C& c) { return c.fusion.Validate(); }},
       {"fusion.inlier_distance_m", [](C& c) { c.fusion.overlap.inlier_distance_m = 0; },
        [](const C& c) { return c.fusion.Validate(); }},
-      {"scene.support.distance_m", [](C& c) { c.scene.plane_distance = 0; },
+      {"scene.support.distance_m", [](C& c) { c.scene.plane_distance_m = 0; },
        [](const C& c) { return c.scene.Validate(); }},
-      {"scene.max_depth_m", [](C& c) { c.scene.max_depth = -2; },
+      {"scene.max_depth_m", [](C& c) { c.scene.max_depth_m = -2; },
+       [](const C& c) { return c.scene.Validate(); }},
+      {"scene.clustering.normal_radius_m", [](C& c) { c.scene.normal_radius_m = 0; },
+       [](const C& c) { return c.scene.Validate(); }},
+      {"scene.occlusion.depth_step_m", [](C& c) { c.scene.occlusion_depth_step_m = -0.01f; },
+       [](const C& c) { return c.scene.Validate(); }},
+      {"scene.support.up_hint", [](C& c) { c.scene.up_hint.x() = NAN; },
        [](const C& c) { return c.scene.Validate(); }},
       {"open_set.min_agreement", [](C& c) { c.open_set.min_agreement = 2; },
        [](const C& c) { return c.open_set.Validate(); }},

@@ -1,5 +1,5 @@
 // ExtractObjects on synthetic scenes whose ground truth is known by construction: a table seen
-// obliquely by the sensor with two boxes on it (plus background beyond max_depth and NaNs).
+// obliquely by the sensor with two boxes on it (plus background beyond max_depth_m and NaNs).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -79,7 +79,7 @@ Synthetic MakeScene(bool with_table = true) {
     s.box_core.push_back(core);
     s.box_centres.push_back(to_sensor * (centres[b] + Eigen::Vector3f(0, 0, 0.5f * sizes[b].z())));
   }
-  // Background wall far behind (beyond max_depth) and invalid points.
+  // Background wall far behind (beyond max_depth_m) and invalid points.
   for (float x = -1.5f; x <= 1.5f; x += 0.02f) {
     for (float y = -1.0f; y <= 1.0f; y += 0.02f) s.cloud.points.emplace_back(x, y, 3.0f);
   }
@@ -174,10 +174,10 @@ TEST(ExtractObjects, RejectsBadInput) {
   EXPECT_EQ(ExtractObjects(organized).status().code(), StatusCode::kInvalidArgument);
   const Synthetic s = MakeScene();
   SceneConfig bad;
-  bad.cluster_tolerance = 0;
+  bad.cluster_tolerance_m = 0;
   EXPECT_EQ(ExtractObjects(s.cloud, bad).status().code(), StatusCode::kInvalidArgument);
   bad = {};
-  bad.min_height = 0.6f;
+  bad.min_height_m = 0.6f;
   EXPECT_EQ(ExtractObjects(s.cloud, bad).status().code(), StatusCode::kInvalidArgument);
   bad = {};
   bad.max_object_points = 0;
