@@ -157,7 +157,7 @@ StatusOr<IsolatedObject> IsolateObject(const Points& points, const IsolationConf
       if (state[i] == 0) candidates.push_back(i);
     if (candidates.size() < std::max<std::size_t>(min_plane, 3)) break;
     scene_internal::PlaneRansacOptions ransac;
-    ransac.distance = config.plane_distance_m;
+    ransac.distance_m = config.plane_distance_m;
     ransac.iterations = config.plane_iterations;
     ransac.seed = config.seed + static_cast<std::uint32_t>(k);
     const auto fit = scene_internal::FitPlaneRansac(points, candidates, ransac);

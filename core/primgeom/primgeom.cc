@@ -73,7 +73,7 @@ void FitCluster(const OrientedPoints& cloud, const std::vector<int>& cluster, un
     if (round > 0 && static_cast<int>(remaining.size()) < config.min_primitive_points) break;
     primgeom::RansacOptions options;
     options.iterations = config.ransac_iterations;
-    options.distance_threshold = config.distance_threshold_m;
+    options.distance_threshold_m = config.distance_threshold_m;
     options.preview_points = config.ransac_preview_points;
     options.seed = cluster_seed * 31u + static_cast<unsigned>(round);
     std::vector<Candidate> candidates;

@@ -66,8 +66,9 @@ std::optional<RansacFit> FitRansac(const ShapeModel& model, const OrientedPoints
     if (!model.FromSample(cloud, sample, &coefficients)) continue;
     // Only a score above the last kept one matters: counting stops once it cannot get there.
     const bool full = static_cast<int>(kept.size()) == keep;
-    const int score = model.CountInliersPacked(
-        coefficients, packed_preview, options.distance_threshold, full ? kept.back().score + 1 : 0);
+    const int score =
+        model.CountInliersPacked(coefficients, packed_preview, options.distance_threshold_m,
+                                 full ? kept.back().score + 1 : 0);
     if (full && score <= kept.back().score) continue;
     auto at = std::upper_bound(kept.begin(), kept.end(), score,
                                [](int s, const Hypothesis& h) { return s > h.score; });
@@ -91,7 +92,7 @@ std::optional<RansacFit> FitRansac(const ShapeModel& model, const OrientedPoints
   if (use_preview) packed_subset.emplace(cloud, subset);
   const PackedPoints& all = use_preview ? *packed_subset : packed_preview;
   auto select = [&](const Coefficients& c) {
-    std::vector<int> inliers = model.InliersPacked(c, all, options.distance_threshold);
+    std::vector<int> inliers = model.InliersPacked(c, all, options.distance_threshold_m);
     if (!std::is_sorted(inliers.begin(), inliers.end())) std::sort(inliers.begin(), inliers.end());
     return inliers;
   };
@@ -100,7 +101,7 @@ std::optional<RansacFit> FitRansac(const ShapeModel& model, const OrientedPoints
   for (const Hypothesis& h : kept) {
     const int count = use_preview
                           ? model.CountInliersPacked(h.coefficients, all,
-                                                     options.distance_threshold, best_count + 1)
+                                                     options.distance_threshold_m, best_count + 1)
                           : h.score;
     if (count > best_count) {
       best_count = count;

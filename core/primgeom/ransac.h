@@ -17,7 +17,7 @@ namespace affordance::core::primgeom {
 struct RansacOptions {
   int iterations = 200;       // maximum
   double probability = 0.99;  // adaptive stopping as PCL; >= 1 runs all iterations
-  float distance_threshold = 0.01f;
+  float distance_threshold_m = 0.01f;
   unsigned seed = 42;
   int preview_points = 256;  // <= 0: score every hypothesis on all points
   int hypotheses_kept = 4;   // scored on all points after the preview

@@ -29,11 +29,11 @@ std::vector<std::uint32_t> ContainmentGroups(
     if (footprint.empty()) continue;
     for (std::size_t ib = ia + 1; ib < n; ++ib) {
       const std::uint32_t b = order[ib];
-      if (group[b] != b || segments[b].empty() || top[b] > top[a] + o.margin) continue;
+      if (group[b] != b || segments[b].empty() || top[b] > top[a] + o.margin_m) continue;
       const std::size_t stride = std::max<std::size_t>(segments[b].size() / 200, 1);
       std::size_t tested = 0, inside = 0;
       for (std::size_t k = 0; k < segments[b].size(); k += stride, ++tested) {
-        inside += footprint.Contains(points[segments[b][k]], o.margin) ? 1 : 0;
+        inside += footprint.Contains(points[segments[b][k]], o.margin_m) ? 1 : 0;
       }
       if (static_cast<float>(inside) >= o.fraction * static_cast<float>(tested)) group[b] = a;
     }

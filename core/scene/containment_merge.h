@@ -17,8 +17,8 @@
 namespace affordance::core::scene_internal {
 
 struct ContainmentMergeOptions {
-  float fraction = 0.9f;  // of B's points inside A's footprint
-  float margin = 0.01f;   // (m) footprint growth and height allowance
+  float fraction = 0.9f;   // of B's points inside A's footprint
+  float margin_m = 0.01f;  // (m) footprint growth and height allowance
 };
 
 // Returns, per segment, the id of its merged group (the index of the group's largest segment).

@@ -162,8 +162,8 @@ std::vector<std::vector<std::uint32_t>> ConvexSegments(
   if (points.empty()) return groups;
   const std::size_t n = points.size();
   const KdTree tree(points);
-  const Adjacency adj = BuildAdjacency(tree, points, o.neighbour_radius);
-  const SurfaceFrame frame = EstimateNormals(tree, points, viewpoint, o.normal_radius);
+  const Adjacency adj = BuildAdjacency(tree, points, o.neighbour_radius_m);
+  const SurfaceFrame frame = EstimateNormals(tree, points, viewpoint, o.normal_radius_m);
   std::uint32_t patches = 0;
   const std::vector<std::uint32_t> patch = GrowPatches(adj, frame, o, &patches);
 

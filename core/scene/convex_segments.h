@@ -21,8 +21,8 @@
 namespace affordance::core::scene_internal {
 
 struct ConvexSegmentOptions {
-  float neighbour_radius = 0.012f;    // (m) adjacency between voxel centroids
-  float normal_radius = 0.015f;       // (m) PCA neighbourhood of a normal
+  float neighbour_radius_m = 0.012f;  // (m) adjacency between voxel centroids
+  float normal_radius_m = 0.015f;     // (m) PCA neighbourhood of a normal
   float smooth_angle_deg = 8.0f;      // region growing: max normal change seed -> neighbour
   float curvature_threshold = 0.04f;  // lambda_min / sum(lambda): above it a voxel stops growth
   float concave_angle_deg = 10.0f;    // concave junctions whose normals differ more are cut

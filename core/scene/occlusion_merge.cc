@@ -27,7 +27,7 @@ void ScanLine(const Cloud& cloud, const std::vector<std::int32_t>& label, std::s
         ++invalid;
         continue;
       }
-      if (q.z() < end.z() - o.occluder_margin) {
+      if (q.z() < end.z() - o.occluder_margin_m) {
         ++nearer;
         continue;
       }
@@ -42,7 +42,7 @@ void ScanLine(const Cloud& cloud, const std::vector<std::int32_t>& label, std::s
           static_cast<float>(invalid) <= o.max_invalid_fraction * static_cast<float>(gap)) {
         const Eigen::Vector3f d = q - end;
         const float lateral = Eigen::Vector2f(d.x(), d.y()).norm();
-        if (std::abs(d.z()) <= o.depth_step + o.depth_slope * lateral) {
+        if (std::abs(d.z()) <= o.depth_step_m + o.depth_slope * lateral) {
           (*line_votes)[{std::min(a, b), std::max(a, b)}] = 1;
         }
       }

@@ -3,7 +3,7 @@
 // organized image (internal to core/scene).
 //
 // Scan every row and every column of the image. Where a run of pixels of segment A ends, walk on
-// past pixels that are invalid or nearer than A's last pixel by at least `occluder_margin` (the
+// past pixels that are invalid or nearer than A's last pixel by at least `occluder_margin_m` (the
 // occluder; at least one such nearer pixel is required, so directly adjacent segments and sensor
 // shadows never vote) until the first pixel that is not nearer. If it belongs to another
 // segment B, whose depth there is consistent with A's across the gap
@@ -17,10 +17,10 @@
 namespace affordance::core::scene_internal {
 
 struct OcclusionMergeOptions {
-  float occluder_margin = 0.02f;  // (m) a gap pixel must be this much nearer (along z)
-  float depth_step = 0.02f;       // (m) allowed depth difference across the gap ...
-  float depth_slope = 0.5f;       // ... plus this times the lateral gap (surfaces seen obliquely)
-  int max_gap_pixels = 120;       // longest occluded stretch bridged along a line
+  float occluder_margin_m = 0.02f;  // (m) a gap pixel must be this much nearer (along z)
+  float depth_step_m = 0.02f;       // (m) allowed depth difference across the gap ...
+  float depth_slope = 0.5f;         // ... plus this times the lateral gap (surfaces seen obliquely)
+  int max_gap_pixels = 120;         // longest occluded stretch bridged along a line
   float max_invalid_fraction = 0.6f;  // of the gap pixels that may be invalid
   int min_votes = 6;                  // scan lines supporting a pair
 };

@@ -63,7 +63,7 @@ std::optional<PlaneFit> FitPlaneRansac(const Points& points,
     model.offset = -model.normal.dot(a);
     std::size_t score = 0;
     for (std::uint32_t i : sample) {
-      if (std::abs(model.Distance(points[i])) <= options.distance) ++score;
+      if (std::abs(model.Distance(points[i])) <= options.distance_m) ++score;
     }
     if (score > best_score) {
       best_score = score;
@@ -73,11 +73,11 @@ std::optional<PlaneFit> FitPlaneRansac(const Points& points,
   if (!best) return std::nullopt;
   PlaneFit fit;
   fit.plane = *best;
-  fit.inliers = Inliers(points, candidates, fit.plane, options.distance);
+  fit.inliers = Inliers(points, candidates, fit.plane, options.distance_m);
   for (int round = 0; round < 2; ++round) {  // least-squares refinement on the inliers
     std::optional<PlaneModel> refined = FitPlaneLeastSquares(points, fit.inliers);
     if (!refined) break;
-    std::vector<std::uint32_t> inliers = Inliers(points, candidates, *refined, options.distance);
+    std::vector<std::uint32_t> inliers = Inliers(points, candidates, *refined, options.distance_m);
     if (inliers.size() < fit.inliers.size()) break;
     fit.plane = *refined;
     fit.inliers = std::move(inliers);

@@ -16,7 +16,7 @@ struct PlaneModel {
 };
 
 struct PlaneRansacOptions {
-  float distance = 0.01f;
+  float distance_m = 0.01f;  // inlier distance
   int iterations = 300;
   std::size_t score_sample = 4000;  // hypotheses are scored on at most this many candidates
   std::uint32_t seed = 42;

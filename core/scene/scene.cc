@@ -30,7 +30,7 @@ std::optional<PlaneFit> FindSupport(const Points& centroids, const SceneConfig& 
   const bool hinted = c.up_hint.norm() > 0;
   const float min_cos = std::cos(c.max_support_tilt_deg * static_cast<float>(M_PI) / 180.0f);
   scene_internal::PlaneRansacOptions options;
-  options.distance = c.plane_distance_m;
+  options.distance_m = c.plane_distance_m;
   options.iterations = c.plane_iterations;
   options.seed = c.seed;
   for (int k = 0; k < c.max_plane_candidates; ++k) {
@@ -169,8 +169,8 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
   std::vector<std::vector<std::uint32_t>> clusters;
   if (config.split_concave) {
     scene_internal::ConvexSegmentOptions options;
-    options.neighbour_radius = config.cluster_tolerance_m;
-    options.normal_radius = config.normal_radius_m;
+    options.neighbour_radius_m = config.cluster_tolerance_m;
+    options.normal_radius_m = config.normal_radius_m;
     options.smooth_angle_deg = config.smooth_angle_deg;
     options.curvature_threshold = config.curvature_threshold;
     options.concave_angle_deg = config.concave_angle_deg;
@@ -199,8 +199,8 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
   }
   if (config.merge_occluded && cloud.organized()) {
     scene_internal::OcclusionMergeOptions options;
-    options.occluder_margin = config.occluder_margin_m;
-    options.depth_step = config.occlusion_depth_step_m;
+    options.occluder_margin_m = config.occluder_margin_m;
+    options.depth_step_m = config.occlusion_depth_step_m;
     options.depth_slope = config.occlusion_depth_slope;
     options.max_gap_pixels = config.occlusion_max_gap_pixels;
     options.min_votes = config.occlusion_min_votes;
@@ -209,7 +209,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
   if (config.merge_contained && result.has_support) {
     scene_internal::ContainmentMergeOptions options;
     options.fraction = config.containment_fraction;
-    options.margin = config.containment_margin_m;
+    options.margin_m = config.containment_margin_m;
     MergeGroups(scene_internal::ContainmentGroups(points, segments, result.support, options),
                 &segments);
   }

@@ -41,7 +41,7 @@ RansacFit Fit(const ShapeModel& model, const Sampled& s, const Coefficients& tru
   EXPECT_TRUE(fit.has_value());
   if (!fit) return RansacFit{};
   const auto true_inliers =
-      SelectInliers(model, cloud, All(s.points.size()), truth, options.distance_threshold);
+      SelectInliers(model, cloud, All(s.points.size()), truth, options.distance_threshold_m);
   EXPECT_GE(fit->inliers.size(), 0.9 * true_inliers.size());
   EXPECT_GE(true_inliers.size(), s.points.size() / 3) << "test data too noisy";
   return *fit;

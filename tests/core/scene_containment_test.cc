@@ -45,7 +45,7 @@ TEST(ContainmentGroups, InsideBelowTheRimJoinsAboveOrBesideStaysApart) {
 
   ContainmentMergeOptions strict;
   strict.fraction = 1.0f;
-  strict.margin = 0.0f;
+  strict.margin_m = 0.0f;
   EXPECT_EQ(ContainmentGroups(s.points, s.segments, table, strict)[1], 0u);
   EXPECT_TRUE(ContainmentGroups(s.points, {}, table, {}).empty());
 }
