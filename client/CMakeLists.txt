@@ -9,7 +9,8 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 add_executable(affordance main.cc connection.cc grpc_status.cc credentials.cc teach_commands.cc admin_commands.cc
-                          scene_commands.cc server_address.cc help_text.cc mesh_entries.cc)
+                          scene_commands.cc server_address.cc help_text.cc mesh_entries.cc
+                          review_commands.cc iso_time.cc)
 # affordance_core: reading clouds and rendering scenes client-side (classify --scene --render);
 # affordance_mesh: mesh files rendered by the virtual Kinect (teach, import, eval --train).
 target_link_libraries(affordance PRIVATE affordance_proto affordance_grpc_health_proto

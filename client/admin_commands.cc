@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "client/commands.h"
+#include "client/iso_time.h"
 #include "core/util/printable.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
@@ -19,17 +20,6 @@ std::string JoinLabels(const google::protobuf::RepeatedPtrField<std::string>& la
   std::string joined;
   for (const auto& l : labels) joined += (joined.empty() ? "" : ";") + core::Printable(l, 64);
   return joined;
-}
-
-// Unix milliseconds as ISO 8601 UTC ("2026-12-16T19:20:07.250Z").
-std::string IsoTime(std::int64_t unix_ms) {
-  const std::time_t seconds = static_cast<std::time_t>(unix_ms / 1000);
-  std::tm utc{};
-  gmtime_r(&seconds, &utc);
-  char text[40];
-  const std::size_t n = std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S", &utc);
-  std::snprintf(text + n, sizeof text - n, ".%03dZ", static_cast<int>(unix_ms % 1000));
-  return text;
 }
 
 json SummaryJson(const v1::InstanceSummary& s) {

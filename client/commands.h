@@ -94,4 +94,17 @@ int RunExport(const GlobalOptions& global, const std::string& directory);
 // Destination is resolved to an absolute path here (the daemon writes it).
 int RunBackup(const GlobalOptions& global);  // into the daemon's backup directory
 
+struct ReviewOptions {
+  std::int64_t id = 0;                    // 0: list every item
+  std::vector<std::string> teach_labels;  // teach the item with these
+  bool drop = false;                      // or discard it
+  std::string picture;                    // draw the item's object here (.png, .svg, .pdf)
+  std::string export_file;                // write the item's object as PCD
+};
+// review: {"items":[{"id","created","label","nearest_label","confidence","guesses":[..],
+//  "origin","point_count"}],"enabled","bytes","max_entries","max_bytes"}; review ID: that item;
+// review ID --teach L: {"review_id","dropped":false,"id","stored"}; --drop: {"review_id",
+//  "dropped":true}.
+int RunReview(const GlobalOptions& global, const ReviewOptions& options);
+
 }  // namespace affordance::client

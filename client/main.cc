@@ -131,6 +131,14 @@ int main(int argc, char** argv) {
   auto* b = app.add_subcommand(
       "backup", "online copy of the knowledge base, in the daemon's backup directory");
 
+  ac::ReviewOptions review;
+  auto* rv = app.add_subcommand("review", "uncertain answers kept for an operator to label");
+  rv->add_option("id", review.id, "review item (default: list them all)")->check(ac::AtLeast(1));
+  auto* rv_teach = rv->add_option("--teach", review.teach_labels, "teach the item with LABEL");
+  rv->add_flag("--drop", review.drop, "discard the item")->excludes(rv_teach);
+  rv->add_option("--picture", review.picture, "draw the item's object (.png, .svg or .pdf)");
+  rv->add_option("--export", review.export_file, "write the item's object as PCD");
+
 #ifdef AFFORDANCE_HAVE_EVAL_COMMAND
   int eval_exit_code = ac::kExitOk;
   ac::RegisterEvalCommand(app, &eval_exit_code);
@@ -165,6 +173,7 @@ int main(int argc, char** argv) {
   if (i->parsed()) return ac::RunImport(global, import);
   if (e->parsed()) return ac::RunExport(global, export_dir);
   if (b->parsed()) return ac::RunBackup(global);
+  if (rv->parsed()) return ac::RunReview(global, review);
 #ifdef AFFORDANCE_HAVE_EVAL_COMMAND
   if (app.got_subcommand("eval")) return eval_exit_code;
 #endif

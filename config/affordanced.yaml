@@ -202,3 +202,8 @@ open_set:                     # `unknown` answers (docs/EVALUATION.md "Open set"
   min_agreement: 0.5          # unknown when the best label holds less of the vote
   min_confidence: 0.0         # unknown below this calibrated confidence (0: never)
   novel_weight: 0.25          # confidence fit: weight of the leave-label-out probes
+review:                       # uncertain answers kept for an operator (affordance review)
+  enabled: true               # false: keep none
+  max_entries: 50             # the oldest goes first beyond either bound
+  max_bytes: 16777216         # encoded clouds and answers together
+  confidence_below: 0.5       # kept: answered unknown, or calibrated confidence below this

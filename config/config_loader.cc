@@ -266,6 +266,14 @@ void ReadOpenSet(MapReader m, core::OpenSetConfig* o) {
   m.Finish();
 }
 
+void ReadReview(MapReader m, server::ReviewConfig* r) {
+  m.Bool("enabled", &r->enabled);
+  m.Int("max_entries", &r->max_entries);
+  m.Size("max_bytes", &r->max_bytes);
+  m.Double("confidence_below", &r->confidence_below);
+  m.Finish();
+}
+
 void ReadLearner(MapReader m, core::LearnerConfig* l) {
   std::string learner;
   m.String("learner", &learner);
@@ -404,6 +412,7 @@ StatusOr<server::DaemonConfig> ParseDaemonConfig(const std::string& yaml_text,
   ReadFusion(top.Child("fusion"), &config.fusion);
   ReadCapture(top.Child("capture"), &config.capture);
   ReadOpenSet(top.Child("open_set"), &config.open_set);
+  ReadReview(top.Child("review"), &config.review);
   top.Finish();
   AFF_RETURN_IF_ERROR(error);
   config.store_path = Resolve(base_dir, config.store_path);

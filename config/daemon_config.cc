@@ -88,6 +88,14 @@ core::Status CaptureConfig::Validate() const {
   return core::Status::Ok();
 }
 
+core::Status ReviewConfig::Validate() const {
+  if (max_entries < 1 || max_entries > 10000) return Fail("review.max_entries", "must be 1..10000");
+  if (max_bytes < 1024) return Fail("review.max_bytes", "must be at least 1024");
+  if (!(confidence_below >= 0 && confidence_below <= 1))
+    return Fail("review.confidence_below", "must be within [0, 1]");
+  return core::Status::Ok();
+}
+
 }  // namespace affordance::server
 
 namespace affordance::config {
@@ -112,6 +120,7 @@ core::Status ValidateDaemonConfig(const server::DaemonConfig& c) {
   AFF_RETURN_IF_ERROR(c.fusion.Validate());
   AFF_RETURN_IF_ERROR(c.scene.Validate());
   AFF_RETURN_IF_ERROR(c.open_set.Validate());
+  AFF_RETURN_IF_ERROR(c.review.Validate());
   return c.capture.Validate();
 }
 

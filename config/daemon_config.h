@@ -74,6 +74,16 @@ struct CaptureConfig {
   core::Status Validate() const;  // "capture.<key>: why"
 };
 
+// The review queue: the most recent uncertain answers, kept in the store for an operator to
+// label (`affordance review`, the ListReviews / ResolveReview calls).
+struct ReviewConfig {
+  bool enabled = true;
+  int max_entries = 50;               // the oldest goes first beyond either bound
+  std::size_t max_bytes = 16u << 20;  // encoded clouds and answers together
+  double confidence_below = 0.5;      // kept: answered unknown, or confidence below this
+  core::Status Validate() const;      // "review.<key>: why"
+};
+
 struct DaemonConfig {
   std::string listen = "127.0.0.1:50051";
   std::string store_path = "affordance.db";
@@ -91,6 +101,7 @@ struct DaemonConfig {
   core::ViewFusionConfig fusion;  // Classify/Teach with several views of one object
   CaptureConfig capture;
   core::OpenSetConfig open_set;  // `unknown` answers and their thresholds
+  ReviewConfig review;
 };
 
 }  // namespace affordance::server

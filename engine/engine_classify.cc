@@ -82,6 +82,7 @@ core::StatusOr<ClassifyResult> KnowledgeEngine::Classify(ClassifyInput input,
   if (!classification.ok()) return ExplainStop(classification.status());
   result.timing.classify_ms = MsSince(classify_start);
   result.classification = std::move(classification).value();
+  OfferForReview(query.cloud, result.classification, "classify");
   return result;
 }
 
@@ -132,6 +133,8 @@ core::StatusOr<SceneResult> KnowledgeEngine::ClassifyScene(const core::Cloud& cl
       continue;
     }
     answer.classification = std::move(classification).value();
+    OfferForReview(representation->cloud, *answer.classification,
+                   "scene object " + std::to_string(result.objects.size() - 1));
   }
   return result;
 }

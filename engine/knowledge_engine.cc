@@ -23,7 +23,8 @@ KnowledgeEngine::KnowledgeEngine(server::DaemonConfig config,
     : config_(std::move(config)),
       store_(std::move(store)),
       learner_(config_.learner),
-      calibration_(config_.open_set) {}
+      calibration_(config_.open_set),
+      reviews_(config_.review, store_.get()) {}
 
 KnowledgeEngine::~KnowledgeEngine() { Close(); }
 
@@ -45,7 +46,9 @@ core::Status KnowledgeEngine::Load() {
     applied_seq_ = head.latest_seq;
     ++generation_;
   }
-  return CatchUp();
+  AFF_RETURN_IF_ERROR(CatchUp());
+  LoadReviews();
+  return core::Status::Ok();
 }
 
 core::Status KnowledgeEngine::SeedIfEmpty(const std::string& manifest_path,
@@ -107,6 +110,7 @@ core::Status KnowledgeEngine::DiscardPartialSeed() {
 void KnowledgeEngine::Close() {
   follow_stop_ = true;
   if (follower_.joinable()) follower_.join();
+  reviews_.Detach();
   std::unique_lock lock(mutex_);
   store_.reset();
 }

@@ -46,6 +46,7 @@
 #include "core/learning/learner.h"
 #include "core/status.h"
 #include "engine/engine_types.h"
+#include "engine/review_queue.h"
 #include "storage/knowledge_store.h"
 
 namespace affordance::engine {
@@ -101,6 +102,16 @@ class KnowledgeEngine {
   // engine picks. The cause of a failure goes to the log; the caller learns only its class.
   core::StatusOr<BackupResult> Backup();
 
+  // The review queue (engine/review_queue.h): uncertain answers of Classify and ClassifyScene
+  // are kept there; an operator teaches them (labels, provenance "review:ID") or drops them.
+  core::StatusOr<std::vector<ReviewSummary>> ListReviews() const;
+  core::StatusOr<ReviewItem> GetReview(std::int64_t id) const;
+  // Teaches the item's cloud with `labels`, then removes it from the queue.
+  core::StatusOr<TeachResult> TeachReview(std::int64_t id, std::vector<std::string> labels,
+                                          const core::CancelFn& cancelled);
+  core::Status DropReview(std::int64_t id);
+  const server::ReviewConfig& review_config() const { return config_.review; }
+
   std::size_t size() const;
   // The lowest id of an instance taught from content with this SHA-256; 0 when none.
   core::InstanceId FindByContent(const std::string& sha256) const;
@@ -136,6 +147,11 @@ class KnowledgeEngine {
   core::StatusOr<std::string> BackupIntoDirectory();
   InstanceEntry EntryLocked(const std::shared_ptr<const core::Instance>& instance) const;
   void FollowLoop(std::chrono::milliseconds wait);
+  // Reads the review queue from the store (a failure is logged; the queue then starts empty).
+  void LoadReviews();
+  // Keeps an uncertain answer for review; a failure is logged, never returned.
+  void OfferForReview(const core::Points& object, const core::Classification& classification,
+                      std::string origin);
   // Records the outcome of a store call for StoreHealth; passes `status` through.
   core::Status NoteStore(core::Status status) const;
   // Unavailable while following a store that is unreachable (writes fail fast instead of
@@ -162,6 +178,7 @@ class KnowledgeEngine {
   std::atomic<bool> follow_stop_{false};
   std::atomic<bool> following_{false};
   std::thread follower_;
+  ReviewQueue reviews_;  // after store_: it writes through it
 };
 
 }  // namespace affordance::engine

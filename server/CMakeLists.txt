@@ -16,7 +16,7 @@ target_link_libraries(affordance_daemon_support
                       PRIVATE spdlog::spdlog affordance_warnings)
 
 add_library(affordance_server STATIC cloud_decode.cc proto_convert.cc
-                                     engine_messages.cc health_service.cc affordance_service.cc
+                                     engine_messages.cc health_service.cc affordance_service.cc review_handlers.cc
                                      kinect_camera.cc request_clouds.cc retry_hints.cc view_upload.cc daemon.cc startup_check.cc
                                      content_hash.cc)
 target_link_libraries(affordance_server

@@ -9,7 +9,7 @@
 #include "server/engine_messages.h"
 #include "server/proto_convert.h"
 #include "server/request_log.h"
-#include "server/retry_hints.h"
+#include "server/run_call.h"
 #include "server/view_upload.h"
 
 #ifndef AFFORDANCE_VERSION
@@ -42,28 +42,6 @@ bool AffordanceService::WaitIdle(Clock::time_point deadline) const {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return true;
-}
-
-template <typename Work>
-grpc::Status AffordanceService::RunCall(const char* method, Access access,
-                                        grpc::ServerContext* context, Work&& work) {
-  RequestLog log(method, context);
-  const CallPermit permit = EnterCall(guard_, context, method, access);
-  if (!permit.ok()) return log.Done(permit.status());
-  auto ticket = admission_.TryEnter();
-  if (!ticket) return log.Done(Busy(context));
-  std::size_t points = 0;
-  core::Status status = engine_->CheckServing();
-  if (status.ok()) status = work(&points);
-  log.set_points(points);
-  if (status.code() == core::StatusCode::kCancelled) {
-    if (engine_->stopping()) {
-      status = core::Unavailable("the daemon is shutting down");
-    } else if (context->deadline() <= std::chrono::system_clock::now()) {
-      status = core::DeadlineExceeded("deadline exceeded: " + status.message());
-    }
-  }
-  return log.Done(WithRetryHint(context, status));
 }
 
 core::StatusOr<core::Cloud> AffordanceService::AcquireCloud(

@@ -47,6 +47,11 @@ class AffordanceService final : public v1::Affordance::Service {
                              v1::ClassifySceneResponse* response) override;
   grpc::Status Capture(grpc::ServerContext* context, const v1::CaptureRequest* request,
                        v1::CaptureResponse* response) override;
+  // server/review_handlers.cc
+  grpc::Status ListReviews(grpc::ServerContext* context, const v1::ListReviewsRequest* request,
+                           v1::ListReviewsResponse* response) override;
+  grpc::Status ResolveReview(grpc::ServerContext* context, const v1::ResolveReviewRequest* request,
+                             v1::ResolveReviewResponse* response) override;
 
  private:
   // The common path; `work(&points)` fills the response and returns its Status.

@@ -155,4 +155,19 @@ void ToProto(const core::Cloud& cloud, const CapturedCloud& meta, v1::CaptureRes
   out->set_capture_ms(meta.capture_ms);
 }
 
+void ToProto(const engine::ReviewSummary& summary, v1::ReviewItem* out) {
+  out->set_id(summary.id);
+  out->set_created_unix_ms(summary.created_unix_ms);
+  out->set_answer(summary.answer);
+  out->set_nearest_label(summary.nearest_label);
+  out->set_confidence(summary.confidence);
+  for (const core::LabelScore& guess : summary.guesses) {
+    v1::LabelScore* g = out->add_guesses();
+    g->set_label(guess.label);
+    g->set_score(guess.score);
+  }
+  out->set_origin(summary.origin);
+  out->set_points(static_cast<std::uint32_t>(summary.points));
+}
+
 }  // namespace affordance::server

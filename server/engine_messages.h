@@ -4,6 +4,7 @@
 // are set by the handlers.
 #include "affordance/v1/affordance.pb.h"
 #include "engine/engine_types.h"
+#include "engine/review_queue.h"
 #include "server/kinect_camera.h"
 
 namespace affordance::server {
@@ -21,6 +22,7 @@ void ToProto(const engine::InstancePage& page, v1::ListInstancesResponse* out);
 // The instance's cloud as binary PCD too when include_cloud.
 void ToProto(const engine::InstanceEntry& entry, bool include_cloud, v1::GetInstanceResponse* out);
 void ToProto(const engine::EngineStatus& status, v1::GetStatusResponse* out);
+void ToProto(const engine::ReviewSummary& summary, v1::ReviewItem* out);  // not the cloud
 // A Kinect capture: `cloud` as binary PCD with the capture's details (`meta` without its cloud).
 void ToProto(const core::Cloud& cloud, const CapturedCloud& meta, v1::CaptureResponse* out);
 

@@ -77,6 +77,10 @@ std::vector<BadField> BadFields() {
        [](const C& c) { return c.security.Validate(); }},
       {"metrics.listen", [](C& c) { c.metrics.listen = "9464"; },
        [](const C& c) { return c.metrics.Validate(); }},
+      {"review.max_entries", [](C& c) { c.review.max_entries = 0; },
+       [](const C& c) { return c.review.Validate(); }},
+      {"review.confidence_below", [](C& c) { c.review.confidence_below = 1.5; },
+       [](const C& c) { return c.review.Validate(); }},
       {"log_level", [](C& c) { c.log_level = "loud"; }, nullptr},
   };
 }

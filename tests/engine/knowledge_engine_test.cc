@@ -347,5 +347,50 @@ TEST_F(EngineTest, ClassifiesEveryObjectOfARealFrame) {
             core::StatusCode::kInvalidArgument);
 }
 
+// A whole raw frame handed over as one object is unlike the sample's objects: answered unknown,
+// it is kept for review (the object as described), and teaching it records where it came from.
+TEST_F(EngineTest, AnUncertainAnswerIsKeptForReviewAndTeachingItKeepsItsProvenance) {
+  auto engine = Open();
+  TeachManifest(engine.get());
+  ClassifyInput input;
+  input.cloud = ReadOrDie(std::string(TEST_DATA_DIR) + "/osd_scene/learn0.pcd");
+  auto answer = engine->Classify(std::move(input), {});
+  ASSERT_TRUE(answer.ok()) << answer.status().ToString();
+  ASSERT_TRUE(answer->classification.open_set.has_value());
+  EXPECT_TRUE(answer->classification.open_set->rejected);
+
+  auto reviews = engine->ListReviews();
+  ASSERT_TRUE(reviews.ok());
+  ASSERT_EQ(reviews->size(), 1u);
+  const ReviewSummary kept = reviews->front();
+  EXPECT_EQ(kept.answer, "unknown");
+  EXPECT_EQ(kept.origin, "classify");
+  EXPECT_EQ(kept.points, answer->object_points);
+  EXPECT_EQ(kept.nearest_label, answer->classification.open_set->nearest_label);
+  ASSERT_FALSE(kept.guesses.empty());
+  EXPECT_EQ(kept.guesses.front().label, answer->classification.labels.front().label);
+
+  // An answer the overrides leave uncalibrated is not judged, so it is not kept.
+  ClassifyInput overridden;
+  overridden.cloud = ReadOrDie(std::string(TEST_DATA_DIR) + "/osd_scene/learn0.pcd");
+  overridden.overrides.k = 3;
+  ASSERT_TRUE(engine->Classify(std::move(overridden), {}).ok());
+  EXPECT_EQ(engine->ListReviews()->size(), 1u);
+
+  auto taught = engine->TeachReview(kept.id, {"table_scene"}, {});
+  ASSERT_TRUE(taught.ok()) << taught.status().ToString();
+  ASSERT_TRUE(taught->stored);  // k-NN keeps every instance
+  auto entry = engine->Get(taught->id);
+  ASSERT_TRUE(entry.ok());
+  EXPECT_EQ(entry->metadata.source, "review:" + std::to_string(kept.id) + " (classify)");
+  EXPECT_NE(entry->metadata.note.find("answered unknown"), std::string::npos)
+      << entry->metadata.note;
+  EXPECT_EQ(entry->instance->labels, std::vector<std::string>{"table_scene"});
+  EXPECT_TRUE(engine->ListReviews()->empty());
+  EXPECT_EQ(engine->TeachReview(kept.id, {"again"}, {}).status().code(),
+            core::StatusCode::kNotFound);
+  EXPECT_EQ(engine->DropReview(kept.id).code(), core::StatusCode::kNotFound);
+}
+
 }  // namespace
 }  // namespace affordance::engine

@@ -344,8 +344,11 @@ TEST_F(CliTest, EveryCommandAnswersWithTheShapeDocumentedInCliMd) {
       {"health", {"health"}},
       {"export", {"export", dir_->File("exported")}},
       {"backup", {"backup"}},
+      {"review", {"review"}},
       {"error", {"show", "987654"}},
   };
+  // A raw frame classified as one object: answered unknown, so `review` lists an item.
+  ASSERT_EQ(Cli({"classify", std::string(TEST_DATA_DIR) + "/osd_scene/learn0.pcd"}).exit_code, 0);
   for (const auto& [name, args] : calls) {
     ASSERT_TRUE(examples.count(name)) << "docs/CLI.md has no ```json " << name << " block";
     std::vector<std::string> with_json = {"--json"};
@@ -375,7 +378,9 @@ class CheckConfigTest : public ::testing::Test {
     daemon.Start();
     const bool serving = daemon.WaitServing(std::chrono::seconds(60));
     start_log_ = daemon.log();
-    if (serving) EXPECT_EQ(daemon.Stop(), 0);
+    if (serving) {
+      EXPECT_EQ(daemon.Stop(), 0);
+    }
     return {check.exit_code, serving};
   }
   TempDir dir_;

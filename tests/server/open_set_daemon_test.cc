@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "config/manifest.h"
+#include "core/io/cloud_reader.h"
 #include "daemon_process.h"
 
 namespace affordance::testing {
@@ -127,6 +128,60 @@ TEST_F(OpenSetDaemonTest, ConfidenceMovesWhenTaughtAndSurvivesARestart) {
             std::string::npos)
       << daemon.log();
   EXPECT_DOUBLE_EQ(Classify(*daemon.Stub(), query).confidence(), after);
+}
+
+// The review queue on the real daemon through the CLI: uncertain answers are kept within the
+// configured bound, survive a restart, are drawn and exported, then taught (with provenance) or
+// dropped.
+TEST_F(OpenSetDaemonTest, ReviewQueueKeepsTheNewestUncertainAnswersAcrossARestart) {
+  Daemon daemon(dir_.path(), SeededConfig() + "review:\n  max_entries: 2\n");
+  daemon.Start();
+  ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
+  for (int i = 0; i < 3; ++i)
+    EXPECT_EQ(Classify(*daemon.Stub(), ForeignFrame()).label(), "unknown");
+  const auto listed_ids = [&daemon] {
+    const CommandResult listed = daemon.Cli({"--json", "review"});
+    EXPECT_EQ(listed.exit_code, 0) << listed.err;
+    const json doc = json::parse(listed.out);
+    EXPECT_EQ(doc.at("max_entries"), 2);
+    std::vector<std::int64_t> ids;
+    for (const json& item : doc.at("items")) {
+      EXPECT_EQ(item.at("label"), "unknown");
+      EXPECT_EQ(item.at("origin"), "classify");
+      ids.push_back(item.at("id").get<std::int64_t>());
+    }
+    return ids;
+  };
+  EXPECT_EQ(listed_ids(), (std::vector<std::int64_t>{2, 3}));
+
+  ASSERT_EQ(daemon.Stop(), 0) << daemon.log();
+  daemon.Start();
+  ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
+  EXPECT_EQ(listed_ids(), (std::vector<std::int64_t>{2, 3}));
+
+  const std::string picture = dir_.File("review3.png"), exported = dir_.File("review3.pcd");
+  const CommandResult shown =
+      daemon.Cli({"--json", "review", "3", "--picture", picture, "--export", exported});
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  const json item = json::parse(shown.out);
+  auto cloud = core::ReadCloudFile(exported);
+  ASSERT_TRUE(cloud.ok()) << cloud.status().ToString();
+  EXPECT_EQ(cloud->size(), item.at("point_count").get<std::size_t>());
+  EXPECT_EQ(ReadFile(picture).substr(1, 3), "PNG");
+
+  const CommandResult taught = daemon.Cli({"--json", "review", "3", "--teach", "table_scene"});
+  ASSERT_EQ(taught.exit_code, 0) << taught.err;
+  const json teach = json::parse(taught.out);
+  ASSERT_TRUE(teach.at("stored").get<bool>());
+  const CommandResult show =
+      daemon.Cli({"--json", "show", std::to_string(teach.at("id").get<std::int64_t>())});
+  ASSERT_EQ(show.exit_code, 0) << show.err;
+  EXPECT_EQ(json::parse(show.out).at("source"), "review:3 (classify)");
+
+  EXPECT_EQ(daemon.Cli({"review", "2", "--drop"}).exit_code, 0);
+  EXPECT_TRUE(listed_ids().empty());
+  EXPECT_EQ(daemon.Cli({"review", "2", "--drop"}).exit_code, 5);   // not found
+  EXPECT_EQ(daemon.Cli({"review", "--teach", "x"}).exit_code, 2);  // usage: no ID
 }
 
 }  // namespace
