@@ -236,7 +236,7 @@ TEST(OpenSetMetricsTest, AurocMatchesPairCountingAndEceAHandComputedCase) {
 
   // Ten answers at 0.95, nine right: the one bin is off by |0.9 - 0.95|.
   std::vector<OpenSetOutcome> ten(10);
-  for (int i = 0; i < 10; ++i) ten[i] = {0.95, false, false, i != 0};
+  for (int i = 0; i < 10; ++i) ten[i] = {0.95, false, false, i != 0, 0, 0, ""};
   EXPECT_NEAR(ComputeOpenSetMetrics(ten).ece, 0.05, 1e-12);
   const auto curve = RiskCoverage(ten);
   ASSERT_EQ(curve.size(), 1u);  // one confidence: one point
@@ -246,10 +246,10 @@ TEST(OpenSetMetricsTest, AurocMatchesPairCountingAndEceAHandComputedCase) {
 
 TEST(OpenSetMetricsTest, RejectionCountsSplitKnownAndForeign) {
   std::vector<OpenSetOutcome> outcomes = {
-      {0.9, false, false, true},  // known, answered right
-      {0.8, false, true, true},   // known, rejected: not counted as answered right
-      {0.2, true, true, false},   // foreign, rejected
-      {0.6, true, false, false},  // foreign, answered a label
+      {0.9, false, false, true, 0, 0, ""},  // known, answered right
+      {0.8, false, true, true, 0, 0, ""},   // known, rejected: not counted as answered right
+      {0.2, true, true, false, 0, 0, ""},   // foreign, rejected
+      {0.6, true, false, false, 0, 0, ""},  // foreign, answered a label
   };
   const OpenSetMetrics m = ComputeOpenSetMetrics(outcomes);
   EXPECT_EQ(m.known, 2);
