@@ -18,7 +18,8 @@ target_link_libraries(affordance_bench PRIVATE affordance_core ${PCL_LIBRARIES}
                       nlohmann_json::nlohmann_json affordance_warnings)
 # The daemon's start-up case needs the store (built with AFFORDANCE_BUILD_SERVER).
 if(TARGET affordance_storage)
-  target_sources(affordance_bench PRIVATE startup_bench.cc store_backends_bench.cc)
+  target_sources(affordance_bench PRIVATE startup_bench.cc store_backends_bench.cc
+                                          startup_deferred_bench.cc pg_sandbox.cc)
   target_link_libraries(affordance_bench PRIVATE affordance_storage)
   target_compile_definitions(affordance_bench PRIVATE AFFORDANCE_BENCH_HAVE_STORAGE=1
                              AFFORDANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

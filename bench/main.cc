@@ -71,6 +71,7 @@ int main(int argc, char** argv) {
 #ifdef AFFORDANCE_BENCH_HAVE_STORAGE
       {"startup_store", affordance::bench::StartupStoreCase},
       {"store_backends", affordance::bench::StoreBackendsCase},
+      {"startup_deferred", affordance::bench::StartupDeferredCase},
 #endif
   };
   // --only a,b: the cases whose name contains any of the comma-separated parts.
@@ -90,6 +91,9 @@ int main(int argc, char** argv) {
     notes.push_back("startup_store: skipped (built without storage: AFFORDANCE_BUILD_SERVER=OFF)");
   if (selected("store_backends"))
     notes.push_back("store_backends: skipped (built without storage: AFFORDANCE_BUILD_SERVER=OFF)");
+  if (selected("startup_deferred"))
+    notes.push_back(
+        "startup_deferred: skipped (built without storage: AFFORDANCE_BUILD_SERVER=OFF)");
 #endif
 
   nlohmann::json report{{"quick", options.quick},

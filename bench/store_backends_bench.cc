@@ -19,6 +19,7 @@
 
 #include "bench/bench_util.h"
 #include "bench/knowledge_base.h"
+#include "bench/pg_sandbox.h"
 #include "storage/knowledge_store.h"
 
 namespace affordance::bench {
@@ -28,18 +29,6 @@ struct BackendFigures {
   std::string error;
   std::vector<double> commit_ms, load_all_ms, wake_ms;
 };
-
-// The first line a shell command prints ("" on failure).
-std::string FirstLine(const std::string& command) {
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return "";
-  char line[1024] = {0};
-  const bool read = std::fgets(line, sizeof line, pipe) != nullptr;
-  const int rc = ::pclose(pipe);
-  std::string text = read && rc == 0 ? line : "";
-  while (!text.empty() && text.back() == '\n') text.pop_back();
-  return text;
-}
 
 BackendFigures Measure(const std::string& locator, const KnowledgeBasePool& pool, std::size_t n,
                        int repeats) {
@@ -118,17 +107,15 @@ void StoreBackendsCase(const Options& options, std::vector<CaseResult>* results,
     return;
   }
   const std::filesystem::path dir = templ;
-  const std::string sandbox = std::string(AFFORDANCE_SOURCE_DIR) + "/scripts/pg-sandbox";
   const std::string server_dir = templ + "-pg";  // beside it: under root, nobody must reach it
-  const std::string uri = FirstLine(sandbox + " start " + server_dir + " bench");
+  const std::string uri = StartPgSandbox(server_dir, "bench");
   if (uri.empty()) {
     notes->push_back("store_backends: skipped (no PostgreSQL 15: scripts/pg-sandbox failed)");
   } else {
     for (std::size_t n : sizes) {
       if (options.max_instances && n > options.max_instances) continue;
       const std::string database = "bench_" + std::to_string(n);
-      const std::string locator =
-          FirstLine(sandbox + " start " + server_dir + " " + database);  // a fresh database
+      const std::string locator = StartPgSandbox(server_dir, database);  // a fresh database
       const BackendFigures sqlite =
           Measure((dir / (database + ".db")).string(), pool, n, options.repeats());
       const BackendFigures postgres = Measure(locator, pool, n, options.repeats());
@@ -158,7 +145,7 @@ void StoreBackendsCase(const Options& options, std::vector<CaseResult>* results,
         results->push_back(row);
       }
     }
-    FirstLine(sandbox + " stop " + server_dir + " >/dev/null 2>&1; echo");
+    StopPgSandbox(server_dir);
   }
   std::error_code ignored;
   std::filesystem::remove_all(dir, ignored);

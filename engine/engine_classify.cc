@@ -49,6 +49,7 @@ core::Status KnowledgeEngine::CheckClassifiable(const ClassifyOverrides& overrid
 core::StatusOr<core::Classification> KnowledgeEngine::ClassifyShared(
     const core::Representation& query, const std::optional<core::LearnerConfig>& override_config,
     const core::CancelFn& cancelled) const {
+  AFF_RETURN_IF_ERROR(AwaitClouds(override_config, cancelled));
   std::shared_lock lock(mutex_);
   if (override_config) return learner_.Classify(query, cancelled, &*override_config);
   auto classification = learner_.Classify(query, cancelled);

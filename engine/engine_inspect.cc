@@ -13,6 +13,10 @@ InstanceEntry KnowledgeEngine::EntryLocked(
   const auto meta = metadata_.find(instance->id);
   if (meta != metadata_.end()) entry.metadata = meta->second;
   entry.record = learner_.RecordOf(instance->id);
+  const auto pending = pending_cloud_points_.find(instance->id);
+  entry.cloud_points = pending != pending_cloud_points_.end()
+                           ? pending->second
+                           : instance->representation.cloud.size();
   return entry;
 }
 
@@ -56,8 +60,13 @@ core::StatusOr<InstancePage> KnowledgeEngine::List(const ListRequest& request) c
 core::StatusOr<InstanceEntry> KnowledgeEngine::Get(core::InstanceId id) const {
   AFF_RETURN_IF_ERROR(CheckServing());
   std::shared_lock lock(mutex_);
-  if (auto instance = learner_.Find(id)) return EntryLocked(instance);
-  return core::NotFound("no instance with id " + std::to_string(id));
+  auto instance = learner_.Find(id);
+  if (!instance) return core::NotFound("no instance with id " + std::to_string(id));
+  if (pending_cloud_points_.count(id) == 0) return EntryLocked(instance);
+  // Its cloud is not loaded yet: the whole instance from the store.
+  AFF_ASSIGN_OR_RETURN(std::optional<storage::StoredInstance> stored, store_->Get(id));
+  if (!stored) return core::NotFound("no instance with id " + std::to_string(id));
+  return EntryLocked(std::make_shared<const core::Instance>(std::move(stored->instance)));
 }
 
 }  // namespace affordance::engine

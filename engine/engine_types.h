@@ -100,6 +100,7 @@ struct InstanceEntry {
   std::shared_ptr<const core::Instance> instance;
   storage::InstanceMetadata metadata;
   core::ClassificationRecord record;
+  std::size_t cloud_points = 0;  // of the stored cloud, also while it is not loaded (Load)
 };
 
 struct ListRequest {

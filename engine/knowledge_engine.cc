@@ -32,18 +32,31 @@ core::Status KnowledgeEngine::Load() {
   // applying what LoadAll already read changes nothing).
   AFF_ASSIGN_OR_RETURN(const storage::ChangeBatch head,
                        store_->ChangesSince(std::numeric_limits<std::int64_t>::max()));
-  AFF_ASSIGN_OR_RETURN(std::vector<storage::StoredInstance> stored, store_->LoadAll());
+  // The similarities other than ICP read no cloud: serve without them (they are most of the
+  // bytes) and read them in the background.
+  const bool defer_clouds = !learner_.ReadsClouds(&config_.learner);
+  AFF_ASSIGN_OR_RETURN(std::vector<storage::StoredInstance> stored,
+                       defer_clouds ? store_->LoadAllWithoutClouds() : store_->LoadAll());
   AFF_ASSIGN_OR_RETURN(const storage::LearnerState state, store_->LoadLearnerState());
   {
     std::unique_lock lock(mutex_);
     for (storage::StoredInstance& s : stored) {
       metadata_[s.instance.id] = s.metadata;
+      if (defer_clouds) pending_cloud_points_[s.instance.id] = s.stored_cloud_points;
       learner_.Add(std::move(s.instance));
     }
     learner_.RestoreState(state.class_counts, state.taught);
     LoadCalibration(*store_, learner_, &calibration_);
     applied_seq_ = head.latest_seq;
     ++generation_;
+  }
+  if (defer_clouds && !stored.empty()) {
+    {
+      std::lock_guard lock(clouds_mutex_);
+      clouds_pending_ = true;
+    }
+    clouds_stop_ = false;
+    cloud_loader_ = std::thread([this] { LoadCloudsLoop(); });
   }
   return CatchUp();
 }
@@ -106,7 +119,9 @@ core::Status KnowledgeEngine::DiscardPartialSeed() {
 
 void KnowledgeEngine::Close() {
   follow_stop_ = true;
+  clouds_stop_ = true;
   if (follower_.joinable()) follower_.join();
+  if (cloud_loader_.joinable()) cloud_loader_.join();
   std::unique_lock lock(mutex_);
   store_.reset();
 }

@@ -32,6 +32,7 @@
 // true, Unavailable while loading or stopping; the store's own codes for storage failures.
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -57,7 +58,11 @@ class KnowledgeEngine {
   KnowledgeEngine(const KnowledgeEngine&) = delete;
   KnowledgeEngine& operator=(const KnowledgeEngine&) = delete;
 
-  // Loads every stored instance, the learner state and the calibration into memory.
+  // Loads every stored instance, the learner state and the calibration into memory. When the
+  // configured similarity reads no cloud (storage's LoadAllWithoutClouds) the clouds are left in
+  // the store and a background thread reads them in pages after Load; until it has, a call that
+  // needs them (a Classify overriding the similarity to ICP) waits for it, and Get reads the
+  // instance from the store.
   core::Status Load();
   // Teaches the manifest's objects (force_store) when the knowledge base is empty, or completes
   // a seed an earlier start left unfinished (all or nothing); Cancelled when `stop` turns true.
@@ -145,6 +150,14 @@ class KnowledgeEngine {
   // store's learner state; the caller holds the exclusive lock.
   void ApplyChangesLocked(storage::ChangeBatch batch, const storage::LearnerState& state);
 
+  // The background read of the clouds Load deferred; Close stops it.
+  void LoadCloudsLoop();
+  // OK at once unless `config` (the configured learner when empty) reads clouds that are still
+  // being loaded: then waits for them (Cancelled when `cancelled` turns true; the loader's error
+  // when it failed). Call without holding mutex_.
+  core::Status AwaitClouds(const std::optional<core::LearnerConfig>& config,
+                           const core::CancelFn& cancelled) const;
+
   const server::DaemonConfig config_;
   const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::atomic<State> state_{State::kLoading};
@@ -162,6 +175,16 @@ class KnowledgeEngine {
   std::atomic<bool> follow_stop_{false};
   std::atomic<bool> following_{false};
   std::thread follower_;
+
+  // Clouds deferred at Load: the stored point counts of instances whose cloud is not loaded yet
+  // (guarded by mutex_), and the loader's state.
+  std::map<core::InstanceId, std::size_t> pending_cloud_points_;
+  mutable std::mutex clouds_mutex_;
+  mutable std::condition_variable clouds_loaded_;
+  bool clouds_pending_ = false;  // guarded by clouds_mutex_
+  core::Status clouds_status_;   // guarded by clouds_mutex_; the loader's failure
+  std::atomic<bool> clouds_stop_{false};
+  std::thread cloud_loader_;
 };
 
 }  // namespace affordance::engine

@@ -18,6 +18,7 @@ void ToProto(const engine::StageTiming& timing, v1::Timing* out) {
 
 void ToProto(const engine::InstanceEntry& entry, v1::InstanceSummary* out) {
   ToProto(*entry.instance, entry.metadata, entry.record, out);
+  out->set_points(entry.cloud_points);
 }
 
 void ToProto(const engine::SceneObjectResult& result, v1::SceneObject* out) {

@@ -172,6 +172,17 @@ class KnowledgeStore {
   virtual core::StatusOr<StoreSnapshot> Export() const = 0;
   virtual core::Status Import(const StoreSnapshot& snapshot) = 0;
 
+  // Start-up without the clouds: the classifiers that do not align clouds (descriptor, PrimGeom,
+  // the default cascade) need only an instance's descriptor and primitives, and the cloud blobs
+  // are most of the bytes a base holds (bench/startup_deferred). LoadAllWithoutClouds is LoadAll
+  // with representation.cloud left empty (its blob neither read nor checked) and
+  // stored_cloud_points taken from the cloud blob's size. LoadClouds then reads the clouds of up
+  // to `limit` instances with ids greater than `after_id`, ascending (keyset paging), each
+  // checked and decoded as LoadAll does (DataLoss names the instance).
+  virtual core::StatusOr<std::vector<StoredInstance>> LoadAllWithoutClouds() const = 0;
+  virtual core::StatusOr<std::vector<std::pair<core::InstanceId, core::Points>>> LoadClouds(
+      core::InstanceId after_id, int limit) const = 0;
+
  protected:
   KnowledgeStore() = default;
 };

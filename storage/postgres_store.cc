@@ -45,9 +45,10 @@ std::vector<pg::Param> Bound(Selection selection, std::int64_t bound) {
   return {pg::Int(bound)};
 }
 
-// Loads the selected instances, ordered by id, inside the caller's transaction.
+// Loads the selected instances, ordered by id, inside the caller's transaction. Without clouds:
+// see KnowledgeStore::LoadAllWithoutClouds (kAll only).
 StatusOr<std::vector<StoredInstance>> LoadRows(pg::Connection& c, Selection selection,
-                                               std::int64_t bound) {
+                                               std::int64_t bound, bool with_clouds = true) {
   const std::vector<pg::Param> params = Bound(selection, bound);
   auto rows =
       c.Exec(kSelectInstancesSql + SelectionCondition(selection, "id") + " ORDER BY id", params);
@@ -79,11 +80,20 @@ StatusOr<std::vector<StoredInstance>> LoadRows(pg::Connection& c, Selection sele
   for (std::size_t i = 0; i < result.size(); ++i) {
     AFF_RETURN_IF_ERROR(VerifyMetadata(result[i], metadata_crcs[i]));
   }
-  auto blobs = c.Exec(
-      kSelectBlobsSql + SelectionCondition(selection, "instance_id") + " ORDER BY instance_id",
-      params);
+  auto blobs = c.Exec(kSelectBlobsSql + SelectionCondition(selection, "instance_id") +
+                          (with_clouds ? " ORDER BY instance_id" : kExceptCloudsSql),
+                      params);
   if (!blobs.ok()) return blobs.status();
   std::vector<unsigned> kinds_seen(result.size(), 0);
+  if (!with_clouds) {
+    AFF_ASSIGN_OR_RETURN(const pg::Result sizes, c.Exec(kCloudSizesSql, {}));
+    for (int r = 0; r < sizes.rows(); ++r) {
+      StoredInstance* stored = FindLoaded(result, sizes.Int64(r, 0));
+      if (stored == nullptr) continue;
+      AFF_RETURN_IF_ERROR(NoteCloudSize(sizes.Int64(r, 1), sizes.Int64(r, 2), stored,
+                                        &kinds_seen[stored - result.data()]));
+    }
+  }
   for (int r = 0; r < blobs->rows(); ++r) {
     StoredInstance* stored = FindLoaded(result, blobs->Int64(r, 0));
     if (stored == nullptr) continue;
@@ -262,6 +272,29 @@ StatusOr<std::vector<StoredInstance>> PostgresStore::LoadAll() const {
   auto transaction = pg::Transaction::Begin(**c, kReadTransaction);
   if (!transaction.ok()) return transaction.status();
   return LoadRows(**c, Selection::kAll, 0);
+}
+
+StatusOr<std::vector<StoredInstance>> PostgresStore::LoadAllWithoutClouds() const {
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
+  AFF_ASSIGN_OR_RETURN(auto transaction, pg::Transaction::Begin(*c, kReadTransaction));
+  return LoadRows(*c, Selection::kAll, 0, /*with_clouds=*/false);
+}
+
+StatusOr<std::vector<std::pair<core::InstanceId, core::Points>>> PostgresStore::LoadClouds(
+    core::InstanceId after_id, int limit) const {
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
+  AFF_ASSIGN_OR_RETURN(
+      const pg::Result page,
+      c->Exec(kCloudPageSql,
+              {pg::Int(after_id), pg::Int(limit > 0 ? limit : std::numeric_limits<int>::max())}));
+  std::vector<std::pair<core::InstanceId, core::Points>> clouds;
+  for (int r = 0; r < page.rows(); ++r) {
+    const core::InstanceId id = page.Int64(r, 0);
+    AFF_ASSIGN_OR_RETURN(core::Points cloud, DecodeStoredCloud(id, page.Int64(r, 2),
+                                                               page.Int64(r, 3), page.Bytes(r, 4)));
+    clouds.emplace_back(id, std::move(cloud));
+  }
+  return clouds;
 }
 
 StatusOr<std::optional<StoredInstance>> PostgresStore::Get(core::InstanceId id) const {

@@ -236,6 +236,16 @@ core::StatusOr<core::Points> DecodeCloud(std::string_view bytes, int format_vers
   return points;
 }
 
+core::StatusOr<std::size_t> CloudPointsOfSize(std::int64_t blob_bytes, int format_version) {
+  AFF_RETURN_IF_ERROR(CheckVersion("cloud", format_version, kCloudVersion));
+  constexpr std::int64_t kCountBytes = 4;
+  const auto point_bytes = static_cast<std::int64_t>(kPointBytes);
+  if (blob_bytes < kCountBytes || (blob_bytes - kCountBytes) % point_bytes != 0) {
+    return Malformed("cloud", std::to_string(blob_bytes) + " bytes is no whole number of points");
+  }
+  return static_cast<std::size_t>((blob_bytes - kCountBytes) / point_bytes);
+}
+
 core::StatusOr<std::vector<core::Primitive>> DecodePrimitives(std::string_view bytes,
                                                               int format_version) {
   AFF_RETURN_IF_ERROR(CheckVersion("primitives", format_version, kPrimitivesVersion));

@@ -51,6 +51,9 @@ core::StatusOr<core::Points> DecodeCloud(std::string_view bytes, int format_vers
 core::StatusOr<std::vector<core::Primitive>> DecodePrimitives(std::string_view bytes,
                                                               int format_version);
 core::StatusOr<std::vector<float>> DecodeDescriptor(std::string_view bytes, int format_version);
+// The point count of a cloud blob of `blob_bytes` bytes, without its data (a v1 cloud is its
+// count and 12 bytes a point); DataLoss when no cloud has that size.
+core::StatusOr<std::size_t> CloudPointsOfSize(std::int64_t blob_bytes, int format_version);
 // Decodes one blob into the matching member of `representation`.
 core::Status DecodeInto(BlobKind kind, std::string_view bytes, int format_version,
                         core::Representation* representation);

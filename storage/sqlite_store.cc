@@ -225,8 +225,10 @@ struct SqliteStore::Impl {
   }
 
   // Loads the selected instances, ordered by id, inside the caller's transaction; `bound` is ?1
-  // (an id or a change sequence) unless the selection is kAll.
-  StatusOr<std::vector<StoredInstance>> LoadRows(Selection selection, std::int64_t bound) {
+  // (an id or a change sequence) unless the selection is kAll. Without clouds: see
+  // KnowledgeStore::LoadAllWithoutClouds (kAll only).
+  StatusOr<std::vector<StoredInstance>> LoadRows(Selection selection, std::int64_t bound,
+                                                 bool with_clouds = true) {
     auto prepare = [&](const std::string& sql) -> StatusOr<Statement> {
       auto statement = Statement::Prepare(db.get(), sql);
       if (statement.ok() && selection != Selection::kAll) {
@@ -276,9 +278,20 @@ struct SqliteStore::Impl {
     }
 
     auto blobs = prepare(kSelectBlobsSql + SelectionCondition(selection, "instance_id") +
-                         " ORDER BY instance_id");
+                         (with_clouds ? " ORDER BY instance_id" : kExceptCloudsSql));
     if (!blobs.ok()) return blobs.status();
     std::vector<unsigned> kinds_seen(result.size(), 0);
+    if (!with_clouds) {
+      AFF_ASSIGN_OR_RETURN(Statement sizes, Statement::Prepare(db.get(), kCloudSizesSql));
+      for (;;) {
+        AFF_ASSIGN_OR_RETURN(const bool row, sizes.Step());
+        if (!row) break;
+        StoredInstance* stored = FindLoaded(result, sizes.ColumnInt64(0));
+        if (stored == nullptr) continue;
+        AFF_RETURN_IF_ERROR(NoteCloudSize(sizes.ColumnInt64(1), sizes.ColumnInt64(2), stored,
+                                          &kinds_seen[stored - result.data()]));
+      }
+    }
     for (;;) {
       auto row = blobs->Step();
       if (!row.ok()) return row.status();
@@ -295,10 +308,12 @@ struct SqliteStore::Impl {
     return result;
   }
 
-  StatusOr<std::vector<StoredInstance>> Load(Selection selection, std::int64_t bound) {
+  StatusOr<std::vector<StoredInstance>> Load(Selection selection, std::int64_t bound,
+                                             bool with_clouds = true) {
     auto transaction = Transaction::BeginRead(db);
     if (!transaction.ok()) return transaction.status();
-    return LoadRows(selection, bound);  // the read transaction ends (nothing was written)
+    // The read transaction ends (nothing was written).
+    return LoadRows(selection, bound, with_clouds);
   }
 
   // The ids removed after change `seq`, ascending.
@@ -382,6 +397,29 @@ SqliteStore::~SqliteStore() = default;
 StatusOr<std::vector<StoredInstance>> SqliteStore::LoadAll() const {
   std::lock_guard<std::mutex> lock(impl_->mu);
   return impl_->Load(Selection::kAll, 0);
+}
+
+StatusOr<std::vector<StoredInstance>> SqliteStore::LoadAllWithoutClouds() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  return impl_->Load(Selection::kAll, 0, /*with_clouds=*/false);
+}
+
+StatusOr<std::vector<std::pair<core::InstanceId, core::Points>>> SqliteStore::LoadClouds(
+    core::InstanceId after_id, int limit) const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_ASSIGN_OR_RETURN(Statement page, Statement::Prepare(impl_->db.get(), kCloudPageSql));
+  AFF_RETURN_IF_ERROR(page.BindInt64(1, after_id));
+  AFF_RETURN_IF_ERROR(page.BindInt64(2, limit > 0 ? limit : -1));  // SQLite: -1 = no limit
+  std::vector<std::pair<core::InstanceId, core::Points>> clouds;
+  for (;;) {
+    AFF_ASSIGN_OR_RETURN(const bool row, page.Step());
+    if (!row) return clouds;
+    const core::InstanceId id = page.ColumnInt64(0);
+    AFF_ASSIGN_OR_RETURN(
+        core::Points cloud,
+        DecodeStoredCloud(id, page.ColumnInt64(2), page.ColumnInt64(3), page.ColumnBlob(4)));
+    clouds.emplace_back(id, std::move(cloud));
+  }
 }
 
 StatusOr<std::optional<StoredInstance>> SqliteStore::Get(core::InstanceId id) const {

@@ -38,6 +38,9 @@ class SqliteStore final : public KnowledgeStore {
   core::StatusOr<bool> WaitForChange(std::int64_t seq, int timeout_ms) const override;
   core::StatusOr<StoreSnapshot> Export() const override;
   core::Status Import(const StoreSnapshot& snapshot) override;
+  core::StatusOr<std::vector<StoredInstance>> LoadAllWithoutClouds() const override;
+  core::StatusOr<std::vector<std::pair<core::InstanceId, core::Points>>> LoadClouds(
+      core::InstanceId after_id, int limit) const override;
 
  private:
   SqliteStore() = default;

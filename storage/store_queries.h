@@ -50,6 +50,16 @@ inline constexpr const char* kSelectLabelsSql =
     "SELECT instance_id, label FROM instance_labels WHERE ";
 inline constexpr const char* kSelectBlobsSql =
     "SELECT instance_id, kind, format_version, crc32, data FROM representations WHERE ";
+// LoadAllWithoutClouds: the representation rows other than clouds (after a selection
+// condition), and each cloud's format version and size in bytes, never its data.
+inline constexpr const char* kExceptCloudsSql = " AND kind <> 'cloud' ORDER BY instance_id";
+inline constexpr const char* kCloudSizesSql =
+    "SELECT instance_id, format_version, length(data) FROM representations WHERE kind = 'cloud' "
+    "ORDER BY instance_id";
+// LoadClouds: the cloud rows of instance ids > $1, ascending, at most $2.
+inline constexpr const char* kCloudPageSql =
+    "SELECT instance_id, kind, format_version, crc32, data FROM representations WHERE kind = "
+    "'cloud' AND instance_id > $1 ORDER BY instance_id LIMIT $2";
 inline constexpr const char* kIncompleteInstancesSql =
     "SELECT count(*) FROM instances i WHERE NOT EXISTS (SELECT 1 FROM instance_labels l WHERE "
     "l.instance_id = i.id) OR (SELECT count(*) FROM representations r WHERE r.instance_id = i.id) "

@@ -112,8 +112,30 @@ core::Status FinishLoaded(StoredInstance* stored, unsigned kinds_seen) {
   if (stored->instance.labels.empty()) {
     return InstanceError(stored->instance.id, core::DataLoss("no labels stored"));
   }
-  stored->stored_cloud_points = stored->instance.representation.cloud.size();
+  if (stored->stored_cloud_points == 0) {
+    stored->stored_cloud_points = stored->instance.representation.cloud.size();
+  }
   return core::Status::Ok();
+}
+
+core::Status NoteCloudSize(std::int64_t format_version, std::int64_t blob_bytes,
+                           StoredInstance* stored, unsigned* kinds_seen) {
+  const int clamped = static_cast<int>(std::clamp<std::int64_t>(format_version, -1, 1 << 30));
+  auto points = CloudPointsOfSize(blob_bytes, clamped);
+  if (!points.ok()) return InstanceError(stored->instance.id, points.status());
+  stored->stored_cloud_points = *points;
+  *kinds_seen |= 1u << static_cast<unsigned>(BlobKind::kCloud);
+  return core::Status::Ok();
+}
+
+core::StatusOr<core::Points> DecodeStoredCloud(core::InstanceId id, std::int64_t format_version,
+                                               std::int64_t stored_crc, std::string_view data) {
+  StoredInstance stored;
+  stored.instance.id = id;
+  unsigned kinds_seen = 0;
+  AFF_RETURN_IF_ERROR(DecodeStoredBlob(BlobKindName(BlobKind::kCloud), format_version, stored_crc,
+                                       data, &stored, &kinds_seen));
+  return std::move(stored.instance.representation.cloud);
 }
 
 core::Status IncompleteInstancesFinding(std::int64_t count) {

@@ -47,8 +47,18 @@ core::Status DecodeStoredBlob(std::string_view kind_name, std::int64_t format_ve
                               StoredInstance* stored, unsigned* kinds_seen);
 
 // After every row of an instance: DataLoss when a kind or every label is missing; sets
-// stored_cloud_points.
+// stored_cloud_points (unless NoteCloudSize did).
 core::Status FinishLoaded(StoredInstance* stored, unsigned kinds_seen);
+
+// LoadAllWithoutClouds' stand-in for an instance's cloud row: marks the kind seen and sets
+// stored_cloud_points from the blob's size (storage/representation_codec.h CloudPointsOfSize)
+// instead of decoding it; DataLoss when the size cannot be a cloud.
+core::Status NoteCloudSize(std::int64_t format_version, std::int64_t blob_bytes,
+                           StoredInstance* stored, unsigned* kinds_seen);
+
+// A page of LoadClouds: the cloud row of `id` checked against its CRC and decoded.
+core::StatusOr<core::Points> DecodeStoredCloud(core::InstanceId id, std::int64_t format_version,
+                                               std::int64_t stored_crc, std::string_view data);
 
 // IntegrityCheck's finding for `count` instances without their labels or their three blobs
 // (kIncompleteInstancesSql, both backends): OK for none, else DataLoss.

@@ -373,6 +373,24 @@ bool Learner::Remove(InstanceId id) {
   return true;
 }
 
+bool Learner::AttachCloud(InstanceId id, Points cloud) {
+  const auto it = position_.find(id);
+  if (it == position_.end()) return false;
+  Entry& entry = entries_[it->second];
+  // Written in place when no caller holds the instance, else into a copy that replaces it.
+  if (entry.instance.use_count() > 1) entry.instance = std::make_shared<Instance>(*entry.instance);
+  entry.instance->representation.cloud = std::move(cloud);
+  entry.instance->representation.tree.reset();
+  entry.index = std::make_unique<IndexState>();  // the tree, over the new cloud, is built on use
+  return true;
+}
+
+bool Learner::ReadsClouds(const LearnerConfig* config) const {
+  const LearnerConfig& c = config ? *config : config_;
+  return SimilarityIndexed(c.similarity) ||
+         (c.similarity == SimilarityKind::kCascade && SimilarityIndexed(c.rerank));
+}
+
 bool Learner::UpdateRecord(InstanceId id, const ClassificationRecord& record) {
   const auto it = position_.find(id);
   if (it == position_.end()) return false;

@@ -130,6 +130,14 @@ class Learner {
   void Add(Instance instance, IndexBuild build = IndexBuild::kLazy);
   // Removes by id; false if unknown.
   bool Remove(InstanceId id);
+  // Gives an instance loaded without its cloud (a knowledge base loaded for the similarities
+  // that read no cloud, storage's LoadAllWithoutClouds) its cloud; its kd-tree is then built on
+  // first use as for any instance. Callers that hold the instance (instances(), Find) keep the
+  // one they hold. False if the id is unknown.
+  bool AttachCloud(InstanceId id, Points cloud);
+  // Whether `config` (the learner's own when null) scores with a similarity that reads the
+  // instances' clouds (ICP, alone or as the cascade's rerank).
+  bool ReadsClouds(const LearnerConfig* config = nullptr) const;
   // Replaces an instance's IB3 record (one another learner sharing the knowledge base decided);
   // false if the id is unknown.
   bool UpdateRecord(InstanceId id, const ClassificationRecord& record);

@@ -3,6 +3,7 @@
 #include "engine/knowledge_engine.h"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <algorithm>
 #include <atomic>
@@ -345,6 +346,121 @@ TEST_F(EngineTest, ClassifiesEveryObjectOfARealFrame) {
   }
   EXPECT_EQ(engine->ClassifyScene(core::Cloud(), {}, {}).status().code(),
             core::StatusCode::kInvalidArgument);
+}
+
+// The held-out objects of the sample, read.
+std::vector<core::Cloud> HeldOutClouds() {
+  auto heldout = config::ReadManifestFile(kSample + "heldout.csv");
+  EXPECT_TRUE(heldout.ok());
+  std::vector<core::Cloud> clouds;
+  if (heldout.ok()) {
+    for (const config::ManifestEntry& entry : *heldout) clouds.push_back(ReadOrDie(entry.file));
+  }
+  return clouds;
+}
+
+std::vector<core::InstanceId> NearestIds(const core::Classification& c) {
+  std::vector<core::InstanceId> ids;
+  for (const core::Neighbour& n : c.nearest) ids.push_back(n.id);
+  return ids;
+}
+
+// Load reads no cloud for the default cascade (its PrimGeom rerank aligns none): the clouds come
+// in the background, Get answers the stored cloud meanwhile, and a Classify overriding the
+// similarity to ICP answers as an engine configured for ICP, which loads every cloud first.
+TEST_F(EngineTest, ServesBeforeTheCloudsAndAnswersIcpAsAFullLoadDoes) {
+  std::vector<core::InstanceId> ids;
+  {
+    auto engine = Open();
+    ids = TeachManifest(engine.get());
+    engine->Close();
+  }
+  ASSERT_FALSE(ids.empty());
+  const std::vector<core::Cloud> queries = HeldOutClouds();
+  ASSERT_FALSE(queries.empty());
+  std::vector<std::vector<core::InstanceId>> reference;
+  {
+    server::DaemonConfig icp = config_;
+    icp.learner.similarity = core::SimilarityKind::kIcp;
+    auto store = storage::KnowledgeStore::Open(config_.store_path);
+    ASSERT_TRUE(store.ok());
+    KnowledgeEngine engine(icp, std::move(store).value());
+    ASSERT_TRUE(engine.Load().ok());
+    engine.SetServing();
+    for (const core::Cloud& cloud : queries) {
+      ClassifyInput input;
+      input.cloud = cloud;
+      auto answer = engine.Classify(std::move(input), {});
+      ASSERT_TRUE(answer.ok()) << answer.status().ToString();
+      reference.push_back(NearestIds(answer->classification));
+    }
+  }
+  auto stored = storage::KnowledgeStore::Open(config_.store_path);
+  ASSERT_TRUE(stored.ok());
+  auto all = (*stored)->LoadAll();
+  ASSERT_TRUE(all.ok());
+
+  auto engine = Open();
+  for (const storage::StoredInstance& s : *all) {
+    auto entry = engine->Get(s.instance.id);
+    ASSERT_TRUE(entry.ok()) << entry.status().ToString();
+    EXPECT_EQ(entry->instance->representation.cloud, s.instance.representation.cloud);
+    EXPECT_EQ(entry->cloud_points, s.instance.representation.cloud.size());
+  }
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    ClassifyInput input;
+    input.cloud = queries[i];
+    input.overrides.similarity = "icp";
+    auto answer = engine->Classify(std::move(input), {});
+    ASSERT_TRUE(answer.ok()) << answer.status().ToString();
+    EXPECT_EQ(NearestIds(answer->classification), reference[i]) << "held-out object " << i;
+  }
+  auto page = engine->List({});
+  ASSERT_TRUE(page.ok());
+  for (const InstanceEntry& e : page->entries) {
+    EXPECT_EQ(e.cloud_points, e.instance->representation.cloud.size()) << "loaded by now";
+    EXPECT_GT(e.cloud_points, 0u);
+  }
+}
+
+// A cloud blob failing its checksum: an ICP engine refuses to load, the default one serves and
+// only the calls that align clouds fail, with the DataLoss naming the instance.
+TEST_F(EngineTest, ADamagedCloudFailsOnlyTheCallsThatAlignClouds) {
+  {
+    auto engine = Open();
+    ASSERT_FALSE(TeachManifest(engine.get()).empty());
+    engine->Close();
+  }
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(config_.store_path.c_str(), &db), SQLITE_OK);
+    EXPECT_EQ(sqlite3_exec(db,
+                           "UPDATE representations SET crc32 = crc32 + 1 WHERE kind = 'cloud' AND "
+                           "instance_id = (SELECT max(id) FROM instances)",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(db);
+  }
+  server::DaemonConfig icp = config_;
+  icp.learner.similarity = core::SimilarityKind::kIcp;
+  auto store = storage::KnowledgeStore::Open(config_.store_path);
+  ASSERT_TRUE(store.ok());
+  KnowledgeEngine icp_engine(icp, std::move(store).value());
+  EXPECT_EQ(icp_engine.Load().code(), core::StatusCode::kDataLoss);
+  icp_engine.Close();
+
+  auto engine = Open();
+  const std::vector<core::Cloud> queries = HeldOutClouds();
+  ASSERT_FALSE(queries.empty());
+  ClassifyInput input;
+  input.cloud = queries.front();
+  EXPECT_TRUE(engine->Classify(input, {}).ok());
+  input.overrides.similarity = "icp";
+  auto aligned = engine->Classify(std::move(input), {});
+  EXPECT_EQ(aligned.status().code(), core::StatusCode::kDataLoss);
+  EXPECT_NE(aligned.status().message().find("'cloud' blob fails its CRC32 check"),
+            std::string::npos)
+      << aligned.status().message();
 }
 
 }  // namespace
