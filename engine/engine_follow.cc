@@ -84,12 +84,27 @@ core::Status KnowledgeEngine::CatchUp() {
   std::unique_lock lock(mutex_);
   if (!store_) return core::Unavailable("the daemon is shutting down");
   ApplyChangesLocked(std::move(batch), state);
+  SkipOwnCommitsLocked();
   return core::Status::Ok();
+}
+
+void KnowledgeEngine::SkipOwnCommitsLocked() {
+  for (const std::int64_t seq : store_->TakeOwnCommits()) own_commits_.insert(seq);
+  while (!own_commits_.empty() && *own_commits_.begin() <= applied_seq_ + 1) {
+    applied_seq_ = std::max(applied_seq_, *own_commits_.begin());
+    own_commits_.erase(own_commits_.begin());
+  }
+}
+
+std::uint64_t KnowledgeEngine::FollowedBatches() const {
+  std::shared_lock lock(mutex_);
+  return followed_batches_;
 }
 
 void KnowledgeEngine::ApplyChangesLocked(storage::ChangeBatch batch,
                                          const storage::LearnerState& state) {
   if (batch.latest_seq <= applied_seq_) return;  // applied meanwhile
+  ++followed_batches_;
   std::vector<core::InstanceId> added, removed;
   for (core::InstanceId id : batch.removed) {
     if (!learner_.Remove(id)) continue;

@@ -152,6 +152,7 @@ core::StatusOr<TeachResult> KnowledgeEngine::CommitLocked(
       learner_, plan.store ? std::vector<core::InstanceId>{id} : std::vector<core::InstanceId>{},
       plan.drops);
   SaveCalibration(*store_, learner_, calibration_);
+  SkipOwnCommitsLocked();
   ++generation_;
   return result;
 }
@@ -190,6 +191,7 @@ void KnowledgeEngine::ForgetLocked(const std::vector<core::InstanceId>& ids) {
   }
   calibration_.Update(learner_, {}, ids);
   SaveCalibration(*store_, learner_, calibration_);
+  SkipOwnCommitsLocked();
   ++generation_;
 }
 

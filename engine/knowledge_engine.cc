@@ -48,6 +48,7 @@ core::Status KnowledgeEngine::Load() {
     learner_.RestoreState(state.class_counts, state.taught);
     LoadCalibration(*store_, learner_, &calibration_);
     applied_seq_ = head.latest_seq;
+    SkipOwnCommitsLocked();  // a calibration LoadCalibration saved
     ++generation_;
   }
   if (defer_clouds && !stored.empty()) {
@@ -113,6 +114,7 @@ core::Status KnowledgeEngine::DiscardPartialSeed() {
     metadata_.erase(id);
   }
   learner_.RestoreState({}, 0);
+  SkipOwnCommitsLocked();
   ++generation_;
   return core::Status::Ok();
 }

@@ -37,6 +37,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <shared_mutex>
 #include <string>
 #include <thread>
@@ -81,6 +82,9 @@ class KnowledgeEngine {
   core::Status CatchUp();
   // The store's last error when its last call failed (unreachable server), else OK.
   core::Status StoreHealth() const;
+  // Batches of changes the engine fetched from the store and applied (CatchUp): other daemons'
+  // commits only, since its own are skipped (diagnostics).
+  std::uint64_t FollowedBatches() const;
 
   // Describe, plan (IB2/IB3 under the shared lock), then commit durably and apply.
   core::StatusOr<TeachResult> Teach(TeachInput input, const core::CancelFn& cancelled);
@@ -149,6 +153,10 @@ class KnowledgeEngine {
   // Applies `batch` (ids already held are skipped, so applying twice changes nothing) and the
   // store's learner state; the caller holds the exclusive lock.
   void ApplyChangesLocked(storage::ChangeBatch batch, const storage::LearnerState& state);
+  // Advances applied_seq_ over this engine's own commits that follow it directly (what it
+  // committed is in memory already), so the follower never fetches them back; the caller holds
+  // the exclusive lock.
+  void SkipOwnCommitsLocked();
 
   // The background read of the clouds Load deferred; Close stops it.
   void LoadCloudsLoop();
@@ -167,8 +175,10 @@ class KnowledgeEngine {
   core::Learner learner_;                           // guarded
   core::Calibration calibration_;                   // guarded; the open-set calibration of learner_
   std::map<core::InstanceId, storage::InstanceMetadata> metadata_;  // guarded
-  std::uint64_t generation_ = 0;  // guarded; bumped by every knowledge base change
-  std::int64_t applied_seq_ = 0;  // guarded; the store's change sequence applied in memory
+  std::uint64_t generation_ = 0;        // guarded; bumped by every knowledge base change
+  std::int64_t applied_seq_ = 0;        // guarded; the store's change sequence applied in memory
+  std::set<std::int64_t> own_commits_;  // guarded; own sequences beyond applied_seq_ + 1
+  std::uint64_t followed_batches_ = 0;  // guarded
 
   mutable std::mutex store_health_mutex_;
   mutable core::Status store_health_;  // guarded by store_health_mutex_

@@ -183,6 +183,11 @@ class KnowledgeStore {
   virtual core::StatusOr<std::vector<std::pair<core::InstanceId, core::Points>>> LoadClouds(
       core::InstanceId after_id, int limit) const = 0;
 
+  // The change sequences this store object committed (CommitTeach, Remove, SetMarker, Import
+  // that returned OK) since the last call, ascending: a follower that has applied everything up
+  // to one of them may skip it, its own commit, rather than fetch it back.
+  virtual std::vector<std::int64_t> TakeOwnCommits() = 0;
+
  protected:
   KnowledgeStore() = default;
 };

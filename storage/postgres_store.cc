@@ -8,6 +8,7 @@
 
 #include "storage/backup_file.h"
 #include "storage/crc32.h"
+#include "storage/own_commits.h"
 #include "storage/pg_connection.h"
 #include "storage/postgres_locator.h"
 #include "storage/postgres_schema.h"
@@ -232,6 +233,7 @@ struct PostgresStore::Impl {
   // WaitForChange's own connection, LISTENing on kChannel (opened on first use).
   mutable std::mutex listen_mu;
   mutable std::unique_ptr<pg::Connection> listener;
+  OwnCommits own_commits;
 };
 
 StatusOr<std::unique_ptr<PostgresStore>> PostgresStore::Open(const std::string& uri,
@@ -297,6 +299,8 @@ StatusOr<std::vector<std::pair<core::InstanceId, core::Points>>> PostgresStore::
   return clouds;
 }
 
+std::vector<std::int64_t> PostgresStore::TakeOwnCommits() { return impl_->own_commits.Take(); }
+
 StatusOr<std::optional<StoredInstance>> PostgresStore::Get(core::InstanceId id) const {
   if (id <= 0) return std::optional<StoredInstance>();
   auto c = impl_->pool->Acquire();
@@ -328,7 +332,7 @@ Status PostgresStore::SetMarker(const std::string& key, const std::string& value
       value.empty() ? (*c)->Run("DELETE FROM learner_state WHERE key = $1", {pg::Text(stored_key)})
                     : WriteStateValue(**c, stored_key, value));
   AFF_RETURN_IF_ERROR(Notify(**c, *seq));
-  return transaction->Commit();
+  return impl_->own_commits.Note(transaction->Commit(), *seq);
 }
 
 StatusOr<std::string> PostgresStore::GetMarker(const std::string& key) const {
@@ -379,7 +383,7 @@ StatusOr<core::InstanceId> PostgresStore::CommitTeach(const core::TeachPlan& pla
       "WITH state AS (INSERT INTO learner_state(key, value) VALUES($1, $2) ON CONFLICT(key) DO "
       "UPDATE SET value = EXCLUDED.value) SELECT pg_notify($3, $4)",
       {pg::Text(kLearnerStateKey), pg::Bytes(encoded_state), pg::Text(kChannel), pg::Int(*seq)}));
-  AFF_RETURN_IF_ERROR(transaction->Commit());
+  AFF_RETURN_IF_ERROR(impl_->own_commits.Note(transaction->Commit(), *seq));
   return id;
 }
 
@@ -397,7 +401,7 @@ StatusOr<int> PostgresStore::Remove(const std::vector<core::InstanceId>& ids) {
     removed += *dropped;
   }
   AFF_RETURN_IF_ERROR(Notify(**c, *seq));
-  AFF_RETURN_IF_ERROR(transaction->Commit());
+  AFF_RETURN_IF_ERROR(impl_->own_commits.Note(transaction->Commit(), *seq));
   return removed;
 }
 
@@ -593,7 +597,7 @@ Status PostgresStore::Import(const StoreSnapshot& snapshot) {
       "instances))",
       {pg::Int(snapshot.last_assigned_id)}));
   AFF_RETURN_IF_ERROR(Notify(**c, *seq));
-  return transaction->Commit();
+  return impl_->own_commits.Note(transaction->Commit(), *seq);
 }
 
 }  // namespace affordance::storage

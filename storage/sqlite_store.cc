@@ -11,6 +11,7 @@
 
 #include "storage/backup_file.h"
 #include "storage/crc32.h"
+#include "storage/own_commits.h"
 #include "storage/representation_codec.h"
 #include "storage/schema.h"
 #include "storage/sqlite_handle.h"
@@ -99,6 +100,7 @@ struct SqliteStore::Impl {
   std::unique_ptr<StoreLock> lock;  // released after the connection closes (declared first)
   Database db;                      // declared first: destroyed after the statements
   mutable std::mutex mu;            // one user of the connection and its statements at a time
+  OwnCommits own_commits;
   Statement insert_instance, insert_label, insert_representation, update_record, delete_instance,
       upsert_state, bump_change, insert_change;
 
@@ -422,6 +424,8 @@ StatusOr<std::vector<std::pair<core::InstanceId, core::Points>>> SqliteStore::Lo
   }
 }
 
+std::vector<std::int64_t> SqliteStore::TakeOwnCommits() { return impl_->own_commits.Take(); }
+
 StatusOr<std::optional<StoredInstance>> SqliteStore::Get(core::InstanceId id) const {
   if (id <= 0) return std::optional<StoredInstance>();
   std::lock_guard<std::mutex> lock(impl_->mu);
@@ -454,7 +458,7 @@ Status SqliteStore::SetMarker(const std::string& key, const std::string& value) 
   AFF_RETURN_IF_ERROR(statement->Run());
   auto seq = impl_->BumpChange();
   if (!seq.ok()) return seq.status();
-  return transaction->Commit();
+  return impl_->own_commits.Note(transaction->Commit(), *seq);
 }
 
 StatusOr<std::string> SqliteStore::GetMarker(const std::string& key) const {
@@ -507,7 +511,7 @@ StatusOr<core::InstanceId> SqliteStore::CommitTeach(const core::TeachPlan& plan,
   AFF_RETURN_IF_ERROR(impl_->upsert_state.BindText(1, kLearnerStateKey));
   AFF_RETURN_IF_ERROR(impl_->upsert_state.BindBlob(2, encoded_state));
   AFF_RETURN_IF_ERROR(impl_->upsert_state.Run());
-  AFF_RETURN_IF_ERROR(transaction->Commit());
+  AFF_RETURN_IF_ERROR(impl_->own_commits.Note(transaction->Commit(), *seq));
   return id;
 }
 
@@ -525,7 +529,7 @@ StatusOr<int> SqliteStore::Remove(const std::vector<core::InstanceId>& ids) {
     removed += changed;
     if (changed > 0) AFF_RETURN_IF_ERROR(impl_->RecordChange(*seq, id, "remove"));
   }
-  AFF_RETURN_IF_ERROR(transaction->Commit());
+  AFF_RETURN_IF_ERROR(impl_->own_commits.Note(transaction->Commit(), *seq));
   return removed;
 }
 
@@ -684,7 +688,7 @@ Status SqliteStore::Import(const StoreSnapshot& snapshot) {
   if (!raise.ok()) return raise.status();
   AFF_RETURN_IF_ERROR(raise->BindInt64(1, snapshot.last_assigned_id));
   AFF_RETURN_IF_ERROR(raise->Run());
-  return transaction->Commit();
+  return impl_->own_commits.Note(transaction->Commit(), *seq);
 }
 
 Status SqliteStore::IntegrityCheck() const {

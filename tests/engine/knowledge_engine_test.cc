@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <thread>
 
 #include "config/manifest.h"
 #include "core/io/cloud_reader.h"
@@ -461,6 +462,36 @@ TEST_F(EngineTest, ADamagedCloudFailsOnlyTheCallsThatAlignClouds) {
   EXPECT_NE(aligned.status().message().find("'cloud' blob fails its CRC32 check"),
             std::string::npos)
       << aligned.status().message();
+}
+
+// A follower skips the engine's own commits (Teach, its calibration, Forget) instead of fetching
+// them back, and still fetches, once, what another writer commits to the same store.
+TEST_F(EngineTest, TheFollowerFetchesNoneOfItsOwnCommits) {
+  auto engine = Open();
+  engine->StartFollowing(std::chrono::milliseconds(20));
+  const std::vector<core::InstanceId> ids = TeachManifest(engine.get());
+  ASSERT_GE(ids.size(), 2u);
+  ForgetRequest forget;
+  forget.target = ids.back();
+  ASSERT_TRUE(engine->Forget(forget).ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // many rounds of the follower
+  EXPECT_EQ(engine->FollowedBatches(), 0u);
+
+  auto other = storage::KnowledgeStore::Open(config_.store_path);  // another writer
+  ASSERT_TRUE(other.ok());
+  auto copied = (*other)->Get(ids.front());
+  ASSERT_TRUE(copied.ok() && copied->has_value());
+  core::TeachPlan plan;
+  plan.store = true;
+  auto id = (*other)->CommitTeach(plan, (*copied)->instance, {}, {{}, 1});
+  ASSERT_TRUE(id.ok()) << id.status().ToString();
+  const std::size_t expected = ids.size();  // one forgotten, one added by the other writer
+  for (int waited = 0; waited < 5000 && engine->size() != expected; waited += 10) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(engine->size(), expected);
+  EXPECT_TRUE(engine->Get(*id).ok());
+  EXPECT_EQ(engine->FollowedBatches(), 1u);
 }
 
 }  // namespace
