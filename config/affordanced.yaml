@@ -202,3 +202,8 @@ open_set:                     # `unknown` answers (docs/EVALUATION.md "Open set"
   min_agreement: 0.5          # unknown when the best label holds less of the vote
   min_confidence: 0.0         # unknown below this calibrated confidence (0: never)
   novel_weight: 0.25          # confidence fit: weight of the leave-label-out probes
+
+postgresql:                   # a PostgreSQL store (store: postgresql://...); SQLite ignores it
+  statement_timeout_ms: 30000 # each statement is cancelled after this long (0: never)
+  max_connections: 4          # this daemon's connections at most (1..100); callers wait for one
+  connect_timeout_s: 10       # unless the URI sets connect_timeout

@@ -141,6 +141,13 @@ void ReadMetrics(MapReader m, server::MetricsConfig* c) {
   m.Finish();
 }
 
+void ReadPostgres(MapReader m, server::PostgresStoreConfig* c) {
+  m.Int("statement_timeout_ms", &c->statement_timeout_ms);
+  m.Int("max_connections", &c->max_connections);
+  m.Int("connect_timeout_s", &c->connect_timeout_s);
+  m.Finish();
+}
+
 void ReadPreprocess(MapReader m, core::PreprocessConfig* p) {
   m.Float("voxel_leaf_m", &p->voxel_leaf_m);
   m.Bool("remove_outliers", &p->remove_outliers);
@@ -404,6 +411,7 @@ StatusOr<server::DaemonConfig> ParseDaemonConfig(const std::string& yaml_text,
   ReadFusion(top.Child("fusion"), &config.fusion);
   ReadCapture(top.Child("capture"), &config.capture);
   ReadOpenSet(top.Child("open_set"), &config.open_set);
+  ReadPostgres(top.Child("postgresql"), &config.postgresql);
   top.Finish();
   AFF_RETURN_IF_ERROR(error);
   config.store_path = Resolve(base_dir, config.store_path);

@@ -74,6 +74,18 @@ core::Status MetricsConfig::Validate() const {
   return core::Status::Ok();
 }
 
+core::Status PostgresStoreConfig::Validate() const {
+  constexpr int kDayMs = 24 * 3600 * 1000;
+  if (statement_timeout_ms < 0 || statement_timeout_ms > kDayMs)
+    return Fail("postgresql.statement_timeout_ms", "must be within [0, 86400000] (0 = never)");
+  // The follower, the background cloud load and a writer each hold one at times.
+  if (max_connections < 1 || max_connections > 100)
+    return Fail("postgresql.max_connections", "must be within [1, 100]");
+  if (connect_timeout_s < 1 || connect_timeout_s > 600)
+    return Fail("postgresql.connect_timeout_s", "must be within [1, 600]");
+  return core::Status::Ok();
+}
+
 core::Status CaptureConfig::Validate() const {
   if (device_index < 0) return Fail("capture.device_index", "must be >= 0");
   if (max_frames < 1) return Fail("capture.max_frames", "must be >= 1");
@@ -112,6 +124,7 @@ core::Status ValidateDaemonConfig(const server::DaemonConfig& c) {
   AFF_RETURN_IF_ERROR(c.fusion.Validate());
   AFF_RETURN_IF_ERROR(c.scene.Validate());
   AFF_RETURN_IF_ERROR(c.open_set.Validate());
+  AFF_RETURN_IF_ERROR(c.postgresql.Validate());
   return c.capture.Validate();
 }
 

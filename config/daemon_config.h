@@ -74,6 +74,15 @@ struct CaptureConfig {
   core::Status Validate() const;  // "capture.<key>: why"
 };
 
+// A PostgreSQL store's connection settings (storage::StoreOptions, whose defaults these are);
+// a SQLite file ignores them.
+struct PostgresStoreConfig {
+  int statement_timeout_ms = 30000;  // each statement is cancelled after this long; 0 = never
+  int max_connections = 4;           // the daemon's pool; callers wait for a free connection
+  int connect_timeout_s = 10;        // unless the URI sets connect_timeout
+  core::Status Validate() const;     // "postgresql.<key>: why"
+};
+
 struct DaemonConfig {
   std::string listen = "127.0.0.1:50051";
   std::string store_path = "affordance.db";
@@ -91,6 +100,7 @@ struct DaemonConfig {
   core::ViewFusionConfig fusion;  // Classify/Teach with several views of one object
   CaptureConfig capture;
   core::OpenSetConfig open_set;  // `unknown` answers and their thresholds
+  PostgresStoreConfig postgresql;
 };
 
 }  // namespace affordance::server

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <limits>
 #include <mutex>
+#include <set>
 
 #include "engine/knowledge_engine.h"
 
@@ -80,6 +81,9 @@ core::Status KnowledgeEngine::CatchUp() {
   // Fetched (and the clouds decoded) without the exclusive lock: classification goes on.
   AFF_ASSIGN_OR_RETURN(storage::ChangeBatch batch, store_->ChangesSince(seq));
   if (batch.latest_seq <= seq) return core::Status::Ok();
+  if (batch.reload) {
+    AFF_ASSIGN_OR_RETURN(batch, ReloadBatch(batch.latest_seq));
+  }
   AFF_ASSIGN_OR_RETURN(const storage::LearnerState state, store_->LoadLearnerState());
   std::unique_lock lock(mutex_);
   if (!store_) return core::Unavailable("the daemon is shutting down");
@@ -88,8 +92,41 @@ core::Status KnowledgeEngine::CatchUp() {
   return core::Status::Ok();
 }
 
+core::StatusOr<storage::ChangeBatch> KnowledgeEngine::ReloadBatch(std::int64_t latest_seq) {
+  spdlog::warn(
+      "this daemon fell behind the store's change feed (its older rows were pruned): reloading "
+      "the whole knowledge base");
+  AFF_ASSIGN_OR_RETURN(std::vector<storage::StoredInstance> stored, store_->LoadAll());
+  storage::ChangeBatch batch;
+  batch.latest_seq = latest_seq;
+  std::set<core::InstanceId> stored_ids;
+  std::shared_lock lock(mutex_);
+  for (storage::StoredInstance& s : stored) {
+    stored_ids.insert(s.instance.id);
+    if (learner_.Contains(s.instance.id)) {
+      batch.record_updates.emplace_back(s.instance.id, s.instance.record);
+    } else {
+      batch.added.push_back(std::move(s));
+    }
+  }
+  for (const auto& instance : learner_.instances()) {
+    if (stored_ids.count(instance->id) == 0) batch.removed.push_back(instance->id);
+  }
+  return batch;
+}
+
 void KnowledgeEngine::SkipOwnCommitsLocked() {
-  for (const std::int64_t seq : store_->TakeOwnCommits()) own_commits_.insert(seq);
+  const std::vector<std::int64_t> taken = store_->TakeOwnCommits();
+  own_commits_.insert(taken.begin(), taken.end());
+  // The writers bound the change feed: every kPruneEvery commits, the rows beyond the store's
+  // window go (a failure only leaves the table longer).
+  constexpr std::size_t kPruneEvery = 64;
+  commits_since_prune_ += taken.size();
+  if (commits_since_prune_ >= kPruneEvery) {
+    commits_since_prune_ = 0;
+    const auto pruned = store_->PruneChanges();
+    if (!pruned.ok()) spdlog::warn("pruning the change feed: {}", pruned.status().ToString());
+  }
   while (!own_commits_.empty() && *own_commits_.begin() <= applied_seq_ + 1) {
     applied_seq_ = std::max(applied_seq_, *own_commits_.begin());
     own_commits_.erase(own_commits_.begin());

@@ -157,6 +157,11 @@ class KnowledgeEngine {
   // committed is in memory already), so the follower never fetches them back; the caller holds
   // the exclusive lock.
   void SkipOwnCommitsLocked();
+  // The whole base as a batch ApplyChangesLocked applies (instances not held added, held ones
+  // not stored removed, every record refreshed): the follower's step when the store pruned the
+  // changes after its sequence. An own commit landing meanwhile may be dropped from memory for
+  // one round; the next ChangesSince(latest_seq) brings it back.
+  core::StatusOr<storage::ChangeBatch> ReloadBatch(std::int64_t latest_seq);
 
   // The background read of the clouds Load deferred; Close stops it.
   void LoadCloudsLoop();
@@ -175,10 +180,11 @@ class KnowledgeEngine {
   core::Learner learner_;                           // guarded
   core::Calibration calibration_;                   // guarded; the open-set calibration of learner_
   std::map<core::InstanceId, storage::InstanceMetadata> metadata_;  // guarded
-  std::uint64_t generation_ = 0;        // guarded; bumped by every knowledge base change
-  std::int64_t applied_seq_ = 0;        // guarded; the store's change sequence applied in memory
-  std::set<std::int64_t> own_commits_;  // guarded; own sequences beyond applied_seq_ + 1
-  std::uint64_t followed_batches_ = 0;  // guarded
+  std::uint64_t generation_ = 0;         // guarded; bumped by every knowledge base change
+  std::int64_t applied_seq_ = 0;         // guarded; the store's change sequence applied in memory
+  std::set<std::int64_t> own_commits_;   // guarded; own sequences beyond applied_seq_ + 1
+  std::uint64_t followed_batches_ = 0;   // guarded
+  std::size_t commits_since_prune_ = 0;  // guarded
 
   mutable std::mutex store_health_mutex_;
   mutable core::Status store_health_;  // guarded by store_health_mutex_

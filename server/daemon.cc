@@ -171,6 +171,9 @@ class Daemon {
     const auto open_start = std::chrono::steady_clock::now();
     storage::StoreOptions store_options;
     store_options.exclusive = true;  // one daemon per store
+    store_options.statement_timeout_ms = config_.postgresql.statement_timeout_ms;
+    store_options.max_connections = config_.postgresql.max_connections;
+    store_options.connect_timeout_s = config_.postgresql.connect_timeout_s;
     auto store = storage::KnowledgeStore::Open(config_.store_path, store_options);
     open_ms_ = MsSince(open_start);
     if (!store.ok()) {

@@ -73,6 +73,10 @@ struct StoreOptions {
   // PostgreSQL only: seconds to wait for a connection (libpq connect_timeout) unless the URI
   // sets its own.
   int connect_timeout_s = 10;
+  // The change feed keeps the rows of at least the last `change_window` change sequences;
+  // PruneChanges deletes older ones (0 = keeps every row). A follower further behind is told to
+  // reload (ChangeBatch::reload).
+  std::int64_t change_window = 100000;
 };
 
 // A page of ids for ListIds (keyset paging: pass the last id of a page as `after_id`).
@@ -90,6 +94,9 @@ struct ChangeBatch {
   std::vector<core::InstanceId> removed;
   std::vector<std::pair<core::InstanceId, core::ClassificationRecord>> record_updates;
   std::int64_t latest_seq = 0;
+  // The rows after the asked sequence were pruned (PruneChanges): added, removed and
+  // record_updates are empty and the caller must reload the whole base (LoadAll).
+  bool reload = false;
 };
 
 // A whole knowledge base, for copying one store into another (affordance-admin migrate).
@@ -187,6 +194,10 @@ class KnowledgeStore {
   // that returned OK) since the last call, ascending: a follower that has applied everything up
   // to one of them may skip it, its own commit, rather than fetch it back.
   virtual std::vector<std::int64_t> TakeOwnCommits() = 0;
+  // Deletes the change feed's rows older than the last options.change_window sequences, in one
+  // transaction with the sequence it pruned through (ChangesSince of an older sequence answers
+  // reload); returns how many rows it deleted. Never needed for correctness: it bounds the table.
+  virtual core::StatusOr<std::int64_t> PruneChanges() = 0;
 
  protected:
   KnowledgeStore() = default;

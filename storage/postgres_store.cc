@@ -301,6 +301,25 @@ StatusOr<std::vector<std::pair<core::InstanceId, core::Points>>> PostgresStore::
 
 std::vector<std::int64_t> PostgresStore::TakeOwnCommits() { return impl_->own_commits.Take(); }
 
+StatusOr<std::int64_t> PostgresStore::PruneChanges() {
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
+  AFF_ASSIGN_OR_RETURN(auto transaction, pg::Transaction::Begin(*c));
+  // The change head's row lock keeps commits (and other pruners) out until this one ends.
+  AFF_ASSIGN_OR_RETURN(const std::int64_t latest,
+                       c->QueryInt(std::string(kLatestChangeSql) + " FOR UPDATE"));
+  AFF_ASSIGN_OR_RETURN(const std::string pruned, ReadStateValue(*c, kPrunedThroughKey));
+  const std::int64_t floor =
+      PruneFloor(latest, impl_->options.change_window, ParsePrunedThrough(pruned));
+  if (floor == 0) return std::int64_t{0};
+  AFF_ASSIGN_OR_RETURN(const std::int64_t deleted,
+                       c->QueryInt("WITH pruned AS (" + std::string(kPruneChangesSql) +
+                                       " RETURNING 1) SELECT count(*) FROM pruned",
+                                   {pg::Int(floor)}));
+  AFF_RETURN_IF_ERROR(WriteStateValue(*c, kPrunedThroughKey, std::to_string(floor)));
+  AFF_RETURN_IF_ERROR(transaction.Commit());
+  return deleted;
+}
+
 StatusOr<std::optional<StoredInstance>> PostgresStore::Get(core::InstanceId id) const {
   if (id <= 0) return std::optional<StoredInstance>();
   auto c = impl_->pool->Acquire();
@@ -477,6 +496,11 @@ StatusOr<ChangeBatch> PostgresStore::ChangesSince(std::int64_t seq) const {
   if (!latest.ok()) return latest.status();
   batch.latest_seq = *latest;
   if (batch.latest_seq <= seq) return batch;
+  AFF_ASSIGN_OR_RETURN(const std::string pruned, ReadStateValue(**c, kPrunedThroughKey));
+  if (seq < ParsePrunedThrough(pruned)) {
+    batch.reload = true;
+    return batch;
+  }
   auto added = LoadRows(**c, Selection::kAddedSince, seq);
   if (!added.ok()) return added.status();
   batch.added = std::move(added).value();

@@ -45,6 +45,7 @@ class PostgresStore final : public KnowledgeStore {
   core::StatusOr<std::vector<std::pair<core::InstanceId, core::Points>>> LoadClouds(
       core::InstanceId after_id, int limit) const override;
   std::vector<std::int64_t> TakeOwnCommits() override;
+  core::StatusOr<std::int64_t> PruneChanges() override;
 
  private:
   PostgresStore() = default;

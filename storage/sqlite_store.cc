@@ -426,6 +426,25 @@ StatusOr<std::vector<std::pair<core::InstanceId, core::Points>>> SqliteStore::Lo
 
 std::vector<std::int64_t> SqliteStore::TakeOwnCommits() { return impl_->own_commits.Take(); }
 
+StatusOr<std::int64_t> SqliteStore::PruneChanges() {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_ASSIGN_OR_RETURN(Transaction transaction, Transaction::BeginImmediate(impl_->db));
+  AFF_ASSIGN_OR_RETURN(const std::int64_t latest, impl_->db.QueryInt(kLatestChangeSql));
+  AFF_ASSIGN_OR_RETURN(const std::string pruned, impl_->ReadStateValue(kPrunedThroughKey));
+  const std::int64_t floor =
+      PruneFloor(latest, impl_->options.change_window, ParsePrunedThrough(pruned));
+  if (floor == 0) return std::int64_t{0};
+  AFF_ASSIGN_OR_RETURN(Statement prune, Statement::Prepare(impl_->db.get(), kPruneChangesSql));
+  AFF_RETURN_IF_ERROR(prune.BindInt64(1, floor));
+  AFF_RETURN_IF_ERROR(prune.Run());
+  const std::int64_t deleted = sqlite3_changes(impl_->db.get());
+  AFF_RETURN_IF_ERROR(impl_->upsert_state.BindText(1, kPrunedThroughKey));
+  AFF_RETURN_IF_ERROR(impl_->upsert_state.BindBlob(2, std::to_string(floor)));
+  AFF_RETURN_IF_ERROR(impl_->upsert_state.Run());
+  AFF_RETURN_IF_ERROR(transaction.Commit());
+  return deleted;
+}
+
 StatusOr<std::optional<StoredInstance>> SqliteStore::Get(core::InstanceId id) const {
   if (id <= 0) return std::optional<StoredInstance>();
   std::lock_guard<std::mutex> lock(impl_->mu);
@@ -576,6 +595,11 @@ StatusOr<ChangeBatch> SqliteStore::ChangesSince(std::int64_t seq) const {
   if (!latest.ok()) return latest.status();
   batch.latest_seq = *latest;
   if (batch.latest_seq <= seq) return batch;
+  AFF_ASSIGN_OR_RETURN(const std::string pruned, impl_->ReadStateValue(kPrunedThroughKey));
+  if (seq < ParsePrunedThrough(pruned)) {
+    batch.reload = true;
+    return batch;
+  }
   auto added = impl_->LoadRows(Selection::kAddedSince, seq);
   if (!added.ok()) return added.status();
   batch.added = std::move(added).value();

@@ -1,6 +1,8 @@
 #pragma once
 // SQL both backends run unchanged (SQLite reads "$1" as its first parameter, PostgreSQL as $1),
 // and the keys of the learner_state table.
+#include <cstdint>
+#include <cstdlib>
 #include <string>
 
 namespace affordance::storage {
@@ -25,6 +27,19 @@ inline std::string SelectionCondition(Selection selection, const std::string& co
   return "1 = 1";
 }
 
+// The learner_state key of the change sequence PruneChanges pruned through (decimal; absent =
+// nothing pruned), and its deletion.
+inline constexpr const char* kPrunedThroughKey = "changes_pruned_through";
+inline constexpr const char* kPruneChangesSql = "DELETE FROM changes WHERE seq <= $1";
+inline std::int64_t ParsePrunedThrough(const std::string& value) {
+  return value.empty() ? 0 : std::strtoll(value.c_str(), nullptr, 10);
+}
+// The first sequence PruneChanges may prune through: the window below `latest`, never lower
+// than what was pruned already; 0 = nothing to prune.
+inline std::int64_t PruneFloor(std::int64_t latest, std::int64_t window, std::int64_t pruned) {
+  if (window <= 0 || latest - window <= pruned) return 0;
+  return latest - window;
+}
 inline constexpr const char* kLatestChangeSql = "SELECT seq FROM change_head WHERE id = 1";
 inline constexpr const char* kBumpChangeSql =
     "UPDATE change_head SET seq = seq + 1 WHERE id = 1 RETURNING seq";

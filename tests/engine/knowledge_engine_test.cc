@@ -494,5 +494,47 @@ TEST_F(EngineTest, TheFollowerFetchesNoneOfItsOwnCommits) {
   EXPECT_EQ(engine->FollowedBatches(), 1u);
 }
 
+// An engine whose sequence is behind the change feed's window (the rows after it were pruned)
+// reloads the whole base in one CatchUp: it then holds exactly what the store holds.
+TEST_F(EngineTest, AFollowerBehindThePrunedWindowReloadsTheWholeBase) {
+  std::vector<core::InstanceId> ids;
+  {
+    auto engine = Open();
+    ids = TeachManifest(engine.get());
+    engine->Close();
+  }
+  ASSERT_GE(ids.size(), 3u);
+  auto engine = Open();  // follows nothing until CatchUp
+  storage::StoreOptions narrow;
+  narrow.change_window = 1;
+  auto other = storage::KnowledgeStore::Open(config_.store_path, narrow);
+  ASSERT_TRUE(other.ok());
+  auto copied = (*other)->Get(ids.front());
+  ASSERT_TRUE(copied.ok() && copied->has_value());
+  core::TeachPlan plan;
+  plan.store = true;
+  std::vector<core::InstanceId> added;
+  for (int i = 0; i < 3; ++i) {
+    auto id = (*other)->CommitTeach(plan, (*copied)->instance, {}, {{}, 1});
+    ASSERT_TRUE(id.ok()) << id.status().ToString();
+    added.push_back(*id);
+  }
+  ASSERT_TRUE((*other)->Remove({ids[1], added[0]}).ok());
+  auto pruned = (*other)->PruneChanges();
+  ASSERT_TRUE(pruned.ok() && *pruned > 0);
+
+  ASSERT_TRUE(engine->CatchUp().ok());
+  EXPECT_EQ(engine->FollowedBatches(), 1u);
+  auto stored = (*other)->ListIds({"", 0, 0});
+  ASSERT_TRUE(stored.ok());
+  auto page = engine->List({"", 1000, ""});
+  ASSERT_TRUE(page.ok());
+  std::vector<core::InstanceId> held;
+  for (const InstanceEntry& e : page->entries) held.push_back(e.instance->id);
+  EXPECT_EQ(held, *stored);
+  EXPECT_EQ(engine->Get(ids[1]).status().code(), core::StatusCode::kNotFound);
+  EXPECT_TRUE(engine->Get(added[2]).ok());
+}
+
 }  // namespace
 }  // namespace affordance::engine

@@ -393,6 +393,17 @@ TEST_F(CheckConfigTest, ACopiedConfigWithADanglingSeedManifestFailsTheCheckAndTh
   EXPECT_NE(start_log_.find("seed_manifest"), std::string::npos) << start_log_;
 }
 
+TEST_F(CheckConfigTest, AnOutOfRangeStoreConnectionSettingFailsTheCheckAndTheStart) {
+  std::string err;
+  const auto [check, start] = CheckThenStart(
+      "metrics:\n  listen: ''\npostgresql:\n  statement_timeout_ms: 30000\n  max_connections: 0\n",
+      &err);
+  EXPECT_EQ(check, 1);
+  EXPECT_NE(err.find("postgresql.max_connections: must be within [1, 100]"), std::string::npos)
+      << err;
+  EXPECT_FALSE(start);
+}
+
 TEST_F(CheckConfigTest, AFileTheCheckAcceptsStarts) {
   std::string err;
   const auto [check, start] = CheckThenStart(
