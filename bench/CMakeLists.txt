@@ -24,6 +24,12 @@ if(TARGET affordance_storage)
   target_compile_definitions(affordance_bench PRIVATE AFFORDANCE_BENCH_HAVE_STORAGE=1
                              AFFORDANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+# Teach and Classify through the daemon's engine on each backend.
+if(TARGET affordance_engine)
+  target_sources(affordance_bench PRIVATE engine_backends_bench.cc)
+  target_link_libraries(affordance_bench PRIVATE affordance_engine)
+  target_compile_definitions(affordance_bench PRIVATE AFFORDANCE_BENCH_HAVE_ENGINE=1)
+endif()
 # Peers beside PCL (bench/tools): Open3D, nanoflann, PCL without OpenMP. Off by default so that
 # a build needs none of them; scripts/bench turns it on.
 option(AFFORDANCE_BENCH_PEERS "Bench Open3D, nanoflann and PCL without OpenMP beside PCL" OFF)

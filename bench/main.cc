@@ -73,6 +73,9 @@ int main(int argc, char** argv) {
       {"store_backends", affordance::bench::StoreBackendsCase},
       {"startup_deferred", affordance::bench::StartupDeferredCase},
 #endif
+#ifdef AFFORDANCE_BENCH_HAVE_ENGINE
+      {"engine_backends", affordance::bench::EngineBackendsCase},
+#endif
   };
   // --only a,b: the cases whose name contains any of the comma-separated parts.
   auto selected = [&](const std::string& name) {
@@ -94,6 +97,10 @@ int main(int argc, char** argv) {
   if (selected("startup_deferred"))
     notes.push_back(
         "startup_deferred: skipped (built without storage: AFFORDANCE_BUILD_SERVER=OFF)");
+#endif
+#ifndef AFFORDANCE_BENCH_HAVE_ENGINE
+  if (selected("engine_backends"))
+    notes.push_back("engine_backends: skipped (built without the engine)");
 #endif
 
   nlohmann::json report{{"quick", options.quick},

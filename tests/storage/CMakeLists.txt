@@ -22,6 +22,7 @@ affordance_add_test(store_suite_test ONE_PROCESS
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/store_suite_test.cc
           ${CMAKE_CURRENT_SOURCE_DIR}/store_deferred_clouds_test.cc
           ${CMAKE_CURRENT_SOURCE_DIR}/store_change_window_test.cc
+          ${CMAKE_CURRENT_SOURCE_DIR}/postgres_tls_test.cc
           ${CMAKE_CURRENT_SOURCE_DIR}/postgres_store_test.cc
           ${CMAKE_CURRENT_SOURCE_DIR}/migrate_test.cc
           ${CMAKE_CURRENT_SOURCE_DIR}/postgres_server.cc

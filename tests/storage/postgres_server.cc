@@ -1,7 +1,10 @@
 #include "tests/storage/postgres_server.h"
 
+#include <arpa/inet.h>
 #include <libpq-fe.h>
+#include <netinet/in.h>
 #include <pwd.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -14,6 +17,23 @@ namespace {
 
 constexpr const char* kBin = "/usr/lib/postgresql/15/bin";
 constexpr const char* kSuperuser = "affordance";
+
+// A TCP port on 127.0.0.1 nothing listens on now (0 when none could be found).
+int FreeTcpPort() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return 0;
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t length = sizeof address;
+  int port = 0;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0 &&
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length) == 0) {
+    port = ntohs(address.sin_port);
+  }
+  ::close(fd);
+  return port;
+}
 
 }  // namespace
 
@@ -29,7 +49,35 @@ PostgresServer* PostgresServer::Shared(std::string* why_not) {
   return server.get();
 }
 
-bool PostgresServer::Init(std::string* why_not) {
+std::unique_ptr<PostgresServer> PostgresServer::StartWithTls(std::string* why_not) {
+  if (std::system("command -v openssl >/dev/null 2>&1") != 0) {
+    *why_not = "openssl is not installed (scripts/setup installs it)";
+    return nullptr;
+  }
+  std::unique_ptr<PostgresServer> server(new PostgresServer());
+  if (!server->Init(why_not, /*tls=*/true)) return nullptr;
+  return server;
+}
+
+std::string PostgresServer::SelfSign(const std::string& key, const std::string& certificate) const {
+  return RunAsOwner(
+      "openssl req -x509 -newkey rsa:2048 -nodes -days 2 -subj /CN=127.0.0.1 "
+      "-addext subjectAltName=IP:127.0.0.1 -keyout " +
+      key + " -out " + certificate + " >>" + directory_ + "/openssl.log 2>&1 && chmod 600 " + key);
+}
+
+std::string PostgresServer::MakeStrangerCertificate() const {
+  const std::string certificate = directory_ + "/stranger.crt";
+  return SelfSign(directory_ + "/stranger.key", certificate).empty() ? certificate : "";
+}
+
+std::string PostgresServer::TcpUri(const std::string& name, const std::string& password,
+                                   const std::string& params) const {
+  return std::string("postgresql://") + kSuperuser + ":" + password +
+         "@127.0.0.1:" + std::to_string(tls_port_) + "/" + name + "?" + params;
+}
+
+bool PostgresServer::Init(std::string* why_not, bool tls) {
   if (::access((std::string(kBin) + "/initdb").c_str(), X_OK) != 0) {
     *why_not = std::string("PostgreSQL 15 is not installed (no ") + kBin +
                "/initdb); scripts/setup installs postgresql-15";
@@ -53,6 +101,11 @@ bool PostgresServer::Init(std::string* why_not) {
   std::string failure =
       RunAsOwner(std::string(kBin) + "/initdb -D " + directory_ + "/data -U " + kSuperuser +
                  " --auth=trust --encoding=UTF8 --no-sync >" + directory_ + "/initdb.log 2>&1");
+  if (failure.empty() && tls) {
+    tls_port_ = FreeTcpPort();
+    if (tls_port_ == 0) failure = "no free TCP port on 127.0.0.1";
+    if (failure.empty()) failure = SelfSign(directory_ + "/data/server.key", certificate());
+  }
   if (failure.empty() && !Start())
     failure = "the server did not start (see " + directory_ + "/log)";
   if (failure.empty()) StartWatchdog();
@@ -73,10 +126,13 @@ void PostgresServer::StartWatchdog() const {
 
 bool PostgresServer::Start() {
   // fsync off: a test server's data need not survive the machine, and commits get much faster.
+  const std::string listen =
+      tls_port_ == 0 ? std::string(" -c listen_addresses=''")
+                     : " -c listen_addresses=127.0.0.1 -p " + std::to_string(tls_port_) +
+                           " -c ssl=on -c ssl_cert_file=server.crt -c ssl_key_file=server.key";
   return RunAsOwner(std::string(kBin) + "/pg_ctl -D " + directory_ + "/data -l " + directory_ +
-                    "/log -w -s -o \"-k " + directory_ +
-                    " -c listen_addresses='' -c fsync=off -c full_page_writes=off"
-                    " -c max_connections=100\" start")
+                    "/log -w -s -o \"-k " + directory_ + listen +
+                    " -c fsync=off -c full_page_writes=off -c max_connections=100\" start")
       .empty();
 }
 
@@ -104,7 +160,8 @@ std::string PostgresServer::RunAsOwner(const std::string& command) const {
 }
 
 std::string PostgresServer::Uri(const std::string& name) const {
-  return "postgresql:///" + name + "?host=" + directory_ + "&user=" + kSuperuser;
+  const std::string port = tls_port_ == 0 ? "" : "&port=" + std::to_string(tls_port_);
+  return "postgresql:///" + name + "?host=" + directory_ + "&user=" + kSuperuser + port;
 }
 
 std::string PostgresServer::Exec(const std::string& name, const std::string& sql) const {
