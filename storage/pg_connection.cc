@@ -113,6 +113,19 @@ core::StatusOr<Result> Connection::Exec(const std::string& sql, const std::vecto
   return result;
 }
 
+core::Status Connection::ForEachPage(const std::string& sql, const std::vector<Param>& params,
+                                     int page,
+                                     const std::function<core::Status(const Result&)>& fn) {
+  AFF_RETURN_IF_ERROR(Run("DECLARE aff_pages NO SCROLL CURSOR FOR " + sql, params));
+  const std::string fetch = "FETCH " + std::to_string(std::max(1, page)) + " FROM aff_pages";
+  for (;;) {
+    AFF_ASSIGN_OR_RETURN(const Result rows, Exec(fetch));
+    if (rows.rows() == 0) break;
+    AFF_RETURN_IF_ERROR(fn(rows));
+  }
+  return Run("CLOSE aff_pages");
+}
+
 core::Status Connection::Run(const std::string& sql, const std::vector<Param>& params) {
   auto result = Exec(sql, params);
   return result.ok() ? core::Status::Ok() : result.status();

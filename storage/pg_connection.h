@@ -7,6 +7,7 @@
 
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -68,6 +69,11 @@ class Connection {
   PGconn* get() const { return connection_; }
   bool healthy() const;  // connected and outside any transaction
   core::StatusOr<Result> Exec(const std::string& sql, const std::vector<Param>& params = {});
+  // Runs a query through a cursor inside the caller's transaction and hands `fn` its rows at
+  // most `page` at a time (binary results, like Exec), so that a large result (every blob of a
+  // base) is never held whole; stops at fn's first error.
+  core::Status ForEachPage(const std::string& sql, const std::vector<Param>& params, int page,
+                           const std::function<core::Status(const Result&)>& fn);
   core::Status Run(const std::string& sql, const std::vector<Param>& params = {});
   // The first column of the first row; NotFound when there is no row.
   core::StatusOr<std::int64_t> QueryInt(const std::string& sql,

@@ -26,6 +26,7 @@ using core::StatusOr;
 
 constexpr const char* kChannel = "affordance_changes";
 constexpr const char* kReadTransaction = "BEGIN ISOLATION LEVEL REPEATABLE READ READ ONLY";
+constexpr int kBlobPage = 3000;  // representation rows a load holds at once (1 000 instances)
 
 Status Prefixed(const std::string& shown, const Status& status) {
   return Status(status.code(), shown + ": " + status.message());
@@ -81,10 +82,6 @@ StatusOr<std::vector<StoredInstance>> LoadRows(pg::Connection& c, Selection sele
   for (std::size_t i = 0; i < result.size(); ++i) {
     AFF_RETURN_IF_ERROR(VerifyMetadata(result[i], metadata_crcs[i]));
   }
-  auto blobs = c.Exec(kSelectBlobsSql + SelectionCondition(selection, "instance_id") +
-                          (with_clouds ? " ORDER BY instance_id" : kExceptCloudsSql),
-                      params);
-  if (!blobs.ok()) return blobs.status();
   std::vector<unsigned> kinds_seen(result.size(), 0);
   if (!with_clouds) {
     AFF_ASSIGN_OR_RETURN(const pg::Result sizes, c.Exec(kCloudSizesSql, {}));
@@ -95,13 +92,20 @@ StatusOr<std::vector<StoredInstance>> LoadRows(pg::Connection& c, Selection sele
                                         &kinds_seen[stored - result.data()]));
     }
   }
-  for (int r = 0; r < blobs->rows(); ++r) {
-    StoredInstance* stored = FindLoaded(result, blobs->Int64(r, 0));
-    if (stored == nullptr) continue;
-    AFF_RETURN_IF_ERROR(DecodeStoredBlob(blobs->Bytes(r, 1), blobs->Int64(r, 2), blobs->Int64(r, 3),
-                                         blobs->Bytes(r, 4), stored,
-                                         &kinds_seen[stored - result.data()]));
-  }
+  // The blobs in pages: the base's bytes are never all held at once beside their decoding.
+  AFF_RETURN_IF_ERROR(c.ForEachPage(
+      kSelectBlobsSql + SelectionCondition(selection, "instance_id") +
+          (with_clouds ? " ORDER BY instance_id" : kExceptCloudsSql),
+      params, kBlobPage, [&](const pg::Result& blobs) {
+        for (int r = 0; r < blobs.rows(); ++r) {
+          StoredInstance* stored = FindLoaded(result, blobs.Int64(r, 0));
+          if (stored == nullptr) continue;
+          AFF_RETURN_IF_ERROR(DecodeStoredBlob(blobs.Bytes(r, 1), blobs.Int64(r, 2),
+                                               blobs.Int64(r, 3), blobs.Bytes(r, 4), stored,
+                                               &kinds_seen[stored - result.data()]));
+        }
+        return Status::Ok();
+      }));
   for (std::size_t i = 0; i < result.size(); ++i) {
     AFF_RETURN_IF_ERROR(FinishLoaded(&result[i], kinds_seen[i]));
   }

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "storage/knowledge_store.h"
+#include "storage/pg_connection.h"
 #include "storage/postgres_locator.h"
 #include "storage/postgres_schema.h"
 #include "storage/schema.h"
@@ -170,6 +171,35 @@ TEST_F(PostgresOnly, ReconnectsAfterTheServerRestarts) {
   ASSERT_TRUE(count.ok()) << count.status().ToString();
   EXPECT_EQ(*count, 1);
   EXPECT_GT(CommitOrDie(*store, MakeInstance(3, {"graspable"})), 0);
+}
+
+// A cursor's rows come in pages of at most the size asked, every row once and in order, with
+// the query's parameters bound; a failing page handler stops the walk with its error.
+TEST_F(PostgresOnly, ForEachPageWalksAResultInPages) {
+  auto connection = pg::Connection::Connect(server_->Uri(database_), "test", 5, "");
+  ASSERT_TRUE(connection.ok()) << connection.status().ToString();
+  pg::Connection& c = **connection;
+  ASSERT_TRUE(c.Run("BEGIN").ok());
+  std::vector<int> sizes;
+  std::vector<std::int64_t> values;
+  const auto collect = [&](const pg::Result& rows) {
+    sizes.push_back(rows.rows());
+    for (int r = 0; r < rows.rows(); ++r) values.push_back(rows.Int64(r, 0));
+    return core::Status::Ok();
+  };
+  ASSERT_TRUE(
+      c.ForEachPage("SELECT generate_series(1, $1::bigint)::bigint", {pg::Int(10)}, 3, collect)
+          .ok());
+  EXPECT_EQ(sizes, (std::vector<int>{3, 3, 3, 1}));
+  std::vector<std::int64_t> expected(10);
+  for (int i = 0; i < 10; ++i) expected[i] = i + 1;
+  EXPECT_EQ(values, expected);
+
+  const core::Status stopped =
+      c.ForEachPage("SELECT generate_series(1, 10)::bigint", {}, 4,
+                    [](const pg::Result&) { return core::DataLoss("bad page"); });
+  EXPECT_EQ(stopped.code(), core::StatusCode::kDataLoss);
+  ASSERT_TRUE(c.Run("ROLLBACK").ok());
 }
 
 }  // namespace
