@@ -23,9 +23,11 @@
 // on its own view: its in-memory base, which trails the database by at most that wake-up;
 // concurrent teaching loses nothing (every acknowledged commit is in the database, and every
 // daemon applies every commit), it may only keep an instance IB2 would have found redundant.
-// While the store cannot be reached the engine is degraded: Classify, List and Get answer from
-// memory, Teach, Forget and Backup answer Unavailable at once; the follower retries with
-// backoff and catches up when the store is back.
+// A daemon's own commits are not fetched back (the store notes their sequences,
+// TakeOwnCommits), and a follower whose sequence fell behind the store's pruned change window
+// reloads the whole base once. While the store cannot be reached the engine is degraded:
+// Classify, List and Get answer from memory, Teach, Forget and Backup answer Unavailable at
+// once; the follower retries with backoff and catches up when the store is back.
 //
 // Errors: InvalidArgument for bad input (labels, metadata, options, clouds), NotFound, and
 // FailedPrecondition when the knowledge base is empty; Cancelled when the caller's CancelFn turned
