@@ -8,8 +8,8 @@
 namespace affordance::engine {
 
 void KnowledgeEngine::LoadCloudsLoop() {
-  // Pages small enough that the exclusive lock attaching one is held for well under a
-  // millisecond, large enough that the round trips do not dominate.
+  // Pages of 1 000: the exclusive lock is held only to move a page's clouds in, and the round
+  // trips stay few (100 for a base of 100 000).
   constexpr int kPage = 1000, kRetryMs = 200;
   core::InstanceId after = 0;
   core::Status status;
@@ -28,12 +28,13 @@ void KnowledgeEngine::LoadCloudsLoop() {
       spdlog::error("loading the knowledge base's clouds: {}", status.ToString());
       break;
     }
+    (void)NoteStore(core::Status::Ok());
     if (page->empty()) break;
     after = page->back().first;
     std::unique_lock lock(mutex_);
     for (auto& [id, cloud] : *page) {
-      learner_.AttachCloud(id, std::move(cloud));
-      pending_cloud_points_.erase(id);
+      // Instances taught or followed since Load came with their cloud.
+      if (pending_cloud_points_.erase(id) > 0) learner_.AttachCloud(id, std::move(cloud));
     }
     loaded += page->size();
   }
