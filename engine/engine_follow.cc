@@ -74,7 +74,11 @@ void KnowledgeEngine::FollowLoop(std::chrono::milliseconds wait) {
 core::Status KnowledgeEngine::CatchUp() {
   std::int64_t seq = 0;
   {
-    std::shared_lock lock(mutex_);
+    // Own commits made outside the engine's writes (the review queue's markers) are skipped
+    // here, before anything is fetched.
+    std::unique_lock lock(mutex_);
+    if (!store_) return core::Unavailable("the daemon is shutting down");
+    SkipOwnCommitsLocked();
     seq = applied_seq_;
   }
   // Fetched (and the clouds decoded) without the exclusive lock: classification goes on.

@@ -23,7 +23,8 @@ KnowledgeEngine::KnowledgeEngine(server::DaemonConfig config,
     : config_(std::move(config)),
       store_(std::move(store)),
       learner_(config_.learner),
-      calibration_(config_.open_set) {}
+      calibration_(config_.open_set),
+      reviews_(config_.review, store_.get()) {}
 
 KnowledgeEngine::~KnowledgeEngine() { Close(); }
 
@@ -59,7 +60,9 @@ core::Status KnowledgeEngine::Load() {
     clouds_stop_ = false;
     cloud_loader_ = std::thread([this] { LoadCloudsLoop(); });
   }
-  return CatchUp();
+  AFF_RETURN_IF_ERROR(CatchUp());
+  LoadReviews();
+  return core::Status::Ok();
 }
 
 core::Status KnowledgeEngine::SeedIfEmpty(const std::string& manifest_path,
@@ -124,6 +127,7 @@ void KnowledgeEngine::Close() {
   clouds_stop_ = true;
   if (follower_.joinable()) follower_.join();
   if (cloud_loader_.joinable()) cloud_loader_.join();
+  reviews_.Detach();
   std::unique_lock lock(mutex_);
   store_.reset();
 }
