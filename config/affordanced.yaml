@@ -207,3 +207,8 @@ review:                       # uncertain answers kept for an operator (affordan
   max_entries: 50             # the oldest goes first beyond either bound
   max_bytes: 16777216         # encoded clouds and answers together
   confidence_below: 0.5       # kept: answered unknown, or calibrated confidence below this
+
+postgresql:                   # a PostgreSQL store (store: postgresql://...); SQLite ignores it
+  statement_timeout_ms: 30000 # each statement is cancelled after this long (0: never)
+  max_connections: 4          # this daemon's connections at most (1..100); callers wait for one
+  connect_timeout_s: 10       # unless the URI sets connect_timeout

@@ -74,6 +74,15 @@ struct CaptureConfig {
   core::Status Validate() const;  // "capture.<key>: why"
 };
 
+// A PostgreSQL store's connection settings (storage::StoreOptions, whose defaults these are);
+// a SQLite file ignores them.
+struct PostgresStoreConfig {
+  int statement_timeout_ms = 30000;  // each statement is cancelled after this long; 0 = never
+  int max_connections = 4;           // the daemon's pool; callers wait for a free connection
+  int connect_timeout_s = 10;        // unless the URI sets connect_timeout
+  core::Status Validate() const;     // "postgresql.<key>: why"
+};
+
 // The review queue: the most recent uncertain answers, kept in the store for an operator to
 // label (`affordance review`, the ListReviews / ResolveReview calls).
 struct ReviewConfig {
@@ -102,6 +111,7 @@ struct DaemonConfig {
   CaptureConfig capture;
   core::OpenSetConfig open_set;  // `unknown` answers and their thresholds
   ReviewConfig review;
+  PostgresStoreConfig postgresql;
 };
 
 }  // namespace affordance::server

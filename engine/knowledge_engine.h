@@ -23,19 +23,23 @@
 // on its own view: its in-memory base, which trails the database by at most that wake-up;
 // concurrent teaching loses nothing (every acknowledged commit is in the database, and every
 // daemon applies every commit), it may only keep an instance IB2 would have found redundant.
-// While the store cannot be reached the engine is degraded: Classify, List and Get answer from
-// memory, Teach, Forget and Backup answer Unavailable at once; the follower retries with
-// backoff and catches up when the store is back.
+// A daemon's own commits are not fetched back (the store notes their sequences,
+// TakeOwnCommits), and a follower whose sequence fell behind the store's pruned change window
+// reloads the whole base once. While the store cannot be reached the engine is degraded:
+// Classify, List and Get answer from memory, Teach, Forget and Backup answer Unavailable at
+// once; the follower retries with backoff and catches up when the store is back.
 //
 // Errors: InvalidArgument for bad input (labels, metadata, options, clouds), NotFound, and
 // FailedPrecondition when the knowledge base is empty; Cancelled when the caller's CancelFn turned
 // true, Unavailable while loading or stopping; the store's own codes for storage failures.
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <shared_mutex>
 #include <string>
 #include <thread>
@@ -58,7 +62,11 @@ class KnowledgeEngine {
   KnowledgeEngine(const KnowledgeEngine&) = delete;
   KnowledgeEngine& operator=(const KnowledgeEngine&) = delete;
 
-  // Loads every stored instance, the learner state and the calibration into memory.
+  // Loads every stored instance, the learner state and the calibration into memory. When the
+  // configured similarity reads no cloud (storage's LoadAllWithoutClouds) the clouds are left in
+  // the store and a background thread reads them in pages after Load; until it has, a call that
+  // needs them (a Classify overriding the similarity to ICP) waits for it, and Get reads the
+  // instance from the store.
   core::Status Load();
   // Teaches the manifest's objects (force_store) when the knowledge base is empty, or completes
   // a seed an earlier start left unfinished (all or nothing); Cancelled when `stop` turns true.
@@ -77,6 +85,9 @@ class KnowledgeEngine {
   core::Status CatchUp();
   // The store's last error when its last call failed (unreachable server), else OK.
   core::Status StoreHealth() const;
+  // Batches of changes the engine fetched from the store and applied (CatchUp): other daemons'
+  // commits only, since its own are skipped (diagnostics).
+  std::uint64_t FollowedBatches() const;
 
   // Describe, plan (IB2/IB3 under the shared lock), then commit durably and apply.
   core::StatusOr<TeachResult> Teach(TeachInput input, const core::CancelFn& cancelled);
@@ -160,6 +171,23 @@ class KnowledgeEngine {
   // Applies `batch` (ids already held are skipped, so applying twice changes nothing) and the
   // store's learner state; the caller holds the exclusive lock.
   void ApplyChangesLocked(storage::ChangeBatch batch, const storage::LearnerState& state);
+  // Advances applied_seq_ over this engine's own commits that follow it directly (what it
+  // committed is in memory already), so the follower never fetches them back; the caller holds
+  // the exclusive lock.
+  void SkipOwnCommitsLocked();
+  // The whole base as a batch ApplyChangesLocked applies (instances not held added, held ones
+  // not stored removed, every record refreshed): the follower's step when the store pruned the
+  // changes after its sequence. An own commit landing meanwhile may be dropped from memory for
+  // one round; the next ChangesSince(latest_seq) brings it back.
+  core::StatusOr<storage::ChangeBatch> ReloadBatch(std::int64_t latest_seq);
+
+  // The background read of the clouds Load deferred; Close stops it.
+  void LoadCloudsLoop();
+  // OK at once unless `config` (the configured learner when empty) reads clouds that are still
+  // being loaded: then waits for them (Cancelled when `cancelled` turns true; the loader's error
+  // when it failed). Call without holding mutex_.
+  core::Status AwaitClouds(const std::optional<core::LearnerConfig>& config,
+                           const core::CancelFn& cancelled) const;
 
   const server::DaemonConfig config_;
   const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
@@ -170,8 +198,11 @@ class KnowledgeEngine {
   core::Learner learner_;                           // guarded
   core::Calibration calibration_;                   // guarded; the open-set calibration of learner_
   std::map<core::InstanceId, storage::InstanceMetadata> metadata_;  // guarded
-  std::uint64_t generation_ = 0;  // guarded; bumped by every knowledge base change
-  std::int64_t applied_seq_ = 0;  // guarded; the store's change sequence applied in memory
+  std::uint64_t generation_ = 0;         // guarded; bumped by every knowledge base change
+  std::int64_t applied_seq_ = 0;         // guarded; the store's change sequence applied in memory
+  std::set<std::int64_t> own_commits_;   // guarded; own sequences beyond applied_seq_ + 1
+  std::uint64_t followed_batches_ = 0;   // guarded
+  std::size_t commits_since_prune_ = 0;  // guarded
 
   mutable std::mutex store_health_mutex_;
   mutable core::Status store_health_;  // guarded by store_health_mutex_
@@ -179,6 +210,16 @@ class KnowledgeEngine {
   std::atomic<bool> following_{false};
   std::thread follower_;
   ReviewQueue reviews_;  // after store_: it writes through it
+
+  // Clouds deferred at Load: the stored point counts of instances whose cloud is not loaded yet
+  // (guarded by mutex_), and the loader's state.
+  std::map<core::InstanceId, std::size_t> pending_cloud_points_;
+  mutable std::mutex clouds_mutex_;
+  mutable std::condition_variable clouds_loaded_;
+  bool clouds_pending_ = false;  // guarded by clouds_mutex_
+  core::Status clouds_status_;   // guarded by clouds_mutex_; the loader's failure
+  std::atomic<bool> clouds_stop_{false};
+  std::thread cloud_loader_;
 };
 
 }  // namespace affordance::engine

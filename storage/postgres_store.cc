@@ -8,6 +8,7 @@
 
 #include "storage/backup_file.h"
 #include "storage/crc32.h"
+#include "storage/own_commits.h"
 #include "storage/pg_connection.h"
 #include "storage/postgres_locator.h"
 #include "storage/postgres_schema.h"
@@ -25,6 +26,7 @@ using core::StatusOr;
 
 constexpr const char* kChannel = "affordance_changes";
 constexpr const char* kReadTransaction = "BEGIN ISOLATION LEVEL REPEATABLE READ READ ONLY";
+constexpr int kBlobPage = 3000;  // representation rows a load holds at once (1 000 instances)
 
 Status Prefixed(const std::string& shown, const Status& status) {
   return Status(status.code(), shown + ": " + status.message());
@@ -61,9 +63,10 @@ std::vector<pg::Param> Bound(Selection selection, std::int64_t bound) {
   return {pg::Int(bound)};
 }
 
-// Loads the selected instances, ordered by id, inside the caller's transaction.
+// Loads the selected instances, ordered by id, inside the caller's transaction. Without clouds:
+// see KnowledgeStore::LoadAllWithoutClouds (kAll only).
 StatusOr<std::vector<StoredInstance>> LoadRows(pg::Connection& c, Selection selection,
-                                               std::int64_t bound) {
+                                               std::int64_t bound, bool with_clouds = true) {
   const std::vector<pg::Param> params = Bound(selection, bound);
   AFF_ASSIGN_OR_RETURN(
       auto rows,
@@ -95,18 +98,30 @@ StatusOr<std::vector<StoredInstance>> LoadRows(pg::Connection& c, Selection sele
   for (std::size_t i = 0; i < result.size(); ++i) {
     AFF_RETURN_IF_ERROR(VerifyMetadata(result[i], metadata_crcs[i]));
   }
-  AFF_ASSIGN_OR_RETURN(auto blobs,
-                       c.Exec(kSelectBlobsSql + SelectionCondition(selection, "instance_id") +
-                                  " ORDER BY instance_id",
-                              params));
   std::vector<unsigned> kinds_seen(result.size(), 0);
-  for (int r = 0; r < blobs.rows(); ++r) {
-    StoredInstance* stored = FindLoaded(result, blobs.Int64(r, 0));
-    if (stored == nullptr) continue;
-    AFF_RETURN_IF_ERROR(DecodeStoredBlob(blobs.Bytes(r, 1), blobs.Int64(r, 2), blobs.Int64(r, 3),
-                                         blobs.Bytes(r, 4), stored,
-                                         &kinds_seen[stored - result.data()]));
+  if (!with_clouds) {
+    AFF_ASSIGN_OR_RETURN(const pg::Result sizes, c.Exec(kCloudSizesSql, {}));
+    for (int r = 0; r < sizes.rows(); ++r) {
+      StoredInstance* stored = FindLoaded(result, sizes.Int64(r, 0));
+      if (stored == nullptr) continue;
+      AFF_RETURN_IF_ERROR(NoteCloudSize(sizes.Int64(r, 1), sizes.Int64(r, 2), stored,
+                                        &kinds_seen[stored - result.data()]));
+    }
   }
+  // The blobs in pages: the base's bytes are never all held at once beside their decoding.
+  AFF_RETURN_IF_ERROR(c.ForEachPage(
+      kSelectBlobsSql + SelectionCondition(selection, "instance_id") +
+          (with_clouds ? " ORDER BY instance_id" : kExceptCloudsSql),
+      params, kBlobPage, [&](const pg::Result& blobs) {
+        for (int r = 0; r < blobs.rows(); ++r) {
+          StoredInstance* stored = FindLoaded(result, blobs.Int64(r, 0));
+          if (stored == nullptr) continue;
+          AFF_RETURN_IF_ERROR(DecodeStoredBlob(blobs.Bytes(r, 1), blobs.Int64(r, 2),
+                                               blobs.Int64(r, 3), blobs.Bytes(r, 4), stored,
+                                               &kinds_seen[stored - result.data()]));
+        }
+        return Status::Ok();
+      }));
   for (std::size_t i = 0; i < result.size(); ++i) {
     AFF_RETURN_IF_ERROR(FinishLoaded(&result[i], kinds_seen[i]));
   }
@@ -235,6 +250,7 @@ struct PostgresStore::Impl {
   // WaitForChange's own connection, LISTENing on kChannel (opened on first use).
   mutable std::mutex listen_mu;
   mutable std::unique_ptr<pg::Connection> listener;
+  OwnCommits own_commits;
 };
 
 StatusOr<std::unique_ptr<PostgresStore>> PostgresStore::Open(const std::string& uri,
@@ -275,6 +291,50 @@ StatusOr<std::vector<StoredInstance>> PostgresStore::LoadAll() const {
   return LoadRows(*c, Selection::kAll, 0);
 }
 
+StatusOr<std::vector<StoredInstance>> PostgresStore::LoadAllWithoutClouds() const {
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
+  AFF_ASSIGN_OR_RETURN(auto transaction, pg::Transaction::Begin(*c, kReadTransaction));
+  return LoadRows(*c, Selection::kAll, 0, /*with_clouds=*/false);
+}
+
+StatusOr<std::vector<std::pair<core::InstanceId, core::Points>>> PostgresStore::LoadClouds(
+    core::InstanceId after_id, int limit) const {
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
+  AFF_ASSIGN_OR_RETURN(
+      const pg::Result page,
+      c->Exec(kCloudPageSql,
+              {pg::Int(after_id), pg::Int(limit > 0 ? limit : std::numeric_limits<int>::max())}));
+  std::vector<std::pair<core::InstanceId, core::Points>> clouds;
+  for (int r = 0; r < page.rows(); ++r) {
+    const core::InstanceId id = page.Int64(r, 0);
+    AFF_ASSIGN_OR_RETURN(core::Points cloud, DecodeStoredCloud(id, page.Int64(r, 2),
+                                                               page.Int64(r, 3), page.Bytes(r, 4)));
+    clouds.emplace_back(id, std::move(cloud));
+  }
+  return clouds;
+}
+
+std::vector<std::int64_t> PostgresStore::TakeOwnCommits() { return impl_->own_commits.Take(); }
+
+StatusOr<std::int64_t> PostgresStore::PruneChanges() {
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
+  AFF_ASSIGN_OR_RETURN(auto transaction, pg::Transaction::Begin(*c));
+  // The change head's row lock keeps commits (and other pruners) out until this one ends.
+  AFF_ASSIGN_OR_RETURN(const std::int64_t latest,
+                       c->QueryInt(std::string(kLatestChangeSql) + " FOR UPDATE"));
+  AFF_ASSIGN_OR_RETURN(const std::string pruned, ReadStateValue(*c, kPrunedThroughKey));
+  const std::int64_t floor =
+      PruneFloor(latest, impl_->options.change_window, ParsePrunedThrough(pruned));
+  if (floor == 0) return std::int64_t{0};
+  AFF_ASSIGN_OR_RETURN(const std::int64_t deleted,
+                       c->QueryInt("WITH pruned AS (" + std::string(kPruneChangesSql) +
+                                       " RETURNING 1) SELECT count(*) FROM pruned",
+                                   {pg::Int(floor)}));
+  AFF_RETURN_IF_ERROR(WriteStateValue(*c, kPrunedThroughKey, std::to_string(floor)));
+  AFF_RETURN_IF_ERROR(transaction.Commit());
+  return deleted;
+}
+
 StatusOr<std::optional<StoredInstance>> PostgresStore::Get(core::InstanceId id) const {
   if (id <= 0) return std::optional<StoredInstance>();
   AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
@@ -298,7 +358,7 @@ Status PostgresStore::SetMarker(const std::string& key, const std::string& value
       value.empty() ? c.Run("DELETE FROM learner_state WHERE key = $1", {pg::Text(stored_key)})
                     : WriteStateValue(c, stored_key, value));
   AFF_RETURN_IF_ERROR(Notify(c, write.seq));
-  return write.transaction.Commit();
+  return impl_->own_commits.Note(write.transaction.Commit(), write.seq);
 }
 
 StatusOr<std::string> PostgresStore::GetMarker(const std::string& key) const {
@@ -343,7 +403,7 @@ StatusOr<core::InstanceId> PostgresStore::CommitTeach(const core::TeachPlan& pla
       "UPDATE SET value = EXCLUDED.value) SELECT pg_notify($3, $4)",
       {pg::Text(kLearnerStateKey), pg::Bytes(encoded_state), pg::Text(kChannel),
        pg::Int(write.seq)}));
-  AFF_RETURN_IF_ERROR(write.transaction.Commit());
+  AFF_RETURN_IF_ERROR(impl_->own_commits.Note(write.transaction.Commit(), write.seq));
   return id;
 }
 
@@ -356,7 +416,7 @@ StatusOr<int> PostgresStore::Remove(const std::vector<core::InstanceId>& ids) {
     removed += dropped;
   }
   AFF_RETURN_IF_ERROR(Notify(c, write.seq));
-  AFF_RETURN_IF_ERROR(write.transaction.Commit());
+  AFF_RETURN_IF_ERROR(impl_->own_commits.Note(write.transaction.Commit(), write.seq));
   return removed;
 }
 
@@ -423,6 +483,11 @@ StatusOr<ChangeBatch> PostgresStore::ChangesSince(std::int64_t seq) const {
   AFF_ASSIGN_OR_RETURN(auto latest, c->QueryInt(kLatestChangeSql));
   batch.latest_seq = latest;
   if (batch.latest_seq <= seq) return batch;
+  AFF_ASSIGN_OR_RETURN(const std::string pruned, ReadStateValue(*c, kPrunedThroughKey));
+  if (seq < ParsePrunedThrough(pruned)) {
+    batch.reload = true;
+    return batch;
+  }
   AFF_ASSIGN_OR_RETURN(auto added, LoadRows(*c, Selection::kAddedSince, seq));
   batch.added = std::move(added);
   AFF_ASSIGN_OR_RETURN(auto removed, Ids(*c, kRemovedSinceSql, {pg::Int(seq)}));
@@ -531,7 +596,7 @@ Status PostgresStore::Import(const StoreSnapshot& snapshot) {
       "instances))",
       {pg::Int(snapshot.last_assigned_id)}));
   AFF_RETURN_IF_ERROR(Notify(c, write.seq));
-  return write.transaction.Commit();
+  return impl_->own_commits.Note(write.transaction.Commit(), write.seq);
 }
 
 }  // namespace affordance::storage

@@ -11,6 +11,7 @@
 
 #include "storage/backup_file.h"
 #include "storage/crc32.h"
+#include "storage/own_commits.h"
 #include "storage/representation_codec.h"
 #include "storage/schema.h"
 #include "storage/sqlite_handle.h"
@@ -95,6 +96,7 @@ struct SqliteStore::Impl {
   std::unique_ptr<StoreLock> lock;  // released after the connection closes (declared first)
   Database db;                      // declared first: destroyed after the statements
   mutable std::mutex mu;            // one user of the connection and its statements at a time
+  OwnCommits own_commits;
   Statement insert_instance, insert_label, insert_representation, update_record, delete_instance,
       upsert_state, bump_change, insert_change;
 
@@ -218,8 +220,10 @@ struct SqliteStore::Impl {
   }
 
   // Loads the selected instances, ordered by id, inside the caller's transaction; `bound` is ?1
-  // (an id or a change sequence) unless the selection is kAll.
-  StatusOr<std::vector<StoredInstance>> LoadRows(Selection selection, std::int64_t bound) {
+  // (an id or a change sequence) unless the selection is kAll. Without clouds: see
+  // KnowledgeStore::LoadAllWithoutClouds (kAll only).
+  StatusOr<std::vector<StoredInstance>> LoadRows(Selection selection, std::int64_t bound,
+                                                 bool with_clouds = true) {
     auto prepare = [&](const std::string& sql) -> StatusOr<Statement> {
       auto statement = Statement::Prepare(db.get(), sql);
       if (statement.ok() && selection != Selection::kAll) {
@@ -268,8 +272,19 @@ struct SqliteStore::Impl {
 
     AFF_ASSIGN_OR_RETURN(auto blobs,
                          prepare(kSelectBlobsSql + SelectionCondition(selection, "instance_id") +
-                                 " ORDER BY instance_id"));
+                                 (with_clouds ? " ORDER BY instance_id" : kExceptCloudsSql)));
     std::vector<unsigned> kinds_seen(result.size(), 0);
+    if (!with_clouds) {
+      AFF_ASSIGN_OR_RETURN(Statement sizes, Statement::Prepare(db.get(), kCloudSizesSql));
+      for (;;) {
+        AFF_ASSIGN_OR_RETURN(const bool row, sizes.Step());
+        if (!row) break;
+        StoredInstance* stored = FindLoaded(result, sizes.ColumnInt64(0));
+        if (stored == nullptr) continue;
+        AFF_RETURN_IF_ERROR(NoteCloudSize(sizes.ColumnInt64(1), sizes.ColumnInt64(2), stored,
+                                          &kinds_seen[stored - result.data()]));
+      }
+    }
     for (;;) {
       AFF_ASSIGN_OR_RETURN(auto row, blobs.Step());
       if (!row) break;
@@ -285,9 +300,11 @@ struct SqliteStore::Impl {
     return result;
   }
 
-  StatusOr<std::vector<StoredInstance>> Load(Selection selection, std::int64_t bound) {
+  StatusOr<std::vector<StoredInstance>> Load(Selection selection, std::int64_t bound,
+                                             bool with_clouds = true) {
     AFF_ASSIGN_OR_RETURN(auto transaction, Transaction::BeginRead(db));
-    return LoadRows(selection, bound);  // the read transaction ends (nothing was written)
+    // The read transaction ends (nothing was written).
+    return LoadRows(selection, bound, with_clouds);
   }
 
   // The ids removed after change `seq`, ascending.
@@ -370,6 +387,50 @@ StatusOr<std::vector<StoredInstance>> SqliteStore::LoadAll() const {
   return impl_->Load(Selection::kAll, 0);
 }
 
+StatusOr<std::vector<StoredInstance>> SqliteStore::LoadAllWithoutClouds() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  return impl_->Load(Selection::kAll, 0, /*with_clouds=*/false);
+}
+
+StatusOr<std::vector<std::pair<core::InstanceId, core::Points>>> SqliteStore::LoadClouds(
+    core::InstanceId after_id, int limit) const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_ASSIGN_OR_RETURN(Statement page, Statement::Prepare(impl_->db.get(), kCloudPageSql));
+  AFF_RETURN_IF_ERROR(page.BindInt64(1, after_id));
+  AFF_RETURN_IF_ERROR(page.BindInt64(2, limit > 0 ? limit : -1));  // SQLite: -1 = no limit
+  std::vector<std::pair<core::InstanceId, core::Points>> clouds;
+  for (;;) {
+    AFF_ASSIGN_OR_RETURN(const bool row, page.Step());
+    if (!row) return clouds;
+    const core::InstanceId id = page.ColumnInt64(0);
+    AFF_ASSIGN_OR_RETURN(
+        core::Points cloud,
+        DecodeStoredCloud(id, page.ColumnInt64(2), page.ColumnInt64(3), page.ColumnBlob(4)));
+    clouds.emplace_back(id, std::move(cloud));
+  }
+}
+
+std::vector<std::int64_t> SqliteStore::TakeOwnCommits() { return impl_->own_commits.Take(); }
+
+StatusOr<std::int64_t> SqliteStore::PruneChanges() {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_ASSIGN_OR_RETURN(Transaction transaction, Transaction::BeginImmediate(impl_->db));
+  AFF_ASSIGN_OR_RETURN(const std::int64_t latest, impl_->db.QueryInt(kLatestChangeSql));
+  AFF_ASSIGN_OR_RETURN(const std::string pruned, impl_->ReadStateValue(kPrunedThroughKey));
+  const std::int64_t floor =
+      PruneFloor(latest, impl_->options.change_window, ParsePrunedThrough(pruned));
+  if (floor == 0) return std::int64_t{0};
+  AFF_ASSIGN_OR_RETURN(Statement prune, Statement::Prepare(impl_->db.get(), kPruneChangesSql));
+  AFF_RETURN_IF_ERROR(prune.BindInt64(1, floor));
+  AFF_RETURN_IF_ERROR(prune.Run());
+  const std::int64_t deleted = sqlite3_changes(impl_->db.get());
+  AFF_RETURN_IF_ERROR(impl_->upsert_state.BindText(1, kPrunedThroughKey));
+  AFF_RETURN_IF_ERROR(impl_->upsert_state.BindBlob(2, std::to_string(floor)));
+  AFF_RETURN_IF_ERROR(impl_->upsert_state.Run());
+  AFF_RETURN_IF_ERROR(transaction.Commit());
+  return deleted;
+}
+
 StatusOr<std::optional<StoredInstance>> SqliteStore::Get(core::InstanceId id) const {
   if (id <= 0) return std::optional<StoredInstance>();
   std::lock_guard<std::mutex> lock(impl_->mu);
@@ -396,8 +457,8 @@ Status SqliteStore::SetMarker(const std::string& key, const std::string& value) 
   AFF_RETURN_IF_ERROR(statement.BindText(1, std::string(kMarkerPrefix) + key));
   if (!value.empty()) AFF_RETURN_IF_ERROR(statement.BindText(2, value));
   AFF_RETURN_IF_ERROR(statement.Run());
-  AFF_RETURN_IF_ERROR(impl_->BumpChange().status());
-  return transaction.Commit();
+  AFF_ASSIGN_OR_RETURN(const std::int64_t seq, impl_->BumpChange());
+  return impl_->own_commits.Note(transaction.Commit(), seq);
 }
 
 StatusOr<std::string> SqliteStore::GetMarker(const std::string& key) const {
@@ -447,7 +508,7 @@ StatusOr<core::InstanceId> SqliteStore::CommitTeach(const core::TeachPlan& plan,
   AFF_RETURN_IF_ERROR(impl_->upsert_state.BindText(1, kLearnerStateKey));
   AFF_RETURN_IF_ERROR(impl_->upsert_state.BindBlob(2, encoded_state));
   AFF_RETURN_IF_ERROR(impl_->upsert_state.Run());
-  AFF_RETURN_IF_ERROR(transaction.Commit());
+  AFF_RETURN_IF_ERROR(impl_->own_commits.Note(transaction.Commit(), seq));
   return id;
 }
 
@@ -463,7 +524,7 @@ StatusOr<int> SqliteStore::Remove(const std::vector<core::InstanceId>& ids) {
     removed += changed;
     if (changed > 0) AFF_RETURN_IF_ERROR(impl_->RecordChange(seq, id, "remove"));
   }
-  AFF_RETURN_IF_ERROR(transaction.Commit());
+  AFF_RETURN_IF_ERROR(impl_->own_commits.Note(transaction.Commit(), seq));
   return removed;
 }
 
@@ -507,6 +568,11 @@ StatusOr<ChangeBatch> SqliteStore::ChangesSince(std::int64_t seq) const {
   AFF_ASSIGN_OR_RETURN(auto latest, impl_->db.QueryInt(kLatestChangeSql));
   batch.latest_seq = latest;
   if (batch.latest_seq <= seq) return batch;
+  AFF_ASSIGN_OR_RETURN(const std::string pruned, impl_->ReadStateValue(kPrunedThroughKey));
+  if (seq < ParsePrunedThrough(pruned)) {
+    batch.reload = true;
+    return batch;
+  }
   AFF_ASSIGN_OR_RETURN(auto added, impl_->LoadRows(Selection::kAddedSince, seq));
   batch.added = std::move(added);
   AFF_ASSIGN_OR_RETURN(auto removed, impl_->RemovedIds(seq));
@@ -609,7 +675,7 @@ Status SqliteStore::Import(const StoreSnapshot& snapshot) {
                          "UPDATE sqlite_sequence SET seq = max(seq, ?1) WHERE name = 'instances'"));
   AFF_RETURN_IF_ERROR(raise.BindInt64(1, snapshot.last_assigned_id));
   AFF_RETURN_IF_ERROR(raise.Run());
-  return transaction.Commit();
+  return impl_->own_commits.Note(transaction.Commit(), seq);
 }
 
 Status SqliteStore::IntegrityCheck() const {

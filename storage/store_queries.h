@@ -1,6 +1,8 @@
 #pragma once
 // SQL both backends run unchanged (SQLite reads "$1" as its first parameter, PostgreSQL as $1),
 // and the keys of the learner_state table.
+#include <cstdint>
+#include <cstdlib>
 #include <string>
 
 namespace affordance::storage {
@@ -25,6 +27,19 @@ inline std::string SelectionCondition(Selection selection, const std::string& co
   return "1 = 1";
 }
 
+// The learner_state key of the change sequence PruneChanges pruned through (decimal; absent =
+// nothing pruned), and its deletion.
+inline constexpr const char* kPrunedThroughKey = "changes_pruned_through";
+inline constexpr const char* kPruneChangesSql = "DELETE FROM changes WHERE seq <= $1";
+inline std::int64_t ParsePrunedThrough(const std::string& value) {
+  return value.empty() ? 0 : std::strtoll(value.c_str(), nullptr, 10);
+}
+// The first sequence PruneChanges may prune through: the window below `latest`, never lower
+// than what was pruned already; 0 = nothing to prune.
+inline std::int64_t PruneFloor(std::int64_t latest, std::int64_t window, std::int64_t pruned) {
+  if (window <= 0 || latest - window <= pruned) return 0;
+  return latest - window;
+}
 inline constexpr const char* kLatestChangeSql = "SELECT seq FROM change_head WHERE id = 1";
 inline constexpr const char* kBumpChangeSql =
     "UPDATE change_head SET seq = seq + 1 WHERE id = 1 RETURNING seq";
@@ -50,6 +65,16 @@ inline constexpr const char* kSelectLabelsSql =
     "SELECT instance_id, label FROM instance_labels WHERE ";
 inline constexpr const char* kSelectBlobsSql =
     "SELECT instance_id, kind, format_version, crc32, data FROM representations WHERE ";
+// LoadAllWithoutClouds: the representation rows other than clouds (after a selection
+// condition), and each cloud's format version and size in bytes, never its data.
+inline constexpr const char* kExceptCloudsSql = " AND kind <> 'cloud' ORDER BY instance_id";
+inline constexpr const char* kCloudSizesSql =
+    "SELECT instance_id, format_version, length(data) FROM representations WHERE kind = 'cloud' "
+    "ORDER BY instance_id";
+// LoadClouds: the cloud rows of instance ids > $1, ascending, at most $2.
+inline constexpr const char* kCloudPageSql =
+    "SELECT instance_id, kind, format_version, crc32, data FROM representations WHERE kind = "
+    "'cloud' AND instance_id > $1 ORDER BY instance_id LIMIT $2";
 inline constexpr const char* kIncompleteInstancesSql =
     "SELECT count(*) FROM instances i WHERE NOT EXISTS (SELECT 1 FROM instance_labels l WHERE "
     "l.instance_id = i.id) OR (SELECT count(*) FROM representations r WHERE r.instance_id = i.id) "
