@@ -41,9 +41,12 @@ int RunVerify(const std::string& store) {
 int RunMigrate(const std::string& from, const std::string& to) {
   auto report = affordance::admin::MigrateStore(from, to);
   if (!report.ok()) return Fail(from + " -> " + to, report.status());
-  std::printf("%s -> %s: copied and verified %lld instances, %zu markers, learner state\n",
-              Shown(report->from).c_str(), Shown(report->to).c_str(),
-              static_cast<long long>(report->instances), report->markers);
+  std::printf(
+      "%s -> %s: copied and verified %lld instances, %lld taught clouds, %zu markers, learner "
+      "state\n",
+      Shown(report->from).c_str(), Shown(report->to).c_str(),
+      static_cast<long long>(report->instances), static_cast<long long>(report->taught_clouds),
+      report->markers);
   return kExitOk;
 }
 

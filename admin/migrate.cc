@@ -1,5 +1,7 @@
 #include "admin/migrate.h"
 
+#include <optional>
+
 #include "storage/knowledge_store.h"
 #include "storage/representation_codec.h"
 #include "storage/stored_instance.h"
@@ -35,6 +37,24 @@ core::Status CompareCopies(const storage::StoreSnapshot& source,
   return core::Status::Ok();
 }
 
+// Copies the taught cloud of every instance that has one, reading each copy back; returns how
+// many were copied.
+core::StatusOr<std::int64_t> CopyTaughtClouds(const storage::KnowledgeStore& source,
+                                              storage::KnowledgeStore& target,
+                                              const storage::StoreSnapshot& snapshot) {
+  std::int64_t copied = 0;
+  for (const storage::StoredInstance& stored : snapshot.instances) {
+    const core::InstanceId id = stored.instance.id;
+    AFF_ASSIGN_OR_RETURN(const std::optional<std::string> cloud, source.GetTaughtCloud(id));
+    if (!cloud) continue;
+    AFF_RETURN_IF_ERROR(target.PutTaughtCloud(id, *cloud));
+    AFF_ASSIGN_OR_RETURN(const std::optional<std::string> copy, target.GetTaughtCloud(id));
+    if (copy != cloud) return Differs("the taught cloud of instance " + std::to_string(id));
+    ++copied;
+  }
+  return copied;
+}
+
 }  // namespace
 
 core::StatusOr<MigrateReport> MigrateStore(const std::string& from, const std::string& to) {
@@ -50,6 +70,8 @@ core::StatusOr<MigrateReport> MigrateStore(const std::string& from, const std::s
   AFF_RETURN_IF_ERROR(target->Import(snapshot));
   AFF_ASSIGN_OR_RETURN(const storage::StoreSnapshot copy, target->Export());
   AFF_RETURN_IF_ERROR(CompareCopies(snapshot, copy));
+  AFF_ASSIGN_OR_RETURN(const std::int64_t taught_clouds,
+                       CopyTaughtClouds(*source, *target, snapshot));
   AFF_ASSIGN_OR_RETURN(const std::int64_t count, target->Count());
   if (count != static_cast<std::int64_t>(snapshot.instances.size())) {
     return Differs("the target counts " + std::to_string(count) + " instances");
@@ -57,6 +79,7 @@ core::StatusOr<MigrateReport> MigrateStore(const std::string& from, const std::s
   MigrateReport report;
   report.instances = count;
   report.markers = snapshot.markers.size();
+  report.taught_clouds = taught_clouds;
   report.from = source->locator();
   report.to = target->locator();
   return report;

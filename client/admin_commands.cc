@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "client/commands.h"
+#include "core/io/cloud_reader.h"
 #include "core/util/printable.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
@@ -267,7 +268,66 @@ int RunHealth(const GlobalOptions& global, const std::string& service) {
   return response.status() == grpc::health::v1::HealthCheckResponse::SERVING ? kExitOk : kExitOther;
 }
 
-int RunExport(const GlobalOptions& global, const std::string& directory) {
+namespace {
+
+// GetInstance with the cloud `options` asks for: the stored one, or the one taught.
+grpc::Status FetchCloud(v1::Affordance::Stub& stub, const GlobalOptions& global, std::int64_t id,
+                        bool as_taught, std::string* pcd) {
+  v1::GetInstanceRequest request;
+  request.set_id(id);
+  request.set_include_cloud(!as_taught);
+  request.set_include_taught_cloud(as_taught);
+  v1::GetInstanceResponse response;
+  auto context = MakeContext(global);
+  const grpc::Status status = stub.GetInstance(context.get(), request, &response);
+  *pcd = as_taught ? response.taught_cloud_pcd() : response.cloud_pcd();
+  return status;
+}
+
+core::Status WriteBytes(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << bytes;
+  out.flush();
+  if (!out) return core::InvalidArgument("cannot write " + path.string());
+  return core::Status::Ok();
+}
+
+// `export ID FILE`: {"id":I,"file":F,"as_taught":B,"point_count":N}.
+int ExportOne(const GlobalOptions& global, const ExportOptions& options) {
+  std::int64_t id = 0;
+  const std::string& text = options.targets[0];
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
+      text.size() > 18 || (id = std::stoll(text)) <= 0) {
+    return ReportUsage("export: '" + text + "' is not an instance id (export DIR, or ID FILE)");
+  }
+  const std::string& file = options.targets[1];
+  std::string pcd;
+  const grpc::Status status = FetchCloud(*MakeStub(global), global, id, options.as_taught, &pcd);
+  if (!status.ok()) return ReportError(status);
+  auto cloud = core::ReadPcd(pcd);
+  if (!cloud.ok())
+    return ReportError(core::Internal("the daemon's cloud: " + cloud.status().message()));
+  const core::Status written = WriteBytes(file, pcd);
+  if (!written.ok()) return ReportError(written);
+  if (global.json) {
+    std::cout << json{{"id", id},
+                      {"file", file},
+                      {"as_taught", options.as_taught},
+                      {"point_count", cloud->size()}}
+                     .dump()
+              << "\n";
+  } else {
+    std::printf("exported instance %lld (%zu points, %s) to %s\n", static_cast<long long>(id),
+                cloud->size(), options.as_taught ? "as taught" : "as stored", file.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int RunExport(const GlobalOptions& global, const ExportOptions& options) {
+  if (options.targets.size() == 2) return ExportOne(global, options);
+  const std::string& directory = options.targets.at(0);
   auto stub = MakeStub(global);
   std::vector<v1::InstanceSummary> instances;
   std::int64_t total = 0;
@@ -282,32 +342,41 @@ int RunExport(const GlobalOptions& global, const std::string& directory) {
   std::ofstream manifest(std::filesystem::path(directory) / "manifest.csv");
   manifest << "file,label\n";
   int written = 0;
+  std::vector<std::int64_t> skipped;  // forgotten meanwhile, or (--as-taught) no taught cloud
   for (const auto& summary : instances) {
-    v1::GetInstanceRequest request;
-    request.set_id(summary.id());
-    request.set_include_cloud(true);
-    v1::GetInstanceResponse response;
-    auto context = MakeContext(global);
-    const grpc::Status status = stub->GetInstance(context.get(), request, &response);
-    if (status.error_code() == grpc::StatusCode::NOT_FOUND) continue;  // forgotten meanwhile
+    std::string pcd;
+    const grpc::Status status = FetchCloud(*stub, global, summary.id(), options.as_taught, &pcd);
+    if (status.error_code() == grpc::StatusCode::NOT_FOUND) {
+      skipped.push_back(summary.id());
+      continue;
+    }
     if (!status.ok()) return ReportError(status);
     const std::string file = "instance_" + std::to_string(summary.id()) + ".pcd";
-    std::ofstream out(std::filesystem::path(directory) / file, std::ios::binary);
-    out << response.cloud_pcd();
-    if (!out) {
-      return ReportError(core::Internal("cannot write " + file));
-    }
-    manifest << file << "," << JoinLabels(response.instance().labels()) << "\n";
+    const core::Status wrote = WriteBytes(std::filesystem::path(directory) / file, pcd);
+    if (!wrote.ok()) return ReportError(wrote);
+    manifest << file << "," << JoinLabels(summary.labels()) << "\n";
     ++written;
   }
   manifest.flush();
   if (!manifest) {
-    return ReportError(core::Internal("cannot write manifest.csv"));
+    return ReportError(core::InvalidArgument("cannot write manifest.csv in " + directory));
   }
   if (global.json) {
-    std::cout << json{{"exported_count", written}, {"directory", directory}}.dump() << "\n";
+    std::cout << json{{"exported_count", written},
+                      {"directory", directory},
+                      {"as_taught", options.as_taught},
+                      {"skipped", skipped}}
+                     .dump()
+              << "\n";
   } else {
-    std::printf("exported %d instance(s) to %s\n", written, directory.c_str());
+    std::printf("exported %d instance(s) %s to %s\n", written,
+                options.as_taught ? "as taught" : "as stored", directory.c_str());
+    if (!skipped.empty()) {
+      std::printf("skipped %zu (forgotten meanwhile%s):", skipped.size(),
+                  options.as_taught ? ", or no taught cloud kept" : "");
+      for (const std::int64_t id : skipped) std::printf(" %lld", static_cast<long long>(id));
+      std::printf("\n");
+    }
   }
   return kExitOk;
 }

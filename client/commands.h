@@ -89,8 +89,18 @@ int RunShow(const GlobalOptions& global, std::int64_t id);
 int RunStatus(const GlobalOptions& global);  // {"instances":N,"labels":{L:N},...}
 // Standard grpc.health.v1 check; exit 0 only when SERVING.
 int RunHealth(const GlobalOptions& global, const std::string& service);
-// Writes every instance's stored cloud to DIR/instance_<id>.pcd plus DIR/manifest.csv.
-int RunExport(const GlobalOptions& global, const std::string& directory);
+struct ExportOptions {
+  // {DIR}: every instance to DIR/instance_<id>.pcd plus DIR/manifest.csv (import reads it), or
+  // {ID, FILE}: one instance to FILE.
+  std::vector<std::string> targets;
+  // The cloud each instance was taught from (full, fused from its views), not the stored
+  // (preprocessed, downsampled) one.
+  bool as_taught = false;
+};
+// DIR: {"exported_count":N,"directory":D,"as_taught":B,"skipped":[ids not written: forgotten
+// meanwhile, or without a taught cloud]}. ID FILE: {"id":I,"file":F,"as_taught":B,
+// "point_count":N}; NOT_FOUND (exit 5) when the instance or its taught cloud is not there.
+int RunExport(const GlobalOptions& global, const ExportOptions& options);
 // Destination is resolved to an absolute path here (the daemon writes it).
 int RunBackup(const GlobalOptions& global);  // into the daemon's backup directory
 

@@ -124,9 +124,14 @@ int main(int argc, char** argv) {
   i->add_flag("--allow-duplicates", import.allow_duplicates,
               "teach a file again even when an instance with the same content hash exists");
 
-  std::string export_dir;
-  auto* e = app.add_subcommand("export", "write stored clouds as PCD + manifest.csv");
-  e->add_option("dir", export_dir, "output directory (created)")->required();
+  ac::ExportOptions exported;
+  auto* e = app.add_subcommand(
+      "export", "write every instance's cloud to DIR (PCD + manifest.csv), or instance ID to FILE");
+  e->add_option("target", exported.targets, "DIR (created), or ID FILE")
+      ->required()
+      ->expected(1, 2);
+  e->add_flag("--as-taught", exported.as_taught,
+              "the cloud as taught (full, views fused), not the stored downsampled one");
 
   auto* b = app.add_subcommand(
       "backup", "online copy of the knowledge base, in the daemon's backup directory");
@@ -163,7 +168,7 @@ int main(int argc, char** argv) {
   if (st->parsed()) return ac::RunStatus(global);
   if (h->parsed()) return ac::RunHealth(global, health_service);
   if (i->parsed()) return ac::RunImport(global, import);
-  if (e->parsed()) return ac::RunExport(global, export_dir);
+  if (e->parsed()) return ac::RunExport(global, exported);
   if (b->parsed()) return ac::RunBackup(global);
 #ifdef AFFORDANCE_HAVE_EVAL_COMMAND
   if (app.got_subcommand("eval")) return eval_exit_code;

@@ -60,4 +60,20 @@ core::StatusOr<InstanceEntry> KnowledgeEngine::Get(core::InstanceId id) const {
   return core::NotFound("no instance with id " + std::to_string(id));
 }
 
+core::StatusOr<std::string> KnowledgeEngine::TaughtCloud(core::InstanceId id) const {
+  AFF_RETURN_IF_ERROR(CheckServing());
+  std::shared_lock lock(mutex_);
+  if (!learner_.Contains(id)) return core::NotFound("no instance with id " + std::to_string(id));
+  if (!store_) return core::Unavailable("the daemon is shutting down");
+  auto kept = store_->GetTaughtCloud(id);
+  NoteStore(kept.ok() ? core::Status::Ok() : kept.status());
+  if (!kept.ok()) return kept.status();
+  if (!kept->has_value()) {
+    return core::NotFound("instance " + std::to_string(id) +
+                          " has no taught cloud kept (taught before the daemon kept them); export "
+                          "its stored cloud instead (without --as-taught)");
+  }
+  return std::move(**kept);
+}
+
 }  // namespace affordance::engine

@@ -1,6 +1,9 @@
 // KnowledgeEngine: the calls that change the knowledge base (Teach, Forget).
+#include <spdlog/spdlog.h>
+
 #include <mutex>
 
+#include "core/io/pcd_writer.h"
 #include "engine/calibration_state.h"
 #include "engine/describe_timed.h"
 #include "engine/input_rules.h"
@@ -90,6 +93,8 @@ core::StatusOr<TeachResult> KnowledgeEngine::TeachCloud(const core::Cloud& cloud
   DescribeTiming timing;
   AFF_ASSIGN_OR_RETURN(core::Representation representation,
                        DescribeTimed(cloud, config_.pipeline, &timing));
+  // Kept beside the instance when it is stored, so it can be given back as taught (TaughtCloud).
+  const std::string taught_pcd = core::WritePcd(cloud, core::PcdEncoding::kBinaryCompressed);
 
   // Plan under the shared lock (IB2/IB3 classify the candidate first, which takes as long as a
   // Classify); re-plan under the exclusive lock only if the knowledge base changed meanwhile.
@@ -113,6 +118,12 @@ core::StatusOr<TeachResult> KnowledgeEngine::TeachCloud(const core::Cloud& cloud
   if (stamped.created_unix_ms == 0) stamped.created_unix_ms = NowUnixMs();
   AFF_ASSIGN_OR_RETURN(TeachResult result,
                        CommitLocked(*plan, std::move(representation), labels, stamped));
+  if (result.stored) {
+    // The teach stands without it: the instance is then one that cannot be exported as taught.
+    const core::Status kept = NoteStore(store_->PutTaughtCloud(result.id, taught_pcd));
+    if (!kept.ok())
+      spdlog::warn("instance {}: taught cloud not kept: {}", result.id, kept.ToString());
+  }
   result.timing.preprocess_ms = timing.preprocess_ms;
   result.timing.describe_ms = timing.describe_ms;
   result.timing.classify_ms = MsSince(commit_start);

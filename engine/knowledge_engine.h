@@ -95,6 +95,9 @@ class KnowledgeEngine {
 
   core::StatusOr<InstancePage> List(const ListRequest& request) const;
   core::StatusOr<InstanceEntry> Get(core::InstanceId id) const;
+  // The cloud instance `id` was taught from (fused, when taught with views), as binary_compressed
+  // PCD; NotFound when there is no such instance or the store kept no taught cloud for it.
+  core::StatusOr<std::string> TaughtCloud(core::InstanceId id) const;
   // Answers in every state (monitoring must work while loading and under load).
   EngineStatus GetStatus() const;
   // A backup under config.backup_directory (default: backups/ beside the store) with a name the

@@ -165,6 +165,10 @@ grpc::Status AffordanceService::GetInstance(grpc::ServerContext* context,
   return RunCall("GetInstance", Access::kRead, context, [&](std::size_t* points) -> core::Status {
     AFF_ASSIGN_OR_RETURN(const engine::InstanceEntry entry, engine_->Get(request->id()));
     ToProto(entry, request->include_cloud(), response);
+    if (request->include_taught_cloud()) {
+      AFF_ASSIGN_OR_RETURN(*response->mutable_taught_cloud_pcd(),
+                           engine_->TaughtCloud(request->id()));
+    }
     *points = response->instance().points();
     return core::Status::Ok();
   });

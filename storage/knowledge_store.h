@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/cloud.h"
@@ -171,6 +172,15 @@ class KnowledgeStore {
   // (Import; FailedPrecondition when the store already holds instances or a learner state).
   virtual core::StatusOr<StoreSnapshot> Export() const = 0;
   virtual core::Status Import(const StoreSnapshot& snapshot) = 0;
+
+  // The cloud an instance was taught from, as its caller encoded it (opaque bytes, checksummed),
+  // kept beside the instance and removed with it, so that the instance can be given back as
+  // taught. Not part of LoadAll, Get, the change feed or Export. PutTaughtCloud replaces an
+  // earlier one; NotFound when no instance has the id. GetTaughtCloud: nullopt when none is
+  // kept (instances stored before schema v5, or whose put failed); DataLoss when the bytes fail
+  // their checksum.
+  virtual core::Status PutTaughtCloud(core::InstanceId id, std::string_view bytes) = 0;
+  virtual core::StatusOr<std::optional<std::string>> GetTaughtCloud(core::InstanceId id) const = 0;
 
  protected:
   KnowledgeStore() = default;

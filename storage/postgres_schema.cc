@@ -64,6 +64,15 @@ const std::vector<const char*>& Migrations() {
         PRIMARY KEY(seq, instance_id, kind));
       INSERT INTO changes(seq, instance_id, kind) SELECT 1, id, 'add' FROM instances;
       )sql",
+      // v4 -> v5: the cloud each instance was taught from (see storage/schema.cc); already
+      // compressed, so kept out of line uncompressed.
+      R"sql(
+      CREATE TABLE taught_clouds(
+        instance_id bigint PRIMARY KEY REFERENCES instances(id) ON DELETE CASCADE,
+        crc32 bigint NOT NULL,
+        data bytea NOT NULL);
+      ALTER TABLE taught_clouds ALTER COLUMN data SET STORAGE EXTERNAL;
+      )sql",
   };
   return kMigrations;
 }

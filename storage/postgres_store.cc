@@ -563,4 +563,26 @@ Status PostgresStore::Import(const StoreSnapshot& snapshot) {
   return transaction->Commit();
 }
 
+Status PostgresStore::PutTaughtCloud(core::InstanceId id, std::string_view bytes) {
+  auto c = impl_->pool->Acquire();
+  if (!c.ok()) return c.status();
+  auto transaction = pg::Transaction::Begin(**c);
+  if (!transaction.ok()) return transaction.status();
+  auto exists = (*c)->QueryInt(kInstanceExistsSql, {pg::Int(id)});
+  if (!exists.ok()) return exists.status();
+  if (*exists == 0) return core::NotFound("no instance with id " + std::to_string(id));
+  AFF_RETURN_IF_ERROR(
+      (*c)->Run(kPutTaughtCloudSql, {pg::Int(id), pg::Int(Crc32(bytes)), pg::Bytes(bytes)}));
+  return transaction->Commit();
+}
+
+StatusOr<std::optional<std::string>> PostgresStore::GetTaughtCloud(core::InstanceId id) const {
+  auto c = impl_->pool->Acquire();
+  if (!c.ok()) return c.status();
+  auto rows = (*c)->Exec(kGetTaughtCloudSql, {pg::Int(id)});
+  if (!rows.ok()) return rows.status();
+  if (rows->rows() == 0) return std::optional<std::string>();
+  return CheckedTaughtCloud(id, rows->Int64(0, 0), rows->Bytes(0, 1));
+}
+
 }  // namespace affordance::storage

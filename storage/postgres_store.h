@@ -41,6 +41,8 @@ class PostgresStore final : public KnowledgeStore {
   core::StatusOr<bool> WaitForChange(std::int64_t seq, int timeout_ms) const override;
   core::StatusOr<StoreSnapshot> Export() const override;
   core::Status Import(const StoreSnapshot& snapshot) override;
+  core::Status PutTaughtCloud(core::InstanceId id, std::string_view bytes) override;
+  core::StatusOr<std::optional<std::string>> GetTaughtCloud(core::InstanceId id) const override;
 
  private:
   PostgresStore() = default;

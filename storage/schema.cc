@@ -64,6 +64,15 @@ const std::vector<const char*>& Migrations() {
         PRIMARY KEY(seq, instance_id, kind)) WITHOUT ROWID;
       INSERT INTO changes(seq, instance_id, kind) SELECT 1, id, 'add' FROM instances;
       )sql",
+      // v4 -> v5: the cloud each instance was taught from (KnowledgeStore::PutTaughtCloud), in a
+      // table of its own so that loading and listing instances never read it. Instances stored
+      // before v5 have none.
+      R"sql(
+      CREATE TABLE taught_clouds(
+        instance_id INTEGER PRIMARY KEY REFERENCES instances(id) ON DELETE CASCADE,
+        crc32 INTEGER NOT NULL,
+        data BLOB NOT NULL);
+      )sql",
   };
   return kMigrations;
 }

@@ -677,4 +677,36 @@ Status SqliteStore::Backup(const std::string& destination_path) const {
 
 std::int64_t SqliteStore::SizeBytes() const { return FileSize(path_) + FileSize(path_ + "-wal"); }
 
+Status SqliteStore::PutTaughtCloud(core::InstanceId id, std::string_view bytes) {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  auto transaction = Transaction::BeginImmediate(impl_->db);
+  if (!transaction.ok()) return transaction.status();
+  auto exists = Statement::Prepare(impl_->db.get(), kInstanceExistsSql);
+  if (!exists.ok()) return exists.status();
+  AFF_RETURN_IF_ERROR(exists->BindInt64(1, id));
+  auto row = exists->Step();
+  if (!row.ok()) return row.status();
+  if (!*row || exists->ColumnInt64(0) == 0) {
+    return core::NotFound("no instance with id " + std::to_string(id));
+  }
+  auto put = Statement::Prepare(impl_->db.get(), kPutTaughtCloudSql);
+  if (!put.ok()) return put.status();
+  AFF_RETURN_IF_ERROR(put->BindInt64(1, id));
+  AFF_RETURN_IF_ERROR(put->BindInt64(2, Crc32(bytes)));
+  AFF_RETURN_IF_ERROR(put->BindBlob(3, bytes));
+  AFF_RETURN_IF_ERROR(put->Run());
+  return transaction->Commit();
+}
+
+StatusOr<std::optional<std::string>> SqliteStore::GetTaughtCloud(core::InstanceId id) const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  auto get = Statement::Prepare(impl_->db.get(), kGetTaughtCloudSql);
+  if (!get.ok()) return get.status();
+  AFF_RETURN_IF_ERROR(get->BindInt64(1, id));
+  auto row = get->Step();
+  if (!row.ok()) return row.status();
+  if (!*row) return std::optional<std::string>();
+  return CheckedTaughtCloud(id, get->ColumnInt64(0), get->ColumnBlob(1));
+}
+
 }  // namespace affordance::storage

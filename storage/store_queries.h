@@ -55,4 +55,13 @@ inline constexpr const char* kIncompleteInstancesSql =
     "l.instance_id = i.id) OR (SELECT count(*) FROM representations r WHERE r.instance_id = i.id) "
     "<> 3";
 
+// Taught clouds (KnowledgeStore::PutTaughtCloud): whether instance $1 exists, the upsert of
+// (id $1, crc32 $2, data $3), and the row of $1.
+inline constexpr const char* kInstanceExistsSql = "SELECT count(*) FROM instances WHERE id = $1";
+inline constexpr const char* kPutTaughtCloudSql =
+    "INSERT INTO taught_clouds(instance_id, crc32, data) VALUES($1, $2, $3) "
+    "ON CONFLICT(instance_id) DO UPDATE SET crc32 = excluded.crc32, data = excluded.data";
+inline constexpr const char* kGetTaughtCloudSql =
+    "SELECT crc32, data FROM taught_clouds WHERE instance_id = $1";
+
 }  // namespace affordance::storage

@@ -77,6 +77,22 @@ core::Status VerifyMetadata(const StoredInstance& s, std::optional<std::int64_t>
   return core::Status::Ok();
 }
 
+namespace {
+
+// DataLoss "<what> fails its CRC32 check (stored .., computed ..)" unless `data` matches.
+core::Status CheckCrc(const std::string& what, std::int64_t stored_crc, std::string_view data) {
+  const auto expected = static_cast<std::uint32_t>(stored_crc);
+  const std::uint32_t crc = Crc32(data);
+  if (crc == expected && stored_crc == static_cast<std::int64_t>(expected)) {
+    return core::Status::Ok();
+  }
+  char detail[96];
+  std::snprintf(detail, sizeof detail, " (stored 0x%08x, computed 0x%08x)", expected, crc);
+  return core::DataLoss(what + " fails its CRC32 check" + detail);
+}
+
+}  // namespace
+
 core::Status DecodeStoredBlob(std::string_view kind_name, std::int64_t format_version,
                               std::int64_t stored_crc, std::string_view data,
                               StoredInstance* stored, unsigned* kinds_seen) {
@@ -86,14 +102,9 @@ core::Status DecodeStoredBlob(std::string_view kind_name, std::int64_t format_ve
     return InstanceError(
         id, core::DataLoss("unknown representation kind '" + std::string(kind_name) + "'"));
   }
-  const auto expected = static_cast<std::uint32_t>(stored_crc);
-  const std::uint32_t crc = Crc32(data);
-  if (crc != expected || stored_crc != static_cast<std::int64_t>(expected)) {
-    char detail[96];
-    std::snprintf(detail, sizeof detail, " (stored 0x%08x, computed 0x%08x)", expected, crc);
-    return InstanceError(id, core::DataLoss(std::string("'") + BlobKindName(kind) +
-                                            "' blob fails its CRC32 check" + detail));
-  }
+  const core::Status crc =
+      CheckCrc(std::string("'") + BlobKindName(kind) + "' blob", stored_crc, data);
+  if (!crc.ok()) return InstanceError(id, crc);
   const int clamped = static_cast<int>(std::clamp<std::int64_t>(format_version, -1, 1 << 30));
   core::Status decoded = DecodeInto(kind, data, clamped, &stored->instance.representation);
   if (!decoded.ok()) return InstanceError(id, decoded);
@@ -119,6 +130,14 @@ core::Status FinishLoaded(StoredInstance* stored, unsigned kinds_seen) {
 core::Status IncompleteInstancesFinding(std::int64_t count) {
   if (count == 0) return core::Status::Ok();
   return core::DataLoss(std::to_string(count) + " instances miss their labels or representations");
+}
+
+core::StatusOr<std::optional<std::string>> CheckedTaughtCloud(core::InstanceId id,
+                                                              std::int64_t stored_crc,
+                                                              std::string_view data) {
+  const core::Status crc = CheckCrc("the taught cloud", stored_crc, data);
+  if (!crc.ok()) return InstanceError(id, crc);
+  return std::optional<std::string>(std::string(data));
 }
 
 }  // namespace affordance::storage

@@ -54,4 +54,10 @@ core::Status FinishLoaded(StoredInstance* stored, unsigned kinds_seen);
 // (kIncompleteInstancesSql, both backends): OK for none, else DataLoss.
 core::Status IncompleteInstancesFinding(std::int64_t count);
 
+// A taught cloud row read back (KnowledgeStore::GetTaughtCloud): `data` when it matches its
+// stored CRC, else DataLoss naming the instance.
+core::StatusOr<std::optional<std::string>> CheckedTaughtCloud(core::InstanceId id,
+                                                              std::int64_t stored_crc,
+                                                              std::string_view data);
+
 }  // namespace affordance::storage

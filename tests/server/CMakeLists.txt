@@ -64,6 +64,14 @@ affordance_add_test(cli_test SOURCES cli_test.cc json_doc.cc
                     LIBS affordance_daemon_harness affordance_proto affordance_grpc_health_proto affordance_manifest
                          nlohmann_json::nlohmann_json)
 add_dependencies(cli_test affordanced affordance)
+# export --as-taught against the taught files, read back by PCL (the reference).
+find_package(SQLite3 REQUIRED)
+affordance_add_test(cli_export_test SOURCES cli_export_test.cc
+                    LIBS affordance_daemon_harness ${AFFORDANCE_PCL_TEST_LIBS} SQLite::SQLite3
+                         nlohmann_json::nlohmann_json)
+target_include_directories(cli_export_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(cli_export_test PRIVATE ${PCL_DEFINITIONS})
+add_dependencies(cli_export_test affordanced affordance)
 
 # Two real daemons on one real PostgreSQL 15 server (tests/storage/postgres_server.h): sharing,
 # a daemon killed mid-import, the server stopped and started again.

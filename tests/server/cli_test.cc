@@ -343,6 +343,7 @@ TEST_F(CliTest, EveryCommandAnswersWithTheShapeDocumentedInCliMd) {
       {"status", {"status"}},
       {"health", {"health"}},
       {"export", {"export", dir_->File("exported")}},
+      {"export-instance", {"export", "1", dir_->File("one.pcd"), "--as-taught"}},
       {"backup", {"backup"}},
       {"error", {"show", "987654"}},
   };

@@ -32,7 +32,8 @@ TEST(KnowledgeStore, CreatesTheCurrentSchemaVersion) {
   {
     auto store = OpenOrDie(db.path());
     ASSERT_NE(store, nullptr);
-    EXPECT_EQ(KnowledgeStore::SchemaVersion(), 4);  // v2 checksums, v3 content_sha256, v4 changes
+    // v2 checksums, v3 content_sha256, v4 changes, v5 taught clouds
+    EXPECT_EQ(KnowledgeStore::SchemaVersion(), 5);
     EXPECT_GT(store->SizeBytes(), 0);
     EXPECT_EQ(store->path(), db.path());
   }
@@ -148,6 +149,7 @@ TEST(KnowledgeStore, MigratesADatabaseFromBeforeContentHashesKeepingItsInstances
   }
   {
     RawDatabase raw(db.path());  // back to v2, as a binary before content hashes left it
+    raw.Exec("DROP TABLE taught_clouds");
     raw.Exec("DROP TABLE changes");
     raw.Exec("DROP TABLE change_head");
     raw.Exec("DROP INDEX instances_by_content");
@@ -167,7 +169,10 @@ TEST(KnowledgeStore, MigratesADatabaseFromBeforeContentHashesKeepingItsInstances
   EXPECT_EQ((*all)[0].metadata.content_sha256, "");
   EXPECT_EQ((*all)[1].instance.id, new_id);
   EXPECT_EQ((*all)[1].metadata.content_sha256, std::string(64, 'a'));
-  EXPECT_EQ(RawDatabase(db.path()).QueryInt("PRAGMA user_version"), 4);
+  EXPECT_EQ(RawDatabase(db.path()).QueryInt("PRAGMA user_version"),
+            KnowledgeStore::SchemaVersion());
+  // An instance from before taught clouds (v5) has none.
+  EXPECT_EQ(store->GetTaughtCloud(old_id).value(), std::nullopt);
   // The change feed (v4) counts the instances it found as added by change 1.
   auto feed = store->ChangesSince(0);
   ASSERT_TRUE(feed.ok()) << feed.status().ToString();

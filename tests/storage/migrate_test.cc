@@ -40,6 +40,7 @@ TEST(Migrate, RoundTripsSqliteThroughPostgresqlKeepingIdsAndChecksums) {
     }
     ASSERT_EQ((*store)->Remove({ids[1]}).value(), 1);
     ids.erase(ids.begin() + 1);
+    ASSERT_TRUE((*store)->PutTaughtCloud(ids[0], std::string("taught\0cloud", 12)).ok());
     ASSERT_TRUE((*store)->SetMarker("seed", "done").ok());
   }
 
@@ -51,6 +52,12 @@ TEST(Migrate, RoundTripsSqliteThroughPostgresqlKeepingIdsAndChecksums) {
   auto back_again = admin::MigrateStore(uri, back.path());
   ASSERT_TRUE(back_again.ok()) << back_again.status().ToString();
   EXPECT_EQ(back_again->instances, 4);
+  EXPECT_EQ(there->taught_clouds, 1);
+  EXPECT_EQ(back_again->taught_clouds, 1);
+  auto returned = KnowledgeStore::Open(back.path()).value();
+  EXPECT_EQ(returned->GetTaughtCloud(ids[0]).value(), std::string("taught\0cloud", 12));
+  EXPECT_EQ(returned->GetTaughtCloud(ids[1]).value(), std::nullopt);
+  returned.reset();
 
   auto first = KnowledgeStore::Open(original.path()).value()->Export();
   auto last = KnowledgeStore::Open(back.path()).value()->Export();

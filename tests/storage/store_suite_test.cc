@@ -25,7 +25,8 @@ class StoreSuite : public testing::StoreBackend {};
 TEST_P(StoreSuite, CreatesTheCurrentSchemaVersionUnderOneNumber) {
   auto store = Open();
   ASSERT_NE(store, nullptr);
-  EXPECT_EQ(KnowledgeStore::SchemaVersion(), 4);  // v2 checksums, v3 content_sha256, v4 changes
+  // v2 checksums, v3 content_sha256, v4 changes, v5 taught clouds
+  EXPECT_EQ(KnowledgeStore::SchemaVersion(), 5);
   EXPECT_EQ(
       QueryRaw(postgres() ? "SELECT max(version) FROM schema_versions" : "PRAGMA user_version"),
       KnowledgeStore::SchemaVersion());
@@ -270,6 +271,38 @@ TEST_P(StoreSuite, AFlippedBlobFailsItsCrcNamingTheInstance) {
 
 // A store opened read-only (inspection tools beside a daemon) refuses every write with
 // FailedPrecondition and changes nothing.
+// The taught cloud is kept byte for byte beside its instance, checked against its CRC, replaced
+// by a second put, and removed with the instance.
+TEST_P(StoreSuite, ATaughtCloudIsKeptBesideItsInstanceAndGoesWithIt) {
+  auto store = Open();
+  ASSERT_NE(store, nullptr);
+  const core::InstanceId id = CommitOrDie(*store, MakeInstance(1, {"graspable"}));
+  const core::InstanceId other = CommitOrDie(*store, MakeInstance(2, {"pushable"}));
+  constexpr char kRaw[] = "PCD\0binary\xff\x00 payload";  // NULs and high bytes survive
+  const std::string bytes(kRaw, sizeof kRaw - 1);
+  ASSERT_TRUE(store->PutTaughtCloud(id, bytes).ok());
+  EXPECT_EQ(store->GetTaughtCloud(id).value(), bytes);
+  EXPECT_EQ(store->GetTaughtCloud(other).value(), std::nullopt);
+  ASSERT_TRUE(store->PutTaughtCloud(id, "second").ok());
+  EXPECT_EQ(store->GetTaughtCloud(id).value(), "second");
+  EXPECT_EQ(store->PutTaughtCloud(987654, bytes).code(), core::StatusCode::kNotFound);
+  EXPECT_EQ(QueryRaw("SELECT count(*) FROM taught_clouds"), 1);
+  EXPECT_EQ(store->ChangesSince(0).value().latest_seq, 2);  // puts are not changes
+  EXPECT_EQ(store->LoadAll().value().size(), 2u);
+
+  ExecRaw("UPDATE taught_clouds SET crc32 = crc32 + 1");
+  const auto damaged = store->GetTaughtCloud(id);
+  EXPECT_EQ(damaged.status().code(), core::StatusCode::kDataLoss);
+  EXPECT_NE(
+      damaged.status().message().find("instance " + std::to_string(id) + ": the taught cloud"),
+      std::string::npos)
+      << damaged.status().message();
+
+  ASSERT_EQ(store->Remove({id}).value(), 1);
+  EXPECT_EQ(QueryRaw("SELECT count(*) FROM taught_clouds"), 0);
+  EXPECT_EQ(store->GetTaughtCloud(id).value(), std::nullopt);
+}
+
 TEST_P(StoreSuite, AReadOnlyStoreRefusesEveryWriteAndKeepsTheData) {
   core::InstanceId id = 0;
   {
@@ -287,6 +320,7 @@ TEST_P(StoreSuite, AReadOnlyStoreRefusesEveryWriteAndKeepsTheData) {
             core::StatusCode::kFailedPrecondition);
   EXPECT_EQ(store->Remove({id}).status().code(), core::StatusCode::kFailedPrecondition);
   EXPECT_EQ(store->SetMarker("seed", "").code(), core::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(store->PutTaughtCloud(id, "cloud").code(), core::StatusCode::kFailedPrecondition);
   EXPECT_EQ(store->Count().value(), 1);
   EXPECT_EQ(store->GetMarker("seed").value(), "done");
   EXPECT_EQ(store->ChangesSince(0).value().latest_seq, 2);
