@@ -5,12 +5,15 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 
+#include "client/connection.h"
 #include "client/eval_generalisation.h"
+#include "client/eval_output.h"
 #include "client/eval_report.h"
 #include "client/mesh_entries.h"
 #include "client/option_checks.h"
@@ -120,6 +123,12 @@ nlohmann::json ToJson(const EvalReport& r) {
     j["rejected_foreign"] = m.rejected_foreign;
     j["auroc"] = m.auroc;
   }
+  j["misclassified"] = nlohmann::json::array();
+  for (const core::Misclassified& m : r.misclassified)
+    j["misclassified"].push_back({{"file", m.path},
+                                  {"truth", m.truth},
+                                  {"answered", m.answered},
+                                  {"confidence", m.confidence}});
   j["outcomes"] = nlohmann::json::array();
   for (const core::OpenSetOutcome& o : r.outcomes)
     j["outcomes"].push_back({{"path", o.path},
@@ -132,31 +141,33 @@ nlohmann::json ToJson(const EvalReport& r) {
   return j;
 }
 
-void PrintHuman(const EvalReport& r, std::ostream& out) {
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "similarity %s, learner %s, %s\naccuracy %.2f%% (%d/%d)  stored %d of %d "
-                "(%.0f%%)\ndescribe %.2f s  train %.2f s  test %.2f s  %.2f ms/query\n",
-                r.similarity.c_str(), r.learner.c_str(),
-                r.folds > 1 ? (std::to_string(r.folds) + "-fold CV").c_str() : "train/test",
-                100 * r.accuracy, r.correct, r.n_test, r.stored, r.n_train,
-                r.n_train ? 100.0 * r.stored / r.n_train : 0.0, r.describe_s, r.train_s, r.test_s,
-                r.ms_per_query);
-  out << line << "\nlabel            precision  recall  support\n";
+std::string HumanText(const EvalReport& r) {
+  std::string text;
+  AppendFormat(&text,
+               "similarity %s, learner %s, %s\naccuracy %.2f%% (%d/%d)\n%s\ndescribe %.2f s  "
+               "train %.2f s  test %.2f s  %.2f ms/query\n",
+               r.similarity.c_str(), r.learner.c_str(),
+               r.folds > 1 ? (std::to_string(r.folds) + "-fold CV").c_str() : "train/test",
+               100 * r.accuracy, r.correct, r.n_test, core::KeptSummary(r).c_str(), r.describe_s,
+               r.train_s, r.test_s, r.ms_per_query);
+  text += "\nlabel            precision  recall  support\n";
   for (const auto& [label, s] : r.per_label) {
-    std::snprintf(line, sizeof line, "%-16s %9.3f  %6.3f  %7d\n", label.c_str(), s.precision,
-                  s.recall, s.support);
-    out << line;
+    AppendFormat(&text, "%-16s %9.3f  %6.3f  %7d\n", label.c_str(), s.precision, s.recall,
+                 s.support);
   }
   const core::OpenSetMetrics m = core::ComputeOpenSetMetrics(r.outcomes);
-  std::snprintf(line, sizeof line,
-                "open set: %d known, %d foreign; accuracy_known %.3f, rejected_known %.3f, "
-                "rejected_foreign %.3f, auroc %.3f, ece %.3f (known only %.3f)\n",
-                m.known, m.foreign, m.accuracy_known, m.rejected_known, m.rejected_foreign, m.auroc,
-                m.ece, m.ece_known);
-  out << line;
-  out << "\n" << ConfusionMarkdown(r);
-  for (const auto& s : r.skipped) out << "skipped: " << s << "\n";
+  AppendFormat(&text,
+               "open set: %d known, %d foreign; accuracy_known %.3f, rejected_known %.3f, "
+               "rejected_foreign %.3f, auroc %.3f, ece %.3f (known only %.3f)\n",
+               m.known, m.foreign, m.accuracy_known, m.rejected_known, m.rejected_foreign, m.auroc,
+               m.ece, m.ece_known);
+  text += "\n" + ConfusionMarkdown(r);
+  if (!r.misclassified.empty()) text += "\nmisclassified:\n";
+  for (const core::Misclassified& x : r.misclassified)
+    AppendFormat(&text, "  %s: true %s, answered %s (confidence %.2f)\n", x.path.c_str(),
+                 x.truth.c_str(), x.answered.empty() ? "-" : x.answered.c_str(), x.confidence);
+  for (const auto& s : r.skipped) text += "skipped: " + s + "\n";
+  return text;
 }
 
 nlohmann::json SceneJson(const core::SceneEvalReport& r) {
@@ -189,6 +200,12 @@ nlohmann::json SceneJson(const core::SceneEvalReport& r) {
 // manifest was not found, 3 for bad input.
 int Fail(const EvalArgs& args, const core::Status& st) { return FailEval(args.json, st); }
 
+// A usage error (exit 2), as every command reports one (JSON too with --json).
+int FailUsage(const EvalArgs& args, const std::string& message) {
+  SetJsonErrors(args.json);
+  return ReportUsage("eval: " + message);
+}
+
 // `eval --scenes FRAMES.csv [--train OBJECTS.csv --object-labels INDEX.csv]`.
 int RunScenes(const EvalArgs& args, const EvalOptions& options) {
   auto fail = [&](const core::Status& st) { return Fail(args, st); };
@@ -199,13 +216,16 @@ int RunScenes(const EvalArgs& args, const EvalOptions& options) {
   scene_options.scene = args.scene;
   scene_options.read_limits = options.read_limits;
   std::unique_ptr<core::Learner> learner;
+  int n_train = 0;
   std::optional<core::ObjectLabels> labels;
   if (!args.train.empty()) {
     auto entries = core::ReadManifest(args.train);
     if (!entries.ok()) return fail(entries.status());
     learner = std::make_unique<core::Learner>(options.learner);
-    for (const core::Sample& s : core::DescribeAll(*entries, options, nullptr))
+    for (const core::Sample& s : core::DescribeAll(*entries, options, nullptr)) {
       (void)learner->Teach(s.representation, s.labels);
+      ++n_train;
+    }
     if (!args.object_labels.empty()) {
       auto read = core::ReadObjectLabels(args.object_labels);
       if (!read.ok()) return fail(read.status());
@@ -215,12 +235,31 @@ int RunScenes(const EvalArgs& args, const EvalOptions& options) {
   auto report =
       core::EvaluateScenes(*frames, scene_options, learner.get(), labels ? &*labels : nullptr);
   if (!report.ok()) return fail(report.status());
-  if (args.json) {
-    std::cout << SceneJson(*report).dump() << "\n";
-  } else {
-    std::cout << SceneJson(*report).dump(2) << "\n";
+  EvalOutput output{"Scene segmentation", SceneJson(*report), "", "", nullptr};
+  std::string* text = &output.text;
+  const core::SceneEvalReport& r = *report;
+  AppendFormat(text,
+               "%d frames, %d objects, %d segmented: %d recovered (recall at IoU 0.5 %.3f), %d "
+               "over-segmented, %d under-segmented, %d false positives; segmentation p50 %.1f ms, "
+               "p99 %.1f ms\n",
+               r.frames, r.objects, r.predicted, r.recovered, r.recall_iou50, r.over_segmented,
+               r.under_segmented, r.false_positives, r.segment_ms_p50, r.segment_ms_p99);
+  if (r.classified) {
+    EvalReport taught;  // for the plain sentence of what the learner kept
+    taught.learner = core::LearnerKindName(learner->config().learner);
+    taught.n_train = n_train;
+    taught.stored = static_cast<int>(learner->size());
+    output.json["n_train"] = taught.n_train;
+    output.json["stored"] = taught.stored;
+    AppendFormat(text, "%s\n", core::KeptSummary(taught).c_str());
+    AppendFormat(text,
+                 "classified: %d of %d recovered labelled objects right (%.3f), %.3f end to end "
+                 "(of %d labelled); classify p50 %.1f ms, p99 %.1f ms\n",
+                 r.correct, r.labelled_recovered, r.accuracy, r.end_to_end_accuracy,
+                 r.labelled_objects, r.classify_ms_p50, r.classify_ms_p99);
   }
-  return 0;
+  for (const auto& s : r.skipped) AppendFormat(text, "skipped: %s\n", s.c_str());
+  return EmitEval(output, args.json, args.report_dir);
 }
 
 nlohmann::json ViewFusionJson(const core::ViewFusionEvalReport& r) {
@@ -260,33 +299,31 @@ int RunViews(const EvalArgs& args, const EvalOptions& options) {
   view_options.max_translation_m = args.view_max_shift_m;
   auto report = core::EvaluateViewFusion(*entries, view_options);
   if (!report.ok()) return Fail(args, report.status());
-  if (args.json) {
-    std::cout << ViewFusionJson(*report).dump() << "\n";
-    return 0;
-  }
-  std::printf("%d objects, %d-fold CV; second view registered for %d, refused for %d\n",
-              report->objects, report->folds, report->fused, report->refused);
-  std::printf(
-      "second view off by p50 %.1f mm (p90 %.1f) as given, %.1f mm (p90 %.1f, max %.1f) "
-      "registered; closer for %d; fusion p50 %.1f ms\n",
-      1000 * report->given_error_m_p50, 1000 * report->given_error_m_p90,
-      1000 * report->registered_error_m_p50, 1000 * report->registered_error_m_p90,
-      1000 * report->registered_error_m_max, report->improved, report->fuse_ms_p50);
-  std::printf("%-14s %-14s %9s\n", "taught", "queried", "accuracy");
+  EvalOutput output{"Multi-view fusion", ViewFusionJson(*report), "", "", nullptr};
+  std::string* text = &output.text;
+  AppendFormat(text, "%d objects, %d-fold CV; second view registered for %d, refused for %d\n",
+               report->objects, report->folds, report->fused, report->refused);
+  AppendFormat(text,
+               "second view off by p50 %.1f mm (p90 %.1f) as given, %.1f mm (p90 %.1f, max %.1f) "
+               "registered; closer for %d; fusion p50 %.1f ms\n",
+               1000 * report->given_error_m_p50, 1000 * report->given_error_m_p90,
+               1000 * report->registered_error_m_p50, 1000 * report->registered_error_m_p90,
+               1000 * report->registered_error_m_max, report->improved, report->fuse_ms_p50);
+  AppendFormat(text, "%-14s %-14s %9s\n", "taught", "queried", "accuracy");
   for (const auto& c : report->cells)
-    std::printf("%-14s %-14s %8.1f%% (%d/%d)\n", c.taught.c_str(), c.queried.c_str(),
-                100 * c.accuracy, c.correct, c.n);
-  return 0;
+    AppendFormat(text, "%-14s %-14s %8.1f%% (%d/%d)\n", c.taught.c_str(), c.queried.c_str(),
+                 100 * c.accuracy, c.correct, c.n);
+  for (const auto& s : report->skipped) AppendFormat(text, "skipped: %s\n", s.c_str());
+  return EmitEval(output, args.json, args.report_dir);
 }
 
 int Run(EvalArgs args) {
   std::optional<server::DaemonConfig> daemon;
   if (!args.config_file.empty()) {
     if (!args.overriding.empty()) {
-      std::cerr << "eval: --config sets the pipeline, learner and open set as the daemon runs "
-                   "them; "
-                << args.overriding.front() << " cannot be given with it\n";
-      return 2;
+      return FailUsage(
+          args, "--config sets the pipeline, learner and open set as the daemon runs them; " +
+                    args.overriding.front() + " cannot be given with it");
     }
     auto loaded = LoadCheckedDaemonConfig(args.config_file);
     if (!loaded.ok()) return Fail(args, loaded.status());
@@ -304,8 +341,7 @@ int Run(EvalArgs args) {
   const auto rerank = core::ParseSimilarityKind(args.rerank);
   const auto learner = core::ParseLearnerKind(args.learner);
   if (!similarity || !rerank || !learner) {
-    std::cerr << "eval: unknown --similarity, --rerank or --learner\n";
-    return 2;
+    return FailUsage(args, "unknown --similarity, --rerank or --learner");
   }
   options.learner.similarity = *similarity;
   options.learner.rerank = *rerank;
@@ -325,10 +361,7 @@ int Run(EvalArgs args) {
   for (const core::Status& st :
        {options.pipeline.Validate(), core::ValidateLearnerConfig(options.learner),
         options.open_set.Validate()}) {
-    if (!st.ok()) {
-      std::cerr << "eval: " << st.ToString() << "\n";
-      return 2;
-    }
+    if (!st.ok()) return FailUsage(args, st.ToString());
   }
   if (daemon) {
     options.pipeline = daemon->pipeline;
@@ -340,33 +373,29 @@ int Run(EvalArgs args) {
     args.fusion = daemon->fusion;
   }
   if (args.sensors) {
-    if (args.train.empty()) {
-      std::cerr << "eval: --sensors needs --train\n";
-      return 2;
-    }
-    return RunSensorEval({args.train, args.view_angle_deg, args.cv > 0 ? args.cv : 5, args.json},
-                         options);
+    if (args.train.empty()) return FailUsage(args, "--sensors needs --train");
+    return RunSensorEval(
+        {args.train, args.view_angle_deg, args.cv > 0 ? args.cv : 5, args.json, args.report_dir},
+        options);
   }
   if (!args.crops.frames.empty()) {
     CropEvalArgs crops = args.crops;
     crops.json = args.json;
+    crops.report_dir = args.report_dir;
     return RunCropIsolationEval(crops, options);
   }
   if (!args.crops.index.empty()) {
     CropEvalArgs crops = args.crops;
     crops.json = args.json;
+    crops.report_dir = args.report_dir;
     if (args.cv > 0) crops.folds = args.cv;
     return RunCropEval(crops, options);
   }
   if (!args.scenes.empty()) return RunScenes(args, options);
-  if (args.views && args.train.empty()) {
-    std::cerr << "eval: --views needs --train\n";
-    return 2;
-  }
+  if (args.views && args.train.empty()) return FailUsage(args, "--views needs --train");
   if (args.views) return RunViews(args, options);
   if (args.train.empty()) {
-    std::cerr << "eval: --train is required (or --scenes)\n";
-    return 2;
+    return FailUsage(args, "--train is required (or --scenes, --crops, --crop-frames)");
   }
 
   auto fail = [&](const core::Status& st) { return Fail(args, st); };
@@ -412,7 +441,7 @@ int Run(EvalArgs args) {
     return core::EvaluateSplit(tr, te, o);
   };
   if (args.cv == 0 && !args.split && test.empty())
-    return fail(core::InvalidArgument("give --test, --cv K or --split"));
+    return FailUsage(args, "give --test, --cv K or --split");
 
   std::vector<EvalReport> reports;
   std::vector<EvalOptions> runs;
@@ -442,24 +471,31 @@ int Run(EvalArgs args) {
     reports.push_back(std::move(report).value());
   }
 
-  if (!args.report_dir.empty()) {
-    const core::Status st = WriteReport(args.report_dir, reports, args.voxel);
-    if (!st.ok()) return fail(st);
-  }
-  if (args.json) {
-    if (reports.size() == 1) {
-      std::cout << ToJson(reports.front()).dump() << "\n";
-    } else {
-      nlohmann::json all = nlohmann::json::array();
-      for (const auto& r : reports) all.push_back(ToJson(r));
-      std::cout << nlohmann::json{{"runs", all}}.dump() << "\n";
-    }
-  } else if (reports.size() == 1) {
-    PrintHuman(reports.front(), std::cout);
+  // Thumbnails of misclassified objects: their preprocessed clouds, by manifest path.
+  std::map<std::string, const core::Points*> clouds;
+  for (const std::vector<core::Sample>* samples : {&train, &test})
+    for (const core::Sample& sample : *samples)
+      clouds.emplace(sample.path, &sample.representation.cloud);
+  const CloudLookup cloud_of = [&clouds](const std::string& path) -> const core::Points* {
+    const auto found = clouds.find(path);
+    return found == clouds.end() ? nullptr : found->second;
+  };
+  EvalOutput output;
+  output.title = "Evaluation";
+  if (reports.size() == 1) {
+    output.json = ToJson(reports.front());
+    output.text = HumanText(reports.front());
   } else {
-    std::cout << ComparisonMarkdown(reports, args.voxel);
+    nlohmann::json all = nlohmann::json::array();
+    for (const auto& r : reports) all.push_back(ToJson(r));
+    output.json = {{"runs", all}};
+    output.text = ComparisonMarkdown(reports, args.voxel) + "\n" + KeptLines(reports);
   }
-  return 0;
+  output.markdown = ReportMarkdown(reports, args.voxel, cloud_of);
+  output.pictures = [&](const std::string& directory) {
+    return WriteReportPictures(directory, reports, args.voxel, cloud_of);
+  };
+  return EmitEval(output, args.json, args.report_dir);
 }
 
 }  // namespace
@@ -569,6 +605,9 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
   eval->callback([args, exit_code, eval]() {
     for (const char* flag : kModelFlags)
       if (eval->count(flag) > 0) args->overriding.push_back(flag);
+    // `affordance --json eval ...` means the same as `affordance eval --json ...`.
+    const CLI::Option* global_json = eval->get_parent()->get_option_no_throw("--json");
+    if (global_json != nullptr && global_json->count() > 0) args->json = true;
     *exit_code = Run(*args);
   });
 }

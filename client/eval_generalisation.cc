@@ -4,6 +4,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "client/connection.h"
+#include "client/eval_output.h"
 #include "core/eval/crop_evaluation.h"
 #include "core/eval/scene_evaluation.h"
 #include "core/eval/sensor_evaluation.h"
@@ -27,12 +29,17 @@ nlohmann::json IsolationJson(const core::IsolationSummary& s) {
           {"isolate_ms_p50", s.isolate_ms_p50}};
 }
 
-void PrintIsolation(const core::IsolationSummary& s) {
-  std::printf(
+void AppendIsolation(const core::IsolationSummary& s, std::string* text) {
+  AppendFormat(
+      text,
       "isolation of %d crops: %.0f points (object %.0f, share %.3f) -> kept %.0f; precision %.3f "
       "(min %.3f), recall %.3f (min %.3f); %.2f planes removed; %d fell back; p50 %.2f ms\n",
       s.crops, s.crop_points, s.object_points, s.crop_precision, s.kept_points, s.precision,
       s.precision_min, s.recall, s.recall_min, s.planes_removed, s.fell_back, s.isolate_ms_p50);
+}
+
+void AppendSkipped(const std::vector<std::string>& skipped, std::string* text) {
+  for (const auto& s : skipped) AppendFormat(text, "skipped: %s\n", s.c_str());
 }
 
 nlohmann::json CropJson(const core::CropEvalReport& r, const CropEvalArgs& args) {
@@ -58,16 +65,8 @@ nlohmann::json CropJson(const core::CropEvalReport& r, const CropEvalArgs& args)
 }  // namespace
 
 int FailEval(bool json, const core::Status& st) {
-  if (json) {
-    std::cout << nlohmann::json{{"error",
-                                 {{"code", core::StatusCodeName(st.code())},
-                                  {"message", st.message()}}}}
-                     .dump()
-              << "\n";
-  } else {
-    std::cerr << "eval: " << st.ToString() << "\n";
-  }
-  return st.code() == core::StatusCode::kNotFound ? 5 : 3;
+  SetJsonErrors(json);
+  return ReportError(st);
 }
 
 int RunCropEval(const CropEvalArgs& args, const core::EvalOptions& options) {
@@ -77,23 +76,22 @@ int RunCropEval(const CropEvalArgs& args, const core::EvalOptions& options) {
   crop_options.folds = args.folds;
   auto report = core::EvaluateCrops(args.index, crop_options);
   if (!report.ok()) return FailEval(args.json, report.status());
-  if (args.json) {
-    std::cout << CropJson(*report, args).dump() << "\n";
-    return 0;
-  }
-  std::printf(
+  EvalOutput output{"Detector-style crops", CropJson(*report, args), "", "", nullptr};
+  std::string* text = &output.text;
+  AppendFormat(
+      text,
       "%d objects in %d frames, %d folds split by frame; crops = ground-truth box + %.0f mm\n",
       report->objects, report->frames, report->folds, 1000 * args.margin_m);
-  std::printf("%-8s %-10s %9s\n", "queried", "isolation", "accuracy");
+  AppendFormat(text, "%-8s %-10s %9s\n", "queried", "isolation", "accuracy");
   for (const auto& row : report->rows)
-    std::printf("%-8s %-10s %8.1f%% (%d/%d)\n", row.queried.c_str(), row.isolation ? "on" : "off",
-                100 * row.accuracy, row.correct, row.n);
-  PrintIsolation(report->isolation);
-  std::printf("clean cut-outs left whole by isolation: %d of %d (mean kept %.3f)\n",
-              report->clean_kept_all, report->objects, report->clean_kept_fraction);
-  for (const auto& w : report->wrong) std::printf("wrong: %s\n", w.c_str());
-  for (const auto& s : report->skipped) std::printf("skipped: %s\n", s.c_str());
-  return 0;
+    AppendFormat(text, "%-8s %-10s %8.1f%% (%d/%d)\n", row.queried.c_str(),
+                 row.isolation ? "on" : "off", 100 * row.accuracy, row.correct, row.n);
+  AppendIsolation(report->isolation, text);
+  AppendFormat(text, "clean cut-outs left whole by isolation: %d of %d (mean kept %.3f)\n",
+               report->clean_kept_all, report->objects, report->clean_kept_fraction);
+  for (const auto& w : report->wrong) AppendFormat(text, "wrong: %s\n", w.c_str());
+  AppendSkipped(report->skipped, text);
+  return EmitEval(output, args.json, args.report_dir);
 }
 
 int RunCropIsolationEval(const CropEvalArgs& args, const core::EvalOptions& options) {
@@ -105,17 +103,14 @@ int RunCropIsolationEval(const CropEvalArgs& args, const core::EvalOptions& opti
   std::vector<std::string> skipped;
   auto summary = core::EvaluateCropIsolation(*frames, crop_options, &skipped);
   if (!summary.ok()) return FailEval(args.json, summary.status());
-  if (args.json) {
-    nlohmann::json j = IsolationJson(*summary);
-    j.update({{"frames", frames->size()}, {"margin_m", args.margin_m}, {"skipped", skipped}});
-    std::cout << j.dump() << "\n";
-    return 0;
-  }
-  std::printf("%zu frames; crops = ground-truth box + %.0f mm\n", frames->size(),
-              1000 * args.margin_m);
-  PrintIsolation(*summary);
-  for (const auto& s : skipped) std::printf("skipped: %s\n", s.c_str());
-  return 0;
+  EvalOutput output{"Object isolation of crops", IsolationJson(*summary), "", "", nullptr};
+  output.json.update(
+      {{"frames", frames->size()}, {"margin_m", args.margin_m}, {"skipped", skipped}});
+  AppendFormat(&output.text, "%zu frames; crops = ground-truth box + %.0f mm\n", frames->size(),
+               1000 * args.margin_m);
+  AppendIsolation(*summary, &output.text);
+  AppendSkipped(skipped, &output.text);
+  return EmitEval(output, args.json, args.report_dir);
 }
 
 int RunSensorEval(const SensorEvalArgs& args, const core::EvalOptions& options) {
@@ -127,33 +122,32 @@ int RunSensorEval(const SensorEvalArgs& args, const core::EvalOptions& options) 
   sensor_options.view_angle_deg = args.view_angle_deg;
   auto report = core::EvaluateSensors(*entries, sensor_options);
   if (!report.ok()) return FailEval(args.json, report.status());
-  if (args.json) {
-    nlohmann::json j = {{"objects", report->objects},
-                        {"folds", report->folds},
-                        {"view_angle_deg", args.view_angle_deg},
-                        {"view_share", report->view_share},
-                        {"kinect_share", report->kinect_share},
-                        {"skipped", report->skipped}};
-    j["rows"] = nlohmann::json::array();
-    for (const auto& row : report->rows)
-      j["rows"].push_back({{"queried", row.queried},
-                           {"correct", row.correct},
-                           {"n", row.n},
-                           {"accuracy", row.accuracy}});
-    std::cout << j.dump() << "\n";
-    return 0;
-  }
-  std::printf(
+  EvalOutput output{"Other views and sensors", nullptr, "", "", nullptr};
+  output.json = {{"objects", report->objects},
+                 {"folds", report->folds},
+                 {"view_angle_deg", args.view_angle_deg},
+                 {"view_share", report->view_share},
+                 {"kinect_share", report->kinect_share},
+                 {"skipped", report->skipped}};
+  output.json["rows"] = nlohmann::json::array();
+  for (const auto& row : report->rows)
+    output.json["rows"].push_back({{"queried", row.queried},
+                                   {"correct", row.correct},
+                                   {"n", row.n},
+                                   {"accuracy", row.accuracy}});
+  std::string* text = &output.text;
+  AppendFormat(
+      text,
       "%d objects, %d-fold CV, taught whole; views from %.0f deg aside keep %.2f of the points, "
       "the Kinect model %.2f of those\n",
       report->objects, report->folds, args.view_angle_deg, report->view_share,
       report->kinect_share);
-  std::printf("%-12s %9s\n", "queried", "accuracy");
+  AppendFormat(text, "%-12s %9s\n", "queried", "accuracy");
   for (const auto& row : report->rows)
-    std::printf("%-12s %8.1f%% (%d/%d)\n", row.queried.c_str(), 100 * row.accuracy, row.correct,
-                row.n);
-  for (const auto& s : report->skipped) std::printf("skipped: %s\n", s.c_str());
-  return 0;
+    AppendFormat(text, "%-12s %8.1f%% (%d/%d)\n", row.queried.c_str(), 100 * row.accuracy,
+                 row.correct, row.n);
+  AppendSkipped(report->skipped, text);
+  return EmitEval(output, args.json, args.report_dir);
 }
 
 }  // namespace affordance::client

@@ -1,7 +1,7 @@
 #pragma once
 // `affordance eval --crops INDEX.csv` (detector-style box crops, core/eval/crop_evaluation.h) and
 // `eval --sensors` (other views and sensors): tables with their clean references, as text or one
-// JSON document.
+// JSON document, and with --report as report.json and report.md.
 #include <string>
 
 #include "core/eval/evaluation.h"
@@ -14,10 +14,12 @@ struct CropEvalArgs {
   float margin_m = 0.03f;
   int folds = 5;
   bool json = false;
+  std::string report_dir;  // --report: report.json and report.md (client/eval_output.h)
 };
 
-// Reports a failure (one JSON document when `json`, else on stderr) and returns the exit code:
-// 5 when a file or manifest was not found, 3 for bad input.
+// Reports a failure as every command does (client/connection.h ReportError: on stderr, and one
+// JSON error document on stdout when `json`) and returns its exit code: 5 when a file or
+// manifest was not found, 3 for bad input, 1 otherwise.
 int FailEval(bool json, const core::Status& st);
 
 // Exit code: 0 ok, 3 bad input, 5 not found.
@@ -32,6 +34,7 @@ struct SensorEvalArgs {
   float view_angle_deg = 30.f;
   int folds = 5;
   bool json = false;
+  std::string report_dir;
 };
 int RunSensorEval(const SensorEvalArgs& args, const core::EvalOptions& options);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <set>
 
@@ -62,7 +63,10 @@ core::Status DrawConfusion(const core::EvalReport& r, const std::string& path) {
   }
   if (names.empty()) return core::InvalidArgument("the report has no confusion matrix");
   const std::vector<std::string> classes(names.begin(), names.end());
-  const int n = static_cast<int>(classes.size());
+  const int n = static_cast<int>(classes.size());  // columns: every label set true or answered
+  std::vector<std::string> rows;                   // rows: the true label sets only
+  for (const auto& [truth, row] : r.confusion) rows.push_back(truth);
+  const int m = static_cast<int>(rows.size());
   const double label_w = MeasureWidest(classes, 13) + 16;
   const double cell = std::max(72.0, label_w);  // a class name fits across its column
   const double left = 40 + label_w;
@@ -70,13 +74,12 @@ core::Status DrawConfusion(const core::EvalReport& r, const std::string& path) {
       r.folds > 1 ? " (summed over " + std::to_string(r.folds) + " folds)" : "";
   const std::string subtitle = "accuracy " + Percent(r.accuracy) + " of " +
                                std::to_string(r.n_test) + " test objects" + folds;
-  const std::string kept = "the learner kept " + std::to_string(r.stored) + " of " +
-                           std::to_string(r.n_train) + " training instances" + folds;
+  const std::string kept = core::KeptSummary(r);
   const double title_w = std::max(MeasureWidest({subtitle, kept}, 13),
                                   MeasureWidest({"Confusion matrix: " + MethodName(r)}, 16) * 1.1);
   const double top = 130;
   const int width = static_cast<int>(std::max(left + n * cell + 30, title_w + 30));
-  const int height = static_cast<int>(top + n * cell + 50);
+  const int height = static_cast<int>(top + m * cell + 50);
   AFF_ASSIGN_OR_RETURN(const std::unique_ptr<Canvas> canvas, Canvas::Create(path, width, height));
   cairo_t* cr = canvas->cr();
   cairo_set_source_rgb(cr, 1, 1, 1);
@@ -90,16 +93,17 @@ core::Status DrawConfusion(const core::EvalReport& r, const std::string& path) {
   Font(cr, 13, true);
   Centred(cr, left + n * cell / 2, top - 40, "predicted label");
   cairo_save(cr);
-  cairo_translate(cr, 18, top + n * cell / 2);
+  cairo_translate(cr, 18, top + m * cell / 2);
   cairo_rotate(cr, -M_PI / 2);
   Centred(cr, 0, 0, "true label");
   cairo_restore(cr);
   Font(cr, 13);
   for (int j = 0; j < n; ++j) Centred(cr, left + (j + 0.5) * cell, top - 10, classes[j]);
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < m; ++i) {
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    Text(cr, left - label_w + 4, top + (i + 0.5) * cell + 5, classes[i]);
-    const auto row = r.confusion.find(classes[i]);
+    Font(cr, 13);  // the cells of the row above set smaller sizes
+    Text(cr, left - label_w + 4, top + (i + 0.5) * cell + 5, rows[i]);
+    const auto row = r.confusion.find(rows[i]);
     int row_total = 0;
     if (row != r.confusion.end()) {
       for (const auto& [p, c] : row->second) row_total += c;
@@ -116,7 +120,7 @@ core::Status DrawConfusion(const core::EvalReport& r, const std::string& path) {
       const double t = 0.15 + 0.85 * share;
       if (count == 0) {
         cairo_set_source_rgb(cr, 1, 1, 1);
-      } else if (i == j) {
+      } else if (rows[i] == classes[j]) {
         cairo_set_source_rgb(cr, 1 - 0.8 * t, 1 - 0.35 * t, 1 - 0.8 * t);
       } else {
         cairo_set_source_rgb(cr, 1 - 0.1 * t, 1 - 0.75 * t, 1 - 0.75 * t);
@@ -177,7 +181,7 @@ core::Status DrawMethodComparison(const std::vector<core::EvalReport>& reports, 
   Font(cr, 11);
   Text(cr, 12, 44,
        "bar: accuracy; right: training instances the learner kept" +
-           std::string(reports.front().folds > 1 ? " (summed over the folds)" : ""));
+           std::string(reports.front().folds > 1 ? " (per fold, on average)" : ""));
   // Axis: 0..100 % with grid lines every 10 %.
   for (int tick = 0; tick <= 100; tick += 10) {
     const double x = left + plot_w * tick / 100.0;
@@ -205,8 +209,7 @@ core::Status DrawMethodComparison(const std::vector<core::EvalReport>& reports, 
     Text(cr, left + plot_w * std::clamp(r.accuracy, 0.0, 1.0) + 4, y + bar - 5,
          Percent(r.accuracy));
     Font(cr, 11);
-    Text(cr, left + plot_w + 70, y + bar - 5,
-         "kept " + std::to_string(r.stored) + "/" + std::to_string(r.n_train));
+    Text(cr, left + plot_w + 70, y + bar - 5, "kept " + core::KeptOf(r));
   }
   // Legend: one swatch per learner, under the title.
   double x = left;
@@ -220,6 +223,66 @@ core::Status DrawMethodComparison(const std::vector<core::EvalReport>& reports, 
     Text(cr, x + 19, top - 14, learner);
     x += 30 + TextWidth(cr, learner);
   }
+  return canvas->Finish();
+}
+
+core::Status DrawMisclassified(const core::Points& points, const core::Misclassified& object,
+                               const std::string& path) {
+  std::vector<core::Point> finite;
+  for (const core::Point& p : points) {
+    if (p.allFinite()) finite.push_back(p);
+  }
+  if (finite.empty()) return core::InvalidArgument("no finite point to draw");
+  Eigen::Vector3f low = finite.front(), high = finite.front();
+  for (const core::Point& p : finite) {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+  }
+  const std::string name = std::filesystem::path(object.path).filename().string();
+  const std::string truth = "true: " + (object.truth.empty() ? "-" : object.truth);
+  char answer[160];
+  std::snprintf(answer, sizeof answer, "answered: %s (confidence %.2f)",
+                object.answered.empty() ? "no answer" : object.answered.c_str(), object.confidence);
+  const double side = 200, pad = 10, caption_h = 64;
+  const double width = std::max(side, MeasureWidest({name, truth, answer}, 12) + 2 * pad);
+  AFF_ASSIGN_OR_RETURN(
+      const std::unique_ptr<Canvas> canvas,
+      Canvas::Create(path, static_cast<int>(width), static_cast<int>(side + caption_h)));
+  cairo_t* cr = canvas->cr();
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  // Sensor frame: x right, y down, z along the optical axis.
+  const double extent = std::max({high.x() - low.x(), high.y() - low.y(), 0.01f});
+  const double scale = (side - 2 * pad) / extent;
+  const double cx = width / 2, cy = side / 2;
+  const double mx = (low.x() + high.x()) / 2, my = (low.y() + high.y()) / 2;
+  const double depth = std::max(high.z() - low.z(), 1e-3f);
+  std::sort(finite.begin(), finite.end(),
+            [](const core::Point& a, const core::Point& b) { return a.z() > b.z(); });
+  const double splat = std::clamp(scale * 0.006, 2.0, 6.0);
+  for (const core::Point& p : finite) {
+    const double t = (p.z() - low.z()) / depth;  // 0 nearest, 1 farthest
+    cairo_set_source_rgb(cr, 0.08 + 0.55 * t, 0.25 + 0.5 * t, 0.55 + 0.35 * t);
+    cairo_rectangle(cr, cx + (p.x() - mx) * scale - splat / 2,
+                    cy + (p.y() - my) * scale - splat / 2, splat, splat);
+    cairo_fill(cr);
+  }
+  // Scale bar, bottom left of the picture.
+  cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+  cairo_set_line_width(cr, 2);
+  cairo_move_to(cr, pad, side - pad);
+  cairo_line_to(cr, pad + 0.05 * scale, side - pad);
+  cairo_stroke(cr);
+  Font(cr, 10);
+  Text(cr, pad, side - pad - 5, "5 cm");
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+  Font(cr, 12, true);
+  Text(cr, pad, side + 16, name);
+  Font(cr, 12);
+  cairo_set_source_rgb(cr, 0.1, 0.45, 0.15);
+  Text(cr, pad, side + 34, truth);
+  cairo_set_source_rgb(cr, 0.75, 0.1, 0.1);
+  Text(cr, pad, side + 52, answer);
   return canvas->Finish();
 }
 

@@ -1,7 +1,10 @@
 #include "core/eval/evaluation.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <random>
 
@@ -26,6 +29,8 @@ void Merge(EvalReport& into, const EvalReport& part) {
   into.test_s += part.test_s;
   into.calibrate_s += part.calibrate_s;
   into.outcomes.insert(into.outcomes.end(), part.outcomes.begin(), part.outcomes.end());
+  into.misclassified.insert(into.misclassified.end(), part.misclassified.begin(),
+                            part.misclassified.end());
   for (const auto& [truth, row] : part.confusion)
     for (const auto& [predicted, count] : row) into.confusion[truth][predicted] += count;
 }
@@ -79,6 +84,32 @@ EvalReport EmptyReport(const EvalOptions& options) {
 }
 
 }  // namespace
+
+std::string KeptOf(const EvalReport& report) {
+  const int folds = std::max(report.folds, 1);
+  // Whole numbers without decimals, others to one decimal.
+  auto number = [](double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, std::abs(x - std::round(x)) < 0.05 ? "%.0f" : "%.1f", x);
+    return std::string(text);
+  };
+  return number(static_cast<double>(report.stored) / folds) + " of " +
+         number(static_cast<double>(report.n_train) / folds);
+}
+
+std::string KeptSummary(const EvalReport& report) {
+  std::string learner = report.learner;
+  for (char& c : learner) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  const double share = report.n_train > 0 ? 100.0 * report.stored / report.n_train : 0.0;
+  char text[200];
+  std::snprintf(text, sizeof text, "%s kept %s training instances (%.0f%%)", learner.c_str(),
+                KeptOf(report).c_str(), share);
+  std::string summary = text;
+  if (report.folds > 1) {
+    summary += " per fold, on average over " + std::to_string(report.folds) + " folds";
+  }
+  return summary;
+}
 
 std::string LabelSetKey(const std::vector<std::string>& labels) {
   std::string key;
@@ -153,7 +184,12 @@ EvalReport EvaluateSplit(const std::vector<const Sample*>& train,
     }
     report.outcomes.push_back(outcome);
     ++report.confusion[LabelSetKey(s->labels)][LabelSetKey(predicted)];
-    if (predicted == s->labels) ++report.correct;
+    if (predicted == s->labels) {
+      ++report.correct;
+    } else {
+      report.misclassified.push_back(
+          {s->path, LabelSetKey(s->labels), LabelSetKey(predicted), outcome.confidence});
+    }
   }
   report.test_s = SecondsSince(test_start);
   report.n_test = static_cast<int>(test.size());

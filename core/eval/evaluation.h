@@ -30,6 +30,13 @@ struct LabelStats {
   int support = 0;  // test instances carrying the label
 };
 
+// A test answer that was not the true label set (label-set keys as in the confusion matrix).
+struct Misclassified {
+  std::string path;
+  std::string truth, answered;  // answered "unknown" when the open set rejected the object
+  double confidence = 0;        // calibrated confidence of the answer
+};
+
 struct EvalReport {
   std::string similarity, learner;
   int folds = 1;                // 1 for a train/test run
@@ -47,6 +54,7 @@ struct EvalReport {
   // object: never taught, right only when rejected.
   std::vector<OpenSetOutcome> outcomes;
   double calibrate_s = 0;  // probing the taught base (leave-one-out, leave-label-out), summed
+  std::vector<Misclassified> misclassified;  // in test order (folds one after the other)
 };
 
 // A described labelled cloud.
@@ -71,6 +79,12 @@ StatusOr<EvalReport> CrossValidate(const std::vector<Sample>& samples, int folds
                                    const EvalOptions& options);
 // The study's protocol: per label set a seeded random half for training, the rest for testing.
 EvalReport StudySplit(const std::vector<Sample>& samples, const EvalOptions& options);
+
+// How many training instances the learner kept, plainly: "IB2 kept 12 of 48 training instances
+// (25%)", per fold on average when the report merges folds.
+std::string KeptSummary(const EvalReport& report);
+// "12 of 48": instances kept of those taught, per fold on average (one decimal unless whole).
+std::string KeptOf(const EvalReport& report);
 
 // Label-set key used in the confusion matrix ("a;b").
 std::string LabelSetKey(const std::vector<std::string>& labels);

@@ -1,11 +1,13 @@
-// DrawConfusion / DrawMethodComparison: every cell's count and every method's name and accuracy
-// are in the SVG's text (cairo writes text as glyphs, so the PNG's pixels are checked for the
-// cells' colours instead), errors for empty reports and unknown extensions.
+// DrawConfusion / DrawMethodComparison / DrawMisclassified: every cell's count and every method's
+// name and accuracy are in the SVG's text (cairo writes text as glyphs, so the PNG's pixels are
+// checked for the cells' colours instead), errors for empty reports and unknown extensions.
 #include "drawing/eval_pictures.h"
 
 #include <cairo.h>
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -96,6 +98,21 @@ TEST_F(EvalPicturesTest, ConfusionShowsEveryCellIncludingEmptyOnes) {
   EXPECT_FALSE(fs::exists(File("empty.png")));
 }
 
+// An answer that is never a true label set (the open set's unknown) adds a column, not a row.
+TEST_F(EvalPicturesTest, ConfusionHasARowPerTrueLabelSetAndAColumnPerAnswer) {
+  const core::EvalReport closed = TwoClassReport();
+  core::EvalReport open = closed;
+  open.confusion["cylinder"]["other"] = 2;  // no wider than "cylinder": the same cell size
+  ASSERT_TRUE(DrawConfusion(closed, File("closed.png")).ok());
+  ASSERT_TRUE(DrawConfusion(open, File("open.png")).ok());
+  cairo_surface_t* a = cairo_image_surface_create_from_png(File("closed.png").c_str());
+  cairo_surface_t* b = cairo_image_surface_create_from_png(File("open.png").c_str());
+  EXPECT_EQ(cairo_image_surface_get_height(b), cairo_image_surface_get_height(a));
+  EXPECT_GT(cairo_image_surface_get_width(b), cairo_image_surface_get_width(a));
+  cairo_surface_destroy(a);
+  cairo_surface_destroy(b);
+}
+
 TEST_F(EvalPicturesTest, MethodComparisonDrawsOneBarPerMethodInItsLearnersColour) {
   std::vector<core::EvalReport> reports(3, TwoClassReport());
   reports[0].learner = "ib1";  // blue
@@ -113,6 +130,51 @@ TEST_F(EvalPicturesTest, MethodComparisonDrawsOneBarPerMethodInItsLearnersColour
   EXPECT_NEAR(static_cast<double>(orange), 0.5 * 460 * 20 + 14 * 14, 0.05 * 0.5 * 460 * 20);
   EXPECT_EQ(DrawMethodComparison({}, 0, File("none.png")).code(),
             core::StatusCode::kInvalidArgument);
+}
+
+// The bounding box of the pixels of exactly `rgb`: {min x, min y, max x, max y}, or all -1.
+std::array<int, 4> BoxOfColour(const std::string& png_path, std::uint32_t rgb) {
+  cairo_surface_t* png = cairo_image_surface_create_from_png(png_path.c_str());
+  const int w = cairo_image_surface_get_width(png), h = cairo_image_surface_get_height(png);
+  const int stride = cairo_image_surface_get_stride(png);
+  const unsigned char* data = cairo_image_surface_get_data(png);
+  std::array<int, 4> box{-1, -1, -1, -1};
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if ((*reinterpret_cast<const std::uint32_t*>(data + y * stride + 4 * x) & 0xffffff) != rgb)
+        continue;
+      if (box[0] < 0) box = {x, y, x, y};
+      box = {std::min(box[0], x), std::min(box[1], y), std::max(box[2], x), std::max(box[3], y)};
+    }
+  }
+  cairo_surface_destroy(png);
+  return box;
+}
+
+// A flat 10 cm x 5 cm grid facing the sensor: drawn in the nearest colour, 10 cm across the
+// 180 px the thumbnail gives the larger extent, half as high, centred; one NaN is ignored.
+TEST_F(EvalPicturesTest, MisclassifiedThumbnailShowsTheObjectToScaleAndItsLabels) {
+  core::Points grid;
+  for (int i = 0; i <= 20; ++i)
+    for (int j = 0; j <= 10; ++j) grid.emplace_back(-0.05f + 0.005f * i, 0.005f * j, 1.0f);
+  grid.emplace_back(NAN, NAN, NAN);
+  const core::Misclassified wrong{"/data/learn37_obj2.pcd", "cylinder", "box", 0.22};
+  ASSERT_TRUE(DrawMisclassified(grid, wrong, File("wrong.png")).ok());
+  const std::array<int, 4> box = BoxOfColour(File("wrong.png"), CairoPixel(0.08, 0.25, 0.55));
+  ASSERT_GE(box[0], 0);
+  const double splat = 6;  // 6 mm at 1800 px/m, at most 6 px
+  EXPECT_NEAR(box[2] - box[0] + 1, 180 + splat, 3);
+  EXPECT_NEAR(box[3] - box[1] + 1, 90 + splat, 3);
+  cairo_surface_t* png = cairo_image_surface_create_from_png(File("wrong.png").c_str());
+  EXPECT_NEAR((box[0] + box[2]) / 2.0, cairo_image_surface_get_width(png) / 2.0, 2);
+  cairo_surface_destroy(png);
+  // Vector output too; no finite point and an unknown extension are errors, writing nothing.
+  ASSERT_TRUE(DrawMisclassified(grid, wrong, File("wrong.svg")).ok());
+  EXPECT_EQ(DrawMisclassified({core::Point(NAN, NAN, NAN)}, wrong, File("nan.png")).code(),
+            core::StatusCode::kInvalidArgument);
+  EXPECT_EQ(DrawMisclassified(grid, wrong, File("wrong.jpg")).code(),
+            core::StatusCode::kInvalidArgument);
+  EXPECT_FALSE(fs::exists(File("nan.png")));
 }
 
 }  // namespace
