@@ -544,15 +544,19 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
                  "Multi-view fusion: two partial views per --train object, fused or not (--cv K)");
   eval->add_option("--view-max-rotation", args->view_max_rotation_deg,
                    "With --views: the second view's pose error, degrees")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Between(0, 180));
   eval->add_option("--view-max-shift", args->view_max_shift_m,
                    "With --views: the second view's pose error, metres")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(AtLeast(0, false));
   eval->add_option("--mesh-views", args->mesh_views,
                    "Views rendered by the virtual Kinect per mesh file in a manifest")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Between(1, 1000, true));
   eval->add_option("--mesh-scale", args->mesh_scale, "Mesh file units to metres (0.001: mm)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Positive());
   eval->add_flag("--mesh-y-up", args->mesh_y_up, "Mesh files have +y up (glTF); +z otherwise");
   eval->add_option("--crops", args->crops.index,
                    "Detector-style box crops of the labelled objects of mOSD frames (learn/"
@@ -562,13 +566,15 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
                    "labels, e.g. mOSD validation/frames.csv) against their ground truth");
   eval->add_option("--crop-margin", args->crops.margin_m,
                    "With --crops: the ground-truth box is grown by this (m)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(AtLeast(0, false));
   eval->add_flag("--sensors", args->sensors,
                  "Taught whole, asked with one synthetic view of each --train object from aside, "
                  "undisturbed, with Kinect noise, at half and double density (--cv K)");
   eval->add_option("--view-angle", args->view_angle_deg,
                    "With --sensors: the view's turn from the sensor, degrees")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Between(0, 90));
   eval->add_flag("--no-isolation", args->no_isolation,
                  "Describe the whole cloud (no object isolation before describing)");
   eval->add_option("--isolation-pick", args->isolation_pick,

@@ -85,8 +85,10 @@ int main(int argc, char** argv) {
   t->add_option("--name", teach.name, "instance name");
   t->add_option("--source", teach.source, "where the cloud comes from");
   t->add_option("--note", teach.note, "free text");
-  t->add_option("--scale", teach.mesh_scale, "mesh file units to metres (0.001: millimetres)");
-  t->add_option("--mesh-views", teach.mesh_views, "views rendered from a mesh file");
+  t->add_option("--scale", teach.mesh_scale, "mesh file units to metres (0.001: millimetres)")
+      ->check(ac::Positive());
+  t->add_option("--mesh-views", teach.mesh_views, "views rendered from a mesh file")
+      ->check(ac::Between(1, 1000, true));
   t->add_flag("--y-up", teach.mesh_y_up, "the mesh file has +y up (glTF); +z otherwise");
 
   ac::ForgetOptions forget;

@@ -156,6 +156,14 @@ TEST(CliUsage, OutOfRangeOptionsAreUsageErrors) {
       {"list", "--page-size", "0"},
       {"eval", "--train", "m.csv", "--cv", "1"},
       {"eval", "--train", "m.csv", "--k", "0"},
+      {"teach", "a.obj", "--label", "l", "--scale", "0"},
+      {"teach", "a.obj", "--label", "l", "--mesh-views", "0"},
+      {"eval", "--train", "m.csv", "--mesh-views", "1001"},
+      {"eval", "--train", "m.csv", "--mesh-scale", "-1"},
+      {"eval", "--views", "--train", "m.csv", "--view-max-rotation", "-5"},
+      {"eval", "--views", "--train", "m.csv", "--view-max-shift", "-0.01"},
+      {"eval", "--sensors", "--train", "m.csv", "--view-angle", "400"},
+      {"eval", "--crop-frames", "f.csv", "--crop-margin", "-1"},
   };
   for (const auto& args : calls) {
     const CommandResult r = RunCli(args);
