@@ -288,7 +288,7 @@ core::Status WriteBytes(const std::filesystem::path& path, const std::string& by
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << bytes;
   out.flush();
-  if (!out) return core::InvalidArgument("cannot write " + path.string());
+  if (!out) return core::Internal("cannot write " + path.string());  // exit 1, as documented
   return core::Status::Ok();
 }
 
@@ -359,7 +359,7 @@ int RunExport(const GlobalOptions& global, const ExportOptions& options) {
   }
   manifest.flush();
   if (!manifest) {
-    return ReportError(core::InvalidArgument("cannot write manifest.csv in " + directory));
+    return ReportError(core::Internal("cannot write manifest.csv in " + directory));
   }
   if (global.json) {
     std::cout << json{{"exported_count", written},

@@ -516,10 +516,14 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
   eval->add_option("--similarity", args->similarity,
                    "icp | primgeom-count | primgeom-types | primgeom-heuristic | descriptor | "
                    "cascade")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::IsMember(core::SimilarityKindNames()));
   eval->add_option("--rerank", args->rerank, "Cascade's exact similarity on the shortlist")
-      ->capture_default_str();
-  eval->add_option("--learner", args->learner, "ib1 | ib2 | ib3 | knn")->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::IsMember(core::SimilarityKindNames()));
+  eval->add_option("--learner", args->learner, "ib1 | ib2 | ib3 | knn")
+      ->capture_default_str()
+      ->check(CLI::IsMember(core::LearnerKindNames()));
   eval->add_option("--k", args->k, "Voting neighbours")->capture_default_str()->check(AtLeast(1));
   eval->add_option("--shortlist", args->shortlist, "Cascade shortlist size")
       ->capture_default_str()

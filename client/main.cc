@@ -8,6 +8,7 @@
 #include "client/help_text.h"
 #include "client/option_checks.h"
 #include "client/server_address.h"
+#include "core/similarity/similarity.h"
 #ifdef AFFORDANCE_HAVE_EVAL_COMMAND
 #include "client/eval_command.h"
 #endif
@@ -40,7 +41,8 @@ int main(int argc, char** argv) {
   ac::ClassifyOptions classify;
   auto* c = app.add_subcommand("classify", "affordances of one or more object clouds");
   c->add_option("files", classify.files, "PCD or PLY files, - for standard input (or --kinect)");
-  c->add_option("--similarity", classify.similarity, "override the daemon's similarity");
+  c->add_option("--similarity", classify.similarity, "override the daemon's similarity")
+      ->check(CLI::IsMember(affordance::core::SimilarityKindNames()));
   c->add_option("--k", classify.k, "override the number of voting neighbours (>= 1)")
       ->check(ac::AtLeast(1));
   c->add_flag("--kinect", classify.kinect, "classify a frame from the daemon's Kinect");

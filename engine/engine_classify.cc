@@ -25,7 +25,11 @@ core::StatusOr<std::optional<core::LearnerConfig>> KnowledgeEngine::OverrideFor(
   if (!overrides.similarity.empty()) {
     similarity = core::ParseSimilarityKind(overrides.similarity);
     if (!similarity) {
-      return core::InvalidArgument("unknown similarity '" + overrides.similarity + "'");
+      std::string names;
+      for (const std::string& name : core::SimilarityKindNames())
+        names += (names.empty() ? "" : ", ") + name;
+      return core::InvalidArgument("unknown similarity '" + overrides.similarity + "' (one of " +
+                                   names + ")");
     }
   }
   if (overrides.k < 0 || overrides.k > 1000) {

@@ -50,6 +50,12 @@ const char* LearnerKindName(LearnerKind kind) {
   return "unknown";
 }
 
+std::vector<std::string> LearnerKindNames() {
+  std::vector<std::string> names;
+  for (const auto& k : kLearnerNames) names.emplace_back(k.name);
+  return names;
+}
+
 std::optional<LearnerKind> ParseLearnerKind(const std::string& name) {
   for (const auto& k : kLearnerNames)
     if (name == k.name) return k.kind;

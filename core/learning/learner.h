@@ -35,6 +35,8 @@ namespace affordance::core {
 enum class LearnerKind { kIb1, kIb2, kIb3, kKnn };
 const char* LearnerKindName(LearnerKind kind);
 std::optional<LearnerKind> ParseLearnerKind(const std::string& name);
+// Every name ParseLearnerKind accepts, in a fixed order.
+std::vector<std::string> LearnerKindNames();
 
 struct LearnerConfig {
   LearnerKind learner = LearnerKind::kKnn;

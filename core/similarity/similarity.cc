@@ -29,6 +29,12 @@ const char* SimilarityKindName(SimilarityKind kind) {
   return "unknown";
 }
 
+std::vector<std::string> SimilarityKindNames() {
+  std::vector<std::string> names;
+  for (const auto& k : kKindNames) names.emplace_back(k.name);
+  return names;
+}
+
 std::optional<SimilarityKind> ParseSimilarityKind(const std::string& name) {
   for (const auto& k : kKindNames)
     if (name == k.name) return k.kind;

@@ -3,6 +3,7 @@
 // (0, 1] (the study's larger/smaller ratios are written smaller/larger, eq. 4.1-4.4).
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/pipeline/representation.h"
 #include "core/registration/icp.h"
@@ -19,6 +20,8 @@ enum class SimilarityKind {
 };
 const char* SimilarityKindName(SimilarityKind kind);
 std::optional<SimilarityKind> ParseSimilarityKind(const std::string& name);
+// Every name ParseSimilarityKind accepts, in a fixed order.
+std::vector<std::string> SimilarityKindNames();
 
 struct SimilarityConfig {
   IcpConfig icp;

@@ -130,6 +130,10 @@ TEST_F(CliExportTest, ABadIdIsAUsageErrorAndAnUnknownOneIsNotFound) {
   EXPECT_FALSE(fs::exists(dir_->File("x.pcd")));
   EXPECT_EQ(Cli({"export"}).exit_code, 2);
   EXPECT_EQ(Cli({"export", "1", "a.pcd", "b.pcd"}).exit_code, 2);
+  // A file that cannot be written: exit 1, as the table says.
+  const std::int64_t id = Teach(SampleDir() + "/learn9_obj1.pcd", "export_unwritable");
+  EXPECT_EQ(Cli({"export", std::to_string(id), dir_->File("no/such/dir/x.pcd")}).exit_code, 1);
+  Cli({"forget", "--id", std::to_string(id)});
 }
 
 // An instance the store holds no taught cloud for (one taught before the store kept them).

@@ -172,6 +172,21 @@ TEST(CliUsage, OutOfRangeOptionsAreUsageErrors) {
   }
 }
 
+// A name the daemon or eval would not know is refused before anything runs, with the names.
+TEST(CliUsage, UnknownSimilarityOrLearnerNamesAreUsageErrorsListingTheChoices) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"classify", "--similarity", "nope", "a.pcd"},
+        {"eval", "--train", "m.csv", "--similarity", "nope"},
+        {"eval", "--train", "m.csv", "--rerank", "nope"}}) {
+    const CommandResult r = RunCli(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("primgeom-heuristic"), std::string::npos) << r.err;
+  }
+  const CommandResult learner = RunCli({"eval", "--train", "m.csv", "--learner", "ib4"});
+  EXPECT_EQ(learner.exit_code, 2);
+  EXPECT_NE(learner.err.find("ib2"), std::string::npos) << learner.err;
+}
+
 TEST(CliUsage, ClassifyWithoutInputSaysSo) {
   const CommandResult r = RunCli({"classify"});
   EXPECT_EQ(r.exit_code, 2);
