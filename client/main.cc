@@ -131,9 +131,10 @@ int main(int argc, char** argv) {
   ac::ExportOptions exported;
   auto* e = app.add_subcommand(
       "export", "write every instance's cloud to DIR (PCD + manifest.csv), or instance ID to FILE");
-  e->add_option("target", exported.targets, "DIR (created), or ID FILE")
-      ->required()
-      ->expected(1, 2);
+  std::string export_target, export_file;
+  e->add_option("DIR|ID", export_target, "DIR (created) for every instance, or one instance's ID")
+      ->required();
+  e->add_option("FILE", export_file, "with an ID: the PCD file written");
   e->add_flag("--as-taught", exported.as_taught,
               "the cloud as taught (full, views fused), not the stored downsampled one");
 
@@ -172,7 +173,11 @@ int main(int argc, char** argv) {
   if (st->parsed()) return ac::RunStatus(global);
   if (h->parsed()) return ac::RunHealth(global, health_service);
   if (i->parsed()) return ac::RunImport(global, import);
-  if (e->parsed()) return ac::RunExport(global, exported);
+  if (e->parsed()) {
+    exported.targets = {export_target};
+    if (e->count("FILE") > 0) exported.targets.push_back(export_file);
+    return ac::RunExport(global, exported);
+  }
   if (b->parsed()) return ac::RunBackup(global);
 #ifdef AFFORDANCE_HAVE_EVAL_COMMAND
   if (app.got_subcommand("eval")) return eval_exit_code;
