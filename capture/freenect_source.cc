@@ -135,7 +135,8 @@ core::StatusOr<std::unique_ptr<FreenectSource>> FreenectSource::Open(
   if (devices <= options.device_index) {
     return core::FailedPrecondition(
         "no Kinect found (" + std::to_string(devices < 0 ? 0 : devices) +
-        " device(s), wanted index " + std::to_string(options.device_index) + ")");
+        " device(s), wanted index " + std::to_string(options.device_index) +
+        "): plug one in (with its own power supply) or classify a file instead");
   }
   if (freenect_open_device(impl->ctx, &impl->dev, options.device_index) < 0) {
     impl->dev = nullptr;

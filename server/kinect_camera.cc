@@ -60,7 +60,9 @@ core::StatusOr<CapturedCloud> KinectCamera::Capture(int frames, int frame_timeou
     return core::InvalidArgument("frame_timeout_ms must be within [1, 60000] (0 = configured)");
   }
   if (!config_.enabled) {
-    return core::FailedPrecondition("no Kinect found: capture is disabled (capture.enabled)");
+    return core::FailedPrecondition(
+        "no Kinect found: capture is disabled in the daemon's configuration (capture.enabled); "
+        "classify a file instead");
   }
   AFF_RETURN_IF_ERROR(Lock(deadline, cancelled));
   std::unique_lock lock(mutex_, std::adopt_lock);

@@ -286,6 +286,9 @@ TEST(FreenectSource, NoDeviceIsFailedPrecondition) {
   if (source.ok()) GTEST_SKIP() << "a Kinect is attached; the no-device path cannot be checked";
   EXPECT_EQ(source.status().code(), StatusCode::kFailedPrecondition) << source.status().ToString();
   EXPECT_NE(source.status().message().find("no Kinect found"), std::string::npos);
+  // It says what to do.
+  EXPECT_NE(source.status().message().find("plug one in"), std::string::npos)
+      << source.status().message();
 }
 
 TEST(FreenectSource, NoDeviceInChildWithRealLibrary) {

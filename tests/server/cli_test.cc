@@ -330,6 +330,17 @@ TEST_F(CliTest, ImportRecognisesAPathAffordanceHeaderAndSkipsKnownContent) {
   EXPECT_EQ(JsonOf(Cli({"--json", "forget", "--label", "imported_cyl"}))["removed"].size(), 1u);
 }
 
+// The suite's daemon has capture disabled: the answer says so and what to do instead.
+TEST_F(CliTest, KinectCommandsWithCaptureDisabledSayWhatToDo) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"classify", "--kinect"}, {"capture", "--out", "f.pcd"}}) {
+    const CommandResult r = Cli(args);
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find("capture.enabled"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("classify a file instead"), std::string::npos) << r.err;
+  }
+}
+
 TEST_F(CliTest, SceneRenderFormatFollowsTheExtensionAndOthersAreUsageErrors) {
   const std::string frame = std::string(TEST_DATA_DIR) + "/osd_scene/learn0.pcd";
   const CommandResult svg =
