@@ -131,7 +131,7 @@ nlohmann::json ToJson(const EvalReport& r) {
                                   {"confidence", m.confidence}});
   j["outcomes"] = nlohmann::json::array();
   for (const core::OpenSetOutcome& o : r.outcomes)
-    j["outcomes"].push_back({{"path", o.path},
+    j["outcomes"].push_back({{"file", o.path},
                              {"foreign", o.foreign},
                              {"confidence", o.confidence},
                              {"rejected", o.rejected},

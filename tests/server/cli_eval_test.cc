@@ -153,6 +153,11 @@ TEST_F(CliEvalTest, TrainTestListsTheMisclassifiedWithThumbnailsAndWhatIb2Kept) 
     for (const auto& [answered, count] : row.items())
       if (truth != answered) off_diagonal += count.get<int>();
   ASSERT_EQ(j["misclassified"].size(), static_cast<std::size_t>(off_diagonal));
+  ASSERT_EQ(j["outcomes"].size(), 4u);
+  for (const json& o : j["outcomes"]) {  // a file is "file", as in every other answer
+    EXPECT_TRUE(o.contains("file")) << o;
+    EXPECT_FALSE(o.contains("path")) << o;
+  }
   EXPECT_EQ(j["n_test"].get<int>() - j["misclassified"].size(),
             static_cast<std::size_t>(std::lround(j["accuracy"].get<double>() * 4)));
   const std::string md = ReadFile(dir_.File("ib2_text/report.md"));
