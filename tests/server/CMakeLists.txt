@@ -73,7 +73,7 @@ target_include_directories(cli_export_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(cli_export_test PRIVATE ${PCL_DEFINITIONS})
 add_dependencies(cli_export_test affordanced affordance)
 # eval in every mode: --json and --report, the misclassified thumbnails (no daemon).
-affordance_add_test(cli_eval_test SOURCES cli_eval_test.cc
+affordance_add_test(cli_eval_test SOURCES cli_eval_test.cc json_doc.cc
                     LIBS affordance_daemon_harness affordance_drawing nlohmann_json::nlohmann_json)
 add_dependencies(cli_eval_test affordance)
 

@@ -2,8 +2,9 @@
 // --cv, --split, --all-methods, --scenes, --views, --crops, --crop-frames, --sensors): --json
 // prints one document (also as `affordance --json eval`), --report DIR writes that document as
 // report.json and the text as report.md whichever mode ran; the classification report lists the
-// misclassified objects with a thumbnail each and says how many instances IB2 kept; usage errors
-// are JSON with --json. Inputs are the small fixtures in tests/data (no ../shared needed).
+// misclassified objects with a thumbnail each and says how many instances IB2 kept; each mode's
+// document has the shape documented in docs/CLI.md; usage errors are JSON with --json. Inputs
+// are the small fixtures in tests/data (no ../shared needed).
 #include <cairo.h>
 #include <gtest/gtest.h>
 
@@ -15,6 +16,7 @@
 #include "core/io/cloud_reader.h"
 #include "core/io/pcd_writer.h"
 #include "daemon_process.h"
+#include "json_doc.h"
 
 namespace affordance::testing {
 namespace {
@@ -22,6 +24,7 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
+const std::string kRoot = fs::path(TEST_DATA_DIR).parent_path().parent_path().string();
 const std::string kFrame = std::string(TEST_DATA_DIR) + "/osd_scene/learn0.pcd";
 
 class CliEvalTest : public ::testing::Test {
@@ -58,9 +61,10 @@ class CliEvalTest : public ::testing::Test {
     return dir_.File("crops/index.csv");
   }
 
-  // Runs the mode with --json --report, then as text with --report; checks both ways agree.
+  // Runs the mode with --json --report, then as text with --report; checks both ways agree, and
+  // the document against docs/CLI.md's ```json <doc> block when `doc` is given.
   json RunMode(const std::string& name, const std::vector<std::string>& mode_args,
-               const std::string& title) {
+               const std::string& title, const std::string& doc = "") {
     std::vector<std::string> args = {"eval"};
     args.insert(args.end(), mode_args.begin(), mode_args.end());
     std::vector<std::string> as_json = args;
@@ -86,6 +90,12 @@ class CliEvalTest : public ::testing::Test {
     const std::string md = ReadFile(dir_.File(name + "_text/report.md"));
     EXPECT_EQ(md.rfind("# " + title + "\n", 0), 0u) << name << ": " << md;
     EXPECT_TRUE(fs::exists(dir_.File(name + "_text/report.json"))) << name;
+    if (!doc.empty()) {
+      const auto examples = DocumentedExamples(kRoot + "/docs/CLI.md");
+      EXPECT_TRUE(examples.count(doc)) << "docs/CLI.md has no ```json " << doc << " block";
+      if (examples.count(doc))
+        EXPECT_EQ(ShapeDiff(Shape(examples.at(doc)), Shape(document), doc), "") << r.out;
+    }
     return document;
   }
   TempDir dir_;
@@ -105,27 +115,28 @@ TEST_F(CliEvalTest, ScenesWriteTheirJsonAndTheirReport) {
 }
 
 TEST_F(CliEvalTest, ViewsWriteTheirJsonAndTheirReport) {
-  const json j =
-      RunMode("views", {"--views", "--train", Manifest(), "--cv", "2"}, "Multi-view fusion");
+  const json j = RunMode("views", {"--views", "--train", Manifest(), "--cv", "2"},
+                         "Multi-view fusion", "eval-views");
   EXPECT_EQ(j["objects"], 8);
   EXPECT_FALSE(j["cells"].empty());
 }
 
 TEST_F(CliEvalTest, SensorsWriteTheirJsonAndTheirReport) {
   const json j = RunMode("sensors", {"--sensors", "--train", Manifest(), "--cv", "2"},
-                         "Other views and sensors");
+                         "Other views and sensors", "eval-sensors");
   EXPECT_EQ(j["objects"], 8);
   EXPECT_FALSE(j["rows"].empty());
 }
 
 TEST_F(CliEvalTest, CropFramesWriteTheirJsonAndTheirReport) {
   const json j = RunMode("crop_frames", {"--crop-frames", dir_.File("frames.csv")},
-                         "Object isolation of crops");
+                         "Object isolation of crops", "eval-crop-frames");
   EXPECT_EQ(j["crops"], 2);
 }
 
 TEST_F(CliEvalTest, CropsWriteTheirJsonAndTheirReport) {
-  const json j = RunMode("crops", {"--crops", CropIndex(), "--cv", "2"}, "Detector-style crops");
+  const json j =
+      RunMode("crops", {"--crops", CropIndex(), "--cv", "2"}, "Detector-style crops", "eval-crops");
   EXPECT_EQ(j["frames"], 2);
   EXPECT_EQ(j["objects"], 4) << j["skipped"].dump();
 }
@@ -147,7 +158,7 @@ TEST_F(CliEvalTest, TrainTestListsTheMisclassifiedWithThumbnailsAndWhatIb2Kept) 
   const json j = RunMode("ib2",
                          {"--train", Manifest(), "--test", SampleDir() + "/heldout.csv",
                           "--learner", "ib2", "--k", "1"},
-                         "Evaluation");
+                         "Evaluation", "eval");
   int off_diagonal = 0;
   for (const auto& [truth, row] : j["confusion"].items())
     for (const auto& [answered, count] : row.items())
