@@ -109,6 +109,39 @@ TEST_F(EngineTest, TaughtInstancesAreDurableAcrossAReopen) {
   EXPECT_EQ(page->entries.front().metadata.content_sha256, FileSha256(kSample + "learn8_obj2.pcd"));
 }
 
+// The store keeps each stored instance's cloud as taught (every point, colours included), read
+// back here with the project's PCD reader against the file taught, across a reopen, and drops
+// it with the instance.
+TEST_F(EngineTest, TaughtCloudIsTheFileTaughtPointForPointAcrossAReopen) {
+  const core::Cloud file = ReadOrDie(kSample + "learn9_obj1.pcd");
+  core::InstanceId id = 0;
+  {
+    auto engine = Open();
+    TeachInput input;
+    input.cloud = file;
+    input.labels = {"box"};
+    input.force_store = true;
+    auto taught = engine->Teach(std::move(input), {});
+    ASSERT_TRUE(taught.ok()) << taught.status().ToString();
+    id = taught->id;
+    engine->Close();
+  }
+  auto engine = Open();
+  auto pcd = engine->TaughtCloud(id);
+  ASSERT_TRUE(pcd.ok()) << pcd.status().ToString();
+  auto cloud = core::ReadPcd(*pcd);
+  ASSERT_TRUE(cloud.ok()) << cloud.status().ToString();
+  ASSERT_EQ(cloud->size(), file.size());
+  EXPECT_EQ(cloud->width, file.width);
+  EXPECT_EQ(cloud->height, file.height);
+  EXPECT_EQ(cloud->rgb, file.rgb);
+  for (std::size_t i = 0; i < file.size(); ++i) ASSERT_EQ(cloud->points[i], file.points[i]) << i;
+  EXPECT_LT(engine->Get(id)->instance->representation.cloud.size(), file.size());  // downsampled
+  EXPECT_EQ(engine->TaughtCloud(id + 1).status().code(), core::StatusCode::kNotFound);
+  ASSERT_TRUE(engine->Forget({id, false}).ok());
+  EXPECT_EQ(engine->TaughtCloud(id).status().code(), core::StatusCode::kNotFound);
+}
+
 TEST_F(EngineTest, CallsOutsideServingAreUnavailable) {
   auto store = storage::KnowledgeStore::Open(config_.store_path);
   ASSERT_TRUE(store.ok());
@@ -232,6 +265,9 @@ TEST_F(EngineTest, OverridesAreCheckedAndAnsweredUncalibrated) {
   EXPECT_TRUE(engine->CheckClassifiable({}).ok());
   EXPECT_EQ(engine->CheckClassifiable({"no-such-similarity", 0}).code(),
             core::StatusCode::kInvalidArgument);
+  // The message names what would be accepted.
+  EXPECT_NE(engine->CheckClassifiable({"no-such-similarity", 0}).message().find("primgeom-types"),
+            std::string::npos);
   EXPECT_EQ(engine->CheckClassifiable({"", 1001}).code(), core::StatusCode::kInvalidArgument);
   input.overrides = {"primgeom-heuristic", 1};
   auto answer = engine->Classify(input, {});
