@@ -154,7 +154,13 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
     if (error.get_exit_code() == 0) return app.exit(error);  // --help, --version
-    ac::SetJsonErrors(global.json);
+    // `eval --json` is eval's own flag: it asks for a JSON error as much as the global one.
+    bool json = global.json;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      const CLI::Option* flag = sub->get_option_no_throw("--json");
+      if (flag != nullptr && flag->count() > 0) json = true;
+    }
+    ac::SetJsonErrors(json);
     return ac::ReportUsage(error.what());
   }
   ac::SetJsonErrors(global.json);

@@ -206,7 +206,8 @@ TEST_F(CliEvalTest, UsageErrorsAreJsonWithJsonAndExitTwo) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"eval", "--json"},
         {"--json", "eval", "--train", SampleDir() + "/manifest.csv"},
-        {"eval", "--json", "--views"}}) {
+        {"eval", "--json", "--views"},
+        {"eval", "--json", "--train", "m.csv", "--cv", "1"}}) {  // a parse error
     const CommandResult r = RunCli(args);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     const json error = json::parse(r.out, nullptr, false);
