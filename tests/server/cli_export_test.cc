@@ -129,6 +129,9 @@ TEST_F(CliExportTest, ABadIdIsAUsageErrorAndAnUnknownOneIsNotFound) {
   EXPECT_EQ(Cli({"export", "987654", dir_->File("x.pcd")}).exit_code, 5);
   EXPECT_FALSE(fs::exists(dir_->File("x.pcd")));
   EXPECT_EQ(Cli({"export"}).exit_code, 2);
+  // --help names both forms.
+  EXPECT_NE(RunCli({"export", "--help"}).out.find(" export [OPTIONS] DIR|ID [FILE]\n"),
+            std::string::npos);
   EXPECT_EQ(Cli({"export", "1", "a.pcd", "b.pcd"}).exit_code, 2);
   // A file that cannot be written: exit 1, as the table says.
   const std::int64_t id = Teach(SampleDir() + "/learn9_obj1.pcd", "export_unwritable");
