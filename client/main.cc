@@ -8,6 +8,7 @@
 #include "client/help_text.h"
 #include "client/option_checks.h"
 #include "client/server_address.h"
+#include "core/similarity/similarity.h"
 #ifdef AFFORDANCE_HAVE_EVAL_COMMAND
 #include "client/eval_command.h"
 #endif
@@ -40,7 +41,8 @@ int main(int argc, char** argv) {
   ac::ClassifyOptions classify;
   auto* c = app.add_subcommand("classify", "affordances of one or more object clouds");
   c->add_option("files", classify.files, "PCD or PLY files, - for standard input (or --kinect)");
-  c->add_option("--similarity", classify.similarity, "override the daemon's similarity");
+  c->add_option("--similarity", classify.similarity, "override the daemon's similarity")
+      ->check(CLI::IsMember(affordance::core::SimilarityKindNames()));
   c->add_option("--k", classify.k, "override the number of voting neighbours (>= 1)")
       ->check(ac::AtLeast(1));
   c->add_flag("--kinect", classify.kinect, "classify a frame from the daemon's Kinect");
@@ -85,8 +87,10 @@ int main(int argc, char** argv) {
   t->add_option("--name", teach.name, "instance name");
   t->add_option("--source", teach.source, "where the cloud comes from");
   t->add_option("--note", teach.note, "free text");
-  t->add_option("--scale", teach.mesh_scale, "mesh file units to metres (0.001: millimetres)");
-  t->add_option("--mesh-views", teach.mesh_views, "views rendered from a mesh file");
+  t->add_option("--scale", teach.mesh_scale, "mesh file units to metres (0.001: millimetres)")
+      ->check(ac::Positive());
+  t->add_option("--mesh-views", teach.mesh_views, "views rendered from a mesh file")
+      ->check(ac::Between(1, 1000, true));
   t->add_flag("--y-up", teach.mesh_y_up, "the mesh file has +y up (glTF); +z otherwise");
 
   ac::ForgetOptions forget;
@@ -124,9 +128,15 @@ int main(int argc, char** argv) {
   i->add_flag("--allow-duplicates", import.allow_duplicates,
               "teach a file again even when an instance with the same content hash exists");
 
-  std::string export_dir;
-  auto* e = app.add_subcommand("export", "write stored clouds as PCD + manifest.csv");
-  e->add_option("dir", export_dir, "output directory (created)")->required();
+  ac::ExportOptions exported;
+  auto* e = app.add_subcommand(
+      "export", "write every instance's cloud to DIR (PCD + manifest.csv), or instance ID to FILE");
+  std::string export_target, export_file;
+  e->add_option("DIR|ID", export_target, "DIR (created) for every instance, or one instance's ID")
+      ->required();
+  e->add_option("FILE", export_file, "with an ID: the PCD file written");
+  e->add_flag("--as-taught", exported.as_taught,
+              "the cloud as taught (full, views fused), not the stored downsampled one");
 
   auto* b = app.add_subcommand(
       "backup", "online copy of the knowledge base, in the daemon's backup directory");
@@ -152,7 +162,13 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
     if (error.get_exit_code() == 0) return app.exit(error);  // --help, --version
-    ac::SetJsonErrors(global.json);
+    // `eval --json` is eval's own flag: it asks for a JSON error as much as the global one.
+    bool json = global.json;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      const CLI::Option* flag = sub->get_option_no_throw("--json");
+      if (flag != nullptr && flag->count() > 0) json = true;
+    }
+    ac::SetJsonErrors(json);
     return ac::ReportUsage(error.what());
   }
   ac::SetJsonErrors(global.json);
@@ -171,7 +187,11 @@ int main(int argc, char** argv) {
   if (st->parsed()) return ac::RunStatus(global);
   if (h->parsed()) return ac::RunHealth(global, health_service);
   if (i->parsed()) return ac::RunImport(global, import);
-  if (e->parsed()) return ac::RunExport(global, export_dir);
+  if (e->parsed()) {
+    exported.targets = {export_target};
+    if (e->count("FILE") > 0) exported.targets.push_back(export_file);
+    return ac::RunExport(global, exported);
+  }
   if (b->parsed()) return ac::RunBackup(global);
   if (rv->parsed()) return ac::RunReview(global, review);
 #ifdef AFFORDANCE_HAVE_EVAL_COMMAND

@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/cloud.h"
@@ -198,6 +199,15 @@ class KnowledgeStore {
   // transaction with the sequence it pruned through (ChangesSince of an older sequence answers
   // reload); returns how many rows it deleted. Never needed for correctness: it bounds the table.
   virtual core::StatusOr<std::int64_t> PruneChanges() = 0;
+
+  // The cloud an instance was taught from, as its caller encoded it (opaque bytes, checksummed),
+  // kept beside the instance and removed with it, so that the instance can be given back as
+  // taught. Not part of LoadAll, Get, the change feed or Export. PutTaughtCloud replaces an
+  // earlier one; NotFound when no instance has the id. GetTaughtCloud: nullopt when none is
+  // kept (instances stored before schema v5, or whose put failed); DataLoss when the bytes fail
+  // their checksum.
+  virtual core::Status PutTaughtCloud(core::InstanceId id, std::string_view bytes) = 0;
+  virtual core::StatusOr<std::optional<std::string>> GetTaughtCloud(core::InstanceId id) const = 0;
 
  protected:
   KnowledgeStore() = default;

@@ -599,4 +599,22 @@ Status PostgresStore::Import(const StoreSnapshot& snapshot) {
   return impl_->own_commits.Note(write.transaction.Commit(), write.seq);
 }
 
+Status PostgresStore::PutTaughtCloud(core::InstanceId id, std::string_view bytes) {
+  // Not a change of the knowledge base (no change sequence): a plain transaction.
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
+  AFF_ASSIGN_OR_RETURN(pg::Transaction transaction, pg::Transaction::Begin(*c));
+  AFF_ASSIGN_OR_RETURN(const std::int64_t exists, c->QueryInt(kInstanceExistsSql, {pg::Int(id)}));
+  if (exists == 0) return core::NotFound("no instance with id " + std::to_string(id));
+  AFF_RETURN_IF_ERROR(
+      c->Run(kPutTaughtCloudSql, {pg::Int(id), pg::Int(Crc32(bytes)), pg::Bytes(bytes)}));
+  return transaction.Commit();
+}
+
+StatusOr<std::optional<std::string>> PostgresStore::GetTaughtCloud(core::InstanceId id) const {
+  AFF_ASSIGN_OR_RETURN(auto c, impl_->pool->Acquire());
+  AFF_ASSIGN_OR_RETURN(const pg::Result rows, c->Exec(kGetTaughtCloudSql, {pg::Int(id)}));
+  if (rows.rows() == 0) return std::optional<std::string>();
+  return CheckedTaughtCloud(id, rows.Int64(0, 0), rows.Bytes(0, 1));
+}
+
 }  // namespace affordance::storage

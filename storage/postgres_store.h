@@ -46,6 +46,8 @@ class PostgresStore final : public KnowledgeStore {
       core::InstanceId after_id, int limit) const override;
   std::vector<std::int64_t> TakeOwnCommits() override;
   core::StatusOr<std::int64_t> PruneChanges() override;
+  core::Status PutTaughtCloud(core::InstanceId id, std::string_view bytes) override;
+  core::StatusOr<std::optional<std::string>> GetTaughtCloud(core::InstanceId id) const override;
 
  private:
   PostgresStore() = default;

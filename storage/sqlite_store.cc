@@ -705,4 +705,30 @@ Status SqliteStore::Backup(const std::string& destination_path) const {
 
 std::int64_t SqliteStore::SizeBytes() const { return FileSize(path_) + FileSize(path_ + "-wal"); }
 
+Status SqliteStore::PutTaughtCloud(core::InstanceId id, std::string_view bytes) {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_ASSIGN_OR_RETURN(Transaction transaction, Transaction::BeginImmediate(impl_->db));
+  AFF_ASSIGN_OR_RETURN(Statement exists, Statement::Prepare(impl_->db.get(), kInstanceExistsSql));
+  AFF_RETURN_IF_ERROR(exists.BindInt64(1, id));
+  AFF_ASSIGN_OR_RETURN(const bool row, exists.Step());
+  if (!row || exists.ColumnInt64(0) == 0) {
+    return core::NotFound("no instance with id " + std::to_string(id));
+  }
+  AFF_ASSIGN_OR_RETURN(Statement put, Statement::Prepare(impl_->db.get(), kPutTaughtCloudSql));
+  AFF_RETURN_IF_ERROR(put.BindInt64(1, id));
+  AFF_RETURN_IF_ERROR(put.BindInt64(2, Crc32(bytes)));
+  AFF_RETURN_IF_ERROR(put.BindBlob(3, bytes));
+  AFF_RETURN_IF_ERROR(put.Run());
+  return transaction.Commit();
+}
+
+StatusOr<std::optional<std::string>> SqliteStore::GetTaughtCloud(core::InstanceId id) const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_ASSIGN_OR_RETURN(Statement get, Statement::Prepare(impl_->db.get(), kGetTaughtCloudSql));
+  AFF_RETURN_IF_ERROR(get.BindInt64(1, id));
+  AFF_ASSIGN_OR_RETURN(const bool row, get.Step());
+  if (!row) return std::optional<std::string>();
+  return CheckedTaughtCloud(id, get.ColumnInt64(0), get.ColumnBlob(1));
+}
+
 }  // namespace affordance::storage

@@ -156,12 +156,35 @@ TEST(CliUsage, OutOfRangeOptionsAreUsageErrors) {
       {"list", "--page-size", "0"},
       {"eval", "--train", "m.csv", "--cv", "1"},
       {"eval", "--train", "m.csv", "--k", "0"},
+      {"teach", "a.obj", "--label", "l", "--scale", "0"},
+      {"teach", "a.obj", "--label", "l", "--mesh-views", "0"},
+      {"eval", "--train", "m.csv", "--mesh-views", "1001"},
+      {"eval", "--train", "m.csv", "--mesh-scale", "-1"},
+      {"eval", "--views", "--train", "m.csv", "--view-max-rotation", "-5"},
+      {"eval", "--views", "--train", "m.csv", "--view-max-shift", "-0.01"},
+      {"eval", "--sensors", "--train", "m.csv", "--view-angle", "400"},
+      {"eval", "--crop-frames", "f.csv", "--crop-margin", "-1"},
   };
   for (const auto& args : calls) {
     const CommandResult r = RunCli(args);
     EXPECT_EQ(r.exit_code, 2) << args[0] << " " << args[1] << ": " << r.err;
     EXPECT_NE(r.err.find("must be"), std::string::npos) << r.err;
   }
+}
+
+// A name the daemon or eval would not know is refused before anything runs, with the names.
+TEST(CliUsage, UnknownSimilarityOrLearnerNamesAreUsageErrorsListingTheChoices) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"classify", "--similarity", "nope", "a.pcd"},
+        {"eval", "--train", "m.csv", "--similarity", "nope"},
+        {"eval", "--train", "m.csv", "--rerank", "nope"}}) {
+    const CommandResult r = RunCli(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("primgeom-heuristic"), std::string::npos) << r.err;
+  }
+  const CommandResult learner = RunCli({"eval", "--train", "m.csv", "--learner", "ib4"});
+  EXPECT_EQ(learner.exit_code, 2);
+  EXPECT_NE(learner.err.find("ib2"), std::string::npos) << learner.err;
 }
 
 TEST(CliUsage, ClassifyWithoutInputSaysSo) {
@@ -307,6 +330,17 @@ TEST_F(CliTest, ImportRecognisesAPathAffordanceHeaderAndSkipsKnownContent) {
   EXPECT_EQ(JsonOf(Cli({"--json", "forget", "--label", "imported_cyl"}))["removed"].size(), 1u);
 }
 
+// The suite's daemon has capture disabled: the answer says so and what to do instead.
+TEST_F(CliTest, KinectCommandsWithCaptureDisabledSayWhatToDo) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"classify", "--kinect"}, {"capture", "--out", "f.pcd"}}) {
+    const CommandResult r = Cli(args);
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find("capture.enabled"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("classify a file instead"), std::string::npos) << r.err;
+  }
+}
+
 TEST_F(CliTest, SceneRenderFormatFollowsTheExtensionAndOthersAreUsageErrors) {
   const std::string frame = std::string(TEST_DATA_DIR) + "/osd_scene/learn0.pcd";
   const CommandResult svg =
@@ -343,6 +377,7 @@ TEST_F(CliTest, EveryCommandAnswersWithTheShapeDocumentedInCliMd) {
       {"status", {"status"}},
       {"health", {"health"}},
       {"export", {"export", dir_->File("exported")}},
+      {"export-instance", {"export", "1", dir_->File("one.pcd"), "--as-taught"}},
       {"backup", {"backup"}},
       {"review", {"review"}},
       {"error", {"show", "987654"}},
