@@ -196,7 +196,7 @@ capture:                      # the daemon's Kinect v1 (libfreenect), opened on 
 open_set:                     # `unknown` answers (docs/EVALUATION.md "Open set" for the figures)
   enabled: true               # false: always answer a label (confidence is still given)
   novelty_neighbours: 3       # similarity = mean over this many nearest instances (1..5)
-  novelty_quantile: 0.04      # unknown below novelty_factor x this quantile of the base's own
+  novelty_quantile: 0.03      # unknown below novelty_factor x this quantile of the base's own
   novelty_factor: 1.0         #   leave-one-out similarities
   per_label_scale: false      # true: that quantile among the instances answered the same labels
   min_agreement: 0.5          # unknown when the best label holds less of the vote

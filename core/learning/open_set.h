@@ -23,8 +23,8 @@ struct OpenSetConfig {
   // "Similarity" here is the mean over the `novelty_neighbours` most similar instances (at most
   // 5, the learner's nearest list).
   int novelty_neighbours = 3;
-  double novelty_quantile =
-      0.04;  // chosen on the tuning foreign set (docs/EVALUATION.md "Open set")
+  // Chosen on the tuning foreign set and the learn crops (docs/EVALUATION.md "Open set").
+  double novelty_quantile = 0.03;
   double novelty_factor = 1.0;
   // Hold an answer to the similarities seen among the instances answered the same label set
   // (when there are at least 5 of them) rather than to the whole base's.
