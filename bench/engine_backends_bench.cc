@@ -115,19 +115,10 @@ void EngineBackendsCase(const Options& options, std::vector<CaseResult>* results
         const std::vector<double>& baseline;
       } rows[] = {{"engine_teach_p50", postgres.teach_ms, sqlite.teach_ms},
                   {"engine_classify_p50", postgres.classify_ms, sqlite.classify_ms}};
-      for (const auto& r : rows) {
-        CaseResult row;
-        row.name = std::string(r.name) + "/" + std::to_string(objects.size() - kHeldOut);
-        row.ours_ms = Percentile(r.ours, 0.5);
-        row.baseline_ms = Percentile(r.baseline, 0.5);
-        row.extra = {{"baseline", "sqlite"},
-                     {"ours_store", "PostgreSQL 15 (pg-sandbox, fsync on)"},
-                     {"baseline_store", "SQLite file (synchronous=FULL)"},
-                     {"ours_p99_ms", Percentile(r.ours, 0.99)},
-                     {"baseline_p99_ms", Percentile(r.baseline, 0.99)},
-                     {"samples", r.ours.size()}};
-        results->push_back(row);
-      }
+      for (const auto& r : rows)
+        results->push_back(PostgresAgainstSqlite(
+            std::string(r.name) + "/" + std::to_string(objects.size() - kHeldOut), r.ours,
+            r.baseline));
     }
     StopPgSandbox(server_dir);
   }

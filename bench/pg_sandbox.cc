@@ -2,6 +2,8 @@
 
 #include <stdio.h>
 
+#include "bench/knowledge_base.h"
+
 namespace affordance::bench {
 namespace {
 
@@ -27,6 +29,21 @@ std::string StartPgSandbox(const std::string& server_dir, const std::string& dat
 
 void StopPgSandbox(const std::string& server_dir) {
   FirstLine(Sandbox() + " stop " + server_dir + " >/dev/null 2>&1; echo");
+}
+
+CaseResult PostgresAgainstSqlite(std::string name, const std::vector<double>& postgres_ms,
+                                 const std::vector<double>& sqlite_ms) {
+  CaseResult row;
+  row.name = std::move(name);
+  row.ours_ms = Percentile(postgres_ms, 0.5);
+  row.baseline_ms = Percentile(sqlite_ms, 0.5);
+  row.extra = {{"baseline", "sqlite"},
+               {"ours_store", "PostgreSQL 15 (pg-sandbox, fsync on)"},
+               {"baseline_store", "SQLite file (synchronous=FULL)"},
+               {"ours_p99_ms", Percentile(postgres_ms, 0.99)},
+               {"baseline_p99_ms", Percentile(sqlite_ms, 0.99)},
+               {"samples", postgres_ms.size()}};
+  return row;
 }
 
 }  // namespace affordance::bench

@@ -131,19 +131,8 @@ void StoreBackendsCase(const Options& options, std::vector<CaseResult>* results,
       } rows[] = {{"store_teach_commit_p50_", postgres.commit_ms, sqlite.commit_ms},
                   {"store_load_all_", postgres.load_all_ms, sqlite.load_all_ms},
                   {"store_change_wake_p50_", postgres.wake_ms, sqlite.wake_ms}};
-      for (const auto& r : rows) {
-        CaseResult row;
-        row.name = r.name + size;
-        row.ours_ms = Median(r.ours);
-        row.baseline_ms = Median(r.baseline);
-        row.extra = {{"baseline", "sqlite"},
-                     {"ours_store", "PostgreSQL 15 (pg-sandbox, fsync on)"},
-                     {"baseline_store", "SQLite file (synchronous=FULL)"},
-                     {"ours_p99_ms", Percentile(r.ours, 0.99)},
-                     {"baseline_p99_ms", Percentile(r.baseline, 0.99)},
-                     {"samples", r.ours.size()}};
-        results->push_back(row);
-      }
+      for (const auto& r : rows)
+        results->push_back(PostgresAgainstSqlite(std::string(r.name) + size, r.ours, r.baseline));
     }
     StopPgSandbox(server_dir);
   }
