@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "daemon_process.h"
+#include "suite_daemon.h"
 #include "tests/storage/test_util.h"
 
 namespace affordance::testing {
@@ -50,33 +51,17 @@ void ExpectSameCloud(const std::string& expected_path, const std::string& actual
   }
 }
 
-class CliExportTest : public ::testing::Test {
+class CliExportTest : public SuiteDaemonTest<CliExportTest> {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new TempDir();
-    daemon_ = new Daemon(dir_->path(), "metrics:\n  listen: ''\ncapture:\n  enabled: false\n");
-    daemon_->Start();
-    ASSERT_TRUE(daemon_->WaitServing()) << daemon_->log();
-  }
-  static void TearDownTestSuite() {
-    delete daemon_;
-    delete dir_;
-  }
-  static CommandResult Cli(const std::vector<std::string>& args) { return daemon_->Cli(args); }
-  static json JsonOf(const CommandResult& r) {
-    EXPECT_NO_THROW(json::parse(r.out)) << r.out << r.err;
-    return json::parse(r.out, nullptr, false);
+    StartSuiteDaemon("metrics:\n  listen: ''\ncapture:\n  enabled: false\n");
   }
   static std::int64_t Teach(const std::string& file, const std::string& label) {
     const CommandResult taught = Cli({"--json", "teach", file, "--label", label, "--force-store"});
     EXPECT_EQ(taught.exit_code, 0) << taught.err;
     return JsonOf(taught)["id"].get<std::int64_t>();
   }
-  static TempDir* dir_;
-  static Daemon* daemon_;
 };
-TempDir* CliExportTest::dir_ = nullptr;
-Daemon* CliExportTest::daemon_ = nullptr;
 
 TEST_F(CliExportTest, AsTaughtGivesBackTheTaughtFilePointForPoint) {
   const std::string taught_file = SampleDir() + "/learn9_obj1.pcd";  // 5696 points with colour

@@ -17,6 +17,7 @@
 #include "client/server_address.h"
 #include "daemon_process.h"
 #include "json_doc.h"
+#include "suite_daemon.h"
 
 namespace affordance::testing {
 namespace {
@@ -30,30 +31,13 @@ std::string Sample(const std::string& name) { return SampleDir() + "/" + name; }
 
 // One seeded daemon for the whole suite (the sample's 8 objects); tests that change the
 // knowledge base use their own labels or files.
-class CliTest : public ::testing::Test {
+class CliTest : public SuiteDaemonTest<CliTest> {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new TempDir();
-    daemon_ =
-        new Daemon(dir_->path(), "seed_manifest: " + Sample("manifest.csv") +
-                                     "\nmetrics:\n  listen: ''\ncapture:\n  enabled: false\n");
-    daemon_->Start();
-    ASSERT_TRUE(daemon_->WaitServing()) << daemon_->log();
+    StartSuiteDaemon("seed_manifest: " + Sample("manifest.csv") +
+                     "\nmetrics:\n  listen: ''\ncapture:\n  enabled: false\n");
   }
-  static void TearDownTestSuite() {
-    delete daemon_;
-    delete dir_;
-  }
-  static CommandResult Cli(const std::vector<std::string>& args) { return daemon_->Cli(args); }
-  static json JsonOf(const CommandResult& r) {
-    EXPECT_NO_THROW(json::parse(r.out)) << r.out << r.err;
-    return json::parse(r.out, nullptr, false);
-  }
-  static TempDir* dir_;
-  static Daemon* daemon_;
 };
-TempDir* CliTest::dir_ = nullptr;
-Daemon* CliTest::daemon_ = nullptr;
 
 // ---------------------------------------------------------------------------------------------
 // First contact
