@@ -11,10 +11,13 @@
 // point-to-point to convergence, which minimises the reported error itself. A point-to-point
 // polish over every source point, pairing every point whatever its distance, then settles the
 // pose the subsample found, for as long as each iteration still gains kPolishEpsilon of the
-// error; most iterations thus cost a fraction of a full pass.
+// error; most iterations thus cost a fraction of a full pass. Of several starts, only the
+// subsample stages run for each; the one whose pose has the lowest error over every point is
+// polished. Agreeing point-to-point updates are extrapolated (kAgreeingUpdateCosine).
 #include "core/registration/icp.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -43,8 +46,8 @@ constexpr int kPlaneSteps = 1;
 // (both stages together stay within IcpConfig::max_iterations), which ends once an iteration
 // gains less than kPolishEpsilon of the error.
 constexpr int kRefinePoints = 100;
-constexpr int kPolishIterations = 10;
-constexpr double kPolishEpsilon = 3e-3;
+constexpr int kPolishIterations = 20;
+constexpr double kPolishEpsilon = 1e-3;
 // Coarse runs of AlignIcpRobust: points and iterations per start candidate.
 constexpr int kCoarsePoints = 60;
 constexpr int kCoarseIterations = 5;
@@ -52,6 +55,13 @@ constexpr int kCoarseIterations = 5;
 // kMaxFullRuns.
 constexpr float kRunnerUpRatio = 1.5f;
 constexpr int kMaxFullRuns = 2;
+// Besl & McKay's (1992) accelerated ICP, simplified: when a point-to-point update points the same
+// way as the one before (cosine of their twists above this), the step is taken twice; a step
+// that then raises the error is undone (back to the best pose) and none is extrapolated for the
+// next two updates. Point-to-point creeps along shallow valleys one small step at a time, and
+// most of a polish's passes were such steps. Chosen with the polish constants above on the
+// bench's 40 sampled pairs of learn objects (icp_pair_sample).
+constexpr float kAgreeingUpdateCosine = 0.8f;
 
 // Every k-th point so that at most max_points remain, deterministic; max_points <= 0 keeps all.
 Points Subsample(const Points& points, int max_points) {
@@ -82,7 +92,20 @@ struct RunPlan {
   int max_iterations;
   int plane_steps;
   double relative_epsilon = kRelativeMseEpsilon;
+  bool accelerate = false;  // extrapolate agreeing point-to-point updates (Besl & McKay 1992)
 };
+
+// An update as a 6-vector about the point `centre`: rotation vector scaled by kTwistLength (so
+// that a rotation and a translation of the same surface motion weigh alike), then translation.
+constexpr float kTwistLength = 0.1f;
+Eigen::Matrix<float, 6, 1> Twist(const Eigen::Matrix4f& delta, const Eigen::Vector3f& centre) {
+  const Eigen::Matrix3f r = delta.topLeftCorner<3, 3>();
+  const Eigen::AngleAxisf angle_axis(r);
+  Eigen::Matrix<float, 6, 1> twist;
+  twist.head<3>() = angle_axis.axis() * angle_axis.angle() * kTwistLength;
+  twist.tail<3>() = r * centre + delta.topRightCorner<3, 1>() - centre;
+  return twist;
+}
 
 // ICP over `source` from `initial`. Each point remembers its last neighbour: the distance to it
 // under the new pose bounds the next search, which prunes most of the tree once the motion has
@@ -99,6 +122,9 @@ RunResult RunIcp(const KdTree& target, const Points& source, const IcpConfig& co
   std::vector<int> last_neighbour(source.size(), -1);
   Eigen::Matrix4f pose = initial;
   double previous_mse = -1;
+  Eigen::Matrix<float, 6, 1> previous_twist = Eigen::Matrix<float, 6, 1>::Zero();
+  bool accelerated = false;
+  int cooldown = 0;
   for (int iteration = 0; iteration <= max_iterations; ++iteration) {
     const Eigen::Matrix3f r = pose.topLeftCorner<3, 3>();
     const Eigen::Vector3f t = pose.topRightCorner<3, 1>();
@@ -129,6 +155,14 @@ RunResult RunIcp(const KdTree& target, const Points& source, const IcpConfig& co
       }
     }
     const double mse = sum_squared / static_cast<double>(source.size());
+    if (accelerated && mse > run.mse) {  // the extrapolated step overshot: back to the best pose
+      accelerated = false;
+      cooldown = 2;
+      pose = run.T;
+      previous_mse = -1;  // the best pose is evaluated again: no change to judge
+      continue;
+    }
+    accelerated = false;
     if (mse < run.mse) {
       run.mse = mse;
       run.T = pose;
@@ -147,7 +181,19 @@ RunResult RunIcp(const KdTree& target, const Points& source, const IcpConfig& co
     const bool plane_step = plane_stage && plane_fit.count() >= 6;
     if (!plane_step && point_fit.count() < 3) break;  // too few pairs: best pose, not converged
     const Eigen::Matrix4f delta = plane_step ? plane_fit.Solve() : point_fit.Solve();
-    pose = delta * pose;
+    Eigen::Matrix4f applied = delta;
+    if (plan.accelerate && !plane_step) {
+      const Eigen::Matrix<float, 6, 1> twist = Twist(delta, r * pivot + t);
+      const float norms = twist.norm() * previous_twist.norm();
+      if (cooldown > 0) {
+        --cooldown;
+      } else if (norms > 0 && twist.dot(previous_twist) > kAgreeingUpdateCosine * norms) {
+        applied = delta * delta;  // consecutive updates agree: take the step twice
+        accelerated = true;
+      }
+      previous_twist = twist;
+    }
+    pose = applied * pose;
     run.iterations = iteration + 1;
     if (!plane_step && SmallUpdate(delta, config.transformation_epsilon)) {
       run.converged = true;  // a negligible update: the evaluated pose is as good
@@ -157,27 +203,52 @@ RunResult RunIcp(const KdTree& target, const Points& source, const IcpConfig& co
   return run;
 }
 
-// One coarse-to-fine run from `start` over `used` (see the top of this file), within
-// max_iterations in all.
-RunResult RefineAndPolish(const KdTree& target, const Points& used, const IcpConfig& config,
-                          const Eigen::Matrix4f& start) {
+// The subsample stage of a coarse-to-fine run from `start` over `used`, or the whole run when
+// `used` is no larger than a subsample (`complete`).
+struct Refined {
+  RunResult run;
+  bool complete = false;
+};
+Refined Refine(const KdTree& target, const Points& used, const IcpConfig& config,
+               const Eigen::Matrix4f& start) {
   if (used.size() <= static_cast<std::size_t>(kRefinePoints) * 3 / 2)
-    return RunIcp(target, used, config, {config.max_iterations, kPlaneSteps}, start);
+    return {RunIcp(target, used, config, {config.max_iterations, kPlaneSteps}, start), true};
   const int kept_for_polish = std::min(kPolishIterations, config.max_iterations / 2);
-  const RunResult refined = RunIcp(target, Subsample(used, kRefinePoints), config,
-                                   {config.max_iterations - kept_for_polish, kPlaneSteps}, start);
-  // Once the subsample's gated fit has moved (found the basin), the polish pairs every point
-  // whatever its distance, so that it minimises the reported error itself (as PCL's ICP with its
-  // unlimited default range): a pair beyond the gate then is a part of the error, not an
-  // outlier. A subsample that found no pairs within the gate leaves the gate in place.
+  return {RunIcp(target, Subsample(used, kRefinePoints), config,
+                 {config.max_iterations - kept_for_polish, kPlaneSteps, kRelativeMseEpsilon, true},
+                 start),
+          false};
+}
+
+// The polish over every point of `used` that settles a refined pose, within max_iterations in
+// all. Once the subsample's gated fit has moved (found the basin), the polish pairs every point
+// whatever its distance, so that it minimises the reported error itself (as PCL's ICP with its
+// unlimited default range): a pair beyond the gate then is a part of the error, not an outlier.
+// A subsample that found no pairs within the gate leaves the gate in place.
+RunResult Polish(const KdTree& target, const Points& used, const IcpConfig& config,
+                 const Refined& refined) {
+  if (refined.complete) return refined.run;
   IcpConfig polish_config = config;
-  if (refined.iterations > 0)
+  if (refined.run.iterations > 0)
     polish_config.max_correspondence_distance_m = std::numeric_limits<float>::infinity();
-  RunResult polished =
-      RunIcp(target, used, polish_config,
-             {config.max_iterations - refined.iterations, 0, kPolishEpsilon}, refined.T);
-  polished.iterations += refined.iterations;
+  RunResult polished = RunIcp(
+      target, used, polish_config,
+      {config.max_iterations - refined.run.iterations, 0, kPolishEpsilon, true}, refined.run.T);
+  polished.iterations += refined.run.iterations;
   return polished;
+}
+
+// Mean squared nearest distance of `points` moved by `pose` (unlimited range).
+double MeanSquaredError(const KdTree& target, const Points& points, const Eigen::Matrix4f& pose) {
+  const Eigen::Matrix3f r = pose.topLeftCorner<3, 3>();
+  const Eigen::Vector3f t = pose.topRightCorner<3, 1>();
+  double sum = 0;
+  for (const Point& p : points) {
+    float squared = 0;
+    target.Nearest(r * p + t, &squared);
+    sum += squared;
+  }
+  return points.empty() ? 0.0 : sum / static_cast<double>(points.size());
 }
 
 // Principal axes (columns, major first) of the points about their centroid, as a rotation.
@@ -256,7 +327,8 @@ IcpResult AlignIcp(const KdTree& target, const Points& source, const IcpConfig& 
     return result;
   }
   const Points used = Subsample(source, config.max_source_points);
-  return Finish(target, source, used, RefineAndPolish(target, used, config, initial), config);
+  return Finish(target, source, used,
+                Polish(target, used, config, Refine(target, used, config, initial)), config);
 }
 
 IcpResult AlignIcpRobust(const KdTree& target, const Points& source, const IcpConfig& config) {
@@ -275,16 +347,24 @@ IcpResult AlignIcpRobust(const KdTree& target, const Points& source, const IcpCo
   }
   std::stable_sort(ranked.begin(), ranked.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
-  // Full ICP from the best start, and from the next ones while the coarse run cannot tell them
-  // apart (coarse error within kRunnerUpRatio of the best, at most kMaxFullRuns); the lowest
-  // final error wins.
-  RunResult best = RefineAndPolish(target, used, config, ranked[0].second);
+  // The subsample stage from the best start, and from the next ones while the coarse run cannot
+  // tell them apart (coarse error within kRunnerUpRatio of the best, at most kMaxFullRuns); the
+  // refined pose with the lowest error over every used point is polished.
+  Refined best = Refine(target, used, config, ranked[0].second);
+  double best_mse = best.complete ? best.run.mse : -1;
   for (std::size_t i = 1; i < ranked.size() && static_cast<int>(i) < kMaxFullRuns; ++i) {
     if (ranked[i].first > kRunnerUpRatio * ranked[0].first) break;
-    RunResult other = RefineAndPolish(target, used, config, ranked[i].second);
-    if (other.mse < best.mse) best = other;
+    Refined other = Refine(target, used, config, ranked[i].second);
+    if (best_mse < 0) best_mse = MeanSquaredError(target, used, best.run.T);
+    const double other_mse =
+        other.complete ? other.run.mse : MeanSquaredError(target, used, other.run.T);
+    if (other_mse < best_mse) {
+      best = other;
+      best_mse = other_mse;
+    }
   }
-  return Finish(target, source, used, best, config);
+  RunResult polished = Polish(target, used, config, best);
+  return Finish(target, source, used, polished, config);
 }
 
 }  // namespace affordance::core
