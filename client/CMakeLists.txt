@@ -18,7 +18,7 @@ target_link_libraries(affordance PRIVATE affordance_proto affordance_grpc_health
                       affordance_mesh CLI11::CLI11
                       nlohmann_json::nlohmann_json affordance_warnings)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_command.cc)
-  target_sources(affordance PRIVATE eval_command.cc eval_generalisation.cc eval_output.cc)
+  target_sources(affordance PRIVATE eval_command.cc eval_generalisation.cc eval_furniture.cc eval_output.cc)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_report.cc)
     target_sources(affordance PRIVATE eval_report.cc open_set_svg.cc)
   endif()

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "client/connection.h"
+#include "client/eval_furniture.h"
 #include "client/eval_generalisation.h"
 #include "client/eval_output.h"
 #include "client/eval_report.h"
@@ -55,6 +56,8 @@ struct EvalArgs {
   bool mesh_y_up = false;
   CropEvalArgs crops;
   bool sensors = false;
+  bool furniture = false;
+  FurnitureEvalArgs furniture_args;
   float view_angle_deg = 30.f;
   bool no_isolation = false;
   std::string isolation_pick = "largest";
@@ -372,6 +375,13 @@ int Run(EvalArgs args) {
     args.scene = daemon->scene;
     args.fusion = daemon->fusion;
   }
+  if (args.furniture) {
+    FurnitureEvalArgs furniture = args.furniture_args;
+    furniture.json = args.json;
+    furniture.report_dir = args.report_dir;
+    if (args.cv > 0) furniture.folds = args.cv;
+    return RunFurnitureEval(furniture, options);
+  }
   if (args.sensors) {
     if (args.train.empty()) return FailUsage(args, "--sensors needs --train");
     return RunSensorEval(
@@ -579,6 +589,22 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
                    "With --sensors: the view's turn from the sensor, degrees")
       ->capture_default_str()
       ->check(Between(0, 90));
+  eval->add_flag("--furniture", args->furniture,
+                 "SYNTHETIC furniture rooms: taught from fused Kinect views, asked with single "
+                 "time-of-flight and Kinect view box crops; learn rooms (--cv K folds by room) and "
+                 "validation rooms");
+  eval->add_option("--furniture-rooms", args->furniture_args.rooms,
+                   "With --furniture: rooms per set (learn, validation)")
+      ->capture_default_str()
+      ->check(Between(2, 1000, true));
+  eval->add_option("--furniture-teach-views", args->furniture_args.teach_views,
+                   "With --furniture: views fused into each taught piece")
+      ->capture_default_str()
+      ->check(Between(1, 50, true));
+  eval->add_option("--furniture-margin", args->furniture_args.margin_m,
+                   "With --furniture: the ground-truth box of an asked piece is grown by this (m)")
+      ->capture_default_str()
+      ->check(Between(0, 1));
   eval->add_flag("--no-isolation", args->no_isolation,
                  "Describe the whole cloud (no object isolation before describing)");
   eval->add_option("--isolation-pick", args->isolation_pick,

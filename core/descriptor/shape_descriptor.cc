@@ -75,7 +75,7 @@ std::vector<float> ComputeShapeDescriptor(const Points& input, const DescriptorC
     const Eigen::Vector3f axis = axes.col(2 - a);  // descending extent
     for (std::size_t i = 0; i < n; ++i) projection[i] = axis.dot(points[i] - mean.cast<float>());
     extents[a] = Percentile(projection, 0.95f) - Percentile(projection, 0.05f);
-    d[kScaleBegin + a] = std::log(std::max(extents[a], 1e-3f));
+    if (config.absolute_size) d[kScaleBegin + a] = std::log(std::max(extents[a], 1e-3f));
   }
   const float max_extent = std::max(extents[0] / 0.9f, 1e-3f);
 

@@ -10,6 +10,9 @@ namespace affordance::core {
 struct DescriptorConfig {
   int pair_samples = 20000;  // random point pairs/triples sampled for the distributions
   unsigned random_seed = 7;
+  // The block of absolute extents (metres): off, the descriptor sees shape alone (the block is
+  // left zero, so two clouds of one shape at any scale agree on it).
+  bool absolute_size = true;
   // InvalidArgument naming the field by its configuration key ("descriptor.pair_samples: ...").
   Status Validate() const;
 };
