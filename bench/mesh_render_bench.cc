@@ -5,10 +5,15 @@
 // a 19 cm cylinder of 1k / 10k triangles (cap fans of sliver triangles: the rasteriser's worst
 // case). The ray caster only up to 12k triangles (it takes seconds beyond). Also the whole
 // sensor model per view (rasterising twice for the projector shadow, noise, back-projection).
+// And a generated furniture room (core/virtual_sensor/furniture_room.h) seen from a standing
+// robot's head: the whole view through the Kinect and the time-of-flight models, against the
+// ray caster's ideal depth of the same view.
 #include <cmath>
 #include <string>
 
 #include "bench/bench_util.h"
+#include "core/virtual_sensor/depth_sensor.h"
+#include "core/virtual_sensor/furniture_room.h"
 #include "core/virtual_sensor/kinect_model.h"
 #include "core/virtual_sensor/primitive_meshes.h"
 #include "core/virtual_sensor/rasterizer.h"
@@ -16,6 +21,50 @@
 #include "core/virtual_sensor/view_sampling.h"
 
 namespace affordance::bench {
+
+namespace {
+
+// Median ms of one whole view of `room` through `sensor`, and its valid points.
+double WholeViewMs(const Options& options, const core::FurnitureRoom& room,
+                   const Eigen::Isometry3f& camera, const core::DepthSensorConfig& sensor,
+                   std::size_t* returns) {
+  return MedianMs(options.repeats(), [&] {
+    auto cloud = core::RenderRoomView(room, camera, sensor, 1);
+    *returns = 0;
+    for (const auto& p : cloud->points) *returns += p.allFinite();
+  });
+}
+
+void RoomViewCase(const Options& options, std::vector<CaseResult>* results) {
+  auto room = core::GenerateFurnitureRoom({}, 1);
+  if (!room.ok()) return;
+  const auto views = core::InstanceViews(*room, core::kWallInstance + 1, 1,
+                                         core::ViewSamplingConfig{}.furniture, 1);
+  if (!views.ok()) return;
+  const Eigen::Isometry3f camera = views->front();
+  const core::CameraIntrinsics k = core::CameraIntrinsics::KinectV1();
+  std::size_t triangles = 0;
+  for (const auto& placed : room->placed) triangles += placed.mesh->triangles.size();
+  core::DepthRender raster, rays;
+  CaseResult row;
+  row.name = "mesh_render/room_whole_kinect_view";
+  core::DepthSensorConfig kinect, tof;
+  tof.kind = core::DepthSensorKind::kTimeOfFlight;
+  std::size_t kinect_returns = 0, tof_returns = 0;
+  row.ours_ms = WholeViewMs(options, *room, camera, kinect, &kinect_returns);
+  row.baseline_ms = MedianMs(1, [&] { core::RayCast(room->placed, camera, k, {}, &rays); });
+  row.extra["raster_ms"] =
+      MedianMs(options.repeats(), [&] { core::Rasterize(room->placed, camera, k, {}, &raster); });
+  row.extra["tof_view_ms"] = WholeViewMs(options, *room, camera, tof, &tof_returns);
+  row.extra["baseline"] = "ray_caster";
+  row.extra["triangles"] = triangles;
+  row.extra["meshes"] = room->placed.size();
+  row.extra["kinect_returns"] = kinect_returns;
+  row.extra["tof_returns"] = tof_returns;
+  results->push_back(row);
+}
+
+}  // namespace
 
 void MeshRenderCase(const Options& options, std::vector<CaseResult>* results,
                     std::vector<std::string>* notes) {
@@ -69,6 +118,7 @@ void MeshRenderCase(const Options& options, std::vector<CaseResult>* results,
     row.extra["kinect_returns"] = returns;
     results->push_back(row);
   }
+  RoomViewCase(options, results);
 }
 
 }  // namespace affordance::bench

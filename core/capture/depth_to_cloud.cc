@@ -1,5 +1,6 @@
 #include "core/capture/depth_to_cloud.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -48,16 +49,16 @@ Cloud BackProject(const std::vector<float>& depth_m, std::uint32_t width, std::u
   cloud.width = width;
   cloud.height = height;
   cloud.points.resize(depth_m.size());
+  // (u - cx) / fx per column and (v - cy) / fy per row, once: no division per pixel.
+  std::vector<float> x_per_z(width);
+  for (std::uint32_t u = 0; u < width; ++u) x_per_z[u] = (static_cast<float>(u) - k.cx) / k.fx;
   for (std::uint32_t v = 0; v < height; ++v) {
+    const float y_per_z = (static_cast<float>(v) - k.cy) / k.fy;
     for (std::uint32_t u = 0; u < width; ++u) {
       const std::size_t i = std::size_t{v} * width + u;
       const float z = depth_m[i];
-      if (std::isnan(z)) {
-        cloud.points[i] = Point::Constant(kNaN);
-      } else {
-        cloud.points[i] = Point((static_cast<float>(u) - k.cx) * z / k.fx,
-                                (static_cast<float>(v) - k.cy) * z / k.fy, z);
-      }
+      cloud.points[i] =
+          std::isnan(z) ? Point::Constant(kNaN) : Point(x_per_z[u] * z, y_per_z * z, z);
     }
   }
   return cloud;
@@ -86,8 +87,19 @@ StatusOr<Cloud> DepthToCloud(const DepthFrame& frame, const CameraIntrinsics& in
   AFF_RETURN_IF_ERROR(CheckIntrinsics(intrinsics));
   AFF_RETURN_IF_ERROR(CheckFrame(frame));
   std::vector<float> depth_m(frame.depth.size());
-  for (std::size_t i = 0; i < depth_m.size(); ++i) {
-    depth_m[i] = DepthToMetres(frame.depth[i], frame.encoding);
+  if (frame.encoding == DepthEncoding::kKinectDisparity11Bit) {
+    // Every raw value's depth, computed once (KinectDisparityToMetres itself, so identical).
+    static const std::vector<float> kMetres = [] {
+      std::vector<float> table(kNoDisparity + 1);
+      for (std::uint16_t raw = 0; raw <= kNoDisparity; ++raw)
+        table[raw] = KinectDisparityToMetres(raw);
+      return table;
+    }();
+    for (std::size_t i = 0; i < depth_m.size(); ++i)
+      depth_m[i] = kMetres[std::min<std::uint16_t>(frame.depth[i], kNoDisparity)];
+  } else {
+    for (std::size_t i = 0; i < depth_m.size(); ++i)
+      depth_m[i] = DepthToMetres(frame.depth[i], frame.encoding);
   }
   Cloud cloud = BackProject(depth_m, frame.width, frame.height, intrinsics);
   if (!frame.rgb.empty()) cloud.rgb = PackRgb(frame.rgb);

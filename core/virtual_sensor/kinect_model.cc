@@ -16,84 +16,138 @@ constexpr double kSlope = -0.0030711016;
 constexpr double kOffset = 3.3309495161;
 constexpr std::uint16_t kNoReading = 2047;
 
-// Pixels of `render` the projector does not light: the surface point is hidden behind something
-// closer to the projector. The projector image is sampled at the 2x2 pixels around the projected
-// point; the point is shadowed only when all four are closer by more than a tolerance.
-std::vector<bool> ProjectorShadow(const std::vector<PlacedMesh>& scene,
-                                  const Eigen::Isometry3f& camera_from_world,
-                                  const KinectModelConfig& config, const DepthRender& render) {
+// Pixels of `render` the projector does not light: the surface point is hidden from the
+// projector behind something closer to it. The projector is displaced along the camera's x axis
+// alone, so the geometry is rectified: a point at column u and depth z lies on the projector's
+// ray through column p(u) = u - fx b / z of the same row, and a point is hidden exactly when a
+// point on its projector side of the row (right of it for b > 0) has a projector column at or
+// beyond its own (the occluder's ray passes in front of it). One scan per row, keeping the
+// extreme projector column seen so far, with `kShadowSlackPx` of slack (noise-free surfaces
+// slanted towards the projector keep their light). Occluders outside the camera's image are not
+// seen.
+std::vector<bool> ProjectorShadow(const KinectModelConfig& config, const DepthRender& render) {
+  constexpr float kShadowSlackPx = 0.5f;
   const ImageSize size = render.size;
   std::vector<bool> shadow(render.depth.size(), false);
   if (config.baseline_m == 0) return shadow;
-  Eigen::Isometry3f projector_from_camera = Eigen::Isometry3f::Identity();
-  projector_from_camera.translation() = Eigen::Vector3f(-config.baseline_m, 0, 0);
-  DepthRender projector;
-  Rasterize(scene, projector_from_camera * camera_from_world, config.intrinsics, size, &projector);
-  const CameraIntrinsics& k = config.intrinsics;
+  const float disparity_scale = config.intrinsics.fx * config.baseline_m;
+  // b > 0: scan from the right, p must not exceed the least p to the right; b < 0: mirrored.
+  const float sign = config.baseline_m > 0 ? 1.f : -1.f;
   for (int v = 0; v < size.height; ++v) {
-    for (int u = 0; u < size.width; ++u) {
-      const std::size_t i = std::size_t(v) * size.width + u;
-      const float z = render.depth[i];
+    const std::size_t row = std::size_t(v) * size.width;
+    float extreme = std::numeric_limits<float>::infinity();
+    for (int step = 0; step < size.width; ++step) {
+      const int u = config.baseline_m > 0 ? size.width - 1 - step : step;
+      const float z = render.depth[row + u];
       if (!std::isfinite(z)) continue;
-      const float x = (u - k.cx) * z / k.fx - config.baseline_m;
-      const float y = (v - k.cy) * z / k.fy;
-      const float pu = k.fx * x / z + k.cx, pv = k.fy * y / z + k.cy;
-      const int u0 = static_cast<int>(std::floor(pu)), v0 = static_cast<int>(std::floor(pv));
-      const float tolerance = 0.005f + 0.01f * z;
-      bool lit = false;
-      for (int dv = 0; dv <= 1 && !lit; ++dv)
-        for (int du = 0; du <= 1 && !lit; ++du) {
-          const int uu = u0 + du, vv = v0 + dv;
-          if (uu < 0 || vv < 0 || uu >= size.width || vv >= size.height) {
-            lit = true;
-            break;
-          }
-          lit = projector.depth[std::size_t(vv) * size.width + uu] >= z - tolerance;
-        }
-      shadow[i] = !lit;
+      const float p = sign * (u - disparity_scale / z);
+      if (p > extreme + kShadowSlackPx) shadow[row + u] = true;
+      extreme = std::min(extreme, p);
     }
   }
   return shadow;
 }
 
 // A width x height field of unit-variance Gaussian noise, correlated over `correlation` pixels:
-// white noise averaged over a correlation x correlation box, rescaled to unit variance.
+// white noise summed over a correlation x correlation box (running sums along rows, then
+// columns), rescaled to unit variance. From a box of 9 or more pixels the white noise is uniform
+// (unit variance, two values per 64-bit draw): the box sum of n independent uniforms is Gaussian
+// to within an excess kurtosis of -1.2 / n (central limit theorem), at a fraction of the cost of
+// drawing Gaussians. Below that, and for independent pixels, it is drawn Gaussian.
 std::vector<float> CorrelatedNoise(int width, int height, int correlation,
                                    std::normal_distribution<float>& gauss, std::mt19937_64& rng) {
   const int margin = correlation / 2;
   const int w = width + 2 * margin, h = height + 2 * margin;
-  std::vector<float> white(std::size_t(w) * h);
-  for (float& x : white) x = gauss(rng);
-  if (correlation <= 1) return white;
-  std::vector<float> rows(std::size_t(width) * h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < width; ++x) {
-      float sum = 0;
-      for (int d = 0; d < correlation; ++d) sum += white[std::size_t(y) * w + x + d];
-      rows[std::size_t(y) * width + x] = sum;
+  // One row of white noise at a time.
+  std::vector<float> white(w);
+  auto draw_row = [&] {
+    if (correlation * correlation < 9) {
+      for (float& x : white) x = gauss(rng);
+      return;
     }
+    constexpr float kHalfWidth = 1.7320508f;  // uniform on [-sqrt 3, sqrt 3]: unit variance
+    constexpr float kScale = 2 * kHalfWidth / 4294967296.f;
+    int i = 0;
+    for (; i + 1 < w; i += 2) {
+      const std::uint64_t bits = rng();
+      white[i] = static_cast<float>(bits & 0xffffffffu) * kScale - kHalfWidth;
+      white[i + 1] = static_cast<float>(bits >> 32) * kScale - kHalfWidth;
+    }
+    if (i < w) white[i] = static_cast<float>(rng() & 0xffffffffu) * kScale - kHalfWidth;
+  };
   std::vector<float> field(std::size_t(width) * height);
-  const float scale = 1.f / static_cast<float>(correlation);  // sqrt(1 / correlation^2)
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) {
-      float sum = 0;
-      for (int d = 0; d < correlation; ++d) sum += rows[std::size_t(y + d) * width + x];
-      field[std::size_t(y) * width + x] = sum * scale;
+  if (correlation <= 1) {
+    for (int y = 0; y < height; ++y) {
+      draw_row();
+      std::copy(white.begin(), white.end(), field.begin() + std::size_t(y) * width);
     }
+    return field;
+  }
+  // Horizontal box sums of the last `correlation` rows (a ring), and their vertical sum.
+  std::vector<float> ring(std::size_t(correlation) * width), sum(width, 0.f);
+  const float scale = 1.f / static_cast<float>(correlation);  // sqrt(1 / correlation^2)
+  for (int y = 0; y < h; ++y) {
+    draw_row();
+    float* row = ring.data() + std::size_t(y % correlation) * width;
+    if (y >= correlation)
+      for (int x = 0; x < width; ++x) sum[x] -= row[x];  // the row leaving the box
+    float run = 0;
+    for (int d = 0; d < correlation; ++d) run += white[d];
+    row[0] = run;
+    for (int x = 1; x < width; ++x) row[x] = run += white[x + correlation - 1] - white[x - 1];
+    for (int x = 0; x < width; ++x) sum[x] += row[x];
+    if (y + 1 >= correlation && y + 1 - correlation < height) {
+      float* out = field.data() + std::size_t(y + 1 - correlation) * width;
+      for (int x = 0; x < width; ++x) out[x] = sum[x] * scale;
+    }
+  }
   return field;
 }
+
+// lround(sigma * g) for a standard Gaussian g, drawn from 32 random bits: the integer offsets'
+// probabilities (differences of the normal CDF at the half-integers) summed into a table once,
+// then one look-up per draw. Offsets beyond +-kSpan (probability below 1e-9 for sigma <= 1.2)
+// are folded into the outermost ones.
+class RoundedGaussian {
+ public:
+  static constexpr int kSpan = 8;
+  explicit RoundedGaussian(float sigma) {
+    for (int k = -kSpan; k < kSpan; ++k) {
+      const double upper = sigma > 0 ? 0.5 * std::erfc(-(k + 0.5) / (sigma * M_SQRT2)) : 1.0;
+      cumulative_[k + kSpan] = static_cast<std::uint64_t>(upper * 4294967296.0);
+    }
+    cumulative_[2 * kSpan] = std::uint64_t{1} << 32;
+  }
+  int Draw(std::uint32_t bits) const {
+    int k = 0;
+    while (bits >= cumulative_[k]) ++k;
+    return k - kSpan;
+  }
+
+ private:
+  std::uint64_t cumulative_[2 * kSpan + 1];
+};
 
 // Whether a depth edge lies within `reach` pixels of (u, v): a neighbour that far (8 directions)
 // has no reading or differs in depth by more than 2 cm. Only there does the blur move readings;
 // inside a smooth surface the sensor's matching window sees one surface.
 bool NearEdge(const std::vector<float>& depth, ImageSize size, int u, int v, int reach) {
-  const float z = depth[std::size_t(v) * size.width + u];
+  const float* centre = depth.data() + std::size_t(v) * size.width + u;
+  const float z = *centre;
+  if (std::isnan(z)) return true;
+  // A neighbour without a reading (NaN) fails the comparison too.
+  if (u >= reach && v >= reach && u + reach < size.width && v + reach < size.height) {
+    const std::ptrdiff_t row = std::ptrdiff_t(reach) * size.width;
+    for (const std::ptrdiff_t offset : {-row - reach, -row, -row + reach, std::ptrdiff_t(-reach),
+                                        std::ptrdiff_t(reach), row - reach, row, row + reach})
+      if (!(std::abs(centre[offset] - z) <= 0.02f)) return true;
+    return false;
+  }
   for (int dv = -reach; dv <= reach; dv += reach)
     for (int du = -reach; du <= reach; du += reach) {
       const int uu = std::clamp(u + du, 0, size.width - 1);
       const int vv = std::clamp(v + dv, 0, size.height - 1);
-      const float n = depth[std::size_t(vv) * size.width + uu];
-      if (std::isnan(z) || std::isnan(n) || std::abs(n - z) > 0.02f) return true;
+      if (!(std::abs(depth[std::size_t(vv) * size.width + uu] - z) <= 0.02f)) return true;
     }
   return false;
 }
@@ -136,7 +190,7 @@ StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
   const CameraIntrinsics& k = config.intrinsics;
   DepthRender render;
   Rasterize(scene, camera_from_world, k, size, &render);
-  const std::vector<bool> shadow = ProjectorShadow(scene, camera_from_world, config, render);
+  const std::vector<bool> shadow = ProjectorShadow(config, render);
 
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<float> uniform(0.f, 1.f);
@@ -182,6 +236,7 @@ StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
         umin = std::min(umin, u), umax = std::max(umax, u);
         vmin = std::min(vmin, v), vmax = std::max(vmax, v);
       }
+  const RoundedGaussian offset(config.lateral_sigma_px);
   const float deepest = MetresToKinectDisparity(config.max_depth_m);
   const int u_first = std::max(0, umin - reach), u_last = std::min(size.width - 1, umax + reach);
   const int v_first = std::max(0, vmin - reach), v_last = std::min(size.height - 1, vmax + reach);
@@ -193,10 +248,10 @@ StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
     for (int u = u_first; u <= u_last; ++u) {
       int su = u, sv = v;
       if (config.lateral_sigma_px > 0 && NearEdge(depth, size, u, v, reach)) {
-        su = std::clamp(u + static_cast<int>(std::lround(config.lateral_sigma_px * gauss(rng))), 0,
-                        size.width - 1);
-        sv = std::clamp(v + static_cast<int>(std::lround(config.lateral_sigma_px * gauss(rng))), 0,
-                        size.height - 1);
+        const std::uint64_t bits = rng();
+        su = std::clamp(u + offset.Draw(static_cast<std::uint32_t>(bits)), 0, size.width - 1);
+        sv =
+            std::clamp(v + offset.Draw(static_cast<std::uint32_t>(bits >> 32)), 0, size.height - 1);
       }
       const std::size_t source = std::size_t(sv) * size.width + su;
       const float z = depth[source];

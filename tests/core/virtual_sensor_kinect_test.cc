@@ -2,12 +2,14 @@
 // distance, the projector's shadow, grazing angles, determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "core/capture/depth_to_cloud.h"
 #include "core/virtual_sensor/kinect_model.h"
 #include "core/virtual_sensor/primitive_meshes.h"
+#include "core/virtual_sensor/rasterizer.h"
 
 namespace affordance::core {
 namespace {
@@ -175,6 +177,85 @@ TEST(VirtualKinectTest, ProjectorCastsAShadowOfTheExpectedWidthLeftOfAnOccluder)
   config.baseline_m = 0;
   const Cloud unshadowed = Render(scene, config);
   EXPECT_EQ(Stats(unshadowed).valid, unshadowed.size());
+}
+
+// The reference for the row-scan shadow: a z-buffer render from the projector's own pose; a
+// camera pixel is lit (0) when the projector sees its point (at the 2x2 projector pixels around
+// it, within a depth tolerance), shadowed (1), or not judged (-1) when its point falls outside
+// the projector's image (what lies beyond is not rendered).
+std::vector<int> ShadowFromProjectorRender(const std::vector<PlacedMesh>& scene,
+                                           const KinectModelConfig& config) {
+  DepthRender camera, projector;
+  Rasterize(scene, Eigen::Isometry3f::Identity(), config.intrinsics, config.size, &camera);
+  Eigen::Isometry3f projector_from_camera = Eigen::Isometry3f::Identity();
+  projector_from_camera.translation() = Eigen::Vector3f(-config.baseline_m, 0, 0);
+  Rasterize(scene, projector_from_camera, config.intrinsics, config.size, &projector);
+  const CameraIntrinsics& k = config.intrinsics;
+  const int w = config.size.width, h = config.size.height;
+  std::vector<int> shadow(camera.depth.size(), 0);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const float z = camera.depth[std::size_t(v) * w + u];
+      if (!std::isfinite(z)) continue;
+      const float pu = ((u - k.cx) * z / k.fx - config.baseline_m) * k.fx / z + k.cx;
+      const int u0 = static_cast<int>(std::floor(pu));
+      if (u0 < 0 || u0 + 1 >= w) {
+        shadow[std::size_t(v) * w + u] = -1;
+        continue;
+      }
+      bool lit = false;
+      for (int dv = 0; dv <= 1 && !lit; ++dv)
+        for (int du = 0; du <= 1 && !lit; ++du) {
+          const int vv = std::min(v + dv, h - 1);
+          lit = projector.depth[std::size_t(vv) * w + u0 + du] >= z - (0.005f + 0.01f * z);
+        }
+      shadow[std::size_t(v) * w + u] = lit ? 0 : 1;
+    }
+  return shadow;
+}
+
+TEST(VirtualKinectTest, RowScanShadowAgreesWithARenderFromTheProjector) {
+  // A wall with boxes at several depths, one turned so that its faces slant to the projector.
+  const Wall wall;
+  const TriangleMesh box = MakeBox({0.2f, 0.15f, 0.25f});
+  std::vector<PlacedMesh> scene = wall.Scene(2.0f);
+  const float placements[4][4] = {{-0.3f, -0.1f, 0.9f, 0.f},
+                                  {0.25f, 0.1f, 1.3f, 0.6f},
+                                  {0.f, 0.3f, 1.6f, 1.1f},
+                                  {0.5f, -0.3f, 1.1f, 0.3f}};
+  for (const auto& p : placements) {
+    Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
+    pose.translation() = Eigen::Vector3f(p[0], p[1], p[2]);
+    pose.rotate(Eigen::AngleAxisf(p[3], Eigen::Vector3f::UnitY()));
+    pose.rotate(Eigen::AngleAxisf(float(M_PI) / 2, Eigen::Vector3f::UnitX()));
+    scene.push_back({&box, pose, 2});
+  }
+  KinectModelConfig config;
+  config.axial_sigma_at_1m_m = 0;
+  config.lateral_sigma_px = 0;
+  config.grazing_start_deg = config.grazing_end_deg = 90;
+  const Cloud cloud = Render(scene, config);
+  // Faces turned away from the projector get no light in the scan; the reference's depth
+  // tolerance lights their first few millimetres: they differ on a few pixel columns at box edges.
+  auto compare = [](const Cloud& rendered, const std::vector<int>& reference) {
+    std::size_t judged = 0, agree = 0, shadowed = 0, reference_shadowed = 0;
+    for (std::size_t i = 0; i < rendered.size(); ++i) {
+      if (reference[i] < 0) continue;
+      const bool missing = !rendered.points[i].allFinite();
+      ++judged;
+      agree += missing == (reference[i] == 1);
+      shadowed += missing;
+      reference_shadowed += reference[i];
+    }
+    EXPECT_GT(judged, rendered.size() * 9 / 10);
+    EXPECT_GT(reference_shadowed, 3000u) << "the boxes cast shadows";
+    EXPECT_NEAR(double(shadowed), double(reference_shadowed), 0.2 * reference_shadowed);
+    EXPECT_GT(double(agree) / judged, 0.995);
+  };
+  compare(Render(scene, config), ShadowFromProjectorRender(scene, config));
+  // A projector on the other side shadows the other side.
+  config.baseline_m = -0.075f;
+  compare(Render(scene, config), ShadowFromProjectorRender(scene, config));
 }
 
 TEST(VirtualKinectTest, SameSeedSameFrameOtherSeedOtherNoise) {
