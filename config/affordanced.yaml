@@ -86,6 +86,7 @@ pipeline:
   descriptor:
     pair_samples: 20000
     random_seed: 7
+    absolute_size: true       # false: shape alone, no absolute extents (furniture box crops)
   isolation:                  # the object cut out of a crop before it is described
     enabled: true             # false: the whole cloud is the object
     max_planes: 3             # RANSAC plane candidates examined

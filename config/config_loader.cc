@@ -205,6 +205,7 @@ void ReadPrimGeom(MapReader m, core::PrimGeomConfig* p) {
 void ReadDescriptor(MapReader m, core::DescriptorConfig* d) {
   m.Int("pair_samples", &d->pair_samples);
   m.Unsigned("random_seed", &d->random_seed);
+  m.Bool("absolute_size", &d->absolute_size);
   m.Finish();
 }
 
