@@ -18,6 +18,7 @@ nlohmann::json SetJson(const core::FurnitureSetReport& s) {
                       {"asked_points", s.asked_points},
                       {"crop_share_a", s.crop_share_a},
                       {"crop_share_b", s.crop_share_b},
+                      {"isolation_b", IsolationJson(s.isolation_b)},
                       {"wrong", s.wrong}};
   j["rows"] = nlohmann::json::array();
   for (const auto& row : s.rows)
@@ -46,6 +47,8 @@ void AppendSet(const core::FurnitureSetReport& s, const char* how, std::string* 
     AppendFormat(text, "%-24s %-7s %-6s %-10s %8.1f%% (%d/%d)\n", row.method.c_str(),
                  row.sensors.c_str(), row.queried.c_str(), row.isolation ? "on" : "off",
                  100 * row.accuracy, row.correct, row.n);
+  AppendFormat(text, "B crops, ");
+  AppendIsolation(s.isolation_b, text);
   for (const auto& w : s.wrong)
     AppendFormat(text, "wrong (product A->B crop, isolation): %s\n", w.c_str());
 }

@@ -12,7 +12,6 @@
 #include "core/io/manifest.h"
 
 namespace affordance::client {
-namespace {
 
 nlohmann::json IsolationJson(const core::IsolationSummary& s) {
   return {{"crops", s.crops},
@@ -37,6 +36,8 @@ void AppendIsolation(const core::IsolationSummary& s, std::string* text) {
       s.crops, s.crop_points, s.object_points, s.crop_precision, s.kept_points, s.precision,
       s.precision_min, s.recall, s.recall_min, s.planes_removed, s.fell_back, s.isolate_ms_p50);
 }
+
+namespace {
 
 void AppendSkipped(const std::vector<std::string>& skipped, std::string* text) {
   for (const auto& s : skipped) AppendFormat(text, "skipped: %s\n", s.c_str());

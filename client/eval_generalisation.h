@@ -2,8 +2,10 @@
 // `affordance eval --crops INDEX.csv` (detector-style box crops, core/eval/crop_evaluation.h) and
 // `eval --sensors` (other views and sensors): tables with their clean references, as text or one
 // JSON document, and with --report as report.json and report.md.
+#include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/eval/crop_evaluation.h"
 #include "core/eval/evaluation.h"
 
 namespace affordance::client {
@@ -21,6 +23,10 @@ struct CropEvalArgs {
 // JSON error document on stdout when `json`) and returns its exit code: 5 when a file or
 // manifest was not found, 3 for bad input, 1 otherwise.
 int FailEval(bool json, const core::Status& st);
+
+// What isolation kept of a set of crops (core::IsolationSummary), as JSON and as one text line.
+nlohmann::json IsolationJson(const core::IsolationSummary& s);
+void AppendIsolation(const core::IsolationSummary& s, std::string* text);
 
 // Exit code: 0 ok, 3 bad input, 5 not found.
 int RunCropEval(const CropEvalArgs& args, const core::EvalOptions& options);

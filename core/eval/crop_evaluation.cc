@@ -200,6 +200,15 @@ Crop CropAroundObject(const Cloud& frame, std::uint32_t object_id, float margin_
   return crop;
 }
 
+IsolationSummary MeasureCropIsolation(const std::vector<Crop>& crops,
+                                      const std::vector<std::uint32_t>& ids,
+                                      const CropEvalOptions& options) {
+  std::vector<CropIsolation> measured(std::min(crops.size(), ids.size()));
+  ParallelFor(measured.size(), options.eval.threads,
+              [&](std::size_t i) { measured[i] = MeasureIsolation(crops[i], ids[i], options); });
+  return Summarise(measured);
+}
+
 StatusOr<CropEvalReport> EvaluateCrops(const std::string& index_csv,
                                        const CropEvalOptions& options) {
   if (options.folds < 2) return InvalidArgument("cross-validation needs at least 2 folds");

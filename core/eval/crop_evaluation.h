@@ -74,6 +74,11 @@ struct Crop {
 };
 Crop CropAroundObject(const Cloud& frame, std::uint32_t object_id, float margin_m,
                       std::uint32_t divisor);
+// What isolation (options.eval.pipeline) keeps of each crop, judged as above against the
+// crop's labels: object ids[i] is the object of crops[i] (label / options.label_divisor).
+IsolationSummary MeasureCropIsolation(const std::vector<Crop>& crops,
+                                      const std::vector<std::uint32_t>& ids,
+                                      const CropEvalOptions& options);
 // The ground-truth object of `frame` (label / divisor) that `clean` was cut out of: the one with
 // as many valid points (mOSD's file numbers are not the labels: labels 1-9 are the table). 0 if
 // none.

@@ -19,7 +19,9 @@ struct Piece {
   int room = 0;      // index within its set
   std::string path;  // "<set>/room<seed>/<kind><id>", for messages
   std::vector<std::string> labels;
+  std::uint32_t id = 0;
   Points taught, crop_a, crop_b, clean_b;
+  Crop labelled_crop_b;  // crop_b with its ground truth
   double share_a = 0, share_b = 0;
 };
 
@@ -74,8 +76,10 @@ Status RenderRoom(const std::string& set_name, const FurnitureRoomSet& set, int 
       ++*skipped;
       continue;
     }
+    piece.id = id;
     piece.crop_a = crop_a.points;
     piece.crop_b = crop_b.points;
+    piece.labelled_crop_b = crop_b;
     piece.share_a = ShareOf(crop_a, id);
     piece.share_b = ShareOf(crop_b, id);
     pieces->push_back(std::move(piece));
@@ -281,6 +285,20 @@ StatusOr<FurnitureEvalReport> EvaluateFurniture(const FurnitureEvalOptions& o) {
   // Learn pieces first, then validation ones (rooms numbered on): one description serves both.
   Summarise(pieces[0], &report.learn);
   Summarise(pieces[1], &report.validation);
+  // What the product's isolation keeps of the B crops.
+  CropEvalOptions isolation;
+  isolation.eval = o.eval;
+  isolation.eval.pipeline.isolation.enabled = true;
+  isolation.label_divisor = 1;
+  for (int s = 0; s < 2; ++s) {
+    std::vector<Crop> crops;
+    std::vector<std::uint32_t> ids;
+    for (const Piece& p : pieces[s]) {
+      crops.push_back(p.labelled_crop_b);
+      ids.push_back(p.id);
+    }
+    set_reports[s]->isolation_b = MeasureCropIsolation(crops, ids, isolation);
+  }
   std::vector<Piece> all = std::move(pieces[0]);
   for (Piece& p : pieces[1]) {
     p.room += o.learn.count;

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "core/eval/crop_evaluation.h"
 #include "core/eval/evaluation.h"
 #include "core/virtual_sensor/depth_sensor.h"
 #include "core/virtual_sensor/furniture_room.h"
@@ -67,6 +68,7 @@ struct FurnitureSetReport {
   std::map<std::string, int> label_counts;     // of the asked pieces
   double taught_points = 0, asked_points = 0;  // means, raw (before the voxel grid)
   double crop_share_a = 0, crop_share_b = 0;   // the piece's share of its crop, mean
+  IsolationSummary isolation_b;  // what isolation keeps of the B crops (crop_evaluation.h)
   std::vector<FurnitureEvalRow> rows;
   std::vector<std::string> wrong;  // product A->B crop with isolation: "truth -> answer xN"
 };
