@@ -6,25 +6,14 @@
 #include <limits>
 #include <random>
 
+#include "core/descriptor/descriptor_layout.h"
 #include "core/geometry/local_surface.h"
 #include "core/search/kdtree.h"
 
 namespace affordance::core {
 namespace {
 
-// Layout (kDescriptorLength floats). Histograms are normalised to sum 1; blocks are compared
-// with L1 and weighted in DescriptorDistance.
-//   [0, 3)    log of the robust principal extents (5th-95th percentile, metres), descending
-//   [3, 19)   D2: distances of random point pairs / largest extent (shape, scale-free)
-//   [19, 29)  |n_i . n_j| of random point pairs (flat faces: peaks at 0 and 1; curved: spread)
-//   [29, 39)  surface variation per point, in [0, 1/3]
-//   [39, 49)  |n . a_min|: normals against the axis of least extent (object frame)
-constexpr int kScaleBegin = 0, kScaleEnd = 3;
-constexpr int kD2Begin = 3, kD2End = 19;
-constexpr int kNormalPairBegin = 19, kNormalPairEnd = 29;
-constexpr int kVariationBegin = 29, kVariationEnd = 39;
-constexpr int kAxisBegin = 39, kAxisEnd = 49;
-constexpr int kDescriptorLength = 49;
+using namespace descriptor_layout;
 constexpr int kMaxPoints = 1500;  // subsample for speed; the histograms are distributions
 constexpr int kNormalNeighbours = 12;
 
@@ -111,10 +100,9 @@ float DescriptorDistance(const std::vector<float>& a, const std::vector<float>& 
     for (int i = begin; i < end; ++i) s += std::abs(a[i] - b[i]);
     return s;
   };
-  // Scale: mean absolute log-ratio of the extents (0.69 = a factor of 2 on every axis).
-  const float scale = l1(kScaleBegin, kScaleEnd) / 3.f;
-  return 1.0f * scale + 0.5f * l1(kD2Begin, kD2End) + 1.0f * l1(kNormalPairBegin, kNormalPairEnd) +
-         0.5f * l1(kVariationBegin, kVariationEnd) + 0.5f * l1(kAxisBegin, kAxisEnd);
+  return WeightedDistance(l1(kScaleBegin, kScaleEnd), l1(kD2Begin, kD2End),
+                          l1(kNormalPairBegin, kNormalPairEnd), l1(kVariationBegin, kVariationEnd),
+                          l1(kAxisBegin, kAxisEnd));
 }
 
 Status DescriptorConfig::Validate() const {

@@ -1,1 +1,1 @@
-list(APPEND AFFORDANCE_CORE_SOURCES descriptor/shape_descriptor.cc)
+list(APPEND AFFORDANCE_CORE_SOURCES descriptor/shape_descriptor.cc descriptor/descriptor_matrix.cc)

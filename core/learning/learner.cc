@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "core/learning/open_set.h"
@@ -107,6 +108,56 @@ bool Learner::SignificantlyPoor(const std::vector<std::string>& labels,
   return accuracy.high < frequency.low;
 }
 
+std::vector<Learner::Scored> Learner::DescriptorShortlist(
+    const Representation& query, const LearnerConfig& config, const CancelFn& cancelled,
+    const ExcludeFn& excluded, std::atomic<bool>* gave_up, double* cutoff) const {
+  // Every row's distance, in chunks of rows handed to the threads.
+  constexpr std::size_t kChunkBlocks = 1024;
+  const std::size_t blocks = descriptors_.blocks();
+  std::vector<float> distance(descriptors_.size());
+  ParallelFor((blocks + kChunkBlocks - 1) / kChunkBlocks, config.threads, [&](std::size_t c) {
+    if (gave_up->load(std::memory_order_relaxed)) return;
+    if (cancelled && cancelled()) {
+      *gave_up = true;
+      return;
+    }
+    descriptors_.Distances(query.descriptor, c * kChunkBlocks,
+                           std::min(blocks, (c + 1) * kChunkBlocks), distance.data());
+  });
+  if (*gave_up) return {};
+  // The `keep` nearest rows (a non-finite distance is the farthest; ties: the earlier row),
+  // selected through a heap whose front is the farthest kept.
+  const float inf = std::numeric_limits<float>::infinity();
+  for (float& d : distance)
+    if (!std::isfinite(d)) d = inf;
+  const auto nearer = [&distance](std::size_t a, std::size_t b) {
+    return distance[a] < distance[b] || (distance[a] == distance[b] && a < b);
+  };
+  const std::size_t keep = static_cast<std::size_t>(std::max(1, config.shortlist));
+  std::vector<std::size_t> heap;
+  heap.reserve(keep);
+  std::size_t candidates = 0;
+  for (std::size_t i = 0; i < distance.size(); ++i) {
+    if (excluded && excluded(At(i))) continue;
+    ++candidates;
+    if (heap.size() < keep) {
+      heap.push_back(i);
+      std::push_heap(heap.begin(), heap.end(), nearer);
+    } else if (nearer(i, heap.front())) {
+      std::pop_heap(heap.begin(), heap.end(), nearer);
+      heap.back() = i;
+      std::push_heap(heap.begin(), heap.end(), nearer);
+    }
+  }
+  std::sort_heap(heap.begin(), heap.end(), nearer);
+  std::vector<Scored> out;
+  out.reserve(heap.size());
+  for (std::size_t i : heap)
+    out.push_back({DescriptorSimilarity(distance[i], config.similarity_config), i});
+  if (cutoff && heap.size() < candidates) *cutoff = out.back().similarity;
+  return out;
+}
+
 StatusOr<std::vector<Learner::Scored>> Learner::ScoreAll(const Representation& query,
                                                          const LearnerConfig& config,
                                                          const CancelFn& cancelled,
@@ -130,22 +181,15 @@ StatusOr<std::vector<Learner::Scored>> Learner::ScoreAll(const Representation& q
     });
     return out;
   };
-  std::vector<std::size_t> all;
-  for (std::size_t i = 0; i < entries_.size(); ++i)
-    if (!excluded || !excluded(At(i))) all.push_back(i);
-  const std::size_t n = all.size();
   if (config.similarity == SimilarityKind::kCascade) {
     // Descriptor shortlist, then the exact similarity on it.
-    std::vector<Scored> coarse = score_indices(all, SimilarityKind::kDescriptor);
+    const std::vector<Scored> coarse =
+        DescriptorShortlist(query, config, cancelled, excluded, &gave_up, cutoff);
     if (gave_up) return Cancelled("classification cancelled");
-    const std::size_t keep = std::min<std::size_t>(n, std::max(1, config.shortlist));
-    std::partial_sort(coarse.begin(), coarse.begin() + keep, coarse.end(),
-                      [](const Scored& a, const Scored& b) { return a.similarity > b.similarity; });
     std::vector<std::size_t> shortlist;
-    for (std::size_t i = 0; i < keep; ++i) shortlist.push_back(coarse[i].index);
-    if (cutoff && keep < n) *cutoff = coarse[keep - 1].similarity;
+    for (const Scored& s : coarse) shortlist.push_back(s.index);
     if (config.rerank == SimilarityKind::kCascade || config.rerank == SimilarityKind::kDescriptor) {
-      scored.assign(coarse.begin(), coarse.begin() + keep);
+      scored = coarse;
     } else {
       scored = score_indices(shortlist, config.rerank);
       if (config.fuse_descriptor)
@@ -153,6 +197,9 @@ StatusOr<std::vector<Learner::Scored>> Learner::ScoreAll(const Representation& q
           scored[i].similarity *= coarse[i].similarity;
     }
   } else {
+    std::vector<std::size_t> all;
+    for (std::size_t i = 0; i < entries_.size(); ++i)
+      if (!excluded || !excluded(At(i))) all.push_back(i);
     scored = score_indices(all, config.similarity);
   }
   if (gave_up) return Cancelled("classification cancelled");
@@ -365,6 +412,7 @@ void Learner::Add(Instance instance, IndexBuild build) {
   next_id_ = std::max(next_id_, instance.id + 1);
   Remove(instance.id);  // ids are unique: an id already held is replaced
   position_[instance.id] = entries_.size();
+  descriptors_.Append(instance.representation.descriptor);
   ClassificationRecord record = instance.record;
   entries_.push_back({std::make_shared<Instance>(std::move(instance)), record, std::move(state)});
 }
@@ -375,6 +423,7 @@ bool Learner::Remove(InstanceId id) {
   const std::size_t at = it->second;
   position_.erase(it);
   entries_.erase(entries_.begin() + static_cast<std::ptrdiff_t>(at));
+  descriptors_.Erase(at);
   for (std::size_t i = at; i < entries_.size(); ++i) position_[entries_[i].instance->id] = i;
   return true;
 }

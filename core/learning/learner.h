@@ -25,6 +25,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/descriptor/descriptor_matrix.h"
 #include "core/learning/instance.h"
 #include "core/learning/open_set.h"
 #include "core/similarity/similarity.h"
@@ -193,6 +194,12 @@ class Learner {
   StatusOr<std::vector<Scored>> ScoreAll(const Representation& query, const LearnerConfig& config,
                                          const CancelFn& cancelled, const ExcludeFn& excluded = {},
                                          double* cutoff = nullptr) const;
+  // The cascade's first stage: the config.shortlist instances (of those `excluded` keeps) with the
+  // nearest descriptors, nearest first, scored by the descriptor similarity. Sets *gave_up (and
+  // returns nothing) when cancelled() turns true; `cutoff` as for ScoreAll.
+  std::vector<Scored> DescriptorShortlist(const Representation& query, const LearnerConfig& config,
+                                          const CancelFn& cancelled, const ExcludeFn& excluded,
+                                          std::atomic<bool>* gave_up, double* cutoff) const;
   bool Acceptable(std::size_t index) const;
   bool SignificantlyPoor(const std::vector<std::string>& labels,
                          const ClassificationRecord& record) const;
@@ -218,6 +225,7 @@ class Learner {
   const Instance& At(std::size_t index) const { return *entries_[index].instance; }
   std::vector<Entry> entries_;
   std::unordered_map<InstanceId, std::size_t> position_;  // id -> index into entries_
+  DescriptorMatrix descriptors_;                          // row i: the descriptor of entries_[i]
   std::map<std::vector<std::string>, int> class_counts_;  // IB3: label sets seen while teaching
   int taught_ = 0;
   InstanceId next_id_ = 1;

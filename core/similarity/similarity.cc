@@ -41,6 +41,11 @@ std::optional<SimilarityKind> ParseSimilarityKind(const std::string& name) {
   return std::nullopt;
 }
 
+double DescriptorSimilarity(float distance, const SimilarityConfig& config) {
+  if (!std::isfinite(distance)) return 1e-9;
+  return std::max(1e-9, std::exp(-double(distance) / config.descriptor_scale));
+}
+
 double Similarity(SimilarityKind kind, const Representation& query, const Representation& instance,
                   const SimilarityConfig& config) {
   switch (kind) {
@@ -60,11 +65,9 @@ double Similarity(SimilarityKind kind, const Representation& query, const Repres
                                     config.optimal_pairing, config.primgeom_match_distance_m,
                                     config.size_weighted_pairing);
     case SimilarityKind::kDescriptor:
-    case SimilarityKind::kCascade: {
-      const float d = DescriptorDistance(query.descriptor, instance.descriptor);
-      if (!std::isfinite(d)) return 1e-9;
-      return std::max(1e-9, std::exp(-double(d) / config.descriptor_scale));
-    }
+    case SimilarityKind::kCascade:
+      return DescriptorSimilarity(DescriptorDistance(query.descriptor, instance.descriptor),
+                                  config);
   }
   return 1e-9;
 }

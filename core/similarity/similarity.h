@@ -32,6 +32,10 @@ struct SimilarityConfig {
   float descriptor_scale = 1.0f;            // kDescriptor: similarity exp(-distance/scale)
 };
 
+// kDescriptor's similarity from a DescriptorDistance: exp(-distance / descriptor_scale), at least
+// 1e-9 (and 1e-9 for a non-finite distance).
+double DescriptorSimilarity(float distance, const SimilarityConfig& config);
+
 // Not kCascade (the learner handles it). Thread-safe; query and instance need their index built.
 double Similarity(SimilarityKind kind, const Representation& query, const Representation& instance,
                   const SimilarityConfig& config);

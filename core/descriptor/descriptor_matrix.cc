@@ -1,0 +1,73 @@
+#include "core/descriptor/descriptor_matrix.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/descriptor/descriptor_layout.h"
+
+namespace affordance::core {
+namespace {
+
+using namespace descriptor_layout;
+constexpr std::size_t kLanes = DescriptorMatrix::kLanes;
+constexpr std::size_t kBlockFloats = kLanes * kDescriptorLength;
+
+// Per lane: the L1 sum over components [begin, end) of |query - row|, in component order.
+void BlockL1(const float* block, const float* query, int begin, int end, float* sums) {
+  for (std::size_t l = 0; l < kLanes; ++l) sums[l] = 0.f;
+  for (int j = begin; j < end; ++j) {
+    const float* column = block + std::size_t(j) * kLanes;
+    const float q = query[j];
+    for (std::size_t l = 0; l < kLanes; ++l) sums[l] += std::abs(q - column[l]);
+  }
+}
+
+}  // namespace
+
+float& DescriptorMatrix::At(std::size_t row, int component) {
+  return values_[(row / kLanes) * kBlockFloats + std::size_t(component) * kLanes + row % kLanes];
+}
+
+void DescriptorMatrix::Append(const std::vector<float>& descriptor) {
+  if (rows_ % kLanes == 0) values_.resize(values_.size() + kBlockFloats, 0.f);
+  const bool valid = descriptor.size() == std::size_t(kDescriptorLength);
+  for (int j = 0; j < kDescriptorLength; ++j) At(rows_, j) = valid ? descriptor[j] : 0.f;
+  valid_.push_back(valid);
+  ++rows_;
+}
+
+void DescriptorMatrix::Erase(std::size_t row) {
+  for (std::size_t r = row; r + 1 < rows_; ++r)
+    for (int j = 0; j < kDescriptorLength; ++j) At(r, j) = At(r + 1, j);
+  valid_.erase(valid_.begin() + static_cast<std::ptrdiff_t>(row));
+  --rows_;
+  if (rows_ % kLanes == 0) values_.resize(values_.size() - kBlockFloats);
+}
+
+void DescriptorMatrix::Distances(const std::vector<float>& query, std::size_t begin_block,
+                                 std::size_t end_block, float* out) const {
+  const float inf = std::numeric_limits<float>::infinity();
+  const bool query_valid = query.size() == std::size_t(kDescriptorLength);
+  float scale[kLanes], d2[kLanes], normal_pair[kLanes], variation[kLanes], axis[kLanes];
+  for (std::size_t b = begin_block; b < end_block; ++b) {
+    const std::size_t first = b * kLanes;
+    const std::size_t lanes = std::min(kLanes, rows_ - first);
+    if (!query_valid) {
+      for (std::size_t l = 0; l < lanes; ++l) out[first + l] = inf;
+      continue;
+    }
+    const float* block = values_.data() + b * kBlockFloats;
+    BlockL1(block, query.data(), kScaleBegin, kScaleEnd, scale);
+    BlockL1(block, query.data(), kD2Begin, kD2End, d2);
+    BlockL1(block, query.data(), kNormalPairBegin, kNormalPairEnd, normal_pair);
+    BlockL1(block, query.data(), kVariationBegin, kVariationEnd, variation);
+    BlockL1(block, query.data(), kAxisBegin, kAxisEnd, axis);
+    for (std::size_t l = 0; l < lanes; ++l)
+      out[first + l] = valid_[first + l] ? WeightedDistance(scale[l], d2[l], normal_pair[l],
+                                                            variation[l], axis[l])
+                                         : inf;
+  }
+}
+
+}  // namespace affordance::core
