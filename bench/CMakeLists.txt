@@ -9,7 +9,7 @@ endif()
 
 add_executable(affordance_bench main.cc bench_util.cc clouds.cc icp_pair_bench.cc
                                 kdtree_bench.cc voxel_grid_bench.cc primgeom_bench.cc
-                                knowledge_base.cc growth_bench.cc parallel_bench.cc
+                                knowledge_base.cc growth_bench.cc scale_bench.cc parallel_bench.cc
                                 mesh_render_bench.cc)
 target_include_directories(affordance_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(affordance_bench PRIVATE ${PCL_DEFINITIONS}

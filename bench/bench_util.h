@@ -42,6 +42,8 @@ void VoxelGridCase(const Options&, std::vector<CaseResult>*, std::vector<std::st
 void PrimGeomObjectCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void PrimGeomSampleCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void ClassifyGrowthCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
+void KbScaleCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
+void ShortlistRecallCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void ParallelClassifyCase(const Options&, std::vector<CaseResult>*,
                           std::vector<std::string>* notes);
 void MeshRenderCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);

@@ -62,9 +62,12 @@ bool DescribeCopy(const core::Points& raw, std::mt19937* rng, core::Representati
 
 // A second, cheap jitter of a described instance: new rigid pose of its cloud and primitives'
 // points are kept, descriptor perturbed slightly (no exact ties in the shortlist).
-core::Representation Rejittered(const core::Representation& base, std::mt19937* rng) {
-  core::Representation copy = base;
-  copy.cloud = Jittered(base.cloud, rng, 0.0005f);
+core::Representation Rejittered(const core::Representation& base, std::mt19937* rng,
+                                bool with_cloud) {
+  core::Representation copy;
+  copy.primitives = base.primitives;
+  copy.descriptor = base.descriptor;
+  if (with_cloud) copy.cloud = Jittered(base.cloud, rng, 0.0005f);
   std::normal_distribution<float> noise(0.f, 1e-3f);
   for (float& v : copy.descriptor) v += noise(*rng);
   copy.tree.reset();
@@ -148,12 +151,14 @@ const KnowledgeBasePool& SharedPool(const Options& options, std::size_t pool_siz
   return s.pool;
 }
 
-core::Instance PoolInstance(const KnowledgeBasePool& pool, std::size_t i, std::mt19937* rng) {
+core::Instance PoolInstance(const KnowledgeBasePool& pool, std::size_t i, std::mt19937* rng,
+                            bool with_cloud) {
   core::Instance inst;
   inst.id = static_cast<core::InstanceId>(i + 1);
   const auto& [rep, label] = pool.described[i % pool.described.size()];
-  inst.representation = i < pool.described.size() ? rep : Rejittered(rep, rng);
+  inst.representation = i < pool.described.size() ? rep : Rejittered(rep, rng, with_cloud);
   inst.representation.tree.reset();
+  if (!with_cloud) core::Points().swap(inst.representation.cloud);
   inst.labels = {label};
   return inst;
 }

@@ -30,8 +30,10 @@ struct KnowledgeBasePool {
 const KnowledgeBasePool& SharedPool(const Options& options, std::size_t pool_size, int queries,
                                     std::string* why);
 
-// Instance i (id i + 1) of a knowledge base drawn from the pool; its tree is not built.
-core::Instance PoolInstance(const KnowledgeBasePool& pool, std::size_t i, std::mt19937* rng);
+// Instance i (id i + 1) of a knowledge base drawn from the pool; its tree is not built. Without
+// its cloud (as a base loaded for the similarities that read none) when !with_cloud.
+core::Instance PoolInstance(const KnowledgeBasePool& pool, std::size_t i, std::mt19937* rng,
+                            bool with_cloud = true);
 
 double NowMs();
 double ResidentBytes();  // VmRSS of /proc/self/status, 0 if unknown

@@ -3,8 +3,9 @@
 // runs.
 // --only runs the cases whose name contains NAME, or any of NAME,NAME2 (icp_pair,
 // icp_pair_sample, kdtree, voxel_grid, primgeom, primgeom_sample, classify_growth,
-// parallel_classify, startup_store, store_backends, mesh_render); --max-instances skips the
-// knowledge-base sizes above N (classify_growth, startup_store, store_backends). Prints a table;
+// parallel_classify, kb_scale, shortlist_recall, startup_store, store_backends, mesh_render);
+// --max-instances skips the knowledge-base sizes above N (classify_growth, kb_scale,
+// shortlist_recall, startup_store, store_backends). Prints a table;
 // writes JSON
 // {"cases":[{"name","baseline","ours_ms","baseline_ms","ratio"(=baseline/ours), ...extra}],
 // "notes":[...]}; baseline names the peer: "pcl" (stock), "pcl-noomp", "open3d", "nanoflann",
@@ -67,6 +68,8 @@ int main(int argc, char** argv) {
       {"primgeom_sample", affordance::bench::PrimGeomSampleCase},
       {"classify_growth", affordance::bench::ClassifyGrowthCase},
       {"parallel_classify", affordance::bench::ParallelClassifyCase},
+      {"kb_scale", affordance::bench::KbScaleCase},
+      {"shortlist_recall", affordance::bench::ShortlistRecallCase},
       {"mesh_render", affordance::bench::MeshRenderCase},
 #ifdef AFFORDANCE_BENCH_HAVE_STORAGE
       {"startup_store", affordance::bench::StartupStoreCase},
