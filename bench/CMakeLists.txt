@@ -56,3 +56,9 @@ foreach(module preprocess primgeom)
     target_compile_definitions(affordance_bench PRIVATE AFFORDANCE_BENCH_HAVE_${upper}=1)
   endif()
 endforeach()
+# ClassifyScene through a running daemon over gRPC, 1 and 16 clients (bench/daemon-scene runs it).
+if(TARGET affordance_proto)
+  add_executable(affordance_daemon_load daemon_load.cc)
+  target_link_libraries(affordance_daemon_load PRIVATE affordance_proto
+                        nlohmann_json::nlohmann_json affordance_warnings)
+endif()

@@ -49,6 +49,7 @@ void ParallelClassifyCase(const Options&, std::vector<CaseResult>*,
 void MeshRenderCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 // Needs storage/ (built with AFFORDANCE_BUILD_SERVER); absent otherwise.
 void EngineBackendsCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
+void StartupScaleCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void StartupDeferredCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void StartupStoreCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void StoreBackendsCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);

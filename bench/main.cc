@@ -3,9 +3,10 @@
 // runs.
 // --only runs the cases whose name contains NAME, or any of NAME,NAME2 (icp_pair,
 // icp_pair_sample, kdtree, voxel_grid, primgeom, primgeom_sample, classify_growth,
-// parallel_classify, kb_scale, shortlist_recall, startup_store, store_backends, mesh_render);
+// parallel_classify, kb_scale, shortlist_recall, startup_store, startup_scale, store_backends,
+// mesh_render);
 // --max-instances skips the knowledge-base sizes above N (classify_growth, kb_scale,
-// shortlist_recall, startup_store, store_backends). Prints a table;
+// shortlist_recall, startup_store, startup_scale, store_backends). Prints a table;
 // writes JSON
 // {"cases":[{"name","baseline","ours_ms","baseline_ms","ratio"(=baseline/ours), ...extra}],
 // "notes":[...]}; baseline names the peer: "pcl" (stock), "pcl-noomp", "open3d", "nanoflann",
@@ -75,6 +76,7 @@ int main(int argc, char** argv) {
       {"startup_store", affordance::bench::StartupStoreCase},
       {"store_backends", affordance::bench::StoreBackendsCase},
       {"startup_deferred", affordance::bench::StartupDeferredCase},
+      {"startup_scale", affordance::bench::StartupScaleCase},
 #endif
 #ifdef AFFORDANCE_BENCH_HAVE_ENGINE
       {"engine_backends", affordance::bench::EngineBackendsCase},

@@ -121,8 +121,10 @@ StartFigures StartUpInChild(const std::string& locator, bool defer_clouds,
   return f;
 }
 
-// Writes n synthetic instances (the same for every backend) into a new store at `locator`.
-core::Status WriteBase(const std::string& locator, const KnowledgeBasePool& pool, std::size_t n) {
+// Writes n synthetic instances (the same for every backend) into a new store at `locator`; with
+// empty clouds when !with_clouds (a base too large to hold with its clouds in this process).
+core::Status WriteBase(const std::string& locator, const KnowledgeBasePool& pool, std::size_t n,
+                       bool with_clouds = true) {
   storage::StoreOptions bulk;
   bulk.durable = false;
   AFF_ASSIGN_OR_RETURN(auto store, storage::KnowledgeStore::Open(locator, bulk));
@@ -130,7 +132,7 @@ core::Status WriteBase(const std::string& locator, const KnowledgeBasePool& pool
   std::mt19937 rng(7 + n);
   for (std::size_t i = 0; i < n; ++i) {
     storage::StoredInstance s;
-    s.instance = PoolInstance(pool, i, &rng);
+    s.instance = PoolInstance(pool, i, &rng, with_clouds);
     s.metadata.name = s.instance.labels.front() + "-" + std::to_string(i);
     s.metadata.created_unix_ms = 1;
     ++snapshot.state.class_counts[s.instance.labels];
@@ -229,6 +231,75 @@ void StartupDeferredCase(const Options& options, std::vector<CaseResult>* result
   std::error_code ignored;
   std::filesystem::remove_all(templ, ignored);
   std::filesystem::remove_all(server_dir, ignored);
+}
+
+// startup_scale/N: the daemon's start-up (SQLite, the deferred path above) at 100 000 and
+// 1 000 000 instances (--max-instances caps), the instances written without their clouds: a
+// million with clouds would not fit this machine's share of memory, and the deferred start-up
+// reads no cloud before serving (its background cloud read is the part left out). No baseline
+// start-up is run (without clouds the full decode is the same work); "baseline_ms" is the 100 000
+// figure scaled linearly to N, so the ratio says how far from linear the start-up grows.
+void StartupScaleCase(const Options& options, std::vector<CaseResult>* results,
+                      std::vector<std::string>* notes) {
+  std::string why;
+  const KnowledgeBasePool& pool =
+      SharedPool(options, options.quick ? 120 : 600, options.quick ? 5 : 20, &why);
+  if (pool.described.empty()) {
+    notes->push_back("startup_scale: skipped (" + why + ")");
+    return;
+  }
+  std::string templ = (std::filesystem::temp_directory_path() / "affordance-scale-XXXXXX").string();
+  if (::mkdtemp(templ.data()) == nullptr) {
+    notes->push_back("startup_scale: skipped (cannot create a temporary directory)");
+    return;
+  }
+  double first_ms_per_instance = 0;
+  for (std::size_t n : options.quick ? std::vector<std::size_t>{1000, 10000}
+                                     : std::vector<std::size_t>{100000, 1000000}) {
+    if (options.max_instances && n > options.max_instances) continue;
+    const std::string locator = templ + "/kb-" + std::to_string(n) + ".db";
+    const double write_start = NowMs();
+    const core::Status written = WriteBase(locator, pool, n, /*with_clouds=*/false);
+    const double write_ms = NowMs() - write_start;
+    if (!written.ok()) {
+      notes->push_back("startup_scale: write: " + written.ToString());
+      break;
+    }
+    std::error_code size_error;
+    const double file_mb = std::filesystem::file_size(locator, size_error) / 1e6;
+    std::vector<double> serve;
+    StartFigures f;
+    for (int r = 0; r < 2; ++r) {
+      f = StartUpInChild(locator, /*defer_clouds=*/true, pool);
+      if (!f.ok) break;
+      serve.push_back(f.serve_ms);
+    }
+    std::filesystem::remove(locator, size_error);
+    if (!f.ok) {
+      notes->push_back(std::string("startup_scale: ") + f.error);
+      break;
+    }
+    CaseResult row;
+    row.name = "startup_scale/" + std::to_string(n);
+    row.ours_ms = Median(serve);
+    if (first_ms_per_instance == 0) first_ms_per_instance = row.ours_ms / n;
+    row.baseline_ms = first_ms_per_instance * n;
+    row.extra = {{"baseline", "linear_from_smallest"},
+                 {"synthetic", true},
+                 {"clouds", false},
+                 {"instances", f.instances},
+                 {"repeats", serve.size()},
+                 {"open_ms", f.open_ms},
+                 {"load_without_clouds_ms", f.load_ms},
+                 {"add_ms", f.add_ms},
+                 {"rss_at_serving_mb", f.rss_serving_mb},
+                 {"classify_p50_at_serving_ms", f.classify_p50_ms},
+                 {"file_mb", file_mb},
+                 {"write_ms", write_ms}};
+    results->push_back(row);
+  }
+  std::error_code ignored;
+  std::filesystem::remove_all(templ, ignored);
 }
 
 }  // namespace affordance::bench

@@ -18,6 +18,7 @@ struct ClassifyOptions {
   bool scene = false;      // the input is a whole scene: segment, then classify every object
   std::string render;      // scene: also draw the segmented scene here (.png, .svg or .pdf)
   std::vector<std::string> views;  // further views of the one FILE, fused by the daemon
+  bool profile = false;            // scene: also print the reply's per-stage profile
 };
 // Why the inputs of `classify` cannot be used (no input, FILE and --kinect, stdin twice, ...),
 // or "" when they can; a usage error.

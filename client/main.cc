@@ -55,6 +55,9 @@ int main(int argc, char** argv) {
   c->add_option("--render", classify.render,
                 "with --scene: draw the segmented scene (.png, .svg or .pdf)")
       ->needs("--scene");
+  c->add_flag("--profile", classify.profile,
+              "with --scene: print where the daemon spent the call's time, stage by stage")
+      ->needs("--scene");
 
   ac::CaptureOptions capture;
   auto* cap = app.add_subcommand("capture", "save a frame from the daemon's Kinect as PCD");

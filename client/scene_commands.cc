@@ -76,6 +76,27 @@ json SceneJson(const std::string& source, const v1::ClassifySceneResponse& r) {
             {"total", t.total_ms()}}}};
 }
 
+// The reply's per-stage profile (ms), in the order the daemon runs the stages.
+json ProfileJson(const v1::SceneProfile& p) {
+  return json::array(
+      {json::array({"capture", p.capture_ms()}), json::array({"decode", p.decode_ms()}),
+       json::array({"segment.voxel_grid", p.segment_voxel_grid_ms()}),
+       json::array({"segment.support", p.segment_support_ms()}),
+       json::array({"segment.clusters", p.segment_clusters_ms()}),
+       json::array({"segment.merge", p.segment_merge_ms()}),
+       json::array({"segment.objects", p.segment_objects_ms()}),
+       json::array({"describe.preprocess", p.describe_preprocess_ms()}),
+       json::array({"describe.features", p.describe_features_ms()}),
+       json::array({"classify", p.classify_ms()}),
+       json::array({"encode_cloud", p.encode_cloud_ms()}), json::array({"total", p.total_ms()})});
+}
+
+void PrintProfile(const v1::SceneProfile& p) {
+  std::printf("  profile (ms):\n");
+  for (const json& stage : ProfileJson(p))
+    std::printf("    %-20s %9.2f\n", stage[0].get<std::string>().c_str(), stage[1].get<double>());
+}
+
 // What the render writes above an object: its predicted label set, else its best label.
 std::string ObjectCaption(const v1::SceneObject& o) {
   if (!o.label().empty()) return AnswerText(o.label(), o.nearest_label(), o.confidence());
@@ -212,9 +233,15 @@ int RunClassifyScene(const GlobalOptions& global, const ClassifyOptions& options
   if (global.json) {
     json out = SceneJson(source, response);
     if (!options.render.empty()) out["render"] = options.render;
+    if (options.profile) {
+      json stages = json::object();
+      for (const json& stage : ProfileJson(response.profile())) stages[stage[0]] = stage[1];
+      out["profile_ms"] = stages;
+    }
     std::cout << out.dump() << "\n";
   } else {
     PrintScene(source, response);
+    if (options.profile) PrintProfile(response.profile());
     if (!options.render.empty()) std::printf("  rendered to %s\n", options.render.c_str());
   }
   return kExitOk;

@@ -107,6 +107,7 @@ core::StatusOr<SceneResult> KnowledgeEngine::ClassifyScene(const core::Cloud& cl
   AFF_ASSIGN_OR_RETURN(core::SceneSegmentation segmentation,
                        core::SegmentScene(cloud, config_.scene));
   result.segment_ms = MsSince(segment_start);
+  result.segment_profile = segmentation.profile;
   result.has_support = segmentation.has_support;
   result.support = segmentation.support;
 
@@ -114,10 +115,12 @@ core::StatusOr<SceneResult> KnowledgeEngine::ClassifyScene(const core::Cloud& cl
     if (cancel()) return ExplainStop(core::Cancelled("cancelled while classifying the scene"));
     SceneObjectResult& answer = result.objects.emplace_back();
     const auto describe_start = Clock::now();
-    DescribeTiming unused;
-    auto representation = DescribeTimed(ObjectCloud(cloud, object), config_.pipeline, &unused);
+    DescribeTiming stages;
+    auto representation = DescribeTimed(ObjectCloud(cloud, object), config_.pipeline, &stages);
     answer.object = std::move(object);
     result.describe_ms += MsSince(describe_start);
+    result.preprocess_ms += stages.preprocess_ms;
+    result.features_ms += stages.describe_ms;
     if (!representation.ok()) {
       answer.error = representation.status();
       continue;

@@ -208,10 +208,16 @@ grpc::Status AffordanceService::ClassifyScene(grpc::ServerContext* context,
         response->mutable_timing()->set_capture_ms(capture_ms);
         response->mutable_timing()->set_decode_ms(MsSince(start) - capture_ms);
         AFF_RETURN_IF_ERROR(ClassifySceneInto(cloud, request->options(), context, response));
+        const auto encode_start = Clock::now();
         if (request->include_cloud()) {
           response->set_cloud_pcd(core::WritePcd(cloud, core::PcdEncoding::kBinary));
         }
+        v1::SceneProfile* profile = response->mutable_profile();
+        profile->set_encode_cloud_ms(MsSince(encode_start));
+        profile->set_capture_ms(capture_ms);
+        profile->set_decode_ms(response->timing().decode_ms());
         response->mutable_timing()->set_total_ms(MsSince(start));
+        profile->set_total_ms(response->timing().total_ms());
         return core::Status::Ok();
       });
 }
@@ -236,6 +242,8 @@ grpc::Status AffordanceService::Capture(grpc::ServerContext* context,
     AFF_RETURN_IF_ERROR(ClassifySceneInto(cloud, request->options(), context, scene));
     scene->mutable_timing()->set_capture_ms(capture_ms);
     scene->mutable_timing()->set_total_ms(capture_ms + MsSince(start));
+    scene->mutable_profile()->set_capture_ms(capture_ms);
+    scene->mutable_profile()->set_total_ms(scene->timing().total_ms());
     return core::Status::Ok();
   });
 }

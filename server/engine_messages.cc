@@ -108,6 +108,15 @@ void ToProto(const engine::SceneResult& result, v1::ClassifySceneResponse* out) 
   timing->set_segment_ms(result.segment_ms);
   timing->set_describe_ms(result.describe_ms);
   timing->set_classify_ms(result.classify_ms);
+  v1::SceneProfile* profile = out->mutable_profile();
+  profile->set_segment_voxel_grid_ms(result.segment_profile.voxel_grid_ms);
+  profile->set_segment_support_ms(result.segment_profile.support_ms);
+  profile->set_segment_clusters_ms(result.segment_profile.clusters_ms);
+  profile->set_segment_merge_ms(result.segment_profile.merge_ms);
+  profile->set_segment_objects_ms(result.segment_profile.objects_ms);
+  profile->set_describe_preprocess_ms(result.preprocess_ms);
+  profile->set_describe_features_ms(result.features_ms);
+  profile->set_classify_ms(result.classify_ms);
 }
 
 void ToProto(const engine::InstancePage& page, v1::ListInstancesResponse* out) {

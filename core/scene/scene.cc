@@ -13,6 +13,7 @@
 #include "core/scene/support_hull.h"
 #include "core/scene/voxel_grid.h"
 #include "core/search/euclidean_clusters.h"
+#include "core/util/lap_clock.h"
 
 namespace affordance::core {
 namespace {
@@ -104,6 +105,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
                            std::to_string(cloud.height));
   }
   if (cloud.points.size() > 0xffffffffu) return ResourceExhausted("cloud too large");
+  LapClock clock;
   const Points& points = cloud.points;
   std::vector<std::uint32_t> valid;
   valid.reserve(points.size());
@@ -117,6 +119,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
   const std::size_t voxels = grid.centroids.size();
 
   SceneSegmentation result;
+  result.profile.voxel_grid_ms = clock.Lap();
   std::vector<bool> keep(voxels, true);
   std::optional<PlaneFit> support = FindSupport(grid.centroids, config);
   if (support) {
@@ -143,6 +146,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
       kept_voxel.push_back(v);
     }
   }
+  result.profile.support_ms = clock.Lap();
   std::vector<Eigen::Vector3f> colour;  // mean RGB per kept voxel
   const bool use_colour = (config.max_colour_distance > 0 ||
                            (config.split_concave && config.junction_colour_distance > 0)) &&
@@ -197,6 +201,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     }
     segments.push_back(std::move(indices));
   }
+  result.profile.clusters_ms = clock.Lap();
   if (config.merge_occluded && cloud.organized()) {
     scene_internal::OcclusionMergeOptions options;
     options.occluder_margin_m = config.occluder_margin_m;
@@ -213,6 +218,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     MergeGroups(scene_internal::ContainmentGroups(points, segments, result.support, options),
                 &segments);
   }
+  result.profile.merge_ms = clock.Lap();
   for (auto& indices : segments) {
     if (indices.empty()) continue;
     SceneObject object;
@@ -227,6 +233,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
                    [](const SceneObject& a, const SceneObject& b) {
                      return a.indices.size() > b.indices.size();
                    });
+  result.profile.objects_ms = clock.Lap();
   return result;
 }
 

@@ -98,10 +98,20 @@ struct SupportPlane {
   float SignedHeight(const Eigen::Vector3f& p) const { return normal.dot(p) + offset; }
 };
 
+// Where SegmentScene spent its time, stage by stage (consecutive, non-overlapping), in ms.
+struct SegmentationProfile {
+  double voxel_grid_ms = 0;  // valid points, voxel grid
+  double support_ms = 0;     // support plane RANSAC, the points above it within its hull
+  double clusters_ms = 0;    // colours, clustering (convex segments or Euclidean components)
+  double merge_ms = 0;       // occlusion and containment merges
+  double objects_ms = 0;     // size limits, boxes, ordering
+};
+
 struct SceneSegmentation {
   std::vector<SceneObject> objects;  // largest first
   bool has_support = false;          // false: no plane found, everything valid was clustered
   SupportPlane support;
+  SegmentationProfile profile;
 };
 
 // InvalidArgument for a bad config, an organized cloud whose size is not width*height, or a cloud

@@ -400,5 +400,69 @@ TEST_F(FakenectDaemonTest, RecordWritesFramesAndAManifestWithAFileColumn) {
   EXPECT_EQ(daemon.Stop(), 0) << daemon.log();
 }
 
+// The reply's profile: every stage present, non-negative, consistent with the coarse timing, and
+// all of them together no more than the call's total; `--profile` prints them.
+TEST_F(SceneDaemonTest, TheProfilesStagesAreNonNegativeAndSumToAtMostTheTotal) {
+  Daemon daemon(dir_.path(), kConfig);
+  daemon.Start();
+  ASSERT_TRUE(daemon.WaitServing()) << daemon.log();
+  auto stub = daemon.Stub();
+  TeachSample(*stub);
+
+  v1::ClassifySceneResponse r;
+  grpc::Status status = ClassifyScene(*stub, ReadFile(kFrame), &r, /*include_cloud=*/true);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_TRUE(r.has_profile());
+  ASSERT_GT(r.objects_size(), 0);
+  const v1::SceneProfile& p = r.profile();
+  const std::vector<std::pair<const char*, double>> stages = {
+      {"capture", p.capture_ms()},
+      {"decode", p.decode_ms()},
+      {"segment_voxel_grid", p.segment_voxel_grid_ms()},
+      {"segment_support", p.segment_support_ms()},
+      {"segment_clusters", p.segment_clusters_ms()},
+      {"segment_merge", p.segment_merge_ms()},
+      {"segment_objects", p.segment_objects_ms()},
+      {"describe_preprocess", p.describe_preprocess_ms()},
+      {"describe_features", p.describe_features_ms()},
+      {"classify", p.classify_ms()},
+      {"encode_cloud", p.encode_cloud_ms()}};
+  double sum = 0;
+  for (const auto& [name, ms] : stages) {
+    EXPECT_GE(ms, 0.0) << name;
+    sum += ms;
+  }
+  EXPECT_LE(sum, p.total_ms());
+  EXPECT_EQ(p.total_ms(), r.timing().total_ms());
+  EXPECT_EQ(p.decode_ms(), r.timing().decode_ms());
+  EXPECT_EQ(p.classify_ms(), r.timing().classify_ms());
+  EXPECT_EQ(p.capture_ms(), 0.0);  // an upload
+  // A 640x480 frame with objects on a table: the grid, the plane and the clusters took time, and
+  // the segmentation's stages lie inside its own time, the describe stages inside describe's.
+  EXPECT_GT(p.segment_voxel_grid_ms(), 0.0);
+  EXPECT_GT(p.segment_support_ms(), 0.0);
+  EXPECT_GT(p.segment_clusters_ms(), 0.0);
+  EXPECT_GT(p.describe_features_ms(), 0.0);
+  EXPECT_GT(p.encode_cloud_ms(), 0.0);  // include_cloud
+  EXPECT_LE(p.segment_voxel_grid_ms() + p.segment_support_ms() + p.segment_clusters_ms() +
+                p.segment_merge_ms() + p.segment_objects_ms(),
+            r.timing().segment_ms());
+  EXPECT_LE(p.describe_preprocess_ms() + p.describe_features_ms(), r.timing().describe_ms());
+
+  CommandResult text = daemon.Cli({"classify", "--scene", kFrame, "--profile"});
+  EXPECT_EQ(text.exit_code, 0) << text.err;
+  for (const char* line : {"profile (ms):", "segment.clusters", "describe.features", "total"})
+    EXPECT_NE(text.out.find(line), std::string::npos) << line << " in " << text.out;
+  CommandResult json_out = daemon.Cli({"--json", "classify", "--scene", kFrame, "--profile"});
+  ASSERT_EQ(json_out.exit_code, 0) << json_out.err;
+  const json j = json::parse(json_out.out);
+  ASSERT_TRUE(j.contains("profile_ms")) << json_out.out;
+  EXPECT_EQ(j["profile_ms"].size(), stages.size() + 1);  // and the total
+  for (const auto& [name, ms] : j["profile_ms"].items()) EXPECT_GE(ms.get<double>(), 0.0) << name;
+  // Without --scene the flag is a usage error.
+  EXPECT_NE(daemon.Cli({"classify", kFrame, "--profile"}).exit_code, 0);
+  EXPECT_EQ(daemon.Stop(), 0) << daemon.log();
+}
+
 }  // namespace
 }  // namespace affordance::testing
