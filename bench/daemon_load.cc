@@ -60,6 +60,7 @@ bool Teach(const std::string& target, const std::string& csv, int instances) {
   std::getline(in, line);  // header file,label
   std::vector<std::pair<std::string, std::string>> objects;
   while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files
     const auto comma = line.find(',');
     if (comma == std::string::npos) continue;
     objects.emplace_back(ReadFile((dir / line.substr(0, comma)).string()), line.substr(comma + 1));

@@ -87,7 +87,7 @@ json ProfileJson(const v1::SceneProfile& p) {
        json::array({"segment.objects", p.segment_objects_ms()}),
        json::array({"describe.preprocess", p.describe_preprocess_ms()}),
        json::array({"describe.features", p.describe_features_ms()}),
-       json::array({"classify", p.classify_ms()}),
+       json::array({"classify", p.classify_ms()}), json::array({"review", p.review_ms()}),
        json::array({"encode_cloud", p.encode_cloud_ms()}), json::array({"total", p.total_ms()})});
 }
 

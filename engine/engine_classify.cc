@@ -141,8 +141,10 @@ core::StatusOr<SceneResult> KnowledgeEngine::ClassifyScene(const core::Cloud& cl
       continue;
     }
     answer.classification = std::move(classification).value();
+    const auto review_start = Clock::now();
     OfferForReview(representation->cloud, *answer.classification,
                    "scene object " + std::to_string(result.objects.size() - 1));
+    result.review_ms += MsSince(review_start);
   }
   return result;
 }

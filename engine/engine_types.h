@@ -89,6 +89,7 @@ struct SceneResult {
   double segment_ms = 0, describe_ms = 0, classify_ms = 0;
   core::SegmentationProfile segment_profile;  // segment_ms by stage
   double preprocess_ms = 0, features_ms = 0;  // of describe_ms, summed over the objects
+  double review_ms = 0;  // offering uncertain answers to the review queue (its durable writes)
 };
 
 // Forget one instance by id, or every instance carrying a label; dry_run only names them.

@@ -117,6 +117,7 @@ void ToProto(const engine::SceneResult& result, v1::ClassifySceneResponse* out) 
   profile->set_describe_preprocess_ms(result.preprocess_ms);
   profile->set_describe_features_ms(result.features_ms);
   profile->set_classify_ms(result.classify_ms);
+  profile->set_review_ms(result.review_ms);
 }
 
 void ToProto(const engine::InstancePage& page, v1::ListInstancesResponse* out) {

@@ -426,6 +426,7 @@ TEST_F(SceneDaemonTest, TheProfilesStagesAreNonNegativeAndSumToAtMostTheTotal) {
       {"describe_preprocess", p.describe_preprocess_ms()},
       {"describe_features", p.describe_features_ms()},
       {"classify", p.classify_ms()},
+      {"review", p.review_ms()},
       {"encode_cloud", p.encode_cloud_ms()}};
   double sum = 0;
   for (const auto& [name, ms] : stages) {
