@@ -108,17 +108,20 @@ void KbScaleCase(const Options& options, std::vector<CaseResult>* results,
       ms.push_back(NowMs() - start);
       if (!c.ok()) notes->push_back("kb_scale: " + c.status().message());
     }
-    // The exhaustive rerank: 500 instances spread over the base, the mean scaled to n.
+    // The exhaustive rerank: 500 instances drawn at random (fixed seed: every described object is
+    // as likely), the mean scaled to n.
     const std::vector<std::shared_ptr<const core::Instance>> all = base.learner.instances();
+    std::mt19937 pick(11);
+    std::uniform_int_distribution<std::size_t> any(0, n - 1);
+    std::vector<std::size_t> sample(std::min<std::size_t>(500, n));
+    for (std::size_t& i : sample) i = any(pick);
     std::vector<double> exhaustive_ms;
     for (int qi = 0; qi < std::min<int>(3, pool.queries.size()); ++qi) {
-      const std::size_t stride = std::max<std::size_t>(1, n / 500);
-      std::size_t count = 0;
       const double start = NowMs();
-      for (std::size_t i = 0; i < n; i += stride, ++count)
+      for (std::size_t i : sample)
         (void)core::Similarity(defaults.rerank, pool.queries[qi], all[i]->representation,
                                defaults.similarity_config);
-      exhaustive_ms.push_back((NowMs() - start) / count * n);
+      exhaustive_ms.push_back((NowMs() - start) / sample.size() * n);
     }
     CaseResult row;
     row.name = "kb_scale/" + std::to_string(n);
