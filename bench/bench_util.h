@@ -42,11 +42,14 @@ void VoxelGridCase(const Options&, std::vector<CaseResult>*, std::vector<std::st
 void PrimGeomObjectCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void PrimGeomSampleCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void ClassifyGrowthCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
+void KbScaleCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
+void ShortlistRecallCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void ParallelClassifyCase(const Options&, std::vector<CaseResult>*,
                           std::vector<std::string>* notes);
 void MeshRenderCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 // Needs storage/ (built with AFFORDANCE_BUILD_SERVER); absent otherwise.
 void EngineBackendsCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
+void StartupScaleCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void StartupDeferredCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void StartupStoreCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
 void StoreBackendsCase(const Options&, std::vector<CaseResult>*, std::vector<std::string>* notes);
