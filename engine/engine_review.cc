@@ -46,17 +46,20 @@ void KnowledgeEngine::OfferForReview(const core::Points& object,
     s.guesses.push_back(classification.labels[i]);
   item.cloud.points = object;
   item.cloud.width = static_cast<std::uint32_t>(object.size());
-  auto added = reviews_.Add(std::move(item));
-  if (!added.ok()) spdlog::warn("review queue: not kept: {}", added.status().message());
+  if (!review_writer_.Offer(std::move(item)))
+    spdlog::warn("review queue: an uncertain answer was not kept ({} writes already waiting)",
+                 config_.review.max_entries);
 }
 
 core::StatusOr<std::vector<ReviewSummary>> KnowledgeEngine::ListReviews() const {
   AFF_RETURN_IF_ERROR(CheckServing());
+  review_writer_.WaitForPending();
   return reviews_.List();
 }
 
 core::StatusOr<ReviewItem> KnowledgeEngine::GetReview(std::int64_t id) const {
   AFF_RETURN_IF_ERROR(CheckServing());
+  review_writer_.WaitForPending();
   return reviews_.Get(id);
 }
 
@@ -84,6 +87,7 @@ core::StatusOr<TeachResult> KnowledgeEngine::TeachReview(std::int64_t id,
 core::Status KnowledgeEngine::DropReview(std::int64_t id) {
   AFF_RETURN_IF_ERROR(CheckServing());
   AFF_RETURN_IF_ERROR(CheckStoreReachable());
+  review_writer_.WaitForPending();
   return reviews_.Remove(id);
 }
 

@@ -24,7 +24,8 @@ KnowledgeEngine::KnowledgeEngine(server::DaemonConfig config,
       store_(std::move(store)),
       learner_(config_.learner),
       calibration_(config_.open_set),
-      reviews_(config_.review, store_.get()) {}
+      reviews_(config_.review, store_.get()),
+      review_writer_(&reviews_, static_cast<std::size_t>(config_.review.max_entries)) {}
 
 KnowledgeEngine::~KnowledgeEngine() { Close(); }
 
@@ -127,6 +128,7 @@ void KnowledgeEngine::Close() {
   clouds_stop_ = true;
   if (follower_.joinable()) follower_.join();
   if (cloud_loader_.joinable()) cloud_loader_.join();
+  review_writer_.Stop();  // what is waiting is written before the store closes
   reviews_.Detach();
   std::unique_lock lock(mutex_);
   store_.reset();

@@ -51,6 +51,7 @@
 #include "core/status.h"
 #include "engine/engine_types.h"
 #include "engine/review_queue.h"
+#include "engine/review_writer.h"
 #include "storage/knowledge_store.h"
 
 namespace affordance::engine {
@@ -212,7 +213,8 @@ class KnowledgeEngine {
   std::atomic<bool> follow_stop_{false};
   std::atomic<bool> following_{false};
   std::thread follower_;
-  ReviewQueue reviews_;  // after store_: it writes through it
+  ReviewQueue reviews_;         // after store_: it writes through it
+  ReviewWriter review_writer_;  // after reviews_: writes into it
 
   // Clouds deferred at Load: the stored point counts of instances whose cloud is not loaded yet
   // (guarded by mutex_), and the loader's state.

@@ -1,5 +1,6 @@
 // engine::ReviewQueue on a real SQLite store: the item encoding round-trips, the bounds evict the
-// oldest, the queue survives a reopen, and an unreadable item is dropped with a warning.
+// oldest, the queue survives a reopen, and an unreadable item is dropped with a warning; its
+// writer thread (engine::ReviewWriter) keeps the offered items in order and loses none on Stop.
 #include "engine/review_queue.h"
 
 #include <gtest/gtest.h>
@@ -7,6 +8,7 @@
 #include <filesystem>
 
 #include "core/learning/open_set.h"
+#include "engine/review_writer.h"
 #include "storage/knowledge_store.h"
 
 namespace affordance::engine {
@@ -167,6 +169,41 @@ TEST_F(ReviewQueueTest, ADetachedQueueIsUnavailable) {
   queue.Detach();
   EXPECT_EQ(queue.Add(MakeItem(10, "unknown")).status().code(), core::StatusCode::kUnavailable);
   EXPECT_EQ(queue.Load().status().code(), core::StatusCode::kUnavailable);
+}
+
+TEST_F(ReviewQueueTest, TheWriterKeepsOfferedItemsInOrderAndStopWritesWhatIsWaiting) {
+  {
+    ReviewQueue queue(config_, store_.get());
+    ReviewWriter writer(&queue, 8);
+    for (int i = 0; i < 5; ++i) EXPECT_TRUE(writer.Offer(MakeItem(10 + i, "unknown")));
+    writer.WaitForPending();
+    EXPECT_EQ(Ids(queue), (std::vector<std::int64_t>{1, 2, 3, 4, 5}));
+    EXPECT_EQ(queue.Get(5)->cloud.size(), 14u);
+    for (int i = 0; i < 3; ++i) EXPECT_TRUE(writer.Offer(MakeItem(50, "box")));
+    writer.Stop();  // no wait: Stop itself writes the three still waiting
+    EXPECT_FALSE(writer.Offer(MakeItem(10, "unknown")));
+    EXPECT_EQ(writer.dropped(), 1u);
+  }
+  Reopen();
+  ReviewQueue reopened(config_, store_.get());
+  ASSERT_TRUE(reopened.Load().ok());
+  EXPECT_EQ(Ids(reopened), (std::vector<std::int64_t>{1, 2, 3, 4, 5, 6, 7, 8}));
+}
+
+TEST_F(ReviewQueueTest, TheWriterDropsOffersBeyondItsBoundAndLogsFailedWrites) {
+  ReviewQueue queue(config_, store_.get());
+  ReviewWriter full(&queue, 0);  // no room at all: every offer is refused
+  EXPECT_FALSE(full.Offer(MakeItem(10, "unknown")));
+  EXPECT_FALSE(full.Offer(MakeItem(10, "unknown")));
+  EXPECT_EQ(full.dropped(), 2u);
+  queue.Detach();  // a write that fails (the store is closed) is logged, and the writer goes on
+  ReviewWriter writer(&queue, 4);
+  EXPECT_TRUE(writer.Offer(MakeItem(10, "unknown")));
+  writer.WaitForPending();
+  EXPECT_TRUE(queue.List().empty());
+  EXPECT_TRUE(writer.Offer(MakeItem(10, "unknown")));
+  writer.WaitForPending();
+  EXPECT_EQ(writer.dropped(), 0u);
 }
 
 }  // namespace
