@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/capture/depth_to_cloud.h"
+#include "core/virtual_sensor/sensor_render.h"
 
 namespace affordance::core {
 namespace {
@@ -184,19 +185,17 @@ StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
                                         const Eigen::Isometry3f& camera_from_world,
                                         const KinectModelConfig& config, std::uint64_t seed) {
   AFF_RETURN_IF_ERROR(config.Validate());
-  for (const PlacedMesh& placed : scene)
-    if (placed.mesh == nullptr) return InvalidArgument("virtual Kinect: scene holds no mesh");
   const ImageSize size = config.size;
   const CameraIntrinsics& k = config.intrinsics;
   DepthRender render;
-  Rasterize(scene, camera_from_world, k, size, &render);
+  AFF_RETURN_IF_ERROR(
+      RenderForSensor(scene, camera_from_world, k, size, "virtual Kinect", &render));
   const std::vector<bool> shadow = ProjectorShadow(config, render);
 
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<float> uniform(0.f, 1.f);
   std::normal_distribution<float> gauss(0.f, 1.f);
-  const float cos_start = std::cos(config.grazing_start_deg * static_cast<float>(M_PI) / 180);
-  const float cos_end = std::cos(config.grazing_end_deg * static_cast<float>(M_PI) / 180);
+  const GrazingDropout grazing(config.grazing_start_deg, config.grazing_end_deg);
 
   // Which pixels return a reading at all (before the lateral blur moves them about).
   const std::size_t pixels = render.depth.size();
@@ -206,14 +205,7 @@ StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
       const std::size_t i = std::size_t(v) * size.width + u;
       const float z = render.depth[i];
       if (!std::isfinite(z) || shadow[i]) continue;
-      const Eigen::Vector3f ray((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.f);
-      const float cos_incidence =
-          std::abs(render.face_normal[render.face[i]].dot(ray)) / ray.norm();
-      if (cos_incidence < cos_start) {
-        const float keep =
-            cos_start > cos_end ? (cos_incidence - cos_end) / (cos_start - cos_end) : 0.f;
-        if (uniform(rng) >= keep) continue;
-      }
+      if (!grazing.Returns(render, k, u, v, i, rng, uniform)) continue;
       depth[i] = z;
     }
   }

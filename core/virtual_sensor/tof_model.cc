@@ -4,6 +4,8 @@
 #include <cmath>
 #include <random>
 
+#include "core/virtual_sensor/sensor_render.h"
+
 namespace affordance::core {
 
 Status TofModelConfig::Validate() const {
@@ -30,18 +32,15 @@ StatusOr<SimulatedFrame> SimulateTof(const std::vector<PlacedMesh>& scene,
                                      const Eigen::Isometry3f& camera_from_world,
                                      const TofModelConfig& config, std::uint64_t seed) {
   AFF_RETURN_IF_ERROR(config.Validate());
-  for (const PlacedMesh& placed : scene)
-    if (placed.mesh == nullptr) return InvalidArgument("virtual ToF: scene holds no mesh");
   const ImageSize size = config.size;
   const CameraIntrinsics& k = config.intrinsics;
   DepthRender render;
-  Rasterize(scene, camera_from_world, k, size, &render);
+  AFF_RETURN_IF_ERROR(RenderForSensor(scene, camera_from_world, k, size, "virtual ToF", &render));
 
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<float> uniform(0.f, 1.f);
   std::normal_distribution<float> gauss(0.f, 1.f);
-  const float cos_start = std::cos(config.grazing_start_deg * static_cast<float>(M_PI) / 180);
-  const float cos_end = std::cos(config.grazing_end_deg * static_cast<float>(M_PI) / 180);
+  const GrazingDropout grazing(config.grazing_start_deg, config.grazing_end_deg);
 
   SimulatedFrame out;
   out.frame.width = static_cast<std::uint32_t>(size.width);
@@ -56,14 +55,7 @@ StatusOr<SimulatedFrame> SimulateTof(const std::vector<PlacedMesh>& scene,
       const std::size_t i = std::size_t(v) * size.width + u;
       float z = render.depth[i];
       if (!std::isfinite(z)) continue;
-      const Eigen::Vector3f ray((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.f);
-      const float cos_incidence =
-          std::abs(render.face_normal[render.face[i]].dot(ray)) / ray.norm();
-      if (cos_incidence < cos_start) {
-        const float keep =
-            cos_start > cos_end ? (cos_incidence - cos_end) / (cos_start - cos_end) : 0.f;
-        if (uniform(rng) >= keep) continue;
-      }
+      if (!grazing.Returns(render, k, u, v, i, rng, uniform)) continue;
       if (uniform(rng) < config.dropout) continue;
       // The deepest 4-neighbour across an edge (nothing hit counts as no edge: no return mixes).
       float behind = z;
