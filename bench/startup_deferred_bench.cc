@@ -52,7 +52,9 @@ StartFigures StartUp(const std::string& locator, bool defer_clouds, const Knowle
   StartFigures f;
   const double rss_before = ResidentBytes();
   const double start = NowMs();
-  auto store = storage::KnowledgeStore::Open(locator);
+  storage::StoreOptions as_the_daemon;
+  as_the_daemon.check_while_loading = true;
+  auto store = storage::KnowledgeStore::Open(locator, as_the_daemon);
   if (!store.ok()) return Fail(&f, store.status()), f;
   f.open_ms = NowMs() - start;
   double t = NowMs();

@@ -166,11 +166,13 @@ class Daemon {
     return StartServer(*credentials);
   }
 
-  // Opening (quick_check) and loading are timed and logged separately.
+  // Opening and loading are timed and logged separately; SQLite's quick_check runs beside the
+  // load (StoreOptions::check_while_loading), so its time is part of the load's.
   bool OpenStore() {
     const auto open_start = std::chrono::steady_clock::now();
     storage::StoreOptions store_options;
-    store_options.exclusive = true;  // one daemon per store
+    store_options.exclusive = true;            // one daemon per store
+    store_options.check_while_loading = true;  // quick_check on a second core while loading
     store_options.statement_timeout_ms = config_.postgresql.statement_timeout_ms;
     store_options.max_connections = config_.postgresql.max_connections;
     store_options.connect_timeout_s = config_.postgresql.connect_timeout_s;

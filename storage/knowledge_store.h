@@ -46,6 +46,14 @@ struct LearnerState {
 struct StoreOptions {
   int busy_timeout_ms = 5000;       // SQLite only
   bool quick_check_on_open = true;  // SQLite only
+  // SQLite only, with quick_check_on_open: the check runs on a connection of its own, on a
+  // second thread, while the caller loads. Open returns before it ends; LoadAll,
+  // LoadAllWithoutClouds, ChangesSince and LoadLearnerState read meanwhile, and the load calls
+  // return the check's DataLoss after reading; every other call (every write) waits for the
+  // check first and fails with its DataLoss. A start-up then takes about the longer of the two
+  // instead of their sum (bench/startup_deferred_bench.cc, startup_scale). A store needing a
+  // migration or a checksum stamp is checked before that write, as without it.
+  bool check_while_loading = false;
   // false: NotFound when there is no file (SQLite) or no knowledge base in the database.
   bool create_if_missing = true;
   // Opens the store read-only (inspection tools): writes fail with FailedPrecondition, and a

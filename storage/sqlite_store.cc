@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <future>
 #include <mutex>
 #include <thread>
 
@@ -79,6 +80,16 @@ Status RunCheck(Database& db, const std::string& pragma) {
   return core::DataLoss(pragma + " failed: " + findings);
 }
 
+// quick_check on a read-only connection of its own (a WAL reader: it blocks no writer), for
+// StoreOptions::check_while_loading. DataLoss naming `path` when the file fails it.
+Status QuickCheckOnOwnConnection(const std::string& path, int busy_timeout_ms) {
+  AFF_ASSIGN_OR_RETURN(auto db, Database::Open(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX));
+  sqlite3_busy_timeout(db.get(), busy_timeout_ms);
+  Status check = RunCheck(db, "PRAGMA quick_check");
+  if (!check.ok()) return Status(check.code(), path + ": " + check.message());
+  return Status::Ok();
+}
+
 // The first column of every row a bound statement answers, as instance ids.
 core::StatusOr<std::vector<core::InstanceId>> ColumnIds(Statement& statement) {
   std::vector<core::InstanceId> ids;
@@ -97,6 +108,10 @@ struct SqliteStore::Impl {
   Database db;                      // declared first: destroyed after the statements
   mutable std::mutex mu;            // one user of the connection and its statements at a time
   OwnCommits own_commits;
+  // StoreOptions::check_while_loading: the quick_check running on its own connection, and its
+  // answer once taken. Read and written under mu.
+  std::future<Status> open_check;
+  Status open_check_status;
   Statement insert_instance, insert_label, insert_representation, update_record, delete_instance,
       upsert_state, bump_change, insert_change;
 
@@ -125,6 +140,13 @@ struct SqliteStore::Impl {
       *spec.statement = std::move(statement);
     }
     return Status::Ok();
+  }
+
+  // The answer of the open check (OK when none runs), waiting for it if it is still running.
+  // Under mu.
+  Status AwaitOpenCheck() {
+    if (open_check.valid()) open_check_status = open_check.get();
+    return open_check_status;
   }
 
   // Takes the next change sequence (inside the caller's write transaction).
@@ -208,6 +230,7 @@ struct SqliteStore::Impl {
                       std::string(rows.ColumnText(3)), std::string(rows.ColumnText(4)), labels));
     }
     if (stamps.empty()) return Status::Ok();
+    AFF_RETURN_IF_ERROR(AwaitOpenCheck());  // never write into a file that failed its check
     AFF_ASSIGN_OR_RETURN(
         auto update,
         Statement::Prepare(db.get(), "UPDATE instances SET metadata_crc32 = ?2 WHERE id = ?1"));
@@ -355,11 +378,12 @@ StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::string& path
   if (!version.ok())
     return Status(version.status().code(), path + ": " + version.status().message());
   AFF_RETURN_IF_ERROR(ConfigureConnection(db, options));
-  if (options.quick_check_on_open) {
+  const bool migrating = *version < CurrentSchemaVersion();
+  if (options.quick_check_on_open && (!options.check_while_loading || migrating)) {
     Status check = RunCheck(db, "PRAGMA quick_check");
     if (!check.ok()) return Status(check.code(), path + ": " + check.message());
   }
-  if (*version < CurrentSchemaVersion()) {
+  if (migrating) {
     if (options.read_only) {
       return core::FailedPrecondition(
           path + ": database schema v" + std::to_string(*version) + " needs migrating to v" +
@@ -373,6 +397,10 @@ StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::string& path
   store->path_ = path;
   store->impl_ = std::make_unique<Impl>();
   store->impl_->options = options;
+  if (options.quick_check_on_open && options.check_while_loading && !migrating) {
+    store->impl_->open_check =
+        std::async(std::launch::async, QuickCheckOnOwnConnection, path, options.busy_timeout_ms);
+  }
   store->impl_->db = std::move(db);
   store->impl_->lock = std::move(lock);
   AFF_RETURN_IF_ERROR(store->impl_->Prepare());
@@ -384,17 +412,22 @@ SqliteStore::~SqliteStore() = default;
 
 StatusOr<std::vector<StoredInstance>> SqliteStore::LoadAll() const {
   std::lock_guard<std::mutex> lock(impl_->mu);
-  return impl_->Load(Selection::kAll, 0);
+  AFF_ASSIGN_OR_RETURN(auto loaded, impl_->Load(Selection::kAll, 0));
+  AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
+  return loaded;
 }
 
 StatusOr<std::vector<StoredInstance>> SqliteStore::LoadAllWithoutClouds() const {
   std::lock_guard<std::mutex> lock(impl_->mu);
-  return impl_->Load(Selection::kAll, 0, /*with_clouds=*/false);
+  AFF_ASSIGN_OR_RETURN(auto loaded, impl_->Load(Selection::kAll, 0, /*with_clouds=*/false));
+  AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
+  return loaded;
 }
 
 StatusOr<std::vector<std::pair<core::InstanceId, core::Points>>> SqliteStore::LoadClouds(
     core::InstanceId after_id, int limit) const {
   std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
   AFF_ASSIGN_OR_RETURN(Statement page, Statement::Prepare(impl_->db.get(), kCloudPageSql));
   AFF_RETURN_IF_ERROR(page.BindInt64(1, after_id));
   AFF_RETURN_IF_ERROR(page.BindInt64(2, limit > 0 ? limit : -1));  // SQLite: -1 = no limit
@@ -414,6 +447,7 @@ std::vector<std::int64_t> SqliteStore::TakeOwnCommits() { return impl_->own_comm
 
 StatusOr<std::int64_t> SqliteStore::PruneChanges() {
   std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
   AFF_ASSIGN_OR_RETURN(Transaction transaction, Transaction::BeginImmediate(impl_->db));
   AFF_ASSIGN_OR_RETURN(const std::int64_t latest, impl_->db.QueryInt(kLatestChangeSql));
   AFF_ASSIGN_OR_RETURN(const std::string pruned, impl_->ReadStateValue(kPrunedThroughKey));
@@ -434,6 +468,7 @@ StatusOr<std::int64_t> SqliteStore::PruneChanges() {
 StatusOr<std::optional<StoredInstance>> SqliteStore::Get(core::InstanceId id) const {
   if (id <= 0) return std::optional<StoredInstance>();
   std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
   AFF_ASSIGN_OR_RETURN(auto loaded, impl_->Load(Selection::kOne, id));
   if (loaded.empty()) return std::optional<StoredInstance>();
   return std::optional<StoredInstance>(std::move(loaded.front()));
@@ -449,6 +484,7 @@ StatusOr<LearnerState> SqliteStore::LoadLearnerState() const {
 Status SqliteStore::SetMarker(const std::string& key, const std::string& value) {
   if (key.empty() || key == kLearnerStateKey) return core::InvalidArgument("reserved marker key");
   std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
   AFF_ASSIGN_OR_RETURN(auto transaction, Transaction::BeginImmediate(impl_->db));
   const std::string sql = value.empty() ? "DELETE FROM learner_state WHERE key = ?1"
                                         : "INSERT OR REPLACE INTO learner_state(key, value) "
@@ -463,6 +499,7 @@ Status SqliteStore::SetMarker(const std::string& key, const std::string& value) 
 
 StatusOr<std::string> SqliteStore::GetMarker(const std::string& key) const {
   std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
   return impl_->ReadStateValue(std::string(kMarkerPrefix) + key);
 }
 
@@ -480,6 +517,7 @@ StatusOr<core::InstanceId> SqliteStore::CommitTeach(const core::TeachPlan& plan,
   const std::string encoded_state = EncodeLearnerState(state);
 
   std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
   AFF_ASSIGN_OR_RETURN(auto transaction, Transaction::BeginImmediate(impl_->db));
   AFF_ASSIGN_OR_RETURN(auto seq, impl_->BumpChange());
   core::InstanceId id = 0;
@@ -514,6 +552,7 @@ StatusOr<core::InstanceId> SqliteStore::CommitTeach(const core::TeachPlan& plan,
 
 StatusOr<int> SqliteStore::Remove(const std::vector<core::InstanceId>& ids) {
   std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
   AFF_ASSIGN_OR_RETURN(auto transaction, Transaction::BeginImmediate(impl_->db));
   AFF_ASSIGN_OR_RETURN(auto seq, impl_->BumpChange());
   int removed = 0;
@@ -530,6 +569,7 @@ StatusOr<int> SqliteStore::Remove(const std::vector<core::InstanceId>& ids) {
 
 StatusOr<std::vector<core::InstanceId>> SqliteStore::ListIds(const ListQuery& query) const {
   std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
   const char* sql =
       query.label.empty()
           ? "SELECT id FROM instances WHERE id > ?1 ORDER BY id LIMIT ?2"
@@ -544,11 +584,13 @@ StatusOr<std::vector<core::InstanceId>> SqliteStore::ListIds(const ListQuery& qu
 
 StatusOr<std::int64_t> SqliteStore::Count() const {
   std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
   return impl_->db.QueryInt("SELECT count(*) FROM instances");
 }
 
 StatusOr<std::map<std::string, int>> SqliteStore::CountByLabel() const {
   std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
   AFF_ASSIGN_OR_RETURN(
       auto statement,
       Statement::Prepare(impl_->db.get(),
@@ -593,8 +635,9 @@ StatusOr<bool> SqliteStore::WaitForChange(std::int64_t seq, int timeout_ms) cons
   // Another process's commit is only visible in the file, so this polls the change head.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
   for (;;) {
-    StatusOr<std::int64_t> latest = [&] {
+    StatusOr<std::int64_t> latest = [&]() -> StatusOr<std::int64_t> {
       std::lock_guard<std::mutex> lock(impl_->mu);
+      AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
       return impl_->db.QueryInt(kLatestChangeSql);
     }();
     if (!latest.ok()) return latest.status();
@@ -606,6 +649,7 @@ StatusOr<bool> SqliteStore::WaitForChange(std::int64_t seq, int timeout_ms) cons
 
 StatusOr<StoreSnapshot> SqliteStore::Export() const {
   std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
   AFF_ASSIGN_OR_RETURN(auto transaction, Transaction::BeginRead(impl_->db));
   StoreSnapshot snapshot;
   AFF_ASSIGN_OR_RETURN(auto instances, impl_->LoadRows(Selection::kAll, 0));
@@ -638,6 +682,7 @@ Status SqliteStore::Import(const StoreSnapshot& snapshot) {
     labels.push_back(std::move(normalized).value());
   }
   std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
   AFF_ASSIGN_OR_RETURN(auto transaction, Transaction::BeginImmediate(impl_->db));
   AFF_ASSIGN_OR_RETURN(auto held, impl_->db.QueryInt(kHeldRowsSql));
   if (held != 0) {
@@ -680,6 +725,7 @@ Status SqliteStore::Import(const StoreSnapshot& snapshot) {
 
 Status SqliteStore::IntegrityCheck() const {
   std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
   AFF_RETURN_IF_ERROR(RunCheck(impl_->db, "PRAGMA integrity_check"));
   // foreign_key_check answers one row per orphan and nothing when all is well.
   AFF_ASSIGN_OR_RETURN(auto orphans,
@@ -707,6 +753,7 @@ std::int64_t SqliteStore::SizeBytes() const { return FileSize(path_) + FileSize(
 
 Status SqliteStore::PutTaughtCloud(core::InstanceId id, std::string_view bytes) {
   std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
   AFF_ASSIGN_OR_RETURN(Transaction transaction, Transaction::BeginImmediate(impl_->db));
   AFF_ASSIGN_OR_RETURN(Statement exists, Statement::Prepare(impl_->db.get(), kInstanceExistsSql));
   AFF_RETURN_IF_ERROR(exists.BindInt64(1, id));
@@ -724,6 +771,7 @@ Status SqliteStore::PutTaughtCloud(core::InstanceId id, std::string_view bytes) 
 
 StatusOr<std::optional<std::string>> SqliteStore::GetTaughtCloud(core::InstanceId id) const {
   std::lock_guard<std::mutex> lock(impl_->mu);
+  AFF_RETURN_IF_ERROR(impl_->AwaitOpenCheck());
   AFF_ASSIGN_OR_RETURN(Statement get, Statement::Prepare(impl_->db.get(), kGetTaughtCloudSql));
   AFF_RETURN_IF_ERROR(get.BindInt64(1, id));
   AFF_ASSIGN_OR_RETURN(const bool row, get.Step());

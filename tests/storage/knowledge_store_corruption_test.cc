@@ -7,6 +7,7 @@
 
 #include "storage/crc32.h"
 #include "storage/knowledge_store.h"
+#include "storage/stored_instance.h"
 #include "tests/storage/test_util.h"
 
 namespace affordance::storage {
@@ -114,23 +115,27 @@ TEST(KnowledgeStoreCorruption, MissingBlobOrUnknownVersionIsReported) {
   EXPECT_NE(got.status().message().find("instance " + std::to_string(ids[0])), std::string::npos);
 }
 
-TEST(KnowledgeStoreCorruption, DamagedPageFailsQuickCheckAtOpen) {
-  TempDatabase db;
-  Populate(db.path());
+// Overwrites the start of the root page of table or index `name` with garbage (not a b-tree
+// page type, nonsense cell counts), after moving the WAL's pages into the file.
+void DamageRootPage(const std::string& path, const std::string& name) {
   std::int64_t root = 0, page_size = 0;
   {
-    RawDatabase raw(db.path());
-    root = raw.QueryInt("SELECT rootpage FROM sqlite_schema WHERE name='instance_labels'");
+    RawDatabase raw(path);
+    root = raw.QueryInt("SELECT rootpage FROM sqlite_schema WHERE name='" + name + "'");
     page_size = raw.QueryInt("PRAGMA page_size");
     raw.Exec("PRAGMA wal_checkpoint(TRUNCATE)");
   }
   ASSERT_GT(root, 1);
-  {
-    std::fstream file(db.path(), std::ios::in | std::ios::out | std::ios::binary);
-    file.seekp((root - 1) * page_size);
-    const std::string garbage(64, '\x7F');  // not a b-tree page type, nonsense cell counts
-    file.write(garbage.data(), static_cast<std::streamsize>(garbage.size()));
-  }
+  std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
+  file.seekp((root - 1) * page_size);
+  const std::string garbage(64, '\x7F');
+  file.write(garbage.data(), static_cast<std::streamsize>(garbage.size()));
+}
+
+TEST(KnowledgeStoreCorruption, DamagedPageFailsQuickCheckAtOpen) {
+  TempDatabase db;
+  Populate(db.path());
+  DamageRootPage(db.path(), "instance_labels");
   auto store = KnowledgeStore::Open(db.path());
   EXPECT_EQ(store.status().code(), core::StatusCode::kDataLoss) << store.status().ToString();
   StoreOptions unchecked;
@@ -139,6 +144,47 @@ TEST(KnowledgeStoreCorruption, DamagedPageFailsQuickCheckAtOpen) {
   ASSERT_TRUE(opened.ok()) << opened.status().ToString();
   EXPECT_FALSE((*opened)->LoadAll().ok());
   EXPECT_EQ((*opened)->IntegrityCheck().code(), core::StatusCode::kDataLoss);
+}
+
+// check_while_loading: the damage is in an index the load never reads, so only quick_check can
+// find it; Open returns before the check ends, the load returns its DataLoss, and no write is
+// let into the damaged file. The same file opened with the check first fails at Open.
+TEST(KnowledgeStoreCorruption, CheckWhileLoadingFailsTheLoadAndEveryWrite) {
+  TempDatabase db;
+  Populate(db.path());
+  DamageRootPage(db.path(), "instance_labels_by_label");
+  EXPECT_EQ(KnowledgeStore::Open(db.path()).status().code(), core::StatusCode::kDataLoss);
+  StoreOptions beside;
+  beside.check_while_loading = true;
+  auto store = KnowledgeStore::Open(db.path(), beside);
+  ASSERT_TRUE(store.ok()) << store.status().ToString();
+  const core::Status loaded = (*store)->LoadAllWithoutClouds().status();
+  EXPECT_EQ(loaded.code(), core::StatusCode::kDataLoss) << loaded.ToString();
+  EXPECT_NE(loaded.message().find("quick_check"), std::string::npos) << loaded.message();
+  EXPECT_EQ((*store)->SetMarker("seed", "done").code(), core::StatusCode::kDataLoss);
+  EXPECT_EQ((*store)->CommitTeach(StorePlan(), MakeInstance(9, {"rigid"}), {}, {}).status().code(),
+            core::StatusCode::kDataLoss);
+}
+
+TEST(KnowledgeStoreCorruption, CheckWhileLoadingLoadsWhatTheCheckFirstLoads) {
+  TempDatabase db;
+  Populate(db.path());
+  auto checked_first = KnowledgeStore::Open(db.path());
+  ASSERT_TRUE(checked_first.ok()) << checked_first.status().ToString();
+  auto reference = (*checked_first)->LoadAll();
+  ASSERT_TRUE(reference.ok()) << reference.status().ToString();
+  checked_first->reset();
+  StoreOptions beside;
+  beside.check_while_loading = true;
+  auto store = KnowledgeStore::Open(db.path(), beside);
+  ASSERT_TRUE(store.ok()) << store.status().ToString();
+  auto loaded = (*store)->LoadAll();
+  ASSERT_TRUE(loaded.ok()) << loaded.status().ToString();
+  ASSERT_EQ(loaded->size(), reference->size());
+  for (std::size_t i = 0; i < loaded->size(); ++i) {
+    EXPECT_EQ(InstanceChecksum((*loaded)[i]), InstanceChecksum((*reference)[i]));
+  }
+  EXPECT_TRUE((*store)->SetMarker("seed", "done").ok());  // writes go through once it passed
 }
 
 }  // namespace
