@@ -18,6 +18,10 @@ std::string CalibrationFingerprint(const core::LearnerConfig& l, const core::Ope
   return out.str();
 }
 
+std::string ProvenanceGroup(const storage::InstanceMetadata& metadata) {
+  return metadata.source.rfind("mesh:", 0) == 0 ? metadata.source : std::string();
+}
+
 void LoadCalibration(storage::KnowledgeStore& store, const core::Learner& learner,
                      core::Calibration* calibration) {
   const std::string fingerprint = CalibrationFingerprint(learner.config(), calibration->config());

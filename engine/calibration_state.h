@@ -14,6 +14,10 @@ namespace affordance::engine {
 std::string CalibrationFingerprint(const core::LearnerConfig& learner,
                                    const core::OpenSetConfig& open_set);
 
+// The calibration group of a stored instance (core::Calibration::SetGroup): every rendered view
+// of one mesh ("mesh:<name> fnv1a64:<hash>", client/mesh_entries.h) is one; "" otherwise.
+std::string ProvenanceGroup(const storage::InstanceMetadata& metadata);
+
 // Restores from the store, or refits (and saves) when nothing matching is stored.
 void LoadCalibration(storage::KnowledgeStore& store, const core::Learner& learner,
                      core::Calibration* calibration);

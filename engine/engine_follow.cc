@@ -7,6 +7,7 @@
 #include <mutex>
 #include <set>
 
+#include "engine/calibration_state.h"
 #include "engine/knowledge_engine.h"
 
 namespace affordance::engine {
@@ -154,6 +155,7 @@ void KnowledgeEngine::ApplyChangesLocked(storage::ChangeBatch batch,
   for (storage::StoredInstance& stored : batch.added) {
     const core::InstanceId id = stored.instance.id;
     if (learner_.Contains(id)) continue;  // this engine's own commit
+    calibration_.SetGroup(id, ProvenanceGroup(stored.metadata));
     metadata_[id] = std::move(stored.metadata);
     learner_.Add(std::move(stored.instance));
     added.push_back(id);

@@ -156,6 +156,7 @@ core::StatusOr<TeachResult> KnowledgeEngine::CommitLocked(
     result.id = id;
     candidate.id = id;
     metadata_[id] = metadata;
+    calibration_.SetGroup(id, ProvenanceGroup(metadata));
   }
   for (core::InstanceId dropped : plan.drops) metadata_.erase(dropped);
   learner_.Apply(plan, std::move(candidate));

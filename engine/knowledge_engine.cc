@@ -44,6 +44,7 @@ core::Status KnowledgeEngine::Load() {
     std::unique_lock lock(mutex_);
     for (storage::StoredInstance& s : stored) {
       metadata_[s.instance.id] = s.metadata;
+      calibration_.SetGroup(s.instance.id, ProvenanceGroup(s.metadata));
       if (defer_clouds) pending_cloud_points_[s.instance.id] = s.stored_cloud_points;
       learner_.Add(std::move(s.instance));
     }

@@ -6,8 +6,10 @@ namespace affordance::storage {
 namespace {
 
 constexpr const char kMagic[] = "affordance-calibration";
-constexpr int kFormatVersion = 1;  // id, then per probe: valid nearest top correct admit
-                                   // <bytes>:predicted n_depends depends...
+// id, then per probe: valid nearest top correct admit <bytes>:predicted n_depends depends...
+// Version 2: held-out probes leave out the instance's whole group (core/learning/calibration.h);
+// records of version 1 did not, so they are re-probed rather than restored.
+constexpr int kFormatVersion = 2;
 constexpr std::size_t kMaxDepends = 1 << 16;
 constexpr std::size_t kMaxLabelBytes = 1 << 16;
 

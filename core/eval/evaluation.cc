@@ -152,18 +152,20 @@ EvalReport EvaluateSplit(const std::vector<const Sample*>& train,
   std::mt19937 rng(options.seed);
   std::shuffle(order.begin(), order.end(), rng);
   const auto train_start = Clock::now();
+  Calibration calibration(options.open_set);
   int taught = 0;
   for (const Sample* s : order) {
     if (IsForeign(s->labels)) continue;  // foreign objects are never taught
+    const InstanceId id = learner.next_id();
     // Teach cannot fail on a described sample with labels.
-    (void)learner.Teach(s->representation, s->labels);
+    const StatusOr<TeachPlan> plan = learner.Teach(s->representation, s->labels);
+    if (plan.ok() && plan->store) calibration.SetGroup(id, s->group);
     ++taught;
   }
   report.train_s = SecondsSince(train_start);
   report.n_train = taught;
   report.stored = static_cast<int>(learner.size());
   const auto calibrate_start = Clock::now();
-  Calibration calibration(options.open_set);
   calibration.Refit(learner);
   report.calibrate_s = SecondsSince(calibrate_start);
   const auto test_start = Clock::now();

@@ -62,6 +62,9 @@ struct Sample {
   std::string path;
   std::vector<std::string> labels;
   Representation representation;
+  // Samples that are views of one object (a mesh's renders) share it; "" for none
+  // (core/learning/calibration.h: held-out probes leave out the whole group).
+  std::string group = {};
 };
 
 // Reads and describes every entry (in parallel); entries that fail are reported in `skipped`.

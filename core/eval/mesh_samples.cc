@@ -26,7 +26,7 @@ std::vector<Sample> DescribeMeshViews(const std::vector<ManifestEntry>& entries,
       const std::string name = entry.file + "#view" + std::to_string(v);
       StatusOr<Representation> rep = Describe((*views)[v].cloud, options.pipeline);
       if (rep.ok())
-        described[i].push_back(Sample{name, entry.labels, std::move(rep).value()});
+        described[i].push_back(Sample{name, entry.labels, std::move(rep).value(), entry.file});
       else
         errors[i].push_back(name + ": " + rep.status().ToString());
     }

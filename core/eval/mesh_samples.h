@@ -14,7 +14,8 @@ namespace affordance::core {
 
 using MeshReader = std::function<StatusOr<TriangleMesh>(const std::string& path)>;
 
-// One Sample per rendered view ("<mesh path>#view<i>", the mesh's labels), meshes in parallel
+// One Sample per rendered view ("<mesh path>#view<i>", the mesh's labels, group "<mesh path>":
+// the views of one mesh are one object to the calibration's probes), meshes in parallel
 // (options.threads). Mesh i's views use seed options.seed * 7919 + i. A mesh that cannot be read
 // or rendered, or a view that cannot be described, goes to `skipped` with the reason.
 std::vector<Sample> DescribeMeshViews(const std::vector<ManifestEntry>& entries,

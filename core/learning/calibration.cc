@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <set>
 
@@ -37,9 +38,11 @@ double NoveltySimilarity(const Classification& c, int neighbours) {
 
 namespace {
 
-ProbeRecord RunProbe(const Learner& learner, const Instance& instance, bool novel, int neighbours) {
-  const ExcludeFn excluded = [&instance, novel](const Instance& other) {
-    return novel ? SharesLabel(instance, other) : other.id == instance.id;
+// `same_group`: whether another instance is a view of the same object (left out when held out).
+ProbeRecord RunProbe(const Learner& learner, const Instance& instance, bool novel, int neighbours,
+                     const std::function<bool(InstanceId)>& same_group) {
+  const ExcludeFn excluded = [&](const Instance& other) {
+    return novel ? SharesLabel(instance, other) : other.id == instance.id || same_group(other.id);
   };
   ProbeRecord record;
   StatusOr<Probe> probe = learner.ProbeExcluding(instance.representation, excluded);
@@ -58,6 +61,24 @@ ProbeRecord RunProbe(const Learner& learner, const Instance& instance, bool nove
 
 }  // namespace
 
+void Calibration::SetGroup(InstanceId id, std::string group) {
+  if (group.empty())
+    groups_.erase(id);
+  else
+    groups_[id] = std::move(group);
+}
+
+const std::string& Calibration::GroupOf(InstanceId id) const {
+  static const std::string kNone;
+  const auto it = groups_.find(id);
+  return it == groups_.end() ? kNone : it->second;
+}
+
+bool Calibration::SameGroup(InstanceId a, InstanceId b) const {
+  const std::string& group = GroupOf(a);
+  return !group.empty() && group == GroupOf(b);
+}
+
 void Calibration::set_config(const OpenSetConfig& config) {
   config_ = config;
   Fit();
@@ -73,7 +94,8 @@ void Calibration::Probe(const Learner& learner,
     CalibrationRecord& record = records_[id];
     record.id = id;
     (novel ? record.novel : record.held_out) =
-        RunProbe(learner, *it->second, novel, config_.novelty_neighbours);
+        RunProbe(learner, *it->second, novel, config_.novelty_neighbours,
+                 [this, id = id](InstanceId other) { return SameGroup(id, other); });
     ++probes_run_;
   }
 }
@@ -93,7 +115,10 @@ void Calibration::Update(const Learner& learner, const std::vector<InstanceId>& 
                          const std::vector<InstanceId>& removed) {
   const std::set<InstanceId> gone(removed.begin(), removed.end());
   const std::set<InstanceId> fresh(added.begin(), added.end());
-  for (InstanceId id : gone) records_.erase(id);
+  for (InstanceId id : gone) {
+    records_.erase(id);
+    groups_.erase(id);
+  }
   std::map<InstanceId, const Instance*> by_id;
   for (const auto& instance : learner.instances()) by_id[instance->id] = instance.get();
   std::vector<std::pair<InstanceId, bool>> redo;
@@ -107,7 +132,8 @@ void Calibration::Update(const Learner& learner, const std::vector<InstanceId>& 
       if (n == by_id.end() || (held_out && novel)) continue;
       // Only a new instance that can enter this probe's shortlist (or vote) can change it.
       const double s = learner.FirstStageSimilarity(it->second->representation, *n->second);
-      held_out = held_out || s >= record.held_out.admit_similarity;
+      // A view of the same object is left out of the held-out probe.
+      held_out = held_out || (!SameGroup(id, new_id) && s >= record.held_out.admit_similarity);
       if (!SharesLabel(*it->second, *n->second))
         novel = novel || !record.novel.valid || s >= record.novel.admit_similarity;
     }

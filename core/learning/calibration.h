@@ -13,12 +13,20 @@
 // leave-label-out probe always agrees (only other classes are left), which would teach the model
 // that agreement means a wrong answer; disagreement rejects by its own threshold instead.
 //
+// Instances that are views of one object (the renders of one mesh) share a group, and the
+// held-out probe leaves out the instance's whole group: its sibling views are near-duplicates
+// that no new object resembles as closely, so probing against them would make "near" far too
+// tight (a base taught from renders would reject most real objects). Instances without a group
+// are a group of their own.
+//
 // Kept up to date cheaply: a probe records what its answer depends on (Learner::Probe); after
 // a change only the probes a new instance can enter, or that relied on a removed one, are
 // redone, then the Platt model (three parameters) is refitted.
 //
 // Not thread-safe for writes: change it under the same exclusive lock as the learner.
 #include <map>
+#include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "core/learning/learner.h"
@@ -51,6 +59,12 @@ class Calibration {
   explicit Calibration(OpenSetConfig config = {}) : config_(config) {}
   const OpenSetConfig& config() const { return config_; }
   void set_config(const OpenSetConfig& config);
+
+  // The group of an instance (empty: none); give it before the instance is probed (Refit,
+  // Update, Restore). Forgotten with the instance (Update's `removed`).
+  void SetGroup(InstanceId id, std::string group);
+  // "" when the instance has no group.
+  const std::string& GroupOf(InstanceId id) const;
 
   // Probes every instance anew (threads: learner.config().threads).
   void Refit(const Learner& learner);
@@ -85,7 +99,10 @@ class Calibration {
   const Scale& ScaleOf(const std::string& labels) const;
   double Score(double nearest, const std::string& labels) const;
 
+  bool SameGroup(InstanceId a, InstanceId b) const;
+
   OpenSetConfig config_;
+  std::unordered_map<InstanceId, std::string> groups_;  // instances with a group only
   std::map<InstanceId, CalibrationRecord> records_;
   PlattModel model_;
   Scale base_;

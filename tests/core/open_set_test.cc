@@ -214,6 +214,81 @@ TEST(OpenSetTest, RestoreKeepsMatchingRecordsAndProbesOnlyTheMissing) {
   ExpectSameRecords(restored, full);
 }
 
+// Views of one object (a mesh's renders) are near-duplicates. Reference: a base holding one
+// instance per object. With each object's copies in a group, the held-out probes see what the
+// reference's do, so the novelty threshold is the reference's and fresh objects of the taught
+// classes are answered; without groups every probe finds a copy of itself and rejects them.
+TEST(OpenSetTest, GroupsOfNearDuplicateViewsKeepTheThresholdOfOneInstancePerObject) {
+  constexpr int kObjects = 20, kCopies = 4;
+  std::mt19937 rng(21);
+  OpenSetConfig open_set;
+  open_set.novelty_neighbours = 1;  // the nearest other object: identical in both bases
+  Learner singles(DescriptorLearner(SimilarityKind::kDescriptor));
+  Learner copies(DescriptorLearner(SimilarityKind::kDescriptor));
+  Calibration grouped(open_set), ungrouped(open_set);
+  for (int i = 0; i < kObjects; ++i) {
+    const std::string label = i % 2 ? "box" : "cylinder";
+    const Representation object = Near(i % 2 ? kBoxes : kCylinders, 0.1f, rng);
+    ASSERT_TRUE(singles.Teach(object, {label}).ok());
+    for (int c = 0; c < kCopies; ++c) {
+      grouped.SetGroup(copies.next_id(), "mesh:" + std::to_string(i));
+      ASSERT_TRUE(copies.Teach(object, {label}).ok());
+    }
+  }
+  Calibration reference(open_set);
+  reference.Refit(singles);
+  grouped.Refit(copies);
+  ungrouped.Refit(copies);
+  EXPECT_EQ(grouped.GroupOf(1), "mesh:0");
+  EXPECT_EQ(ungrouped.GroupOf(1), "");
+  EXPECT_GT(reference.novelty_threshold(), 0.0);
+  EXPECT_LT(reference.novelty_threshold(), 0.99);
+  EXPECT_DOUBLE_EQ(grouped.novelty_threshold(), reference.novelty_threshold());
+  EXPECT_GT(ungrouped.novelty_threshold(), 0.99) << "each probe finds a copy of itself";
+
+  int answered_grouped = 0, answered_ungrouped = 0;
+  constexpr int kFresh = 40;
+  for (int i = 0; i < kFresh; ++i) {
+    auto c = copies.Classify(Near(i % 2 ? kBoxes : kCylinders, 0.1f, rng));
+    ASSERT_TRUE(c.ok());
+    answered_grouped += !grouped.Judge(*c).rejected;
+    answered_ungrouped += !ungrouped.Judge(*c).rejected;
+  }
+  EXPECT_GE(answered_grouped, kFresh * 8 / 10);
+  EXPECT_EQ(answered_ungrouped, 0);
+  auto foreign = copies.Classify(Near(kForeign, 0.1f, rng));
+  ASSERT_TRUE(foreign.ok());
+  EXPECT_TRUE(grouped.Judge(*foreign).rejected) << "groups do not open the door to foreign ones";
+}
+
+// Incremental updates of a grouped base (pairs of views) against a full refit with the same
+// groups, and forgetting an instance forgets its group.
+TEST(OpenSetTest, GroupedTeachAndForgetUpdatesEqualAFullRefit) {
+  std::mt19937 rng(12);
+  Learner learner(DescriptorLearner(SimilarityKind::kCascade));
+  Calibration incremental;
+  Representation view;
+  for (int i = 0; i < 24; ++i) {
+    const bool box = (i / 2) % 3 != 0;
+    if (i % 2 == 0) view = Near(box ? kBoxes : kCylinders, 0.15f, rng);
+    incremental.SetGroup(learner.next_id(), "object" + std::to_string(i / 2));
+    ASSERT_TRUE(learner.Teach(Near(view.descriptor, 0.01f, rng), {box ? "box" : "cylinder"}).ok());
+    incremental.Update(learner, {learner.next_id() - 1}, {});
+  }
+  Calibration full;
+  for (InstanceId id = 1; id <= 24; ++id) full.SetGroup(id, incremental.GroupOf(id));
+  full.Refit(learner);
+  ExpectSameRecords(incremental, full);
+
+  ASSERT_TRUE(learner.Remove(5));
+  incremental.Update(learner, {}, {5});
+  EXPECT_EQ(incremental.GroupOf(5), "");
+  Calibration refit;
+  for (InstanceId id = 1; id <= 24; ++id) refit.SetGroup(id, incremental.GroupOf(id));
+  refit.Refit(learner);
+  ExpectSameRecords(incremental, refit);
+}
+
 TEST(OpenSetMetricsTest, AurocMatchesPairCountingAndEceAHandComputedCase) {
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(0, 1);

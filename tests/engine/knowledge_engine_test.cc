@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <set>
 #include <string>
 #include <thread>
@@ -68,6 +69,38 @@ class EngineTest : public ::testing::Test {
       if (taught.ok() && taught->stored) ids.push_back(taught->id);
     }
     return ids;
+  }
+
+  // Teaches every row of the sample manifest `copies` times with the source `source(file)`
+  // (a mesh's views are near-duplicates of each other; here exact ones).
+  void TeachCopies(KnowledgeEngine* engine, int copies,
+                   const std::function<std::string(const std::string&)>& source) {
+    auto entries = config::ReadManifestFile(kSample + "manifest.csv");
+    ASSERT_TRUE(entries.ok());
+    for (const config::ManifestEntry& entry : *entries)
+      for (int c = 0; c < copies; ++c) {
+        TeachInput input;
+        input.cloud = ReadOrDie(entry.file);
+        input.labels = entry.labels;
+        input.force_store = true;
+        input.metadata.source = source(entry.file);
+        ASSERT_TRUE(engine->Teach(std::move(input), {}).ok()) << entry.file;
+      }
+  }
+  // The open-set novelty ratio of each held-out sample object (< 1: rejected as too far).
+  std::vector<double> HeldOutNoveltyRatios(KnowledgeEngine* engine) {
+    auto heldout = config::ReadManifestFile(kSample + "heldout.csv");
+    EXPECT_TRUE(heldout.ok());
+    std::vector<double> ratios;
+    for (const config::ManifestEntry& entry : *heldout) {
+      ClassifyInput input;
+      input.cloud = ReadOrDie(entry.file);
+      auto answer = engine->Classify(std::move(input), {});
+      EXPECT_TRUE(answer.ok() && answer->classification.open_set) << entry.file;
+      if (answer.ok() && answer->classification.open_set)
+        ratios.push_back(answer->classification.open_set->novelty_ratio);
+    }
+    return ratios;
   }
 
   std::filesystem::path dir_;
@@ -615,6 +648,60 @@ TEST_F(EngineTest, AnUncertainAnswerIsKeptForReviewAndTeachingItKeepsItsProvenan
   EXPECT_EQ(engine->TeachReview(kept.id, {"again"}, {}).status().code(),
             core::StatusCode::kNotFound);
   EXPECT_EQ(engine->DropReview(kept.id).code(), core::StatusCode::kNotFound);
+}
+
+}  // namespace
+}  // namespace affordance::engine
+
+namespace affordance::engine {
+namespace {
+
+// The views of one mesh (source "mesh:<name> fnv1a64:<hash>") are one calibration group, taken
+// from the stored provenance on Teach, on a follower and when a restart probes the base anew: a
+// held-out probe leaves out the sibling views. Reference: the same copies taught as unrelated
+// scans, whose probes each find a copy of themselves, so far more held-out objects look foreign.
+TEST_F(EngineTest, MeshViewsAreOneCalibrationGroupOnTeachFollowAndRestart) {
+  const auto mesh_source = [](const std::string& file) {
+    return "mesh:" + std::filesystem::path(file).filename().string() + " fnv1a64:0123";
+  };
+  const std::string grouped_path = config_.store_path;
+  std::vector<double> grouped;
+  {
+    auto engine = Open();
+    auto follower = Open();
+    follower->StartFollowing(std::chrono::milliseconds(20));
+    TeachCopies(engine.get(), 3, mesh_source);
+    grouped = HeldOutNoveltyRatios(engine.get());
+    for (int waited = 0; waited < 5000 && follower->size() != engine->size(); waited += 10)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ASSERT_EQ(follower->size(), 24u);
+    EXPECT_EQ(HeldOutNoveltyRatios(follower.get()), grouped);
+    engine->Close();
+    follower->Close();
+  }
+  {  // Without the persisted calibration the restart probes every instance again.
+    auto store = storage::KnowledgeStore::Open(grouped_path);
+    ASSERT_TRUE(store.ok());
+    ASSERT_TRUE((*store)->SetMarker("calibration", "").ok());
+  }
+  {
+    auto reopened = Open();
+    EXPECT_EQ(HeldOutNoveltyRatios(reopened.get()), grouped);
+  }
+
+  config_.store_path = (dir_ / "scans.db").string();
+  auto scans = Open();
+  TeachCopies(scans.get(), 3, [](const std::string&) { return std::string("scan"); });
+  const std::vector<double> ungrouped = HeldOutNoveltyRatios(scans.get());
+  ASSERT_EQ(grouped.size(), 4u);
+  ASSERT_EQ(ungrouped.size(), 4u);
+  int answered = 0;
+  for (std::size_t i = 0; i < grouped.size(); ++i) {
+    EXPECT_GT(grouped[i], ungrouped[i]) << i;
+    EXPECT_LT(ungrouped[i], 1.0) << "copies of themselves make every held-out object foreign";
+    answered += grouped[i] >= 1.0;
+  }
+  EXPECT_GE(answered, 3);
 }
 
 }  // namespace

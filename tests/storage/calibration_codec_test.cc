@@ -63,8 +63,10 @@ TEST(CalibrationCodecTest, MalformedBlobsAreDataLoss) {
   const std::string good = EncodeCalibration(Sample());
   for (const std::string& bad :
        {std::string(), std::string("something else 1\nfp\n"),
-        std::string("affordance-calibration 2\nfp\n"), good.substr(0, good.size() - 12),
-        good + "7 1 0.5", good + "garbage"}) {
+        std::string("affordance-calibration 99\nfp\n"),
+        // records of the format before probes left out groups: re-probed, not misread
+        std::string("affordance-calibration 1\nfp\n7 1 0.5 1 1 0 3:box 0 1 0.5 1 0 0 3:box 0\n"),
+        good.substr(0, good.size() - 12), good + "7 1 0.5", good + "garbage"}) {
     EXPECT_EQ(DecodeCalibration(bad).status().code(), core::StatusCode::kDataLoss) << bad;
   }
 }
