@@ -73,16 +73,27 @@ struct EvalArgs {
 
 // The flags that shape what is measured (pipeline, learner, open set): with --config the file
 // decides them, as it does for the daemon.
-constexpr const char* kModelFlags[] = {"--similarity",       "--rerank",
-                                       "--learner",          "--k",
-                                       "--shortlist",        "--voxel",
-                                       "--max-primitives",   "--optimal-pairing",
-                                       "--study-primgeom",   "--no-isolation",
-                                       "--isolation-pick",   "--no-open-set",
-                                       "--per-label-scale",  "--novelty-neighbours",
-                                       "--novelty-quantile", "--novelty-factor",
-                                       "--min-agreement",    "--min-confidence",
-                                       "--novel-weight"};
+constexpr const char* kModelFlags[] = {"--similarity",
+                                       "--rerank",
+                                       "--learner",
+                                       "--k",
+                                       "--shortlist",
+                                       "--voxel",
+                                       "--max-primitives",
+                                       "--optimal-pairing",
+                                       "--study-primgeom",
+                                       "--no-isolation",
+                                       "--isolation-pick",
+                                       "--no-open-set",
+                                       "--per-label-scale",
+                                       "--novelty-neighbours",
+                                       "--novelty-quantile",
+                                       "--novelty-factor",
+                                       "--min-agreement",
+                                       "--min-confidence",
+                                       "--novel-weight",
+                                       "--novelty-gate-slope",
+                                       "--novelty-gate-centre"};
 
 // What the daemon configured by `path` would run: its file, through the daemon's loader and its
 // validation (config::ValidateDaemonConfig).
@@ -631,6 +642,14 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   eval->add_option("--novel-weight", args->open_set.novel_weight,
                    "Open set: weight of the leave-label-out probes in the confidence fit")
+      ->capture_default_str();
+  eval->add_option("--novelty-gate-slope", args->open_set.novelty_gate_slope,
+                   "Open set: steepness of the confidence's gate in the novelty ratio (0: none)")
+      ->capture_default_str();
+  eval->add_option(
+          "--novelty-gate-centre", args->open_set.novelty_gate_centre,
+          "Open set: where the gate halves the confidence (0: the novelty threshold, 1: the "
+          "base's median)")
       ->capture_default_str();
   eval->add_option("--report", args->report_dir, "Write report.md, confusion.svg, methods.svg");
   eval->add_flag("--json", args->json, "One JSON object on stdout");

@@ -202,7 +202,9 @@ open_set:                     # `unknown` answers (docs/EVALUATION.md "Open set"
   per_label_scale: false      # true: that quantile among the instances answered the same labels
   min_agreement: 0.5          # unknown when the best label holds less of the vote
   min_confidence: 0.0         # unknown below this calibrated confidence (0: never)
-  novel_weight: 0.25          # confidence fit: weight of the leave-label-out probes
+  novel_weight: 0.0           # confidence fit: weight of the leave-label-out probes
+  novelty_gate_slope: 16.0    # confidence x 1 / (1 + exp(-slope (u - centre))) (0: no gate),
+  novelty_gate_centre: 0.05   #   u = log novelty ratio / log(base median / novelty threshold)
 review:                       # uncertain answers kept for an operator (affordance review)
   enabled: true               # false: keep none
   max_entries: 50             # the oldest goes first beyond either bound

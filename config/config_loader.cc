@@ -271,6 +271,8 @@ void ReadOpenSet(MapReader m, core::OpenSetConfig* o) {
   m.Double("min_agreement", &o->min_agreement);
   m.Double("min_confidence", &o->min_confidence);
   m.Double("novel_weight", &o->novel_weight);
+  m.Double("novelty_gate_slope", &o->novelty_gate_slope);
+  m.Double("novelty_gate_centre", &o->novelty_gate_centre);
   m.Finish();
 }
 

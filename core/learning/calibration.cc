@@ -177,6 +177,13 @@ double Calibration::novelty_threshold(const std::string& labels) const {
   return ScaleOf(labels).threshold;
 }
 
+double Calibration::novelty_spread(const std::string& labels) const {
+  const Scale& scale = ScaleOf(labels);
+  constexpr double kMinSpread = 1e-6;  // a base whose instances are all alike
+  return scale.threshold > 0 ? std::max(std::log(scale.reference / scale.threshold), kMinSpread)
+                             : kMinSpread;
+}
+
 void Calibration::Fit() {
   constexpr std::size_t kMinPerLabel = 5;  // fewer held-out answers: the base's scale
   std::vector<double> all;
@@ -239,7 +246,17 @@ OpenSetAnswer Calibration::Judge(const Classification& classification) const {
   answer.calibrated = true;
   answer.confidence = model_.Probability(Score(nearest, answer.nearest_label));
   const double threshold = novelty_threshold(answer.nearest_label);
-  if (threshold > 0) answer.novelty_ratio = nearest / threshold;
+  if (threshold > 0) {
+    answer.novelty_ratio = nearest / threshold;
+    // The gate (OpenSetConfig), in the base's own spread, written stably.
+    if (config_.novelty_gate_slope > 0) {
+      const double z =
+          config_.novelty_gate_slope *
+          (std::log(std::max(answer.novelty_ratio, 1e-300)) / novelty_spread(answer.nearest_label) -
+           config_.novelty_gate_centre);
+      answer.confidence *= z >= 0 ? 1 / (1 + std::exp(-z)) : std::exp(z) / (1 + std::exp(z));
+    }
+  }
   answer.rejected = config_.enabled && (answer.novelty_ratio < 1 || top < config_.min_agreement ||
                                         answer.confidence < config_.min_confidence);
   if (answer.rejected) answer.label = kUnknownLabel;

@@ -8,10 +8,13 @@
 //  - novel (leave-label-out): against the instances that share none of its labels, which is how
 //    an object of a class the base was never taught looks to it: always a wrong answer.
 // A Platt model over log(nearest similarity / median held-out nearest similarity) is fitted to
-// both (core/learning/platt.h), so the confidence of an answer is the probability that it is
-// right, fitted on the knowledge base itself. The vote share is no input of it: a
-// leave-label-out probe always agrees (only other classes are left), which would teach the model
-// that agreement means a wrong answer; disagreement rejects by its own threshold instead.
+// them (core/learning/platt.h; the novel ones weighted by OpenSetConfig::novel_weight), so the
+// confidence of an answer is the probability that it is right, fitted on the knowledge base
+// itself, times a gate in the novelty ratio: the probability that the query is of a kind taught
+// at all, which the base's own instances cannot show (OpenSetConfig::novelty_gate_slope). The vote
+// share is no input of it: a leave-label-out probe always agrees (only other classes are left),
+// which would teach the model that agreement means a wrong answer; disagreement rejects by its own
+// threshold instead.
 //
 // Instances that are views of one object (the renders of one mesh) share a group, and the
 // held-out probe leaves out the instance's whole group: its sibling views are near-duplicates
@@ -85,6 +88,9 @@ class Calibration {
   // The threshold a query answered `labels` ("a;b") is held to: that of the instances whose
   // held-out answer was the same label set when there are enough of them, else the base's.
   double novelty_threshold(const std::string& labels = {}) const;
+  // log(median held-out similarity / novelty threshold) of the same scale (at least 1e-6):
+  // the unit of the confidence's gate (OpenSetConfig::novelty_gate_slope).
+  double novelty_spread(const std::string& labels = {}) const;
   // Records redone since construction (diagnostics: the cost of keeping it up to date).
   long probes_run() const { return probes_run_; }
 

@@ -24,6 +24,10 @@ Status OpenSetConfig::Validate() const {
   if (!in(min_agreement, 0, 1)) return InvalidArgument("open_set.min_agreement: in [0, 1]");
   if (!in(min_confidence, 0, 1)) return InvalidArgument("open_set.min_confidence: in [0, 1]");
   if (!in(novel_weight, 0, 100)) return InvalidArgument("open_set.novel_weight: in [0, 100]");
+  if (!in(novelty_gate_slope, 0, 1000))
+    return InvalidArgument("open_set.novelty_gate_slope: in [0, 1000]");
+  if (!in(novelty_gate_centre, -10, 10))
+    return InvalidArgument("open_set.novelty_gate_centre: in [-10, 10]");
   return Status::Ok();
 }
 

@@ -34,8 +34,18 @@ struct OpenSetConfig {
   // Reject when the calibrated confidence is below this (0: never for this reason).
   double min_confidence = 0.0;
   // Weight of the leave-label-out probes (stand-ins for foreign objects) against the
-  // leave-one-out ones in the confidence fit; 1 = equal total weight.
-  double novel_weight = 0.25;
+  // leave-one-out ones in the confidence fit; 1 = equal total weight. 0 (chosen on the tuning
+  // set): they look nearer to the base than foreign objects do and only flatten the fit.
+  double novel_weight = 0.0;
+  // The confidence is the Platt probability (right, for an object of a kind taught) times the
+  // probability that the query is of a kind taught at all, a logistic gate in the log novelty
+  // ratio measured in the base's own spread, u = log(novelty_ratio) / log(median held-out
+  // similarity / novelty threshold) (0 at the threshold, 1 at the base's median):
+  // 1 / (1 + exp(-novelty_gate_slope (u - novelty_gate_centre))) (slope 0: no gate). The base's
+  // probes cannot fit it (none of them is foreign); chosen on the tuning foreign set
+  // (docs/EVALUATION.md "Open set").
+  double novelty_gate_slope = 16.0;
+  double novelty_gate_centre = 0.05;
 
   // InvalidArgument naming the field that is out of range.
   Status Validate() const;

@@ -4,6 +4,8 @@
 // references are a logistic model with known weights, a full refit, and brute-force counts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "core/descriptor/shape_descriptor.h"
@@ -98,6 +100,12 @@ TEST(OpenSetConfigTest, ValidateNamesTheFieldOutOfRange) {
   bad = {};
   bad.min_agreement = std::nan("");
   EXPECT_EQ(bad.Validate().code(), StatusCode::kInvalidArgument);
+  bad = {};
+  bad.novelty_gate_centre = 20;
+  EXPECT_NE(bad.Validate().message().find("novelty_gate_centre"), std::string::npos);
+  bad = {};
+  bad.novelty_gate_slope = -1;
+  EXPECT_NE(bad.Validate().message().find("novelty_gate_slope"), std::string::npos);
 }
 
 TEST(OpenSetTest, TeachingTheReservedLabelIsAnError) {
@@ -212,6 +220,44 @@ TEST(OpenSetTest, RestoreKeepsMatchingRecordsAndProbesOnlyTheMissing) {
   restored.Restore(learner, saved);
   EXPECT_EQ(restored.probes_run(), 2);  // instance 4, held out and novel
   ExpectSameRecords(restored, full);
+}
+
+// The confidence's gate against its formula: the same base and Platt model without a gate
+// (slope 0) give the ungated probability, and the ratio of the two is
+// 1 / (1 + exp(-slope (u - centre))), u = log(novelty ratio) / log(median / threshold) of the
+// base's held-out similarities (computed here from the records): near one for a query like the
+// base's own, near zero for a foreign one.
+TEST(OpenSetTest, TheGateScalesTheConfidenceInTheBasesOwnSpread) {
+  const Learner learner = TwoClassBase(12, 5, SimilarityKind::kDescriptor);
+  OpenSetConfig gated_config, plain_config;
+  gated_config.novelty_gate_slope = 8;
+  gated_config.novelty_gate_centre = 0.2;
+  plain_config.novelty_gate_slope = 0;
+  Calibration gated(gated_config), plain(plain_config);
+  gated.Refit(learner);
+  plain.Refit(learner);
+  std::vector<double> held_out;
+  for (const auto& [id, r] : gated.records()) held_out.push_back(r.held_out.nearest);
+  std::sort(held_out.begin(), held_out.end());
+  const double threshold = held_out[static_cast<std::size_t>(0.03 * (held_out.size() - 1))];
+  ASSERT_DOUBLE_EQ(gated.novelty_threshold(), threshold);
+  const double spread = std::log(held_out[held_out.size() / 2] / threshold);
+  EXPECT_NEAR(gated.novelty_spread(), spread, 1e-12);
+  std::mt19937 rng(6);
+  std::vector<double> gates;
+  for (const auto& centre : {kBoxes, kCylinders, kForeign}) {
+    auto c = learner.Classify(Near(centre, 0.1f, rng));
+    ASSERT_TRUE(c.ok());
+    const OpenSetAnswer g = gated.Judge(*c), p = plain.Judge(*c);
+    ASSERT_GT(p.confidence, 0.0);
+    EXPECT_DOUBLE_EQ(g.novelty_ratio, p.novelty_ratio);
+    const double gate = 1 / (1 + std::exp(-8 * (std::log(p.novelty_ratio) / spread - 0.2)));
+    EXPECT_NEAR(g.confidence / p.confidence, gate, 1e-9);
+    gates.push_back(gate);
+  }
+  EXPECT_GT(gates[0], 0.5) << "a box near the boxes";
+  EXPECT_GT(gates[1], 0.5) << "a cylinder near the cylinders";
+  EXPECT_LT(gates[2], 1e-3) << "a foreign query";
 }
 
 // Views of one object (a mesh's renders) are near-duplicates. Reference: a base holding one
