@@ -214,14 +214,33 @@ std::vector<int> StratifiedFolds(const std::vector<std::vector<std::string>>& la
   return fold_of;
 }
 
+std::vector<int> GroupedFolds(const std::vector<Sample>& samples, int folds, unsigned seed) {
+  std::vector<std::vector<std::string>> unit_labels;  // one per object, in first-seen order
+  std::vector<std::size_t> unit_of(samples.size());
+  std::map<std::string, std::size_t> group_unit;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const std::string& group = samples[i].group;
+    const auto it = group.empty() ? group_unit.end() : group_unit.find(group);
+    if (it != group_unit.end()) {
+      unit_of[i] = it->second;
+      continue;
+    }
+    unit_of[i] = unit_labels.size();
+    if (!group.empty()) group_unit[group] = unit_labels.size();
+    unit_labels.push_back(samples[i].labels);
+  }
+  const std::vector<int> unit_fold = StratifiedFolds(unit_labels, folds, seed);
+  std::vector<int> fold_of(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) fold_of[i] = unit_fold[unit_of[i]];
+  return fold_of;
+}
+
 StatusOr<EvalReport> CrossValidate(const std::vector<Sample>& samples, int folds,
                                    const EvalOptions& options) {
   if (folds < 2) return InvalidArgument("cross-validation needs at least 2 folds");
   if (static_cast<int>(samples.size()) < folds)
     return InvalidArgument("fewer samples (" + std::to_string(samples.size()) + ") than folds");
-  std::vector<std::vector<std::string>> label_sets;
-  for (const Sample& s : samples) label_sets.push_back(s.labels);
-  const std::vector<int> fold_of = StratifiedFolds(label_sets, folds, options.seed);
+  const std::vector<int> fold_of = GroupedFolds(samples, folds, options.seed);
   EvalReport report = EmptyReport(options);
   report.folds = folds;
   for (int f = 0; f < folds; ++f) {

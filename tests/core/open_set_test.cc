@@ -6,9 +6,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
+#include <set>
 
 #include "core/descriptor/shape_descriptor.h"
+#include "core/eval/evaluation.h"
 #include "core/eval/open_set_metrics.h"
 #include "core/learning/calibration.h"
 #include "core/learning/platt.h"
@@ -333,6 +336,37 @@ TEST(OpenSetTest, GroupedTeachAndForgetUpdatesEqualAFullRefit) {
   for (InstanceId id = 1; id <= 24; ++id) refit.SetGroup(id, incremental.GroupOf(id));
   refit.Refit(learner);
   ExpectSameRecords(incremental, refit);
+}
+
+// Cross-validation folds by object: every view of a mesh in one fold, each fold one box and one
+// cylinder mesh (stratified over the meshes); ungrouped samples fold as StratifiedFolds does.
+TEST(GroupedFoldsTest, AMeshsViewsShareAFoldAndUngroupedSamplesFoldAsBefore) {
+  std::vector<Sample> samples;
+  for (int view = 0; view < 4; ++view)
+    for (int mesh = 0; mesh < 6; ++mesh)
+      samples.push_back({"m" + std::to_string(mesh) + "#view" + std::to_string(view),
+                         {mesh % 2 ? "box" : "cylinder"},
+                         {},
+                         "m" + std::to_string(mesh)});
+  const std::vector<int> fold_of = GroupedFolds(samples, 3, 1);
+  std::map<std::string, std::set<int>> folds_of_mesh;
+  std::map<int, std::multiset<std::string>> labels_in_fold;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    folds_of_mesh[samples[i].group].insert(fold_of[i]);
+    if (i < 6) labels_in_fold[fold_of[i]].insert(samples[i].labels.front());
+  }
+  for (const auto& [mesh, folds] : folds_of_mesh) EXPECT_EQ(folds.size(), 1u) << mesh;
+  ASSERT_EQ(labels_in_fold.size(), 3u);
+  for (const auto& [fold, labels] : labels_in_fold)
+    EXPECT_EQ(labels, (std::multiset<std::string>{"box", "cylinder"})) << fold;
+
+  std::vector<Sample> scans;
+  std::vector<std::vector<std::string>> label_sets;
+  for (int i = 0; i < 10; ++i) {
+    scans.push_back({"scan" + std::to_string(i), {i % 3 ? "box" : "cylinder"}, {}});
+    label_sets.push_back(scans.back().labels);
+  }
+  EXPECT_EQ(GroupedFolds(scans, 3, 7), StratifiedFolds(label_sets, 3, 7));
 }
 
 TEST(OpenSetMetricsTest, AurocMatchesPairCountingAndEceAHandComputedCase) {
