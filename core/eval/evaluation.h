@@ -77,11 +77,11 @@ EvalReport EvaluateSplit(const std::vector<const Sample*>& train,
 // Stratified fold of every sample (per label set, shuffled with `seed`, dealt round-robin).
 std::vector<int> StratifiedFolds(const std::vector<std::vector<std::string>>& label_sets, int folds,
                                  unsigned seed);
-// Stratified k-fold cross-validation (k >= 2), folds merged into one report.
 // StratifiedFolds over objects: the samples of one group (a mesh's views) share a fold, so no
 // fold is tested on views whose siblings it was taught; ungrouped samples fold as
 // StratifiedFolds(their label sets) does.
 std::vector<int> GroupedFolds(const std::vector<Sample>& samples, int folds, unsigned seed);
+// Stratified k-fold cross-validation (k >= 2) over GroupedFolds, folds merged into one report.
 StatusOr<EvalReport> CrossValidate(const std::vector<Sample>& samples, int folds,
                                    const EvalOptions& options);
 // The study's protocol: per label set a seeded random half for training, the rest for testing.
