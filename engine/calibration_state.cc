@@ -14,7 +14,8 @@ std::string CalibrationFingerprint(const core::LearnerConfig& l, const core::Ope
   out << core::LearnerKindName(l.learner) << ' ' << core::SimilarityKindName(l.similarity) << ' '
       << core::SimilarityKindName(l.rerank) << ' ' << l.shortlist << ' ' << l.fuse_descriptor << ' '
       << l.k << ' ' << l.distance_weighted << ' ' << l.similarity_config.descriptor_scale << ' '
-      << l.similarity_config.icp_error_scale_m << ' ' << o.novelty_neighbours;
+      << l.similarity_config.icp_error_scale_m << ' ' << o.novelty_neighbours << ' '
+      << (o.novel_weight > 0);  // leave-label-out probes run or not
   return out.str();
 }
 

@@ -89,6 +89,8 @@ void Calibration::Probe(const Learner& learner,
   std::map<InstanceId, const Instance*> by_id;
   for (const auto& instance : learner.instances()) by_id[instance->id] = instance.get();
   for (const auto& [id, novel] : which) {
+    // The leave-label-out probes feed the confidence fit only: not run when it ignores them.
+    if (novel && config_.novel_weight <= 0) continue;
     const auto it = by_id.find(id);
     if (it == by_id.end()) continue;
     CalibrationRecord& record = records_[id];

@@ -6,7 +6,8 @@
 //    "near" means inside this base (the novelty threshold is a low quantile of them), and
 //    whether the answer was right is a labelled example for the confidence.
 //  - novel (leave-label-out): against the instances that share none of its labels, which is how
-//    an object of a class the base was never taught looks to it: always a wrong answer.
+//    an object of a class the base was never taught looks to it: always a wrong answer. Run only
+//    when OpenSetConfig::novel_weight > 0 (the confidence fit is all they feed).
 // A Platt model over log(nearest similarity / median held-out nearest similarity) is fitted to
 // them (core/learning/platt.h; the novel ones weighted by OpenSetConfig::novel_weight), so the
 // confidence of an answer is the probability that it is right, fitted on the knowledge base

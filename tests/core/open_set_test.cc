@@ -184,7 +184,9 @@ class IncrementalTest : public ::testing::TestWithParam<SimilarityKind> {};
 TEST_P(IncrementalTest, TeachAndForgetUpdatesEqualAFullRefitAndProbeLess) {
   std::mt19937 rng(11);
   Learner learner(DescriptorLearner(GetParam()));
-  Calibration incremental;
+  OpenSetConfig both;
+  both.novel_weight = 0.25;  // both probe kinds kept up to date
+  Calibration incremental(both);
   for (int i = 0; i < 30; ++i) {
     const bool box = i % 3 != 0;
     auto plan =
@@ -192,7 +194,7 @@ TEST_P(IncrementalTest, TeachAndForgetUpdatesEqualAFullRefitAndProbeLess) {
     ASSERT_TRUE(plan.ok());
     incremental.Update(learner, {learner.next_id() - 1}, {});
   }
-  Calibration full;
+  Calibration full(both);
   full.Refit(learner);
   ExpectSameRecords(incremental, full);
   // Full refits after every teach would have run 2 * (1 + ... + 30) = 930 probes.
@@ -201,7 +203,7 @@ TEST_P(IncrementalTest, TeachAndForgetUpdatesEqualAFullRefitAndProbeLess) {
   const std::vector<InstanceId> forgotten = {3, 7, 8};
   for (InstanceId id : forgotten) ASSERT_TRUE(learner.Remove(id));
   incremental.Update(learner, {}, forgotten);
-  Calibration refit;
+  Calibration refit(both);
   refit.Refit(learner);
   ExpectSameRecords(incremental, refit);
 }
@@ -211,7 +213,9 @@ INSTANTIATE_TEST_SUITE_P(Similarities, IncrementalTest,
 
 TEST(OpenSetTest, RestoreKeepsMatchingRecordsAndProbesOnlyTheMissing) {
   const Learner learner = TwoClassBase(10, 8, SimilarityKind::kDescriptor);
-  Calibration full;
+  OpenSetConfig both;
+  both.novel_weight = 0.25;  // leave-label-out probes run too
+  Calibration full(both);
   full.Refit(learner);
   std::vector<CalibrationRecord> saved;
   for (const auto& [id, r] : full.records())
@@ -219,10 +223,34 @@ TEST(OpenSetTest, RestoreKeepsMatchingRecordsAndProbesOnlyTheMissing) {
   CalibrationRecord stale;
   stale.id = 999;  // an instance the learner no longer holds
   saved.push_back(stale);
-  Calibration restored;
+  Calibration restored(both);
   restored.Restore(learner, saved);
   EXPECT_EQ(restored.probes_run(), 2);  // instance 4, held out and novel
   ExpectSameRecords(restored, full);
+}
+
+// The leave-label-out probes feed the confidence fit only: with novel_weight 0 (the default)
+// only the held-out probes run, and the answers are those of a calibration that ran both.
+TEST(OpenSetTest, WithoutNovelWeightOnlyTheHeldOutProbesRunAndAnswersAreTheSame) {
+  const Learner learner = TwoClassBase(10, 8, SimilarityKind::kDescriptor);
+  OpenSetConfig both;
+  both.novel_weight = 1e-300;  // run, but weigh nothing
+  Calibration lean, full(both);
+  lean.Refit(learner);
+  full.Refit(learner);
+  EXPECT_EQ(lean.probes_run(), 20);
+  EXPECT_EQ(full.probes_run(), 40);
+  for (const auto& [id, r] : lean.records()) {
+    EXPECT_FALSE(r.novel.valid) << id;
+    EXPECT_TRUE(full.records().at(id).novel.valid) << id;
+  }
+  std::mt19937 rng(4);
+  for (const auto& centre : {kBoxes, kCylinders, kForeign}) {
+    auto c = learner.Classify(Near(centre, 0.1f, rng));
+    ASSERT_TRUE(c.ok());
+    EXPECT_NEAR(lean.Judge(*c).confidence, full.Judge(*c).confidence, 1e-9);
+    EXPECT_EQ(lean.Judge(*c).rejected, full.Judge(*c).rejected);
+  }
 }
 
 // The confidence's gate against its formula: the same base and Platt model without a gate
