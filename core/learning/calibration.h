@@ -6,12 +6,22 @@
 //    "near" means inside this base (the novelty threshold is a low quantile of them), and
 //    whether the answer was right is a labelled example for the confidence.
 //  - novel (leave-label-out): against the instances that share none of its labels, which is how
-//    an object of a class the base was never taught looks to it: always a wrong answer.
+//    an object of a class the base was never taught looks to it: always a wrong answer. Run only
+//    when OpenSetConfig::novel_weight > 0 (the confidence fit is all they feed).
 // A Platt model over log(nearest similarity / median held-out nearest similarity) is fitted to
-// both (core/learning/platt.h), so the confidence of an answer is the probability that it is
-// right, fitted on the knowledge base itself. The vote share is no input of it: a
-// leave-label-out probe always agrees (only other classes are left), which would teach the model
-// that agreement means a wrong answer; disagreement rejects by its own threshold instead.
+// them (core/learning/platt.h; the novel ones weighted by OpenSetConfig::novel_weight), so the
+// confidence of an answer is the probability that it is right, fitted on the knowledge base
+// itself, times a gate in the novelty ratio: the probability that the query is of a kind taught
+// at all, which the base's own instances cannot show (OpenSetConfig::novelty_gate_slope). The vote
+// share is no input of it: a leave-label-out probe always agrees (only other classes are left),
+// which would teach the model that agreement means a wrong answer; disagreement rejects by its own
+// threshold instead.
+//
+// Instances that are views of one object (the renders of one mesh) share a group, and the
+// held-out probe leaves out the instance's whole group: its sibling views are near-duplicates
+// that no new object resembles as closely, so probing against them would make "near" far too
+// tight (a base taught from renders would reject most real objects). Instances without a group
+// are a group of their own.
 //
 // Kept up to date cheaply: a probe records what its answer depends on (Learner::Probe); after
 // a change only the probes a new instance can enter, or that relied on a removed one, are
@@ -19,6 +29,8 @@
 //
 // Not thread-safe for writes: change it under the same exclusive lock as the learner.
 #include <map>
+#include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "core/learning/learner.h"
@@ -52,6 +64,12 @@ class Calibration {
   const OpenSetConfig& config() const { return config_; }
   void set_config(const OpenSetConfig& config);
 
+  // The group of an instance (empty: none); give it before the instance is probed (Refit,
+  // Update, Restore). Forgotten with the instance (Update's `removed`).
+  void SetGroup(InstanceId id, std::string group);
+  // "" when the instance has no group.
+  const std::string& GroupOf(InstanceId id) const;
+
   // Probes every instance anew (threads: learner.config().threads).
   void Refit(const Learner& learner);
   // After the learner gained `added` and lost `removed` instances.
@@ -71,6 +89,9 @@ class Calibration {
   // The threshold a query answered `labels` ("a;b") is held to: that of the instances whose
   // held-out answer was the same label set when there are enough of them, else the base's.
   double novelty_threshold(const std::string& labels = {}) const;
+  // log(median held-out similarity / novelty threshold) of the same scale (at least 1e-6):
+  // the unit of the confidence's gate (OpenSetConfig::novelty_gate_slope).
+  double novelty_spread(const std::string& labels = {}) const;
   // Records redone since construction (diagnostics: the cost of keeping it up to date).
   long probes_run() const { return probes_run_; }
 
@@ -85,7 +106,10 @@ class Calibration {
   const Scale& ScaleOf(const std::string& labels) const;
   double Score(double nearest, const std::string& labels) const;
 
+  bool SameGroup(InstanceId a, InstanceId b) const;
+
   OpenSetConfig config_;
+  std::unordered_map<InstanceId, std::string> groups_;  // instances with a group only
   std::map<InstanceId, CalibrationRecord> records_;
   PlattModel model_;
   Scale base_;

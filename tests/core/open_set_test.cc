@@ -4,9 +4,14 @@
 // references are a logistic model with known weights, a full refit, and brute-force counts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <map>
 #include <random>
+#include <set>
 
 #include "core/descriptor/shape_descriptor.h"
+#include "core/eval/evaluation.h"
 #include "core/eval/open_set_metrics.h"
 #include "core/learning/calibration.h"
 #include "core/learning/platt.h"
@@ -98,6 +103,12 @@ TEST(OpenSetConfigTest, ValidateNamesTheFieldOutOfRange) {
   bad = {};
   bad.min_agreement = std::nan("");
   EXPECT_EQ(bad.Validate().code(), StatusCode::kInvalidArgument);
+  bad = {};
+  bad.novelty_gate_centre = 20;
+  EXPECT_NE(bad.Validate().message().find("novelty_gate_centre"), std::string::npos);
+  bad = {};
+  bad.novelty_gate_slope = -1;
+  EXPECT_NE(bad.Validate().message().find("novelty_gate_slope"), std::string::npos);
 }
 
 TEST(OpenSetTest, TeachingTheReservedLabelIsAnError) {
@@ -173,7 +184,9 @@ class IncrementalTest : public ::testing::TestWithParam<SimilarityKind> {};
 TEST_P(IncrementalTest, TeachAndForgetUpdatesEqualAFullRefitAndProbeLess) {
   std::mt19937 rng(11);
   Learner learner(DescriptorLearner(GetParam()));
-  Calibration incremental;
+  OpenSetConfig both;
+  both.novel_weight = 0.25;  // both probe kinds kept up to date
+  Calibration incremental(both);
   for (int i = 0; i < 30; ++i) {
     const bool box = i % 3 != 0;
     auto plan =
@@ -181,7 +194,7 @@ TEST_P(IncrementalTest, TeachAndForgetUpdatesEqualAFullRefitAndProbeLess) {
     ASSERT_TRUE(plan.ok());
     incremental.Update(learner, {learner.next_id() - 1}, {});
   }
-  Calibration full;
+  Calibration full(both);
   full.Refit(learner);
   ExpectSameRecords(incremental, full);
   // Full refits after every teach would have run 2 * (1 + ... + 30) = 930 probes.
@@ -190,7 +203,7 @@ TEST_P(IncrementalTest, TeachAndForgetUpdatesEqualAFullRefitAndProbeLess) {
   const std::vector<InstanceId> forgotten = {3, 7, 8};
   for (InstanceId id : forgotten) ASSERT_TRUE(learner.Remove(id));
   incremental.Update(learner, {}, forgotten);
-  Calibration refit;
+  Calibration refit(both);
   refit.Refit(learner);
   ExpectSameRecords(incremental, refit);
 }
@@ -200,7 +213,9 @@ INSTANTIATE_TEST_SUITE_P(Similarities, IncrementalTest,
 
 TEST(OpenSetTest, RestoreKeepsMatchingRecordsAndProbesOnlyTheMissing) {
   const Learner learner = TwoClassBase(10, 8, SimilarityKind::kDescriptor);
-  Calibration full;
+  OpenSetConfig both;
+  both.novel_weight = 0.25;  // leave-label-out probes run too
+  Calibration full(both);
   full.Refit(learner);
   std::vector<CalibrationRecord> saved;
   for (const auto& [id, r] : full.records())
@@ -208,10 +223,178 @@ TEST(OpenSetTest, RestoreKeepsMatchingRecordsAndProbesOnlyTheMissing) {
   CalibrationRecord stale;
   stale.id = 999;  // an instance the learner no longer holds
   saved.push_back(stale);
-  Calibration restored;
+  Calibration restored(both);
   restored.Restore(learner, saved);
   EXPECT_EQ(restored.probes_run(), 2);  // instance 4, held out and novel
   ExpectSameRecords(restored, full);
+}
+
+// The leave-label-out probes feed the confidence fit only: with novel_weight 0 (the default)
+// only the held-out probes run, and the answers are those of a calibration that ran both.
+TEST(OpenSetTest, WithoutNovelWeightOnlyTheHeldOutProbesRunAndAnswersAreTheSame) {
+  const Learner learner = TwoClassBase(10, 8, SimilarityKind::kDescriptor);
+  OpenSetConfig both;
+  both.novel_weight = 1e-300;  // run, but weigh nothing
+  Calibration lean, full(both);
+  lean.Refit(learner);
+  full.Refit(learner);
+  EXPECT_EQ(lean.probes_run(), 20);
+  EXPECT_EQ(full.probes_run(), 40);
+  for (const auto& [id, r] : lean.records()) {
+    EXPECT_FALSE(r.novel.valid) << id;
+    EXPECT_TRUE(full.records().at(id).novel.valid) << id;
+  }
+  std::mt19937 rng(4);
+  for (const auto& centre : {kBoxes, kCylinders, kForeign}) {
+    auto c = learner.Classify(Near(centre, 0.1f, rng));
+    ASSERT_TRUE(c.ok());
+    EXPECT_NEAR(lean.Judge(*c).confidence, full.Judge(*c).confidence, 1e-9);
+    EXPECT_EQ(lean.Judge(*c).rejected, full.Judge(*c).rejected);
+  }
+}
+
+// The confidence's gate against its formula: the same base and Platt model without a gate
+// (slope 0) give the ungated probability, and the ratio of the two is
+// 1 / (1 + exp(-slope (u - centre))), u = log(novelty ratio) / log(median / threshold) of the
+// base's held-out similarities (computed here from the records): near one for a query like the
+// base's own, near zero for a foreign one.
+TEST(OpenSetTest, TheGateScalesTheConfidenceInTheBasesOwnSpread) {
+  const Learner learner = TwoClassBase(12, 5, SimilarityKind::kDescriptor);
+  OpenSetConfig gated_config, plain_config;
+  gated_config.novelty_gate_slope = 8;
+  gated_config.novelty_gate_centre = 0.2;
+  plain_config.novelty_gate_slope = 0;
+  Calibration gated(gated_config), plain(plain_config);
+  gated.Refit(learner);
+  plain.Refit(learner);
+  std::vector<double> held_out;
+  for (const auto& [id, r] : gated.records()) held_out.push_back(r.held_out.nearest);
+  std::sort(held_out.begin(), held_out.end());
+  const double threshold = held_out[static_cast<std::size_t>(0.03 * (held_out.size() - 1))];
+  ASSERT_DOUBLE_EQ(gated.novelty_threshold(), threshold);
+  const double spread = std::log(held_out[held_out.size() / 2] / threshold);
+  EXPECT_NEAR(gated.novelty_spread(), spread, 1e-12);
+  std::mt19937 rng(6);
+  std::vector<double> gates;
+  for (const auto& centre : {kBoxes, kCylinders, kForeign}) {
+    auto c = learner.Classify(Near(centre, 0.1f, rng));
+    ASSERT_TRUE(c.ok());
+    const OpenSetAnswer g = gated.Judge(*c), p = plain.Judge(*c);
+    ASSERT_GT(p.confidence, 0.0);
+    EXPECT_DOUBLE_EQ(g.novelty_ratio, p.novelty_ratio);
+    const double gate = 1 / (1 + std::exp(-8 * (std::log(p.novelty_ratio) / spread - 0.2)));
+    EXPECT_NEAR(g.confidence / p.confidence, gate, 1e-9);
+    gates.push_back(gate);
+  }
+  EXPECT_GT(gates[0], 0.5) << "a box near the boxes";
+  EXPECT_GT(gates[1], 0.5) << "a cylinder near the cylinders";
+  EXPECT_LT(gates[2], 1e-3) << "a foreign query";
+}
+
+// Views of one object (a mesh's renders) are near-duplicates. Reference: a base holding one
+// instance per object. With each object's copies in a group, the held-out probes see what the
+// reference's do, so the novelty threshold is the reference's and fresh objects of the taught
+// classes are answered; without groups every probe finds a copy of itself and rejects them.
+TEST(OpenSetTest, GroupsOfNearDuplicateViewsKeepTheThresholdOfOneInstancePerObject) {
+  constexpr int kObjects = 20, kCopies = 4;
+  std::mt19937 rng(21);
+  OpenSetConfig open_set;
+  open_set.novelty_neighbours = 1;  // the nearest other object: identical in both bases
+  Learner singles(DescriptorLearner(SimilarityKind::kDescriptor));
+  Learner copies(DescriptorLearner(SimilarityKind::kDescriptor));
+  Calibration grouped(open_set), ungrouped(open_set);
+  for (int i = 0; i < kObjects; ++i) {
+    const std::string label = i % 2 ? "box" : "cylinder";
+    const Representation object = Near(i % 2 ? kBoxes : kCylinders, 0.1f, rng);
+    ASSERT_TRUE(singles.Teach(object, {label}).ok());
+    for (int c = 0; c < kCopies; ++c) {
+      grouped.SetGroup(copies.next_id(), "mesh:" + std::to_string(i));
+      ASSERT_TRUE(copies.Teach(object, {label}).ok());
+    }
+  }
+  Calibration reference(open_set);
+  reference.Refit(singles);
+  grouped.Refit(copies);
+  ungrouped.Refit(copies);
+  EXPECT_EQ(grouped.GroupOf(1), "mesh:0");
+  EXPECT_EQ(ungrouped.GroupOf(1), "");
+  EXPECT_GT(reference.novelty_threshold(), 0.0);
+  EXPECT_LT(reference.novelty_threshold(), 0.99);
+  EXPECT_DOUBLE_EQ(grouped.novelty_threshold(), reference.novelty_threshold());
+  EXPECT_GT(ungrouped.novelty_threshold(), 0.99) << "each probe finds a copy of itself";
+
+  int answered_grouped = 0, answered_ungrouped = 0;
+  constexpr int kFresh = 40;
+  for (int i = 0; i < kFresh; ++i) {
+    auto c = copies.Classify(Near(i % 2 ? kBoxes : kCylinders, 0.1f, rng));
+    ASSERT_TRUE(c.ok());
+    answered_grouped += !grouped.Judge(*c).rejected;
+    answered_ungrouped += !ungrouped.Judge(*c).rejected;
+  }
+  EXPECT_GE(answered_grouped, kFresh * 8 / 10);
+  EXPECT_EQ(answered_ungrouped, 0);
+  auto foreign = copies.Classify(Near(kForeign, 0.1f, rng));
+  ASSERT_TRUE(foreign.ok());
+  EXPECT_TRUE(grouped.Judge(*foreign).rejected) << "groups do not open the door to foreign ones";
+}
+
+// Incremental updates of a grouped base (pairs of views) against a full refit with the same
+// groups, and forgetting an instance forgets its group.
+TEST(OpenSetTest, GroupedTeachAndForgetUpdatesEqualAFullRefit) {
+  std::mt19937 rng(12);
+  Learner learner(DescriptorLearner(SimilarityKind::kCascade));
+  Calibration incremental;
+  Representation view;
+  for (int i = 0; i < 24; ++i) {
+    const bool box = (i / 2) % 3 != 0;
+    if (i % 2 == 0) view = Near(box ? kBoxes : kCylinders, 0.15f, rng);
+    incremental.SetGroup(learner.next_id(), "object" + std::to_string(i / 2));
+    ASSERT_TRUE(learner.Teach(Near(view.descriptor, 0.01f, rng), {box ? "box" : "cylinder"}).ok());
+    incremental.Update(learner, {learner.next_id() - 1}, {});
+  }
+  Calibration full;
+  for (InstanceId id = 1; id <= 24; ++id) full.SetGroup(id, incremental.GroupOf(id));
+  full.Refit(learner);
+  ExpectSameRecords(incremental, full);
+
+  ASSERT_TRUE(learner.Remove(5));
+  incremental.Update(learner, {}, {5});
+  EXPECT_EQ(incremental.GroupOf(5), "");
+  Calibration refit;
+  for (InstanceId id = 1; id <= 24; ++id) refit.SetGroup(id, incremental.GroupOf(id));
+  refit.Refit(learner);
+  ExpectSameRecords(incremental, refit);
+}
+
+// Cross-validation folds by object: every view of a mesh in one fold, each fold one box and one
+// cylinder mesh (stratified over the meshes); ungrouped samples fold as StratifiedFolds does.
+TEST(GroupedFoldsTest, AMeshsViewsShareAFoldAndUngroupedSamplesFoldAsBefore) {
+  std::vector<Sample> samples;
+  for (int view = 0; view < 4; ++view)
+    for (int mesh = 0; mesh < 6; ++mesh)
+      samples.push_back({"m" + std::to_string(mesh) + "#view" + std::to_string(view),
+                         {mesh % 2 ? "box" : "cylinder"},
+                         {},
+                         "m" + std::to_string(mesh)});
+  const std::vector<int> fold_of = GroupedFolds(samples, 3, 1);
+  std::map<std::string, std::set<int>> folds_of_mesh;
+  std::map<int, std::multiset<std::string>> labels_in_fold;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    folds_of_mesh[samples[i].group].insert(fold_of[i]);
+    if (i < 6) labels_in_fold[fold_of[i]].insert(samples[i].labels.front());
+  }
+  for (const auto& [mesh, folds] : folds_of_mesh) EXPECT_EQ(folds.size(), 1u) << mesh;
+  ASSERT_EQ(labels_in_fold.size(), 3u);
+  for (const auto& [fold, labels] : labels_in_fold)
+    EXPECT_EQ(labels, (std::multiset<std::string>{"box", "cylinder"})) << fold;
+
+  std::vector<Sample> scans;
+  std::vector<std::vector<std::string>> label_sets;
+  for (int i = 0; i < 10; ++i) {
+    scans.push_back({"scan" + std::to_string(i), {i % 3 ? "box" : "cylinder"}, {}});
+    label_sets.push_back(scans.back().labels);
+  }
+  EXPECT_EQ(GroupedFolds(scans, 3, 7), StratifiedFolds(label_sets, 3, 7));
 }
 
 TEST(OpenSetMetricsTest, AurocMatchesPairCountingAndEceAHandComputedCase) {
