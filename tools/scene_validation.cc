@@ -11,9 +11,15 @@
 // combination best on the other folds and scores it on the held-out fold (the cross-validated
 // figure); the combination best on all learn frames is then run on the validation frames.
 //
+// --synthetic N adds N SYNTHETIC crowded tabletop scenes (core/virtual_sensor/tabletop_scene:
+// touching, stacked and occluding boxes and cylinders, painted, the Kinect noise model; seeds
+// S .. S+N-1 of --seed S) to the tuning set: the grid and the folds then run on learn + synthetic
+// frames, and the tables report them as their own set. Validation frames stay report-only.
+//
 // usage: scene_validation --learn DIR --validation FRAMES.csv [--json FILE]
 //          [--methods ours,tabletop,lccp,lccp_ec_sc] [--variant NAME:key=value,...]...
-//          [--grid key=v1,v2,...]... [--cv K] [--per-frame] [--dump DIR]
+//          [--grid key=v1,v2,...]... [--cv K] [--synthetic N [--seed S]] [--per-frame]
+//          [--dump DIR]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -31,6 +37,7 @@
 #include "core/io/csv_table.h"
 #include "core/scene/scene.h"
 #include "core/scene/segmentation_metrics.h"
+#include "core/virtual_sensor/tabletop_scene.h"
 #include "tools/scene_baselines.h"
 
 namespace {
@@ -41,7 +48,8 @@ using affordance::core::SegmentationMetrics;
 namespace fs = std::filesystem;
 
 struct Frame {
-  std::string path, set, group;  // set: learn | validation
+  std::string path, set, group;  // set: learn | synthetic | validation
+  std::uint64_t seed = 0;        // synthetic frames: the scene's seed (no path)
 };
 
 // A named segmenter: returns segments as input indices.
@@ -86,12 +94,16 @@ const std::map<std::string, Setter>& Setters() {
       {"min_segment_voxels", Field(&SceneConfig::min_segment_voxels)},
       {"junction_colour_distance", Field(&SceneConfig::junction_colour_distance)},
       {"junction_chromaticity", Field(&SceneConfig::junction_chromaticity)},
+      {"depth_edge_sigmas", Field(&SceneConfig::depth_edge_sigmas)},
+      {"depth_edge_fraction", Field(&SceneConfig::depth_edge_fraction)},
       {"merge_occluded", Field(&SceneConfig::merge_occluded)},
       {"occluder_margin_m", Field(&SceneConfig::occluder_margin_m)},
       {"occlusion_depth_step_m", Field(&SceneConfig::occlusion_depth_step_m)},
       {"occlusion_depth_slope", Field(&SceneConfig::occlusion_depth_slope)},
       {"occlusion_max_gap_pixels", Field(&SceneConfig::occlusion_max_gap_pixels)},
       {"occlusion_min_votes", Field(&SceneConfig::occlusion_min_votes)},
+      {"occlusion_max_bend_deg", Field(&SceneConfig::occlusion_max_bend_deg)},
+      {"occlusion_refuse_touching_pixels", Field(&SceneConfig::occlusion_refuse_touching_pixels)},
       {"merge_contained", Field(&SceneConfig::merge_contained)},
       {"containment_fraction", Field(&SceneConfig::containment_fraction)},
       {"containment_margin_m", Field(&SceneConfig::containment_margin_m)},
@@ -186,8 +198,44 @@ std::vector<Frame> ValidationFrames(const std::string& csv) {
   return frames;
 }
 
-bool Load(const std::string& path, Cloud* cloud) {
-  auto read = affordance::core::ReadCloudFile(path);
+// Crowded scenes, denser than the generator's defaults: more objects on a smaller table, a third
+// of them stacked, many set against a box's side.
+affordance::core::TabletopSceneConfig CrowdedScene() {
+  affordance::core::TabletopSceneConfig c;
+  c.min_objects = 6;
+  c.max_objects = 14;
+  c.table_size = {0.9f, 0.6f};
+  c.box_side_min_m = 0.05f;
+  c.box_side_max_m = 0.22f;
+  c.cylinder_diameter_min_m = 0.05f;
+  c.cylinder_diameter_max_m = 0.12f;
+  c.cylinder_height_min_m = 0.05f;
+  c.stack_probability = 0.35f;
+  c.touch_probability = 0.6f;
+  c.paint = true;
+  return c;
+}
+
+std::vector<Frame> SyntheticFrames(int count, std::uint64_t seed) {
+  std::vector<Frame> frames;
+  for (int k = 0; k < count; ++k) {
+    frames.push_back({"synthetic-" + std::to_string(seed + k), "synthetic", "", seed + k});
+  }
+  return frames;
+}
+
+// Generated scene with its truth in the mOSD convention (1 the table, object id * 10).
+bool Generate(std::uint64_t seed, Cloud* cloud) {
+  auto scene = affordance::core::GenerateTabletopScene(CrowdedScene(), seed);
+  if (!scene.ok()) return false;
+  *cloud = std::move(scene->cloud);
+  for (std::uint32_t& l : cloud->label) l = l >= 2 ? 10 * l : l;
+  return true;
+}
+
+bool Load(const Frame& frame, Cloud* cloud) {
+  if (frame.set == "synthetic") return Generate(frame.seed, cloud);
+  auto read = affordance::core::ReadCloudFile(frame.path);
   if (!read.ok() || read->label.size() != read->points.size()) return false;
   *cloud = std::move(read).value();
   for (std::size_t i = 0; i < cloud->points.size(); ++i) {  // truth only where the sensor saw
@@ -242,7 +290,7 @@ Results Run(const std::vector<Frame>& frames, const std::vector<Method>& methods
   Results results(methods.size(), std::vector<FrameResult>(frames.size()));
   for (std::size_t f = 0; f < frames.size(); ++f) {
     Cloud cloud;
-    if (!Load(frames[f].path, &cloud)) {
+    if (!Load(frames[f], &cloud)) {
       std::fprintf(stderr, "scene_validation: cannot read %s with labels\n",
                    frames[f].path.c_str());
       std::exit(1);
@@ -344,7 +392,8 @@ std::size_t BestOn(const Results& r, const std::vector<std::size_t>& frames) {
 int main(int argc, char** argv) {
   std::string learn_dir, validation_csv, json_path, methods_arg = "ours,tabletop,lccp";
   std::vector<std::string> variants, grids;
-  int cv = 0;
+  int cv = 0, synthetic = 0;
+  std::uint64_t synthetic_seed = 1;
   bool per_frame = false;
   std::string dump_dir;
   std::string lccp_settings;
@@ -371,6 +420,10 @@ int main(int argc, char** argv) {
       grids.push_back(next());
     else if (a == "--cv")
       cv = std::atoi(next().c_str());
+    else if (a == "--synthetic")
+      synthetic = std::atoi(next().c_str());
+    else if (a == "--seed")
+      synthetic_seed = std::strtoull(next().c_str(), nullptr, 10);
     else if (a == "--lccp")
       lccp_settings = next();
     else if (a == "--dump")
@@ -381,7 +434,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "usage: scene_validation --learn DIR --validation FRAMES.csv "
                    "[--json FILE] [--methods ours,tabletop,lccp,lccp_ec_sc] "
-                   "[--variant NAME:key=value,...] [--grid key=v1,v2] [--cv K]\n");
+                   "[--variant NAME:key=value,...] [--grid key=v1,v2] [--cv K] "
+                   "[--synthetic N [--seed S]]\n");
       return 2;
     }
   }
@@ -389,7 +443,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "scene_validation: --learn DIR (the mOSD learn frames) is required\n");
     return 1;
   }
-  const std::vector<Frame> learn = LearnFrames(learn_dir);
+  std::vector<Frame> learn = LearnFrames(learn_dir);  // the tuning set
+  const std::vector<Frame> generated = SyntheticFrames(synthetic, synthetic_seed);
+  learn.insert(learn.end(), generated.begin(), generated.end());
   nlohmann::json out;
   SceneConfig chosen;  // the defaults, or the grid's choice on learn frames
   if (!grids.empty()) {
@@ -404,7 +460,8 @@ int main(int argc, char** argv) {
     std::vector<std::size_t> all(learn.size());
     for (std::size_t f = 0; f < all.size(); ++f) all[f] = f;
     std::printf(
-        "grid on %zu learn frames\n| setting | recall@0.5 | over | under | FP | ms p50 |\n"
+        "grid on %zu tuning frames (learn + synthetic)\n| setting | recall@0.5 | over | under | FP "
+        "| ms p50 |\n"
         "|---|---:|---:|---:|---:|---:|\n",
         learn.size());
     for (std::size_t m = 0; m < points.size(); ++m) {
@@ -426,13 +483,13 @@ int main(int argc, char** argv) {
         std::printf("fold %d picks %s\n", k, points[pick].c_str());
         out["cv_picks"].push_back(points[pick]);
       }
-      std::printf("cross-validated learn recall@0.5 %.3f (over %d under %d FP %d)\n",
+      std::printf("cross-validated tuning recall@0.5 %.3f (over %d under %d FP %d)\n",
                   held_out.recall(), held_out.over_segmented, held_out.under_segmented,
                   held_out.false_positives);
       out["cv_recall_iou50"] = held_out.recall();
     }
     const std::size_t best = BestOn(r, all);
-    std::printf("chosen on all learn frames: %s\n", points[best].c_str());
+    std::printf("chosen on all tuning frames: %s\n", points[best].c_str());
     out["chosen"] = points[best];
     Apply(points[best], &chosen);
   }
@@ -474,13 +531,13 @@ int main(int argc, char** argv) {
     frames.insert(frames.end(), validation.begin(), validation.end());
   }
   const Results r = Run(frames, methods, per_frame, dump_dir);
-  // Sets: learn, validation, then each validation group in order of appearance.
-  std::vector<std::pair<std::string, std::vector<std::size_t>>> sets = {{"learn", {}},
-                                                                        {"validation", {}}};
+  // Sets: learn, synthetic, validation, then each validation group in order of appearance.
+  std::vector<std::pair<std::string, std::vector<std::size_t>>> sets = {
+      {"learn", {}}, {"synthetic", {}}, {"validation", {}}};
   for (std::size_t f = 0; f < frames.size(); ++f) {
-    sets[frames[f].set == "learn" ? 0 : 1].second.push_back(f);
+    sets[frames[f].set == "learn" ? 0 : frames[f].set == "synthetic" ? 1 : 2].second.push_back(f);
     if (frames[f].group.empty()) continue;
-    auto it = std::find_if(sets.begin() + 2, sets.end(),
+    auto it = std::find_if(sets.begin() + 3, sets.end(),
                            [&](const auto& s) { return s.first == frames[f].group; });
     if (it == sets.end()) {
       sets.push_back({frames[f].group, {}});

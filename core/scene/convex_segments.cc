@@ -18,16 +18,17 @@ struct Adjacency {
   auto end(std::uint32_t i) const { return nbr.begin() + off[i + 1]; }
 };
 
-Adjacency BuildAdjacency(const KdTree& tree, const Points& points, float radius) {
+Adjacency BuildAdjacency(const KdTree& tree, const Points& points, float radius,
+                         const LinkPredicate& linkable) {
   Adjacency adj;
   adj.off.reserve(points.size() + 1);
   adj.off.push_back(0);
   std::vector<int> found;
-  for (const Point& p : points) {
-    tree.Radius(p, radius, &found);
+  for (std::uint32_t i = 0; i < points.size(); ++i) {
+    tree.Radius(points[i], radius, &found);
     for (int j : found) {
-      if (&points[static_cast<std::size_t>(j)] != &p)
-        adj.nbr.push_back(static_cast<std::uint32_t>(j));
+      const auto k = static_cast<std::uint32_t>(j);
+      if (k != i && (!linkable || linkable(i, k))) adj.nbr.push_back(k);
     }
     adj.off.push_back(static_cast<std::uint32_t>(adj.nbr.size()));
   }
@@ -155,14 +156,16 @@ Strip MeasureStrip(const std::vector<std::uint32_t>& seeds, std::uint32_t patch_
 
 }  // namespace
 
-std::vector<std::vector<std::uint32_t>> ConvexSegments(
-    const Points& points, const Eigen::Vector3f& viewpoint, const ConvexSegmentOptions& o,
-    const std::vector<Eigen::Vector3f>& colours) {
+std::vector<std::vector<std::uint32_t>> ConvexSegments(const Points& points,
+                                                       const Eigen::Vector3f& viewpoint,
+                                                       const ConvexSegmentOptions& o,
+                                                       const std::vector<Eigen::Vector3f>& colours,
+                                                       const LinkPredicate& linkable) {
   std::vector<std::vector<std::uint32_t>> groups;
   if (points.empty()) return groups;
   const std::size_t n = points.size();
   const KdTree tree(points);
-  const Adjacency adj = BuildAdjacency(tree, points, o.neighbour_radius_m);
+  const Adjacency adj = BuildAdjacency(tree, points, o.neighbour_radius_m, linkable);
   const SurfaceFrame frame = EstimateNormals(tree, points, viewpoint, o.normal_radius_m);
   std::uint32_t patches = 0;
   const std::vector<std::uint32_t> patch = GrowPatches(adj, frame, o, &patches);

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/cloud.h"
+#include "core/search/euclidean_clusters.h"
 
 namespace affordance::core::scene_internal {
 
@@ -35,9 +36,11 @@ struct ConvexSegmentOptions {
 
 // Returns groups of indices into `points` (every point in exactly one group), ordered by their
 // smallest index. `viewpoint` orients the normals (the sensor origin for a Kinect frame).
-// `colours` (mean RGB per point, 0..255) may be empty; then no colour test is made.
+// `colours` (mean RGB per point, 0..255) may be empty; then no colour test is made. `linkable`,
+// if given, removes the neighbour pairs it rejects from the adjacency (a depth edge between them,
+// core/scene/depth_edges.h): patches do not grow, and segments do not join, across them.
 std::vector<std::vector<std::uint32_t>> ConvexSegments(
     const Points& points, const Eigen::Vector3f& viewpoint, const ConvexSegmentOptions& options,
-    const std::vector<Eigen::Vector3f>& colours = {});
+    const std::vector<Eigen::Vector3f>& colours = {}, const LinkPredicate& linkable = {});
 
 }  // namespace affordance::core::scene_internal

@@ -10,6 +10,26 @@ namespace {
 
 constexpr std::int32_t kNoSegment = -1;
 
+// Whether the surface of segment label[at(end)] before `end` and of label[at(start)] from
+// `start` on both run along the chord between them (see max_bend_deg in the header). True when
+// off, or when either run is shorter than bend_pixels.
+template <typename At>
+bool RunsOn(const Cloud& cloud, const std::vector<std::int32_t>& label, const At& at,
+            std::size_t end, std::size_t start, std::size_t count, const OcclusionMergeOptions& o) {
+  if (o.max_bend_deg <= 0) return true;
+  const auto n = static_cast<std::size_t>(o.bend_pixels);
+  if (end < n || start + n >= count) return true;
+  const std::size_t before = at(end - n), after = at(start + n);
+  if (label[before] != label[at(end)] || label[after] != label[at(start)] ||
+      !cloud.points[before].allFinite() || !cloud.points[after].allFinite())
+    return true;
+  const Eigen::Vector3f chord = (cloud.points[at(start)] - cloud.points[at(end)]).normalized();
+  const Eigen::Vector3f into = (cloud.points[at(end)] - cloud.points[before]).normalized();
+  const Eigen::Vector3f out = (cloud.points[after] - cloud.points[at(start)]).normalized();
+  const float min_cos = std::cos(o.max_bend_deg * static_cast<float>(M_PI) / 180.0f);
+  return into.dot(chord) >= min_cos && out.dot(chord) >= min_cos;
+}
+
 // Walks one scan line (pixel i = first + k * stride, k < count) and adds its votes.
 void ScanLine(const Cloud& cloud, const std::vector<std::int32_t>& label, std::size_t first,
               std::size_t stride, std::size_t count, const OcclusionMergeOptions& o,
@@ -42,13 +62,35 @@ void ScanLine(const Cloud& cloud, const std::vector<std::int32_t>& label, std::s
           static_cast<float>(invalid) <= o.max_invalid_fraction * static_cast<float>(gap)) {
         const Eigen::Vector3f d = q - end;
         const float lateral = Eigen::Vector2f(d.x(), d.y()).norm();
-        if (std::abs(d.z()) <= o.depth_step_m + o.depth_slope * lateral) {
+        if (std::abs(d.z()) <= o.depth_step_m + o.depth_slope * lateral &&
+            RunsOn(cloud, label, at, k, m, count, o)) {
           (*line_votes)[{std::min(a, b), std::max(a, b)}] = 1;
         }
       }
       break;
     }
   }
+}
+
+// Per pair of segments (a < b): their 4-neighbouring pixel pairs within max_step in depth.
+std::map<std::pair<std::int32_t, std::int32_t>, int> TouchingPixels(
+    const Cloud& cloud, const std::vector<std::int32_t>& label, float max_step) {
+  std::map<std::pair<std::int32_t, std::int32_t>, int> touching;
+  const std::size_t w = cloud.width, h = cloud.height;
+  const auto visit = [&](std::size_t p, std::size_t q) {
+    const std::int32_t a = label[p], b = label[q];
+    if (a == kNoSegment || b == kNoSegment || a == b ||
+        std::abs(cloud.points[p].z() - cloud.points[q].z()) > max_step)
+      return;
+    ++touching[{std::min(a, b), std::max(a, b)}];
+  };
+  for (std::size_t y = 0; y < h; ++y) {
+    for (std::size_t x = 0; x < w; ++x) {
+      if (x + 1 < w) visit(y * w + x, y * w + x + 1);
+      if (y + 1 < h) visit(y * w + x, (y + 1) * w + x);
+    }
+  }
+  return touching;
 }
 
 std::uint32_t Find(std::vector<std::uint32_t>& parent, std::uint32_t a) {
@@ -80,8 +122,14 @@ std::vector<std::uint32_t> OcclusionGroups(const Cloud& cloud,
   };
   for (std::size_t r = 0; r < h; ++r) scan(r * w, 1, w);
   for (std::size_t c = 0; c < w; ++c) scan(c, w, h);
+  std::map<std::pair<std::int32_t, std::int32_t>, int> touching;
+  if (o.refuse_touching_pixels > 0) touching = TouchingPixels(cloud, label, o.depth_step_m);
   for (const auto& [pair, count] : votes) {
     if (count < o.min_votes) continue;
+    if (o.refuse_touching_pixels > 0) {
+      const auto it = touching.find(pair);
+      if (it != touching.end() && it->second >= o.refuse_touching_pixels) continue;
+    }
     const std::uint32_t a = Find(parent, static_cast<std::uint32_t>(pair.first));
     const std::uint32_t b = Find(parent, static_cast<std::uint32_t>(pair.second));
     if (a != b) parent[std::max(a, b)] = std::min(a, b);

@@ -9,6 +9,15 @@
 // segment B, whose depth there is consistent with A's across the gap
 //   |z_B - z_A| <= depth_step + depth_slope * |lateral 3-D gap|,
 // the line votes for (A, B). Pairs with at least min_votes lines are merged (transitively).
+// With max_bend_deg > 0 a line votes only if the surface runs on across the gap: the directions
+// of A's last and B's first bend_pixels pixels along the line (3-D tangents) each lie within
+// max_bend_deg of the chord from A's end to B's start (a box face continues straight behind the
+// occluder; two different faces either side of it meet at an angle).
+// A pair that touches directly -- at least refuse_touching_pixels 4-neighbouring pixel pairs, one
+// in A and one in B, within depth_step of each other -- is never merged: where the two meet in
+// the image without an occluder between them, the segmentation has already cut them apart (a
+// concave, colour or depth edge), and a part split off by an occluder meets the occluder, not its
+// other part. 0 = no such refusal.
 #include <cstdint>
 #include <vector>
 
@@ -23,6 +32,9 @@ struct OcclusionMergeOptions {
   int max_gap_pixels = 120;         // longest occluded stretch bridged along a line
   float max_invalid_fraction = 0.6f;  // of the gap pixels that may be invalid
   int min_votes = 6;                  // scan lines supporting a pair
+  int refuse_touching_pixels = 0;
+  float max_bend_deg = 0.0f;
+  int bend_pixels = 4;
 };
 
 // cloud: organized; segments: disjoint lists of indices into it. Returns, per segment, the id of

@@ -8,6 +8,7 @@
 
 #include "core/scene/containment_merge.h"
 #include "core/scene/convex_segments.h"
+#include "core/scene/depth_edges.h"
 #include "core/scene/occlusion_merge.h"
 #include "core/scene/plane_ransac.h"
 #include "core/scene/support_hull.h"
@@ -185,8 +186,23 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     if (config.junction_chromaticity) {  // shading-invariant: 255 * rgb / (r + g + b)
       for (Eigen::Vector3f& c : junction_colour) c *= 255.0f / std::max(c.sum(), 30.0f);
     }
-    clusters =
-        scene_internal::ConvexSegments(kept, Eigen::Vector3f::Zero(), options, junction_colour);
+    std::optional<scene_internal::DepthEdges> edges;
+    LinkPredicate linked_in_depth;
+    if (config.depth_edge_sigmas > 0 && cloud.organized()) {
+      std::vector<std::uint32_t> pixel_voxel(points.size(), scene_internal::DepthEdges::kNoVoxel);
+      for (std::uint32_t k = 0; k < kept_voxel.size(); ++k) {
+        const std::uint32_t v = kept_voxel[k];
+        for (std::uint32_t m = grid.offsets[v]; m < grid.offsets[v + 1]; ++m)
+          pixel_voxel[grid.members[m]] = k;
+      }
+      scene_internal::DepthEdgeOptions edge_options;
+      edge_options.sigmas = config.depth_edge_sigmas;
+      edge_options.jump_fraction = config.depth_edge_fraction;
+      edges.emplace(cloud, pixel_voxel, kept, edge_options);
+      linked_in_depth = [&](std::uint32_t a, std::uint32_t b) { return !edges->Separated(a, b); };
+    }
+    clusters = scene_internal::ConvexSegments(kept, Eigen::Vector3f::Zero(), options,
+                                              junction_colour, linked_in_depth);
   } else {
     clusters = EuclideanComponents(kept, config.cluster_tolerance_m, linkable);
   }
@@ -209,6 +225,8 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     options.depth_slope = config.occlusion_depth_slope;
     options.max_gap_pixels = config.occlusion_max_gap_pixels;
     options.min_votes = config.occlusion_min_votes;
+    options.refuse_touching_pixels = config.occlusion_refuse_touching_pixels;
+    options.max_bend_deg = config.occlusion_max_bend_deg;
     MergeGroups(scene_internal::OcclusionGroups(cloud, segments, options), &segments);
   }
   if (config.merge_contained && result.has_support) {
@@ -259,6 +277,8 @@ Status SceneConfig::Validate() const {
   if (!(cluster_tolerance_m > 0)) return fail("clustering.tolerance_m", "must be positive");
   if (!(max_colour_distance >= 0)) return fail("clustering.max_colour_distance", "must be >= 0");
   if (!(junction_colour_distance >= 0)) return fail("junction_colour_distance", "must be >= 0");
+  if (!(depth_edge_sigmas >= 0) || !(depth_edge_fraction >= 0 && depth_edge_fraction < 1))
+    return fail("depth_edge", "needs sigmas >= 0 and a fraction in [0, 1)");
   if (split_concave) {
     if (!(normal_radius_m > 0)) return fail("clustering.normal_radius_m", "must be positive");
     if (!(smooth_angle_deg > 0)) return fail("clustering.smooth_angle_deg", "must be positive");
@@ -272,6 +292,10 @@ Status SceneConfig::Validate() const {
     if (!(occlusion_depth_slope >= 0)) return fail("occlusion.depth_slope", "must be >= 0");
     if (occlusion_max_gap_pixels < 1) return fail("occlusion.max_gap_pixels", "must be >= 1");
     if (occlusion_min_votes < 1) return fail("occlusion.min_votes", "must be >= 1");
+    if (occlusion_refuse_touching_pixels < 0)
+      return fail("occlusion.refuse_touching_pixels", "must be >= 0");
+    if (!(occlusion_max_bend_deg >= 0 && occlusion_max_bend_deg < 180))
+      return fail("occlusion.max_bend_deg", "must be in [0, 180)");
   }
   if (merge_contained &&
       (!(containment_fraction > 0 && containment_fraction <= 1) || !(containment_margin_m >= 0)))

@@ -1,3 +1,3 @@
 list(APPEND AFFORDANCE_CORE_SOURCES scene/scene.cc scene/voxel_grid.cc scene/plane_ransac.cc
-     scene/support_hull.cc scene/convex_segments.cc
+     scene/support_hull.cc scene/convex_segments.cc scene/depth_edges.cc
      scene/occlusion_merge.cc scene/containment_merge.cc scene/segmentation_metrics.cc)

@@ -17,8 +17,15 @@ Status TabletopSceneConfig::Validate() const {
       !range(cylinder_diameter_min_m, cylinder_diameter_max_m) ||
       !range(cylinder_height_min_m, cylinder_height_max_m))
     return InvalidArgument("tabletop scene: object sizes need 0 < min <= max <= 2 m");
-  if (!(stack_probability >= 0 && stack_probability <= 1))
-    return InvalidArgument("tabletop scene: stack_probability must be in [0, 1]");
+  if (!(stack_probability >= 0 && stack_probability <= 1) ||
+      !(touch_probability >= 0 && touch_probability <= 1))
+    return InvalidArgument("tabletop scene: stack and touch probabilities must be in [0, 1]");
+  if (!(touch_gap_m >= 0 && touch_gap_m < 0.1f) || !(touch_turn_deg >= 0 && touch_turn_deg <= 90) ||
+      !(paint_noise >= 0 && paint_noise < 1) ||
+      !(paint_grey_probability >= 0 && paint_grey_probability <= 1))
+    return InvalidArgument(
+        "tabletop scene: touch_gap_m in [0, 0.1), paint_noise in [0, 1), paint_grey_probability in "
+        "[0, 1]");
   ViewSamplingConfig views;
   views.tabletop = view;
   AFF_RETURN_IF_ERROR(views.Validate());
@@ -69,7 +76,7 @@ StatusOr<TabletopScene> GenerateTabletopScene(const TabletopSceneConfig& config,
       height = between(config.cylinder_height_min_m, config.cylinder_height_max_m);
       mesh = MakeCylinder(d, height);
     }
-    const float yaw = between(0, 2 * static_cast<float>(M_PI));
+    float yaw = between(0, 2 * static_cast<float>(M_PI));
     Eigen::Vector3f position;
     int support = 1;
     // Stack on an earlier box whose top is larger than this object's footprint.
@@ -83,7 +90,35 @@ StatusOr<TabletopScene> GenerateTabletopScene(const TabletopSceneConfig& config,
         stacked = true;
       }
     }
-    if (!stacked) {
+    bool touching = false;
+    if (!stacked && config.touch_probability > 0 && unit(rng) < config.touch_probability) {
+      for (std::size_t s = 0; s < on_table.size() && !touching; ++s) {
+        const Footprint& next_to = on_table[s];
+        if (!next_to.flat_top) continue;
+        // Against the side facing local +x or -x, slid along it within half its length, turned
+        // by up to touch_turn_deg: its extreme along that side's normal just clears the side.
+        const float side = unit(rng) < 0.5f ? -1.f : 1.f;
+        const float turn_by =
+            between(-1, 1) * config.touch_turn_deg * static_cast<float>(M_PI) / 180.0f;
+        const float reach =
+            half.x() * std::abs(std::cos(turn_by)) + half.y() * std::abs(std::sin(turn_by));
+        const Eigen::Rotation2Df turn(next_to.yaw);
+        const Eigen::Vector2f offset(side * (next_to.half.x() + reach + config.touch_gap_m),
+                                     between(-next_to.half.y(), next_to.half.y()) * 0.5f);
+        const Eigen::Vector2f c = next_to.centre + turn * offset;
+        const float radius = half.norm();
+        bool fits = std::abs(c.x()) <= config.table_size.x() / 2 - radius &&
+                    std::abs(c.y()) <= config.table_size.y() / 2 - radius;
+        for (std::size_t o = 0; o < on_table.size() && fits; ++o) {
+          if (o != s) fits = (on_table[o].centre - c).norm() > on_table[o].radius + radius + 0.01f;
+        }
+        if (!fits) continue;
+        position = {c.x(), c.y(), 0.f};
+        yaw = next_to.yaw + turn_by;
+        touching = true;
+      }
+    }
+    if (!stacked && !touching) {
       const float radius = half.norm();
       bool placed = false;
       for (int attempt = 0; attempt < 50 && !placed; ++attempt) {
@@ -121,6 +156,28 @@ StatusOr<TabletopScene> GenerateTabletopScene(const TabletopSceneConfig& config,
   AFF_ASSIGN_OR_RETURN(const SimulatedFrame frame,
                        SimulateKinect(scene.placed, scene.camera_from_world, config.sensor, rng()));
   AFF_ASSIGN_OR_RETURN(scene.cloud, SimulatedCloud(frame, config.sensor));
+  if (config.paint) {
+    std::vector<Eigen::Vector3f> base(scene.placed.size() + 1, Eigen::Vector3f::Constant(150.f));
+    for (std::size_t id = 2; id < base.size(); ++id) {
+      if (unit(rng) < config.paint_grey_probability) {  // white, grey, black: one chromaticity
+        base[id] = Eigen::Vector3f::Constant(between(40, 230)) +
+                   Eigen::Vector3f(between(-8, 8), between(-8, 8), between(-8, 8));
+      } else {
+        base[id] = {between(40, 230), between(40, 230), between(40, 230)};
+      }
+    }
+    scene.cloud.rgb.assign(scene.cloud.size(), 0);
+    for (std::size_t i = 0; i < scene.cloud.size(); ++i) {
+      const std::uint32_t id = scene.cloud.label[i];
+      if (id == 0 || id >= base.size()) continue;
+      const Eigen::Vector3f c = (base[id] * between(1 - config.paint_noise, 1 + config.paint_noise))
+                                    .cwiseMax(0.f)
+                                    .cwiseMin(255.f);
+      scene.cloud.rgb[i] = (static_cast<std::uint32_t>(c.x()) << 16) |
+                           (static_cast<std::uint32_t>(c.y()) << 8) |
+                           static_cast<std::uint32_t>(c.z());
+    }
+  }
   return scene;
 }
 

@@ -22,7 +22,18 @@ struct TabletopSceneConfig {
   float box_height_min_m = 0.04f, box_height_max_m = 0.12f;
   float cylinder_diameter_min_m = 0.06f, cylinder_diameter_max_m = 0.2f;
   float cylinder_height_min_m = 0.06f, cylinder_height_max_m = 0.2f;
-  float stack_probability = 0.3f;          // an object goes on top of an earlier box
+  float stack_probability = 0.3f;  // an object goes on top of an earlier box
+  // An object not stacked is set flush against a side of an earlier box standing on the table
+  // (yaw within touch_turn_deg of its, gap touch_gap_m), the touching pairs of crowded scenes.
+  float touch_probability = 0.0f;
+  float touch_gap_m = 0.002f;
+  float touch_turn_deg = 20.0f;
+  // Paint: every object a random colour (uniform RGB in [40, 230]; with paint_grey_probability a
+  // grey of random brightness instead, so that colour does not tell all objects apart), the table
+  // grey, each point's brightness scaled by 1 +- paint_noise; off: Cloud::rgb stays empty.
+  bool paint = false;
+  float paint_noise = 0.1f;
+  float paint_grey_probability = 0.5f;
   ViewRange view{0.3f, 0.6f, 0.6f, 0.9f};  // from the table's centre
   KinectModelConfig sensor;
 
