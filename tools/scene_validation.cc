@@ -229,7 +229,12 @@ bool Generate(std::uint64_t seed, Cloud* cloud) {
   auto scene = affordance::core::GenerateTabletopScene(CrowdedScene(), seed);
   if (!scene.ok()) return false;
   *cloud = std::move(scene->cloud);
-  for (std::uint32_t& l : cloud->label) l = l >= 2 ? 10 * l : l;
+  // Objects almost hidden (fewer visible points than SceneConfig's min_object_points) are left
+  // unlabelled: no method keeps them, as mOSD's annotators left slivers out.
+  std::map<std::uint32_t, int> visible;
+  for (std::uint32_t l : cloud->label) ++visible[l];
+  const int min_points = SceneConfig{}.min_object_points;
+  for (std::uint32_t& l : cloud->label) l = l < 2 ? l : visible[l] < min_points ? 0 : 10 * l;
   return true;
 }
 

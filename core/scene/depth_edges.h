@@ -8,9 +8,9 @@
 // meet at such a jump even where their voxels are neighbours in 3-D.
 //
 // Voxels a and b are separated by a depth edge when their 4-neighbouring pixel pairs jump more
-// often than jump_fraction of the time; voxels without a pixel pair between them (neighbours in
-// 3-D across a few pixels) when both hold a jumping pixel and their centroid depths differ by
-// more than the jump threshold.
+// often than jump_fraction of the time. Voxels without a pixel pair between them (neighbours in
+// 3-D a few pixels apart) are separated when either holds a jumping pixel: next to a depth edge
+// only links that the image confirms are kept.
 #include <cstdint>
 #include <vector>
 
@@ -32,10 +32,10 @@ struct PixelPairCount {
 class DepthEdges {
  public:
   static constexpr std::uint32_t kNoVoxel = 0xffffffffu;
-  // cloud: organized; pixel_voxel: per pixel, its voxel (an index into voxel_centroids) or
-  // kNoVoxel. Without organisation nothing is ever separated.
-  DepthEdges(const Cloud& cloud, const std::vector<std::uint32_t>& pixel_voxel,
-             const Points& voxel_centroids, const DepthEdgeOptions& options);
+  // cloud: organized; pixel_voxel: per pixel, its voxel (< voxels) or kNoVoxel. Without
+  // organisation nothing is ever separated.
+  DepthEdges(const Cloud& cloud, const std::vector<std::uint32_t>& pixel_voxel, std::size_t voxels,
+             const DepthEdgeOptions& options);
   // The 4-neighbouring pixel pairs with one pixel in voxel a and one in b (a != b).
   PixelPairCount Between(std::uint32_t a, std::uint32_t b) const;
   bool OnEdge(std::uint32_t voxel) const { return on_edge_[voxel]; }
@@ -44,11 +44,12 @@ class DepthEdges {
  private:
   float Threshold(float depth) const { return scale_ * depth * depth; }
 
-  const Points& centroids_;
   DepthEdgeOptions options_;
   float scale_;
-  std::vector<bool> on_edge_;        // per voxel: holds a pixel of a jumping pair
-  std::vector<std::uint64_t> keys_;  // sorted voxel pair keys (min << 32 | max), one per pair
+  std::vector<bool> on_edge_;  // per voxel: holds a pixel of a jumping pair
+  // Per voxel v, its higher-numbered pixel-neighbour voxels others_[offsets_[v] .. offsets_[v+1])
+  // and their pixel pair counts.
+  std::vector<std::uint32_t> offsets_, others_;
   std::vector<PixelPairCount> counts_;
 };
 

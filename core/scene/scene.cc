@@ -198,7 +198,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
       scene_internal::DepthEdgeOptions edge_options;
       edge_options.sigmas = config.depth_edge_sigmas;
       edge_options.jump_fraction = config.depth_edge_fraction;
-      edges.emplace(cloud, pixel_voxel, kept, edge_options);
+      edges.emplace(cloud, pixel_voxel, kept.size(), edge_options);
       linked_in_depth = [&](std::uint32_t a, std::uint32_t b) { return !edges->Separated(a, b); };
     }
     clusters = scene_internal::ConvexSegments(kept, Eigen::Vector3f::Zero(), options,

@@ -83,11 +83,12 @@ StatusOr<TabletopScene> GenerateTabletopScene(const TabletopSceneConfig& config,
     bool stacked = false;
     if (unit(rng) < config.stack_probability) {
       for (std::size_t s = 0; s < on_table.size() && !stacked; ++s) {
-        const Footprint& below = on_table[s];
+        Footprint& below = on_table[s];
         if (!below.flat_top || below.half.minCoeff() < half.norm()) continue;
         position = {below.centre.x(), below.centre.y(), below.top};
         support = static_cast<int>(s) + 2;
         stacked = true;
+        below.flat_top = false;  // one object per box top: two would stand inside each other
       }
     }
     bool touching = false;

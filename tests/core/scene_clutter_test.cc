@@ -166,5 +166,28 @@ TEST(SceneClutter, ContainmentMergeKeepsAContainerWholeAndAStackedBoxApart) {
   EXPECT_EQ(m.under_segmented, 0);
 }
 
+TEST(SceneClutter, TouchingPairIsSplitAtTheDepthEdge) {
+  // Two boxes of one colour side by side, touching, the right one lower and set back by 8 mm:
+  // their front faces are parallel and 3-D neighbours, so neither convexity nor colour parts
+  // them; in the image the right box starts 6.5 mm deeper than the left one ends.
+  const Cloud frame = RenderFrame({Make(-0.06f, 0.75f, 0, 0.12f, 0.12f, 0.10f, 0x40a0a0),
+                                   Make(0.06f, 0.758f, 0, 0.12f, 0.12f, 0.06f, 0x40a0a0)});
+  SceneConfig config;
+  config.depth_edge_sigmas = 4;  // 4.9 mm at the boxes' 0.9 m
+  const SegmentationMetrics m = Score(frame, config);
+  EXPECT_EQ(m.gt_objects, 2);
+  EXPECT_EQ(m.recovered, 2);
+  EXPECT_EQ(m.under_segmented, 0);
+  for (double iou : m.best_iou) EXPECT_GT(iou, 0.9);
+
+  SceneConfig no_edges = config;
+  no_edges.depth_edge_sigmas = 0;
+  EXPECT_EQ(Score(frame, no_edges).under_segmented, 1);
+  // Flush (no set-back): no depth edge, the cue has nothing to cut.
+  const Cloud flush = RenderFrame({Make(-0.06f, 0.75f, 0, 0.12f, 0.12f, 0.10f, 0x40a0a0),
+                                   Make(0.06f, 0.75f, 0, 0.12f, 0.12f, 0.06f, 0x40a0a0)});
+  EXPECT_EQ(Score(flush, config).under_segmented, Score(flush, no_edges).under_segmented);
+}
+
 }  // namespace
 }  // namespace affordance::core
