@@ -94,5 +94,60 @@ TEST(TabletopSceneTest, SameSeedSameSceneAndConfigurationIsValidated) {
   EXPECT_FALSE(bad.Validate().ok());
 }
 
+// Pairs of objects standing on the table whose footprint circles (about their centres, through
+// their corners) overlap: never for objects placed freely, which keep 1 cm between the circles.
+int OverlappingFootprints(const TabletopScene& scene) {
+  int pairs = 0;
+  for (std::size_t a = 1; a < scene.placed.size(); ++a) {
+    for (std::size_t b = a + 1; b < scene.placed.size(); ++b) {
+      if (scene.resting_on[a] != 1 || scene.resting_on[b] != 1) continue;
+      const MeshBounds ba = Bounds(*scene.placed[a].mesh), bb = Bounds(*scene.placed[b].mesh);
+      const float ra = 0.5f * (ba.max - ba.min).head<2>().norm();
+      const float rb = 0.5f * (bb.max - bb.min).head<2>().norm();
+      const Eigen::Vector3f d = scene.placed[a].world_from_mesh.translation() -
+                                scene.placed[b].world_from_mesh.translation();
+      pairs += d.head<2>().norm() < ra + rb;
+    }
+  }
+  return pairs;
+}
+
+TEST(TabletopSceneTest, TouchingObjectsStandAgainstABoxAndPaintColoursEachObject) {
+  TabletopSceneConfig config;
+  config.min_objects = 5;
+  config.max_objects = 8;
+  config.stack_probability = 0;  // a stacked object touches its box too
+  TabletopSceneConfig touching = config;
+  touching.touch_probability = 1;
+  touching.paint = true;
+  int apart = 0, touching_pairs = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    auto spaced = GenerateTabletopScene(config, seed);
+    auto crowded = GenerateTabletopScene(touching, seed);
+    ASSERT_TRUE(spaced.ok() && crowded.ok());
+    EXPECT_TRUE(spaced->cloud.rgb.empty());
+    apart += OverlappingFootprints(*spaced);
+    touching_pairs += OverlappingFootprints(*crowded);
+    // Every object's points share its colour up to the brightness noise; the table is grey.
+    ASSERT_EQ(crowded->cloud.rgb.size(), crowded->cloud.size());
+    std::vector<Eigen::Vector3f> first(crowded->placed.size() + 1, Eigen::Vector3f::Constant(-1));
+    for (std::size_t i = 0; i < crowded->cloud.size(); ++i) {
+      const std::uint32_t id = crowded->cloud.label[i], c = crowded->cloud.rgb[i];
+      if (id == 0) continue;
+      const Eigen::Vector3f rgb(static_cast<float>((c >> 16) & 0xff),
+                                static_cast<float>((c >> 8) & 0xff), static_cast<float>(c & 0xff));
+      if (id == 1) EXPECT_NEAR(rgb.x(), rgb.z(), 1.0f);
+      const Eigen::Vector3f chroma = rgb / std::max(rgb.sum(), 1.0f);
+      if (first[id].x() < 0) first[id] = chroma;
+      EXPECT_LT((chroma - first[id]).norm(), 0.02f) << "object " << id;
+    }
+  }
+  EXPECT_EQ(apart, 0) << "objects placed freely keep 1 cm apart";
+  EXPECT_GE(touching_pairs, 4) << "objects set against a box side come closer than that";
+  TabletopSceneConfig bad;
+  bad.touch_probability = -0.1f;
+  EXPECT_FALSE(bad.Validate().ok());
+}
+
 }  // namespace
 }  // namespace affordance::core
