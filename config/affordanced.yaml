@@ -161,6 +161,8 @@ scene:                        # ClassifyScene: a whole frame -> the objects on t
     concave_angle_deg: 10.0
     junction_strip_hops: 2
     min_segment_voxels: 30
+    depth_edge_sigmas: 4.0    # voxels across an image depth jump > 4 Kinect sigmas are not linked
+    depth_edge_fraction: 0.5  # ... when more than this share of their pixel pairs jump
   occlusion:                  # re-join parts of an object cut by an occluder (organized clouds)
     merge: true
     occluder_margin_m: 0.02
@@ -168,6 +170,7 @@ scene:                        # ClassifyScene: a whole frame -> the objects on t
     depth_slope: 0.5
     max_gap_pixels: 120
     min_votes: 12
+    max_bend_deg: 25.0        # a surface must run on straight across the occluder (0 = off)
   min_object_points: 300      # full-resolution input points per object
   max_object_points: 200000
   random_seed: 42

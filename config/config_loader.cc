@@ -339,6 +339,8 @@ void ReadScene(MapReader m, core::SceneConfig* s) {
   cluster.Float("concave_angle_deg", &s->concave_angle_deg);
   cluster.Int("junction_strip_hops", &s->junction_strip_hops);
   cluster.Int("min_segment_voxels", &s->min_segment_voxels);
+  cluster.Float("depth_edge_sigmas", &s->depth_edge_sigmas);
+  cluster.Float("depth_edge_fraction", &s->depth_edge_fraction);
   cluster.Finish();
   MapReader occlusion = m.Child("occlusion");
   occlusion.Bool("merge", &s->merge_occluded);
@@ -347,6 +349,7 @@ void ReadScene(MapReader m, core::SceneConfig* s) {
   occlusion.Float("depth_slope", &s->occlusion_depth_slope);
   occlusion.Int("max_gap_pixels", &s->occlusion_max_gap_pixels);
   occlusion.Int("min_votes", &s->occlusion_min_votes);
+  occlusion.Float("max_bend_deg", &s->occlusion_max_bend_deg);
   occlusion.Finish();
   m.Int("min_object_points", &s->min_object_points);
   m.Int("max_object_points", &s->max_object_points);

@@ -103,7 +103,6 @@ const std::map<std::string, Setter>& Setters() {
       {"occlusion_max_gap_pixels", Field(&SceneConfig::occlusion_max_gap_pixels)},
       {"occlusion_min_votes", Field(&SceneConfig::occlusion_min_votes)},
       {"occlusion_max_bend_deg", Field(&SceneConfig::occlusion_max_bend_deg)},
-      {"occlusion_refuse_touching_pixels", Field(&SceneConfig::occlusion_refuse_touching_pixels)},
       {"merge_contained", Field(&SceneConfig::merge_contained)},
       {"containment_fraction", Field(&SceneConfig::containment_fraction)},
       {"containment_margin_m", Field(&SceneConfig::containment_margin_m)},

@@ -72,27 +72,6 @@ void ScanLine(const Cloud& cloud, const std::vector<std::int32_t>& label, std::s
   }
 }
 
-// Per pair of segments (a < b): their 4-neighbouring pixel pairs within max_step in depth.
-std::map<std::pair<std::int32_t, std::int32_t>, int> TouchingPixels(
-    const Cloud& cloud, const std::vector<std::int32_t>& label, float max_step) {
-  std::map<std::pair<std::int32_t, std::int32_t>, int> touching;
-  const std::size_t w = cloud.width, h = cloud.height;
-  const auto visit = [&](std::size_t p, std::size_t q) {
-    const std::int32_t a = label[p], b = label[q];
-    if (a == kNoSegment || b == kNoSegment || a == b ||
-        std::abs(cloud.points[p].z() - cloud.points[q].z()) > max_step)
-      return;
-    ++touching[{std::min(a, b), std::max(a, b)}];
-  };
-  for (std::size_t y = 0; y < h; ++y) {
-    for (std::size_t x = 0; x < w; ++x) {
-      if (x + 1 < w) visit(y * w + x, y * w + x + 1);
-      if (y + 1 < h) visit(y * w + x, (y + 1) * w + x);
-    }
-  }
-  return touching;
-}
-
 std::uint32_t Find(std::vector<std::uint32_t>& parent, std::uint32_t a) {
   while (parent[a] != a) a = parent[a] = parent[parent[a]];
   return a;
@@ -122,14 +101,8 @@ std::vector<std::uint32_t> OcclusionGroups(const Cloud& cloud,
   };
   for (std::size_t r = 0; r < h; ++r) scan(r * w, 1, w);
   for (std::size_t c = 0; c < w; ++c) scan(c, w, h);
-  std::map<std::pair<std::int32_t, std::int32_t>, int> touching;
-  if (o.refuse_touching_pixels > 0) touching = TouchingPixels(cloud, label, o.depth_step_m);
   for (const auto& [pair, count] : votes) {
     if (count < o.min_votes) continue;
-    if (o.refuse_touching_pixels > 0) {
-      const auto it = touching.find(pair);
-      if (it != touching.end() && it->second >= o.refuse_touching_pixels) continue;
-    }
     const std::uint32_t a = Find(parent, static_cast<std::uint32_t>(pair.first));
     const std::uint32_t b = Find(parent, static_cast<std::uint32_t>(pair.second));
     if (a != b) parent[std::max(a, b)] = std::min(a, b);

@@ -13,11 +13,6 @@
 // of A's last and B's first bend_pixels pixels along the line (3-D tangents) each lie within
 // max_bend_deg of the chord from A's end to B's start (a box face continues straight behind the
 // occluder; two different faces either side of it meet at an angle).
-// A pair that touches directly -- at least refuse_touching_pixels 4-neighbouring pixel pairs, one
-// in A and one in B, within depth_step of each other -- is never merged: where the two meet in
-// the image without an occluder between them, the segmentation has already cut them apart (a
-// concave, colour or depth edge), and a part split off by an occluder meets the occluder, not its
-// other part. 0 = no such refusal.
 #include <cstdint>
 #include <vector>
 
@@ -32,7 +27,6 @@ struct OcclusionMergeOptions {
   int max_gap_pixels = 120;         // longest occluded stretch bridged along a line
   float max_invalid_fraction = 0.6f;  // of the gap pixels that may be invalid
   int min_votes = 6;                  // scan lines supporting a pair
-  int refuse_touching_pixels = 0;
   float max_bend_deg = 0.0f;
   int bend_pixels = 4;
 };

@@ -225,7 +225,6 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     options.depth_slope = config.occlusion_depth_slope;
     options.max_gap_pixels = config.occlusion_max_gap_pixels;
     options.min_votes = config.occlusion_min_votes;
-    options.refuse_touching_pixels = config.occlusion_refuse_touching_pixels;
     options.max_bend_deg = config.occlusion_max_bend_deg;
     MergeGroups(scene_internal::OcclusionGroups(cloud, segments, options), &segments);
   }
@@ -292,8 +291,6 @@ Status SceneConfig::Validate() const {
     if (!(occlusion_depth_slope >= 0)) return fail("occlusion.depth_slope", "must be >= 0");
     if (occlusion_max_gap_pixels < 1) return fail("occlusion.max_gap_pixels", "must be >= 1");
     if (occlusion_min_votes < 1) return fail("occlusion.min_votes", "must be >= 1");
-    if (occlusion_refuse_touching_pixels < 0)
-      return fail("occlusion.refuse_touching_pixels", "must be >= 0");
     if (!(occlusion_max_bend_deg >= 0 && occlusion_max_bend_deg < 180))
       return fail("occlusion.max_bend_deg", "must be in [0, 180)");
   }

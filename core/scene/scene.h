@@ -62,7 +62,7 @@ struct SceneConfig {
   // neighbouring pixels above depth_edge_sigmas times the Kinect's axial noise at that depth, in
   // more than depth_edge_fraction of their pixel pairs; core/scene/depth_edges.h) are not
   // neighbours for the concave split. 0 sigmas = off.
-  float depth_edge_sigmas = 0.0f;
+  float depth_edge_sigmas = 4.0f;
   float depth_edge_fraction = 0.5f;
   // Re-joining parts of an object cut by an occluder in front of it, on the organized image
   // (see core/scene/occlusion_merge.h). Ignored for unorganized clouds.
@@ -72,12 +72,10 @@ struct SceneConfig {
   float occlusion_depth_slope = 0.5f;    // ... plus this times the lateral 3-D gap
   int occlusion_max_gap_pixels = 120;
   int occlusion_min_votes = 12;  // image rows/columns that must support a merge (learn frames)
-  // Pairs touching directly in the image (at least this many neighbouring pixel pairs within
-  // occlusion_depth_step_m) are never joined by the occlusion merge; 0 = off.
-  int occlusion_refuse_touching_pixels = 0;
   // A line votes only where the surface runs on straight across the gap, within this angle
-  // (core/scene/occlusion_merge.h); 0 = off.
-  float occlusion_max_bend_deg = 0.0f;
+  // (core/scene/occlusion_merge.h); 0 = off. This and depth_edge_sigmas were chosen on the learn
+  // frames plus SYNTHETIC crowded scenes (tools/scene_validation --synthetic 60).
+  float occlusion_max_bend_deg = 25.0f;
   // Joining the inside of an open container to its outside (core/scene/containment_merge.h):
   // a segment mostly within a larger one's footprint on the support and not above its top.
   bool merge_contained = true;

@@ -109,8 +109,9 @@ TEST(SceneClutter, StackedBooksOfDifferentColoursAreSplitAtTheColourEdge) {
   const SegmentationMetrics m = Score(frame, config);
   EXPECT_EQ(m.recovered, 2);
   EXPECT_EQ(m.under_segmented, 0);
-  SceneConfig shape_only = config;
+  SceneConfig shape_only = config;  // neither colour nor the depth step of the top book's edge
   shape_only.junction_colour_distance = 0;
+  shape_only.depth_edge_sigmas = 0;
   EXPECT_EQ(Score(frame, shape_only).under_segmented, 1);
 
   // Same covers: the colour test has nothing to cut, and the colour cut does not split a box.
