@@ -341,6 +341,7 @@ void ReadScene(MapReader m, core::SceneConfig* s) {
   cluster.Int("min_segment_voxels", &s->min_segment_voxels);
   cluster.Float("depth_edge_sigmas", &s->depth_edge_sigmas);
   cluster.Float("depth_edge_fraction", &s->depth_edge_fraction);
+  cluster.Bool("absorb_by_colour", &s->absorb_by_colour);
   cluster.Finish();
   MapReader occlusion = m.Child("occlusion");
   occlusion.Bool("merge", &s->merge_occluded);

@@ -95,6 +95,7 @@ const std::map<std::string, Setter>& Setters() {
       {"junction_colour_distance", Field(&SceneConfig::junction_colour_distance)},
       {"junction_chromaticity", Field(&SceneConfig::junction_chromaticity)},
       {"depth_edge_sigmas", Field(&SceneConfig::depth_edge_sigmas)},
+      {"absorb_by_colour", Field(&SceneConfig::absorb_by_colour)},
       {"depth_edge_fraction", Field(&SceneConfig::depth_edge_fraction)},
       {"merge_occluded", Field(&SceneConfig::merge_occluded)},
       {"occluder_margin_m", Field(&SceneConfig::occluder_margin_m)},

@@ -220,19 +220,34 @@ std::vector<std::vector<std::uint32_t>> ConvexSegments(const Points& points,
             [&](std::uint32_t a, std::uint32_t b) { return size[a] < size[b]; });
   std::vector<std::vector<std::uint32_t>> members_of(patches);
   for (std::uint32_t i = 0; i < n; ++i) members_of[components.Find(patch[i])].push_back(i);
+  const bool colour_absorb =
+      o.absorb_by_colour && !colours.empty() && o.junction_colour_distance > 0;
   for (std::uint32_t c : small) {
-    std::unordered_map<std::uint32_t, std::uint32_t> links;
+    struct Link {
+      std::uint32_t count = 0;
+      Eigen::Vector3f colour = Eigen::Vector3f::Zero();  // sum over the linked points
+    };
+    std::unordered_map<std::uint32_t, Link> links;
+    Eigen::Vector3f own = Eigen::Vector3f::Zero();
     for (std::uint32_t i : members_of[c]) {
+      if (colour_absorb) own += colours[i];
       for (auto it = adj.begin(i); it != adj.end(i); ++it) {
         const std::uint32_t other = components.Find(patch[*it]);
-        if (other != components.Find(c)) ++links[other];
+        if (other == components.Find(c)) continue;
+        Link& link = links[other];
+        ++link.count;
+        if (colour_absorb) link.colour += colours[*it];
       }
     }
+    own /= static_cast<float>(std::max<std::size_t>(members_of[c].size(), 1));
     std::uint32_t best = c, best_links = 0;
-    for (const auto& [other, count] : links) {
-      if (count > best_links || (count == best_links && other < best)) {
+    for (const auto& [other, link] : links) {
+      if (colour_absorb &&
+          (link.colour / static_cast<float>(link.count) - own).norm() > o.junction_colour_distance)
+        continue;  // across a colour edge: the piece is not part of that neighbour
+      if (link.count > best_links || (link.count == best_links && other < best)) {
         best = other;
-        best_links = count;
+        best_links = link.count;
       }
     }
     if (best_links > 0) components.Union(c, best);

@@ -32,6 +32,9 @@ struct ConvexSegmentOptions {
   // With colours: a junction whose strips' mean colours differ by more than this (0..255 RGB
   // distance) is cut whatever its shape (two stacked books of different covers); 0 = off.
   float junction_colour_distance = 0.0f;
+  // With colours and a colour distance: a small component is absorbed only by a neighbour whose
+  // colour along their junction is within junction_colour_distance of its own mean.
+  bool absorb_by_colour = false;
 };
 
 // Returns groups of indices into `points` (every point in exactly one group), ordered by their

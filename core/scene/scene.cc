@@ -182,6 +182,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     options.strip_hops = config.junction_strip_hops;
     options.min_segment_voxels = config.min_segment_voxels;
     options.junction_colour_distance = config.junction_colour_distance;
+    options.absorb_by_colour = config.absorb_by_colour;
     std::vector<Eigen::Vector3f> junction_colour = colour;
     if (config.junction_chromaticity) {  // shading-invariant: 255 * rgb / (r + g + b)
       for (Eigen::Vector3f& c : junction_colour) c *= 255.0f / std::max(c.sum(), 30.0f);
