@@ -66,6 +66,7 @@ PixelPairCount DepthEdges::Between(std::uint32_t a, std::uint32_t b) const {
 }
 
 bool DepthEdges::Separated(std::uint32_t a, std::uint32_t b) const {
+  if (!on_edge_[a] && !on_edge_[b]) return false;  // no jump touches either
   const PixelPairCount c = Between(a, b);
   if (c.jumps + c.smooth > 0) {
     return static_cast<float>(c.jumps) >
