@@ -160,7 +160,7 @@ scene:                        # ClassifyScene: a whole frame -> the objects on t
     curvature_threshold: 0.04
     concave_angle_deg: 10.0
     junction_strip_hops: 2
-    min_segment_voxels: 15
+    min_segment_voxels: 30
     depth_edge_sigmas: 4.0    # voxels across an image depth jump > 4 Kinect sigmas are not linked
     depth_edge_fraction: 0.5  # ... when more than this share of their pixel pairs jump
     absorb_by_colour: true    # pieces under min_segment_voxels join a neighbour of their colour

@@ -49,7 +49,7 @@ struct SceneConfig {
   float curvature_threshold = 0.04f;  // voxels curvier than this do not grow a patch further
   float concave_angle_deg = 10.0f;    // concave junctions whose normals differ more are cut
   int junction_strip_hops = 2;        // depth of the strips along a junction (adjacency hops)
-  int min_segment_voxels = 15;        // smaller pieces are absorbed by their best neighbour
+  int min_segment_voxels = 30;        // smaller pieces are absorbed by their best neighbour
   // If > 0 and the cloud has colour: patch junctions whose mean colours differ by more than this
   // (0..255 RGB distance) are cut. The colour cut, its 15 on chromaticity and the containment
   // merge below were chosen on the mOSD learn frames (cross-validated by frame,
@@ -59,9 +59,9 @@ struct SceneConfig {
   // differently keep the same chromaticity.
   bool junction_chromaticity = true;
   // Small pieces (min_segment_voxels) join only a neighbour of their colour (the colour cut's
-  // distance and space). This, min_segment_voxels 15, depth_edge_sigmas and
-  // occlusion_max_bend_deg were chosen on the learn frames plus SYNTHETIC crowded scenes
-  // (tools/scene_validation --synthetic 60; docs/EVALUATION.md "Raw scenes").
+  // distance and space). This, depth_edge_sigmas and occlusion_max_bend_deg were chosen on the
+  // learn frames plus SYNTHETIC crowded scenes (tools/scene_validation --synthetic 60;
+  // docs/EVALUATION.md "Raw scenes").
   bool absorb_by_colour = true;
   // On an organized cloud: voxels on two sides of a depth edge of the image (a jump between
   // neighbouring pixels above depth_edge_sigmas times the Kinect's axial noise at that depth, in
