@@ -18,16 +18,17 @@ struct Adjacency {
   auto end(std::uint32_t i) const { return nbr.begin() + off[i + 1]; }
 };
 
-Adjacency BuildAdjacency(const KdTree& tree, const Points& points, float radius) {
+Adjacency BuildAdjacency(const KdTree& tree, const Points& points, float radius,
+                         const LinkPredicate& linkable) {
   Adjacency adj;
   adj.off.reserve(points.size() + 1);
   adj.off.push_back(0);
   std::vector<int> found;
-  for (const Point& p : points) {
-    tree.Radius(p, radius, &found);
+  for (std::uint32_t i = 0; i < points.size(); ++i) {
+    tree.Radius(points[i], radius, &found);
     for (int j : found) {
-      if (&points[static_cast<std::size_t>(j)] != &p)
-        adj.nbr.push_back(static_cast<std::uint32_t>(j));
+      const auto k = static_cast<std::uint32_t>(j);
+      if (k != i && (!linkable || linkable(i, k))) adj.nbr.push_back(k);
     }
     adj.off.push_back(static_cast<std::uint32_t>(adj.nbr.size()));
   }
@@ -155,14 +156,16 @@ Strip MeasureStrip(const std::vector<std::uint32_t>& seeds, std::uint32_t patch_
 
 }  // namespace
 
-std::vector<std::vector<std::uint32_t>> ConvexSegments(
-    const Points& points, const Eigen::Vector3f& viewpoint, const ConvexSegmentOptions& o,
-    const std::vector<Eigen::Vector3f>& colours) {
+std::vector<std::vector<std::uint32_t>> ConvexSegments(const Points& points,
+                                                       const Eigen::Vector3f& viewpoint,
+                                                       const ConvexSegmentOptions& o,
+                                                       const std::vector<Eigen::Vector3f>& colours,
+                                                       const LinkPredicate& linkable) {
   std::vector<std::vector<std::uint32_t>> groups;
   if (points.empty()) return groups;
   const std::size_t n = points.size();
   const KdTree tree(points);
-  const Adjacency adj = BuildAdjacency(tree, points, o.neighbour_radius_m);
+  const Adjacency adj = BuildAdjacency(tree, points, o.neighbour_radius_m, linkable);
   const SurfaceFrame frame = EstimateNormals(tree, points, viewpoint, o.normal_radius_m);
   std::uint32_t patches = 0;
   const std::vector<std::uint32_t> patch = GrowPatches(adj, frame, o, &patches);
@@ -217,19 +220,34 @@ std::vector<std::vector<std::uint32_t>> ConvexSegments(
             [&](std::uint32_t a, std::uint32_t b) { return size[a] < size[b]; });
   std::vector<std::vector<std::uint32_t>> members_of(patches);
   for (std::uint32_t i = 0; i < n; ++i) members_of[components.Find(patch[i])].push_back(i);
+  const bool colour_absorb =
+      o.absorb_by_colour && !colours.empty() && o.junction_colour_distance > 0;
   for (std::uint32_t c : small) {
-    std::unordered_map<std::uint32_t, std::uint32_t> links;
+    struct Link {
+      std::uint32_t count = 0;
+      Eigen::Vector3f colour = Eigen::Vector3f::Zero();  // sum over the linked points
+    };
+    std::unordered_map<std::uint32_t, Link> links;
+    Eigen::Vector3f own = Eigen::Vector3f::Zero();
     for (std::uint32_t i : members_of[c]) {
+      if (colour_absorb) own += colours[i];
       for (auto it = adj.begin(i); it != adj.end(i); ++it) {
         const std::uint32_t other = components.Find(patch[*it]);
-        if (other != components.Find(c)) ++links[other];
+        if (other == components.Find(c)) continue;
+        Link& link = links[other];
+        ++link.count;
+        if (colour_absorb) link.colour += colours[*it];
       }
     }
+    own /= static_cast<float>(std::max<std::size_t>(members_of[c].size(), 1));
     std::uint32_t best = c, best_links = 0;
-    for (const auto& [other, count] : links) {
-      if (count > best_links || (count == best_links && other < best)) {
+    for (const auto& [other, link] : links) {
+      if (colour_absorb &&
+          (link.colour / static_cast<float>(link.count) - own).norm() > o.junction_colour_distance)
+        continue;  // across a colour edge: the piece is not part of that neighbour
+      if (link.count > best_links || (link.count == best_links && other < best)) {
         best = other;
-        best_links = count;
+        best_links = link.count;
       }
     }
     if (best_links > 0) components.Union(c, best);

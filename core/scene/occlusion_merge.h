@@ -9,6 +9,10 @@
 // segment B, whose depth there is consistent with A's across the gap
 //   |z_B - z_A| <= depth_step + depth_slope * |lateral 3-D gap|,
 // the line votes for (A, B). Pairs with at least min_votes lines are merged (transitively).
+// With max_bend_deg > 0 a line votes only if the surface runs on across the gap: the directions
+// of A's last and B's first bend_pixels pixels along the line (3-D tangents) each lie within
+// max_bend_deg of the chord from A's end to B's start (a box face continues straight behind the
+// occluder; two different faces either side of it meet at an angle).
 #include <cstdint>
 #include <vector>
 
@@ -23,6 +27,8 @@ struct OcclusionMergeOptions {
   int max_gap_pixels = 120;         // longest occluded stretch bridged along a line
   float max_invalid_fraction = 0.6f;  // of the gap pixels that may be invalid
   int min_votes = 6;                  // scan lines supporting a pair
+  float max_bend_deg = 0.0f;
+  int bend_pixels = 4;
 };
 
 // cloud: organized; segments: disjoint lists of indices into it. Returns, per segment, the id of

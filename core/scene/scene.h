@@ -58,6 +58,17 @@ struct SceneConfig {
   // Compare chromaticity (255 * rgb / (r + g + b)) instead of RGB: faces of one box lit
   // differently keep the same chromaticity.
   bool junction_chromaticity = true;
+  // Small pieces (min_segment_voxels) join only a neighbour of their colour (the colour cut's
+  // distance and space). This, depth_edge_sigmas and occlusion_max_bend_deg were chosen on the
+  // learn frames plus SYNTHETIC crowded scenes (tools/scene_validation --synthetic 60;
+  // docs/EVALUATION.md "Raw scenes").
+  bool absorb_by_colour = true;
+  // On an organized cloud: voxels on two sides of a depth edge of the image (a jump between
+  // neighbouring pixels above depth_edge_sigmas times the Kinect's axial noise at that depth, in
+  // more than depth_edge_fraction of their pixel pairs; core/scene/depth_edges.h) are not
+  // neighbours for the concave split. 0 sigmas = off.
+  float depth_edge_sigmas = 4.0f;
+  float depth_edge_fraction = 0.5f;
   // Re-joining parts of an object cut by an occluder in front of it, on the organized image
   // (see core/scene/occlusion_merge.h). Ignored for unorganized clouds.
   bool merge_occluded = true;
@@ -66,6 +77,9 @@ struct SceneConfig {
   float occlusion_depth_slope = 0.5f;    // ... plus this times the lateral 3-D gap
   int occlusion_max_gap_pixels = 120;
   int occlusion_min_votes = 12;  // image rows/columns that must support a merge (learn frames)
+  // A line votes only where the surface runs on straight across the gap, within this angle
+  // (core/scene/occlusion_merge.h); 0 = off.
+  float occlusion_max_bend_deg = 25.0f;
   // Joining the inside of an open container to its outside (core/scene/containment_merge.h):
   // a segment mostly within a larger one's footprint on the support and not above its top.
   bool merge_contained = true;
