@@ -17,6 +17,7 @@ option(AFFORDANCE_BUILD_SERVER "Build the daemon, store and gRPC client" ON)
 option(AFFORDANCE_BUILD_BENCH "Build the benchmarks (bench/)" ON)
 option(AFFORDANCE_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(AFFORDANCE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+include(cmake/precompiled_headers.cmake)
 
 # PCL's VTK config wants MPI headers; nothing here uses PCL's visualisation (platform notes).
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
