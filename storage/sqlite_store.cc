@@ -282,10 +282,11 @@ struct SqliteStore::Impl {
     AFF_ASSIGN_OR_RETURN(auto labels,
                          prepare(kSelectLabelsSql + SelectionCondition(selection, "instance_id") +
                                  " ORDER BY instance_id, label"));
+    std::size_t cursor = 0;
     for (;;) {
       AFF_ASSIGN_OR_RETURN(auto row, labels.Step());
       if (!row) break;
-      if (StoredInstance* stored = FindLoaded(result, labels.ColumnInt64(0))) {
+      if (StoredInstance* stored = FindLoadedInOrder(result, labels.ColumnInt64(0), &cursor)) {
         stored->instance.labels.emplace_back(labels.ColumnText(1));
       }
     }
@@ -299,24 +300,34 @@ struct SqliteStore::Impl {
     std::vector<unsigned> kinds_seen(result.size(), 0);
     if (!with_clouds) {
       AFF_ASSIGN_OR_RETURN(Statement sizes, Statement::Prepare(db.get(), kCloudSizesSql));
+      cursor = 0;
       for (;;) {
         AFF_ASSIGN_OR_RETURN(const bool row, sizes.Step());
         if (!row) break;
-        StoredInstance* stored = FindLoaded(result, sizes.ColumnInt64(0));
+        StoredInstance* stored = FindLoadedInOrder(result, sizes.ColumnInt64(0), &cursor);
         if (stored == nullptr) continue;
         AFF_RETURN_IF_ERROR(NoteCloudSize(sizes.ColumnInt64(1), sizes.ColumnInt64(2), stored,
                                           &kinds_seen[stored - result.data()]));
       }
     }
+    // This thread steps the rows while a second one checks and decodes them.
+    BackgroundBlobDecoder decoder;
+    cursor = 0;
     for (;;) {
-      AFF_ASSIGN_OR_RETURN(auto row, blobs.Step());
-      if (!row) break;
-      StoredInstance* stored = FindLoaded(result, blobs.ColumnInt64(0));
+      StatusOr<bool> row = blobs.Step();
+      if (!row.ok()) {
+        AFF_RETURN_IF_ERROR(decoder.Finish());  // a row before the failing step failed first
+        return row.status();
+      }
+      if (!*row) break;
+      StoredInstance* stored = FindLoadedInOrder(result, blobs.ColumnInt64(0), &cursor);
       if (stored == nullptr) continue;
-      AFF_RETURN_IF_ERROR(DecodeStoredBlob(blobs.ColumnText(1), blobs.ColumnInt64(2),
-                                           blobs.ColumnInt64(3), blobs.ColumnBlob(4), stored,
-                                           &kinds_seen[stored - result.data()]));
+      if (!decoder.Queue(blobs.ColumnText(1), blobs.ColumnInt64(2), blobs.ColumnInt64(3),
+                         blobs.ColumnBlob(4), stored, &kinds_seen[stored - result.data()])) {
+        break;
+      }
     }
+    AFF_RETURN_IF_ERROR(decoder.Finish());
     for (std::size_t i = 0; i < result.size(); ++i) {
       AFF_RETURN_IF_ERROR(FinishLoaded(&result[i], kinds_seen[i]));
     }

@@ -61,11 +61,32 @@ core::Status InstanceError(core::InstanceId id, const core::Status& status) {
   return core::Status(status.code(), "instance " + std::to_string(id) + ": " + status.message());
 }
 
-StoredInstance* FindLoaded(std::vector<StoredInstance>& loaded, core::InstanceId id) {
-  auto it = std::lower_bound(
-      loaded.begin(), loaded.end(), id,
+namespace {
+
+// The first instance of `loaded` (sorted by id) from `from` on whose id is not below `id`.
+std::vector<StoredInstance>::iterator FindLoadedSlot(std::vector<StoredInstance>& loaded,
+                                                     std::size_t from, core::InstanceId id) {
+  return std::lower_bound(
+      loaded.begin() + static_cast<std::ptrdiff_t>(from), loaded.end(), id,
       [](const StoredInstance& s, core::InstanceId value) { return s.instance.id < value; });
+}
+
+}  // namespace
+
+StoredInstance* FindLoaded(std::vector<StoredInstance>& loaded, core::InstanceId id) {
+  auto it = FindLoadedSlot(loaded, 0, id);
   return it != loaded.end() && it->instance.id == id ? &*it : nullptr;
+}
+
+StoredInstance* FindLoadedInOrder(std::vector<StoredInstance>& loaded, core::InstanceId id,
+                                  std::size_t* cursor) {
+  std::size_t i = *cursor < loaded.size() && loaded[*cursor].instance.id <= id ? *cursor : 0;
+  for (int step = 0; step < 2 && i < loaded.size() && loaded[i].instance.id < id; ++step) ++i;
+  if (i < loaded.size() && loaded[i].instance.id < id) {
+    i = static_cast<std::size_t>(FindLoadedSlot(loaded, i, id) - loaded.begin());
+  }
+  *cursor = i;
+  return i < loaded.size() && loaded[i].instance.id == id ? &loaded[i] : nullptr;
 }
 
 core::Status VerifyMetadata(const StoredInstance& s, std::optional<std::int64_t> crc) {
@@ -110,6 +131,92 @@ core::Status DecodeStoredBlob(std::string_view kind_name, std::int64_t format_ve
   if (!decoded.ok()) return InstanceError(id, decoded);
   *kinds_seen |= 1u << static_cast<unsigned>(kind);
   return core::Status::Ok();
+}
+
+namespace {
+
+constexpr std::size_t kRowsPerBatch = 4096;  // few hand-offs: each may wait for a wake-up
+constexpr std::size_t kBatchesQueued = 4;    // bounds the copied bytes waiting for the decoder
+
+}  // namespace
+
+BackgroundBlobDecoder::~BackgroundBlobDecoder() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    closing_ = true;
+    queued_.clear();
+  }
+  changed_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+bool BackgroundBlobDecoder::Queue(std::string_view kind_name, std::int64_t format_version,
+                                  std::int64_t stored_crc, std::string_view data,
+                                  StoredInstance* stored, unsigned* kinds_seen) {
+  filling_.bytes.append(kind_name).append(data);
+  filling_.rows.push_back(
+      Row{stored, kinds_seen, format_version, stored_crc, kind_name.size(), data.size()});
+  if (filling_.rows.size() >= kRowsPerBatch) {
+    Hand(std::move(filling_));
+    filling_ = Batch{};
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  return first_error_.ok();
+}
+
+core::Status BackgroundBlobDecoder::DecodeBatch(const Batch& batch) {
+  std::size_t at = 0;
+  for (const Row& row : batch.rows) {
+    const std::string_view bytes(batch.bytes);
+    const std::string_view kind = bytes.substr(at, row.kind_size);
+    const std::string_view data = bytes.substr(at + row.kind_size, row.data_size);
+    at += row.kind_size + row.data_size;
+    AFF_RETURN_IF_ERROR(DecodeStoredBlob(kind, row.format_version, row.stored_crc, data, row.stored,
+                                         row.kinds_seen));
+  }
+  return core::Status::Ok();
+}
+
+void BackgroundBlobDecoder::Hand(Batch batch) {
+  std::unique_lock<std::mutex> lock(mu_);
+  if (!thread_.joinable()) thread_ = std::thread(&BackgroundBlobDecoder::Run, this);
+  changed_.wait(lock, [&] { return queued_.size() < kBatchesQueued || !first_error_.ok(); });
+  if (!first_error_.ok()) return;  // nothing after the failing row is decoded
+  queued_.push_back(std::move(batch));
+  changed_.notify_all();
+}
+
+void BackgroundBlobDecoder::Run() {
+  std::unique_lock<std::mutex> lock(mu_);
+  for (;;) {
+    changed_.wait(lock, [&] { return closing_ || !queued_.empty(); });
+    if (queued_.empty()) return;  // closing
+    Batch batch = std::move(queued_.front());
+    queued_.pop_front();
+    busy_ = true;
+    lock.unlock();
+    core::Status decoded = DecodeBatch(batch);
+    lock.lock();
+    busy_ = false;
+    if (!decoded.ok() && first_error_.ok()) {
+      first_error_ = std::move(decoded);
+      queued_.clear();
+    }
+    changed_.notify_all();
+  }
+}
+
+core::Status BackgroundBlobDecoder::Finish() {
+  {
+    std::unique_lock<std::mutex> lock(mu_);
+    changed_.wait(lock, [&] { return (queued_.empty() && !busy_) || !first_error_.ok(); });
+    // An error stops the thread's work after its batch; wait for that batch to end.
+    changed_.wait(lock, [&] { return !busy_; });
+    if (!first_error_.ok()) return first_error_;
+  }
+  core::Status rest = DecodeBatch(filling_);  // the last, partial batch, on this thread
+  filling_ = Batch{};
+  return rest;
 }
 
 core::Status FinishLoaded(StoredInstance* stored, unsigned kinds_seen) {
