@@ -310,24 +310,16 @@ struct SqliteStore::Impl {
                                           &kinds_seen[stored - result.data()]));
       }
     }
-    // This thread steps the rows while a second one checks and decodes them.
-    BackgroundBlobDecoder decoder;
     cursor = 0;
     for (;;) {
-      StatusOr<bool> row = blobs.Step();
-      if (!row.ok()) {
-        AFF_RETURN_IF_ERROR(decoder.Finish());  // a row before the failing step failed first
-        return row.status();
-      }
-      if (!*row) break;
+      AFF_ASSIGN_OR_RETURN(auto row, blobs.Step());
+      if (!row) break;
       StoredInstance* stored = FindLoadedInOrder(result, blobs.ColumnInt64(0), &cursor);
       if (stored == nullptr) continue;
-      if (!decoder.Queue(blobs.ColumnText(1), blobs.ColumnInt64(2), blobs.ColumnInt64(3),
-                         blobs.ColumnBlob(4), stored, &kinds_seen[stored - result.data()])) {
-        break;
-      }
+      AFF_RETURN_IF_ERROR(DecodeStoredBlob(blobs.ColumnText(1), blobs.ColumnInt64(2),
+                                           blobs.ColumnInt64(3), blobs.ColumnBlob(4), stored,
+                                           &kinds_seen[stored - result.data()]));
     }
-    AFF_RETURN_IF_ERROR(decoder.Finish());
     for (std::size_t i = 0; i < result.size(); ++i) {
       AFF_RETURN_IF_ERROR(FinishLoaded(&result[i], kinds_seen[i]));
     }

@@ -3,14 +3,10 @@
 // validation, and the checks every loaded row passes (blob CRC, decoding, every kind present,
 // labels present). Both SQLite and PostgreSQL rows go through these, so a damaged row is the
 // same DataLoss, naming the instance, whichever backend holds it.
-#include <condition_variable>
 #include <cstdint>
-#include <deque>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
-#include <thread>
 #include <vector>
 
 #include "core/status.h"
@@ -55,50 +51,6 @@ core::Status VerifyMetadata(const StoredInstance& stored, std::optional<std::int
 core::Status DecodeStoredBlob(std::string_view kind_name, std::int64_t format_version,
                               std::int64_t stored_crc, std::string_view data,
                               StoredInstance* stored, unsigned* kinds_seen);
-
-// DecodeStoredBlob of a load's representation rows on a second thread while the caller steps
-// the query: Queue copies a row (its bytes included) into a batch, full batches go to the
-// decoder thread (started with the first one) in order, and Finish decodes what is left and
-// returns the error of the first failing row, the same one decoding the rows in order on the
-// caller's thread gives; OK when none fails. The decoder writes the `stored` and `kinds_seen`
-// of the rows it decodes, so the caller must not touch those until Finish returns.
-class BackgroundBlobDecoder {
- public:
-  BackgroundBlobDecoder() = default;
-  ~BackgroundBlobDecoder();  // stops and joins the decoder thread
-  BackgroundBlobDecoder(const BackgroundBlobDecoder&) = delete;
-  BackgroundBlobDecoder& operator=(const BackgroundBlobDecoder&) = delete;
-
-  // False once a queued row has failed: the caller may stop reading (Finish names the row).
-  bool Queue(std::string_view kind_name, std::int64_t format_version, std::int64_t stored_crc,
-             std::string_view data, StoredInstance* stored, unsigned* kinds_seen);
-  // Waits for every queued row to be decoded; the first failing row's error.
-  core::Status Finish();
-
- private:
-  struct Row {
-    StoredInstance* stored;
-    unsigned* kinds_seen;
-    std::int64_t format_version, stored_crc;
-    std::size_t kind_size, data_size;  // kind name, then data, packed in Batch::bytes
-  };
-  struct Batch {
-    std::string bytes;
-    std::vector<Row> rows;
-  };
-  static core::Status DecodeBatch(const Batch& batch);
-  void Hand(Batch batch);  // to the decoder thread (waits while the queue is full)
-  void Run();              // the decoder thread
-
-  Batch filling_;
-  std::thread thread_;
-  std::mutex mu_;
-  std::condition_variable changed_;
-  std::deque<Batch> queued_;  // under mu_
-  bool closing_ = false;      // under mu_
-  bool busy_ = false;         // under mu_: the thread holds a batch
-  core::Status first_error_;  // under mu_
-};
 
 // After every row of an instance: DataLoss when a kind or every label is missing; sets
 // stored_cloud_points (unless NoteCloudSize did).

@@ -8,16 +8,13 @@
 
 #include "storage/crc32.h"
 #include "storage/knowledge_store.h"
-#include "storage/representation_codec.h"
 #include "storage/stored_instance.h"
 #include "tests/storage/test_util.h"
 
 namespace affordance::storage {
 namespace {
 
-using testing::ExpectSameRepresentation;
 using testing::MakeInstance;
-using testing::MakeRepresentation;
 using testing::RawDatabase;
 using testing::StorePlan;
 using testing::TempDatabase;
@@ -189,89 +186,6 @@ TEST(KnowledgeStoreCorruption, CheckWhileLoadingLoadsWhatTheCheckFirstLoads) {
     EXPECT_EQ(InstanceChecksum((*loaded)[i]), InstanceChecksum((*reference)[i]));
   }
   EXPECT_TRUE((*store)->SetMarker("seed", "done").ok());  // writes go through once it passed
-}
-
-// The rows of `n` instances (ids 1..n, three blobs each, in id order) as a load reads them.
-struct EncodedRow {
-  core::InstanceId id;
-  EncodedBlob blob;
-};
-std::vector<EncodedRow> EncodedRows(unsigned n) {
-  std::vector<EncodedRow> rows;
-  for (unsigned i = 1; i <= n; ++i) {
-    for (EncodedBlob& blob : EncodeRepresentation(MakeRepresentation(i, 12))) {
-      rows.push_back({i, std::move(blob)});
-    }
-  }
-  return rows;
-}
-
-std::vector<StoredInstance> EmptyInstances(unsigned n) {
-  std::vector<StoredInstance> loaded(n);
-  for (unsigned i = 0; i < n; ++i) loaded[i].instance.id = i + 1;
-  return loaded;
-}
-
-// Decodes `rows` (stored CRCs from `crcs`) into `loaded` on the calling thread, in order, as
-// the load did before it had a second thread: the reference for BackgroundBlobDecoder.
-core::Status DecodeInOrder(const std::vector<EncodedRow>& rows,
-                           const std::vector<std::int64_t>& crcs,
-                           std::vector<StoredInstance>* loaded, std::vector<unsigned>* kinds) {
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    const std::size_t i = static_cast<std::size_t>(rows[r].id - 1);
-    AFF_RETURN_IF_ERROR(DecodeStoredBlob(BlobKindName(rows[r].blob.kind),
-                                         rows[r].blob.format_version, crcs[r], rows[r].blob.bytes,
-                                         &(*loaded)[i], &(*kinds)[i]));
-  }
-  return core::Status::Ok();
-}
-
-core::Status DecodeInBackground(const std::vector<EncodedRow>& rows,
-                                const std::vector<std::int64_t>& crcs,
-                                std::vector<StoredInstance>* loaded, std::vector<unsigned>* kinds) {
-  BackgroundBlobDecoder decoder;
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    const std::size_t i = static_cast<std::size_t>(rows[r].id - 1);
-    if (!decoder.Queue(BlobKindName(rows[r].blob.kind), rows[r].blob.format_version, crcs[r],
-                       rows[r].blob.bytes, &(*loaded)[i], &(*kinds)[i])) {
-      break;
-    }
-  }
-  return decoder.Finish();
-}
-
-// Enough rows for several hand-offs to the decoder thread and a partial last batch.
-constexpr unsigned kManyInstances = 3000;
-
-TEST(KnowledgeStoreCorruption, BackgroundDecoderDecodesWhatInOrderDecodingDoes) {
-  const std::vector<EncodedRow> rows = EncodedRows(kManyInstances);
-  std::vector<std::int64_t> crcs;
-  for (const EncodedRow& row : rows) crcs.push_back(Crc32(row.blob.bytes));
-  std::vector<StoredInstance> background = EmptyInstances(kManyInstances);
-  std::vector<unsigned> kinds(kManyInstances, 0);
-  ASSERT_TRUE(DecodeInBackground(rows, crcs, &background, &kinds).ok());
-  for (unsigned i = 0; i < kManyInstances; ++i) {
-    EXPECT_EQ(kinds[i], 0b111u) << "instance " << i + 1;
-    ExpectSameRepresentation(MakeRepresentation(i + 1, 12), background[i].instance.representation);
-  }
-}
-
-TEST(KnowledgeStoreCorruption, BackgroundDecoderReportsTheFirstFailingRowAsInOrderDoes) {
-  const std::vector<EncodedRow> rows = EncodedRows(kManyInstances);
-  for (const std::size_t bad_row : {std::size_t{4}, std::size_t{3 * 1500 + 1}, rows.size() - 1}) {
-    std::vector<std::int64_t> crcs;
-    for (const EncodedRow& row : rows) crcs.push_back(Crc32(row.blob.bytes));
-    crcs[bad_row] ^= 0x10;                                     // the first damaged row
-    if (bad_row + 300 < rows.size()) crcs[bad_row + 300] = 7;  // and a later one
-    std::vector<StoredInstance> reference = EmptyInstances(kManyInstances);
-    std::vector<StoredInstance> background = EmptyInstances(kManyInstances);
-    std::vector<unsigned> reference_kinds(kManyInstances, 0), kinds(kManyInstances, 0);
-    const core::Status expected = DecodeInOrder(rows, crcs, &reference, &reference_kinds);
-    const core::Status actual = DecodeInBackground(rows, crcs, &background, &kinds);
-    ExpectDataLossNaming(actual, rows[bad_row].id);
-    EXPECT_EQ(actual.code(), expected.code());
-    EXPECT_EQ(actual.message(), expected.message());
-  }
 }
 
 TEST(KnowledgeStoreCorruption, FindLoadedInOrderFindsWhatFindLoadedFinds) {
