@@ -61,11 +61,32 @@ core::Status InstanceError(core::InstanceId id, const core::Status& status) {
   return core::Status(status.code(), "instance " + std::to_string(id) + ": " + status.message());
 }
 
-StoredInstance* FindLoaded(std::vector<StoredInstance>& loaded, core::InstanceId id) {
-  auto it = std::lower_bound(
-      loaded.begin(), loaded.end(), id,
+namespace {
+
+// The first instance of `loaded` (sorted by id) from `from` on whose id is not below `id`.
+std::vector<StoredInstance>::iterator FindLoadedSlot(std::vector<StoredInstance>& loaded,
+                                                     std::size_t from, core::InstanceId id) {
+  return std::lower_bound(
+      loaded.begin() + static_cast<std::ptrdiff_t>(from), loaded.end(), id,
       [](const StoredInstance& s, core::InstanceId value) { return s.instance.id < value; });
+}
+
+}  // namespace
+
+StoredInstance* FindLoaded(std::vector<StoredInstance>& loaded, core::InstanceId id) {
+  auto it = FindLoadedSlot(loaded, 0, id);
   return it != loaded.end() && it->instance.id == id ? &*it : nullptr;
+}
+
+StoredInstance* FindLoadedInOrder(std::vector<StoredInstance>& loaded, core::InstanceId id,
+                                  std::size_t* cursor) {
+  std::size_t i = *cursor < loaded.size() && loaded[*cursor].instance.id <= id ? *cursor : 0;
+  for (int step = 0; step < 2 && i < loaded.size() && loaded[i].instance.id < id; ++step) ++i;
+  if (i < loaded.size() && loaded[i].instance.id < id) {
+    i = static_cast<std::size_t>(FindLoadedSlot(loaded, i, id) - loaded.begin());
+  }
+  *cursor = i;
+  return i < loaded.size() && loaded[i].instance.id == id ? &loaded[i] : nullptr;
 }
 
 core::Status VerifyMetadata(const StoredInstance& s, std::optional<std::int64_t> crc) {

@@ -36,6 +36,12 @@ core::Status InstanceError(core::InstanceId id, const core::Status& status);
 // The instance of `id` in `loaded` (sorted by id), or null.
 StoredInstance* FindLoaded(std::vector<StoredInstance>& loaded, core::InstanceId id);
 
+// FindLoaded for rows that come in id order (every load query orders by instance id): `*cursor`
+// (start it at 0) is where the previous look-up ended, so a pass over ordered rows steps forward
+// instead of searching the whole vector for every row. Rows in any order are still found.
+StoredInstance* FindLoadedInOrder(std::vector<StoredInstance>& loaded, core::InstanceId id,
+                                  std::size_t* cursor);
+
 // DataLoss when a stored metadata checksum (null for SQLite rows before schema v2) does not
 // match the loaded labels and metadata.
 core::Status VerifyMetadata(const StoredInstance& stored, std::optional<std::int64_t> crc);

@@ -2,6 +2,7 @@
 // checksum was forged to match, and quick_check at open reports a damaged file as DataLoss.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <random>
 
@@ -185,6 +186,26 @@ TEST(KnowledgeStoreCorruption, CheckWhileLoadingLoadsWhatTheCheckFirstLoads) {
     EXPECT_EQ(InstanceChecksum((*loaded)[i]), InstanceChecksum((*reference)[i]));
   }
   EXPECT_TRUE((*store)->SetMarker("seed", "done").ok());  // writes go through once it passed
+}
+
+TEST(KnowledgeStoreCorruption, FindLoadedInOrderFindsWhatFindLoadedFinds) {
+  std::vector<StoredInstance> loaded(50);
+  for (std::size_t i = 0; i < loaded.size(); ++i) loaded[i].instance.id = 3 * (i + 1);
+  std::vector<core::InstanceId> ascending, descending;
+  for (core::InstanceId id = 0; id <= 160; ++id) ascending.push_back(id);
+  descending.assign(ascending.rbegin(), ascending.rend());
+  std::mt19937 rng(5);
+  std::vector<core::InstanceId> shuffled = ascending;
+  std::shuffle(shuffled.begin(), shuffled.end(), rng);
+  for (const auto* order : {&ascending, &descending, &shuffled}) {
+    std::size_t cursor = 0;
+    for (core::InstanceId id : *order) {
+      EXPECT_EQ(FindLoadedInOrder(loaded, id, &cursor), FindLoaded(loaded, id)) << "id " << id;
+    }
+  }
+  std::vector<StoredInstance> none;
+  std::size_t cursor = 0;
+  EXPECT_EQ(FindLoadedInOrder(none, 3, &cursor), nullptr);
 }
 
 }  // namespace
