@@ -15,6 +15,13 @@ target_compile_definitions(affordance_daemon_harness
                            PRIVATE TEST_DATA_DIR="${AFFORDANCE_TEST_DATA_DIR}"
                                    BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 
+# The docs/CLI.md example shapes (json_doc.h) for the suites that compare answers with them,
+# compiled once.
+add_library(affordance_test_json_doc STATIC json_doc.cc)
+target_link_libraries(affordance_test_json_doc
+                      PUBLIC nlohmann_json::nlohmann_json affordance_daemon_harness
+                      PRIVATE affordance_warnings)
+
 affordance_add_test(server_unit_test SOURCES server_unit_test.cc
                     LIBS affordance_server affordance_config)
 
@@ -31,8 +38,8 @@ add_dependencies(daemon_test affordanced affordance)
 if(NOT DEFINED AFFORDANCE_FAKENECT_LIB_DIR)
   set(AFFORDANCE_FAKENECT_LIB_DIR /usr/lib/x86_64-linux-gnu/fakenect)
 endif()
-affordance_add_test(scene_daemon_test SOURCES scene_daemon_test.cc json_doc.cc
-                    LIBS affordance_daemon_harness affordance_proto affordance_grpc_health_proto affordance_manifest
+affordance_add_test(scene_daemon_test SOURCES scene_daemon_test.cc
+                    LIBS affordance_test_json_doc affordance_daemon_harness affordance_proto affordance_grpc_health_proto affordance_manifest
                          affordance_core nlohmann_json::nlohmann_json)
 target_compile_definitions(scene_daemon_test PRIVATE
                            FAKENECT_LIB_DIR="${AFFORDANCE_FAKENECT_LIB_DIR}")
@@ -59,9 +66,9 @@ affordance_add_test(open_set_daemon_test SOURCES open_set_daemon_test.cc
                          affordance_core nlohmann_json::nlohmann_json)
 add_dependencies(open_set_daemon_test affordanced affordance)
 # The CLI and the daemon's command line as a user meets them (real binaries; docs/CLI.md).
-affordance_add_test(cli_test SOURCES cli_test.cc json_doc.cc
+affordance_add_test(cli_test SOURCES cli_test.cc
                                       ${PROJECT_SOURCE_DIR}/client/server_address.cc
-                    LIBS affordance_daemon_harness affordance_proto affordance_grpc_health_proto affordance_manifest
+                    LIBS affordance_test_json_doc affordance_daemon_harness affordance_proto affordance_grpc_health_proto affordance_manifest
                          nlohmann_json::nlohmann_json)
 add_dependencies(cli_test affordanced affordance)
 # export --as-taught against the taught files, read back by PCL (the reference).
@@ -73,8 +80,8 @@ target_include_directories(cli_export_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(cli_export_test PRIVATE ${PCL_DEFINITIONS})
 add_dependencies(cli_export_test affordanced affordance)
 # eval in every mode: --json and --report, the misclassified thumbnails (no daemon).
-affordance_add_test(cli_eval_test SOURCES cli_eval_test.cc json_doc.cc
-                    LIBS affordance_daemon_harness affordance_drawing nlohmann_json::nlohmann_json)
+affordance_add_test(cli_eval_test SOURCES cli_eval_test.cc
+                    LIBS affordance_test_json_doc affordance_daemon_harness affordance_drawing nlohmann_json::nlohmann_json)
 add_dependencies(cli_eval_test affordance)
 
 # Two real daemons on one real PostgreSQL 15 server (tests/storage/postgres_server.h): sharing,
