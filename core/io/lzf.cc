@@ -28,6 +28,27 @@ void AppendLiterals(std::string_view in, std::size_t begin, std::size_t end, std
   }
 }
 
+// Writes dst[k] = dst[k - back] for k in [0, len): a back-reference, which overlaps its own
+// output when back < len. Bytes of dst past len but below room may be overwritten (they are
+// written later); nothing at or past room is.
+void CopyMatch(char* dst, std::size_t back, std::size_t len, std::size_t room) {
+  constexpr std::size_t kWord = 8;
+  if (back >= kWord && len + kWord <= room) {
+    // Each word reads bytes at least a word behind the one it writes: all of them final.
+    for (std::size_t k = 0; k < len; k += kWord) std::memcpy(dst + k, dst + k - back, kWord);
+    return;
+  }
+  // The first period, then doubling copies of the periodic prefix (its length a multiple of
+  // back, so the copy continues the period).
+  std::size_t done = std::min(back, len);
+  std::memcpy(dst, dst - back, done);
+  while (done < len) {
+    const std::size_t chunk = std::min(done, len - done);
+    std::memcpy(dst + done, dst, chunk);
+    done += chunk;
+  }
+}
+
 }  // namespace
 
 StatusOr<std::size_t> LzfDecompress(std::string_view in, char* out, std::size_t out_capacity) {
@@ -41,7 +62,11 @@ StatusOr<std::size_t> LzfDecompress(std::string_view in, char* out, std::size_t 
       const std::size_t run = ctrl + 1;
       if (run > in_size - i) return InvalidArgument("LZF: literal run past the end of the input");
       if (run > out_capacity - o) return InvalidArgument("LZF: output exceeds the expected size");
-      std::memcpy(out + o, ip + i, run);
+      if (kMaxLiteral <= in_size - i && kMaxLiteral <= out_capacity - o) {
+        std::memcpy(out + o, ip + i, kMaxLiteral);  // fixed size: a few vector moves
+      } else {
+        std::memcpy(out + o, ip + i, run);
+      }
       i += run;
       o += run;
       continue;
@@ -56,12 +81,7 @@ StatusOr<std::size_t> LzfDecompress(std::string_view in, char* out, std::size_t 
     len += 2;
     if (back > o) return InvalidArgument("LZF: back-reference before the start of the output");
     if (len > out_capacity - o) return InvalidArgument("LZF: output exceeds the expected size");
-    const char* ref = out + o - back;
-    if (back >= len) {
-      std::memcpy(out + o, ref, len);
-    } else {
-      for (std::size_t k = 0; k < len; ++k) out[o + k] = ref[k];  // overlapping run
-    }
+    CopyMatch(out + o, back, len, out_capacity - o);
     o += len;
   }
   return o;

@@ -2,6 +2,7 @@
 // (array of structures); binary_compressed stores LZF(column-wise fields: all x, then all y, ...)
 // behind two uint32 sizes; ascii has one line of values per point.
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -47,8 +48,17 @@ void DecodeCoordinate(const char* base, std::size_t stride, io::ScalarType type,
   }
 }
 
+// The low 32 bits of every point's field, masked; a 4-byte field is copied as it is stored.
 void DecodeUint32(const char* base, std::size_t stride, io::ScalarType type, std::uint32_t mask,
                   std::vector<std::uint32_t>* out) {
+  if (type.size == 4) {
+    for (std::size_t i = 0; i < out->size(); ++i) {
+      std::uint32_t bits;
+      std::memcpy(&bits, base + i * stride, 4);
+      (*out)[i] = bits & mask;
+    }
+    return;
+  }
   for (std::size_t i = 0; i < out->size(); ++i) {
     const io::ScalarValue v = io::LoadScalar(base + i * stride, type, /*big_endian=*/false);
     (*out)[i] = static_cast<std::uint32_t>(v.bits) & mask;
@@ -72,6 +82,10 @@ Cloud DecodeBinaryLayout(const PcdHeader& h, BaseOf base_of, StrideOf stride_of)
   if (h.label >= 0) {
     const PcdField& f = h.fields[h.label];
     const io::ScalarType t = f.type;
+    if (io::IsInteger(t) && t.size == 4) {  // its value is its bits (signed: two's complement)
+      DecodeUint32(base_of(f), stride_of(f), t, 0xffffffffu, &cloud.label);
+      return cloud;
+    }
     for (std::size_t i = 0; i < h.points; ++i) {
       const io::ScalarValue v = io::LoadScalar(base_of(f) + i * stride_of(f), t, false);
       cloud.label[i] = static_cast<std::uint32_t>(v.integer);
@@ -124,15 +138,16 @@ StatusOr<Cloud> DecodeCompressed(const PcdHeader& h, std::string_view payload,
                std::to_string(io::kLzfMaxExpansion) + " times compressed_size (" +
                std::to_string(compressed_size) + "), beyond what LZF can expand to");
   }
-  std::string columns(need, '\0');
+  // Not zeroed: LzfDecompress writes every byte up to what it returns, and that must be need.
+  const std::unique_ptr<char[]> columns(new char[need]);
   StatusOr<std::size_t> written =
-      io::LzfDecompress(compressed.substr(0, compressed_size), columns.data(), columns.size());
+      io::LzfDecompress(compressed.substr(0, compressed_size), columns.get(), need);
   if (!written.ok()) return Bad("corrupt binary_compressed data: " + written.status().message());
   if (*written != need) {
     return Bad("binary_compressed data decompressed to " + std::to_string(*written) +
                " bytes, expected " + std::to_string(need));
   }
-  const char* data = columns.data();
+  const char* data = columns.get();
   return DecodeBinaryLayout(
       h, [&](const PcdField& f) { return data + h.points * f.offset; },
       [&](const PcdField& f) { return f.bytes; });

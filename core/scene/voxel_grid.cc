@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include "core/util/stable_radix_sort.h"
+
 namespace affordance::core::scene_internal {
 
 StatusOr<VoxelGrid> BuildVoxelGrid(const Points& points, const std::vector<std::uint32_t>& indices,
@@ -22,25 +24,39 @@ StatusOr<VoxelGrid> BuildVoxelGrid(const Points& points, const std::vector<std::
   Point lo = points[indices[0]];
   for (std::uint32_t i : indices) lo = lo.cwiseMin(points[i]);
   constexpr std::int64_t kCells = std::int64_t{1} << 21;
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
-  keyed.reserve(indices.size());
-  for (std::uint32_t i : indices) {
-    const Eigen::Array3f cell = ((points[i] - lo) / leaf).array().floor();
+  // Cells are numbered x + nx * (y + ny * z): the order of (z, y, x), with keys as short as the
+  // extent allows, so that the radix sort runs as few digits as the scene needs.
+  std::vector<std::uint32_t> cells(3 * indices.size());
+  std::uint32_t top[3] = {0, 0, 0};
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    const Eigen::Array3f cell = ((points[indices[k]] - lo) / leaf).array().floor();
     if ((cell >= static_cast<float>(kCells)).any()) {
       return ResourceExhausted("scene extent too large for voxel size " + std::to_string(leaf));
     }
-    const auto x = static_cast<std::uint64_t>(cell.x());
-    const auto y = static_cast<std::uint64_t>(cell.y());
-    const auto z = static_cast<std::uint64_t>(cell.z());
-    keyed.emplace_back(x | (y << 21) | (z << 42), i);
+    for (int a = 0; a < 3; ++a) {
+      cells[3 * k + a] = static_cast<std::uint32_t>(cell[a]);
+      top[a] = std::max(top[a], cells[3 * k + a]);
+    }
   }
-  std::sort(keyed.begin(), keyed.end());
+  const std::uint64_t nx = std::uint64_t{top[0]} + 1, ny = std::uint64_t{top[1]} + 1;
+  // Equal cells keep the order of `indices`; ascending indices make it the order of std::sort of
+  // (cell, index), which the members of a voxel and the sums of its centroid follow.
+  std::vector<KeyedIndex> keyed(indices.size());
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    keyed[k] = {cells[3 * k] + nx * (cells[3 * k + 1] + ny * cells[3 * k + 2]), indices[k]};
+  }
+  std::vector<KeyedIndex> scratch;
+  if (!std::is_sorted(indices.begin(), indices.end())) {
+    std::sort(keyed.begin(), keyed.end(),
+              [](const KeyedIndex& a, const KeyedIndex& b) { return a.value < b.value; });
+  }
+  StableRadixSortByKey(&keyed, &scratch);
   grid.members.reserve(keyed.size());
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (std::size_t k = 0; k < keyed.size(); ++k) {
-    grid.members.push_back(keyed[k].second);
-    sum += points[keyed[k].second].cast<double>();
-    if (k + 1 == keyed.size() || keyed[k + 1].first != keyed[k].first) {
+    grid.members.push_back(keyed[k].value);
+    sum += points[keyed[k].value].cast<double>();
+    if (k + 1 == keyed.size() || keyed[k + 1].key != keyed[k].key) {
       const std::uint32_t begin = grid.offsets.back();
       const auto end = static_cast<std::uint32_t>(grid.members.size());
       grid.centroids.push_back((sum / static_cast<double>(end - begin)).cast<float>());

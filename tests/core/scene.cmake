@@ -20,3 +20,7 @@ affordance_add_test(scene_clutter_test
 affordance_add_test(scene_validation_test
                     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scene_validation_test.cc
                     LIBS affordance_core)
+# The scene's voxel grid and its radix sort, exact against std::sort.
+affordance_add_test(scene_voxel_grid_test
+                    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scene_voxel_grid_test.cc
+                    LIBS affordance_core)
