@@ -1,7 +1,12 @@
 // KnowledgeEngine: the calls that read the knowledge base to answer a query (Classify,
 // ClassifyScene).
+#include <algorithm>
 #include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
 
+#include "core/util/parallel_for.h"
 #include "engine/describe_timed.h"
 #include "engine/knowledge_engine.h"
 #include "engine/ms_since.h"
@@ -15,6 +20,12 @@ core::Cloud ObjectCloud(const core::Cloud& cloud, const core::SceneObject& objec
   for (std::uint32_t i : object.indices) part.points.push_back(cloud.points[i]);
   part.width = static_cast<std::uint32_t>(part.points.size());
   return part;
+}
+
+// Threads describing and classifying a scene's objects: both cores of the 2-core machines the
+// daemon is measured on, fewer where there are fewer.
+int SceneObjectThreads() {
+  return static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 2u));
 }
 
 }  // namespace
@@ -111,26 +122,54 @@ core::StatusOr<SceneResult> KnowledgeEngine::ClassifyScene(const core::Cloud& cl
   result.has_support = segmentation.has_support;
   result.support = segmentation.support;
 
-  for (core::SceneObject& object : segmentation.objects) {
-    if (cancel()) return ExplainStop(core::Cancelled("cancelled while classifying the scene"));
+  // Objects are described, then classified, in parallel (each answer is the object's alone);
+  // their results are gathered, and offered for review, in the segmentation's order. Stage
+  // times are the wall time of each parallel phase.
+  const std::size_t n = segmentation.objects.size();
+  const int threads = SceneObjectThreads();
+  std::vector<std::optional<core::StatusOr<core::Representation>>> representations(n);
+  std::vector<DescribeTiming> stages(n);
+  const auto describe_start = Clock::now();
+  core::ParallelFor(n, threads, [&](std::size_t k) {
+    if (cancel()) return;
+    representations[k].emplace(
+        DescribeTimed(ObjectCloud(cloud, segmentation.objects[k]), config_.pipeline, &stages[k]));
+  });
+  result.describe_ms = MsSince(describe_start);
+  if (cancel()) return ExplainStop(core::Cancelled("cancelled while classifying the scene"));
+  double stage_sum = 0;
+  for (const DescribeTiming& timing : stages) {
+    result.preprocess_ms += timing.preprocess_ms;
+    result.features_ms += timing.describe_ms;
+    stage_sum += timing.preprocess_ms + timing.describe_ms;
+  }
+  if (stage_sum > result.describe_ms) {  // threads overlapped: shares of the phase's wall time
+    result.preprocess_ms *= result.describe_ms / stage_sum;
+    result.features_ms *= result.describe_ms / stage_sum;
+  }
+
+  std::vector<std::optional<core::StatusOr<core::Classification>>> classifications(n);
+  const auto classify_start = Clock::now();
+  core::ParallelFor(n, threads, [&](std::size_t k) {
+    if (!representations[k]->ok() || cancel()) return;
+    classifications[k].emplace(ClassifyShared(**representations[k], override_config, cancel));
+  });
+  result.classify_ms = MsSince(classify_start);
+
+  for (std::size_t k = 0; k < n; ++k) {
     SceneObjectResult& answer = result.objects.emplace_back();
-    const auto describe_start = Clock::now();
-    DescribeTiming stages;
-    auto representation = DescribeTimed(ObjectCloud(cloud, object), config_.pipeline, &stages);
-    answer.object = std::move(object);
-    result.describe_ms += MsSince(describe_start);
-    result.preprocess_ms += stages.preprocess_ms;
-    result.features_ms += stages.describe_ms;
+    answer.object = std::move(segmentation.objects[k]);
+    core::StatusOr<core::Representation>& representation = *representations[k];
     if (!representation.ok()) {
       answer.error = representation.status();
       continue;
     }
     answer.preprocessed_points = representation->cloud.size();
     answer.primitives = representation->primitives;
-
-    const auto classify_start = Clock::now();
-    auto classification = ClassifyShared(*representation, override_config, cancel);
-    result.classify_ms += MsSince(classify_start);
+    if (!classifications[k]) {
+      return ExplainStop(core::Cancelled("cancelled while classifying the scene"));
+    }
+    core::StatusOr<core::Classification>& classification = *classifications[k];
     if (!classification.ok()) {
       const core::StatusCode code = classification.status().code();
       // The whole call fails when cancelled or when the knowledge base was emptied meanwhile.
@@ -143,7 +182,7 @@ core::StatusOr<SceneResult> KnowledgeEngine::ClassifyScene(const core::Cloud& cl
     answer.classification = std::move(classification).value();
     const auto review_start = Clock::now();
     OfferForReview(representation->cloud, *answer.classification,
-                   "scene object " + std::to_string(result.objects.size() - 1));
+                   "scene object " + std::to_string(k));
     result.review_ms += MsSince(review_start);
   }
   return result;

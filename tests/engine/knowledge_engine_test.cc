@@ -15,6 +15,7 @@
 
 #include "config/manifest.h"
 #include "core/io/cloud_reader.h"
+#include "core/scene/scene.h"
 #include "engine/sha256.h"
 #include "storage/knowledge_store.h"
 
@@ -416,6 +417,45 @@ TEST_F(EngineTest, ClassifiesEveryObjectOfARealFrame) {
   }
   EXPECT_EQ(engine->ClassifyScene(core::Cloud(), {}, {}).status().code(),
             core::StatusCode::kInvalidArgument);
+}
+
+// ClassifyScene describes and classifies the objects in parallel: every object's answer must be
+// the one Classify gives for that object's points alone, in the segmentation's order.
+TEST_F(EngineTest, EachSceneObjectsAnswerIsClassifyOfItsPoints) {
+  auto engine = Open();
+  TeachManifest(engine.get());
+  const core::Cloud frame = ReadOrDie(std::string(TEST_DATA_DIR) + "/osd_scene/learn0.pcd");
+  auto scene = engine->ClassifyScene(frame, {}, {});
+  ASSERT_TRUE(scene.ok()) << scene.status().ToString();
+  ASSERT_GE(scene->objects.size(), 2u) << "several objects, so that threads share the work";
+  auto segmentation = core::SegmentScene(frame, config_.scene);
+  ASSERT_TRUE(segmentation.ok());
+  ASSERT_EQ(segmentation->objects.size(), scene->objects.size());
+  for (std::size_t k = 0; k < scene->objects.size(); ++k) {
+    const SceneObjectResult& object = scene->objects[k];
+    EXPECT_EQ(object.object.indices, segmentation->objects[k].indices) << "object " << k;
+    ClassifyInput input;
+    for (std::uint32_t i : object.object.indices) input.cloud.points.push_back(frame.points[i]);
+    input.cloud.width = static_cast<std::uint32_t>(input.cloud.points.size());
+    auto alone = engine->Classify(std::move(input), {});
+    ASSERT_EQ(alone.ok(), object.error.ok()) << "object " << k;
+    if (!alone.ok()) continue;
+    ASSERT_TRUE(object.classification.has_value());
+    const core::Classification& got = *object.classification;
+    const core::Classification& want = alone->classification;
+    ASSERT_EQ(got.labels.size(), want.labels.size()) << "object " << k;
+    for (std::size_t l = 0; l < want.labels.size(); ++l) {
+      EXPECT_EQ(got.labels[l].label, want.labels[l].label) << "object " << k;
+      EXPECT_EQ(got.labels[l].score, want.labels[l].score) << "object " << k;
+    }
+    ASSERT_EQ(got.nearest.size(), want.nearest.size()) << "object " << k;
+    for (std::size_t m = 0; m < want.nearest.size(); ++m) {
+      EXPECT_EQ(got.nearest[m].id, want.nearest[m].id) << "object " << k;
+      EXPECT_EQ(got.nearest[m].similarity, want.nearest[m].similarity) << "object " << k;
+    }
+    EXPECT_EQ(object.primitives.size(), alone->primitives.size()) << "object " << k;
+  }
+  EXPECT_GE(scene->describe_ms, scene->preprocess_ms + scene->features_ms - 1e-6);
 }
 
 // The held-out objects of the sample, read.
