@@ -21,29 +21,32 @@ StatusOr<VoxelGrid> BuildVoxelGrid(const Points& points, const std::vector<std::
     }
     return grid;
   }
-  Point lo = points[indices[0]];
-  for (std::uint32_t i : indices) lo = lo.cwiseMin(points[i]);
-  constexpr std::int64_t kCells = std::int64_t{1} << 21;
-  // Cells are numbered x + nx * (y + ny * z): the order of (z, y, x), with keys as short as the
-  // extent allows, so that the radix sort runs as few digits as the scene needs.
-  std::vector<std::uint32_t> cells(3 * indices.size());
-  std::uint32_t top[3] = {0, 0, 0};
-  for (std::size_t k = 0; k < indices.size(); ++k) {
-    const Eigen::Array3f cell = ((points[indices[k]] - lo) / leaf).array().floor();
-    if ((cell >= static_cast<float>(kCells)).any()) {
-      return ResourceExhausted("scene extent too large for voxel size " + std::to_string(leaf));
-    }
-    for (int a = 0; a < 3; ++a) {
-      cells[3 * k + a] = static_cast<std::uint32_t>(cell[a]);
-      top[a] = std::max(top[a], cells[3 * k + a]);
-    }
+  Point lo = points[indices[0]], hi = lo;
+  for (std::uint32_t i : indices) {
+    lo = lo.cwiseMin(points[i]);
+    hi = hi.cwiseMax(points[i]);
   }
-  const std::uint64_t nx = std::uint64_t{top[0]} + 1, ny = std::uint64_t{top[1]} + 1;
-  // Equal cells keep the order of `indices`; ascending indices make it the order of std::sort of
-  // (cell, index), which the members of a voxel and the sums of its centroid follow.
+  const auto cell_of = [&](const Point& p) { return ((p - lo) / leaf).array().floor().eval(); };
+  // Subtraction, division by leaf > 0 and floor never decrease: the highest cell along each axis
+  // is that of hi, which some point attains.
+  constexpr std::int64_t kCells = std::int64_t{1} << 21;
+  const Eigen::Array3f top = cell_of(hi);
+  if ((top >= static_cast<float>(kCells)).any()) {
+    return ResourceExhausted("scene extent too large for voxel size " + std::to_string(leaf));
+  }
+  // Cells are numbered x + nx * (y + ny * z): the order of (z, y, x), with keys as short as the
+  // extent allows, so that the radix sort runs as few digits as the scene needs. Equal cells keep
+  // the order of `indices`; ascending indices make it the order of std::sort of (cell, index),
+  // which the members of a voxel and the sums of its centroid follow.
+  const std::uint64_t nx = static_cast<std::uint64_t>(top.x()) + 1;
+  const std::uint64_t ny = static_cast<std::uint64_t>(top.y()) + 1;
   std::vector<KeyedIndex> keyed(indices.size());
   for (std::size_t k = 0; k < indices.size(); ++k) {
-    keyed[k] = {cells[3 * k] + nx * (cells[3 * k + 1] + ny * cells[3 * k + 2]), indices[k]};
+    const Eigen::Array3f cell = cell_of(points[indices[k]]);
+    const auto x = static_cast<std::uint64_t>(cell.x());
+    const auto y = static_cast<std::uint64_t>(cell.y());
+    const auto z = static_cast<std::uint64_t>(cell.z());
+    keyed[k] = {x + nx * (y + ny * z), indices[k]};
   }
   std::vector<KeyedIndex> scratch;
   if (!std::is_sorted(indices.begin(), indices.end())) {
