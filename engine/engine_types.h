@@ -86,9 +86,11 @@ struct SceneResult {
   bool has_support = false;
   core::SupportPlane support;
   std::vector<SceneObjectResult> objects;  // largest first
+  // describe_ms and classify_ms: wall time of each phase over every object (run in parallel).
   double segment_ms = 0, describe_ms = 0, classify_ms = 0;
   core::SegmentationProfile segment_profile;  // segment_ms by stage
-  double preprocess_ms = 0, features_ms = 0;  // of describe_ms, summed over the objects
+  // Of describe_ms: summed over the objects, scaled down to describe_ms where threads overlapped.
+  double preprocess_ms = 0, features_ms = 0;
   double review_ms = 0;  // offering uncertain answers to the review queue (its durable writes)
 };
 
