@@ -33,8 +33,16 @@ if(AFFORDANCE_SANITIZE)
   # header, while the prebuilt PCL does not: buffers crossing the boundary (pcl::PointCloud) are
   # then read or freed 8 bytes off. glibc's malloc is 16-byte aligned, so say so to Eigen.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
-  target_compile_options(affordance_warnings INTERFACE -fsanitize=address,undefined
-                                                       -fno-omit-frame-pointer)
+  # UBSan without five of its checks, which together double the instrumented compile time of
+  # Eigen- and PCL-heavy files (sphere_model.cc 56.6 -> 22.1 CPU-s, scene.cc 30.0 -> 11.4):
+  # null (a null access faults, and ASan reports the fault with its stack), alignment (on x86-64
+  # only aligned vector loads fault, and those ASan reports; other misaligned accesses go
+  # unreported), object-size and pointer-overflow (out-of-bounds accesses are ASan's), vptr
+  # (dynamic type checks of polymorphic calls). docs/RELIABILITY.md, "Sanitizer suite".
+  target_compile_options(
+    affordance_warnings INTERFACE -fsanitize=address,undefined
+                                  -fno-sanitize=null,alignment,object-size,pointer-overflow,vptr
+                                  -fno-omit-frame-pointer)
   target_link_options(affordance_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
