@@ -93,7 +93,9 @@ constexpr const char* kModelFlags[] = {"--similarity",
                                        "--min-confidence",
                                        "--novel-weight",
                                        "--novelty-gate-slope",
-                                       "--novelty-gate-centre"};
+                                       "--novelty-gate-centre",
+                                       "--surface-test",
+                                       "--surface-quantile"};
 
 // What the daemon configured by `path` would run: its file, through the daemon's loader and its
 // validation (config::ValidateDaemonConfig).
@@ -650,6 +652,11 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
           "--novelty-gate-centre", args->open_set.novelty_gate_centre,
           "Open set: where the gate halves the confidence (0: the novelty threshold, 1: the "
           "base's median)")
+      ->capture_default_str();
+  eval->add_flag("--surface-test", args->open_set.surface_test,
+                 "Open set: a query too far but with familiar surfaces keeps its answer");
+  eval->add_option("--surface-quantile", args->open_set.surface_quantile,
+                   "Open set: quantile of the base's nearest-surface distances that is familiar")
       ->capture_default_str();
   eval->add_option("--report", args->report_dir, "Write report.md, confusion.svg, methods.svg");
   eval->add_flag("--json", args->json, "One JSON object on stdout");

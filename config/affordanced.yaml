@@ -209,6 +209,8 @@ open_set:                     # `unknown` answers (docs/EVALUATION.md "Open set"
   novel_weight: 0.0           # confidence fit: weight of the leave-label-out probes
   novelty_gate_slope: 16.0    # confidence x 1 / (1 + exp(-slope (u - centre))) (0: no gate),
   novelty_gate_centre: 0.05   #   u = log novelty ratio / log(base median / novelty threshold)
+  surface_test: false         # true: too far, but surfaces as familiar as the base's: answered
+  surface_quantile: 0.90      #   familiar: nearest surface within this quantile of the base's
 review:                       # uncertain answers kept for an operator (affordance review)
   enabled: true               # false: keep none
   max_entries: 50             # the oldest goes first beyond either bound

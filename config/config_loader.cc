@@ -273,6 +273,8 @@ void ReadOpenSet(MapReader m, core::OpenSetConfig* o) {
   m.Double("novel_weight", &o->novel_weight);
   m.Double("novelty_gate_slope", &o->novelty_gate_slope);
   m.Double("novelty_gate_centre", &o->novelty_gate_centre);
+  m.Bool("surface_test", &o->surface_test);
+  m.Double("surface_quantile", &o->surface_quantile);
   m.Finish();
 }
 

@@ -57,7 +57,9 @@ core::StatusOr<core::Classification> KnowledgeEngine::ClassifyShared(
   std::shared_lock lock(mutex_);
   if (override_config) return learner_.Classify(query, cancelled, &*override_config);
   auto classification = learner_.Classify(query, cancelled);
-  if (classification.ok()) classification->open_set = calibration_.Judge(*classification);
+  if (classification.ok())
+    classification->open_set = calibration_.Judge(
+        *classification, [&] { return learner_.NearestSurface(query.descriptor).distance; });
   return classification;
 }
 

@@ -1,5 +1,8 @@
 #include "storage/calibration_codec.h"
 
+#include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <sstream>
 
 namespace affordance::storage {
@@ -9,7 +12,9 @@ constexpr const char kMagic[] = "affordance-calibration";
 // id, then per probe: valid nearest top correct admit <bytes>:predicted n_depends depends...
 // Version 2: held-out probes leave out the instance's whole group (core/learning/calibration.h);
 // records of version 1 did not, so they are re-probed rather than restored.
-constexpr int kFormatVersion = 2;
+// Version 3: each probe ends with its nearest surface distance and instance; records of
+// version 2 have none, so they are re-probed.
+constexpr int kFormatVersion = 3;
 constexpr std::size_t kMaxDepends = 1 << 16;
 constexpr std::size_t kMaxLabelBytes = 1 << 16;
 
@@ -18,6 +23,20 @@ void Write(std::ostream& out, const core::ProbeRecord& p) {
       << p.admit_similarity << ' ' << p.predicted.size() << ':' << p.predicted << ' '
       << p.depends.size();
   for (core::InstanceId id : p.depends) out << ' ' << id;
+  out << ' ' << p.surface << ' ' << p.surface_nearest;
+}
+
+// Doubles as written by operator<< (infinity included, which operator>> does not read back).
+bool ReadDouble(std::istream& in, double* value) {
+  std::string word;
+  if (!(in >> word)) return false;
+  if (word == "inf") {
+    *value = std::numeric_limits<double>::infinity();
+    return true;
+  }
+  char* end = nullptr;
+  *value = std::strtod(word.c_str(), &end);
+  return end && *end == 0 && !word.empty() && std::isfinite(*value);
 }
 
 bool Read(std::istream& in, core::ProbeRecord* p) {
@@ -34,7 +53,7 @@ bool Read(std::istream& in, core::ProbeRecord* p) {
   p->depends.resize(depends);
   for (core::InstanceId& id : p->depends)
     if (!(in >> id)) return false;
-  return true;
+  return ReadDouble(in, &p->surface) && static_cast<bool>(in >> p->surface_nearest);
 }
 
 }  // namespace

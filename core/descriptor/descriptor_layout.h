@@ -24,4 +24,10 @@ inline float WeightedDistance(float scale_l1, float d2_l1, float normal_pair_l1,
   return 1.0f * scale + 0.5f * d2_l1 + 1.0f * normal_pair_l1 + 0.5f * variation_l1 + 0.5f * axis_l1;
 }
 
+// The surface blocks alone, weighted as in WeightedDistance: the kind of surfaces an object has
+// (flat faces, curved ones, how they meet), whatever its size and outline.
+inline float WeightedSurfaceDistance(float normal_pair_l1, float variation_l1) {
+  return 1.0f * normal_pair_l1 + 0.5f * variation_l1;
+}
+
 }  // namespace affordance::core::descriptor_layout

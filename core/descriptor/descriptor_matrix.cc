@@ -70,4 +70,24 @@ void DescriptorMatrix::Distances(const std::vector<float>& query, std::size_t be
   }
 }
 
+void DescriptorMatrix::SurfaceDistances(const std::vector<float>& query, float* out) const {
+  const float inf = std::numeric_limits<float>::infinity();
+  const bool query_valid = query.size() == std::size_t(kDescriptorLength);
+  float normal_pair[kLanes], variation[kLanes];
+  for (std::size_t b = 0; b < blocks(); ++b) {
+    const std::size_t first = b * kLanes;
+    const std::size_t lanes = std::min(kLanes, rows_ - first);
+    if (!query_valid) {
+      for (std::size_t l = 0; l < lanes; ++l) out[first + l] = inf;
+      continue;
+    }
+    const float* block = values_.data() + b * kBlockFloats;
+    BlockL1(block, query.data(), kNormalPairBegin, kNormalPairEnd, normal_pair);
+    BlockL1(block, query.data(), kVariationBegin, kVariationEnd, variation);
+    for (std::size_t l = 0; l < lanes; ++l)
+      out[first + l] =
+          valid_[first + l] ? WeightedSurfaceDistance(normal_pair[l], variation[l]) : inf;
+  }
+}
+
 }  // namespace affordance::core

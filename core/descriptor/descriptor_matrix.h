@@ -26,6 +26,9 @@ class DescriptorMatrix {
   // out[row] (out holds at least size() floats). Safe to call concurrently on disjoint blocks.
   void Distances(const std::vector<float>& query, std::size_t begin_block, std::size_t end_block,
                  float* out) const;
+  // SurfaceDescriptorDistance(query, row) of every row, into out[row], with its values bit for
+  // bit (infinity for an invalid row or query).
+  void SurfaceDistances(const std::vector<float>& query, float* out) const;
 
   std::size_t HeapBytes() const { return values_.capacity() * sizeof(float) + valid_.capacity(); }
 

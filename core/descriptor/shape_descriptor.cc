@@ -92,14 +92,30 @@ std::vector<float> ComputeShapeDescriptor(const Points& input, const DescriptorC
   return d;
 }
 
+namespace {
+
+// L1 over components [begin, end) of two descriptors of the layout's length.
+float BlockL1(const std::vector<float>& a, const std::vector<float>& b, int begin, int end) {
+  float s = 0;
+  for (int i = begin; i < end; ++i) s += std::abs(a[i] - b[i]);
+  return s;
+}
+
+bool Comparable(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && a.size() == static_cast<std::size_t>(kDescriptorLength);
+}
+
+}  // namespace
+
+float SurfaceDescriptorDistance(const std::vector<float>& a, const std::vector<float>& b) {
+  if (!Comparable(a, b)) return std::numeric_limits<float>::infinity();
+  return WeightedSurfaceDistance(BlockL1(a, b, kNormalPairBegin, kNormalPairEnd),
+                                 BlockL1(a, b, kVariationBegin, kVariationEnd));
+}
+
 float DescriptorDistance(const std::vector<float>& a, const std::vector<float>& b) {
-  if (a.size() != b.size() || a.size() != static_cast<std::size_t>(kDescriptorLength))
-    return std::numeric_limits<float>::infinity();
-  auto l1 = [&](int begin, int end) {
-    float s = 0;
-    for (int i = begin; i < end; ++i) s += std::abs(a[i] - b[i]);
-    return s;
-  };
+  if (!Comparable(a, b)) return std::numeric_limits<float>::infinity();
+  auto l1 = [&](int begin, int end) { return BlockL1(a, b, begin, end); };
   return WeightedDistance(l1(kScaleBegin, kScaleEnd), l1(kD2Begin, kD2End),
                           l1(kNormalPairBegin, kNormalPairEnd), l1(kVariationBegin, kVariationEnd),
                           l1(kAxisBegin, kAxisEnd));

@@ -21,5 +21,8 @@ struct DescriptorConfig {
 std::vector<float> ComputeShapeDescriptor(const Points& points, const DescriptorConfig& config);
 // Distance >= 0 between two descriptors of equal length (infinity if lengths differ).
 float DescriptorDistance(const std::vector<float>& a, const std::vector<float>& b);
+// The distance of the surface blocks only (descriptor_layout::WeightedSurfaceDistance), as
+// DescriptorDistance treats lengths.
+float SurfaceDescriptorDistance(const std::vector<float>& a, const std::vector<float>& b);
 
 }  // namespace affordance::core

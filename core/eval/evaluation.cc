@@ -176,7 +176,8 @@ EvalReport EvaluateSplit(const std::vector<const Sample*>& train,
     outcome.foreign = IsForeign(s->labels);
     outcome.path = s->path;
     if (c.ok()) {
-      const OpenSetAnswer answer = calibration.Judge(*c);
+      const OpenSetAnswer answer = calibration.Judge(
+          *c, [&] { return learner.NearestSurface(s->representation.descriptor).distance; });
       predicted = answer.rejected ? std::vector<std::string>{kUnknownLabel} : PredictedLabels(*c);
       outcome.confidence = answer.confidence;
       outcome.rejected = answer.rejected;

@@ -6,8 +6,12 @@
 #include <limits>
 #include <set>
 
+#include "core/descriptor/shape_descriptor.h"
+
 namespace affordance::core {
 namespace {
+
+constexpr double kMinSpread = 1e-6;  // a base whose instances are all alike
 
 bool SharesLabel(const Instance& a, const Instance& b) {
   for (const std::string& l : a.labels)
@@ -56,6 +60,12 @@ ProbeRecord RunProbe(const Learner& learner, const Instance& instance, bool nove
   record.predicted = JoinLabels(PredictedLabels(c));
   record.admit_similarity = probe->admit_similarity;
   record.depends = std::move(probe->depends);
+  if (!novel) {
+    const Learner::SurfaceMatch surface =
+        learner.NearestSurface(instance.representation.descriptor, excluded);
+    record.surface = surface.distance;
+    record.surface_nearest = surface.id;
+  }
   return record;
 }
 
@@ -124,10 +134,11 @@ void Calibration::Update(const Learner& learner, const std::vector<InstanceId>& 
   std::map<InstanceId, const Instance*> by_id;
   for (const auto& instance : learner.instances()) by_id[instance->id] = instance.get();
   std::vector<std::pair<InstanceId, bool>> redo;
-  for (const auto& [id, record] : records_) {
+  for (auto& [id, record] : records_) {
     const auto it = by_id.find(id);
     if (it == by_id.end() || fresh.count(id)) continue;
-    bool held_out = !record.held_out.valid || DependsOnAny(record.held_out, gone);
+    bool held_out = !record.held_out.valid || DependsOnAny(record.held_out, gone) ||
+                    gone.count(record.held_out.surface_nearest);
     bool novel = DependsOnAny(record.novel, gone);
     for (InstanceId new_id : fresh) {
       const auto n = by_id.find(new_id);
@@ -141,6 +152,19 @@ void Calibration::Update(const Learner& learner, const std::vector<InstanceId>& 
     }
     if (held_out) redo.emplace_back(id, false);
     if (novel) redo.emplace_back(id, true);
+    if (held_out) continue;
+    // A new instance outside the group may be the nearest surface now (no probe needed).
+    ProbeRecord& kept = record.held_out;
+    for (InstanceId new_id : fresh) {
+      const auto n = by_id.find(new_id);
+      if (n == by_id.end() || SameGroup(id, new_id)) continue;
+      const double d = SurfaceDescriptorDistance(it->second->representation.descriptor,
+                                                 n->second->representation.descriptor);
+      if (d < kept.surface) {
+        kept.surface = d;
+        kept.surface_nearest = new_id;
+      }
+    }
   }
   for (InstanceId id : fresh) {
     redo.emplace_back(id, false);
@@ -181,7 +205,6 @@ double Calibration::novelty_threshold(const std::string& labels) const {
 
 double Calibration::novelty_spread(const std::string& labels) const {
   const Scale& scale = ScaleOf(labels);
-  constexpr double kMinSpread = 1e-6;  // a base whose instances are all alike
   return scale.threshold > 0 ? std::max(std::log(scale.reference / scale.threshold), kMinSpread)
                              : kMinSpread;
 }
@@ -224,6 +247,20 @@ void Calibration::Fit() {
       examples.push_back({Score(n.nearest, n.predicted), false, novel_weight});
   }
   model_ = FitPlatt(examples);
+  std::vector<double> surfaces;
+  for (const auto& [id, r] : records_)
+    if (r.held_out.valid && std::isfinite(r.held_out.surface))
+      surfaces.push_back(r.held_out.surface);
+  surface_threshold_ = 0;
+  surface_spread_ = kMinSpread;
+  if (!surfaces.empty()) {
+    std::sort(surfaces.begin(), surfaces.end());
+    surface_threshold_ =
+        surfaces[static_cast<std::size_t>(config_.surface_quantile * (surfaces.size() - 1))];
+    const double median = surfaces[surfaces.size() / 2];
+    if (median > 0 && surface_threshold_ > median)
+      surface_spread_ = std::max(std::log(surface_threshold_ / median), kMinSpread);
+  }
 }
 
 OpenSetAnswer Calibration::Uncalibrated(const Classification& classification) {
@@ -240,7 +277,8 @@ OpenSetAnswer Calibration::Uncalibrated(const Classification& classification) {
   return answer;
 }
 
-OpenSetAnswer Calibration::Judge(const Classification& classification) const {
+OpenSetAnswer Calibration::Judge(const Classification& classification,
+                                 const std::function<double()>& surface_distance) const {
   OpenSetAnswer answer = Uncalibrated(classification);
   if (answer.rejected || !fitted_) return answer;
   const double nearest = NoveltySimilarity(classification, config_.novelty_neighbours);
@@ -248,18 +286,25 @@ OpenSetAnswer Calibration::Judge(const Classification& classification) const {
   answer.calibrated = true;
   answer.confidence = model_.Probability(Score(nearest, answer.nearest_label));
   const double threshold = novelty_threshold(answer.nearest_label);
+  // Where the query sits in the base's own spread: 0 at the novelty threshold, 1 at the median.
+  double u = std::numeric_limits<double>::infinity();
   if (threshold > 0) {
     answer.novelty_ratio = nearest / threshold;
-    // The gate (OpenSetConfig), in the base's own spread, written stably.
-    if (config_.novelty_gate_slope > 0) {
-      const double z =
-          config_.novelty_gate_slope *
-          (std::log(std::max(answer.novelty_ratio, 1e-300)) / novelty_spread(answer.nearest_label) -
-           config_.novelty_gate_centre);
-      answer.confidence *= z >= 0 ? 1 / (1 + std::exp(-z)) : std::exp(z) / (1 + std::exp(z));
-    }
+    u = std::log(std::max(answer.novelty_ratio, 1e-300)) / novelty_spread(answer.nearest_label);
   }
-  answer.rejected = config_.enabled && (answer.novelty_ratio < 1 || top < config_.min_agreement ||
+  bool novel = answer.novelty_ratio < 1;
+  if (novel && config_.surface_test && surface_distance && surface_threshold_ > 0) {
+    answer.surface_ratio = surface_distance() / surface_threshold_;
+    novel = !(answer.surface_ratio <= 1);
+    // Kept by its surfaces: placed by them in their own spread.
+    if (!novel) u = std::log(1 / std::max(answer.surface_ratio, 1e-300)) / surface_spread_;
+  }
+  // The gate (OpenSetConfig), written stably.
+  if (threshold > 0 && config_.novelty_gate_slope > 0) {
+    const double z = config_.novelty_gate_slope * (u - config_.novelty_gate_centre);
+    answer.confidence *= z >= 0 ? 1 / (1 + std::exp(-z)) : std::exp(z) / (1 + std::exp(z));
+  }
+  answer.rejected = config_.enabled && (novel || top < config_.min_agreement ||
                                         answer.confidence < config_.min_confidence);
   if (answer.rejected) answer.label = kUnknownLabel;
   return answer;

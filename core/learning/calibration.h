@@ -17,6 +17,14 @@
 // which would teach the model that agreement means a wrong answer; disagreement rejects by its own
 // threshold instead.
 //
+// A query the novelty test finds too far is rejected only when its surfaces are unfamiliar too
+// (OpenSetConfig::surface_test): the held-out probe also records the distance of the instance's
+// surface blocks (descriptor_layout::WeightedSurfaceDistance) to the nearest other one, and a
+// query whose nearest surface is within the surface_quantile of those keeps its answer. An odd
+// member of a taught class (an unusual size or outline) still has its class's kind of surfaces;
+// an object of a kind never taught does not. The confidence's gate then places such a query by
+// its surfaces: log(threshold / its surface distance) / log(threshold / the median one).
+//
 // Instances that are views of one object (the renders of one mesh) share a group, and the
 // held-out probe leaves out the instance's whole group: its sibling views are near-duplicates
 // that no new object resembles as closely, so probing against them would make "near" far too
@@ -28,6 +36,8 @@
 // redone, then the Platt model (three parameters) is refitted.
 //
 // Not thread-safe for writes: change it under the same exclusive lock as the learner.
+#include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <unordered_map>
@@ -47,6 +57,10 @@ struct ProbeRecord {
   std::string predicted;        // that label set, joined with ';'
   double admit_similarity = 0;  // see Probe
   std::vector<InstanceId> depends;
+  // Held-out probes: the surface distance to the nearest instance outside the group, and which
+  // one it is (infinity and 0 when none is left).
+  double surface = std::numeric_limits<double>::infinity();
+  InstanceId surface_nearest = 0;
 };
 
 struct CalibrationRecord {
@@ -80,7 +94,10 @@ class Calibration {
   void Restore(const Learner& learner, std::vector<CalibrationRecord> records);
 
   // The open-set answer for a classification made by the same learner with its configuration.
-  OpenSetAnswer Judge(const Classification& classification) const;
+  // `surface_distance` gives the query's nearest surface in the base (Learner::NearestSurface);
+  // it is called only when the novelty test fails. Without it the novelty test alone decides.
+  OpenSetAnswer Judge(const Classification& classification,
+                      const std::function<double()>& surface_distance = {}) const;
   // The answer without a calibration: the learner's labels, confidence = the best vote share.
   static OpenSetAnswer Uncalibrated(const Classification& classification);
 
@@ -92,6 +109,8 @@ class Calibration {
   // log(median held-out similarity / novelty threshold) of the same scale (at least 1e-6):
   // the unit of the confidence's gate (OpenSetConfig::novelty_gate_slope).
   double novelty_spread(const std::string& labels = {}) const;
+  // The surface_quantile of the held-out surface distances (0 before a fit).
+  double surface_threshold() const { return surface_threshold_; }
   // Records redone since construction (diagnostics: the cost of keeping it up to date).
   long probes_run() const { return probes_run_; }
 
@@ -114,6 +133,8 @@ class Calibration {
   PlattModel model_;
   Scale base_;
   std::map<std::string, Scale> by_label_;  // label sets with enough held-out answers
+  double surface_threshold_ = 0;
+  double surface_spread_ = 1e-6;  // log(surface_threshold_ / median held-out surface distance)
   bool fitted_ = false;
   long probes_run_ = 0;
 };

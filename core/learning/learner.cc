@@ -381,6 +381,18 @@ double Learner::FirstStageSimilarity(const Representation& query, const Instance
   return Similarity(kind, query, instance.representation, config_.similarity_config);
 }
 
+Learner::SurfaceMatch Learner::NearestSurface(const std::vector<float>& descriptor,
+                                              const ExcludeFn& excluded) const {
+  std::vector<float> distance(descriptors_.size());
+  descriptors_.SurfaceDistances(descriptor, distance.data());
+  SurfaceMatch best;
+  for (std::size_t i = 0; i < distance.size(); ++i) {
+    if (!(distance[i] < best.distance) || (excluded && excluded(At(i)))) continue;
+    best = {distance[i], At(i).id};
+  }
+  return best;
+}
+
 bool Learner::SimilarityIndexed(SimilarityKind kind) { return kind == SimilarityKind::kIcp; }
 
 const Instance& Learner::IndexedInstance(std::size_t index) const {

@@ -17,6 +17,7 @@
 // through IndexedInstance (the learner writes it at most once, guarded by its once-flag).
 #include <atomic>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -158,6 +159,14 @@ class Learner {
   // The similarity that decides whether `instance` takes part in the query's answer: the
   // descriptor for the cascade (the shortlist), the configured similarity otherwise.
   double FirstStageSimilarity(const Representation& query, const Instance& instance) const;
+  // The stored instance (of those `excluded` keeps, all when it is empty) whose surface blocks
+  // are nearest to `descriptor` (SurfaceDescriptorDistance): one pass over the descriptor matrix.
+  struct SurfaceMatch {
+    double distance = std::numeric_limits<double>::infinity();  // none left: infinity, id 0
+    InstanceId id = 0;
+  };
+  SurfaceMatch NearestSurface(const std::vector<float>& descriptor,
+                              const ExcludeFn& excluded = {}) const;
 
   std::size_t size() const { return entries_.size(); }
   // The stored instances in the order they were added; their representation.tree may still be

@@ -26,6 +26,7 @@ Status OpenSetConfig::Validate() const {
   if (!in(novel_weight, 0, 100)) return InvalidArgument("open_set.novel_weight: in [0, 100]");
   if (!in(novelty_gate_slope, 0, 1000))
     return InvalidArgument("open_set.novelty_gate_slope: in [0, 1000]");
+  if (!in(surface_quantile, 0, 1)) return InvalidArgument("open_set.surface_quantile: in [0, 1]");
   if (!in(novelty_gate_centre, -10, 10))
     return InvalidArgument("open_set.novelty_gate_centre: in [-10, 10]");
   return Status::Ok();

@@ -46,6 +46,13 @@ struct OpenSetConfig {
   // (docs/EVALUATION.md "Open set").
   double novelty_gate_slope = 16.0;
   double novelty_gate_centre = 0.05;
+  // A query too far for the novelty test keeps its answer when its nearest surface
+  // (core/learning/calibration.h) is within the `surface_quantile` of the base's held-out ones.
+  // The quantile was chosen on the tuning foreign set; off by default: it keeps every known
+  // object answered, but on the held-out foreign set it lets curved foreign objects (tori,
+  // ellipsoids) through (docs/EVALUATION.md "Open set").
+  bool surface_test = false;
+  double surface_quantile = 0.90;
 
   // InvalidArgument naming the field that is out of range.
   Status Validate() const;
@@ -59,6 +66,9 @@ struct OpenSetAnswer {
   bool rejected = false;
   bool calibrated = false;   // false: fewer than two instances, confidence is the vote share
   double novelty_ratio = 0;  // nearest similarity / the novelty threshold (< 1: too far)
+  // Nearest surface distance / its threshold (> 1: unfamiliar surfaces); 0: not tested (the
+  // novelty test passed, or the surface test is off).
+  double surface_ratio = 0;
 };
 
 }  // namespace affordance::core

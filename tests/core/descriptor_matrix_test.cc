@@ -48,6 +48,64 @@ TEST(DescriptorMatrix, DistancesEqualDescriptorDistanceBitForBit) {
   }
 }
 
+TEST(DescriptorMatrix, SurfaceDistancesEqualSurfaceDescriptorDistanceBitForBit) {
+  std::mt19937 rng(6);
+  std::vector<std::vector<float>> rows;
+  DescriptorMatrix m;
+  for (int i = 0; i < 21; ++i) {
+    rows.push_back(RandomDescriptor(rng));
+    m.Append(rows.back());
+  }
+  m.Append({});  // no descriptor: infinitely far
+  const std::vector<float> query = RandomDescriptor(rng);
+  std::vector<float> got(m.size(), -1.f);
+  m.SurfaceDistances(query, got.data());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    ASSERT_EQ(got[i], SurfaceDescriptorDistance(query, rows[i])) << "row " << i;
+    EXPECT_LE(got[i], DescriptorDistance(query, rows[i])) << "a part of the whole distance";
+  }
+  EXPECT_TRUE(std::isinf(got.back()));
+  // Only the surface blocks count: changing the extents and D2 blocks changes nothing.
+  std::vector<float> resized = rows[0];
+  for (int j = 0; j < 19; ++j) resized[j] += 1.f;
+  EXPECT_EQ(SurfaceDescriptorDistance(query, resized), SurfaceDescriptorDistance(query, rows[0]));
+  EXPECT_EQ(SurfaceDescriptorDistance(rows[0], rows[0]), 0.f);
+}
+
+TEST(LearnerNearestSurface, IsTheBruteForceMinimumOverTheInstancesKept) {
+  std::mt19937 rng(8);
+  Learner learner(LearnerConfig{});
+  std::vector<std::vector<float>> rows;
+  for (int i = 0; i < 30; ++i) {
+    rows.push_back(RandomDescriptor(rng, 0.2f));
+    Instance instance;
+    instance.id = i + 1;
+    instance.labels = {i % 2 ? "a" : "b"};
+    instance.representation.descriptor = rows.back();
+    learner.Add(std::move(instance));
+  }
+  const std::vector<float> query = RandomDescriptor(rng, 0.2f);
+  auto brute = [&](bool odd_only) {
+    Learner::SurfaceMatch best;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const double d = SurfaceDescriptorDistance(query, rows[i]);
+      if ((!odd_only || i % 2 == 1) && d < best.distance) best = {d, InstanceId(i + 1)};
+    }
+    return best;
+  };
+  const Learner::SurfaceMatch all = learner.NearestSurface(query);
+  EXPECT_EQ(all.id, brute(false).id);
+  EXPECT_EQ(all.distance, brute(false).distance);
+  const Learner::SurfaceMatch kept =
+      learner.NearestSurface(query, [](const Instance& i) { return i.labels[0] == "b"; });
+  EXPECT_EQ(kept.id, brute(true).id);
+  EXPECT_EQ(kept.distance, brute(true).distance);
+  const Learner::SurfaceMatch none =
+      learner.NearestSurface(query, [](const Instance&) { return true; });
+  EXPECT_EQ(none.id, 0u);
+  EXPECT_TRUE(std::isinf(none.distance));
+}
+
 TEST(DescriptorMatrix, BlockRangesWriteOnlyTheirRows) {
   std::mt19937 rng(4);
   DescriptorMatrix m;

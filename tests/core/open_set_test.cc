@@ -109,6 +109,9 @@ TEST(OpenSetConfigTest, ValidateNamesTheFieldOutOfRange) {
   bad = {};
   bad.novelty_gate_slope = -1;
   EXPECT_NE(bad.Validate().message().find("novelty_gate_slope"), std::string::npos);
+  bad = {};
+  bad.surface_quantile = 1.5;
+  EXPECT_NE(bad.Validate().message().find("surface_quantile"), std::string::npos);
 }
 
 TEST(OpenSetTest, TeachingTheReservedLabelIsAnError) {
@@ -160,6 +163,62 @@ TEST(OpenSetTest, DisagreeingNeighboursAnswerUnknown) {
   EXPECT_EQ(calibration.Judge(*between).label, kUnknownLabel);
 }
 
+// The surface test: a query the novelty test finds too far keeps its answer only when its
+// surface blocks are as near the base as the base's own instances are to each other. The
+// reference is the construction: an oddly sized box (extents and D2 blocks shifted, a box's
+// surfaces), and a foreign object shifted in the same blocks and in its surfaces too.
+TEST(OpenSetTest, TooFarButFamiliarSurfacesKeepTheAnswerUnfamiliarOnesDoNot) {
+  std::vector<float> boxes(49, 0.f), cylinders(49, 0.f);
+  for (int j = 19; j < 24; ++j) boxes[j] = 0.2f;      // flat faces
+  for (int j = 24; j < 29; ++j) cylinders[j] = 0.2f;  // curved ones
+  std::mt19937 rng(21);
+  Learner learner(DescriptorLearner(SimilarityKind::kDescriptor));
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_TRUE(learner.Teach(Near(boxes, 0.05f, rng), {"box"}).ok());
+    ASSERT_TRUE(learner.Teach(Near(cylinders, 0.05f, rng), {"cylinder"}).ok());
+  }
+  OpenSetConfig on;
+  on.surface_test = true;
+  Calibration calibration(on);
+  calibration.Refit(learner);
+  ASSERT_GT(calibration.surface_threshold(), 0);
+  std::vector<float> odd_box = boxes, foreign = boxes;
+  for (int j = 0; j < 3; ++j) odd_box[j] = foreign[j] = 1.0f;     // three times the extents
+  for (int j = 19; j < 29; ++j) foreign[j] = j % 2 ? 0.3f : 0.f;  // and other surfaces
+  auto surface_of = [&](const Representation& r) {
+    return [&learner, &r] { return learner.NearestSurface(r.descriptor).distance; };
+  };
+  const Representation odd_rep = Near(odd_box, 0.01f, rng), foreign_rep = Near(foreign, 0.01f, rng);
+  const auto odd = learner.Classify(odd_rep), far = learner.Classify(foreign_rep);
+  ASSERT_TRUE(odd.ok() && far.ok());
+  const OpenSetAnswer odd_alone = calibration.Judge(*odd);
+  ASSERT_TRUE(odd_alone.rejected) << "the novelty test alone finds the odd box too far";
+  ASSERT_LT(odd_alone.novelty_ratio, 1);
+  const OpenSetAnswer odd_answer = calibration.Judge(*odd, surface_of(odd_rep));
+  EXPECT_FALSE(odd_answer.rejected);
+  EXPECT_EQ(odd_answer.label, "box");
+  EXPECT_GT(odd_answer.surface_ratio, 0);
+  EXPECT_LE(odd_answer.surface_ratio, 1);
+  EXPECT_GT(odd_answer.confidence, odd_alone.confidence) << "the gate places it by its surfaces";
+  const OpenSetAnswer far_answer = calibration.Judge(*far, surface_of(foreign_rep));
+  EXPECT_TRUE(far_answer.rejected);
+  EXPECT_EQ(far_answer.label, kUnknownLabel);
+  EXPECT_GT(far_answer.surface_ratio, 1);
+  // Off (the default), the novelty test alone decides again.
+  calibration.set_config(OpenSetConfig{});
+  EXPECT_TRUE(calibration.Judge(*odd, surface_of(odd_rep)).rejected);
+  // A known query near its class is answered without the surface test being asked.
+  calibration.set_config(on);
+  const auto known = learner.Classify(Near(boxes, 0.05f, rng));
+  ASSERT_TRUE(known.ok());
+  bool asked = false;
+  const OpenSetAnswer known_answer =
+      calibration.Judge(*known, [&asked] { return asked = true, 0.0; });
+  EXPECT_FALSE(known_answer.rejected);
+  EXPECT_FALSE(asked);
+  EXPECT_EQ(known_answer.surface_ratio, 0);
+}
+
 // Incremental updates against the reference: a full refit of the same knowledge base.
 void ExpectSameRecords(const Calibration& incremental, const Calibration& full) {
   ASSERT_EQ(incremental.records().size(), full.records().size());
@@ -173,7 +232,10 @@ void ExpectSameRecords(const Calibration& incremental, const Calibration& full) 
     EXPECT_EQ(got.novel.valid, want.novel.valid) << id;
     EXPECT_DOUBLE_EQ(got.novel.nearest, want.novel.nearest) << id;
     EXPECT_DOUBLE_EQ(got.novel.top_score, want.novel.top_score) << id;
+    EXPECT_DOUBLE_EQ(got.held_out.surface, want.held_out.surface) << id;
+    EXPECT_EQ(got.held_out.surface_nearest, want.held_out.surface_nearest) << id;
   }
+  EXPECT_DOUBLE_EQ(incremental.surface_threshold(), full.surface_threshold());
   EXPECT_DOUBLE_EQ(incremental.novelty_threshold(), full.novelty_threshold());
   EXPECT_DOUBLE_EQ(incremental.model().bias, full.model().bias);
   EXPECT_DOUBLE_EQ(incremental.model().slope, full.model().slope);

@@ -15,7 +15,7 @@ StoredCalibration Sample() {
   c.fingerprint = "knn cascade primgeom-heuristic 16 1 3 1 1 0.01 3";
   core::CalibrationRecord a;
   a.id = 7;
-  a.held_out = {true, 0.123456789012345678, 1.0, true, "box", 0.25, {1, 2, 3}};
+  a.held_out = {true, 0.123456789012345678, 1.0, true, "box", 0.25, {1, 2, 3}, 0.0625, 3};
   a.novel = {true, 1e-9, 0.6, false, "cylinder; with space", 0, {}};
   core::CalibrationRecord b;
   b.id = 9;  // a probe that found nothing to compare with
@@ -31,6 +31,8 @@ void ExpectEqual(const core::ProbeRecord& got, const core::ProbeRecord& want) {
   EXPECT_EQ(got.predicted, want.predicted);
   EXPECT_DOUBLE_EQ(got.admit_similarity, want.admit_similarity);
   EXPECT_EQ(got.depends, want.depends);
+  EXPECT_EQ(got.surface, want.surface);  // infinity included (b: nothing to compare with)
+  EXPECT_EQ(got.surface_nearest, want.surface_nearest);
 }
 
 TEST(CalibrationCodecTest, RoundTripsThroughTheStoresMarkers) {
@@ -66,6 +68,10 @@ TEST(CalibrationCodecTest, MalformedBlobsAreDataLoss) {
         std::string("affordance-calibration 99\nfp\n"),
         // records of the format before probes left out groups: re-probed, not misread
         std::string("affordance-calibration 1\nfp\n7 1 0.5 1 1 0 3:box 0 1 0.5 1 0 0 3:box 0\n"),
+        // records without a nearest surface: re-probed
+        std::string("affordance-calibration 2\nfp\n7 1 0.5 1 1 0 3:box 0 1 0.5 1 0 0 3:box 0\n"),
+        std::string(
+            "affordance-calibration 3\nfp\n7 1 0.5 1 1 0 3:box 0 nan 1 0 0 0 0 0: 0 inf 0\n"),
         good.substr(0, good.size() - 12), good + "7 1 0.5", good + "garbage"}) {
     EXPECT_EQ(DecodeCalibration(bad).status().code(), core::StatusCode::kDataLoss) << bad;
   }
