@@ -17,12 +17,14 @@
 // which would teach the model that agreement means a wrong answer; disagreement rejects by its own
 // threshold instead.
 //
-// A query the novelty test finds too far is rejected only when its surfaces are unfamiliar too
-// (OpenSetConfig::surface_test): the held-out probe also records the distance of the instance's
+// With OpenSetConfig::surface_test on (off by default: it lets curved foreign objects through,
+// docs/EVALUATION.md "Open set"), a query the novelty test finds too far is rejected only when
+// its surfaces are unfamiliar too: the held-out probe also records the distance of the instance's
 // surface blocks (descriptor_layout::WeightedSurfaceDistance) to the nearest other one, and a
 // query whose nearest surface is within the surface_quantile of those keeps its answer. An odd
-// member of a taught class (an unusual size or outline) still has its class's kind of surfaces;
-// an object of a kind never taught does not. The confidence's gate then places such a query by
+// member of a taught class (an unusual size or outline) still has its class's kind of surfaces,
+// and many foreign objects do not (cones, pyramids), though some do (tori, ellipsoids are curved
+// like cylinders). The confidence's gate then places such a query by
 // its surfaces: log(threshold / its surface distance) / log(threshold / the median one).
 //
 // Instances that are views of one object (the renders of one mesh) share a group, and the
