@@ -104,9 +104,11 @@ const std::map<std::string, Setter>& Setters() {
       {"occlusion_max_gap_pixels", Field(&SceneConfig::occlusion_max_gap_pixels)},
       {"occlusion_min_votes", Field(&SceneConfig::occlusion_min_votes)},
       {"occlusion_max_bend_deg", Field(&SceneConfig::occlusion_max_bend_deg)},
+      {"occlusion_support_tolerance_m", Field(&SceneConfig::occlusion_support_tolerance_m)},
       {"merge_contained", Field(&SceneConfig::merge_contained)},
       {"containment_fraction", Field(&SceneConfig::containment_fraction)},
       {"containment_margin_m", Field(&SceneConfig::containment_margin_m)},
+      {"containment_support_tolerance_m", Field(&SceneConfig::containment_support_tolerance_m)},
       {"min_object_points", Field(&SceneConfig::min_object_points)},
   };
   return setters;
@@ -199,7 +201,7 @@ std::vector<Frame> ValidationFrames(const std::string& csv) {
 }
 
 // Crowded scenes, denser than the generator's defaults: more objects on a smaller table, a third
-// of them stacked, many set against a box's side.
+// of them stacked, many set against a box's side, books (flat boxes) and cans lying on boxes.
 affordance::core::TabletopSceneConfig CrowdedScene() {
   affordance::core::TabletopSceneConfig c;
   c.min_objects = 6;
@@ -212,6 +214,8 @@ affordance::core::TabletopSceneConfig CrowdedScene() {
   c.cylinder_height_min_m = 0.05f;
   c.stack_probability = 0.35f;
   c.touch_probability = 0.6f;
+  c.flat_box_probability = 0.3f;
+  c.lying_probability = 0.5f;
   c.paint = true;
   return c;
 }
@@ -249,8 +253,9 @@ bool Load(const Frame& frame, Cloud* cloud) {
   return true;
 }
 
-// Side-by-side picture (PPM) of the ground truth and the first method's segments, one colour per
-// object, grey for other valid pixels: a diagnostic for people.
+// Side-by-side picture (PPM) of the colour image (when the frame has one), the ground truth and the
+// first method's segments, one colour per object, grey for other valid pixels: a diagnostic for
+// people.
 void DumpPicture(const Cloud& cloud, const affordance::tools::Segments& segments,
                  const std::string& path) {
   const std::size_t w = cloud.width, h = cloud.height;
@@ -266,15 +271,22 @@ void DumpPicture(const Cloud& cloud, const affordance::tools::Segments& segments
           id == 0 ? (valid ? 90 : 0) : static_cast<unsigned char>(64 + ((hash >> (8 * c)) % 192));
     }
   };
+  const std::size_t panels = cloud.rgb.size() == cloud.points.size() ? 3 : 2;
   std::ofstream out(path, std::ios::binary);
-  out << "P6\n" << 2 * w << " " << h << "\n255\n";
-  std::vector<unsigned char> row(6 * w);
+  out << "P6\n" << panels * w << " " << h << "\n255\n";
+  std::vector<unsigned char> row(3 * panels * w);
   for (std::size_t y = 0; y < h; ++y) {
     for (std::size_t x = 0; x < w; ++x) {
       const std::size_t i = y * w + x;
       const bool valid = cloud.points[i].allFinite();
-      colour(cloud.label[i] >= 10 ? cloud.label[i] / 10 : 0, valid, &row[3 * x]);
-      colour(ours[i], valid, &row[3 * (w + x)]);
+      unsigned char* pixel = &row[3 * x];
+      if (panels == 3) {
+        for (int c = 0; c < 3; ++c)
+          pixel[c] = static_cast<unsigned char>(cloud.rgb[i] >> (16 - 8 * c));
+        pixel += 3 * w;
+      }
+      colour(cloud.label[i] >= 10 ? cloud.label[i] / 10 : 0, valid, pixel);
+      colour(ours[i], valid, pixel + 3 * w);
     }
     out.write(reinterpret_cast<const char*>(row.data()), static_cast<std::streamsize>(row.size()));
   }

@@ -2,11 +2,12 @@
 
 #include <algorithm>
 #include <numeric>
+#include <vector>
 
+#include "core/scene/support_contact.h"
 #include "core/scene/support_hull.h"
 
 namespace affordance::core::scene_internal {
-
 std::vector<std::uint32_t> ContainmentGroups(
     const Points& points, const std::vector<std::vector<std::uint32_t>>& segments,
     const SupportPlane& support, const ContainmentMergeOptions& o) {
@@ -17,6 +18,7 @@ std::vector<std::uint32_t> ContainmentGroups(
   for (std::size_t s = 0; s < n; ++s) {
     for (std::uint32_t i : segments[s]) top[s] = std::max(top[s], support.SignedHeight(points[i]));
   }
+  const SupportContacts contacts(points, segments, support, o.support_tolerance_m);
   std::vector<std::uint32_t> order(n);  // largest first
   std::iota(order.begin(), order.end(), 0u);
   std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
@@ -29,7 +31,9 @@ std::vector<std::uint32_t> ContainmentGroups(
     if (footprint.empty()) continue;
     for (std::size_t ib = ia + 1; ib < n; ++ib) {
       const std::uint32_t b = order[ib];
-      if (group[b] != b || segments[b].empty() || top[b] > top[a] + o.margin_m) continue;
+      if (group[b] != b || segments[b].empty() || top[b] > top[a] + o.margin_m ||
+          contacts.InContact(a, b))
+        continue;
       const std::size_t stride = std::max<std::size_t>(segments[b].size() / 200, 1);
       std::size_t tested = 0, inside = 0;
       for (std::size_t k = 0; k < segments[b].size(); k += stride, ++tested) {

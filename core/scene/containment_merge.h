@@ -8,6 +8,11 @@
 // Segment B joins segment A (the one with more points) when at least `fraction` of B's points
 // project onto the support inside A's 2-D convex hull grown by `margin`, and B's highest point is
 // at most `margin` above A's highest point. Merges are transitive.
+//
+// With support_tolerance_m > 0, segments in a support contact (core/scene/support_contact.h)
+// are never joined: a thin object lying on a larger one (a book on a book) passes the height
+// test above, and an object lying across a smaller one (a can on a box) holds the smaller one in
+// its footprint.
 #include <cstdint>
 #include <vector>
 
@@ -17,8 +22,9 @@
 namespace affordance::core::scene_internal {
 
 struct ContainmentMergeOptions {
-  float fraction = 0.9f;   // of B's points inside A's footprint
-  float margin_m = 0.01f;  // (m) footprint growth and height allowance
+  float fraction = 0.9f;             // of B's points inside A's footprint
+  float margin_m = 0.01f;            // (m) footprint growth and height allowance
+  float support_tolerance_m = 0.0f;  // (m) SupportContacts tolerance; 0 = no veto
 };
 
 // Returns, per segment, the id of its merged group (the index of the group's largest segment).

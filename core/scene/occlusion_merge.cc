@@ -81,7 +81,8 @@ std::uint32_t Find(std::vector<std::uint32_t>& parent, std::uint32_t a) {
 
 std::vector<std::uint32_t> OcclusionGroups(const Cloud& cloud,
                                            const std::vector<std::vector<std::uint32_t>>& segments,
-                                           const OcclusionMergeOptions& o) {
+                                           const OcclusionMergeOptions& o,
+                                           const LinkPredicate& kept_apart) {
   std::vector<std::uint32_t> parent(segments.size());
   std::iota(parent.begin(), parent.end(), 0u);
   const std::size_t w = cloud.width, h = cloud.height;
@@ -102,7 +103,9 @@ std::vector<std::uint32_t> OcclusionGroups(const Cloud& cloud,
   for (std::size_t r = 0; r < h; ++r) scan(r * w, 1, w);
   for (std::size_t c = 0; c < w; ++c) scan(c, w, h);
   for (const auto& [pair, count] : votes) {
-    if (count < o.min_votes) continue;
+    if (count < o.min_votes || (kept_apart && kept_apart(static_cast<std::uint32_t>(pair.first),
+                                                         static_cast<std::uint32_t>(pair.second))))
+      continue;
     const std::uint32_t a = Find(parent, static_cast<std::uint32_t>(pair.first));
     const std::uint32_t b = Find(parent, static_cast<std::uint32_t>(pair.second));
     if (a != b) parent[std::max(a, b)] = std::min(a, b);

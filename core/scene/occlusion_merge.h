@@ -13,10 +13,13 @@
 // of A's last and B's first bend_pixels pixels along the line (3-D tangents) each lie within
 // max_bend_deg of the chord from A's end to B's start (a box face continues straight behind the
 // occluder; two different faces either side of it meet at an angle).
+// `kept_apart`, if given, names pairs never merged whatever their votes (segments in a support
+// contact, core/scene/support_contact.h: the book a mug stands on, seen on both sides of it).
 #include <cstdint>
 #include <vector>
 
 #include "core/cloud.h"
+#include "core/search/euclidean_clusters.h"
 
 namespace affordance::core::scene_internal {
 
@@ -36,6 +39,7 @@ struct OcclusionMergeOptions {
 // segment is its own group.
 std::vector<std::uint32_t> OcclusionGroups(const Cloud& cloud,
                                            const std::vector<std::vector<std::uint32_t>>& segments,
-                                           const OcclusionMergeOptions& options);
+                                           const OcclusionMergeOptions& options,
+                                           const LinkPredicate& kept_apart = {});
 
 }  // namespace affordance::core::scene_internal

@@ -11,6 +11,7 @@
 #include "core/scene/depth_edges.h"
 #include "core/scene/occlusion_merge.h"
 #include "core/scene/plane_ransac.h"
+#include "core/scene/support_contact.h"
 #include "core/scene/support_hull.h"
 #include "core/scene/voxel_grid.h"
 #include "core/search/euclidean_clusters.h"
@@ -227,12 +228,19 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     options.max_gap_pixels = config.occlusion_max_gap_pixels;
     options.min_votes = config.occlusion_min_votes;
     options.max_bend_deg = config.occlusion_max_bend_deg;
-    MergeGroups(scene_internal::OcclusionGroups(cloud, segments, options), &segments);
+    LinkPredicate kept_apart;
+    std::optional<scene_internal::SupportContacts> contacts;
+    if (result.has_support && config.occlusion_support_tolerance_m > 0) {
+      contacts.emplace(points, segments, result.support, config.occlusion_support_tolerance_m);
+      kept_apart = [&](std::uint32_t a, std::uint32_t b) { return contacts->InContact(a, b); };
+    }
+    MergeGroups(scene_internal::OcclusionGroups(cloud, segments, options, kept_apart), &segments);
   }
   if (config.merge_contained && result.has_support) {
     scene_internal::ContainmentMergeOptions options;
     options.fraction = config.containment_fraction;
     options.margin_m = config.containment_margin_m;
+    options.support_tolerance_m = config.containment_support_tolerance_m;
     MergeGroups(scene_internal::ContainmentGroups(points, segments, result.support, options),
                 &segments);
   }
@@ -294,10 +302,12 @@ Status SceneConfig::Validate() const {
     if (occlusion_min_votes < 1) return fail("occlusion.min_votes", "must be >= 1");
     if (!(occlusion_max_bend_deg >= 0 && occlusion_max_bend_deg < 180))
       return fail("occlusion.max_bend_deg", "must be in [0, 180)");
+    if (!(occlusion_support_tolerance_m >= 0))
+      return fail("occlusion.support_tolerance_m", "must be >= 0");
   }
-  if (merge_contained &&
-      (!(containment_fraction > 0 && containment_fraction <= 1) || !(containment_margin_m >= 0)))
-    return fail("containment", "needs a fraction in (0, 1] and a margin >= 0");
+  if (merge_contained && (!(containment_fraction > 0 && containment_fraction <= 1) ||
+                          !(containment_margin_m >= 0) || !(containment_support_tolerance_m >= 0)))
+    return fail("containment", "needs a fraction in (0, 1], a margin >= 0 and a tolerance >= 0");
   if (min_object_points < 1 || max_object_points < min_object_points)
     return fail("min_object_points", "must be >= 1 and <= max_object_points");
   return Status::Ok();

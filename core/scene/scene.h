@@ -80,12 +80,18 @@ struct SceneConfig {
   // A line votes only where the surface runs on straight across the gap, within this angle
   // (core/scene/occlusion_merge.h); 0 = off.
   float occlusion_max_bend_deg = 25.0f;
+  // Segments in a support contact (core/scene/support_contact.h, this height tolerance in m) are
+  // not joined across an occluder; 0 = off.
+  float occlusion_support_tolerance_m = 0.0f;
   // Joining the inside of an open container to its outside (core/scene/containment_merge.h):
   // a segment mostly within a larger one's footprint on the support and not above its top.
   bool merge_contained = true;
   float containment_fraction = 0.7f;
   float containment_margin_m = 0.02f;  // (m)
-  int min_object_points = 300;         // full-resolution input points per object
+  // Segments in a support contact (core/scene/support_contact.h, this height tolerance in m) are
+  // not joined by containment: a book on a book, a can lying across a box; 0 = off.
+  float containment_support_tolerance_m = 0.0f;
+  int min_object_points = 300;  // full-resolution input points per object
   int max_object_points = 200000;
   std::uint32_t seed = 42;  // RANSAC: the result is deterministic for a given seed
   // InvalidArgument naming the field by its configuration key ("scene.support.distance_m: ...").

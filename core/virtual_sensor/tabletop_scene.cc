@@ -1,5 +1,6 @@
 #include "core/virtual_sensor/tabletop_scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -17,9 +18,13 @@ Status TabletopSceneConfig::Validate() const {
       !range(cylinder_diameter_min_m, cylinder_diameter_max_m) ||
       !range(cylinder_height_min_m, cylinder_height_max_m))
     return InvalidArgument("tabletop scene: object sizes need 0 < min <= max <= 2 m");
-  if (!(stack_probability >= 0 && stack_probability <= 1) ||
-      !(touch_probability >= 0 && touch_probability <= 1))
-    return InvalidArgument("tabletop scene: stack and touch probabilities must be in [0, 1]");
+  const auto probability = [](float p) { return p >= 0 && p <= 1; };
+  if (!probability(stack_probability) || !probability(touch_probability) ||
+      !probability(flat_box_probability) || !probability(lying_probability))
+    return InvalidArgument(
+        "tabletop scene: stack, touch, flat-box and lying probabilities must be in [0, 1]");
+  if (!range(flat_height_min_m, flat_height_max_m))
+    return InvalidArgument("tabletop scene: flat box heights need 0 < min <= max <= 2 m");
   if (!(touch_gap_m >= 0 && touch_gap_m < 0.1f) || !(touch_turn_deg >= 0 && touch_turn_deg <= 90) ||
       !(paint_noise >= 0 && paint_noise < 1) ||
       !(paint_grey_probability >= 0 && paint_grey_probability <= 1))
@@ -68,7 +73,9 @@ StatusOr<TabletopScene> GenerateTabletopScene(const TabletopSceneConfig& config,
     if (box) {
       half = {between(config.box_side_min_m, config.box_side_max_m) / 2,
               between(config.box_side_min_m, config.box_side_max_m) / 2};
-      height = between(config.box_height_min_m, config.box_height_max_m);
+      const bool flat = config.flat_box_probability > 0 && unit(rng) < config.flat_box_probability;
+      height = flat ? between(config.flat_height_min_m, config.flat_height_max_m)
+                    : between(config.box_height_min_m, config.box_height_max_m);
       mesh = MakeBox({2 * half.x(), 2 * half.y(), height});
     } else {
       const float d = between(config.cylinder_diameter_min_m, config.cylinder_diameter_max_m);
@@ -79,18 +86,36 @@ StatusOr<TabletopScene> GenerateTabletopScene(const TabletopSceneConfig& config,
     float yaw = between(0, 2 * static_cast<float>(M_PI));
     Eigen::Vector3f position;
     int support = 1;
-    // Stack on an earlier box whose top is larger than this object's footprint.
-    bool stacked = false;
+    // Stack on an earlier box whose top is larger than this object's footprint; a lying cylinder
+    // (length `height`, along the box's longer side) needs only its diameter to fit, and its ends
+    // must clear the other objects on the table.
+    bool stacked = false, lying = false;
+    Eigen::Vector2f axis = Eigen::Vector2f::UnitX();
     if (unit(rng) < config.stack_probability) {
+      lying = !box && config.lying_probability > 0 && unit(rng) < config.lying_probability;
       for (std::size_t s = 0; s < on_table.size() && !stacked; ++s) {
         Footprint& below = on_table[s];
-        if (!below.flat_top || below.half.minCoeff() < half.norm()) continue;
+        if (!below.flat_top || below.half.minCoeff() < (lying ? half.x() : half.norm())) continue;
+        if (lying) {
+          const Eigen::Rotation2Df turn(below.yaw);
+          axis = turn * (below.half.x() >= below.half.y() ? Eigen::Vector2f::UnitX()
+                                                          : Eigen::Vector2f::UnitY());
+          bool clear = true;
+          for (std::size_t o = 0; o < on_table.size() && clear; ++o) {
+            if (o == s || on_table[o].radius == 0) continue;
+            const Eigen::Vector2f d = on_table[o].centre - below.centre;
+            const float along = std::clamp(d.dot(axis), -height / 2, height / 2);
+            clear = (d - along * axis).norm() > on_table[o].radius + half.x() + 0.01f;
+          }
+          if (!clear) continue;
+        }
         position = {below.centre.x(), below.centre.y(), below.top};
         support = static_cast<int>(s) + 2;
         stacked = true;
         below.flat_top = false;  // one object per box top: two would stand inside each other
       }
     }
+    lying = lying && stacked;
     bool touching = false;
     if (!stacked && config.touch_probability > 0 && unit(rng) < config.touch_probability) {
       for (std::size_t s = 0; s < on_table.size() && !touching; ++s) {
@@ -135,7 +160,14 @@ StatusOr<TabletopScene> GenerateTabletopScene(const TabletopSceneConfig& config,
     }
     Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
     pose.translation() = position;
-    pose.rotate(Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitZ()));
+    if (lying) {  // the axis (the mesh's z, 0..height) laid along `axis`, resting on the box top
+      pose.translate(Eigen::Vector3f(0, 0, half.x()));
+      pose.rotate(Eigen::AngleAxisf(std::atan2(axis.y(), axis.x()), Eigen::Vector3f::UnitZ()));
+      pose.rotate(Eigen::AngleAxisf(static_cast<float>(M_PI) / 2, Eigen::Vector3f::UnitY()));
+      pose.translate(Eigen::Vector3f(0, 0, -height / 2));
+    } else {
+      pose.rotate(Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitZ()));
+    }
     scene.meshes.push_back(std::move(mesh));
     const std::uint32_t id = static_cast<std::uint32_t>(scene.placed.size() + 1);
     scene.placed.push_back({nullptr, pose, id});
@@ -144,7 +176,7 @@ StatusOr<TabletopScene> GenerateTabletopScene(const TabletopSceneConfig& config,
     // Only objects standing on the table take part in stacking and spacing (one level).
     on_table.push_back(
         {position.head<2>(), half.norm(), position.z() + height, box && !stacked, half, yaw});
-    if (stacked) on_table.back().radius = 0;
+    if (stacked) on_table.back().radius = lying ? height / 2 : 0;  // a lying one's ends block
   }
   for (std::size_t i = 0; i < scene.placed.size(); ++i) scene.placed[i].mesh = &scene.meshes[i];
 

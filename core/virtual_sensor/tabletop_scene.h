@@ -23,6 +23,13 @@ struct TabletopSceneConfig {
   float cylinder_diameter_min_m = 0.06f, cylinder_diameter_max_m = 0.2f;
   float cylinder_height_min_m = 0.06f, cylinder_height_max_m = 0.2f;
   float stack_probability = 0.3f;  // an object goes on top of an earlier box
+  // A box is flat (a book: height in [flat_height_min_m, flat_height_max_m]) with this
+  // probability; flat boxes stack like the others (a book lying on a book).
+  float flat_box_probability = 0.0f;
+  float flat_height_min_m = 0.015f, flat_height_max_m = 0.04f;
+  // A cylinder stacked on a box lies on its side with this probability (a can lying on a box),
+  // its axis along the box's longer side; its ends may reach beyond the box.
+  float lying_probability = 0.0f;
   // An object not stacked is set flush against a side of an earlier box standing on the table
   // (yaw within touch_turn_deg of its, gap touch_gap_m), the touching pairs of crowded scenes.
   float touch_probability = 0.0f;

@@ -124,6 +124,24 @@ TEST(SceneClutter, StackedBooksOfDifferentColoursAreSplitAtTheColourEdge) {
   EXPECT_EQ(one.false_positives, 0);
 }
 
+TEST(SceneClutter, StackedBooksStayApartAcrossTheSupportContact) {
+  // The books above with the depth edges on: the edges leave a sliver of the lower book's top
+  // that the containment merge hands to the upper book unless the support contact (the upper
+  // book rests on the lower one) keeps them apart.
+  const Cloud frame = RenderFrame({Make(0, 0.75f, 0, 0.26f, 0.20f, 0.03f, 0xd03020),
+                                   Make(0.01f, 0.77f, 0.03f, 0.22f, 0.16f, 0.03f, 0x2040d0)});
+  SceneConfig config;
+  ASSERT_GT(config.depth_edge_sigmas, 0);
+  config.containment_support_tolerance_m = 0.005f;
+  const SegmentationMetrics m = Score(frame, config);
+  EXPECT_EQ(m.gt_objects, 2);
+  EXPECT_EQ(m.recovered, 2);
+  EXPECT_EQ(m.under_segmented, 0);
+  SceneConfig no_contact = config;
+  no_contact.containment_support_tolerance_m = 0;
+  EXPECT_EQ(Score(frame, no_contact).under_segmented, 1);
+}
+
 TEST(SceneClutter, ObjectSplitByAnOccluderIsJoined) {
   // A wide low box behind a tall thin post that cuts it in two in the image.
   const Cloud frame = RenderFrame({Make(0, 0.95f, 0, 0.40f, 0.10f, 0.15f, 0x40a040),

@@ -56,6 +56,37 @@ TEST(TabletopSceneTest, GroundTruthLabelsLieOnTheirObjectsAndStacksRestOnBoxes) 
   EXPECT_GT(stacked, 0);
 }
 
+// Books and cans lying on boxes: flat boxes are as thin as asked; a lying cylinder's axis is
+// horizontal, it rests on its box's top, and its length may reach beyond the box.
+TEST(TabletopSceneTest, FlatBoxesAndLyingCylindersRestOnTheirBoxes) {
+  TabletopSceneConfig config;
+  config.min_objects = 6;
+  config.max_objects = 10;
+  config.stack_probability = 0.8f;
+  config.flat_box_probability = 0.5f;
+  config.lying_probability = 1.0f;
+  int flat = 0, lying = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    auto scene = GenerateTabletopScene(config, seed);
+    ASSERT_TRUE(scene.ok()) << scene.status().ToString();
+    for (std::size_t id = 2; id <= scene->placed.size(); ++id) {
+      const MeshBounds b = WorldBounds(scene->placed[id - 1]);
+      const int support = scene->resting_on[id - 1];
+      const float below = support == 1 ? 0.f : WorldBounds(scene->placed[support - 1]).max.z();
+      EXPECT_NEAR(b.min.z(), below, 1e-4f) << "object " << id << " rests on " << support;
+      const Eigen::Vector3f axis = scene->placed[id - 1].world_from_mesh.linear().col(2);
+      if (scene->labels[id - 1] == "box") {
+        flat += b.max.z() - b.min.z() <= config.flat_height_max_m + 1e-4f;
+      } else if (std::abs(axis.z()) < 1e-4f) {
+        ++lying;
+        EXPECT_GT(support, 1) << "only stacked cylinders lie";
+      }
+    }
+  }
+  EXPECT_GT(flat, 0);
+  EXPECT_GT(lying, 0);
+}
+
 TEST(TabletopSceneTest, ObjectsOccludeEachOther) {
   TabletopSceneConfig config;
   config.min_objects = 4;
