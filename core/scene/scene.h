@@ -89,8 +89,10 @@ struct SceneConfig {
   float containment_fraction = 0.7f;
   float containment_margin_m = 0.02f;  // (m)
   // Segments in a support contact (core/scene/support_contact.h, this height tolerance in m) are
-  // not joined by containment: a book on a book, a can lying across a box; 0 = off.
-  float containment_support_tolerance_m = 0.0f;
+  // not joined by containment: a book on a book, a can lying across a box; 0 = off. Chosen on the
+  // learn frames plus SYNTHETIC crowded scenes with books and lying cans (docs/EVALUATION.md
+  // "Raw scenes"); occlusion_support_tolerance_m changed nothing there and stays off.
+  float containment_support_tolerance_m = 0.01f;
   int min_object_points = 300;  // full-resolution input points per object
   int max_object_points = 200000;
   std::uint32_t seed = 42;  // RANSAC: the result is deterministic for a given seed
