@@ -167,7 +167,9 @@ TEST(TabletopSceneTest, TouchingObjectsStandAgainstABoxAndPaintColoursEachObject
       if (id == 0) continue;
       const Eigen::Vector3f rgb(static_cast<float>((c >> 16) & 0xff),
                                 static_cast<float>((c >> 8) & 0xff), static_cast<float>(c & 0xff));
-      if (id == 1) EXPECT_NEAR(rgb.x(), rgb.z(), 1.0f);
+      if (id == 1) {
+        EXPECT_NEAR(rgb.x(), rgb.z(), 1.0f);
+      }
       const Eigen::Vector3f chroma = rgb / std::max(rgb.sum(), 1.0f);
       if (first[id].x() < 0) first[id] = chroma;
       EXPECT_LT((chroma - first[id]).norm(), 0.02f) << "object " << id;
