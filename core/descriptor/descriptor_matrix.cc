@@ -45,49 +45,59 @@ void DescriptorMatrix::Erase(std::size_t row) {
   if (rows_ % kLanes == 0) values_.resize(values_.size() - kBlockFloats);
 }
 
-void DescriptorMatrix::Distances(const std::vector<float>& query, std::size_t begin_block,
-                                 std::size_t end_block, float* out) const {
+namespace {
+
+// The loop every distance kind shares: for each block of kLanes rows in [begin_block,
+// end_block), `block_distances(block, lane_out)` writes the block's kLanes distances to
+// lane_out; rows marked invalid, and every row for a query of the wrong length, are infinitely
+// far.
+template <typename BlockDistances>
+void ForEachBlock(const float* values, const std::uint8_t* valid, std::size_t rows,
+                  bool query_valid, std::size_t begin_block, std::size_t end_block, float* out,
+                  BlockDistances block_distances) {
   const float inf = std::numeric_limits<float>::infinity();
-  const bool query_valid = query.size() == std::size_t(kDescriptorLength);
-  float scale[kLanes], d2[kLanes], normal_pair[kLanes], variation[kLanes], axis[kLanes];
+  float lane_out[kLanes];
   for (std::size_t b = begin_block; b < end_block; ++b) {
     const std::size_t first = b * kLanes;
-    const std::size_t lanes = std::min(kLanes, rows_ - first);
+    const std::size_t lanes = std::min(kLanes, rows - first);
     if (!query_valid) {
       for (std::size_t l = 0; l < lanes; ++l) out[first + l] = inf;
       continue;
     }
-    const float* block = values_.data() + b * kBlockFloats;
-    BlockL1(block, query.data(), kScaleBegin, kScaleEnd, scale);
-    BlockL1(block, query.data(), kD2Begin, kD2End, d2);
-    BlockL1(block, query.data(), kNormalPairBegin, kNormalPairEnd, normal_pair);
-    BlockL1(block, query.data(), kVariationBegin, kVariationEnd, variation);
-    BlockL1(block, query.data(), kAxisBegin, kAxisEnd, axis);
-    for (std::size_t l = 0; l < lanes; ++l)
-      out[first + l] = valid_[first + l] ? WeightedDistance(scale[l], d2[l], normal_pair[l],
-                                                            variation[l], axis[l])
-                                         : inf;
+    block_distances(values + b * kBlockFloats, lane_out);
+    for (std::size_t l = 0; l < lanes; ++l) out[first + l] = valid[first + l] ? lane_out[l] : inf;
   }
 }
 
+}  // namespace
+
+void DescriptorMatrix::Distances(const std::vector<float>& query, std::size_t begin_block,
+                                 std::size_t end_block, float* out) const {
+  const float* q = query.data();
+  ForEachBlock(
+      values_.data(), valid_.data(), rows_, query.size() == std::size_t(kDescriptorLength),
+      begin_block, end_block, out, [q](const float* block, float* lane_out) {
+        float scale[kLanes], d2[kLanes], normal_pair[kLanes], variation[kLanes], axis[kLanes];
+        BlockL1(block, q, kScaleBegin, kScaleEnd, scale);
+        BlockL1(block, q, kD2Begin, kD2End, d2);
+        BlockL1(block, q, kNormalPairBegin, kNormalPairEnd, normal_pair);
+        BlockL1(block, q, kVariationBegin, kVariationEnd, variation);
+        BlockL1(block, q, kAxisBegin, kAxisEnd, axis);
+        for (std::size_t l = 0; l < kLanes; ++l)
+          lane_out[l] = WeightedDistance(scale[l], d2[l], normal_pair[l], variation[l], axis[l]);
+      });
+}
+
 void DescriptorMatrix::SurfaceDistances(const std::vector<float>& query, float* out) const {
-  const float inf = std::numeric_limits<float>::infinity();
-  const bool query_valid = query.size() == std::size_t(kDescriptorLength);
-  float normal_pair[kLanes], variation[kLanes];
-  for (std::size_t b = 0; b < blocks(); ++b) {
-    const std::size_t first = b * kLanes;
-    const std::size_t lanes = std::min(kLanes, rows_ - first);
-    if (!query_valid) {
-      for (std::size_t l = 0; l < lanes; ++l) out[first + l] = inf;
-      continue;
-    }
-    const float* block = values_.data() + b * kBlockFloats;
-    BlockL1(block, query.data(), kNormalPairBegin, kNormalPairEnd, normal_pair);
-    BlockL1(block, query.data(), kVariationBegin, kVariationEnd, variation);
-    for (std::size_t l = 0; l < lanes; ++l)
-      out[first + l] =
-          valid_[first + l] ? WeightedSurfaceDistance(normal_pair[l], variation[l]) : inf;
-  }
+  const float* q = query.data();
+  ForEachBlock(values_.data(), valid_.data(), rows_, query.size() == std::size_t(kDescriptorLength),
+               0, blocks(), out, [q](const float* block, float* lane_out) {
+                 float normal_pair[kLanes], variation[kLanes];
+                 BlockL1(block, q, kNormalPairBegin, kNormalPairEnd, normal_pair);
+                 BlockL1(block, q, kVariationBegin, kVariationEnd, variation);
+                 for (std::size_t l = 0; l < kLanes; ++l)
+                   lane_out[l] = WeightedSurfaceDistance(normal_pair[l], variation[l]);
+               });
 }
 
 }  // namespace affordance::core
