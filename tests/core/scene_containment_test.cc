@@ -69,12 +69,8 @@ void AddSlab(Scene* s, float x0, float x1, float y0, float y1, float z0, float z
   }
 }
 
-SupportPlane Table() {
-  SupportPlane table;
-  table.normal = Eigen::Vector3f::UnitZ();
-  table.offset = 0;
-  return table;
-}
+// The table: z = 0, normal +z (SupportPlane's defaults).
+SupportPlane Table() { return SupportPlane{}; }
 
 // A book (3 cm thick) lying on a larger book: within its footprint and not above its top by more
 // than the margin, so the plain rule joins them; the support contact keeps them apart.

@@ -24,12 +24,8 @@ struct Segments {
   }
 };
 
-SupportPlane Table() {
-  SupportPlane table;
-  table.normal = Eigen::Vector3f::UnitZ();
-  table.offset = 0;
-  return table;
-}
+// The table: z = 0, normal +z (SupportPlane's defaults).
+SupportPlane Table() { return SupportPlane{}; }
 
 TEST(SupportContacts, AMugOnABookRestsOnItATopFaceOnItsSidesDoesNot) {
   Segments s;
