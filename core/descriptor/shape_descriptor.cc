@@ -9,6 +9,7 @@
 #include "core/descriptor/descriptor_layout.h"
 #include "core/geometry/local_surface.h"
 #include "core/search/kdtree.h"
+#include "core/util/quantile.h"
 
 namespace affordance::core {
 namespace {
@@ -28,12 +29,6 @@ void Normalise(std::vector<float>& h, int begin, int end) {
   for (int i = begin; i < end; ++i) sum += h[i];
   if (sum > 0)
     for (int i = begin; i < end; ++i) h[i] /= sum;
-}
-
-float Percentile(std::vector<float>& values, float q) {
-  const std::size_t k = static_cast<std::size_t>(q * (values.size() - 1));
-  std::nth_element(values.begin(), values.begin() + k, values.end());
-  return values[k];
 }
 
 }  // namespace
@@ -63,7 +58,7 @@ std::vector<float> ComputeShapeDescriptor(const Points& input, const DescriptorC
   for (int a = 0; a < 3; ++a) {
     const Eigen::Vector3f axis = axes.col(2 - a);  // descending extent
     for (std::size_t i = 0; i < n; ++i) projection[i] = axis.dot(points[i] - mean.cast<float>());
-    extents[a] = Percentile(projection, 0.95f) - Percentile(projection, 0.05f);
+    extents[a] = Quantile(projection, 0.95f) - Quantile(projection, 0.05f);
     if (config.absolute_size) d[kScaleBegin + a] = std::log(std::max(extents[a], 1e-3f));
   }
   const float max_extent = std::max(extents[0] / 0.9f, 1e-3f);

@@ -10,6 +10,7 @@
 
 #include "core/scene/plane_ransac.h"
 #include "core/search/euclidean_clusters.h"
+#include "core/util/quantile.h"
 
 namespace affordance::core {
 namespace {
@@ -59,12 +60,7 @@ Indices PickCluster(const Points& points, const Indices& subset, const Point& ce
 
 // Lower and upper `q` quantiles of `values` (which it reorders).
 std::pair<float, float> QuantileRange(std::vector<float>& values, float q) {
-  const auto at = [&](float f) {
-    const auto k = static_cast<std::size_t>(f * static_cast<float>(values.size() - 1));
-    std::nth_element(values.begin(), values.begin() + k, values.end());
-    return values[k];
-  };
-  return {at(q), at(1.f - q)};
+  return {Quantile(values, q), Quantile(values, 1.f - q)};
 }
 
 // Whether the plane reaches beyond the footprint of `object` (projected onto it; its box along

@@ -1,19 +1,8 @@
 #include "core/scene/support_contact.h"
 
-#include <algorithm>
+#include "core/util/quantile.h"
 
 namespace affordance::core::scene_internal {
-namespace {
-
-// The q-quantile (0..1) of the values; they are reordered.
-float Quantile(std::vector<float>* values, float q) {
-  if (values->empty()) return 0;
-  const auto k = static_cast<std::size_t>(q * static_cast<float>(values->size() - 1));
-  std::nth_element(values->begin(), values->begin() + static_cast<long>(k), values->end());
-  return (*values)[k];
-}
-
-}  // namespace
 
 SupportContacts::SupportContacts(const Points& points,
                                  const std::vector<std::vector<std::uint32_t>>& segments,
@@ -26,8 +15,8 @@ SupportContacts::SupportContacts(const Points& points,
   for (std::size_t s = 0; s < segments.size(); ++s) {
     heights.clear();
     for (std::uint32_t i : segments[s]) heights.push_back(support.SignedHeight(points[i]));
-    low_[s] = Quantile(&heights, 0.05f);
-    high_[s] = Quantile(&heights, 0.95f);
+    low_[s] = Quantile(heights, 0.05f);
+    high_[s] = Quantile(heights, 0.95f);
   }
 }
 
