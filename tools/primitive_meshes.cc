@@ -2,8 +2,11 @@
 // naming them, for teaching from meshes (scripts/evaluate generates them; nothing is committed).
 //
 // usage: primitive_meshes OUT_DIR SHAPE...
-//   SHAPE = box:XxYxZ | cylinder:DIAMETERxHEIGHT | lying-cylinder:DIAMETERxLENGTH (metres, the
-//   last with its axis along x, resting on its side); the label is "box" or "cylinder".
+//   SHAPE = box:XxYxZ | cylinder:DIAMETERxHEIGHT | lying-cylinder:DIAMETERxLENGTH |
+//   pot:DIAMETERxHEIGHT | bowl:DIAMETERxHEIGHT | upturned-bowl:DIAMETERxHEIGHT (metres; the
+//   lying cylinder has its axis along x, resting on its side; pots and bowls are open at the top,
+//   walls 5 and 4 mm thick, the upturned bowl rests on its rim); the label is "box" or
+//   "cylinder" (the mOSD data calls its bowls and pots cylindric objects).
 // Writes OUT_DIR/<label>_<i>.obj and OUT_DIR/meshes.csv (file,label).
 #include "core/virtual_sensor/primitive_meshes.h"
 
@@ -11,13 +14,19 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "mesh/mesh_writer.h"
 
 namespace {
 
+constexpr float kPotWall = 0.005f, kBowlWall = 0.004f;
+
 int Usage(const char* argv0) {
-  std::fprintf(stderr, "usage: %s OUT_DIR box:XxYxZ|cylinder:DxH ...\n", argv0);
+  std::fprintf(stderr,
+               "usage: %s OUT_DIR box:XxYxZ|cylinder:DxH|lying-cylinder:DxL|pot:DxH|bowl:DxH|"
+               "upturned-bowl:DxH ...\n",
+               argv0);
   return 2;
 }
 
@@ -44,6 +53,19 @@ int main(int argc, char** argv) {
       mesh = affordance::core::MakeCylinder(a, b);
       for (Eigen::Vector3f& v : mesh.vertices) v = Eigen::Vector3f(v.z(), v.y(), -v.x());
       affordance::core::NormalizePlacement(&mesh, 1.f);
+      label = "cylinder";
+    } else if (std::sscanf(spec.c_str(), "pot:%fx%f", &a, &b) == 2 && a > 0.02f && b > 0.01f) {
+      mesh = affordance::core::MakePot(a, b, kPotWall);
+      label = "cylinder";
+    } else if (std::sscanf(spec.c_str(), "bowl:%fx%f", &a, &b) == 2 && a > 0.02f && b > 0.01f) {
+      mesh = affordance::core::MakeBowl(a, b, kBowlWall);
+      label = "cylinder";
+    } else if (std::sscanf(spec.c_str(), "upturned-bowl:%fx%f", &a, &b) == 2 && a > 0.02f &&
+               b > 0.01f) {
+      mesh = affordance::core::MakeBowl(a, b, kBowlWall);
+      // Mirrored in z (so each triangle's winding is reversed to keep it outward-facing).
+      for (Eigen::Vector3f& v : mesh.vertices) v.z() = b - v.z();
+      for (Eigen::Vector3i& t : mesh.triangles) std::swap(t[1], t[2]);
       label = "cylinder";
     } else {
       std::fprintf(stderr, "bad shape '%s'\n", spec.c_str());

@@ -43,6 +43,58 @@ TriangleMesh MakeCylinder(float diameter, float height, int segments) {
   return mesh;
 }
 
+TriangleMesh MakeLathe(const std::vector<Eigen::Vector2f>& profile, int segments) {
+  segments = std::max(segments, 3);
+  TriangleMesh mesh;
+  // First vertex of each profile point: one on the axis, a ring of `segments` off it.
+  std::vector<int> first(profile.size());
+  for (std::size_t k = 0; k < profile.size(); ++k) {
+    first[k] = static_cast<int>(mesh.vertices.size());
+    const float r = profile[k].x(), z = profile[k].y();
+    if (r == 0) {
+      mesh.vertices.emplace_back(0.f, 0.f, z);
+      continue;
+    }
+    for (int j = 0; j < segments; ++j) {
+      const float a = 2 * static_cast<float>(M_PI) * j / segments;
+      mesh.vertices.emplace_back(r * std::cos(a), r * std::sin(a), z);
+    }
+  }
+  auto at = [&](std::size_t k, int j) {
+    return profile[k].x() == 0 ? first[k] : first[k] + j % segments;
+  };
+  for (std::size_t k = 0; k + 1 < profile.size(); ++k)
+    for (int j = 0; j < segments; ++j) {
+      const int a0 = at(k, j), a1 = at(k, j + 1), b0 = at(k + 1, j), b1 = at(k + 1, j + 1);
+      if (b0 != b1) mesh.triangles.emplace_back(a0, b1, b0);
+      if (a0 != a1) mesh.triangles.emplace_back(a0, a1, b1);
+    }
+  return mesh;
+}
+
+TriangleMesh MakePot(float diameter, float height, float wall, int segments) {
+  const float r = diameter / 2;
+  return MakeLathe({{0, 0}, {r, 0}, {r, height}, {r - wall, height}, {r - wall, wall}, {0, wall}},
+                   segments);
+}
+
+TriangleMesh MakeBowl(float diameter, float height, float wall, int segments) {
+  constexpr int kArcSteps = 12;
+  const float r = diameter / 2, foot = 0.4f * r;
+  const float quarter = static_cast<float>(M_PI) / 2;
+  std::vector<Eigen::Vector2f> profile{{0, 0}};
+  for (int i = 0; i <= kArcSteps; ++i) {  // outside, foot to rim
+    const float t = quarter * i / kArcSteps;
+    profile.emplace_back(foot + (r - foot) * std::sin(t), height * (1 - std::cos(t)));
+  }
+  for (int i = kArcSteps; i > 0; --i) {  // inside, rim down to the axis
+    const float t = quarter * i / kArcSteps;
+    profile.emplace_back((r - wall) * std::sin(t), wall + (height - wall) * (1 - std::cos(t)));
+  }
+  profile.emplace_back(0, wall);
+  return MakeLathe(profile, segments);
+}
+
 TriangleMesh MakeRectangle(float size_x, float size_y) {
   TriangleMesh mesh;
   const float hx = size_x / 2, hy = size_y / 2;

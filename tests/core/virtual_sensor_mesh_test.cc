@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "core/virtual_sensor/primitive_meshes.h"
@@ -40,6 +41,59 @@ TEST(PrimitiveMeshTest, SubdivisionKeepsTheSurfaceClosedAndQuadruplesTriangles) 
   EXPECT_TRUE(ValidateMesh(fine).ok()) << "shared midpoints: no cracks, no non-manifold edges";
   // Closed: every edge is used by exactly two triangles (Euler: V - E + F = 2).
   EXPECT_EQ(fine.vertices.size() - fine.triangles.size() * 3 / 2 + fine.triangles.size(), 2u);
+}
+
+// Closed: every edge is used by exactly two triangles (Euler: V - E + F = 2 for a sphere-like
+// surface, E = 3 F / 2).
+bool ClosedLikeASphere(const TriangleMesh& mesh) {
+  return mesh.vertices.size() + mesh.triangles.size() - mesh.triangles.size() * 3 / 2 == 2;
+}
+
+TEST(PrimitiveMeshTest, PotIsAClosedOpenTopShellWithThePappusVolume) {
+  const float d = 0.2f, h = 0.1f, wall = 0.005f;
+  const int segments = 512;
+  const TriangleMesh pot = MakePot(d, h, wall, segments);
+  EXPECT_TRUE(ValidateMesh(pot).ok());
+  EXPECT_TRUE(ClosedLikeASphere(pot));
+  // The walls' and floor's volume, times the area of a regular polygon against its circle.
+  const double r = d / 2, shell = M_PI * (r * r * h - (r - wall) * (r - wall) * (h - wall));
+  const double polygon = segments * std::sin(2 * M_PI / segments) / (2 * M_PI);
+  EXPECT_NEAR(Volume(pot), shell * polygon, 1e-9);
+  EXPECT_TRUE(Bounds(pot).min.isApprox(Eigen::Vector3f(-0.1f, -0.1f, 0), 1e-5f));
+  EXPECT_NEAR(Bounds(pot).max.z(), h, 1e-7);
+  // Open: the lowest vertex on the axis above the floor is the inside floor, at `wall`.
+  float inside_floor = h;
+  for (const Eigen::Vector3f& v : pot.vertices)
+    if (v.head<2>().norm() < 1e-7f && v.z() > 0) inside_floor = std::min(inside_floor, v.z());
+  EXPECT_NEAR(inside_floor, wall, 1e-7);
+}
+
+TEST(PrimitiveMeshTest, BowlIsAClosedShellOfItsSizeOpenAtTheTop) {
+  const float d = 0.16f, h = 0.07f, wall = 0.004f;
+  const TriangleMesh bowl = MakeBowl(d, h, wall);
+  EXPECT_TRUE(ValidateMesh(bowl).ok());
+  EXPECT_TRUE(ClosedLikeASphere(bowl));
+  const MeshBounds b = Bounds(bowl);
+  EXPECT_NEAR(b.size().x(), d, 1e-5);
+  EXPECT_NEAR(b.size().z(), h, 1e-6);
+  EXPECT_NEAR(b.min.z(), 0, 1e-7);
+  // A shell: outward-facing (positive), far less than the solid it encloses, and the rim (the
+  // vertices at the top) is a ring `wall` wide.
+  const double volume = Volume(bowl);
+  EXPECT_GT(volume, 0);
+  EXPECT_LT(volume, 0.25 * M_PI * d * d / 4 * h);
+  float rim_inner = d;
+  for (const Eigen::Vector3f& v : bowl.vertices)
+    if (std::abs(v.z() - h) < 1e-6f) rim_inner = std::min(rim_inner, v.head<2>().norm());
+  EXPECT_NEAR(rim_inner, d / 2 - wall, 1e-5);
+}
+
+TEST(PrimitiveMeshTest, LatheOfARectangleIsTheCylinder) {
+  const TriangleMesh lathe = MakeLathe({{0, 0}, {0.05f, 0}, {0.05f, 0.2f}, {0, 0.2f}}, 256);
+  const TriangleMesh cylinder = MakeCylinder(0.1f, 0.2f, 256);
+  EXPECT_TRUE(ClosedLikeASphere(lathe));
+  EXPECT_EQ(lathe.triangles.size(), cylinder.triangles.size());
+  EXPECT_NEAR(Volume(lathe), Volume(cylinder), 1e-9);
 }
 
 TEST(ValidateMeshTest, RejectsEmptyNonFiniteOutOfRangeHugeAndSoup) {
