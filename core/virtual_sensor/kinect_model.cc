@@ -26,11 +26,13 @@ constexpr std::uint16_t kNoReading = 2047;
 // extreme projector column seen so far, with `kShadowSlackPx` of slack (noise-free surfaces
 // slanted towards the projector keep their light). Occluders outside the camera's image are not
 // seen.
-std::vector<bool> ProjectorShadow(const KinectModelConfig& config, const DepthRender& render) {
+void ProjectorShadow(const KinectModelConfig& config, const DepthRender& render,
+                     std::vector<bool>* shadow_out) {
   constexpr float kShadowSlackPx = 0.5f;
   const ImageSize size = render.size;
-  std::vector<bool> shadow(render.depth.size(), false);
-  if (config.baseline_m == 0) return shadow;
+  std::vector<bool>& shadow = *shadow_out;
+  shadow.assign(render.depth.size(), false);
+  if (config.baseline_m == 0) return;
   const float disparity_scale = config.intrinsics.fx * config.baseline_m;
   // b > 0: scan from the right, p must not exceed the least p to the right; b < 0: mirrored.
   const float sign = config.baseline_m > 0 ? 1.f : -1.f;
@@ -46,7 +48,6 @@ std::vector<bool> ProjectorShadow(const KinectModelConfig& config, const DepthRe
       extreme = std::min(extreme, p);
     }
   }
-  return shadow;
 }
 
 // A width x height field of unit-variance Gaussian noise, correlated over `correlation` pixels:
@@ -55,12 +56,16 @@ std::vector<bool> ProjectorShadow(const KinectModelConfig& config, const DepthRe
 // (unit variance, two values per 64-bit draw): the box sum of n independent uniforms is Gaussian
 // to within an excess kurtosis of -1.2 / n (central limit theorem), at a fraction of the cost of
 // drawing Gaussians. Below that, and for independent pixels, it is drawn Gaussian.
-std::vector<float> CorrelatedNoise(int width, int height, int correlation,
-                                   std::normal_distribution<float>& gauss, std::mt19937_64& rng) {
+// `field` receives the result; `white`, `ring` and `sum` are scratch (all resized here).
+void CorrelatedNoise(int width, int height, int correlation, std::normal_distribution<float>& gauss,
+                     std::mt19937_64& rng, std::vector<float>* field_out,
+                     std::vector<float>* white_out, std::vector<float>* ring_out,
+                     std::vector<float>* sum_out) {
   const int margin = correlation / 2;
   const int w = width + 2 * margin, h = height + 2 * margin;
   // One row of white noise at a time.
-  std::vector<float> white(w);
+  std::vector<float>& white = *white_out;
+  white.resize(w);
   auto draw_row = [&] {
     if (correlation * correlation < 9) {
       for (float& x : white) x = gauss(rng);
@@ -76,16 +81,21 @@ std::vector<float> CorrelatedNoise(int width, int height, int correlation,
     }
     if (i < w) white[i] = static_cast<float>(rng() & 0xffffffffu) * kScale - kHalfWidth;
   };
-  std::vector<float> field(std::size_t(width) * height);
+  std::vector<float>& field = *field_out;
+  field.resize(std::size_t(width) * height);
   if (correlation <= 1) {
     for (int y = 0; y < height; ++y) {
       draw_row();
       std::copy(white.begin(), white.end(), field.begin() + std::size_t(y) * width);
     }
-    return field;
+    return;
   }
-  // Horizontal box sums of the last `correlation` rows (a ring), and their vertical sum.
-  std::vector<float> ring(std::size_t(correlation) * width), sum(width, 0.f);
+  // Horizontal box sums of the last `correlation` rows (a ring), and their vertical sum. Every
+  // ring row is written before it is read.
+  std::vector<float>& ring = *ring_out;
+  std::vector<float>& sum = *sum_out;
+  ring.resize(std::size_t(correlation) * width);
+  sum.assign(width, 0.f);
   const float scale = 1.f / static_cast<float>(correlation);  // sqrt(1 / correlation^2)
   for (int y = 0; y < h; ++y) {
     draw_row();
@@ -102,7 +112,6 @@ std::vector<float> CorrelatedNoise(int width, int height, int correlation,
       for (int x = 0; x < width; ++x) out[x] = sum[x] * scale;
     }
   }
-  return field;
 }
 
 // lround(sigma * g) for a standard Gaussian g, drawn from 32 random bits: the integer offsets'
@@ -181,16 +190,18 @@ float MetresToKinectDisparity(float depth_m) {
   return static_cast<float>((1.0 / depth_m - kOffset) / kSlope);
 }
 
-StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
-                                        const Eigen::Isometry3f& camera_from_world,
-                                        const KinectModelConfig& config, std::uint64_t seed) {
+Status VirtualKinect::Simulate(const std::vector<PlacedMesh>& scene,
+                               const Eigen::Isometry3f& camera_from_world, std::uint64_t seed,
+                               SimulatedFrame* out) {
+  const KinectModelConfig& config = config_;
   AFF_RETURN_IF_ERROR(config.Validate());
   const ImageSize size = config.size;
   const CameraIntrinsics& k = config.intrinsics;
-  DepthRender render;
+  DepthRender& render = render_;
   AFF_RETURN_IF_ERROR(
       RenderForSensor(scene, camera_from_world, k, size, "virtual Kinect", &render));
-  const std::vector<bool> shadow = ProjectorShadow(config, render);
+  ProjectorShadow(config, render, &shadow_);
+  const std::vector<bool>& shadow = shadow_;
 
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<float> uniform(0.f, 1.f);
@@ -199,7 +210,8 @@ StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
 
   // Which pixels return a reading at all (before the lateral blur moves them about).
   const std::size_t pixels = render.depth.size();
-  std::vector<float> depth(pixels, std::numeric_limits<float>::quiet_NaN());
+  std::vector<float>& depth = depth_;
+  depth.assign(pixels, std::numeric_limits<float>::quiet_NaN());
   for (int v = 0; v < size.height; ++v) {
     for (int u = 0; u < size.width; ++u) {
       const std::size_t i = std::size_t(v) * size.width + u;
@@ -210,13 +222,15 @@ StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
     }
   }
 
-  SimulatedFrame out;
-  out.frame.width = static_cast<std::uint32_t>(size.width);
-  out.frame.height = static_cast<std::uint32_t>(size.height);
-  out.frame.encoding = DepthEncoding::kKinectDisparity11Bit;
-  out.frame.intrinsics = k;
-  out.frame.depth.assign(pixels, kNoReading);
-  out.id.assign(pixels, 0);
+  out->frame.width = static_cast<std::uint32_t>(size.width);
+  out->frame.height = static_cast<std::uint32_t>(size.height);
+  out->frame.encoding = DepthEncoding::kKinectDisparity11Bit;
+  out->frame.intrinsics = k;
+  out->frame.depth.assign(pixels, kNoReading);
+  out->frame.rgb.clear();
+  out->frame.timestamp_us = 0;
+  out->frame.device_timestamp = 0;
+  out->id.assign(pixels, 0);
   const float disparity_sigma = config.axial_sigma_at_1m_m / static_cast<float>(-kSlope);
   // Lateral blur: each reading comes from a neighbour; only pixels within reach of a surface
   // can receive one.
@@ -232,10 +246,10 @@ StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
   const float deepest = MetresToKinectDisparity(config.max_depth_m);
   const int u_first = std::max(0, umin - reach), u_last = std::min(size.width - 1, umax + reach);
   const int v_first = std::max(0, vmin - reach), v_last = std::min(size.height - 1, vmax + reach);
-  const std::vector<float> noise = u_first > u_last
-                                       ? std::vector<float>{}
-                                       : CorrelatedNoise(u_last - u_first + 1, v_last - v_first + 1,
-                                                         config.noise_correlation_px, gauss, rng);
+  if (u_first <= u_last)
+    CorrelatedNoise(u_last - u_first + 1, v_last - v_first + 1, config.noise_correlation_px, gauss,
+                    rng, &noise_, &white_, &ring_, &sum_);
+  const std::vector<float>& noise = noise_;
   for (int v = v_first; v <= v_last; ++v) {
     for (int u = u_first; u <= u_last; ++u) {
       int su = u, sv = v;
@@ -253,10 +267,19 @@ StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
       const float disparity = std::round(MetresToKinectDisparity(z) + disparity_sigma * n);
       if (!(disparity >= 0 && disparity <= deepest)) continue;
       const std::size_t i = std::size_t(v) * size.width + u;
-      out.frame.depth[i] = static_cast<std::uint16_t>(std::lround(disparity));
-      out.id[i] = render.face_id[render.face[source]];
+      out->frame.depth[i] = static_cast<std::uint16_t>(std::lround(disparity));
+      out->id[i] = render.face_id[render.face[source]];
     }
   }
+  return Status::Ok();
+}
+
+StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
+                                        const Eigen::Isometry3f& camera_from_world,
+                                        const KinectModelConfig& config, std::uint64_t seed) {
+  VirtualKinect kinect(config);
+  SimulatedFrame out;
+  AFF_RETURN_IF_ERROR(kinect.Simulate(scene, camera_from_world, seed, &out));
   return out;
 }
 
@@ -264,6 +287,30 @@ StatusOr<Cloud> SimulatedCloud(const SimulatedFrame& simulated, const KinectMode
   AFF_ASSIGN_OR_RETURN(Cloud cloud, DepthToCloud(simulated.frame, config.intrinsics));
   cloud.label = simulated.id;
   return cloud;
+}
+
+Status SimulatedMeshPoints(const SimulatedFrame& simulated, const KinectModelConfig& config,
+                           std::uint32_t id, Points* out) {
+  const DepthFrame& frame = simulated.frame;
+  const CameraIntrinsics& k = config.intrinsics;
+  if (frame.encoding != DepthEncoding::kKinectDisparity11Bit ||
+      simulated.id.size() != std::size_t{frame.width} * frame.height ||
+      frame.depth.size() != simulated.id.size())
+    return InvalidArgument("virtual Kinect: not a simulated frame");
+  out->clear();
+  for (std::uint32_t v = 0; v < frame.height; ++v) {
+    const float y_per_z = (static_cast<float>(v) - k.cy) / k.fy;
+    for (std::uint32_t u = 0; u < frame.width; ++u) {
+      const std::size_t i = std::size_t{v} * frame.width + u;
+      if (simulated.id[i] != id) continue;
+      // DepthToCloud's depth and back-projection, so the same values.
+      const float z = KinectDisparityToMetres(frame.depth[i]);
+      if (std::isnan(z)) continue;
+      const float x_per_z = (static_cast<float>(u) - k.cx) / k.fx;
+      out->emplace_back(x_per_z * z, y_per_z * z, z);
+    }
+  }
+  return Status::Ok();
 }
 
 }  // namespace affordance::core

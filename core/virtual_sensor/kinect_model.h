@@ -49,6 +49,26 @@ struct SimulatedFrame {
   std::vector<std::uint32_t> id;
 };
 
+// The virtual Kinect as an object that keeps its per-view buffers (the render, the readings, the
+// noise field) and reuses the output frame's, so that rendering many views allocates once. The
+// frame for a scene, pose and seed is exactly SimulateKinect's, whatever was rendered before.
+// One per thread.
+class VirtualKinect {
+ public:
+  explicit VirtualKinect(const KinectModelConfig& config) : config_(config) {}
+  const KinectModelConfig& config() const { return config_; }
+
+  // Renders `scene` from `camera_from_world` into `out` (its vectors' capacity reused).
+  Status Simulate(const std::vector<PlacedMesh>& scene, const Eigen::Isometry3f& camera_from_world,
+                  std::uint64_t seed, SimulatedFrame* out);
+
+ private:
+  KinectModelConfig config_;
+  DepthRender render_;
+  std::vector<bool> shadow_;
+  std::vector<float> depth_, noise_, white_, ring_, sum_;
+};
+
 // Renders `scene` from `camera_from_world` (x right, y down, z forward) through the sensor model.
 StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
                                         const Eigen::Isometry3f& camera_from_world,
@@ -56,6 +76,12 @@ StatusOr<SimulatedFrame> SimulateKinect(const std::vector<PlacedMesh>& scene,
 
 // DepthToCloud of the frame (organized, NaN where no reading), Cloud::label = the mesh id.
 StatusOr<Cloud> SimulatedCloud(const SimulatedFrame& simulated, const KinectModelConfig& config);
+
+// The points of SimulatedCloud whose label is `id`, in pixel order, without the organized cloud
+// (what a view of one object needs): the same values as filtering SimulatedCloud, into `out`
+// (cleared first, its capacity reused).
+Status SimulatedMeshPoints(const SimulatedFrame& simulated, const KinectModelConfig& config,
+                           std::uint32_t id, Points* out);
 
 // Raw Kinect v1 disparity of a depth (inverse of KinectDisparityToMetres, not rounded).
 float MetresToKinectDisparity(float depth_m);

@@ -270,6 +270,47 @@ TEST(VirtualKinectTest, SameSeedSameFrameOtherSeedOtherNoise) {
   EXPECT_NE(a->frame.depth, c->frame.depth);
 }
 
+TEST(VirtualKinectTest, ReusedBuffersGiveTheFreshFrameAndTheObjectsPoints) {
+  // A box on a wall: two ids, depth edges (blur), a shadow; then the wall alone, nearer and
+  // tilted (another extent of readings and of noise field), then the first scene again.
+  const Wall wall;
+  const TriangleMesh box = MakeBox({0.3f, 0.2f, 0.2f});
+  std::vector<PlacedMesh> scene = wall.Scene(1.8f);
+  Eigen::Isometry3f box_pose = Eigen::Isometry3f::Identity();
+  box_pose.translation() = Eigen::Vector3f(0.1f, 0, 1.2f);
+  box_pose.rotate(Eigen::AngleAxisf(0.5f, Eigen::Vector3f(1, 1, 0).normalized()));
+  scene.push_back({&box, box_pose, 2});
+  const KinectModelConfig config;
+  const Eigen::Isometry3f camera = Eigen::Isometry3f::Identity();
+  auto fresh = SimulateKinect(scene, camera, config, 5);
+  ASSERT_TRUE(fresh.ok());
+  VirtualKinect kinect(config);
+  SimulatedFrame frame;
+  ASSERT_TRUE(kinect.Simulate(scene, camera, 5, &frame).ok());
+  EXPECT_EQ(frame.frame.depth, fresh->frame.depth);
+  ASSERT_TRUE(kinect.Simulate(wall.Scene(0.9f, 30), camera, 6, &frame).ok());
+  EXPECT_NE(frame.frame.depth, fresh->frame.depth);
+  ASSERT_TRUE(kinect.Simulate(scene, camera, 5, &frame).ok());
+  EXPECT_EQ(frame.frame.depth, fresh->frame.depth);
+  EXPECT_EQ(frame.id, fresh->id);
+  EXPECT_EQ(frame.frame.width, fresh->frame.width);
+  EXPECT_EQ(frame.frame.encoding, fresh->frame.encoding);
+
+  // The box's points: exactly the organized cloud's points labelled 2, in pixel order.
+  auto cloud = SimulatedCloud(*fresh, config);
+  ASSERT_TRUE(cloud.ok());
+  Points expected;
+  for (std::size_t i = 0; i < cloud->points.size(); ++i)
+    if (cloud->label[i] == 2 && cloud->points[i].allFinite()) expected.push_back(cloud->points[i]);
+  ASSERT_GT(expected.size(), 1000u);
+  Points points{Point::Zero()};  // cleared first
+  ASSERT_TRUE(SimulatedMeshPoints(frame, config, 2, &points).ok());
+  EXPECT_EQ(points, expected);
+  SimulatedFrame broken = frame;
+  broken.id.pop_back();
+  EXPECT_EQ(SimulatedMeshPoints(broken, config, 2, &points).code(), StatusCode::kInvalidArgument);
+}
+
 TEST(VirtualKinectTest, ConfigurationIsValidated) {
   EXPECT_TRUE(KinectModelConfig{}.Validate().ok());
   auto invalid = [](auto change) {
