@@ -4,7 +4,9 @@
 // a 25 x 16 x 6 cm box evenly tessellated (midpoint subdivision: 768 / 12k / 197k triangles) and
 // a 19 cm cylinder of 1k / 10k triangles (cap fans of sliver triangles: the rasteriser's worst
 // case). The ray caster only up to 12k triangles (it takes seconds beyond). Also the whole
-// sensor model per view (rasterising twice for the projector shadow, noise, back-projection).
+// sensor model per view (rasterising, the projector shadow, noise, back-projection), fresh
+// (SimulateKinect + SimulatedCloud) and as a mesh's views are rendered (a VirtualKinect whose
+// buffers are kept, the object's points only).
 // And a generated furniture room (core/virtual_sensor/furniture_room.h) seen from a standing
 // robot's head: the whole view through the Kinect and the time-of-flight models, against the
 // ray caster's ideal depth of the same view.
@@ -96,6 +98,15 @@ void MeshRenderCase(const Options& options, std::vector<CaseResult>* results,
       returns = 0;
       for (const auto& p : cloud->points) returns += p.allFinite();
     });
+    // The same view as a mesh's views are rendered: one sensor and frame kept across views, the
+    // object's points only (no organized cloud).
+    core::VirtualKinect kinect(sensor);
+    core::SimulatedFrame frame;
+    core::Points object;
+    const double reused_ms = MedianMs(options.repeats(), [&] {
+      if (kinect.Simulate(scene, camera, 1, &frame).ok())
+        (void)core::SimulatedMeshPoints(frame, sensor, 1, &object);
+    });
     CaseResult row;
     row.name = "mesh_render/" + model.name + "_" + std::to_string(n) + "_triangles";
     row.ours_ms = ours_ms;
@@ -116,6 +127,8 @@ void MeshRenderCase(const Options& options, std::vector<CaseResult>* results,
     row.extra["pixels_hit"] = hit;
     row.extra["kinect_view_ms"] = sensor_ms;
     row.extra["kinect_returns"] = returns;
+    row.extra["kinect_view_reused_ms"] = reused_ms;
+    row.extra["kinect_view_reused_points"] = object.size();
     results->push_back(row);
   }
   RoomViewCase(options, results);
