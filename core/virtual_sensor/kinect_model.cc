@@ -17,6 +17,27 @@ constexpr double kSlope = -0.0030711016;
 constexpr double kOffset = 3.3309495161;
 constexpr std::uint16_t kNoReading = 2047;
 
+// The smallest box of pixels holding every hit of `render` (empty: first > last); the passes
+// over the frame below visit only it, in the same row-major order.
+struct PixelBox {
+  int u_first, u_last, v_first, v_last;
+};
+
+PixelBox HitBox(const DepthRender& render) {
+  PixelBox box{render.size.width, -1, render.size.height, -1};
+  for (int v = 0; v < render.size.height; ++v) {
+    const std::int32_t* row = render.face.data() + std::size_t(v) * render.size.width;
+    int u = 0;
+    while (u < render.size.width && row[u] < 0) ++u;
+    if (u == render.size.width) continue;
+    int last = render.size.width - 1;
+    while (row[last] < 0) --last;
+    box.u_first = std::min(box.u_first, u), box.u_last = std::max(box.u_last, last);
+    box.v_first = std::min(box.v_first, v), box.v_last = v;
+  }
+  return box;
+}
+
 // Pixels of `render` the projector does not light: the surface point is hidden from the
 // projector behind something closer to it. The projector is displaced along the camera's x axis
 // alone, so the geometry is rectified: a point at column u and depth z lies on the projector's
@@ -27,7 +48,7 @@ constexpr std::uint16_t kNoReading = 2047;
 // slanted towards the projector keep their light). Occluders outside the camera's image are not
 // seen.
 void ProjectorShadow(const KinectModelConfig& config, const DepthRender& render,
-                     std::vector<bool>* shadow_out) {
+                     const PixelBox& hits, std::vector<bool>* shadow_out) {
   constexpr float kShadowSlackPx = 0.5f;
   const ImageSize size = render.size;
   std::vector<bool>& shadow = *shadow_out;
@@ -36,11 +57,12 @@ void ProjectorShadow(const KinectModelConfig& config, const DepthRender& render,
   const float disparity_scale = config.intrinsics.fx * config.baseline_m;
   // b > 0: scan from the right, p must not exceed the least p to the right; b < 0: mirrored.
   const float sign = config.baseline_m > 0 ? 1.f : -1.f;
-  for (int v = 0; v < size.height; ++v) {
+  const int columns = hits.u_last - hits.u_first + 1;
+  for (int v = hits.v_first; v <= hits.v_last; ++v) {
     const std::size_t row = std::size_t(v) * size.width;
     float extreme = std::numeric_limits<float>::infinity();
-    for (int step = 0; step < size.width; ++step) {
-      const int u = config.baseline_m > 0 ? size.width - 1 - step : step;
+    for (int step = 0; step < columns; ++step) {
+      const int u = config.baseline_m > 0 ? hits.u_last - step : hits.u_first + step;
       const float z = render.depth[row + u];
       if (!std::isfinite(z)) continue;
       const float p = sign * (u - disparity_scale / z);
@@ -200,7 +222,8 @@ Status VirtualKinect::Simulate(const std::vector<PlacedMesh>& scene,
   DepthRender& render = render_;
   AFF_RETURN_IF_ERROR(
       RenderForSensor(scene, camera_from_world, k, size, "virtual Kinect", &render));
-  ProjectorShadow(config, render, &shadow_);
+  const PixelBox hits = HitBox(render);
+  ProjectorShadow(config, render, hits, &shadow_);
   const std::vector<bool>& shadow = shadow_;
 
   std::mt19937_64 rng(seed);
@@ -212,8 +235,8 @@ Status VirtualKinect::Simulate(const std::vector<PlacedMesh>& scene,
   const std::size_t pixels = render.depth.size();
   std::vector<float>& depth = depth_;
   depth.assign(pixels, std::numeric_limits<float>::quiet_NaN());
-  for (int v = 0; v < size.height; ++v) {
-    for (int u = 0; u < size.width; ++u) {
+  for (int v = hits.v_first; v <= hits.v_last; ++v) {
+    for (int u = hits.u_first; u <= hits.u_last; ++u) {
       const std::size_t i = std::size_t(v) * size.width + u;
       const float z = render.depth[i];
       if (!std::isfinite(z) || shadow[i]) continue;
@@ -236,8 +259,8 @@ Status VirtualKinect::Simulate(const std::vector<PlacedMesh>& scene,
   // can receive one.
   const int reach = static_cast<int>(std::ceil(3 * config.lateral_sigma_px));
   int umin = size.width, umax = -1, vmin = size.height, vmax = -1;
-  for (int v = 0; v < size.height; ++v)
-    for (int u = 0; u < size.width; ++u)
+  for (int v = hits.v_first; v <= hits.v_last; ++v)
+    for (int u = hits.u_first; u <= hits.u_last; ++u)
       if (!std::isnan(depth[std::size_t(v) * size.width + u])) {
         umin = std::min(umin, u), umax = std::max(umax, u);
         vmin = std::min(vmin, v), vmax = std::max(vmax, v);
