@@ -7,9 +7,17 @@
 
 #include "core/geometry/neighbourhood_pca.h"
 #include "core/search/kdtree.h"
+#include "core/search/radius_neighbours.h"
+#include "core/util/parallel_for.h"
 
 namespace affordance::core::scene_internal {
 namespace {
+
+// The per-voxel neighbour searches and normals run on both cores of the 2-core machines the
+// daemon serves (as the scene's objects do, engine/engine_classify.cc); every result is the same
+// whatever the number of threads.
+constexpr int kThreads = 2;
+constexpr std::size_t kMinPointsPerThread = 2048;  // fewer: a thread costs more than it saves
 
 // Compressed adjacency lists: the neighbours of i are nbr[off[i] .. off[i+1]).
 struct Adjacency {
@@ -18,15 +26,14 @@ struct Adjacency {
   auto end(std::uint32_t i) const { return nbr.begin() + off[i + 1]; }
 };
 
-Adjacency BuildAdjacency(const KdTree& tree, const Points& points, float radius,
-                         const LinkPredicate& linkable) {
+Adjacency BuildAdjacency(const NeighbourLists& near, const LinkPredicate& linkable) {
   Adjacency adj;
-  adj.off.reserve(points.size() + 1);
+  const std::size_t n = near.offsets.size() - 1;
+  adj.off.reserve(n + 1);
   adj.off.push_back(0);
-  std::vector<int> found;
-  for (std::uint32_t i = 0; i < points.size(); ++i) {
-    tree.Radius(points[i], radius, &found);
-    for (int j : found) {
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (const int* it = near.begin(i); it != near.end(i); ++it) {
+      const int j = *it;
       const auto k = static_cast<std::uint32_t>(j);
       if (k != i && (!linkable || linkable(i, k))) adj.nbr.push_back(k);
     }
@@ -40,22 +47,26 @@ struct SurfaceFrame {
   std::vector<float> curvature;         // lambda_min / trace; 1 if undefined
 };
 
-SurfaceFrame EstimateNormals(const KdTree& tree, const Points& points,
-                             const Eigen::Vector3f& viewpoint, float radius) {
+SurfaceFrame EstimateNormals(const NeighbourLists& near, const Points& points,
+                             const Eigen::Vector3f& viewpoint) {
   SurfaceFrame f;
   f.normal.assign(points.size(), Eigen::Vector3f::Zero());
   f.curvature.assign(points.size(), 1.0f);
-  std::vector<int> found;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    tree.Radius(points[i], radius, &found);
-    if (found.size() < 3) continue;
-    const NeighbourhoodPca pca = AnalyseNeighbourhood(points, found, points[i]);
-    if (!pca.has_normal()) continue;
-    Eigen::Vector3f n = pca.normal;
-    if (n.dot(viewpoint - points[i]) < 0) n = -n;
-    f.normal[i] = n;
-    f.curvature[i] = static_cast<float>(pca.surface_variation());
-  }
+  const std::size_t n = points.size();
+  const std::size_t blocks = n < kMinPointsPerThread ? 1 : kThreads;
+  ParallelFor(blocks, kThreads, [&](std::size_t block) {
+    std::vector<int> found;
+    for (std::size_t i = n * block / blocks; i < n * (block + 1) / blocks; ++i) {
+      found.assign(near.begin(i), near.end(i));
+      if (found.size() < 3) continue;
+      const NeighbourhoodPca pca = AnalyseNeighbourhood(points, found, points[i]);
+      if (!pca.has_normal()) continue;
+      Eigen::Vector3f normal = pca.normal;
+      if (normal.dot(viewpoint - points[i]) < 0) normal = -normal;
+      f.normal[i] = normal;
+      f.curvature[i] = static_cast<float>(pca.surface_variation());
+    }
+  });
   return f;
 }
 
@@ -164,9 +175,10 @@ std::vector<std::vector<std::uint32_t>> ConvexSegments(const Points& points,
   std::vector<std::vector<std::uint32_t>> groups;
   if (points.empty()) return groups;
   const std::size_t n = points.size();
-  const KdTree tree(points);
-  const Adjacency adj = BuildAdjacency(tree, points, o.neighbour_radius_m, linkable);
-  const SurfaceFrame frame = EstimateNormals(tree, points, viewpoint, o.normal_radius_m);
+  const std::vector<NeighbourLists> near =
+      AllRadiusNeighbours(KdTree(points), {o.neighbour_radius_m, o.normal_radius_m}, kThreads);
+  const Adjacency adj = BuildAdjacency(near[0], linkable);
+  const SurfaceFrame frame = EstimateNormals(near[1], points, viewpoint);
   std::uint32_t patches = 0;
   const std::vector<std::uint32_t> patch = GrowPatches(adj, frame, o, &patches);
 

@@ -234,8 +234,10 @@ void KdTree::KNearest(const Point& query, int k, std::vector<int>* indices,
   }
 }
 
-void KdTree::Radius(const Point& query, float radius, std::vector<int>* indices) const {
+void KdTree::Radius(const Point& query, float radius, std::vector<int>* indices,
+                    std::vector<float>* squared_distances) const {
   indices->clear();
+  if (squared_distances) squared_distances->clear();
   if (nodes_.empty() || !(radius >= 0)) return;
   const float r2 = radius * radius;
   std::vector<std::int32_t> stack{0};
@@ -244,7 +246,9 @@ void KdTree::Radius(const Point& query, float radius, std::vector<int>* indices)
     stack.pop_back();
     if (node.axis < 0) {
       ScanLeaf(leaf_coordinates_, query, node.begin, node.end, [&](std::int32_t i, float d) {
-        if (d <= r2) indices->push_back(order_[i]);
+        if (!(d <= r2)) return;
+        indices->push_back(order_[i]);
+        if (squared_distances) squared_distances->push_back(d);
       });
       continue;
     }

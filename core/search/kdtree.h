@@ -27,9 +27,12 @@ class KdTree {
   // Up to k nearest, sorted by distance.
   void KNearest(const Point& query, int k, std::vector<int>* indices,
                 std::vector<float>* squared_distances) const;
-  // All points within radius (unsorted).
+  // All points within radius (unsorted), and their squared distances when asked for. The order
+  // is one fixed order of all points (the tree's traversal), whatever the query and radius: a
+  // smaller radius finds the same points less the farther ones, in the same order.
   // Every index returned refers to the order of the points given to the constructor.
-  void Radius(const Point& query, float radius, std::vector<int>* indices) const;
+  void Radius(const Point& query, float radius, std::vector<int>* indices,
+              std::vector<float>* squared_distances = nullptr) const;
 
   // The points in their original order: points()[i] is the point whose index queries return.
   const Points& points() const { return points_; }
