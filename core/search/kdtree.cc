@@ -240,10 +240,13 @@ void KdTree::Radius(const Point& query, float radius, std::vector<int>* indices,
   if (squared_distances) squared_distances->clear();
   if (nodes_.empty() || !(radius >= 0)) return;
   const float r2 = radius * radius;
-  std::vector<std::int32_t> stack{0};
-  while (!stack.empty()) {
-    const Node& node = nodes_[stack.back()];
-    stack.pop_back();
+  // Depth-first, right child first. Build stops splitting below depth 61, so the stack (at most
+  // one pending sibling per level, plus the node in hand) never holds more than 64 nodes.
+  std::int32_t stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
     if (node.axis < 0) {
       ScanLeaf(leaf_coordinates_, query, node.begin, node.end, [&](std::int32_t i, float d) {
         if (!(d <= r2)) return;
@@ -253,8 +256,8 @@ void KdTree::Radius(const Point& query, float radius, std::vector<int>* indices,
       continue;
     }
     const float value = query[node.axis];
-    if (value - node.low <= radius) stack.push_back(node.left);
-    if (node.high - value <= radius) stack.push_back(node.right);
+    if (value - node.low <= radius) stack[top++] = node.left;
+    if (node.high - value <= radius) stack[top++] = node.right;
   }
 }
 
