@@ -23,6 +23,7 @@
 #include "core/eval/scene_evaluation.h"
 #include "core/eval/view_fusion_evaluation.h"
 #include "core/learning/learner_config_check.h"
+#include "core/similarity/similarity_memo.h"
 
 namespace affordance::client {
 namespace {
@@ -37,6 +38,7 @@ struct EvalArgs {
   bool json = false;
   bool all_methods = false;
   bool skip_icp = false;
+  bool no_memo = false;
   bool views = false;
   float view_max_rotation_deg = 5.f;
   float view_max_shift_m = 0.02f;
@@ -466,6 +468,10 @@ int Run(EvalArgs args) {
   if (args.cv == 0 && !args.split && test.empty())
     return FailUsage(args, "give --test, --cv K or --split");
 
+  // One memo for every run below: their folds, open-set probes and learners score the same
+  // (query, instance) pairs again and again (core/similarity/similarity_memo.h: same answers).
+  if (!args.no_memo)
+    options.learner.similarity_config.memo = std::make_shared<core::SimilarityMemo>();
   std::vector<EvalReport> reports;
   std::vector<EvalOptions> runs;
   if (args.all_methods) {
@@ -567,6 +573,9 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
                  "inliers wins, unweighted pairing");
   eval->add_flag("--all-methods", args->all_methods, "Every similarity x learner, one table");
   eval->add_flag("--skip-icp", args->skip_icp, "With --all-methods: leave out the ICP rows");
+  eval->add_flag("--no-memo", args->no_memo,
+                 "Score every pair afresh (the reference of the pair memo, which gives the same "
+                 "answers)");
   eval->add_flag("--views", args->views,
                  "Multi-view fusion: two partial views per --train object, fused or not (--cv K)");
   eval->add_option("--view-max-rotation", args->view_max_rotation_deg,

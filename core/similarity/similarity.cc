@@ -46,8 +46,10 @@ double DescriptorSimilarity(float distance, const SimilarityConfig& config) {
   return std::max(1e-9, std::exp(-double(distance) / config.descriptor_scale));
 }
 
-double Similarity(SimilarityKind kind, const Representation& query, const Representation& instance,
-                  const SimilarityConfig& config) {
+namespace {
+
+double Score(SimilarityKind kind, const Representation& query, const Representation& instance,
+             const SimilarityConfig& config) {
   switch (kind) {
     case SimilarityKind::kIcp: {
       // Section 4.2.1: align the query onto the instance; the error becomes a similarity.
@@ -70,6 +72,16 @@ double Similarity(SimilarityKind kind, const Representation& query, const Repres
                                   config);
   }
   return 1e-9;
+}
+
+}  // namespace
+
+double Similarity(SimilarityKind kind, const Representation& query, const Representation& instance,
+                  const SimilarityConfig& config) {
+  const bool costly = kind == SimilarityKind::kIcp || kind == SimilarityKind::kPrimGeomHeuristic;
+  if (!config.memo || !costly) return Score(kind, query, instance, config);
+  return config.memo->Get(static_cast<int>(kind), query.tree, instance.tree,
+                          [&] { return Score(kind, query, instance, config); });
 }
 
 }  // namespace affordance::core

@@ -1,12 +1,14 @@
 #pragma once
 // Similarities between a query and a stored instance; higher is more similar, every score in
 // (0, 1] (the study's larger/smaller ratios are written smaller/larger, eq. 4.1-4.4).
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "core/pipeline/representation.h"
 #include "core/registration/icp.h"
+#include "core/similarity/similarity_memo.h"
 
 namespace affordance::core {
 
@@ -30,6 +32,9 @@ struct SimilarityConfig {
   bool size_weighted_pairing = true;  // kPrimGeomHeuristic: pairs weighted by cluster size
   float primgeom_match_distance_m = 0.02f;  // eq. 4.5: points farther apart count as different
   float descriptor_scale = 1.0f;            // kDescriptor: similarity exp(-distance/scale)
+  // When set, the costly similarities (kIcp, kPrimGeomHeuristic) are looked up there before they
+  // are computed (core/similarity/similarity_memo.h: the same answers). Null in the daemon.
+  std::shared_ptr<SimilarityMemo> memo;
 };
 
 // kDescriptor's similarity from a DescriptorDistance: exp(-distance / descriptor_scale), at least

@@ -1,1 +1,2 @@
-list(APPEND AFFORDANCE_CORE_SOURCES similarity/similarity.cc similarity/primgeom_score.cc)
+list(APPEND AFFORDANCE_CORE_SOURCES similarity/similarity.cc similarity/primgeom_score.cc
+     similarity/similarity_memo.cc)
