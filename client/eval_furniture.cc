@@ -19,6 +19,7 @@ nlohmann::json SetJson(const core::FurnitureSetReport& s) {
                       {"crop_share_a", s.crop_share_a},
                       {"crop_share_b", s.crop_share_b},
                       {"isolation_b", IsolationJson(s.isolation_b)},
+                      {"isolation_b_split", IsolationJson(s.isolation_b_split)},
                       {"wrong", s.wrong}};
   j["rows"] = nlohmann::json::array();
   for (const auto& row : s.rows)
@@ -49,6 +50,8 @@ void AppendSet(const core::FurnitureSetReport& s, const char* how, std::string* 
                  100 * row.accuracy, row.correct, row.n);
   AppendFormat(text, "B crops, ");
   AppendIsolation(s.isolation_b, text);
+  AppendFormat(text, "B crops, surface split, ");
+  AppendIsolation(s.isolation_b_split, text);
   for (const auto& w : s.wrong)
     AppendFormat(text, "wrong (product A->B crop, isolation): %s\n", w.c_str());
 }

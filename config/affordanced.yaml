@@ -109,6 +109,14 @@ pipeline:
     min_cluster_fraction: 0.1 # centred: clusters below this share of the rest are ignored
     min_object_points: 30     # fewer left: the cloud is kept whole
     random_seed: 42
+    surfaces:                 # an organized crop (its image patch) split into smooth surfaces
+      enabled: false          # first; the surfaces that leave the box are dropped
+      normal_window_px: 4     # normals from the pixels this far to either side
+      max_normal_angle_deg: 20
+      jump_sigmas: 3          # depth edge: a jump of this many sigmas (sigma = a z^2)
+      axial_sigma_at_1m_m: 0.0015
+      border_px: 1            # a surface this close to the patch's edge leaves the box
+      min_object_points: 30   # fewer kept: every valid pixel is kept
 
 learner:                      # Section 3.1
   learner: knn                # ib1 | ib2 | ib3 | knn

@@ -209,6 +209,17 @@ void ReadDescriptor(MapReader m, core::DescriptorConfig* d) {
   m.Finish();
 }
 
+void ReadSurfaceSplit(MapReader m, core::SurfaceSplitConfig* c) {
+  m.Bool("enabled", &c->enabled);
+  m.Int("normal_window_px", &c->normal_window_px);
+  m.Float("max_normal_angle_deg", &c->max_normal_angle_deg);
+  m.Float("jump_sigmas", &c->jump_sigmas);
+  m.Float("axial_sigma_at_1m_m", &c->axial_sigma_at_1m_m);
+  m.Int("border_px", &c->border_px);
+  m.Size("min_object_points", &c->min_object_points);
+  m.Finish();
+}
+
 void ReadIsolation(MapReader m, core::IsolationConfig* c) {
   m.Bool("enabled", &c->enabled);
   m.Int("max_planes", &c->max_planes);
@@ -235,6 +246,7 @@ void ReadIsolation(MapReader m, core::IsolationConfig* c) {
   m.Float("min_cluster_fraction", &c->min_cluster_fraction);
   m.Size("min_object_points", &c->min_object_points);
   m.Unsigned("random_seed", &c->seed);
+  ReadSurfaceSplit(m.Child("surfaces"), &c->surfaces);
   m.Finish();
 }
 

@@ -70,12 +70,23 @@ std::size_t ObjectCount(const Points& points, const KdTree& crop_tree, const Cro
 
 CropIsolation MeasureIsolation(const Crop& crop, std::uint32_t id, const CropEvalOptions& options) {
   CropIsolation m;
+  const IsolationConfig& isolation = options.eval.pipeline.isolation;
+  const bool split = isolation.surfaces.enabled && crop.image.organized();
+  auto start = Clock::now();
+  StatusOr<SurfaceSplit> surfaces = split ? SplitSurfaces(crop.image, isolation.surfaces)
+                                          : StatusOr<SurfaceSplit>(SurfaceSplit{});
+  if (!surfaces.ok()) return m;
+  const double split_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   const StatusOr<Points> preprocessed =
       Preprocess(Unorganized(crop.points), options.eval.pipeline.preprocess);
   if (!preprocessed.ok()) return m;
-  const auto start = Clock::now();
-  StatusOr<IsolatedObject> object = IsolateObject(*preprocessed, options.eval.pipeline.isolation);
-  m.ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  const StatusOr<Points> split_points =
+      split ? Preprocess(Unorganized(surfaces->points), options.eval.pipeline.preprocess)
+            : preprocessed;
+  if (!split_points.ok()) return m;
+  start = Clock::now();
+  StatusOr<IsolatedObject> object = IsolateObject(*split_points, isolation);
+  m.ms = split_ms + std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   if (!object.ok()) return m;
   const KdTree tree(crop.points);
   m.measured = true;
@@ -190,13 +201,30 @@ Crop CropAroundObject(const Cloud& frame, std::uint32_t object_id, float margin_
   if (!any) return crop;
   lo.array() -= margin_m;
   hi.array() += margin_m;
+  const auto inside = [&](const Point& p) {
+    return p.allFinite() && (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
+  };
+  std::size_t x0 = frame.width, y0 = frame.height, x1 = 0, y1 = 0;
   for (std::size_t i = 0; i < frame.points.size(); ++i) {
     const Point& p = frame.points[i];
-    if (!p.allFinite() || (p.array() < lo.array()).any() || (p.array() > hi.array()).any())
-      continue;
+    if (!inside(p)) continue;
     crop.points.push_back(p);
     crop.label.push_back(frame.label[i]);
+    const std::size_t x = i % frame.width, y = i / frame.width;
+    x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
   }
+  if (!frame.organized() || crop.points.empty()) return crop;
+  Cloud& image = crop.image;
+  image.width = static_cast<std::uint32_t>(x1 - x0 + 1);
+  image.height = static_cast<std::uint32_t>(y1 - y0 + 1);
+  for (std::size_t y = y0; y <= y1; ++y)
+    for (std::size_t x = x0; x <= x1; ++x) {
+      const std::size_t i = y * frame.width + x;
+      const bool in = inside(frame.points[i]);
+      image.points.push_back(in ? frame.points[i]
+                                : Point::Constant(std::numeric_limits<float>::quiet_NaN()));
+      image.label.push_back(in ? frame.label[i] : 0);
+    }
   return crop;
 }
 

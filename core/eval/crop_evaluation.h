@@ -68,9 +68,12 @@ StatusOr<IsolationSummary> EvaluateCropIsolation(const std::vector<std::string>&
 
 // The points of `frame` inside the axis-aligned box of object `object_id` (points whose label /
 // divisor equals it) grown by margin_m, with their labels. Empty when the object has no point.
+// `image`: the same crop as the frame's image patch that holds it (the pixels inside the box,
+// NaN elsewhere, with their labels), when the frame is organized; otherwise empty.
 struct Crop {
   Points points;
   std::vector<std::uint32_t> label;
+  Cloud image;
 };
 Crop CropAroundObject(const Cloud& frame, std::uint32_t object_id, float margin_m,
                       std::uint32_t divisor);

@@ -15,5 +15,9 @@ namespace affordance::core {
 std::string DescribeVariants(const std::string& path, const std::vector<const Points*>& clouds,
                              const char* const* names, const PipelineConfig& pipeline,
                              std::optional<Representation>* out);
+// The same for clouds that may be organized (a crop's image patch).
+std::string DescribeVariants(const std::string& path, const std::vector<const Cloud*>& clouds,
+                             const char* const* names, const PipelineConfig& pipeline,
+                             std::optional<Representation>* out);
 
 }  // namespace affordance::core

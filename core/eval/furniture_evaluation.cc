@@ -20,8 +20,9 @@ struct Piece {
   std::string path;  // "<set>/room<seed>/<kind><id>", for messages
   std::vector<std::string> labels;
   std::uint32_t id = 0;
-  Points taught, crop_a, crop_b, clean_b;
-  Crop labelled_crop_b;  // crop_b with its ground truth
+  Cloud taught, crop_a, crop_b, clean_b;  // the crops as their image patches (organized)
+  Cloud taught_crop;                      // the first teaching view's crop (with context)
+  Crop labelled_crop_b;                   // crop_b with its ground truth
   double share_a = 0, share_b = 0;
 };
 
@@ -60,8 +61,10 @@ Status RenderRoom(const std::string& set_name, const FurnitureRoomSet& set, int 
     for (std::size_t v = 0; v < teach_poses.size(); ++v) {
       AFF_ASSIGN_OR_RETURN(const Cloud view,
                            RenderRoomView(room, teach_poses[v], o.sensor_a, piece_seed * 31 + v));
+      if (v == 0) piece.taught_crop = CropAroundObject(view, id, o.margin_m, 1).image;
       const Eigen::Isometry3f first_from_view = first * teach_poses[v].inverse();
-      for (const Point& p : InstancePoints(view, id)) piece.taught.push_back(first_from_view * p);
+      for (const Point& p : InstancePoints(view, id))
+        piece.taught.points.push_back(first_from_view * p);
     }
     AFF_ASSIGN_OR_RETURN(const Cloud asked_a,
                          RenderRoomView(room, ask_pose.front(), o.sensor_a, piece_seed * 31 + 17));
@@ -69,7 +72,7 @@ Status RenderRoom(const std::string& set_name, const FurnitureRoomSet& set, int 
                          RenderRoomView(room, ask_pose.front(), o.sensor_b, piece_seed * 31 + 19));
     const Crop crop_a = CropAroundObject(asked_a, id, o.margin_m, 1);
     const Crop crop_b = CropAroundObject(asked_b, id, o.margin_m, 1);
-    piece.clean_b = InstancePoints(asked_b, id);
+    piece.clean_b.points = InstancePoints(asked_b, id);
     const std::size_t seen_a = InstancePoints(asked_a, id).size();
     if (piece.taught.size() < o.min_points || seen_a < o.min_points ||
         piece.clean_b.size() < o.min_points) {
@@ -77,8 +80,12 @@ Status RenderRoom(const std::string& set_name, const FurnitureRoomSet& set, int 
       continue;
     }
     piece.id = id;
-    piece.crop_a = crop_a.points;
-    piece.crop_b = crop_b.points;
+    // A piece the first teaching view barely sees is taught with context by its fused scan.
+    if (piece.taught_crop.size() < o.min_points) piece.taught_crop = piece.taught;
+    for (Cloud* c : {&piece.taught, &piece.clean_b})
+      c->width = static_cast<std::uint32_t>(c->points.size());
+    piece.crop_a = crop_a.image;
+    piece.crop_b = crop_b.image;
     piece.labelled_crop_b = crop_b;
     piece.share_a = ShareOf(crop_a, id);
     piece.share_b = ShareOf(crop_b, id);
@@ -88,8 +95,15 @@ Status RenderRoom(const std::string& set_name, const FurnitureRoomSet& set, int 
 }
 
 // The pipeline variants each piece is described with, and what each asks.
-enum Variant { kIsolationOff, kIsolationOn, kNoAbsoluteSize, kCoarseVoxel, kVariants };
-enum Asked { kTaught, kCropA, kCropB, kCleanB, kAskedKinds };
+enum Variant {
+  kIsolationOff,
+  kIsolationOn,
+  kNoAbsoluteSize,
+  kCoarseVoxel,
+  kSurfaceSplit,
+  kVariants
+};
+enum Asked { kTaught, kCropA, kCropB, kTaughtCrop, kCleanB, kAskedKinds };
 
 struct Described {
   // [variant][asked], one Sample per usable piece (same order in all).
@@ -103,6 +117,7 @@ PipelineConfig VariantPipeline(const FurnitureEvalOptions& o, int variant) {
   p.isolation.enabled = variant != kIsolationOff;
   if (variant == kNoAbsoluteSize) p.descriptor.absolute_size = false;
   if (variant == kCoarseVoxel) p.preprocess.voxel_leaf_m = o.coarse_voxel_leaf_m;
+  if (variant == kSurfaceSplit) p.isolation.surfaces.enabled = true;
   return p;
 }
 
@@ -110,13 +125,13 @@ Described DescribePieces(const std::vector<Piece>& pieces, const FurnitureEvalOp
                          std::vector<std::string>* errors) {
   std::vector<std::optional<Representation>> out(pieces.size() * kVariants * kAskedKinds);
   std::vector<std::string> error(pieces.size());
-  static const char* const kNames[] = {"taught", "crop A", "crop B", "clean B"};
+  static const char* const kNames[] = {"taught", "crop A", "crop B", "taught crop", "clean B"};
   ParallelFor(pieces.size(), o.eval.threads, [&](std::size_t i) {
     const Piece& p = pieces[i];
     for (int v = 0; v < kVariants && error[i].empty(); ++v) {
-      // The choices rows ask the B crops only.
-      std::vector<const Points*> clouds{&p.taught, &p.crop_a, &p.crop_b, &p.clean_b};
-      if (v >= kNoAbsoluteSize) clouds.resize(kCropB + 1);
+      // The choices rows ask the crops only (the surface split also teaches with context).
+      std::vector<const Cloud*> clouds{&p.taught, &p.crop_a, &p.crop_b, &p.taught_crop, &p.clean_b};
+      if (v >= kNoAbsoluteSize) clouds.resize(v == kSurfaceSplit ? kTaughtCrop + 1 : kCropB + 1);
       error[i] = DescribeVariants(p.path, clouds, kNames, VariantPipeline(o, v),
                                   &out[(i * kVariants + v) * kAskedKinds]);
     }
@@ -200,6 +215,17 @@ void RunRows(const Described& d, const std::vector<int>& folds_of, int folds,
   char voxel[48];
   std::snprintf(voxel, sizeof voxel, "voxel %.0f cm", 100 * o.coarse_voxel_leaf_m);
   row(voxel, "A->B", "crop", true, run(kCoarseVoxel, kCropB, o.eval));
+  row("surface split", "A->A", "crop", true, run(kSurfaceSplit, kCropA, o.eval));
+  row("surface split", "A->B", "crop", true, run(kSurfaceSplit, kCropB, o.eval));
+  // Teaching with context: taught the crop of the first teaching view (A), through the same
+  // isolation as the asked crops, so that taught and asked clouds look alike.
+  const auto run_context = [&](int v, int asked) {
+    return EvaluateAcrossFolds(folds_of, folds, d.samples[v][kTaughtCrop], d.samples[v][asked],
+                               o.eval);
+  };
+  row("taught with context", "A->A", "crop", true, run_context(kIsolationOn, kCropA));
+  row("taught with context", "A->B", "crop", true, run_context(kIsolationOn, kCropB));
+  row("context, surface split", "A->B", "crop", true, run_context(kSurfaceSplit, kCropB));
 }
 
 void Summarise(const std::vector<Piece>& pieces, FurnitureSetReport* s) {
@@ -298,6 +324,9 @@ StatusOr<FurnitureEvalReport> EvaluateFurniture(const FurnitureEvalOptions& o) {
       ids.push_back(p.id);
     }
     set_reports[s]->isolation_b = MeasureCropIsolation(crops, ids, isolation);
+    CropEvalOptions split = isolation;
+    split.eval.pipeline.isolation.surfaces.enabled = true;
+    set_reports[s]->isolation_b_split = MeasureCropIsolation(crops, ids, split);
   }
   std::vector<Piece> all = std::move(pieces[0]);
   for (Piece& p : pieces[1]) {

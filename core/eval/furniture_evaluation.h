@@ -54,7 +54,8 @@ struct FurnitureEvalOptions {
 };
 
 struct FurnitureEvalRow {
-  std::string method;   // product | majority | primgeom | no-absolute-size | voxel-2cm
+  std::string method;   // product | majority | primgeom | no-absolute-size | voxel-2cm |
+                        // surface split
   std::string sensors;  // A->A | A->B
   std::string queried;  // crop | clean
   bool isolation = false;
@@ -68,7 +69,8 @@ struct FurnitureSetReport {
   std::map<std::string, int> label_counts;     // of the asked pieces
   double taught_points = 0, asked_points = 0;  // means, raw (before the voxel grid)
   double crop_share_a = 0, crop_share_b = 0;   // the piece's share of its crop, mean
-  IsolationSummary isolation_b;  // what isolation keeps of the B crops (crop_evaluation.h)
+  IsolationSummary isolation_b;        // what isolation keeps of the B crops (crop_evaluation.h)
+  IsolationSummary isolation_b_split;  // the same with the surface split (surface_split.h)
   std::vector<FurnitureEvalRow> rows;
   std::vector<std::string> wrong;  // product A->B crop with isolation: "truth -> answer xN"
 };

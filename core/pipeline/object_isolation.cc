@@ -132,7 +132,7 @@ Status IsolationConfig::Validate() const {
   if (!(cluster_tolerance_m > 0)) return fail("cluster_tolerance_m", "must be positive");
   if (!(min_cluster_fraction >= 0 && min_cluster_fraction <= 1))
     return fail("min_cluster_fraction", "must lie in [0, 1]");
-  return {};
+  return surfaces.Validate();
 }
 
 StatusOr<IsolatedObject> IsolateObject(const Points& points, const IsolationConfig& config) {

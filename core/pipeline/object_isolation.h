@@ -17,6 +17,7 @@
 #include <cstdint>
 
 #include "core/cloud.h"
+#include "core/pipeline/surface_split.h"
 #include "core/status.h"
 
 namespace affordance::core {
@@ -48,6 +49,9 @@ struct IsolationConfig {
   float min_cluster_fraction = 0.10f;  // kCentred: of the points left after plane removal
   std::size_t min_object_points = 30;
   std::uint32_t seed = 42;
+  // Before the steps above, an organized crop (its image patch) is split into surfaces and the
+  // ones that leave the box are dropped (surface_split.h; off by default).
+  SurfaceSplitConfig surfaces;
 
   // InvalidArgument "isolation.<key>: <why>" for the first key out of range.
   Status Validate() const;

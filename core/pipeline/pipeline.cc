@@ -12,7 +12,16 @@ Status PipelineConfig::Validate() const {
 
 StatusOr<Representation> Describe(const Cloud& cloud, const PipelineConfig& config) {
   Representation rep;
-  AFF_ASSIGN_OR_RETURN(rep.cloud, Preprocess(cloud, config.preprocess));
+  const IsolationConfig& isolation = config.isolation;
+  if (isolation.enabled && isolation.surfaces.enabled && cloud.organized()) {
+    AFF_ASSIGN_OR_RETURN(SurfaceSplit split, SplitSurfaces(cloud, isolation.surfaces));
+    Cloud object;
+    object.points = std::move(split.points);
+    object.width = static_cast<std::uint32_t>(object.points.size());
+    AFF_ASSIGN_OR_RETURN(rep.cloud, Preprocess(object, config.preprocess));
+  } else {
+    AFF_ASSIGN_OR_RETURN(rep.cloud, Preprocess(cloud, config.preprocess));
+  }
   if (config.isolation.enabled) {
     AFF_ASSIGN_OR_RETURN(IsolatedObject object, IsolateObject(rep.cloud, config.isolation));
     rep.cloud = std::move(object.points);

@@ -1,1 +1,2 @@
-list(APPEND AFFORDANCE_CORE_SOURCES pipeline/pipeline.cc pipeline/object_isolation.cc)
+list(APPEND AFFORDANCE_CORE_SOURCES pipeline/pipeline.cc pipeline/object_isolation.cc
+     pipeline/surface_split.cc)

@@ -50,6 +50,8 @@ std::vector<BadField> BadFields() {
        pipeline},
       {"pipeline.isolation.min_surround_sides",
        [](C& c) { c.pipeline.isolation.min_surround_sides = 5; }, pipeline},
+      {"pipeline.isolation.surfaces.normal_window_px",
+       [](C& c) { c.pipeline.isolation.surfaces.normal_window_px = 0; }, pipeline},
       {"learner.k", [](C& c) { c.learner.k = 0; }, learner},
       {"learner.similarity_config.icp_error_scale_m",
        [](C& c) { c.learner.similarity_config.icp_error_scale_m = 0; }, learner},
@@ -113,6 +115,28 @@ TEST(ConfigValidation, EachBadFieldIsNamedByItsKeyInTheFile) {
       EXPECT_TRUE(bad.part(server::DaemonConfig{}).ok()) << bad.key;
     }
   }
+}
+
+TEST(ConfigValidation, TheFurnitureProfileChangesOnlyItsThreeKeys) {
+  auto furniture = LoadDaemonConfigFile(std::string(PROJECT_SOURCE_DIR) + "/config/furniture.yaml");
+  ASSERT_TRUE(furniture.ok()) << furniture.status().ToString();
+  EXPECT_TRUE(ValidateDaemonConfig(*furniture).ok());
+  server::DaemonConfig expected;
+  EXPECT_FLOAT_EQ(furniture->pipeline.preprocess.voxel_leaf_m, 0.02f);
+  EXPECT_FALSE(furniture->pipeline.descriptor.absolute_size);
+  EXPECT_EQ(furniture->pipeline.isolation.max_background_planes, 2);
+  EXPECT_EQ(furniture->pipeline.isolation.surfaces.enabled,
+            expected.pipeline.isolation.surfaces.enabled);
+  EXPECT_EQ(furniture->learner.k, expected.learner.k);
+}
+
+TEST(ConfigValidation, TheSurfaceSplitKeysAreReadAndUnknownOnesRefused) {
+  auto parsed = ParseDaemonConfig(
+      "pipeline:\n  isolation:\n    surfaces:\n      enabled: true\n      normal_window_px: 3\n");
+  ASSERT_TRUE(parsed.ok()) << parsed.status().ToString();
+  EXPECT_TRUE(parsed->pipeline.isolation.surfaces.enabled);
+  EXPECT_EQ(parsed->pipeline.isolation.surfaces.normal_window_px, 3);
+  EXPECT_FALSE(ParseDaemonConfig("pipeline:\n  isolation:\n    surfaces:\n      window: 3\n").ok());
 }
 
 TEST(ConfigValidation, AFileWithABadValueIsRefusedByLoadAndValidate) {

@@ -4,3 +4,6 @@ affordance_add_test(object_isolation_test
 # Crops of the labelled mOSD learn frames (skipped without ../shared/data).
 affordance_add_test(crop_osd_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/crop_osd_test.cc
                     LIBS affordance_core)
+# Surface split of organized crops: synthetic patches and rendered furniture rooms.
+affordance_add_test(surface_split_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/surface_split_test.cc
+                    LIBS affordance_core)
