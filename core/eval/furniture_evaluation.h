@@ -15,7 +15,9 @@
 // Rows per set: the product pipeline with isolation off and on, A->A and A->B; the clean A->B
 // reference; baselines in the same run (always the most common taught label; the study's PrimGeom
 // similarity, thesis Section 4.2.2 method 3); and the choices issue 12 asks to measure (the
-// descriptor's absolute-size block off; a voxel leaf above both sensors' point spacing).
+// descriptor's absolute-size block off; a voxel leaf above both sensors' point spacing; the
+// surface split of the crops' image patches, core/pipeline/surface_split.h; teaching with context:
+// taught the crop of the first teaching view, so that taught and asked clouds look alike).
 #include <cstdint>
 #include <map>
 #include <string>
