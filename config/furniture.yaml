@@ -1,7 +1,8 @@
 # Furniture profile for affordanced: only the keys that differ from the defaults (every absent key
 # keeps its default, see config/affordanced.yaml). Chosen on the furniture LEARN rooms
 # (docs/EVALUATION.md "Furniture across sensors (SYNTHETIC)"); the defaults stay tuned for mOSD
-# table-top crops, which these keys would not serve.
+# table-top crops, which these keys would not serve. Teach with context: the pieces' box crops as
+# organized image patches, cut as the asked crops are (the surface split serves only then).
 pipeline:
   preprocess:
     voxel_leaf_m: 0.02        # one point per occupied voxel for the Kinect and the ToF camera
@@ -9,3 +10,5 @@ pipeline:
     absolute_size: false      # a box crop's extents are its box's, not the piece's
   isolation:
     max_background_planes: 2  # the floor and the wall behind the piece
+    surfaces:
+      enabled: true           # organized crops: the surfaces that leave the box are dropped

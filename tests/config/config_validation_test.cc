@@ -117,7 +117,7 @@ TEST(ConfigValidation, EachBadFieldIsNamedByItsKeyInTheFile) {
   }
 }
 
-TEST(ConfigValidation, TheFurnitureProfileChangesOnlyItsThreeKeys) {
+TEST(ConfigValidation, TheFurnitureProfileChangesOnlyItsFourKeys) {
   auto furniture = LoadDaemonConfigFile(std::string(PROJECT_SOURCE_DIR) + "/config/furniture.yaml");
   ASSERT_TRUE(furniture.ok()) << furniture.status().ToString();
   EXPECT_TRUE(ValidateDaemonConfig(*furniture).ok());
@@ -125,8 +125,9 @@ TEST(ConfigValidation, TheFurnitureProfileChangesOnlyItsThreeKeys) {
   EXPECT_FLOAT_EQ(furniture->pipeline.preprocess.voxel_leaf_m, 0.02f);
   EXPECT_FALSE(furniture->pipeline.descriptor.absolute_size);
   EXPECT_EQ(furniture->pipeline.isolation.max_background_planes, 2);
-  EXPECT_EQ(furniture->pipeline.isolation.surfaces.enabled,
-            expected.pipeline.isolation.surfaces.enabled);
+  EXPECT_TRUE(furniture->pipeline.isolation.surfaces.enabled);
+  EXPECT_EQ(furniture->pipeline.isolation.surfaces.normal_window_px,
+            expected.pipeline.isolation.surfaces.normal_window_px);
   EXPECT_EQ(furniture->learner.k, expected.learner.k);
 }
 
