@@ -11,10 +11,11 @@
 // breaks the surface where the sensor resolves it.
 // A detector's box holds its object whole, so a surface that reaches the patch's edge (within
 // border_px) runs on beyond the box: the floor, a wall, a neighbour. It is dropped, except the
-// surface at the patch's centre (a detector centres its box on the object; with a tight box the
-// object itself reaches the edge). Surfaces smaller than min_surface_pixels that reach the edge
-// are dropped with it; interior ones are kept. If fewer than min_object_points would remain, every
-// valid pixel is kept. Pure function of its input.
+// centre surface, the one with the most pixels in the patch's middle third (a detector centres its
+// box on the object; with a tight box the object itself reaches the edge). Surfaces inside the
+// patch are kept. If fewer than min_object_points would remain, every valid pixel is kept. Pure
+// function of its input. docs/EVALUATION.md "Surface split and teaching with context" measures it
+// on furniture crops: it does not resolve coplanar drawer fronts 6 mm apart at 1.4-3 m.
 #include <cstddef>
 
 #include "core/cloud.h"
