@@ -15,7 +15,9 @@
 // Rows per set: the product pipeline with isolation off and on, A->A and A->B; the clean A->B
 // reference; baselines in the same run (always the most common taught label; the study's PrimGeom
 // similarity, thesis Section 4.2.2 method 3); and the choices issue 12 asks to measure (the
-// descriptor's absolute-size block off; a voxel leaf above both sensors' point spacing).
+// descriptor's absolute-size block off; a voxel leaf above both sensors' point spacing; the
+// surface split of the crops' image patches, core/pipeline/surface_split.h; teaching with context:
+// taught the crop of the first teaching view, so that taught and asked clouds look alike).
 #include <cstdint>
 #include <map>
 #include <string>
@@ -54,7 +56,8 @@ struct FurnitureEvalOptions {
 };
 
 struct FurnitureEvalRow {
-  std::string method;   // product | majority | primgeom | no-absolute-size | voxel-2cm
+  std::string method;   // product | majority | primgeom | no-absolute-size | voxel-2cm |
+                        // surface split
   std::string sensors;  // A->A | A->B
   std::string queried;  // crop | clean
   bool isolation = false;
@@ -68,7 +71,8 @@ struct FurnitureSetReport {
   std::map<std::string, int> label_counts;     // of the asked pieces
   double taught_points = 0, asked_points = 0;  // means, raw (before the voxel grid)
   double crop_share_a = 0, crop_share_b = 0;   // the piece's share of its crop, mean
-  IsolationSummary isolation_b;  // what isolation keeps of the B crops (crop_evaluation.h)
+  IsolationSummary isolation_b;        // what isolation keeps of the B crops (crop_evaluation.h)
+  IsolationSummary isolation_b_split;  // the same with the surface split (surface_split.h)
   std::vector<FurnitureEvalRow> rows;
   std::vector<std::string> wrong;  // product A->B crop with isolation: "truth -> answer xN"
 };
