@@ -172,6 +172,7 @@ scene:                        # ClassifyScene: a whole frame -> the objects on t
     max_gap_pixels: 120
     min_votes: 12
     max_bend_deg: 25.0        # a surface must run on straight across the occluder (0 = off)
+  reproject_unorganized: true # a Kinect frame without its image layout is put back on its pixels
   min_object_points: 300      # full-resolution input points per object
   max_object_points: 200000
   random_seed: 42

@@ -356,6 +356,7 @@ void ReadScene(MapReader m, core::SceneConfig* s) {
   occlusion.Int("min_votes", &s->occlusion_min_votes);
   occlusion.Float("max_bend_deg", &s->occlusion_max_bend_deg);
   occlusion.Finish();
+  m.Bool("reproject_unorganized", &s->reproject_unorganized);
   m.Int("min_object_points", &s->min_object_points);
   m.Int("max_object_points", &s->max_object_points);
   m.Unsigned("random_seed", &s->seed);

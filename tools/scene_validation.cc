@@ -110,6 +110,7 @@ const std::map<std::string, Setter>& Setters() {
       {"containment_margin_m", Field(&SceneConfig::containment_margin_m)},
       {"containment_support_tolerance_m", Field(&SceneConfig::containment_support_tolerance_m)},
       {"min_object_points", Field(&SceneConfig::min_object_points)},
+      {"reproject_unorganized", Field(&SceneConfig::reproject_unorganized)},
   };
   return setters;
 }

@@ -9,6 +9,7 @@
 #include "core/scene/containment_merge.h"
 #include "core/scene/convex_segments.h"
 #include "core/scene/depth_edges.h"
+#include "core/scene/image_reprojection.h"
 #include "core/scene/occlusion_merge.h"
 #include "core/scene/plane_ransac.h"
 #include "core/scene/support_contact.h"
@@ -108,6 +109,18 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
   }
   if (cloud.points.size() > 0xffffffffu) return ResourceExhausted("cloud too large");
   LapClock clock;
+  if (!cloud.organized() && config.reproject_unorganized) {
+    if (const auto frame = scene_internal::ReprojectToImage(cloud)) {
+      const double reprojection_ms = clock.Lap();
+      AFF_ASSIGN_OR_RETURN(SceneSegmentation result, SegmentScene(frame->image, config));
+      for (SceneObject& object : result.objects) {  // pixels -> the caller's indices
+        for (std::uint32_t& i : object.indices) i = frame->source[i];
+        std::sort(object.indices.begin(), object.indices.end());
+      }
+      result.profile.voxel_grid_ms += reprojection_ms;
+      return result;
+    }
+  }
   const Points& points = cloud.points;
   std::vector<std::uint32_t> valid;
   valid.reserve(points.size());

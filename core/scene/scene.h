@@ -93,6 +93,11 @@ struct SceneConfig {
   // learn frames plus SYNTHETIC crowded scenes with books and lying cans (docs/EVALUATION.md
   // "Raw scenes"); occlusion_support_tolerance_m changed nothing there and stays off.
   float containment_support_tolerance_m = 0.01f;
+  // An unorganized single-view Kinect frame is first put back on its 640x480 pixel grid
+  // (core/scene/image_reprojection.h), so the depth edges and the occlusion merge run on it; a
+  // cloud that does not re-project (other intrinsics, resampled, several views) is segmented
+  // unorganized.
+  bool reproject_unorganized = true;
   int min_object_points = 300;  // full-resolution input points per object
   int max_object_points = 200000;
   std::uint32_t seed = 42;  // RANSAC: the result is deterministic for a given seed

@@ -25,3 +25,7 @@ affordance_add_test(scene_validation_test
 affordance_add_test(scene_voxel_grid_test
                     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scene_voxel_grid_test.cc
                     LIBS affordance_core)
+# Unorganized frames put back on their pixel grid (a real mOSD frame, skipped without ../shared/data).
+affordance_add_test(scene_image_reprojection_test
+                    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scene_image_reprojection_test.cc
+                    LIBS affordance_core)

@@ -45,6 +45,7 @@ TEST(SceneConfig, ShippedFileStatesTheDefaults) {
   EXPECT_EQ(s.depth_edge_sigmas, d.depth_edge_sigmas);
   EXPECT_EQ(s.depth_edge_fraction, d.depth_edge_fraction);
   EXPECT_EQ(s.absorb_by_colour, d.absorb_by_colour);
+  EXPECT_EQ(s.reproject_unorganized, d.reproject_unorganized);
   EXPECT_EQ(s.min_object_points, d.min_object_points);
   EXPECT_EQ(s.max_object_points, d.max_object_points);
   EXPECT_EQ(s.seed, d.seed);
