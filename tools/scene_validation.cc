@@ -94,6 +94,7 @@ const std::map<std::string, Setter>& Setters() {
       {"min_segment_voxels", Field(&SceneConfig::min_segment_voxels)},
       {"junction_colour_distance", Field(&SceneConfig::junction_colour_distance)},
       {"junction_chromaticity", Field(&SceneConfig::junction_chromaticity)},
+      {"junction_colour_convex_deg", Field(&SceneConfig::junction_colour_convex_deg)},
       {"depth_edge_sigmas", Field(&SceneConfig::depth_edge_sigmas)},
       {"absorb_by_colour", Field(&SceneConfig::absorb_by_colour)},
       {"depth_edge_fraction", Field(&SceneConfig::depth_edge_fraction)},

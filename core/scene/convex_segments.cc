@@ -188,8 +188,13 @@ std::vector<std::vector<std::uint32_t>> ConvexSegments(const Points& points,
 
   UnionFind components(patches);
   const float concave_cos = std::cos(o.concave_angle_deg * static_cast<float>(M_PI) / 180.0f);
+  const float crease_cos =
+      o.colour_cut_convex_deg > 0
+          ? std::cos(o.colour_cut_convex_deg * static_cast<float>(M_PI) / 180.0f)
+          : -2.0f;  // off: no junction is a crease
   std::vector<std::uint32_t> stamp(n, 0);
   std::uint32_t stamp_value = 0;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> creases, apart;  // patch pairs
   for (const auto& [key, junction] : junctions) {
     const auto pa = static_cast<std::uint32_t>(key >> 32);
     const auto pb = static_cast<std::uint32_t>(key & 0xffffffffu);
@@ -197,13 +202,31 @@ std::vector<std::vector<std::uint32_t>> ConvexSegments(const Points& points,
                                  o.strip_hops, &stamp, ++stamp_value);
     const Strip b = MeasureStrip(junction.in_b, pb, patch, adj, points, colours, frame,
                                  o.strip_hops, &stamp, ++stamp_value);
-    if (!colours.empty() && o.junction_colour_distance > 0 &&
-        (a.colour - b.colour).norm() > o.junction_colour_distance) {
-      continue;  // a colour edge
-    }
-    const bool smooth = a.normal.dot(b.normal) >= concave_cos;
+    const float cos_between = a.normal.dot(b.normal);
+    const bool smooth = cos_between >= concave_cos;
     const bool convex = (a.normal - b.normal).dot(a.centroid - b.centroid) >= 0;
-    if (smooth || convex) components.Union(pa, pb);
+    const bool colour_edge = !colours.empty() && o.junction_colour_distance > 0 &&
+                             (a.colour - b.colour).norm() > o.junction_colour_distance;
+    if (colour_edge && convex && cos_between < crease_cos) {
+      creases.push_back({pa, pb});
+    } else if ((colour_edge && smooth) || !(smooth || convex)) {
+      apart.push_back({pa, pb});  // a colour edge within one surface, or a concave edge
+    } else if (!colour_edge) {
+      components.Union(pa, pb);
+    }
+  }
+  // A colour crease joins its two sides unless their components also meet at a colour edge
+  // within one surface (two faces side by side) or at a concave edge (one body against another):
+  // then the crease is where two bodies meet (a box's top beside another box's front), not one
+  // body's printed faces.
+  for (const auto& [pa, pb] : creases) {
+    const std::uint32_t ra = components.Find(pa), rb = components.Find(pb);
+    if (ra == rb) continue;
+    const bool kept_apart = std::any_of(apart.begin(), apart.end(), [&](const auto& cut) {
+      const std::uint32_t x = components.Find(cut.first), y = components.Find(cut.second);
+      return (x == ra && y == rb) || (x == rb && y == ra);
+    });
+    if (!kept_apart) components.Union(pa, pb);
   }
 
   // Components and their sizes, then absorb the small ones into their best-linked neighbour.

@@ -32,6 +32,12 @@ struct ConvexSegmentOptions {
   // With colours: a junction whose strips' mean colours differ by more than this (0..255 RGB
   // distance) is cut whatever its shape (two stacked books of different covers); 0 = off.
   float junction_colour_distance = 0.0f;
+  // If > 0: a colour edge where the junction is convex and its normals differ by more than this
+  // is a crease: one body's differently printed faces (a box's printed side and its plain top, a
+  // mug's rim). A crease joins its two sides unless their components also meet at a colour edge
+  // within one smooth surface or at a concave edge: where touching or stacked bodies meet, some
+  // junction between them is flat or concave (a low box against a taller one).
+  float colour_cut_convex_deg = 0.0f;
   // With colours and a colour distance: a small component is absorbed only by a neighbour whose
   // colour along their junction is within junction_colour_distance of its own mean.
   bool absorb_by_colour = false;

@@ -196,6 +196,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     options.strip_hops = config.junction_strip_hops;
     options.min_segment_voxels = config.min_segment_voxels;
     options.junction_colour_distance = config.junction_colour_distance;
+    options.colour_cut_convex_deg = config.junction_colour_convex_deg;
     options.absorb_by_colour = config.absorb_by_colour;
     std::vector<Eigen::Vector3f> junction_colour = colour;
     if (config.junction_chromaticity) {  // shading-invariant: 255 * rgb / (r + g + b)
@@ -298,6 +299,8 @@ Status SceneConfig::Validate() const {
   if (!(cluster_tolerance_m > 0)) return fail("clustering.tolerance_m", "must be positive");
   if (!(max_colour_distance >= 0)) return fail("clustering.max_colour_distance", "must be >= 0");
   if (!(junction_colour_distance >= 0)) return fail("junction_colour_distance", "must be >= 0");
+  if (!(junction_colour_convex_deg >= 0 && junction_colour_convex_deg < 180))
+    return fail("clustering.junction_colour_convex_deg", "must be in [0, 180)");
   if (!(depth_edge_sigmas >= 0) || !(depth_edge_fraction >= 0 && depth_edge_fraction < 1))
     return fail("depth_edge", "needs sigmas >= 0 and a fraction in [0, 1)");
   if (split_concave) {

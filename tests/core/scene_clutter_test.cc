@@ -210,5 +210,42 @@ TEST(SceneClutter, TouchingPairIsSplitAtTheDepthEdge) {
   EXPECT_EQ(Score(flush, config).under_segmented, Score(flush, no_edges).under_segmented);
 }
 
+TEST(SceneClutter, APrintedBoxStaysWholeAcrossItsConvexColourCrease) {
+  // One box whose sides are printed red and whose top is plain blue (a 2 mm lid of its footprint,
+  // the same ground-truth object): the colour edge runs along a convex 90-degree crease.
+  Box body = Make(0, 0.75f, 0, 0.20f, 0.14f, 0.10f, 0xd03020);
+  Box lid = Make(0, 0.75f, 0.10f, 0.20f, 0.14f, 0.002f, 0x2040d0);
+  body.object = lid.object = 1;
+  const Cloud printed = RenderFrame({body, lid});
+  SceneConfig config;
+  config.junction_colour_convex_deg = 45;
+  config.merge_contained = false;  // it would also join the top to the sides below it
+  const SegmentationMetrics whole = Score(printed, config);
+  EXPECT_EQ(whole.gt_objects, 1);
+  EXPECT_EQ(whole.recovered, 1);
+  EXPECT_EQ(whole.over_segmented, 0);
+  EXPECT_EQ(whole.false_positives, 0);
+  ASSERT_EQ(whole.best_iou.size(), 1u);
+  EXPECT_GT(whole.best_iou[0], 0.9);
+  SceneConfig cut_everywhere = config;
+  cut_everywhere.junction_colour_convex_deg = 0;
+  EXPECT_EQ(Score(printed, cut_everywhere).over_segmented, 1);
+
+  // Where two bodies meet the colour edge is not only a convex crease, and it is still cut: a
+  // lower box against a taller one set 2 cm back, and the stacked books of different covers.
+  const Cloud side_by_side = RenderFrame({Make(-0.06f, 0.75f, 0, 0.12f, 0.14f, 0.08f, 0xd03020),
+                                          Make(0.06f, 0.77f, 0, 0.12f, 0.14f, 0.10f, 0x2040d0)});
+  SceneConfig shape_and_colour = config;
+  shape_and_colour.depth_edge_sigmas = 0;
+  const SegmentationMetrics apart = Score(side_by_side, shape_and_colour);
+  EXPECT_EQ(apart.recovered, 2);
+  EXPECT_EQ(apart.under_segmented, 0);
+  const Cloud books = RenderFrame({Make(0, 0.75f, 0, 0.26f, 0.20f, 0.03f, 0xd03020),
+                                   Make(0.01f, 0.77f, 0.03f, 0.22f, 0.16f, 0.03f, 0x2040d0)});
+  const SegmentationMetrics stacked = Score(books, shape_and_colour);
+  EXPECT_EQ(stacked.recovered, 2);
+  EXPECT_EQ(stacked.under_segmented, 0);
+}
+
 }  // namespace
 }  // namespace affordance::core
