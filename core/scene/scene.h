@@ -59,8 +59,10 @@ struct SceneConfig {
   // differently keep the same chromaticity.
   bool junction_chromaticity = true;
   // If > 0: colour edges are not cut at convex creases sharper than this (degrees between the
-  // faces' normals; core/scene/convex_segments.h): one body's differently printed faces.
-  float junction_colour_convex_deg = 0.0f;
+  // faces' normals; core/scene/convex_segments.h): one body's differently printed faces. 45 was
+  // chosen on the learn frames plus the SYNTHETIC scenes (cross-validated by frame; 4 of 5 folds;
+  // docs/EVALUATION.md "Raw scenes: parameters chosen on the learn frames").
+  float junction_colour_convex_deg = 45.0f;
   // Small pieces (min_segment_voxels) join only a neighbour of their colour (the colour cut's
   // distance and space). This, depth_edge_sigmas and occlusion_max_bend_deg were chosen on the
   // learn frames plus SYNTHETIC crowded scenes (tools/scene_validation --synthetic 60;

@@ -218,7 +218,7 @@ TEST(SceneClutter, APrintedBoxStaysWholeAcrossItsConvexColourCrease) {
   body.object = lid.object = 1;
   const Cloud printed = RenderFrame({body, lid});
   SceneConfig config;
-  config.junction_colour_convex_deg = 45;
+  ASSERT_GT(config.junction_colour_convex_deg, 0);
   config.merge_contained = false;  // it would also join the top to the sides below it
   const SegmentationMetrics whole = Score(printed, config);
   EXPECT_EQ(whole.gt_objects, 1);
