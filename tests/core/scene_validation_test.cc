@@ -1,7 +1,7 @@
 // Regression guard on the 25 held-out mOSD validation frames (../shared/data/osd/validation,
 // report-only data: nothing is tuned here). Fails when the default SceneConfig recovers fewer
 // validation objects at IoU >= 0.5 than the figure published in docs/EVALUATION.md
-// ("Raw scenes: validation": 171 of 203) or leaves more than its 14 under-segmented ones.
+// ("Raw scenes: validation": 174 of 203) or leaves more than its 12 under-segmented ones.
 // Skipped without the data.
 #include <gtest/gtest.h>
 
@@ -37,8 +37,8 @@ TEST(SceneValidation, RecallOnHeldOutFramesDoesNotDrop) {
     total.Add(EvaluateSegmentation(cloud->label, *objects));
   }
   EXPECT_EQ(total.gt_objects, 203);
-  EXPECT_GE(total.recovered, 171) << "recall@0.5 " << total.recall();
-  EXPECT_LE(total.under_segmented, 14);
+  EXPECT_GE(total.recovered, 174) << "recall@0.5 " << total.recall();
+  EXPECT_LE(total.under_segmented, 12);
 }
 
 }  // namespace
