@@ -9,6 +9,7 @@
 #include "core/scene/containment_merge.h"
 #include "core/scene/convex_segments.h"
 #include "core/scene/depth_edges.h"
+#include "core/scene/image_reprojection.h"
 #include "core/scene/occlusion_merge.h"
 #include "core/scene/plane_ransac.h"
 #include "core/scene/support_contact.h"
@@ -108,6 +109,18 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
   }
   if (cloud.points.size() > 0xffffffffu) return ResourceExhausted("cloud too large");
   LapClock clock;
+  if (!cloud.organized() && config.reproject_unorganized) {
+    if (const auto frame = scene_internal::ReprojectToImage(cloud)) {
+      const double reprojection_ms = clock.Lap();
+      AFF_ASSIGN_OR_RETURN(SceneSegmentation result, SegmentScene(frame->image, config));
+      for (SceneObject& object : result.objects) {  // pixels -> the caller's indices
+        for (std::uint32_t& i : object.indices) i = frame->source[i];
+        std::sort(object.indices.begin(), object.indices.end());
+      }
+      result.profile.voxel_grid_ms += reprojection_ms;
+      return result;
+    }
+  }
   const Points& points = cloud.points;
   std::vector<std::uint32_t> valid;
   valid.reserve(points.size());
@@ -183,6 +196,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     options.strip_hops = config.junction_strip_hops;
     options.min_segment_voxels = config.min_segment_voxels;
     options.junction_colour_distance = config.junction_colour_distance;
+    options.colour_cut_convex_deg = config.junction_colour_convex_deg;
     options.absorb_by_colour = config.absorb_by_colour;
     std::vector<Eigen::Vector3f> junction_colour = colour;
     if (config.junction_chromaticity) {  // shading-invariant: 255 * rgb / (r + g + b)
@@ -285,6 +299,8 @@ Status SceneConfig::Validate() const {
   if (!(cluster_tolerance_m > 0)) return fail("clustering.tolerance_m", "must be positive");
   if (!(max_colour_distance >= 0)) return fail("clustering.max_colour_distance", "must be >= 0");
   if (!(junction_colour_distance >= 0)) return fail("junction_colour_distance", "must be >= 0");
+  if (!(junction_colour_convex_deg >= 0 && junction_colour_convex_deg < 180))
+    return fail("clustering.junction_colour_convex_deg", "must be in [0, 180)");
   if (!(depth_edge_sigmas >= 0) || !(depth_edge_fraction >= 0 && depth_edge_fraction < 1))
     return fail("depth_edge", "needs sigmas >= 0 and a fraction in [0, 1)");
   if (split_concave) {

@@ -58,6 +58,11 @@ struct SceneConfig {
   // Compare chromaticity (255 * rgb / (r + g + b)) instead of RGB: faces of one box lit
   // differently keep the same chromaticity.
   bool junction_chromaticity = true;
+  // If > 0: colour edges are not cut at convex creases sharper than this (degrees between the
+  // faces' normals; core/scene/convex_segments.h): one body's differently printed faces. 45 was
+  // chosen on the learn frames plus the SYNTHETIC scenes (cross-validated by frame; 4 of 5 folds;
+  // docs/EVALUATION.md "Raw scenes: parameters chosen on the learn frames").
+  float junction_colour_convex_deg = 45.0f;
   // Small pieces (min_segment_voxels) join only a neighbour of their colour (the colour cut's
   // distance and space). This, depth_edge_sigmas and occlusion_max_bend_deg were chosen on the
   // learn frames plus SYNTHETIC crowded scenes (tools/scene_validation --synthetic 60;
@@ -93,6 +98,11 @@ struct SceneConfig {
   // learn frames plus SYNTHETIC crowded scenes with books and lying cans (docs/EVALUATION.md
   // "Raw scenes"); occlusion_support_tolerance_m changed nothing there and stays off.
   float containment_support_tolerance_m = 0.01f;
+  // An unorganized single-view Kinect frame is first put back on its 640x480 pixel grid
+  // (core/scene/image_reprojection.h), so the depth edges and the occlusion merge run on it; a
+  // cloud that does not re-project (other intrinsics, resampled, several views) is segmented
+  // unorganized.
+  bool reproject_unorganized = true;
   int min_object_points = 300;  // full-resolution input points per object
   int max_object_points = 200000;
   std::uint32_t seed = 42;  // RANSAC: the result is deterministic for a given seed
