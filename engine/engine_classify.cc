@@ -1,6 +1,7 @@
 // KnowledgeEngine: the calls that read the knowledge base to answer a query (Classify,
 // ClassifyScene).
 #include <algorithm>
+#include <cmath>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -146,8 +147,13 @@ core::StatusOr<SceneResult> KnowledgeEngine::ClassifyScene(const core::Cloud& cl
     stage_sum += timing.preprocess_ms + timing.describe_ms;
   }
   if (stage_sum > result.describe_ms) {  // threads overlapped: shares of the phase's wall time
-    result.preprocess_ms *= result.describe_ms / stage_sum;
-    result.features_ms *= result.describe_ms / stage_sum;
+    // The features' share is what is left of the phase, so the two never sum past it (scaling
+    // both would, by a rounding).
+    result.preprocess_ms =
+        std::min(result.describe_ms, result.preprocess_ms * (result.describe_ms / stage_sum));
+    result.features_ms = std::max(0.0, result.describe_ms - result.preprocess_ms);
+    while (result.features_ms > 0 && result.preprocess_ms + result.features_ms > result.describe_ms)
+      result.features_ms = std::nextafter(result.features_ms, 0.0);
   }
 
   std::vector<std::optional<core::StatusOr<core::Classification>>> classifications(n);
