@@ -16,6 +16,7 @@ def load(name):
 crops = load("crops")
 crops_validation = load("crops_validation")
 crops_centred = load("crops_centred")
+crops_closed = load("crops_closed")
 sensors = [(n, t, load(n)) for n, t in (
     ("sensors", "30 deg aside, 1 cm VoxelGrid"),
     ("sensors_60", "60 deg aside, 1 cm VoxelGrid"),
@@ -43,6 +44,15 @@ if crops:
     for q in ("clean", "crop"):
         print("| %s | %s | %s |" % (q, cells(rows[(q, False)]), cells(rows[(q, True)]))
               + (" %s |" % cells(centred[q]) if centred else ""))
+    closed = {(r["queried"], r["isolation"]): r for r in crops_closed["rows"]} \
+        if crops_closed else {}
+    if closed:
+        for q in ("clean", "crop"):
+            print("| %s, open set off (`--no-open-set`) | %s | %s |" % (
+                q, cells(closed[(q, False)]), cells(closed[(q, True)])) + (" |" if centred else ""))
+    print("\nThe rows without a note are the daemon's defaults, open set on: an `unknown` answer "
+          "counts as wrong. Wrong answers of the default rows: %s." % (
+              ", ".join(crops.get("wrong", [])) or "none"))
     print("\nWhat isolation keeps of each crop (1 cm voxels; ground truth = the label of the "
           "nearest raw point). The validation column (25 held-out mOSD frames, every object, "
           "`affordance eval --crop-frames ../shared/data/osd/validation/frames.csv`) measures "
@@ -84,14 +94,29 @@ if crops:
           "removed (an object an occluder cut in two stays whole): 99.0% / 93.8% keeping the "
           "cluster nearest the crop centre, 97.9% / 95.8% keeping the largest. The 5%-of-inliers-"
           "per-side and 0.35 object-to-plane guards: 100.0% / 95.8% (nearest), 100.0% / 96.9% "
-          "(largest, the default). All chosen on the figures of the table above: tuning figures.\n")
-    print("**Goals.** Crop accuracy >= 0.95: 96.9% on the learn frames (a tuning figure). Within 2 "
-          "points of the clean cut-outs of the same split (100.0%): not met, 3.1 points short (3 "
-          "crops of 96 wrong). A clean cut-out does not get worse (100.0% with and without "
-          "isolation; the default 5-fold CV on labeled.csv stays at 99.0%). On the held-out "
-          "validation frames isolation keeps crops 63% pure (from 49%): crowded scenes, where "
-          "neighbours touch the object, are where it falls short; joining it with the scene "
-          "segmentation's convexity cuts is the next step.\n")
+          "(largest, the default). All chosen on the figures of the table above, with the open set "
+          "off (it came later): tuning figures.\n")
+    crop_on, clean_on = rows[("crop", True)], rows[("clean", True)]
+    goal = lambda r: "met" if r["accuracy"] >= 0.95 else "not met"
+    within = lambda a, b: "met" if b["accuracy"] - a["accuracy"] <= 0.02 else \
+        "not met, %.1f points short" % (100 * (b["accuracy"] - a["accuracy"] - 0.02))
+    print("**Goals** (learn frames: tuning figures). Crop accuracy >= 0.95 with the defaults "
+          "(open set on): %.1f%%, %s. Within 2 points of the clean cut-outs of the same split "
+          "(%.1f%%): %s." % (100 * crop_on["accuracy"], goal(crop_on), 100 * clean_on["accuracy"],
+                             within(crop_on, clean_on)), end="")
+    if closed:
+        crop_c, clean_c = closed[("crop", True)], closed[("clean", True)]
+        print(" With the open set off: %.1f%% (%s), against %.1f%% clean (%s)." % (
+            100 * crop_c["accuracy"], goal(crop_c), 100 * clean_c["accuracy"],
+            within(crop_c, clean_c)), end="")
+    print(" What isolation leaves of the table and the neighbours makes a crop look unlike the "
+          "clean instances the base holds, and the open set answers `unknown`: the crops need "
+          "the novelty test to be calibrated on what isolation leaves (or isolation to leave "
+          "less), not a looser threshold. On the held-out validation frames isolation keeps "
+          "crops %.0f%% pure (from %.0f%%): crowded scenes, where neighbours touch the object, "
+          "are where it falls short.\n" % (
+              100 * (crops_validation or crops)["precision"],
+              100 * (crops_validation or crops)["crop_precision"]))
 if sensors:
     print("### Other views and other sensors (SYNTHETIC views of real objects)\n")
     first = sensors[0][2]
