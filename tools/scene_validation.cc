@@ -15,11 +15,16 @@
 // touching, stacked and occluding boxes and cylinders, painted, the Kinect noise model; seeds
 // S .. S+N-1 of --seed S) to the tuning set: the grid and the folds then run on learn + synthetic
 // frames, and the tables report them as their own set. Validation frames stay report-only.
+// --containers N adds N more, with open containers (mugs, pots, bowls, some holding a ball; seeds
+// S .. S+N-1 of --container-seed S, 2000 unless given), as the set "containers".
 //
 // usage: scene_validation --learn DIR --validation FRAMES.csv [--json FILE]
 //          [--methods ours,tabletop,lccp,lccp_ec_sc] [--variant NAME:key=value,...]...
-//          [--grid key=v1,v2,...]... [--cv K] [--synthetic N [--seed S]] [--per-frame]
-//          [--dump DIR]
+//          [--grid key=v1,v2,...]... [--cv K] [--synthetic N [--seed S]]
+//          [--containers N [--container-seed S]] [--per-frame] [--dump DIR] [--explain]
+//
+// --explain prints, for the first method, every object it misses or splits: what it is (on
+// generated frames) and which segments hold how much of it.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -48,7 +53,7 @@ using affordance::core::SegmentationMetrics;
 namespace fs = std::filesystem;
 
 struct Frame {
-  std::string path, set, group;  // set: learn | synthetic | validation
+  std::string path, set, group;  // set: learn | synthetic | containers | validation
   std::uint64_t seed = 0;        // synthetic frames: the scene's seed (no path)
 };
 
@@ -112,6 +117,8 @@ const std::map<std::string, Setter>& Setters() {
       {"containment_support_tolerance_m", Field(&SceneConfig::containment_support_tolerance_m)},
       {"min_object_points", Field(&SceneConfig::min_object_points)},
       {"reproject_unorganized", Field(&SceneConfig::reproject_unorganized)},
+      {"merge_rims", Field(&SceneConfig::merge_rims)},
+      {"rim_min_coverage_deg", Field(&SceneConfig::rim_min_coverage_deg)},
   };
   return setters;
 }
@@ -222,19 +229,32 @@ affordance::core::TabletopSceneConfig CrowdedScene() {
   return c;
 }
 
-std::vector<Frame> SyntheticFrames(int count, std::uint64_t seed) {
+// The crowded scenes with open containers: most round objects are mugs, pots or bowls, and some
+// of those hold a ball.
+affordance::core::TabletopSceneConfig CrowdedSceneWithContainers() {
+  affordance::core::TabletopSceneConfig c = CrowdedScene();
+  c.container_probability = 0.7f;
+  c.contents_probability = 0.4f;
+  return c;
+}
+
+// `set` is "synthetic" or "containers".
+std::vector<Frame> SyntheticFrames(int count, std::uint64_t seed, const std::string& set) {
   std::vector<Frame> frames;
   for (int k = 0; k < count; ++k) {
-    frames.push_back({"synthetic-" + std::to_string(seed + k), "synthetic", "", seed + k});
+    frames.push_back({set + "-" + std::to_string(seed + k), set, "", seed + k});
   }
   return frames;
 }
 
 // Generated scene with its truth in the mOSD convention (1 the table, object id * 10).
-bool Generate(std::uint64_t seed, Cloud* cloud) {
-  auto scene = affordance::core::GenerateTabletopScene(CrowdedScene(), seed);
+// `kinds`: per id - 1, what the generator placed ("table", "box", "mug", ...).
+bool Generate(std::uint64_t seed, bool containers, Cloud* cloud, std::vector<std::string>* kinds) {
+  auto scene = affordance::core::GenerateTabletopScene(
+      containers ? CrowdedSceneWithContainers() : CrowdedScene(), seed);
   if (!scene.ok()) return false;
   *cloud = std::move(scene->cloud);
+  *kinds = std::move(scene->labels);
   // Objects almost hidden (fewer visible points than SceneConfig's min_object_points) are left
   // unlabelled: no method keeps them, as mOSD's annotators left slivers out.
   std::map<std::uint32_t, int> visible;
@@ -244,8 +264,10 @@ bool Generate(std::uint64_t seed, Cloud* cloud) {
   return true;
 }
 
-bool Load(const Frame& frame, Cloud* cloud) {
-  if (frame.set == "synthetic") return Generate(frame.seed, cloud);
+bool Load(const Frame& frame, Cloud* cloud, std::vector<std::string>* kinds) {
+  kinds->clear();
+  if (frame.set == "synthetic" || frame.set == "containers")
+    return Generate(frame.seed, frame.set == "containers", cloud, kinds);
   auto read = affordance::core::ReadCloudFile(frame.path);
   if (!read.ok() || read->label.size() != read->points.size()) return false;
   *cloud = std::move(read).value();
@@ -294,6 +316,46 @@ void DumpPicture(const Cloud& cloud, const affordance::tools::Segments& segments
   }
 }
 
+// For --explain: every ground-truth object not recovered or split (two segments holding >= 10% of
+// it, the metric's over-segmentation), with what it is (generated frames) and the share of its
+// points each segment holds, largest first, and whether that segment also holds another object.
+void Explain(const std::string& frame, const Cloud& cloud, const std::vector<std::string>& kinds,
+             const affordance::tools::Segments& segments) {
+  std::map<std::uint32_t, std::map<std::size_t, int>> held;  // object -> segment -> points
+  std::map<std::uint32_t, int> size;
+  std::vector<std::map<std::uint32_t, int>> holds(segments.size());
+  for (std::uint32_t l : cloud.label)
+    if (l >= 10) ++size[l / 10];
+  for (std::size_t s = 0; s < segments.size(); ++s) {
+    for (std::uint32_t i : segments[s]) {
+      const std::uint32_t l = i < cloud.label.size() ? cloud.label[i] : 0;
+      if (l >= 10) ++held[l / 10][s], ++holds[s][l / 10];
+    }
+  }
+  for (const auto& [id, n] : size) {
+    std::vector<std::pair<int, std::size_t>> shares;
+    for (const auto& [s, k] : held[id]) shares.push_back({k, s});
+    std::sort(shares.rbegin(), shares.rend());
+    const int split = static_cast<int>(std::count_if(
+        shares.begin(), shares.end(), [&](const auto& x) { return x.first >= 0.1 * n; }));
+    const double iou =
+        shares.empty()
+            ? 0
+            : static_cast<double>(shares[0].first) /
+                  static_cast<double>(segments[shares[0].second].size() + n - shares[0].first);
+    if (split < 2 && iou >= 0.5) continue;
+    std::printf("explain %s object %u %s points %d iou %.2f%s:", frame.c_str(), id,
+                id - 1 < kinds.size() ? kinds[id - 1].c_str() : "?", n, iou,
+                split >= 2 ? " OVER" : "");
+    for (std::size_t k = 0; k < shares.size() && k < 4; ++k) {
+      const std::size_t s = shares[k].second;
+      std::printf(" [%.0f%% of it, segment %zu pts%s]", 100.0 * shares[k].first / n,
+                  segments[s].size(), holds[s].size() > 1 ? " +others" : "");
+    }
+    std::printf("\n");
+  }
+}
+
 // CPU time of this thread: one core's cost, unaffected by other processes sharing the machine.
 double ThreadCpuMs() {
   timespec t{};
@@ -305,11 +367,12 @@ double ThreadCpuMs() {
 using Results = std::vector<std::vector<FrameResult>>;
 
 Results Run(const std::vector<Frame>& frames, const std::vector<Method>& methods, bool per_frame,
-            const std::string& dump_dir = "") {
+            const std::string& dump_dir = "", bool explain = false) {
   Results results(methods.size(), std::vector<FrameResult>(frames.size()));
   for (std::size_t f = 0; f < frames.size(); ++f) {
     Cloud cloud;
-    if (!Load(frames[f], &cloud)) {
+    std::vector<std::string> kinds;
+    if (!Load(frames[f], &cloud, &kinds)) {
       std::fprintf(stderr, "scene_validation: cannot read %s with labels\n",
                    frames[f].path.c_str());
       std::exit(1);
@@ -323,6 +386,8 @@ Results Run(const std::vector<Frame>& frames, const std::vector<Method>& methods
         DumpPicture(cloud, segments,
                     dump_dir + "/" + fs::path(frames[f].path).stem().string() + ".ppm");
       }
+      if (m == 0 && explain)
+        Explain(fs::path(frames[f].path).filename().string(), cloud, kinds, segments);
     }
     if (per_frame) {
       for (std::size_t m = 0; m < methods.size(); ++m) {
@@ -411,9 +476,9 @@ std::size_t BestOn(const Results& r, const std::vector<std::size_t>& frames) {
 int main(int argc, char** argv) {
   std::string learn_dir, validation_csv, json_path, methods_arg = "ours,tabletop,lccp";
   std::vector<std::string> variants, grids;
-  int cv = 0, synthetic = 0;
-  std::uint64_t synthetic_seed = 1;
-  bool per_frame = false;
+  int cv = 0, synthetic = 0, containers = 0;
+  std::uint64_t synthetic_seed = 1, container_seed = 2000;
+  bool per_frame = false, explain = false;
   std::string dump_dir;
   std::string lccp_settings;
   for (int i = 1; i < argc; ++i) {
@@ -443,18 +508,24 @@ int main(int argc, char** argv) {
       synthetic = std::atoi(next().c_str());
     else if (a == "--seed")
       synthetic_seed = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "--containers")
+      containers = std::atoi(next().c_str());
+    else if (a == "--container-seed")
+      container_seed = std::strtoull(next().c_str(), nullptr, 10);
     else if (a == "--lccp")
       lccp_settings = next();
     else if (a == "--dump")
       dump_dir = next();
     else if (a == "--per-frame")
       per_frame = true;
+    else if (a == "--explain")
+      explain = true;
     else {
       std::fprintf(stderr,
                    "usage: scene_validation --learn DIR --validation FRAMES.csv "
                    "[--json FILE] [--methods ours,tabletop,lccp,lccp_ec_sc] "
                    "[--variant NAME:key=value,...] [--grid key=v1,v2] [--cv K] "
-                   "[--synthetic N [--seed S]]\n");
+                   "[--synthetic N [--seed S]] [--containers N [--container-seed S]]\n");
       return 2;
     }
   }
@@ -463,8 +534,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::vector<Frame> learn = LearnFrames(learn_dir);  // the tuning set
-  const std::vector<Frame> generated = SyntheticFrames(synthetic, synthetic_seed);
-  learn.insert(learn.end(), generated.begin(), generated.end());
+  for (const std::vector<Frame>& generated :
+       {SyntheticFrames(synthetic, synthetic_seed, "synthetic"),
+        SyntheticFrames(containers, container_seed, "containers")})
+    learn.insert(learn.end(), generated.begin(), generated.end());
   nlohmann::json out;
   SceneConfig chosen;  // the defaults, or the grid's choice on learn frames
   if (!grids.empty()) {
@@ -479,7 +552,8 @@ int main(int argc, char** argv) {
     std::vector<std::size_t> all(learn.size());
     for (std::size_t f = 0; f < all.size(); ++f) all[f] = f;
     std::printf(
-        "grid on %zu tuning frames (learn + synthetic)\n| setting | recall@0.5 | over | under | FP "
+        "grid on %zu tuning frames (learn + synthetic + containers)\n| setting | recall@0.5 | over "
+        "| under | FP "
         "| ms p50 |\n"
         "|---|---:|---:|---:|---:|---:|\n",
         learn.size());
@@ -549,14 +623,18 @@ int main(int argc, char** argv) {
     const std::vector<Frame> validation = ValidationFrames(validation_csv);
     frames.insert(frames.end(), validation.begin(), validation.end());
   }
-  const Results r = Run(frames, methods, per_frame, dump_dir);
-  // Sets: learn, synthetic, validation, then each validation group in order of appearance.
+  const Results r = Run(frames, methods, per_frame, dump_dir, explain);
+  // Sets: learn, synthetic, containers, validation, then each validation group in order of
+  // appearance.
   std::vector<std::pair<std::string, std::vector<std::size_t>>> sets = {
-      {"learn", {}}, {"synthetic", {}}, {"validation", {}}};
+      {"learn", {}}, {"synthetic", {}}, {"containers", {}}, {"validation", {}}};
+  const std::size_t named_sets = sets.size();
   for (std::size_t f = 0; f < frames.size(); ++f) {
-    sets[frames[f].set == "learn" ? 0 : frames[f].set == "synthetic" ? 1 : 2].second.push_back(f);
+    std::find_if(sets.begin(), sets.end(), [&](const auto& s) {
+      return s.first == frames[f].set;
+    })->second.push_back(f);
     if (frames[f].group.empty()) continue;
-    auto it = std::find_if(sets.begin() + 3, sets.end(),
+    auto it = std::find_if(sets.begin() + named_sets, sets.end(),
                            [&](const auto& s) { return s.first == frames[f].group; });
     if (it == sets.end()) {
       sets.push_back({frames[f].group, {}});

@@ -12,6 +12,7 @@
 #include "core/scene/image_reprojection.h"
 #include "core/scene/occlusion_merge.h"
 #include "core/scene/plane_ransac.h"
+#include "core/scene/rim_merge.h"
 #include "core/scene/support_contact.h"
 #include "core/scene/support_hull.h"
 #include "core/scene/voxel_grid.h"
@@ -258,6 +259,11 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     MergeGroups(scene_internal::ContainmentGroups(points, segments, result.support, options),
                 &segments);
   }
+  if (config.merge_rims && result.has_support) {
+    scene_internal::RimMergeOptions options;
+    options.min_coverage_deg = config.rim_min_coverage_deg;
+    MergeGroups(scene_internal::RimGroups(points, segments, result.support, options), &segments);
+  }
   result.profile.merge_ms = clock.Lap();
   for (auto& indices : segments) {
     if (indices.empty()) continue;
@@ -324,6 +330,8 @@ Status SceneConfig::Validate() const {
   if (merge_contained && (!(containment_fraction > 0 && containment_fraction <= 1) ||
                           !(containment_margin_m >= 0) || !(containment_support_tolerance_m >= 0)))
     return fail("containment", "needs a fraction in (0, 1], a margin >= 0 and a tolerance >= 0");
+  if (merge_rims && !(rim_min_coverage_deg > 0 && rim_min_coverage_deg <= 360))
+    return fail("rim.min_coverage_deg", "must be in (0, 360]");
   if (min_object_points < 1 || max_object_points < min_object_points)
     return fail("min_object_points", "must be >= 1 and <= max_object_points");
   return Status::Ok();

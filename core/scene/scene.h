@@ -103,6 +103,12 @@ struct SceneConfig {
   // cloud that does not re-project (other intrinsics, resampled, several views) is segmented
   // unorganized.
   bool reproject_unorganized = true;
+  // Joining the inside of a round open container to its outside across their common rim, when
+  // the two are half-moons on the support that neither the containment merge nor convexity joins
+  // (core/scene/rim_merge.h): their top bands go round one circle over at least
+  // rim_min_coverage_deg and both stand under it.
+  bool merge_rims = true;
+  float rim_min_coverage_deg = 270.0f;
   int min_object_points = 300;  // full-resolution input points per object
   int max_object_points = 200000;
   std::uint32_t seed = 42;  // RANSAC: the result is deterministic for a given seed

@@ -95,6 +95,39 @@ TriangleMesh MakeBowl(float diameter, float height, float wall, int segments) {
   return MakeLathe(profile, segments);
 }
 
+namespace {
+
+// Appends `part` moved by `offset` to `mesh`.
+void Append(const TriangleMesh& part, const Eigen::Vector3f& offset, TriangleMesh* mesh) {
+  const int base = static_cast<int>(mesh->vertices.size());
+  for (const Eigen::Vector3f& v : part.vertices) mesh->vertices.push_back(v + offset);
+  for (const Eigen::Vector3i& t : part.triangles)
+    mesh->triangles.push_back(t + Eigen::Vector3i::Constant(base));
+}
+
+}  // namespace
+
+TriangleMesh MakeMug(float diameter, float height, float wall, float reach, int segments) {
+  TriangleMesh mug = MakePot(diameter, height, wall, segments);
+  const float r = diameter / 2, bar = 2.5f * wall;
+  const float low = 0.2f * height, high = 0.8f * height;
+  Append(MakeBox({bar, bar, high - low}), {r + reach - bar / 2, 0, low}, &mug);
+  for (const float z : {low, high - bar})  // the arms, from inside the wall to the bar
+    Append(MakeBox({reach + wall, bar, bar}), {r + (reach - wall) / 2, 0, z}, &mug);
+  return mug;
+}
+
+TriangleMesh MakeSphere(float diameter, int segments) {
+  const int along = std::max(segments / 2, 2);
+  const float r = diameter / 2;
+  std::vector<Eigen::Vector2f> profile;
+  for (int i = 0; i <= along; ++i) {  // bottom pole to top pole, outside up
+    const float t = static_cast<float>(M_PI) * i / along;
+    profile.emplace_back(i == 0 || i == along ? 0.f : r * std::sin(t), r * (1 - std::cos(t)));
+  }
+  return MakeLathe(profile, segments);
+}
+
 TriangleMesh MakeRectangle(float size_x, float size_y) {
   TriangleMesh mesh;
   const float hx = size_x / 2, hy = size_y / 2;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "core/virtual_sensor/primitive_meshes.h"
 
@@ -20,9 +21,14 @@ Status TabletopSceneConfig::Validate() const {
     return InvalidArgument("tabletop scene: object sizes need 0 < min <= max <= 2 m");
   const auto probability = [](float p) { return p >= 0 && p <= 1; };
   if (!probability(stack_probability) || !probability(touch_probability) ||
-      !probability(flat_box_probability) || !probability(lying_probability))
+      !probability(flat_box_probability) || !probability(lying_probability) ||
+      !probability(container_probability) || !probability(contents_probability))
     return InvalidArgument(
-        "tabletop scene: stack, touch, flat-box and lying probabilities must be in [0, 1]");
+        "tabletop scene: stack, touch, flat-box, lying, container and contents probabilities must "
+        "be in [0, 1]");
+  if (!(container_wall_m > 0 && 4 * container_wall_m < cylinder_diameter_min_m))
+    return InvalidArgument(
+        "tabletop scene: container_wall_m must be in (0, cylinder_diameter_min_m / 4)");
   if (!range(flat_height_min_m, flat_height_max_m))
     return InvalidArgument("tabletop scene: flat box heights need 0 < min <= max <= 2 m");
   if (!(touch_gap_m >= 0 && touch_gap_m < 0.1f) || !(touch_turn_deg >= 0 && touch_turn_deg <= 90) ||
@@ -70,6 +76,8 @@ StatusOr<TabletopScene> GenerateTabletopScene(const TabletopSceneConfig& config,
     TriangleMesh mesh;
     Eigen::Vector2f half;
     float height;
+    std::string label = box ? "box" : "cylinder";
+    float inner_diameter = 0, floor = 0;  // of a container: what a ball inside may fill
     if (box) {
       half = {between(config.box_side_min_m, config.box_side_max_m) / 2,
               between(config.box_side_min_m, config.box_side_max_m) / 2};
@@ -81,7 +89,34 @@ StatusOr<TabletopScene> GenerateTabletopScene(const TabletopSceneConfig& config,
       const float d = between(config.cylinder_diameter_min_m, config.cylinder_diameter_max_m);
       half = {d / 2, d / 2};
       height = between(config.cylinder_height_min_m, config.cylinder_height_max_m);
-      mesh = MakeCylinder(d, height);
+      const bool container =
+          config.container_probability > 0 && unit(rng) < config.container_probability;
+      const float wall = config.container_wall_m;
+      if (!container) {
+        mesh = MakeCylinder(d, height);
+      } else if (const float kind = unit(rng); kind < 1.f / 3) {
+        const float reach = 0.3f * d;
+        mesh = MakeMug(d, height, wall, reach);
+        const float handle_yaw = between(0, 2 * static_cast<float>(M_PI));
+        for (Eigen::Vector3f& v : mesh.vertices)
+          v = Eigen::AngleAxisf(handle_yaw, Eigen::Vector3f::UnitZ()) * v;
+        half = Eigen::Vector2f::Constant(d / 2 + reach);
+        label = "mug";
+      } else if (kind < 2.f / 3) {
+        mesh = MakePot(d, height, wall);
+        label = "pot";
+      } else {
+        const float diameter = 1.6f * d;
+        height = between(0.35f, 0.5f) * diameter;
+        mesh = MakeBowl(diameter, height, wall);
+        half = {diameter / 2, diameter / 2};
+        label = "bowl";
+      }
+      if (container) {
+        inner_diameter = 2 * (half.x() - wall);
+        if (label == "mug") inner_diameter = d - 2 * wall;
+        floor = wall;
+      }
     }
     float yaw = between(0, 2 * static_cast<float>(M_PI));
     Eigen::Vector3f position;
@@ -92,7 +127,8 @@ StatusOr<TabletopScene> GenerateTabletopScene(const TabletopSceneConfig& config,
     bool stacked = false, lying = false;
     Eigen::Vector2f axis = Eigen::Vector2f::UnitX();
     if (unit(rng) < config.stack_probability) {
-      lying = !box && config.lying_probability > 0 && unit(rng) < config.lying_probability;
+      lying = label == "cylinder" && config.lying_probability > 0 &&
+              unit(rng) < config.lying_probability;
       for (std::size_t s = 0; s < on_table.size() && !stacked; ++s) {
         Footprint& below = on_table[s];
         if (!below.flat_top || below.half.minCoeff() < (lying ? half.x() : half.norm())) continue;
@@ -171,12 +207,23 @@ StatusOr<TabletopScene> GenerateTabletopScene(const TabletopSceneConfig& config,
     scene.meshes.push_back(std::move(mesh));
     const std::uint32_t id = static_cast<std::uint32_t>(scene.placed.size() + 1);
     scene.placed.push_back({nullptr, pose, id});
-    scene.labels.push_back(box ? "box" : "cylinder");
+    scene.labels.push_back(label);
     scene.resting_on.push_back(support);
     // Only objects standing on the table take part in stacking and spacing (one level).
     on_table.push_back(
         {position.head<2>(), half.norm(), position.z() + height, box && !stacked, half, yaw});
     if (stacked) on_table.back().radius = lying ? height / 2 : 0;  // a lying one's ends block
+    if (inner_diameter > 0 && config.contents_probability > 0 &&
+        unit(rng) < config.contents_probability) {
+      const float ball = between(0.35f, 0.6f) * inner_diameter;
+      Eigen::Isometry3f inside = Eigen::Isometry3f::Identity();
+      inside.translation() = position + Eigen::Vector3f(0, 0, floor);
+      scene.meshes.push_back(MakeSphere(ball));
+      scene.placed.push_back({nullptr, inside, id + 1});
+      scene.labels.push_back("ball");
+      scene.resting_on.push_back(static_cast<int>(id));
+      on_table.push_back({position.head<2>(), 0, 0, false, {0, 0}, 0});  // id order: no room
+    }
   }
   for (std::size_t i = 0; i < scene.placed.size(); ++i) scene.placed[i].mesh = &scene.meshes[i];
 

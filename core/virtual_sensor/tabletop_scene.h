@@ -1,7 +1,8 @@
 #pragma once
-// Generated table-top scenes for testing: a table with boxes and cylinders placed on it, some
-// stacked on a box, occluding each other from the sensor's view, rendered by the virtual Kinect
-// with per-point ground truth as in mOSD (Cloud::label: 0 no object, 1 the table, 2.. objects).
+// Generated table-top scenes for testing: a table with boxes, cylinders and open containers (mugs,
+// pots, bowls, some holding a ball) placed on it, some stacked on a box, occluding each other from
+// the sensor's view, rendered by the virtual Kinect with per-point ground truth as in mOSD
+// (Cloud::label: 0 no object, 1 the table, 2.. objects).
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <string>
@@ -35,6 +36,16 @@ struct TabletopSceneConfig {
   float touch_probability = 0.0f;
   float touch_gap_m = 0.002f;
   float touch_turn_deg = 20.0f;
+  // A round object is an open container with this probability instead of a closed cylinder: a
+  // mug (MakeMug, the handle reaching 0.3 of the diameter out, turned at random), a pot
+  // (MakePot, the cylinder's size) or a bowl (MakeBowl, 1.6 times the cylinder's diameter, 0.35
+  // to 0.5 of that high), a third each, walls container_wall_m thick. Containers never lie on
+  // their side and nothing stands on them; with contents_probability one holds a ball
+  // (MakeSphere, 0.35 to 0.6 of its inner diameter, resting on its inside floor: fruit in a bowl),
+  // labelled as its own object resting on the container.
+  float container_probability = 0.0f;
+  float contents_probability = 0.0f;
+  float container_wall_m = 0.004f;
   // Paint: every object a random colour (uniform RGB in [40, 230]; with paint_grey_probability a
   // grey of random brightness instead, so that colour does not tell all objects apart), the table
   // grey, each point's brightness scaled by 1 +- paint_noise; off: Cloud::rgb stays empty.
@@ -50,7 +61,8 @@ struct TabletopSceneConfig {
 struct TabletopScene {
   std::vector<TriangleMesh> meshes;  // the table first
   std::vector<PlacedMesh> placed;    // id = index + 1
-  std::vector<std::string> labels;   // per id - 1: "table", "box" or "cylinder"
+  std::vector<std::string> labels;   // per id - 1: "table", "box", "cylinder", "mug", "pot",
+                                     // "bowl" or "ball"
   std::vector<int> resting_on;       // per id - 1: the id it stands on (0 for the table itself)
   Eigen::Isometry3f camera_from_world = Eigen::Isometry3f::Identity();
   Cloud cloud;  // organized 640x480, label = id per point
