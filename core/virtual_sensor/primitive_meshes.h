@@ -28,9 +28,9 @@ TriangleMesh MakePot(float diameter, float height, float wall, int segments = 48
 // a wall curved as a quarter ellipse from the foot to the rim, `wall` thick.
 TriangleMesh MakeBowl(float diameter, float height, float wall, int segments = 48);
 
-// A mug: MakePot with a handle on its +x side, a bar of square section `wall` * 2.5 standing
-// `reach` out from the wall over the middle 60% of the height, joined to the wall by two arms.
-// The handle's boxes overlap the wall: a surface to be rendered, not a closed solid.
+// A mug: MakePot with a handle on its +x side, a bar of square section `wall` * 2.5 whose outer
+// face is `reach` out from the wall over the middle 60% of the height, joined to the wall by two
+// arms. The handle's boxes overlap the wall: a surface to be rendered, not a closed solid.
 TriangleMesh MakeMug(float diameter, float height, float wall, float reach, int segments = 48);
 
 // A sphere of `diameter` resting on z = 0 (a lathe of a half circle, `segments` around and

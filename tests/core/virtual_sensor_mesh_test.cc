@@ -88,6 +88,34 @@ TEST(PrimitiveMeshTest, BowlIsAClosedShellOfItsSizeOpenAtTheTop) {
   EXPECT_NEAR(rim_inner, d / 2 - wall, 1e-5);
 }
 
+TEST(PrimitiveMeshTest,
+     SphereIsClosedWithTheVolumeOfItsPolyhedronAndRestsOnZeroAndMugHasItsHandle) {
+  const float d = 0.08f;
+  const TriangleMesh sphere = MakeSphere(d, 256);
+  EXPECT_TRUE(ValidateMesh(sphere).ok());
+  EXPECT_TRUE(ClosedLikeASphere(sphere));
+  EXPECT_NEAR(Volume(sphere), M_PI * d * d * d / 6, 1e-3 * M_PI * d * d * d / 6);
+  EXPECT_TRUE(Bounds(sphere).min.isApprox(Eigen::Vector3f(-d / 2, -d / 2, 0), 1e-4f));
+  EXPECT_NEAR(Bounds(sphere).max.z(), d, 1e-6);
+
+  const float mug_d = 0.08f, h = 0.1f, wall = 0.004f, reach = 0.024f;
+  const TriangleMesh mug = MakeMug(mug_d, h, wall, reach);
+  const TriangleMesh pot = MakePot(mug_d, h, wall);
+  EXPECT_TRUE(ValidateMesh(mug).ok());
+  const MeshBounds b = Bounds(mug);
+  // The handle's outer face is `reach` beyond the wall on +x, and the handle lies between 20%
+  // and 80% of the height; the rest is the pot.
+  EXPECT_NEAR(b.max.x(), mug_d / 2 + reach, 1e-6);
+  EXPECT_NEAR(b.min.x(), -mug_d / 2, 1e-6);
+  EXPECT_NEAR(b.max.z(), h, 1e-6);
+  EXPECT_GT(Volume(mug), Volume(pot));
+  for (const Eigen::Vector3f& v : mug.vertices) {
+    if (v.x() > mug_d / 2 + 1e-6f) {
+      EXPECT_TRUE(v.z() >= 0.2f * h - 1e-6f && v.z() <= 0.8f * h + 1e-6f);
+    }
+  }
+}
+
 TEST(PrimitiveMeshTest, LatheOfARectangleIsTheCylinder) {
   const TriangleMesh lathe = MakeLathe({{0, 0}, {0.05f, 0}, {0.05f, 0.2f}, {0, 0.2f}}, 256);
   const TriangleMesh cylinder = MakeCylinder(0.1f, 0.2f, 256);

@@ -2,6 +2,9 @@
 // on their box, objects occlude each other, the same seed gives the same scene.
 #include <gtest/gtest.h>
 
+#include <map>
+#include <string>
+
 #include "core/virtual_sensor/tabletop_scene.h"
 
 namespace affordance::core {
@@ -122,6 +125,55 @@ TEST(TabletopSceneTest, SameSeedSameSceneAndConfigurationIsValidated) {
   EXPECT_EQ(GenerateTabletopScene(bad, 1).status().code(), StatusCode::kInvalidArgument);
   bad = {};
   bad.stack_probability = 2;
+  EXPECT_FALSE(bad.Validate().ok());
+}
+
+// Open containers: mugs, pots and bowls with their labels, and balls resting on their container's
+// inside floor within its rim; every labelled point still lies on its own object.
+TEST(TabletopSceneTest, OpenContainersHoldBallsOnTheirInsideFloor) {
+  TabletopSceneConfig config;
+  config.min_objects = 4;
+  config.container_probability = 1.0f;
+  config.contents_probability = 1.0f;
+  std::map<std::string, int> kinds;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    auto scene = GenerateTabletopScene(config, seed);
+    ASSERT_TRUE(scene.ok()) << scene.status().ToString();
+    const Eigen::Isometry3f world_from_camera = scene->camera_from_world.inverse();
+    std::vector<MeshBounds> bounds;
+    for (const PlacedMesh& p : scene->placed) bounds.push_back(WorldBounds(p));
+    for (std::size_t i = 0; i < scene->cloud.size(); ++i) {
+      const std::uint32_t id = scene->cloud.label[i];
+      if (id == 0) continue;
+      const Eigen::Vector3f p = world_from_camera * scene->cloud.points[i];
+      const MeshBounds& b = bounds[id - 1];
+      EXPECT_TRUE((p.array() >= b.min.array() - 0.015f).all() &&
+                  (p.array() <= b.max.array() + 0.015f).all());
+    }
+    for (std::size_t k = 1; k < scene->labels.size(); ++k) {
+      ++kinds[scene->labels[k]];
+      if (scene->labels[k] != "ball") continue;
+      const std::size_t container = static_cast<std::size_t>(scene->resting_on[k]) - 1;
+      const std::string& holder = scene->labels[container];
+      EXPECT_TRUE(holder == "mug" || holder == "pot" || holder == "bowl") << holder;
+      const MeshBounds& ball = bounds[k];
+      const MeshBounds& outer = bounds[container];
+      EXPECT_NEAR(ball.min.z(), outer.min.z() + config.container_wall_m, 1e-4f);
+      const Eigen::Vector2f offset = (ball.centre() - outer.centre()).head<2>();
+      if (holder != "mug") {
+        EXPECT_LT(offset.norm(), 1e-3f) << "centred in its container";
+      }
+      EXPECT_LT(ball.size().x(), outer.size().x());
+    }
+  }
+  EXPECT_GT(kinds["mug"] + kinds["pot"] + kinds["bowl"], 0);
+  EXPECT_GT(kinds["ball"], 0);
+  EXPECT_EQ(kinds["cylinder"], 0) << "every round object is a container";
+  TabletopSceneConfig bad;
+  bad.container_probability = -0.1f;
+  EXPECT_FALSE(bad.Validate().ok());
+  bad = {};
+  bad.container_wall_m = 0.05f;
   EXPECT_FALSE(bad.Validate().ok());
 }
 
