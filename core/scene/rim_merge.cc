@@ -8,7 +8,8 @@
 namespace affordance::core::scene_internal {
 namespace {
 
-constexpr std::size_t kSamples = 300;  // points per segment tested (a stride through it)
+constexpr std::size_t kHeightSamples = 3000;  // points per segment whose heights are read
+constexpr std::size_t kSamples = 300;         // of those, tested against the rim circle
 
 struct Part {
   float top = -INFINITY;
@@ -66,25 +67,25 @@ std::vector<std::uint32_t> RimGroups(const Points& points,
   for (std::size_t s = 0; s < n; ++s) {
     const auto& seg = segments[s];
     if (seg.size() < 30) continue;
+    // Heights of a sample (a stride through the segment) give its top and its top band.
+    const std::size_t stride = std::max<std::size_t>(seg.size() / kHeightSamples, 1);
     std::vector<float> h;
-    h.reserve(seg.size());
-    for (std::uint32_t i : seg) h.push_back(support.SignedHeight(points[i]));
+    std::vector<Eigen::Vector2f> across;
+    for (std::size_t j = 0; j < seg.size(); j += stride) {
+      const Point& p = points[seg[j]];
+      h.push_back(support.SignedHeight(p));
+      across.emplace_back(u.dot(p), v.dot(p));
+    }
     std::vector<float> sorted = h;
     const std::size_t k = (sorted.size() * 98) / 100;
     std::nth_element(sorted.begin(), sorted.begin() + k, sorted.end());
     Part& part = parts[s];
     part.top = sorted[k];
-    for (std::size_t j = 0; j < seg.size(); ++j) {
-      if (h[j] >= part.top - o.band_m) {
-        const Point& p = points[seg[j]];
-        part.band.emplace_back(u.dot(p), v.dot(p));
-      }
+    for (std::size_t j = 0; j < h.size(); ++j) {
+      if (h[j] >= part.top - o.band_m) part.band.push_back(across[j]);
     }
-    const std::size_t stride = std::max<std::size_t>(seg.size() / kSamples, 1);
-    for (std::size_t j = 0; j < seg.size(); j += stride) {
-      const Point& p = points[seg[j]];
-      part.all.emplace_back(u.dot(p), v.dot(p));
-    }
+    const std::size_t every = std::max<std::size_t>(across.size() / kSamples, 1);
+    for (std::size_t j = 0; j < across.size(); j += every) part.all.push_back(across[j]);
   }
   auto root = [&](std::uint32_t s) {
     while (group[s] != s) s = group[s];

@@ -28,7 +28,7 @@ struct RimMergeOptions {
   float band_m = 0.01f;
   float min_radius_m = 0.02f, max_radius_m = 0.15f;
   float max_residual = 0.12f;
-  float min_coverage_deg = 270.0f;
+  float min_coverage_deg = 210.0f;
   float margin_m = 0.015f;
   float fraction = 0.85f;
 };

@@ -106,9 +106,11 @@ struct SceneConfig {
   // Joining the inside of a round open container to its outside across their common rim, when
   // the two are half-moons on the support that neither the containment merge nor convexity joins
   // (core/scene/rim_merge.h): their top bands go round one circle over at least
-  // rim_min_coverage_deg and both stand under it.
+  // rim_min_coverage_deg and both stand under it. 210 was chosen on the learn frames plus the
+  // SYNTHETIC scenes with and without containers (cross-validated by frame, 4 of 5 folds;
+  // docs/EVALUATION.md "Raw scenes: parameters chosen on the learn frames").
   bool merge_rims = true;
-  float rim_min_coverage_deg = 270.0f;
+  float rim_min_coverage_deg = 210.0f;
   int min_object_points = 300;  // full-resolution input points per object
   int max_object_points = 200000;
   std::uint32_t seed = 42;  // RANSAC: the result is deterministic for a given seed
