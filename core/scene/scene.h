@@ -92,7 +92,9 @@ struct SceneConfig {
   // a segment mostly within a larger one's footprint on the support and not above its top.
   bool merge_contained = true;
   float containment_fraction = 0.7f;
-  float containment_margin_m = 0.03f;  // (m) learn + synthetic, with the support contacts
+  // (m) 0.02 chosen on learn + synthetic + the SYNTHETIC container scenes, with the support
+  // contacts and the rim merge (every fold; docs/EVALUATION.md "Raw scenes: parameters chosen").
+  float containment_margin_m = 0.02f;
   // Segments in a support contact (core/scene/support_contact.h, this height tolerance in m) are
   // not joined by containment: a book on a book, a can lying across a box; 0 = off. Chosen on the
   // learn frames plus SYNTHETIC crowded scenes with books and lying cans (docs/EVALUATION.md
