@@ -62,3 +62,6 @@ if(TARGET affordance_proto)
   target_link_libraries(affordance_daemon_load PRIVATE affordance_proto
                         nlohmann_json::nlohmann_json affordance_warnings)
 endif()
+# SegmentScene stage by stage on raw frames, in process, with a digest of every answer.
+add_executable(affordance_scene_stages scene_stages.cc)
+target_link_libraries(affordance_scene_stages PRIVATE affordance_core affordance_warnings)
