@@ -26,18 +26,30 @@ struct Adjacency {
   auto end(std::uint32_t i) const { return nbr.begin() + off[i + 1]; }
 };
 
+// The rows are built in blocks on both cores (linkable is called concurrently), then joined in
+// order: the same lists whatever the number of threads.
 Adjacency BuildAdjacency(const NeighbourLists& near, const LinkPredicate& linkable) {
-  Adjacency adj;
   const std::size_t n = near.offsets.size() - 1;
-  adj.off.reserve(n + 1);
-  adj.off.push_back(0);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    for (const int* it = near.begin(i); it != near.end(i); ++it) {
-      const int j = *it;
-      const auto k = static_cast<std::uint32_t>(j);
-      if (k != i && (!linkable || linkable(i, k))) adj.nbr.push_back(k);
+  const std::size_t blocks = n < kMinPointsPerThread ? 1 : kThreads;
+  std::vector<Adjacency> parts(blocks);
+  ParallelFor(blocks, kThreads, [&](std::size_t block) {
+    Adjacency& part = parts[block];
+    part.off.push_back(0);
+    for (auto i = static_cast<std::uint32_t>(n * block / blocks); i < n * (block + 1) / blocks;
+         ++i) {
+      for (const int* it = near.begin(i); it != near.end(i); ++it) {
+        const auto k = static_cast<std::uint32_t>(*it);
+        if (k != i && (!linkable || linkable(i, k))) part.nbr.push_back(k);
+      }
+      part.off.push_back(static_cast<std::uint32_t>(part.nbr.size()));
     }
-    adj.off.push_back(static_cast<std::uint32_t>(adj.nbr.size()));
+  });
+  Adjacency adj = std::move(parts[0]);
+  for (std::size_t block = 1; block < blocks; ++block) {
+    const auto base = static_cast<std::uint32_t>(adj.nbr.size());
+    adj.nbr.insert(adj.nbr.end(), parts[block].nbr.begin(), parts[block].nbr.end());
+    for (std::size_t i = 1; i < parts[block].off.size(); ++i)
+      adj.off.push_back(base + parts[block].off[i]);
   }
   return adj;
 }
@@ -204,16 +216,33 @@ std::vector<std::vector<std::uint32_t>> ConvexSegments(const Points& points,
       o.colour_cut_convex_deg > 0
           ? std::cos(o.colour_cut_convex_deg * static_cast<float>(M_PI) / 180.0f)
           : -2.0f;  // off: no junction is a crease
-  std::vector<std::uint32_t> stamp(n, 0);
-  std::uint32_t stamp_value = 0;
+  // Every junction's two strips, measured on both cores (each thread with its own stamps; a
+  // strip depends on nothing but its junction), then judged one by one in the map's order.
+  std::vector<const std::pair<const std::uint64_t, Junction>*> in_order;
+  in_order.reserve(junctions.size());
+  for (const auto& entry : junctions) in_order.push_back(&entry);
+  std::vector<std::pair<Strip, Strip>> strips(in_order.size());
+  const std::size_t strip_threads = n < kMinPointsPerThread ? 1 : kThreads;
+  ParallelFor(strip_threads, kThreads, [&](std::size_t thread) {
+    std::vector<std::uint32_t> stamp(n, 0);
+    std::uint32_t stamp_value = 0;
+    for (std::size_t k = thread; k < in_order.size(); k += strip_threads) {
+      const auto& [key, junction] = *in_order[k];
+      strips[k].first =
+          MeasureStrip(junction.in_a, static_cast<std::uint32_t>(key >> 32), patch, adj, points,
+                       colours, frame, o.strip_hops, &stamp, ++stamp_value);
+      strips[k].second =
+          MeasureStrip(junction.in_b, static_cast<std::uint32_t>(key & 0xffffffffu), patch, adj,
+                       points, colours, frame, o.strip_hops, &stamp, ++stamp_value);
+    }
+  });
   std::vector<std::pair<std::uint32_t, std::uint32_t>> creases, apart;  // patch pairs
-  for (const auto& [key, junction] : junctions) {
+  for (std::size_t k = 0; k < in_order.size(); ++k) {
+    const std::uint64_t key = in_order[k]->first;
     const auto pa = static_cast<std::uint32_t>(key >> 32);
     const auto pb = static_cast<std::uint32_t>(key & 0xffffffffu);
-    const Strip a = MeasureStrip(junction.in_a, pa, patch, adj, points, colours, frame,
-                                 o.strip_hops, &stamp, ++stamp_value);
-    const Strip b = MeasureStrip(junction.in_b, pb, patch, adj, points, colours, frame,
-                                 o.strip_hops, &stamp, ++stamp_value);
+    const Strip& a = strips[k].first;
+    const Strip& b = strips[k].second;
     const float cos_between = a.normal.dot(b.normal);
     const bool smooth = cos_between >= concave_cos;
     const bool convex = (a.normal - b.normal).dot(a.centroid - b.centroid) >= 0;

@@ -2,12 +2,38 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cstring>
+
+#include "core/util/stable_radix_sort.h"
 
 namespace affordance::core::scene_internal {
 namespace {
 
 float Cross(const Eigen::Vector2f& o, const Eigen::Vector2f& a, const Eigen::Vector2f& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+// An unsigned integer in the order of the float (IEEE 754 sign-magnitude mapped to unsigned
+// order), -0 as +0 since they compare equal.
+std::uint64_t OrderKey(float f) {
+  if (f == 0) f = 0;
+  std::uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  return (u & 0x80000000u) != 0 ? ~u : (u | 0x80000000u);
+}
+
+// pts by x, then y: equal points are interchangeable (the same values, up to the sign of a zero,
+// which changes no test of the hull), so this is the order of any sort by that comparison.
+void SortLexicographically(std::vector<Eigen::Vector2f>* pts) {
+  std::vector<KeyedIndex> items(pts->size()), scratch;
+  for (std::size_t i = 0; i < pts->size(); ++i) {
+    const Eigen::Vector2f& p = (*pts)[i];
+    items[i] = {(OrderKey(p.x()) << 32) | OrderKey(p.y()), static_cast<std::uint32_t>(i)};
+  }
+  StableRadixSortByKey(&items, &scratch);
+  std::vector<Eigen::Vector2f> sorted(pts->size());
+  for (std::size_t i = 0; i < items.size(); ++i) sorted[i] = (*pts)[items[i].value];
+  pts->swap(sorted);
 }
 
 }  // namespace
@@ -21,9 +47,7 @@ SupportHull::SupportHull(const Points& points, const std::vector<std::uint32_t>&
   std::vector<Eigen::Vector2f> pts;
   pts.reserve(inliers.size());
   for (std::uint32_t i : inliers) pts.push_back(Project(points[i]));
-  std::sort(pts.begin(), pts.end(), [](const Eigen::Vector2f& a, const Eigen::Vector2f& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
+  SortLexicographically(&pts);
   if (pts.size() < 3) return;
   // Andrew's monotone chain.
   std::vector<Eigen::Vector2f> hull(2 * pts.size());
@@ -38,6 +62,9 @@ SupportHull::SupportHull(const Points& points, const std::vector<std::uint32_t>&
   }
   hull.resize(k - 1);
   hull_ = std::move(hull);
+  edge_length_.resize(hull_.size());
+  for (std::size_t i = 0; i < hull_.size(); ++i)
+    edge_length_[i] = (hull_[(i + 1) % hull_.size()] - hull_[i]).norm();
 }
 
 bool SupportHull::Contains(const Point& p, float margin) const {
@@ -45,9 +72,8 @@ bool SupportHull::Contains(const Point& p, float margin) const {
   const Eigen::Vector2f q = Project(p);
   for (std::size_t i = 0; i < hull_.size(); ++i) {
     const Eigen::Vector2f& a = hull_[i];
-    const Eigen::Vector2f& b = hull_[(i + 1) % hull_.size()];
-    const Eigen::Vector2f edge = b - a;
-    const float length = edge.norm();
+    const Eigen::Vector2f& b = hull_[i + 1 < hull_.size() ? i + 1 : 0];
+    const float length = edge_length_[i];
     if (length <= 0) continue;
     // Signed distance to the left of the edge (inside for a counter-clockwise hull).
     if (Cross(a, b, q) / length < -margin) return false;

@@ -22,6 +22,7 @@ class SupportHull {
   Eigen::Vector2f Project(const Point& p) const { return {u_.dot(p), v_.dot(p)}; }
   Eigen::Vector3f u_, v_;
   std::vector<Eigen::Vector2f> hull_;  // counter-clockwise
+  std::vector<float> edge_length_;     // of the edge from hull_[i] to the next vertex
 };
 
 }  // namespace affordance::core::scene_internal

@@ -29,3 +29,7 @@ affordance_add_test(scene_voxel_grid_test
 affordance_add_test(scene_image_reprojection_test
                     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scene_image_reprojection_test.cc
                     LIBS affordance_core)
+# The support hull against the analytic polygon of its points.
+affordance_add_test(scene_support_hull_test
+                    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scene_support_hull_test.cc
+                    LIBS affordance_core)
