@@ -6,6 +6,8 @@
 #include <cmath>
 #include <random>
 
+#include "core/scene/scene_threads.h"
+
 namespace affordance::core::scene_internal {
 namespace {
 
@@ -50,24 +52,38 @@ std::optional<PlaneFit> FitPlaneRansac(const Points& points,
     sample.resize(options.score_sample);
   }
   std::uniform_int_distribution<std::size_t> pick(0, candidates.size() - 1);
-  std::optional<PlaneModel> best;
-  std::size_t best_score = 0;
-  for (int it = 0; it < options.iterations; ++it) {
+  // The hypotheses are drawn in order, scored on both cores, and the first of the best wins.
+  const auto iterations = static_cast<std::size_t>(options.iterations);
+  std::vector<std::optional<PlaneModel>> models(iterations);
+  for (std::size_t it = 0; it < iterations; ++it) {
     const Point& a = points[candidates[pick(rng)]];
     const Point& b = points[candidates[pick(rng)]];
     const Point& c = points[candidates[pick(rng)]];
     const Eigen::Vector3f n = (b - a).cross(c - a);
     if (n.norm() < 1e-9f) continue;
-    PlaneModel model;
+    PlaneModel& model = models[it].emplace();
     model.normal = n.normalized();
     model.offset = -model.normal.dot(a);
-    std::size_t score = 0;
-    for (std::uint32_t i : sample) {
-      if (std::abs(model.Distance(points[i])) <= options.distance_m) ++score;
-    }
-    if (score > best_score) {
-      best_score = score;
-      best = model;
+  }
+  std::vector<std::size_t> scores(iterations, 0);
+  constexpr std::size_t kMinScoredPerThread = 256 * 1024;  // point-to-plane distances
+  ForBlocks(iterations, kMinScoredPerThread / std::max<std::size_t>(sample.size(), 1),
+            [&](std::size_t begin, std::size_t end) {
+              for (std::size_t it = begin; it < end; ++it) {
+                if (!models[it]) continue;
+                std::size_t score = 0;
+                for (std::uint32_t i : sample) {
+                  if (std::abs(models[it]->Distance(points[i])) <= options.distance_m) ++score;
+                }
+                scores[it] = score;
+              }
+            });
+  std::optional<PlaneModel> best;
+  std::size_t best_score = 0;
+  for (std::size_t it = 0; it < iterations; ++it) {
+    if (models[it] && scores[it] > best_score) {
+      best_score = scores[it];
+      best = models[it];
     }
   }
   if (!best) return std::nullopt;

@@ -12,11 +12,13 @@
 #include "core/scene/image_reprojection.h"
 #include "core/scene/occlusion_merge.h"
 #include "core/scene/plane_ransac.h"
+#include "core/scene/scene_threads.h"
 #include "core/scene/support_contact.h"
 #include "core/scene/support_hull.h"
 #include "core/scene/voxel_grid.h"
 #include "core/search/euclidean_clusters.h"
 #include "core/util/lap_clock.h"
+#include "core/util/sort_indices.h"
 
 namespace affordance::core {
 namespace {
@@ -135,7 +137,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
 
   SceneSegmentation result;
   result.profile.voxel_grid_ms = clock.Lap();
-  std::vector<bool> keep(voxels, true);
+  std::vector<char> keep(voxels, 1);  // written from both threads: not a vector<bool>
   std::optional<PlaneFit> support = FindSupport(grid.centroids, config);
   if (support) {
     result.has_support = true;
@@ -145,12 +147,14 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
       result.support.inlier_points += grid.offsets[v + 1] - grid.offsets[v];
     }
     const scene_internal::SupportHull hull(grid.centroids, support->inliers, support->plane.normal);
-    for (std::size_t v = 0; v < voxels; ++v) {
-      const float h = support->plane.Distance(grid.centroids[v]);
-      keep[v] = h > config.min_height_m && h <= config.max_height_m &&
-                (!config.restrict_to_support_hull ||
-                 hull.Contains(grid.centroids[v], config.hull_margin_m));
-    }
+    scene_internal::ForBlocks(voxels, 4096, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t v = begin; v < end; ++v) {
+        const float h = support->plane.Distance(grid.centroids[v]);
+        keep[v] = h > config.min_height_m && h <= config.max_height_m &&
+                  (!config.restrict_to_support_hull ||
+                   hull.Contains(grid.centroids[v], config.hull_margin_m));
+      }
+    });
   }
 
   Points kept;
@@ -259,15 +263,18 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
                 &segments);
   }
   result.profile.merge_ms = clock.Lap();
-  for (auto& indices : segments) {
-    if (indices.empty()) continue;
-    SceneObject object;
-    object.indices = std::move(indices);
-    const auto n = static_cast<long>(object.indices.size());
-    if (n < config.min_object_points || n > config.max_object_points) continue;
-    std::sort(object.indices.begin(), object.indices.end());
+  // Each object's order and box on both cores, gathered in the segments' order.
+  std::vector<std::optional<SceneObject>> found(segments.size());
+  ParallelFor(segments.size(), scene_internal::kSceneThreads, [&](std::size_t s) {
+    const auto n = static_cast<long>(segments[s].size());
+    if (n == 0 || n < config.min_object_points || n > config.max_object_points) return;
+    SceneObject& object = found[s].emplace();
+    object.indices = std::move(segments[s]);
+    SortIndices(&object.indices, points.size());
     object.box = FitOrientedBox(points, object.indices, &object.centroid);
-    result.objects.push_back(std::move(object));
+  });
+  for (std::optional<SceneObject>& object : found) {
+    if (object) result.objects.push_back(std::move(*object));
   }
   std::stable_sort(result.objects.begin(), result.objects.end(),
                    [](const SceneObject& a, const SceneObject& b) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <utility>
 
+#include "core/scene/scene_threads.h"
 #include "core/util/stable_radix_sort.h"
 
 namespace affordance::core::scene_internal {
@@ -41,13 +42,15 @@ StatusOr<VoxelGrid> BuildVoxelGrid(const Points& points, const std::vector<std::
   const std::uint64_t nx = static_cast<std::uint64_t>(top.x()) + 1;
   const std::uint64_t ny = static_cast<std::uint64_t>(top.y()) + 1;
   std::vector<KeyedIndex> keyed(indices.size());
-  for (std::size_t k = 0; k < indices.size(); ++k) {
-    const Eigen::Array3f cell = cell_of(points[indices[k]]);
-    const auto x = static_cast<std::uint64_t>(cell.x());
-    const auto y = static_cast<std::uint64_t>(cell.y());
-    const auto z = static_cast<std::uint64_t>(cell.z());
-    keyed[k] = {x + nx * (y + ny * z), indices[k]};
-  }
+  ForBlocks(indices.size(), 64 * 1024, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      const Eigen::Array3f cell = cell_of(points[indices[k]]);
+      const auto x = static_cast<std::uint64_t>(cell.x());
+      const auto y = static_cast<std::uint64_t>(cell.y());
+      const auto z = static_cast<std::uint64_t>(cell.z());
+      keyed[k] = {x + nx * (y + ny * z), indices[k]};
+    }
+  });
   std::vector<KeyedIndex> scratch;
   if (!std::is_sorted(indices.begin(), indices.end())) {
     std::sort(keyed.begin(), keyed.end(),

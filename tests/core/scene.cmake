@@ -33,3 +33,7 @@ affordance_add_test(scene_image_reprojection_test
 affordance_add_test(scene_support_hull_test
                     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scene_support_hull_test.cc
                     LIBS affordance_core)
+# Sorting a scene object's pixel indices by a bitmap, against std::sort.
+affordance_add_test(sort_indices_test
+                    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/sort_indices_test.cc
+                    LIBS affordance_core)
