@@ -5,6 +5,8 @@
 #include <map>
 #include <numeric>
 
+#include "core/scene/scene_threads.h"
+
 namespace affordance::core::scene_internal {
 namespace {
 
@@ -93,15 +95,23 @@ std::vector<std::uint32_t> OcclusionGroups(const Cloud& cloud,
       if (i < label.size()) label[i] = static_cast<std::int32_t>(s);
     }
   }
-  std::map<std::pair<std::int32_t, std::int32_t>, int> votes;
-  std::map<std::pair<std::int32_t, std::int32_t>, int> line_votes;
-  auto scan = [&](std::size_t first, std::size_t stride, std::size_t count) {
-    line_votes.clear();
-    ScanLine(cloud, label, first, stride, count, o, &line_votes);
-    for (const auto& [pair, one] : line_votes) votes[pair] += one;
-  };
-  for (std::size_t r = 0; r < h; ++r) scan(r * w, 1, w);
-  for (std::size_t c = 0; c < w; ++c) scan(c, w, h);
+  // The rows on one thread, the columns on the other; the votes are counts, summed after.
+  using Votes = std::map<std::pair<std::int32_t, std::int32_t>, int>;
+  Votes votes, column_votes;
+  ParallelFor(2, kSceneThreads, [&](std::size_t columns) {
+    Votes& into = columns == 0 ? votes : column_votes;
+    Votes line_votes;
+    for (std::size_t k = 0; k < (columns == 0 ? h : w); ++k) {
+      line_votes.clear();
+      if (columns == 0) {
+        ScanLine(cloud, label, k * w, 1, w, o, &line_votes);
+      } else {
+        ScanLine(cloud, label, k, w, h, o, &line_votes);
+      }
+      for (const auto& [pair, one] : line_votes) into[pair] += one;
+    }
+  });
+  for (const auto& [pair, count] : column_votes) votes[pair] += count;
   for (const auto& [pair, count] : votes) {
     if (count < o.min_votes || (kept_apart && kept_apart(static_cast<std::uint32_t>(pair.first),
                                                          static_cast<std::uint32_t>(pair.second))))

@@ -22,20 +22,26 @@ std::uint64_t OrderKey(float f) {
   return (u & 0x80000000u) != 0 ? ~u : (u | 0x80000000u);
 }
 
-// pts by x, then y: equal points are interchangeable (the same values, up to the sign of a zero,
-// which changes no test of the hull), so this is the order of any sort by that comparison.
+// pts by x, then y: a radix sort by x, then each run of equal x by y. Equal points are
+// interchangeable (the same values, up to the sign of a zero, which changes no test of the hull),
+// so this is the order of any sort by that comparison.
 void SortLexicographically(std::vector<Eigen::Vector2f>* pts) {
   std::vector<KeyedIndex> items(pts->size()), scratch;
-  for (std::size_t i = 0; i < pts->size(); ++i) {
-    const Eigen::Vector2f& p = (*pts)[i];
-    items[i] = {(OrderKey(p.x()) << 32) | OrderKey(p.y()), static_cast<std::uint32_t>(i)};
-  }
+  for (std::size_t i = 0; i < pts->size(); ++i)
+    items[i] = {OrderKey((*pts)[i].x()), static_cast<std::uint32_t>(i)};
   StableRadixSortByKey(&items, &scratch);
   std::vector<Eigen::Vector2f> sorted(pts->size());
   for (std::size_t i = 0; i < items.size(); ++i) sorted[i] = (*pts)[items[i].value];
+  for (std::size_t begin = 0, end = 0; begin < items.size(); begin = end) {
+    for (end = begin + 1; end < items.size() && items[end].key == items[begin].key;) ++end;
+    if (end - begin > 1) {
+      std::sort(sorted.begin() + static_cast<std::ptrdiff_t>(begin),
+                sorted.begin() + static_cast<std::ptrdiff_t>(end),
+                [](const Eigen::Vector2f& a, const Eigen::Vector2f& b) { return a.y() < b.y(); });
+    }
+  }
   pts->swap(sorted);
 }
-
 }  // namespace
 
 SupportHull::SupportHull(const Points& points, const std::vector<std::uint32_t>& inliers,
