@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+
+#include "core/scene/scene_threads.h"
 
 namespace affordance::core::scene_internal {
 DepthEdges::DepthEdges(const Cloud& cloud, const std::vector<std::uint32_t>& pixel_voxel,
@@ -12,10 +15,12 @@ DepthEdges::DepthEdges(const Cloud& cloud, const std::vector<std::uint32_t>& pix
       offsets_(voxels + 1, 0) {
   const std::size_t w = cloud.width, h = cloud.height;
   if (!cloud.organized() || pixel_voxel.size() != w * h) return;
-  // Two passes over the pixel pairs between different voxels: count them per lower voxel, then
-  // file (higher voxel, jump flag) under it; each voxel's short list is then sorted and counted.
-  const auto each_pair = [&](const auto& use) {
-    for (std::size_t y = 0; y < h; ++y) {
+  // Two passes over the pixel pairs between different voxels, the rows in two blocks on the two
+  // cores: count them per lower voxel and block, then file (higher voxel, jump flag) under it,
+  // each block after the blocks before it; each voxel's short list is then sorted and counted
+  // (so the lists are the same whatever the blocks).
+  const auto each_pair = [&](std::size_t rows_begin, std::size_t rows_end, const auto& use) {
+    for (std::size_t y = rows_begin; y < rows_end; ++y) {
       for (std::size_t x = 0; x < w; ++x) {
         const std::size_t p = y * w + x;
         const std::uint32_t a = pixel_voxel[p];
@@ -27,21 +32,51 @@ DepthEdges::DepthEdges(const Cloud& cloud, const std::vector<std::uint32_t>& pix
       }
     }
   };
-  each_pair([&](std::size_t, std::size_t, std::uint32_t lo, std::uint32_t) { ++offsets_[lo + 1]; });
-  for (std::size_t v = 0; v < voxels; ++v) offsets_[v + 1] += offsets_[v];
+  const std::size_t blocks = h < 64 ? 1 : kSceneThreads;
+  const auto rows = [&](std::size_t block) {
+    return std::pair(h * block / blocks, h * (block + 1) / blocks);
+  };
+  std::vector<std::vector<std::uint32_t>> counted(blocks, std::vector<std::uint32_t>(voxels, 0));
+  ParallelFor(blocks, kSceneThreads, [&](std::size_t block) {
+    std::vector<std::uint32_t>& count = counted[block];
+    const auto [begin, end] = rows(block);
+    each_pair(begin, end,
+              [&](std::size_t, std::size_t, std::uint32_t lo, std::uint32_t) { ++count[lo]; });
+  });
+  std::vector<std::vector<std::uint32_t>> fill(blocks, std::vector<std::uint32_t>(voxels));
+  for (std::size_t v = 0; v < voxels; ++v) {
+    std::uint32_t at = offsets_[v];
+    for (std::size_t block = 0; block < blocks; ++block) {
+      fill[block][v] = at;
+      at += counted[block][v];
+    }
+    offsets_[v + 1] = at;
+  }
   std::vector<std::uint64_t> filed(offsets_[voxels]);
-  std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
-  each_pair([&](std::size_t p, std::size_t q, std::uint32_t lo, std::uint32_t hi) {
-    const float zp = cloud.points[p].z(), zq = cloud.points[q].z();
-    const bool jump = std::abs(zp - zq) > Threshold(std::min(zp, zq));
-    if (jump) on_edge_[lo] = on_edge_[hi] = true;
-    filed[fill[lo]++] = (std::uint64_t{hi} << 1) | (jump ? 1u : 0u);
+  std::vector<std::vector<char>> jumping(blocks, std::vector<char>(voxels, 0));
+  ParallelFor(blocks, kSceneThreads, [&](std::size_t block) {
+    std::vector<std::uint32_t>& next = fill[block];
+    std::vector<char>& edge = jumping[block];
+    const auto [begin, end] = rows(block);
+    each_pair(begin, end, [&](std::size_t p, std::size_t q, std::uint32_t lo, std::uint32_t hi) {
+      const float zp = cloud.points[p].z(), zq = cloud.points[q].z();
+      const bool jump = std::abs(zp - zq) > Threshold(std::min(zp, zq));
+      if (jump) edge[lo] = edge[hi] = 1;
+      filed[next[lo]++] = (std::uint64_t{hi} << 1) | (jump ? 1u : 0u);
+    });
+  });
+  for (std::size_t v = 0; v < voxels; ++v) {
+    for (std::size_t block = 0; block < blocks; ++block)
+      on_edge_[v] = on_edge_[v] || jumping[block][v] != 0;
+  }
+  ForBlocks(voxels, 4096, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v)
+      std::sort(filed.begin() + offsets_[v], filed.begin() + offsets_[v + 1]);
   });
   // Compress every voxel's list to one entry per neighbouring voxel.
   std::uint32_t out = 0;
   for (std::size_t v = 0; v < voxels; ++v) {
     const auto begin = filed.begin() + offsets_[v], end = filed.begin() + offsets_[v + 1];
-    std::sort(begin, end);
     offsets_[v] = out;
     for (auto it = begin; it != end; ++it) {
       const auto other = static_cast<std::uint32_t>(*it >> 1);

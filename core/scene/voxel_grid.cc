@@ -57,18 +57,34 @@ StatusOr<VoxelGrid> BuildVoxelGrid(const Points& points, const std::vector<std::
               [](const KeyedIndex& a, const KeyedIndex& b) { return a.value < b.value; });
   }
   StableRadixSortByKey(&keyed, &scratch);
-  grid.members.reserve(keyed.size());
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (std::size_t k = 0; k < keyed.size(); ++k) {
-    grid.members.push_back(keyed[k].value);
-    sum += points[keyed[k].value].cast<double>();
-    if (k + 1 == keyed.size() || keyed[k + 1].key != keyed[k].key) {
-      const std::uint32_t begin = grid.offsets.back();
-      const auto end = static_cast<std::uint32_t>(grid.members.size());
-      grid.centroids.push_back((sum / static_cast<double>(end - begin)).cast<float>());
-      grid.offsets.push_back(end);
-      sum.setZero();
+  // Members in that order, each voxel's centroid the double mean of its members in that order:
+  // in two halves cut between voxels, on the two cores, joined in order.
+  const std::size_t n = keyed.size();
+  std::vector<std::size_t> bounds = {0, n};
+  if (n >= 128 * 1024) {
+    std::size_t cut = n / 2;
+    while (cut < n && keyed[cut].key == keyed[cut - 1].key) ++cut;
+    bounds = {0, cut, n};
+  }
+  std::vector<Points> centroids(bounds.size() - 1);
+  std::vector<std::vector<std::uint32_t>> ends(bounds.size() - 1);
+  grid.members.resize(n);
+  ParallelFor(bounds.size() - 1, kSceneThreads, [&](std::size_t block) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (std::size_t k = bounds[block], first = k; k < bounds[block + 1]; ++k) {
+      grid.members[k] = keyed[k].value;
+      sum += points[keyed[k].value].cast<double>();
+      if (k + 1 == n || keyed[k + 1].key != keyed[k].key) {
+        centroids[block].push_back((sum / static_cast<double>(k + 1 - first)).cast<float>());
+        ends[block].push_back(static_cast<std::uint32_t>(k + 1));
+        sum.setZero();
+        first = k + 1;
+      }
     }
+  });
+  for (std::size_t block = 0; block < centroids.size(); ++block) {
+    grid.centroids.insert(grid.centroids.end(), centroids[block].begin(), centroids[block].end());
+    grid.offsets.insert(grid.offsets.end(), ends[block].begin(), ends[block].end());
   }
   return grid;
 }
