@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <numeric>
+#include <optional>
 #include <vector>
 
+#include "core/scene/scene_threads.h"
 #include "core/scene/support_contact.h"
 #include "core/scene/support_hull.h"
 
@@ -24,10 +26,15 @@ std::vector<std::uint32_t> ContainmentGroups(
   std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
     return segments[a].size() > segments[b].size();
   });
+  // Every footprint that may be needed, on both cores (a hull depends on its segment alone).
+  std::vector<std::optional<SupportHull>> footprints(n);
+  ParallelFor(n, kSceneThreads, [&](std::size_t s) {
+    if (segments[s].size() >= 3) footprints[s].emplace(points, segments[s], support.normal);
+  });
   for (std::size_t ia = 0; ia < n; ++ia) {
     const std::uint32_t a = order[ia];
     if (group[a] != a || segments[a].size() < 3) continue;  // already inside another
-    const SupportHull footprint(points, segments[a], support.normal);
+    const SupportHull& footprint = *footprints[a];
     if (footprint.empty()) continue;
     for (std::size_t ib = ia + 1; ib < n; ++ib) {
       const std::uint32_t b = order[ib];
