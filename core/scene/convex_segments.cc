@@ -26,11 +26,11 @@ struct Adjacency {
   auto end(std::uint32_t i) const { return nbr.begin() + off[i + 1]; }
 };
 
-// The rows are built in blocks on both cores (linkable is called concurrently), then joined in
-// order: the same lists whatever the number of threads.
+// The rows are built in blocks handed out to both cores (linkable is called concurrently), then
+// joined in order: the same lists whatever the number of threads.
 Adjacency BuildAdjacency(const NeighbourLists& near, const LinkPredicate& linkable) {
   const std::size_t n = near.offsets.size() - 1;
-  const std::size_t blocks = n < kMinPointsPerThread ? 1 : kThreads;
+  const std::size_t blocks = std::clamp<std::size_t>(n / kMinPointsPerThread, 1, 8);
   std::vector<Adjacency> parts(blocks);
   ParallelFor(blocks, kThreads, [&](std::size_t block) {
     Adjacency& part = parts[block];
@@ -216,17 +216,17 @@ std::vector<std::vector<std::uint32_t>> ConvexSegments(const Points& points,
       o.colour_cut_convex_deg > 0
           ? std::cos(o.colour_cut_convex_deg * static_cast<float>(M_PI) / 180.0f)
           : -2.0f;  // off: no junction is a crease
-  // Every junction's two strips, measured on both cores (each thread with its own stamps; a
+  // Every junction's two strips, measured on both cores (each chunk with its own stamps; a
   // strip depends on nothing but its junction), then judged one by one in the map's order.
   std::vector<const std::pair<const std::uint64_t, Junction>*> in_order;
   in_order.reserve(junctions.size());
   for (const auto& entry : junctions) in_order.push_back(&entry);
   std::vector<std::pair<Strip, Strip>> strips(in_order.size());
-  const std::size_t strip_threads = n < kMinPointsPerThread ? 1 : kThreads;
-  ParallelFor(strip_threads, kThreads, [&](std::size_t thread) {
+  const std::size_t strip_chunks = n < kMinPointsPerThread ? 1 : 8;  // handed out as threads free
+  ParallelFor(strip_chunks, kThreads, [&](std::size_t chunk) {
     std::vector<std::uint32_t> stamp(n, 0);
     std::uint32_t stamp_value = 0;
-    for (std::size_t k = thread; k < in_order.size(); k += strip_threads) {
+    for (std::size_t k = chunk; k < in_order.size(); k += strip_chunks) {
       const auto& [key, junction] = *in_order[k];
       strips[k].first =
           MeasureStrip(junction.in_a, static_cast<std::uint32_t>(key >> 32), patch, adj, points,
