@@ -48,9 +48,12 @@ constexpr int kPlaneSteps = 1;
 constexpr int kRefinePoints = 100;
 constexpr int kPolishIterations = 20;
 constexpr double kPolishEpsilon = 1e-3;
-// Coarse runs of AlignIcpRobust: points and iterations per start candidate.
+// Coarse runs of AlignIcpRobust: points and iterations per start candidate. A source no larger
+// than a subsample (whose refined run is its whole run) gets more: with 3 its starts were ranked
+// into another minimum on the bench's 40 sampled pairs of learn objects (icp_pair_sample).
 constexpr int kCoarsePoints = 60;
-constexpr int kCoarseIterations = 5;
+constexpr int kCoarseIterations = 3;
+constexpr int kSmallSourceCoarseIterations = 5;
 // Starts refined fully: those whose coarse error is within this factor of the best, at most
 // kMaxFullRuns.
 constexpr float kRunnerUpRatio = 1.5f;
@@ -339,10 +342,12 @@ IcpResult AlignIcpRobust(const KdTree& target, const Points& source, const IcpCo
   if (starts.size() == 1) return AlignIcp(target, source, config, starts.front());
   // Coarse run per start, ranked by the coarse subsample's error.
   const Points coarse = Subsample(used, kCoarsePoints);
+  const bool small = used.size() <= static_cast<std::size_t>(kRefinePoints) * 3 / 2;
+  const int coarse_iterations =
+      std::min(small ? kSmallSourceCoarseIterations : kCoarseIterations, config.max_iterations);
   std::vector<std::pair<double, Eigen::Matrix4f>> ranked;
   for (const Eigen::Matrix4f& start : starts) {
-    const RunResult run = RunIcp(target, coarse, config,
-                                 {std::min(kCoarseIterations, config.max_iterations), 0}, start);
+    const RunResult run = RunIcp(target, coarse, config, {coarse_iterations, 0}, start);
     ranked.emplace_back(run.mse, run.T);
   }
   std::stable_sort(ranked.begin(), ranked.end(),
