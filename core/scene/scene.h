@@ -92,7 +92,9 @@ struct SceneConfig {
   // a segment mostly within a larger one's footprint on the support and not above its top.
   bool merge_contained = true;
   float containment_fraction = 0.7f;
-  float containment_margin_m = 0.03f;  // (m) learn + synthetic, with the support contacts
+  // (m) 0.02 chosen on learn + synthetic + the SYNTHETIC container scenes, with the support
+  // contacts and the rim merge (every fold; docs/EVALUATION.md "Raw scenes: parameters chosen").
+  float containment_margin_m = 0.02f;
   // Segments in a support contact (core/scene/support_contact.h, this height tolerance in m) are
   // not joined by containment: a book on a book, a can lying across a box; 0 = off. Chosen on the
   // learn frames plus SYNTHETIC crowded scenes with books and lying cans (docs/EVALUATION.md
@@ -103,6 +105,14 @@ struct SceneConfig {
   // cloud that does not re-project (other intrinsics, resampled, several views) is segmented
   // unorganized.
   bool reproject_unorganized = true;
+  // Joining the inside of a round open container to its outside across their common rim, when
+  // the two are half-moons on the support that neither the containment merge nor convexity joins
+  // (core/scene/rim_merge.h): their top bands go round one circle over at least
+  // rim_min_coverage_deg and both stand under it. 210 was chosen on the learn frames plus the
+  // SYNTHETIC scenes with and without containers (cross-validated by frame, 4 of 5 folds;
+  // docs/EVALUATION.md "Raw scenes: parameters chosen on the learn frames").
+  bool merge_rims = true;
+  float rim_min_coverage_deg = 210.0f;
   int min_object_points = 300;  // full-resolution input points per object
   int max_object_points = 200000;
   std::uint32_t seed = 42;  // RANSAC: the result is deterministic for a given seed
