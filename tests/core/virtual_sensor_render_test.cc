@@ -43,6 +43,37 @@ TEST(RasterizerTest, AgreesWithTheRayCasterOnAScene) {
   EXPECT_LT(id_off, both / 200);
 }
 
+TEST(RasterizerTest, PerTriangleTraversalDrawsWhatTheRowTraversalDraws) {
+  // Slivers of every orientation (a cylinder's side: taller than wide, walked by columns; its cap
+  // fans: any direction) and a finely subdivided box whose triangles cover a pixel or two
+  // (tested centre by centre), seen from two poses: the chosen traversal must give the general
+  // row-by-row path's render exactly, pixel for pixel.
+  const TriangleMesh cylinder = MakeCylinder(0.1f, 0.14f, 3000);
+  const TriangleMesh box = Subdivide(MakeBox({0.12f, 0.1f, 0.08f}), 5);
+  Eigen::Isometry3f box_pose = Eigen::Isometry3f::Identity();
+  box_pose.translation() = Eigen::Vector3f(0.13f, 0.04f, 0);
+  box_pose.rotate(Eigen::AngleAxisf(0.7f, Eigen::Vector3f::UnitZ()));
+  const std::vector<PlacedMesh> scene{{&cylinder, Eigen::Isometry3f::Identity(), 1},
+                                      {&box, box_pose, 2}};
+  const CameraIntrinsics k = CameraIntrinsics::KinectV1();
+  for (const Eigen::Isometry3f& camera : {LookAt({0.6f, -0.4f, 0.45f}, {0.05f, 0.02f, 0.05f}),
+                                          LookAt({-0.2f, 0.7f, 0.3f}, {0.0f, 0.0f, 0.07f})}) {
+    DepthRender fastest, rows;
+    Rasterize(scene, camera, k, {}, &fastest, RasterTraversal::kFastest);
+    Rasterize(scene, camera, k, {}, &rows, RasterTraversal::kRows);
+    std::size_t hit = 0, face_off = 0, depth_off = 0;
+    for (std::size_t i = 0; i < rows.depth.size(); ++i) {
+      hit += rows.face[i] >= 0;
+      face_off += fastest.face[i] != rows.face[i];
+      depth_off += !(fastest.depth[i] == rows.depth[i] ||
+                     (std::isinf(fastest.depth[i]) && std::isinf(rows.depth[i])));
+    }
+    ASSERT_GT(hit, 10000u);
+    EXPECT_EQ(face_off, 0u);
+    EXPECT_EQ(depth_off, 0u);
+  }
+}
+
 TEST(RasterizerTest, CullsNothingBehindTheCameraAndLeavesEmptyPixelsEmpty) {
   const TriangleMesh box = MakeBox({0.2f, 0.2f, 0.2f});
   DepthRender render;
