@@ -38,6 +38,20 @@ PixelBox HitBox(const DepthRender& render) {
   return box;
 }
 
+// MetresToKinectDisparity, visible to the per-pixel loop below (the same expression, so the
+// same values).
+inline float ToDisparity(float depth_m) {
+  return static_cast<float>((1.0 / depth_m - kOffset) / kSlope);
+}
+
+// std::round (halves away from zero) for |x| < 2^31 without the library call: the truncation is
+// exact and so is x minus it.
+inline float RoundHalfAway(float x) {
+  const float t = static_cast<float>(static_cast<std::int32_t>(x));
+  const float d = x - t;
+  return d >= 0.5f ? t + 1 : d <= -0.5f ? t - 1 : t;
+}
+
 // Pixels of `render` the projector does not light: the surface point is hidden from the
 // projector behind something closer to it. The projector is displaced along the camera's x axis
 // alone, so the geometry is rectified: a point at column u and depth z lies on the projector's
@@ -208,9 +222,7 @@ Status KinectModelConfig::Validate() const {
   return Status::Ok();
 }
 
-float MetresToKinectDisparity(float depth_m) {
-  return static_cast<float>((1.0 / depth_m - kOffset) / kSlope);
-}
+float MetresToKinectDisparity(float depth_m) { return ToDisparity(depth_m); }
 
 Status VirtualKinect::Simulate(const std::vector<PlacedMesh>& scene,
                                const Eigen::Isometry3f& camera_from_world, std::uint64_t seed,
@@ -233,8 +245,22 @@ Status VirtualKinect::Simulate(const std::vector<PlacedMesh>& scene,
 
   // Which pixels return a reading at all (before the lateral blur moves them about).
   const std::size_t pixels = render.depth.size();
+  // Lateral blur: each reading comes from a neighbour a RoundedGaussian offset away; only pixels
+  // within reach of a surface can receive one.
+  const int reach = static_cast<int>(std::ceil(3 * config.lateral_sigma_px));
+  // `depth` is read within the hits, the edge test's reach around the pixels within reach of
+  // them, and the blur's offsets from those: only that region is reset.
   std::vector<float>& depth = depth_;
-  depth.assign(pixels, std::numeric_limits<float>::quiet_NaN());
+  depth.resize(pixels);
+  const int margin = 2 * reach + RoundedGaussian::kSpan;
+  if (hits.u_first <= hits.u_last)
+    for (int v = std::max(0, hits.v_first - margin);
+         v <= std::min(size.height - 1, hits.v_last + margin); ++v) {
+      float* row = depth.data() + std::size_t(v) * size.width;
+      std::fill(row + std::max(0, hits.u_first - margin),
+                row + std::min(size.width - 1, hits.u_last + margin) + 1,
+                std::numeric_limits<float>::quiet_NaN());
+    }
   for (int v = hits.v_first; v <= hits.v_last; ++v) {
     for (int u = hits.u_first; u <= hits.u_last; ++u) {
       const std::size_t i = std::size_t(v) * size.width + u;
@@ -255,9 +281,6 @@ Status VirtualKinect::Simulate(const std::vector<PlacedMesh>& scene,
   out->frame.device_timestamp = 0;
   out->id.assign(pixels, 0);
   const float disparity_sigma = config.axial_sigma_at_1m_m / static_cast<float>(-kSlope);
-  // Lateral blur: each reading comes from a neighbour; only pixels within reach of a surface
-  // can receive one.
-  const int reach = static_cast<int>(std::ceil(3 * config.lateral_sigma_px));
   int umin = size.width, umax = -1, vmin = size.height, vmax = -1;
   for (int v = hits.v_first; v <= hits.v_last; ++v)
     for (int u = hits.u_first; u <= hits.u_last; ++u)
@@ -273,6 +296,9 @@ Status VirtualKinect::Simulate(const std::vector<PlacedMesh>& scene,
     CorrelatedNoise(u_last - u_first + 1, v_last - v_first + 1, config.noise_correlation_px, gauss,
                     rng, &noise_, &white_, &ring_, &sum_);
   const std::vector<float>& noise = noise_;
+  const bool any = u_first <= u_last && v_first <= v_last;
+  out->first_column = any ? u_first : 0, out->end_column = any ? u_last + 1 : 0;
+  out->first_row = any ? v_first : 0, out->end_row = any ? v_last + 1 : 0;
   for (int v = v_first; v <= v_last; ++v) {
     for (int u = u_first; u <= u_last; ++u) {
       int su = u, sv = v;
@@ -287,10 +313,10 @@ Status VirtualKinect::Simulate(const std::vector<PlacedMesh>& scene,
       if (std::isnan(z) || z < config.min_depth_m || z > config.max_depth_m) continue;
       // Axial noise, then the integer disparity the sensor reports.
       const float n = noise[std::size_t(v - v_first) * (u_last - u_first + 1) + (u - u_first)];
-      const float disparity = std::round(MetresToKinectDisparity(z) + disparity_sigma * n);
+      const float disparity = RoundHalfAway(ToDisparity(z) + disparity_sigma * n);
       if (!(disparity >= 0 && disparity <= deepest)) continue;
       const std::size_t i = std::size_t(v) * size.width + u;
-      out->frame.depth[i] = static_cast<std::uint16_t>(std::lround(disparity));
+      out->frame.depth[i] = static_cast<std::uint16_t>(disparity);  // an integer in range
       out->id[i] = render.face_id[render.face[source]];
     }
   }
@@ -321,9 +347,11 @@ Status SimulatedMeshPoints(const SimulatedFrame& simulated, const KinectModelCon
       frame.depth.size() != simulated.id.size())
     return InvalidArgument("virtual Kinect: not a simulated frame");
   out->clear();
-  for (std::uint32_t v = 0; v < frame.height; ++v) {
+  const std::uint32_t end_row = std::min(frame.height, simulated.end_row);
+  const std::uint32_t end_column = std::min(frame.width, simulated.end_column);
+  for (std::uint32_t v = simulated.first_row; v < end_row; ++v) {
     const float y_per_z = (static_cast<float>(v) - k.cy) / k.fy;
-    for (std::uint32_t u = 0; u < frame.width; ++u) {
+    for (std::uint32_t u = simulated.first_column; u < end_column; ++u) {
       const std::size_t i = std::size_t{v} * frame.width + u;
       if (simulated.id[i] != id) continue;
       // DepthToCloud's depth and back-projection, so the same values.

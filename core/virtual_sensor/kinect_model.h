@@ -47,6 +47,10 @@ struct KinectModelConfig {
 struct SimulatedFrame {
   DepthFrame frame;
   std::vector<std::uint32_t> id;
+  // Every reading lies in columns [first_column, end_column) and rows [first_row, end_row)
+  // (clipped to the frame): the virtual Kinect sets the box it wrote, SimulatedMeshPoints scans
+  // only it. The default is the whole frame.
+  std::uint32_t first_column = 0, end_column = UINT32_MAX, first_row = 0, end_row = UINT32_MAX;
 };
 
 // The virtual Kinect as an object that keeps its per-view buffers (the render, the readings, the

@@ -21,6 +21,17 @@ struct ScreenTriangle {
   int u0, u1, v0, v1;  // the pixel centres of the bounding box inside the image
 };
 
+// std::floor and std::ceil as int for |x| < 2^31 (what the library's SSE2 sequences cost several
+// times over): the conversion truncates towards zero, then steps to the integer below or above.
+int FloorInt(double x) {
+  const int i = static_cast<int>(x);
+  return i - (x < i);
+}
+int CeilInt(double x) {
+  const int i = static_cast<int>(x);
+  return i + (x > i);
+}
+
 // False when the triangle draws nothing: a vertex nearer than kRasterNearPlaneM, edge-on or
 // degenerate, or no pixel centre in its bounding box.
 bool SetUp(const std::array<Eigen::Vector3f, 3>& corner, const CameraIntrinsics& k, ImageSize size,
@@ -33,10 +44,13 @@ bool SetUp(const std::array<Eigen::Vector3f, 3>& corner, const CameraIntrinsics&
     x[i] = k.fx * corner[i].x() * inv_z[i] + k.cx;
     y[i] = k.fy * corner[i].y() * inv_z[i] + k.cy;
   }
-  t->u0 = std::max(0, static_cast<int>(std::ceil(std::min({x[0], x[1], x[2]}))));
-  t->u1 = std::min(size.width - 1, static_cast<int>(std::floor(std::max({x[0], x[1], x[2]}))));
-  t->v0 = std::max(0, static_cast<int>(std::ceil(std::min({y[0], y[1], y[2]}))));
-  t->v1 = std::min(size.height - 1, static_cast<int>(std::floor(std::max({y[0], y[1], y[2]}))));
+  // Clamped to just outside the image before rounding (a vertex near the camera plane projects
+  // far out; NaN clamps too and fails the area test below).
+  const double width = size.width, height = size.height;
+  t->u0 = std::max(0, CeilInt(std::max(-1.0, std::min({x[0], x[1], x[2]}))));
+  t->u1 = std::min(size.width - 1, FloorInt(std::min(width, std::max({x[0], x[1], x[2]}))));
+  t->v0 = std::max(0, CeilInt(std::max(-1.0, std::min({y[0], y[1], y[2]}))));
+  t->v1 = std::min(size.height - 1, FloorInt(std::min(height, std::max({y[0], y[1], y[2]}))));
   if (t->u0 > t->u1 || t->v0 > t->v1) return false;
   t->ox = x[0], t->oy = y[0];
   for (int i = 0; i < 3; ++i) x[i] -= t->ox, y[i] -= t->oy;
@@ -115,8 +129,9 @@ void DrawLine(const ScreenTriangle& t, const double inv_along[3], int fixed, con
   }
   if (!(lo <= hi + 2 * kSolveSlackPx)) return;
   lo += origin, hi += origin;
-  int first = std::max(first_pixel, static_cast<int>(std::ceil(lo - kSolveSlackPx)));
-  int last = std::min(last_pixel, static_cast<int>(std::floor(hi + kSolveSlackPx)));
+  // lo and hi now lie within the bounding box's pixels, give or take the slack.
+  int first = std::max(first_pixel, CeilInt(lo - kSolveSlackPx));
+  int last = std::min(last_pixel, FloorInt(hi + kSolveSlackPx));
   // Only the end pixels can lie within the slack of an end.
   auto covers = [&](int p) { return kColumns ? Covers(t, fixed, p) : Covers(t, p, fixed); };
   if (first <= last && first - lo < kSolveSlackPx && !covers(first)) ++first;

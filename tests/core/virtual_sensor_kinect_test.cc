@@ -297,15 +297,34 @@ TEST(VirtualKinectTest, ReusedBuffersGiveTheFreshFrameAndTheObjectsPoints) {
   EXPECT_EQ(frame.frame.encoding, fresh->frame.encoding);
 
   // The box's points: exactly the organized cloud's points labelled 2, in pixel order.
-  auto cloud = SimulatedCloud(*fresh, config);
-  ASSERT_TRUE(cloud.ok());
-  Points expected;
-  for (std::size_t i = 0; i < cloud->points.size(); ++i)
-    if (cloud->label[i] == 2 && cloud->points[i].allFinite()) expected.push_back(cloud->points[i]);
+  auto box_points = [&](const SimulatedFrame& simulated) {
+    Points labelled;
+    auto cloud = SimulatedCloud(simulated, config);
+    EXPECT_TRUE(cloud.ok());
+    for (std::size_t i = 0; cloud.ok() && i < cloud->points.size(); ++i)
+      if (cloud->label[i] == 2 && cloud->points[i].allFinite())
+        labelled.push_back(cloud->points[i]);
+    return labelled;
+  };
+  const Points expected = box_points(*fresh);
   ASSERT_GT(expected.size(), 1000u);
   Points points{Point::Zero()};  // cleared first
   ASSERT_TRUE(SimulatedMeshPoints(frame, config, 2, &points).ok());
   EXPECT_EQ(points, expected);
+
+  // The box alone after the wall filled the frame: the readings, the noise field and the buffers
+  // reset shrink to the box's neighbourhood, and nothing of the wall's view may leak in.
+  const std::vector<PlacedMesh> alone{{&box, box_pose, 2}};
+  ASSERT_TRUE(kinect.Simulate(wall.Scene(0.9f, 30), camera, 6, &frame).ok());
+  ASSERT_TRUE(kinect.Simulate(alone, camera, 7, &frame).ok());
+  auto fresh_alone = SimulateKinect(alone, camera, config, 7);
+  ASSERT_TRUE(fresh_alone.ok());
+  EXPECT_EQ(frame.frame.depth, fresh_alone->frame.depth);
+  EXPECT_EQ(frame.id, fresh_alone->id);
+  EXPECT_LT(frame.end_row - frame.first_row, frame.frame.height / 2);
+  ASSERT_TRUE(SimulatedMeshPoints(frame, config, 2, &points).ok());
+  EXPECT_EQ(points, box_points(*fresh_alone));
+  EXPECT_GT(points.size(), 1000u);
   SimulatedFrame broken = frame;
   broken.id.pop_back();
   EXPECT_EQ(SimulatedMeshPoints(broken, config, 2, &points).code(), StatusCode::kInvalidArgument);
