@@ -25,12 +25,12 @@ struct PixelBox {
 
 PixelBox HitBox(const DepthRender& render) {
   PixelBox box{render.size.width, -1, render.size.height, -1};
-  for (int v = 0; v < render.size.height; ++v) {
+  for (int v = render.first_row; v < render.end_row; ++v) {
     const std::int32_t* row = render.face.data() + std::size_t(v) * render.size.width;
-    int u = 0;
-    while (u < render.size.width && row[u] < 0) ++u;
-    if (u == render.size.width) continue;
-    int last = render.size.width - 1;
+    int u = render.first_column;
+    while (u < render.end_column && row[u] < 0) ++u;
+    if (u == render.end_column) continue;
+    int last = render.end_column - 1;
     while (row[last] < 0) --last;
     box.u_first = std::min(box.u_first, u), box.u_last = std::max(box.u_last, last);
     box.v_first = std::min(box.v_first, v), box.v_last = v;

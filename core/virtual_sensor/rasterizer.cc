@@ -159,8 +159,14 @@ void Rasterize(const std::vector<PlacedMesh>& scene, const Eigen::Isometry3f& ca
   const SceneFaces faces = BeginRender(scene, camera_from_world, size, out);
   Target target{out->depth.data(), out->face.data(), std::size_t(size.width), 0};
   ScreenTriangle t;
+  out->first_column = size.width, out->end_column = 0, out->first_row = size.height,
+  out->end_row = 0;
   for (std::size_t f = 0; f < faces.corner.size(); ++f) {
     if (!SetUp(faces.corner[f], k, size, &t)) continue;
+    out->first_column = std::min(out->first_column, t.u0);
+    out->end_column = std::max(out->end_column, t.u1 + 1);
+    out->first_row = std::min(out->first_row, t.v0);
+    out->end_row = std::max(out->end_row, t.v1 + 1);
     target.current = static_cast<std::int32_t>(f);
     const int columns = t.u1 - t.u0 + 1, rows = t.v1 - t.v0 + 1;
     if (traversal == RasterTraversal::kRows) {

@@ -32,6 +32,9 @@ struct DepthRender {
   std::vector<std::int32_t> face;
   std::vector<Eigen::Vector3f> face_normal;
   std::vector<std::uint32_t> face_id;
+  // Every hit lies in columns [first_column, end_column) and rows [first_row, end_row): the whole
+  // image, or less where the renderer knows (Rasterize: its drawn triangles' bounding boxes).
+  int first_column = 0, end_column = 0, first_row = 0, end_row = 0;
 };
 
 // Triangles with a vertex closer than this to the camera plane are not drawn (no clipping: the

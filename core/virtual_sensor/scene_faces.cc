@@ -36,6 +36,8 @@ SceneFaces BeginRender(const std::vector<PlacedMesh>& scene,
   out->size = size;
   out->depth.assign(pixels, std::numeric_limits<float>::infinity());
   out->face.assign(pixels, -1);
+  out->first_column = 0, out->end_column = size.width, out->first_row = 0,
+  out->end_row = size.height;
   SceneFaces faces = CameraFrameFaces(scene, camera_from_world);
   out->face_normal = faces.normal;
   out->face_id = faces.id;
