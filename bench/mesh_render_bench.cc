@@ -90,6 +90,12 @@ void MeshRenderCase(const Options& options, std::vector<CaseResult>* results,
     core::DepthRender raster, rays;
     const double ours_ms =
         MedianMs(options.repeats(), [&] { core::Rasterize(scene, camera, k, {}, &raster); });
+    // The general row-by-row traversal of every triangle (same render): what choosing the
+    // traversal per triangle saves.
+    core::DepthRender by_rows;
+    const double rows_ms = MedianMs(options.repeats(), [&] {
+      core::Rasterize(scene, camera, k, {}, &by_rows, core::RasterTraversal::kRows);
+    });
     const core::KinectModelConfig sensor;
     std::size_t returns = 0;
     const double sensor_ms = MedianMs(options.repeats(), [&] {
@@ -124,6 +130,7 @@ void MeshRenderCase(const Options& options, std::vector<CaseResult>* results,
                        std::to_string(mesh.triangles.size()) + " triangles (seconds per view)");
     }
     row.extra["triangles"] = mesh.triangles.size();
+    row.extra["raster_rows_ms"] = rows_ms;
     row.extra["pixels_hit"] = hit;
     row.extra["kinect_view_ms"] = sensor_ms;
     row.extra["kinect_returns"] = returns;

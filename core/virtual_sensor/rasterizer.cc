@@ -18,6 +18,7 @@ struct ScreenTriangle {
   // i: w_i = a_i x + b_i y + c_i.
   double a[3], b[3], c[3];
   double za, zb, zc;   // 1/z = za x + zb y + zc (1/z is affine in screen space)
+  double pixels;       // the area in pixels, about the number of centres covered
   int u0, u1, v0, v1;  // the pixel centres of the bounding box inside the image
 };
 
@@ -56,6 +57,7 @@ bool SetUp(const std::array<Eigen::Vector3f, 3>& corner, const CameraIntrinsics&
   for (int i = 0; i < 3; ++i) x[i] -= t->ox, y[i] -= t->oy;
   const double area = x[1] * y[2] - y[1] * x[2];
   if (!(std::abs(area) > 1e-12)) return false;
+  t->pixels = std::abs(area) / 2;
   const double inv_area = 1 / area;
   for (int i = 0; i < 3; ++i) {
     const int s = (i + 1) % 3, e = (i + 2) % 3;
@@ -175,7 +177,9 @@ void Rasterize(const std::vector<PlacedMesh>& scene, const Eigen::Isometry3f& ca
       for (int v = t.v0; v <= t.v1; ++v)
         for (int u = t.u0; u <= t.u1; ++u)
           if (Covers(t, u, v)) Draw(t, u, v, target);
-    } else if (columns < rows) {
+    } else if (rows - columns > t.pixels) {
+      // Walking columns saves more line setups than it has pixels, each of which costs a
+      // cache line of its own (a column strides across rows): slivers, not large triangles.
       DrawLines<true>(t, target);
     } else {
       DrawLines<false>(t, target);
