@@ -101,10 +101,10 @@ void Draw(const ScreenTriangle& t, int u, int v, const Target& out) {
   }
 }
 
-// Solving an edge for where it crosses a line rounds differently from evaluating it (Covers) by
-// far less than this many pixels (the error grows with the edge's slope against the line, and
-// float vertices keep it below 1e-9 px); pixel centres this close to a solved end are tested
-// with Covers, the ones further inside are covered.
+// Solving an edge for where it crosses a line rounds differently from evaluating it (Covers); the
+// difference is a few double ulps times the edge's slope against the line, orders of magnitude
+// below this many pixels for projected float vertices. Pixel centres this close to a solved end
+// are tested with Covers, the ones further inside are covered.
 constexpr double kSolveSlackPx = 1e-3;
 
 // The covered pixel centres of one row (kColumns false: fixed = v, walking u) or one column

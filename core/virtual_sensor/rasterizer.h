@@ -43,10 +43,11 @@ constexpr float kRasterNearPlaneM = 0.05f;
 
 // How Rasterize walks a triangle's pixels. Every traversal draws exactly the pixel centres that
 // pass one coverage test (the edge functions >= 0, evaluated one way) with the same depth, so the
-// render does not depend on it. kFastest picks per triangle: a bounding box of a few pixels is
-// tested centre by centre, a triangle whose rows outnumber its columns by more than its area in
-// pixels (a vertical sliver) is walked by columns, any other by rows. kRows walks every triangle by
-// rows (the general path; tests).
+// render does not depend on it (a line's ends are solved per edge, then any centre within 1e-3 px
+// of an end is tested; solving errs by orders of magnitude less). kFastest picks per triangle: a
+// bounding box of a few pixels is tested centre by centre, a triangle whose rows outnumber its
+// columns by more than its area in pixels (a vertical sliver) is walked by columns, any other by
+// rows. kRows walks every triangle by rows (the general path; tests).
 enum class RasterTraversal { kFastest, kRows };
 
 // Renders `scene` seen from `camera_from_world` (camera frame: x right, y down, z forward).
