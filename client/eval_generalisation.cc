@@ -60,6 +60,17 @@ nlohmann::json CropJson(const core::CropEvalReport& r, const CropEvalArgs& args)
                          {"correct", row.correct},
                          {"n", row.n},
                          {"accuracy", row.accuracy}});
+  j["crops"] = nlohmann::json::array();
+  for (const auto& c : r.crops)
+    j["crops"].push_back({{"file", c.path},
+                          {"kept", c.kept},
+                          {"planes_removed", c.planes_removed},
+                          {"support", c.support},
+                          {"precision", c.precision},
+                          {"recall", c.recall},
+                          {"novelty_ratio", c.novelty_ratio},
+                          {"rejected", c.rejected},
+                          {"right", c.right}});
   return j;
 }
 
@@ -91,6 +102,12 @@ int RunCropEval(const CropEvalArgs& args, const core::EvalOptions& options) {
   AppendFormat(text, "clean cut-outs left whole by isolation: %d of %d (mean kept %.3f)\n",
                report->clean_kept_all, report->objects, report->clean_kept_fraction);
   for (const auto& w : report->wrong) AppendFormat(text, "wrong: %s\n", w.c_str());
+  for (const auto& c : report->crops)
+    if (!c.right)
+      AppendFormat(
+          text, "wrong crop %s: %s, novelty ratio %.2f, kept %zu (precision %.2f, recall %.2f)\n",
+          c.path.c_str(), c.rejected ? "unknown" : "mislabelled", c.novelty_ratio, c.kept,
+          c.precision, c.recall);
   AppendSkipped(report->skipped, text);
   return EmitEval(output, args.json, args.report_dir);
 }

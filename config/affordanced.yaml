@@ -107,6 +107,8 @@ pipeline:
     cluster_tolerance_m: 0.02 # then one Euclidean cluster is kept (only if a plane went)
     pick: largest             # largest | centred (nearest the crop's centre)
     min_cluster_fraction: 0.1 # centred: clusters below this share of the rest are ignored
+    keep_interior: true       # after a plane went: keep every piece the crop's border does not
+    border_margin_m: 0.01     #   cut (within this of a face the removed plane reaches), if any
     min_object_points: 30     # fewer left: the cloud is kept whole
     random_seed: 42
     surfaces:                 # an organized crop (its image patch) split into smooth surfaces

@@ -244,6 +244,8 @@ void ReadIsolation(MapReader m, core::IsolationConfig* c) {
     m.Fail(m.path() + ".pick", "unknown pick '" + pick + "' (largest, centred)");
   }
   m.Float("min_cluster_fraction", &c->min_cluster_fraction);
+  m.Bool("keep_interior", &c->keep_interior);
+  m.Float("border_margin_m", &c->border_margin_m);
   m.Size("min_object_points", &c->min_object_points);
   m.Unsigned("random_seed", &c->seed);
   ReadSurfaceSplit(m.Child("surfaces"), &c->surfaces);

@@ -23,6 +23,7 @@ using Clock = std::chrono::steady_clock;
 struct CropIsolation {
   bool measured = false;
   std::size_t crop_points = 0, kept = 0, kept_object = 0, crop_object = 0;
+  std::size_t kept_support = 0;  // kept points of the ground-truth labels below the divisor
   int planes_removed = 0;
   bool fell_back = false;
   double ms = 0;
@@ -95,6 +96,7 @@ CropIsolation MeasureIsolation(const Crop& crop, std::uint32_t id, const CropEva
   m.planes_removed = object->planes_removed;
   m.fell_back = object->fell_back;
   m.kept_object = ObjectCount(object->points, tree, crop, id, options.label_divisor);
+  m.kept_support = ObjectCount(object->points, tree, crop, 0, options.label_divisor);
   m.crop_object = ObjectCount(*preprocessed, tree, crop, id, options.label_divisor);
   return m;
 }
@@ -170,6 +172,31 @@ void RunFrame(const std::string& frame_path, std::vector<CropTrial*>& trials,
     trial.clean_kept_fraction =
         clean_points ? double(trial.clean[1]->cloud.size()) / double(clean_points) : 0.0;
   }
+}
+
+std::vector<CropOutcome> CropOutcomes(const std::vector<const CropTrial*>& usable,
+                                      const std::vector<OpenSetOutcome>& outcomes) {
+  std::map<std::string, const OpenSetOutcome*> by_path;
+  for (const OpenSetOutcome& o : outcomes) by_path[o.path] = &o;
+  std::vector<CropOutcome> crops;
+  for (const CropTrial* t : usable) {
+    CropOutcome c;
+    c.path = t->path;
+    const CropIsolation& m = t->isolation;
+    c.kept = m.kept;
+    c.planes_removed = m.planes_removed;
+    c.support = m.kept ? double(m.kept_support) / double(m.kept) : 0.0;
+    c.precision = m.kept ? double(m.kept_object) / double(m.kept) : 0.0;
+    c.recall = m.crop_object ? double(m.kept_object) / double(m.crop_object) : 0.0;
+    const auto it = by_path.find(t->path);
+    if (it != by_path.end()) {
+      c.novelty_ratio = it->second->novelty_ratio;
+      c.rejected = it->second->rejected;
+      c.right = !c.rejected && it->second->nearest_right;
+    }
+    crops.push_back(c);
+  }
+  return crops;
 }
 
 }  // namespace
@@ -316,6 +343,7 @@ StatusOr<CropEvalReport> EvaluateCrops(const std::string& index_csv,
       row.correct = result.correct;
       row.n = result.n;
       if (queried_crop && iso == 1) {
+        report.crops = CropOutcomes(usable, result.outcomes);
         for (const auto& [truth, predicted] : result.confusion)
           for (const auto& [label, count] : predicted)
             if (label != truth)

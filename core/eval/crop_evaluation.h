@@ -46,6 +46,18 @@ struct IsolationSummary {
   double isolate_ms_p50 = 0;
 };
 
+// One crop asked with isolation: what isolation kept (judged as in IsolationSummary) and how
+// the open set judged it (OpenSetOutcome).
+struct CropOutcome {
+  std::string path;  // the clean cut-out's file
+  std::size_t kept = 0;
+  int planes_removed = 0;
+  double precision = 0, recall = 0;
+  double support = 0;  // share of the kept points that are the support (labels below the divisor)
+  double novelty_ratio = 0;  // < 1: too far from the base's instances
+  bool rejected = false, right = false;
+};
+
 struct CropEvalReport {
   int frames = 0, objects = 0, folds = 0;
   std::vector<CropEvalRow> rows;
@@ -53,6 +65,7 @@ struct CropEvalReport {
   int clean_kept_all = 0;          // clean cut-outs isolation left whole
   double clean_kept_fraction = 0;  // mean share of a clean cut-out's points isolation keeps
   std::vector<std::string> wrong;  // crops misclassified with isolation, "truth -> predicted xN"
+  std::vector<CropOutcome> crops;  // every crop asked with isolation, in index order
   std::vector<std::string> skipped;
 };
 

@@ -14,6 +14,7 @@ struct FoldSplitResult {
   int correct = 0, n = 0;
   double accuracy = 0;
   std::map<std::string, std::map<std::string, int>> confusion;  // true set -> predicted set
+  std::vector<OpenSetOutcome> outcomes;  // every asked sample's, folds one after the other
 };
 
 // fold_of[i] in [0, folds) for every i; taught and asked hold the same objects in the same order.
@@ -38,6 +39,7 @@ inline FoldSplitResult EvaluateAcrossFolds(const std::vector<int>& fold_of, int 
     result.n += part.n_test;
     for (const auto& [truth, row] : part.confusion)
       for (const auto& [predicted, count] : row) result.confusion[truth][predicted] += count;
+    result.outcomes.insert(result.outcomes.end(), part.outcomes.begin(), part.outcomes.end());
   }
   result.accuracy = result.n ? static_cast<double>(result.correct) / result.n : 0.0;
   return result;

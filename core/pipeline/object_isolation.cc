@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "core/pipeline/crop_border.h"
 #include "core/scene/plane_ransac.h"
 #include "core/search/euclidean_clusters.h"
 #include "core/util/quantile.h"
@@ -17,15 +18,6 @@ namespace {
 
 using scene_internal::PlaneFit;
 using Indices = std::vector<std::uint32_t>;
-
-Point BoxCentre(const Points& points) {
-  Point lo = points.front(), hi = points.front();
-  for (const Point& p : points) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  return 0.5f * (lo + hi);
-}
 
 // The Euclidean cluster of points[subset] that isolation keeps (config.pick), as indices into
 // `points`; empty if there is none.
@@ -56,6 +48,19 @@ Indices PickCluster(const Points& points, const Indices& subset, const Point& ce
   picked.reserve(chosen->size());
   for (std::uint32_t i : *chosen) picked.push_back(subset[i]);
   return picked;
+}
+
+// The object's pieces of points[subset] once `background` is removed: with keep_interior, the
+// pieces the crop's border does not cut (crop_border.h), when there are any; else PickCluster's.
+Indices ObjectPieces(const Points& points, const Indices& subset, const Indices& background,
+                     const CropBox& box, const Point& centre, const IsolationConfig& c) {
+  if (c.keep_interior) {
+    const std::uint8_t cut = FacesReached(points, background, box, c.border_margin_m);
+    Indices inside = InteriorPieces(points, subset, box, cut, c.border_margin_m,
+                                    c.cluster_tolerance_m, c.min_cluster_fraction);
+    if (!inside.empty()) return inside;
+  }
+  return PickCluster(points, subset, centre, c);
 }
 
 // Lower and upper `q` quantiles of `values` (which it reorders).
@@ -132,6 +137,7 @@ Status IsolationConfig::Validate() const {
   if (!(cluster_tolerance_m > 0)) return fail("cluster_tolerance_m", "must be positive");
   if (!(min_cluster_fraction >= 0 && min_cluster_fraction <= 1))
     return fail("min_cluster_fraction", "must lie in [0, 1]");
+  if (!(border_margin_m >= 0)) return fail("border_margin_m", "must be >= 0");
   return surfaces.Validate();
 }
 
@@ -140,7 +146,8 @@ StatusOr<IsolatedObject> IsolateObject(const Points& points, const IsolationConf
   if (points.empty()) return InvalidArgument("nothing to isolate: no points");
   IsolatedObject result;
   result.input_points = points.size();
-  const Point centre = BoxCentre(points);
+  const CropBox box = BoundsOf(points);
+  const Point centre = 0.5f * (box.lo + box.hi);
   const std::size_t n = points.size();
   const auto min_plane = static_cast<std::size_t>(std::ceil(config.min_plane_fraction * n));
 
@@ -183,13 +190,12 @@ StatusOr<IsolatedObject> IsolateObject(const Points& points, const IsolationConf
     }
   }
 
-  Indices left;
-  for (std::uint32_t i = 0; i < n; ++i)
-    if (state[i] != 1) left.push_back(i);
+  Indices left, removed;
+  for (std::uint32_t i = 0; i < n; ++i) (state[i] != 1 ? left : removed).push_back(i);
   // Without a background plane nothing joined the object to its surroundings: an object that
   // falls into several clusters (cut by an occluder) stays whole.
   const Indices chosen =
-      result.planes_removed > 0 ? PickCluster(points, left, centre, config) : left;
+      result.planes_removed > 0 ? ObjectPieces(points, left, removed, box, centre, config) : left;
   if (chosen.size() < config.min_object_points) {
     result.points = points;
     result.fell_back = true;

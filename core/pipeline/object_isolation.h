@@ -11,6 +11,8 @@
 //   2. If a plane was removed, the rest is split into Euclidean clusters and one is kept: the
 //      largest, or the one nearest the crop's centre (a detector centres its box on the object).
 //      Without a removed plane the rest stays whole (an occluder may cut an object in two).
+//      With keep_interior, every piece that the crop's border does not cut is kept instead
+//      (core/pipeline/crop_border.h), when there is one.
 // If fewer than min_object_points would remain, the input is kept unchanged. Pure function of its
 // input, deterministic for a given seed.
 #include <cstddef>
@@ -47,6 +49,12 @@ struct IsolationConfig {
   float cluster_tolerance_m = 0.02f;
   IsolationPick pick = IsolationPick::kLargest;
   float min_cluster_fraction = 0.10f;  // kCentred: of the points left after plane removal
+  // After a plane was removed, keep every piece the crop's border does not cut (crop_border.h:
+  // reaching none of the faces of the crop's bounding box, within border_margin_m, that the
+  // removed background reaches; min_cluster_fraction of the rest at least) rather than one
+  // cluster; one cluster (pick) when there is no such piece.
+  bool keep_interior = true;
+  float border_margin_m = 0.01f;
   std::size_t min_object_points = 30;
   std::uint32_t seed = 42;
   // Before the steps above, an organized crop (its image patch) is split into surfaces and the
