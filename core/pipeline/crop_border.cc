@@ -6,8 +6,8 @@
 
 namespace affordance::core {
 
-CropBox BoundsOf(const Points& points) {
-  CropBox box;
+CropBounds BoundsOf(const Points& points) {
+  CropBounds box;
   if (points.empty()) return box;
   box.lo = box.hi = points.front();
   for (const Point& p : points) {
@@ -18,7 +18,7 @@ CropBox BoundsOf(const Points& points) {
 }
 
 std::uint8_t FacesReached(const Points& points, const std::vector<std::uint32_t>& subset,
-                          const CropBox& box, float margin) {
+                          const CropBounds& box, float margin) {
   std::uint8_t faces = 0;
   for (std::uint32_t i : subset)
     for (int axis = 0; axis < 3; ++axis) {
@@ -30,7 +30,7 @@ std::uint8_t FacesReached(const Points& points, const std::vector<std::uint32_t>
 
 std::vector<std::uint32_t> InteriorPieces(const Points& points,
                                           const std::vector<std::uint32_t>& subset,
-                                          const CropBox& box, std::uint8_t cut, float margin,
+                                          const CropBounds& box, std::uint8_t cut, float margin,
                                           float cluster_tolerance, float min_fraction) {
   std::vector<std::uint32_t> kept;
   if (cut == 0 || subset.empty()) return kept;

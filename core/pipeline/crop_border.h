@@ -13,22 +13,22 @@
 namespace affordance::core {
 
 // The axis-aligned bounding box of a crop's points.
-struct CropBox {
+struct CropBounds {
   Point lo = Point::Zero(), hi = Point::Zero();
 };
-CropBox BoundsOf(const Points& points);  // empty input: a zero box
+CropBounds BoundsOf(const Points& points);  // empty input: a zero box
 
 // Bit f is set when a point of points[subset] lies within `margin` of face f of `box`
 // (f = 2 axis + (0 low side, 1 high side); x, y, z).
 std::uint8_t FacesReached(const Points& points, const std::vector<std::uint32_t>& subset,
-                          const CropBox& box, float margin);
+                          const CropBounds& box, float margin);
 
 // The union of the Euclidean clusters (cluster_tolerance) of points[subset] that reach none of
 // the `cut` faces within `margin` and hold at least min_fraction of the subset, as indices into
 // `points` in the subset's order; empty when there is none or `cut` is 0.
 std::vector<std::uint32_t> InteriorPieces(const Points& points,
                                           const std::vector<std::uint32_t>& subset,
-                                          const CropBox& box, std::uint8_t cut, float margin,
+                                          const CropBounds& box, std::uint8_t cut, float margin,
                                           float cluster_tolerance, float min_fraction);
 
 }  // namespace affordance::core

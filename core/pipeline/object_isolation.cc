@@ -53,7 +53,7 @@ Indices PickCluster(const Points& points, const Indices& subset, const Point& ce
 // The object's pieces of points[subset] once `background` is removed: with keep_interior, the
 // pieces the crop's border does not cut (crop_border.h), when there are any; else PickCluster's.
 Indices ObjectPieces(const Points& points, const Indices& subset, const Indices& background,
-                     const CropBox& box, const Point& centre, const IsolationConfig& c) {
+                     const CropBounds& box, const Point& centre, const IsolationConfig& c) {
   if (c.keep_interior) {
     const std::uint8_t cut = FacesReached(points, background, box, c.border_margin_m);
     Indices inside = InteriorPieces(points, subset, box, cut, c.border_margin_m,
@@ -146,7 +146,7 @@ StatusOr<IsolatedObject> IsolateObject(const Points& points, const IsolationConf
   if (points.empty()) return InvalidArgument("nothing to isolate: no points");
   IsolatedObject result;
   result.input_points = points.size();
-  const CropBox box = BoundsOf(points);
+  const CropBounds box = BoundsOf(points);
   const Point centre = 0.5f * (box.lo + box.hi);
   const std::size_t n = points.size();
   const auto min_plane = static_cast<std::size_t>(std::ceil(config.min_plane_fraction * n));

@@ -7,6 +7,7 @@
 
 #include <random>
 
+#include "core/pipeline/crop_border.h"
 #include "core/pipeline/pipeline.h"
 
 namespace affordance::core {
@@ -90,6 +91,62 @@ TEST(ObjectIsolation, RemovesTheTableAndANeighboursBit) {
   EXPECT_EQ(result->input_points, s.points.size());
 }
 
+// The box with a 4 cm slit at |x| < 0.015 (an occluder in front cut it in two pieces, each its own
+// 2 cm cluster), on the table, with a neighbour's face that the crop's border (x = 0.10) cuts.
+TEST(ObjectIsolation, KeepsThePiecesOfAnObjectTheBorderDoesNotCut) {
+  std::mt19937 rng(5);
+  Scene box;
+  AddBox(&box, rng);
+  Scene s;
+  for (std::size_t i = 0; i < box.points.size(); ++i)
+    if (std::abs(box.points[i].x()) > 0.015f) s.Add(box.points[i], true, rng);
+  AddTable(&s, 0.10f, rng);
+  for (float x = 0.08f; x <= 0.10f + 1e-4f; x += kStep)
+    for (float z = 0.02f; z <= 0.10f + 1e-4f; z += kStep) s.Add({x, 0.07f, z}, false, rng);
+
+  auto pieces = Isolate(s);
+  ASSERT_TRUE(pieces.ok()) << pieces.status().ToString();
+  EXPECT_EQ(pieces->planes_removed, 1);
+  const auto [precision, recall] = PrecisionRecall(s, pieces->points);
+  EXPECT_GE(precision, 0.99);
+  EXPECT_GE(recall, 0.95);
+
+  IsolationConfig one_cluster;
+  one_cluster.keep_interior = false;
+  auto largest = Isolate(s, one_cluster);
+  ASSERT_TRUE(largest.ok());
+  const auto [largest_precision, largest_recall] = PrecisionRecall(s, largest->points);
+  EXPECT_GE(largest_precision, 0.99);
+  EXPECT_LT(largest_recall, 0.7);  // one piece of the two
+}
+
+// Faces and pieces on a known layout: the border cuts what reaches a face the background reaches.
+TEST(CropBorder, PiecesInsideTheBoxAreKeptAndCutOnesDropped) {
+  Points points;
+  std::vector<std::uint32_t> background, rest;
+  for (int i = 0; i <= 10; ++i) {  // the floor of the box, z = 0, x and y in [0, 1]
+    for (int j = 0; j <= 10; ++j) {
+      background.push_back(static_cast<std::uint32_t>(points.size()));
+      points.emplace_back(0.1f * i, 0.1f * j, 0.f);
+    }
+  }
+  for (int k = 1; k <= 5; ++k) {  // a column in the middle, reaching the top face z = 0.5
+    rest.push_back(static_cast<std::uint32_t>(points.size()));
+    points.emplace_back(0.5f, 0.5f, 0.1f * k);
+  }
+  for (int k = 1; k <= 3; ++k) {  // a column on the x = 1 face
+    rest.push_back(static_cast<std::uint32_t>(points.size()));
+    points.emplace_back(1.f, 0.2f, 0.1f * k);
+  }
+  const CropBounds box = BoundsOf(points);
+  EXPECT_EQ(box.hi, Point(1.f, 1.f, 0.5f));
+  const std::uint8_t cut = FacesReached(points, background, box, 0.01f);
+  EXPECT_EQ(cut, 0b011111);  // every face but z high
+  const auto inside = InteriorPieces(points, rest, box, cut, 0.01f, 0.15f, 0.f);
+  EXPECT_EQ(inside, std::vector<std::uint32_t>(rest.begin(), rest.begin() + 5));
+  EXPECT_TRUE(InteriorPieces(points, rest, box, 0, 0.01f, 0.15f, 0.f).empty());
+}
+
 TEST(ObjectIsolation, RemovesAWallBehindWhenAllowedTwoPlanes) {
   std::mt19937 rng(3);
   Scene s;
@@ -144,6 +201,7 @@ TEST(ObjectIsolation, RefusesBadConfigsAndEmptyInput) {
   EXPECT_TRUE(invalid([](IsolationConfig& c) { c.min_surround_sides = 5; }));
   EXPECT_TRUE(invalid([](IsolationConfig& c) { c.footprint_quantile = 0.5f; }));
   EXPECT_TRUE(invalid([](IsolationConfig& c) { c.cluster_tolerance_m = -1; }));
+  EXPECT_TRUE(invalid([](IsolationConfig& c) { c.border_margin_m = -0.01f; }));
   EXPECT_TRUE(invalid([](IsolationConfig& c) { c.max_background_planes = -1; }));
   IsolationConfig named;
   named.surround_margin_m = -1;
