@@ -84,8 +84,53 @@ if crops:
           "footprint's 4 sides, with at least 5% of its inliers on each, and that object holds at "
           "least 0.35 times the plane's points; a face of the object lies within the object's own "
           "footprint, so a clean cut-out keeps its faces. At most one plane is removed (2 for a "
-          "wall behind), with everything beyond it; then the largest Euclidean cluster (2 cm) is "
+          "wall behind), with everything beyond it. Then the pieces (2 cm Euclidean clusters, "
+          "each at least 10% of the rest) that the crop's border does not cut are kept: pieces "
+          "that reach none of the faces of the crop's bounding box (within 1 cm) that the removed "
+          "plane reaches (core/pipeline/crop_border.h, `keep_interior`): a detector's box holds "
+          "its object whole, so what the box sliced through is the surroundings, and an object an "
+          "occluder cut in pieces keeps them all. When no piece is inside, the largest cluster is "
           "kept. Classify answers `object_points` (the CLI prints `points N -> M, object K`).\n")
+    if "crops" in crops:
+        wrong = [c for c in crops["crops"] if not c["right"]]
+        kinds = (("the table left in (no plane removed)",
+                  lambda c: c["planes_removed"] == 0 and c["support"] > 0.05),
+                 ("a neighbour kept instead of the object (precision < 0.05)",
+                  lambda c: c["precision"] < 0.05),
+                 ("the object cut (precision >= 0.95, recall < 0.9)",
+                  lambda c: c["precision"] >= 0.95 and c["recall"] < 0.9),
+                 ("neighbours' bits kept with the object (precision < 0.95)",
+                  lambda c: c["precision"] < 0.95),
+                 ("isolated well (precision >= 0.95, recall >= 0.9)", lambda c: True))
+        counts, left = [], list(wrong)
+        for name, test in kinds:
+            hit = [c for c in left if test(c)]
+            left = [c for c in left if not test(c)]
+            if hit:
+                counts.append("%s: %d (%d unknown, novelty ratios %s)" % (
+                    name, len(hit), sum(c["rejected"] for c in hit),
+                    ", ".join("%.2f" % c["novelty_ratio"] for c in hit
+                              if c["novelty_ratio"] is not None)))
+        print("**The wrong crops** (`eval --crops --json` lists every crop: points kept, planes "
+              "removed, precision, recall, the support's share of what was kept, the novelty "
+              "ratio: nearest similarity over the novelty threshold, below 1 answers `unknown`). "
+              "Of the %d wrong crops of the default row: %s.\n" % (len(wrong), "; ".join(counts)))
+        tune = load("open_set_tune")
+        foreign = [o for o in tune["outcomes"] if o["foreign"]] if tune else []
+        if foreign:
+            rejected = [c["novelty_ratio"] for c in wrong if c["rejected"]]
+            steps = []
+            for f in (0.9, 0.8, 0.7, 0.6):
+                steps.append("%.1f: %d crops answered, %d of %d foreign objects let through" % (
+                    f, sum(r >= f for r in rejected),
+                    sum(o["novelty_ratio"] >= f and o["agreement"] >= 0.5 for o in foreign),
+                    len(foreign)))
+            print("**Why not a looser threshold for crops.** Lowering the novelty threshold to a "
+                  "factor of it (a bound only crops would be held to) answers crops the open set "
+                  "now rejects, but the tuning foreign objects of the Open set section (clean "
+                  "ones; docs/eval/open_set_tune.json) sit at the same novelty ratios: %s. A "
+                  "foreign object cropped from a table would have to be rejected below that "
+                  "bound too.\n" % "; ".join(steps))
     print("**Choices measured while tuning** (learn crops, same folds; clean / crop accuracy; "
           "each step keeps the ones before). A first rule (a plane is background if it has a hole "
           "where the crop's centre projects onto it) removed box faces: 93.8% / 87.5%. The "
@@ -95,7 +140,14 @@ if crops:
           "cluster nearest the crop centre, 97.9% / 95.8% keeping the largest. The 5%-of-inliers-"
           "per-side and 0.35 object-to-plane guards: 100.0% / 95.8% (nearest), 100.0% / 96.9% "
           "(largest, the default). All chosen on the figures of the table above, with the open set "
-          "off (it came later): tuning figures.\n")
+          "off (it came later): tuning figures. With the open set on (2026-12-17, same command): "
+          "the largest cluster alone, 95.8% / 78.1% (75/96); keeping the pieces the crop's border "
+          "does not cut (`keep_interior`, the default), clean unchanged (92/96, 95 left whole), "
+          "crops 80/96; the same pieces also as the footprint of the plane test, crops 83/96 but "
+          "2 more clean cut-outs lose points (93 left whole) and 2 crops lose their table removal "
+          "(not kept). With the familiar-surface test of the Open set section (`--surface-test`, "
+          "off by default: it lets held-out curved foreign objects through), crops 86/96 and "
+          "clean 93/96.\n")
     crop_on, clean_on = rows[("crop", True)], rows[("clean", True)]
     goal = lambda r: "met" if r["accuracy"] >= 0.95 else "not met"
     within = lambda a, b: "met" if b["accuracy"] - a["accuracy"] <= 0.02 else \
@@ -109,12 +161,12 @@ if crops:
         print(" With the open set off: %.1f%% (%s), against %.1f%% clean (%s)." % (
             100 * crop_c["accuracy"], goal(crop_c), 100 * clean_c["accuracy"],
             within(crop_c, clean_c)), end="")
-    print(" What isolation leaves of the table and the neighbours makes a crop look unlike the "
-          "clean instances the base holds, and the open set answers `unknown`: the crops need "
-          "the novelty test to be calibrated on what isolation leaves (or isolation to leave "
-          "less), not a looser threshold. On the held-out validation frames isolation keeps "
-          "crops %.0f%% pure (from %.0f%%): crowded scenes, where neighbours touch the object, "
-          "are where it falls short.\n" % (
+    print(" Every crop answered `unknown` is one isolation left unlike a clean object (the "
+          "table, a neighbour, or a part of the object only, above): the novelty test is right "
+          "that it looks unlike what was taught, so what is left is isolation, not the threshold "
+          "(a threshold low enough for them answers as many foreign objects). On the held-out "
+          "validation frames isolation keeps crops %.0f%% pure (from %.0f%%): crowded scenes, "
+          "where neighbours touch the object, are where it falls short.\n" % (
               100 * (crops_validation or crops)["precision"],
               100 * (crops_validation or crops)["crop_precision"]))
 if sensors:

@@ -10,6 +10,11 @@
 //    rescaled so that their largest extent is 0.12, 0.20 and 0.30 m, placed 1 m in front of the
 //    camera, plus each organized frame as it is (a whole frame handed over as one object).
 //
+// Each synthetic view is also written as a detector-style crop (crops_tune.csv, crops_holdout.csv,
+// same split): the same object and camera with a table (z = 0) around it, every point of that
+// view inside the object's own axis-aligned box (camera frame) grown by 3 cm, as `eval --crops`
+// crops the mOSD frames. Its noise has its own random stream, so the clean sets do not change.
+//
 // Shapes and fixtures are split between the two manifests: tune.csv (sphere, cone, pyramid; car,
 // person, office) may be used to choose thresholds, holdout.csv (torus, bracket, ellipsoid;
 // bunny, five_people, table scene, room scan, template) never is.
@@ -207,6 +212,23 @@ bool Write(const std::string& path, const Points& points) {
   return status.ok();
 }
 
+// The view of `surface` standing on a table (z = 0, 1 mm grid, 0.4 m square), cut to the box of
+// `object` (the view without the table) grown by margin_m: what a detector's box takes.
+Points CropOnTable(const Points& surface, const Points& object, const Eigen::Isometry3f& camera,
+                   float margin_m, Rng& rng) {
+  Points scene = surface;
+  for (float x = -0.2f; x <= 0.2f; x += 0.001f)
+    for (float y = -0.2f; y <= 0.2f; y += 0.001f) scene.emplace_back(x, y, 0.f);
+  Point lo = object.front(), hi = object.front();
+  for (const Point& p : object) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  lo.array() -= margin_m;
+  hi.array() += margin_m;
+  Points crop;
+  for (const Point& p : SingleView(scene, camera, rng))
+    if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all()) crop.push_back(p);
+  return crop;
+}
+
 struct Split {
   std::ofstream manifest;
   int rows = 0;
@@ -232,21 +254,27 @@ int main(int argc, char** argv) {
     if (flag == "--seed") seed = static_cast<unsigned>(std::atoi(argv[i + 1]));
   }
   std::filesystem::create_directories(out_dir / "clouds");
-  Split tune, holdout;
+  Split tune, holdout, tune_crops, holdout_crops;
   tune.manifest.open(out_dir / "tune.csv");
   holdout.manifest.open(out_dir / "holdout.csv");
-  tune.manifest << "file,label\n";
-  holdout.manifest << "file,label\n";
+  tune_crops.manifest.open(out_dir / "crops_tune.csv");
+  holdout_crops.manifest.open(out_dir / "crops_holdout.csv");
+  for (Split* split : {&tune, &holdout, &tune_crops, &holdout_crops})
+    split->manifest << "file,label\n";
 
   struct Shape {
     const char* name;
     ShapeSampler sample;
     Split* split;
+    Split* crops;
   };
-  const Shape shapes[] = {{"sphere", Sphere, &tune},      {"cone", Cone, &tune},
-                          {"pyramid", Pyramid, &tune},    {"torus", Torus, &holdout},
-                          {"bracket", Bracket, &holdout}, {"ellipsoid", Ellipsoid, &holdout}};
-  Rng rng(seed);
+  const Shape shapes[] = {{"sphere", Sphere, &tune, &tune_crops},
+                          {"cone", Cone, &tune, &tune_crops},
+                          {"pyramid", Pyramid, &tune, &tune_crops},
+                          {"torus", Torus, &holdout, &holdout_crops},
+                          {"bracket", Bracket, &holdout, &holdout_crops},
+                          {"ellipsoid", Ellipsoid, &holdout, &holdout_crops}};
+  Rng rng(seed), crop_rng(seed + 1000);
   for (const Shape& shape : shapes) {
     for (int v = 0; v < views; ++v) {
       Points surface = shape.sample(rng, 400000);
@@ -260,8 +288,14 @@ int main(int argc, char** argv) {
       const auto camera = CameraFromWorld(Point(0, 0, 0.05f), Uniform(rng, 0.8f, 1.3f),
                                           Uniform(rng, 0.52f, 0.96f), Uniform(rng, 0, 2 * kPi));
       const std::string file = "clouds/" + std::string(shape.name) + std::to_string(v) + ".pcd";
-      if (!Write((out_dir / file).string(), SingleView(surface, camera, rng))) return 1;
+      const Points view = SingleView(surface, camera, rng);
+      if (!Write((out_dir / file).string(), view)) return 1;
       shape.split->Add(file);
+      const std::string crop =
+          "clouds/" + std::string(shape.name) + std::to_string(v) + "_crop.pcd";
+      if (!Write((out_dir / crop).string(), CropOnTable(surface, view, camera, 0.03f, crop_rng)))
+        return 1;
+      shape.crops->Add(crop);
     }
   }
 

@@ -50,6 +50,8 @@ std::vector<BadField> BadFields() {
        pipeline},
       {"pipeline.isolation.min_surround_sides",
        [](C& c) { c.pipeline.isolation.min_surround_sides = 5; }, pipeline},
+      {"pipeline.isolation.border_margin_m",
+       [](C& c) { c.pipeline.isolation.border_margin_m = -1; }, pipeline},
       {"pipeline.isolation.surfaces.normal_window_px",
        [](C& c) { c.pipeline.isolation.surfaces.normal_window_px = 0; }, pipeline},
       {"learner.k", [](C& c) { c.learner.k = 0; }, learner},
