@@ -231,6 +231,7 @@ void ReadIsolation(MapReader m, core::IsolationConfig* c) {
   m.Float("surround_margin_m", &c->surround_margin_m);
   m.Float("min_side_share", &c->min_side_share);
   m.Int("min_surround_sides", &c->min_surround_sides);
+  m.Int("interior_surround_sides", &c->interior_surround_sides);
   m.Float("min_object_to_plane", &c->min_object_to_plane);
   m.Bool("drop_beyond_plane", &c->drop_beyond_plane);
   m.Float("cluster_tolerance_m", &c->cluster_tolerance_m);

@@ -70,9 +70,9 @@ std::pair<float, float> QuantileRange(std::vector<float>& values, float q) {
 
 // Whether the plane reaches beyond the footprint of `object` (projected onto it; its box along
 // its principal axes in the plane, between footprint_quantile quantiles) by surround_margin_m on
-// at least min_surround_sides of the footprint's four sides.
+// at least `sides` of the footprint's four sides.
 bool Surrounds(const Points& points, const PlaneFit& fit, const Indices& object,
-               const IsolationConfig& c) {
+               const IsolationConfig& c, int sides_needed) {
   if (object.size() < 3 ||
       static_cast<double>(object.size()) < c.min_object_to_plane * double(fit.inliers.size()))
     return false;
@@ -111,7 +111,25 @@ bool Surrounds(const Points& points, const PlaneFit& fit, const Indices& object,
       3, static_cast<std::size_t>(c.min_side_share * static_cast<double>(fit.inliers.size())));
   const auto sides =
       std::count_if(beyond.begin(), beyond.end(), [&](std::size_t k) { return k >= needed; });
-  return sides >= c.min_surround_sides;
+  return sides >= sides_needed;
+}
+
+// Whether the plane is background: it surrounds the object it would leave on min_surround_sides
+// sides, or (interior_surround_sides > 0) on that many when that object has pieces inside the
+// crop's border as the plane cuts it (crop_border.h): the plane runs out of the crop around an
+// object that does not, as a table seen from one side does. A face of a clean cut-out reaches
+// the same faces of the bounding box as the rest of the object, so it leaves no such piece.
+bool IsBackground(const Points& points, const PlaneFit& fit, const Indices& off_plane,
+                  const CropBounds& box, const Point& centre, const IsolationConfig& c) {
+  const Indices object = PickCluster(points, off_plane, centre, c);
+  if (Surrounds(points, fit, object, c, c.min_surround_sides)) return true;
+  if (c.interior_surround_sides <= 0 || c.interior_surround_sides >= c.min_surround_sides ||
+      !Surrounds(points, fit, object, c, c.interior_surround_sides))
+    return false;
+  const std::uint8_t cut = FacesReached(points, fit.inliers, box, c.border_margin_m);
+  return !InteriorPieces(points, off_plane, box, cut, c.border_margin_m, c.cluster_tolerance_m,
+                         c.min_cluster_fraction)
+              .empty();
 }
 
 }  // namespace
@@ -138,6 +156,8 @@ Status IsolationConfig::Validate() const {
   if (!(min_cluster_fraction >= 0 && min_cluster_fraction <= 1))
     return fail("min_cluster_fraction", "must lie in [0, 1]");
   if (!(border_margin_m >= 0)) return fail("border_margin_m", "must be >= 0");
+  if (interior_surround_sides < 0 || interior_surround_sides > 4)
+    return fail("interior_surround_sides", "must lie in [0, 4]");
   return surfaces.Validate();
 }
 
@@ -178,7 +198,7 @@ StatusOr<IsolatedObject> IsolateObject(const Points& points, const IsolationConf
     Indices off_plane;
     for (std::uint32_t i = 0; i < n; ++i)
       if (state[i] != 1 && side * distance[i] > config.plane_distance_m) off_plane.push_back(i);
-    if (!Surrounds(points, *fit, PickCluster(points, off_plane, centre, config), config)) {
+    if (!IsBackground(points, *fit, off_plane, box, centre, config)) {
       for (std::uint32_t i : fit->inliers) state[i] = 2;
       continue;
     }

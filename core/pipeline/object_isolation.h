@@ -43,6 +43,9 @@ struct IsolationConfig {
   float surround_margin_m = 0.015f;
   float min_side_share = 0.05f;
   int min_surround_sides = 3;
+  // Sides enough when the object the plane would leave has pieces inside the crop's border as
+  // the plane cuts it (crop_border.h; a table seen from one side); 0: never fewer.
+  int interior_surround_sides = 2;
   float min_object_to_plane = 0.35f;
   bool drop_beyond_plane = true;  // also drop points on a removed plane's far side
   // Clusters.

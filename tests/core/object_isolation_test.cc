@@ -202,6 +202,7 @@ TEST(ObjectIsolation, RefusesBadConfigsAndEmptyInput) {
   EXPECT_TRUE(invalid([](IsolationConfig& c) { c.footprint_quantile = 0.5f; }));
   EXPECT_TRUE(invalid([](IsolationConfig& c) { c.cluster_tolerance_m = -1; }));
   EXPECT_TRUE(invalid([](IsolationConfig& c) { c.border_margin_m = -0.01f; }));
+  EXPECT_TRUE(invalid([](IsolationConfig& c) { c.interior_surround_sides = 5; }));
   EXPECT_TRUE(invalid([](IsolationConfig& c) { c.max_background_planes = -1; }));
   IsolationConfig named;
   named.surround_margin_m = -1;
