@@ -120,6 +120,30 @@ TEST(ObjectIsolation, KeepsThePiecesOfAnObjectTheBorderDoesNotCut) {
   EXPECT_LT(largest_recall, 0.7);  // one piece of the two
 }
 
+// A table seen from one side: it surrounds the box's footprint on 2 sides only (in front and to
+// the right), and the box lies inside the crop's border there.
+TEST(ObjectIsolation, RemovesATableSeenFromOneSide) {
+  std::mt19937 rng(6);
+  Scene s;
+  AddBox(&s, rng);
+  for (float x = -0.03f; x <= 0.10f + 1e-4f; x += kStep)
+    for (float y = -0.10f; y <= -0.05f + 1e-4f; y += kStep) s.Add({x, y, 0}, false, rng);
+  for (float x = 0.06f; x <= 0.10f + 1e-4f; x += kStep)
+    for (float y = -0.04f; y <= 0.02f + 1e-4f; y += kStep) s.Add({x, y, 0}, false, rng);
+  auto result = Isolate(s);
+  ASSERT_TRUE(result.ok()) << result.status().ToString();
+  EXPECT_EQ(result->planes_removed, 1);
+  const auto [precision, recall] = PrecisionRecall(s, result->points);
+  EXPECT_GE(precision, 0.99);
+  EXPECT_GE(recall, 0.95);
+
+  IsolationConfig three_sides;
+  three_sides.interior_surround_sides = 0;
+  auto kept = Isolate(s, three_sides);
+  ASSERT_TRUE(kept.ok());
+  EXPECT_EQ(kept->planes_removed, 0);
+}
+
 // Faces and pieces on a known layout: the border cuts what reaches a face the background reaches.
 TEST(CropBorder, PiecesInsideTheBoxAreKeptAndCutOnesDropped) {
   Points points;
