@@ -102,7 +102,7 @@ pipeline:
     surround_margin_m: 0.015
     min_side_share: 0.05
     min_surround_sides: 3
-    interior_surround_sides: 2 # enough when what it leaves lies inside the crop's border
+    interior_surround_sides: 0 # >0: sides enough when what it leaves lies inside the border
     min_object_to_plane: 0.35
     drop_beyond_plane: true   # also drop what lies behind / below a removed plane
     cluster_tolerance_m: 0.02 # then one Euclidean cluster is kept (only if a plane went)

@@ -44,8 +44,9 @@ struct IsolationConfig {
   float min_side_share = 0.05f;
   int min_surround_sides = 3;
   // Sides enough when the object the plane would leave has pieces inside the crop's border as
-  // the plane cuts it (crop_border.h; a table seen from one side); 0: never fewer.
-  int interior_surround_sides = 2;
+  // the plane cuts it (crop_border.h; a table seen from one side); 0 (the default): never fewer.
+  // 2 answers more crops but takes faces off clean objects (docs/EVALUATION.md, crops).
+  int interior_surround_sides = 0;
   float min_object_to_plane = 0.35f;
   bool drop_beyond_plane = true;  // also drop points on a removed plane's far side
   // Clusters.

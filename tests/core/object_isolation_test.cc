@@ -130,16 +130,16 @@ TEST(ObjectIsolation, RemovesATableSeenFromOneSide) {
     for (float y = -0.10f; y <= -0.05f + 1e-4f; y += kStep) s.Add({x, y, 0}, false, rng);
   for (float x = 0.06f; x <= 0.10f + 1e-4f; x += kStep)
     for (float y = -0.04f; y <= 0.02f + 1e-4f; y += kStep) s.Add({x, y, 0}, false, rng);
-  auto result = Isolate(s);
+  IsolationConfig two_sides;
+  two_sides.interior_surround_sides = 2;
+  auto result = Isolate(s, two_sides);
   ASSERT_TRUE(result.ok()) << result.status().ToString();
   EXPECT_EQ(result->planes_removed, 1);
   const auto [precision, recall] = PrecisionRecall(s, result->points);
   EXPECT_GE(precision, 0.99);
   EXPECT_GE(recall, 0.95);
 
-  IsolationConfig three_sides;
-  three_sides.interior_surround_sides = 0;
-  auto kept = Isolate(s, three_sides);
+  auto kept = Isolate(s);  // the default: 3 sides
   ASSERT_TRUE(kept.ok());
   EXPECT_EQ(kept->planes_removed, 0);
 }
