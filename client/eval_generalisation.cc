@@ -60,17 +60,17 @@ nlohmann::json CropJson(const core::CropEvalReport& r, const CropEvalArgs& args)
                          {"correct", row.correct},
                          {"n", row.n},
                          {"accuracy", row.accuracy}});
-  j["crops"] = nlohmann::json::array();
+  j["crop_outcomes"] = nlohmann::json::array();
   for (const auto& c : r.crops)
-    j["crops"].push_back({{"file", c.path},
-                          {"kept", c.kept},
-                          {"planes_removed", c.planes_removed},
-                          {"support", c.support},
-                          {"precision", c.precision},
-                          {"recall", c.recall},
-                          {"novelty_ratio", c.novelty_ratio},
-                          {"rejected", c.rejected},
-                          {"right", c.right}});
+    j["crop_outcomes"].push_back({{"file", c.path},
+                                  {"kept", c.kept},
+                                  {"planes_removed", c.planes_removed},
+                                  {"support", c.support},
+                                  {"precision", c.precision},
+                                  {"recall", c.recall},
+                                  {"novelty_ratio", c.novelty_ratio},
+                                  {"rejected", c.rejected},
+                                  {"right", c.right}});
   return j;
 }
 

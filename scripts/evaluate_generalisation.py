@@ -93,8 +93,8 @@ if crops:
           "its object whole, so what the box sliced through is the surroundings, and an object an "
           "occluder cut in pieces keeps them all. When no piece is inside, the largest cluster is "
           "kept. Classify answers `object_points` (the CLI prints `points N -> M, object K`).\n")
-    if "crops" in crops:
-        wrong = [c for c in crops["crops"] if not c["right"]]
+    if "crop_outcomes" in crops:
+        wrong = [c for c in crops["crop_outcomes"] if not c["right"]]
         kinds = (("the table left in (no plane removed)",
                   lambda c: c["planes_removed"] == 0 and c["support"] > 0.05),
                  ("a neighbour kept instead of the object (precision < 0.05)",
