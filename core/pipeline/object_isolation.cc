@@ -70,7 +70,7 @@ std::pair<float, float> QuantileRange(std::vector<float>& values, float q) {
 
 // Whether the plane reaches beyond the footprint of `object` (projected onto it; its box along
 // its principal axes in the plane, between footprint_quantile quantiles) by surround_margin_m on
-// at least `sides` of the footprint's four sides.
+// at least `sides_needed` of the footprint's four sides.
 bool Surrounds(const Points& points, const PlaneFit& fit, const Indices& object,
                const IsolationConfig& c, int sides_needed) {
   if (object.size() < 3 ||
