@@ -102,11 +102,14 @@ pipeline:
     surround_margin_m: 0.015
     min_side_share: 0.05
     min_surround_sides: 3
+    interior_surround_sides: 0 # >0: sides enough when what it leaves lies inside the border
     min_object_to_plane: 0.35
     drop_beyond_plane: true   # also drop what lies behind / below a removed plane
     cluster_tolerance_m: 0.02 # then one Euclidean cluster is kept (only if a plane went)
     pick: largest             # largest | centred (nearest the crop's centre)
     min_cluster_fraction: 0.1 # centred: clusters below this share of the rest are ignored
+    keep_interior: true       # after a plane went: keep every piece the crop's border does not
+    border_margin_m: 0.01     #   cut (within this of a face the removed plane reaches), if any
     min_object_points: 30     # fewer left: the cloud is kept whole
     random_seed: 42
     surfaces:                 # an organized crop (its image patch) split into smooth surfaces

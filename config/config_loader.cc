@@ -231,6 +231,7 @@ void ReadIsolation(MapReader m, core::IsolationConfig* c) {
   m.Float("surround_margin_m", &c->surround_margin_m);
   m.Float("min_side_share", &c->min_side_share);
   m.Int("min_surround_sides", &c->min_surround_sides);
+  m.Int("interior_surround_sides", &c->interior_surround_sides);
   m.Float("min_object_to_plane", &c->min_object_to_plane);
   m.Bool("drop_beyond_plane", &c->drop_beyond_plane);
   m.Float("cluster_tolerance_m", &c->cluster_tolerance_m);
@@ -244,6 +245,8 @@ void ReadIsolation(MapReader m, core::IsolationConfig* c) {
     m.Fail(m.path() + ".pick", "unknown pick '" + pick + "' (largest, centred)");
   }
   m.Float("min_cluster_fraction", &c->min_cluster_fraction);
+  m.Bool("keep_interior", &c->keep_interior);
+  m.Float("border_margin_m", &c->border_margin_m);
   m.Size("min_object_points", &c->min_object_points);
   m.Unsigned("random_seed", &c->seed);
   ReadSurfaceSplit(m.Child("surfaces"), &c->surfaces);
