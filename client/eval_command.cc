@@ -619,6 +619,10 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
                    "With --furniture: rooms per set (learn, validation)")
       ->capture_default_str()
       ->check(Between(2, 1000, true));
+  eval->add_option("--furniture-validation-rooms", args->furniture_args.validation_rooms,
+                   "With --furniture: validation rooms, if not --furniture-rooms (choosing on "
+                   "the learn rooms: 1 keeps the validation set small)")
+      ->check(Between(1, 1000, true));
   eval->add_option("--furniture-teach-views", args->furniture_args.teach_views,
                    "With --furniture: views fused into each taught piece")
       ->capture_default_str()

@@ -62,7 +62,7 @@ int RunFurnitureEval(const FurnitureEvalArgs& args, const core::EvalOptions& opt
   core::FurnitureEvalOptions o;
   o.eval = options;
   o.learn.count = args.rooms;
-  o.validation.count = args.rooms;
+  o.validation.count = args.validation_rooms > 0 ? args.validation_rooms : args.rooms;
   o.teach_views = args.teach_views;
   o.margin_m = args.margin_m;
   o.folds = args.folds;

@@ -10,7 +10,8 @@
 namespace affordance::client {
 
 struct FurnitureEvalArgs {
-  int rooms = 10;  // per set (learn, validation)
+  int rooms = 10;            // per set (learn, validation)
+  int validation_rooms = 0;  // > 0: this many validation rooms instead (a learn-only ablation)
   int teach_views = 3;
   float margin_m = 0.10f;
   int folds = 5;

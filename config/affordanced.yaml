@@ -117,6 +117,17 @@ pipeline:
       axial_sigma_at_1m_m: 0.0015
       border_px: 1            # a surface this close to the patch's edge leaves the box
       min_object_points: 30   # fewer kept: every valid pixel is kept
+  # A cloud whose largest extent (5th-95th percentile along its principal axes) reaches
+  # min_extent_m is furniture (a drawer, a door, a bed or its box crop; table-top objects and
+  # their crops stay below it) and is described with these values instead of the keys above;
+  # chosen on synthetic furniture rooms (docs/eval/furniture.md). Taught and asked clouds alike.
+  large_objects:
+    enabled: true
+    min_extent_m: 0.40
+    voxel_leaf_m: 0.02        # preprocess.voxel_leaf_m
+    max_background_planes: 2  # isolation.max_background_planes: the floor and the wall
+    absolute_size: false      # descriptor.absolute_size: a box crop's extents are its box's
+    surface_split: true       # isolation.surfaces.enabled (organized crops only)
 
 learner:                      # Section 3.1
   learner: knn                # ib1 | ib2 | ib3 | knn

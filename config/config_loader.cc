@@ -250,6 +250,16 @@ void ReadIsolation(MapReader m, core::IsolationConfig* c) {
   m.Finish();
 }
 
+void ReadLargeObjects(MapReader m, core::LargeObjectProfile* l) {
+  m.Bool("enabled", &l->enabled);
+  m.Float("min_extent_m", &l->min_extent_m);
+  m.Float("voxel_leaf_m", &l->voxel_leaf_m);
+  m.Int("max_background_planes", &l->max_background_planes);
+  m.Bool("absolute_size", &l->absolute_size);
+  m.Bool("surface_split", &l->surface_split);
+  m.Finish();
+}
+
 void ReadIcp(MapReader m, core::IcpConfig* c) {
   m.Int("max_iterations", &c->max_iterations);
   m.Float("max_correspondence_distance_m", &c->max_correspondence_distance_m);
@@ -435,6 +445,7 @@ StatusOr<server::DaemonConfig> ParseDaemonConfig(const std::string& yaml_text,
   ReadPrimGeom(pipeline.Child("primgeom"), &config.pipeline.primgeom);
   ReadDescriptor(pipeline.Child("descriptor"), &config.pipeline.descriptor);
   ReadIsolation(pipeline.Child("isolation"), &config.pipeline.isolation);
+  ReadLargeObjects(pipeline.Child("large_objects"), &config.pipeline.large_objects);
   pipeline.Finish();
   ReadLearner(top.Child("learner"), &config.learner);
   ReadScene(top.Child("scene"), &config.scene);

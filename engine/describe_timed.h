@@ -1,7 +1,8 @@
 #pragma once
-// core::Describe with the time of its two stages measured separately: preprocessing, then the
-// rest (PrimGeom, descriptor, index) on the preprocessed points. The result equals
-// core::Describe(cloud, config): preprocessing is idempotent once downsampled (tested).
+// core::Describe with the time of its two stages measured separately: preprocessing (under the
+// configuration core::ConfigFor picks for the cloud, the surface split of an organized crop
+// included), then the rest (PrimGeom, descriptor, index) on the preprocessed points. The result
+// equals core::Describe(cloud, config): preprocessing is idempotent once downsampled (tested).
 #include <cstddef>
 
 #include "core/pipeline/pipeline.h"

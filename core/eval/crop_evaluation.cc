@@ -70,19 +70,19 @@ std::size_t ObjectCount(const Points& points, const KdTree& crop_tree, const Cro
 
 CropIsolation MeasureIsolation(const Crop& crop, std::uint32_t id, const CropEvalOptions& options) {
   CropIsolation m;
-  const IsolationConfig& isolation = options.eval.pipeline.isolation;
+  // The configuration Describe would use for this crop (the large-object profile resolved).
+  const PipelineConfig pipeline = ConfigFor(Unorganized(crop.points), options.eval.pipeline);
+  const IsolationConfig& isolation = pipeline.isolation;
   const bool split = isolation.surfaces.enabled && crop.image.organized();
   auto start = Clock::now();
   StatusOr<SurfaceSplit> surfaces = split ? SplitSurfaces(crop.image, isolation.surfaces)
                                           : StatusOr<SurfaceSplit>(SurfaceSplit{});
   if (!surfaces.ok()) return m;
   const double split_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-  const StatusOr<Points> preprocessed =
-      Preprocess(Unorganized(crop.points), options.eval.pipeline.preprocess);
+  const StatusOr<Points> preprocessed = Preprocess(Unorganized(crop.points), pipeline.preprocess);
   if (!preprocessed.ok()) return m;
   const StatusOr<Points> split_points =
-      split ? Preprocess(Unorganized(surfaces->points), options.eval.pipeline.preprocess)
-            : preprocessed;
+      split ? Preprocess(Unorganized(surfaces->points), pipeline.preprocess) : preprocessed;
   if (!split_points.ok()) return m;
   start = Clock::now();
   StatusOr<IsolatedObject> object = IsolateObject(*split_points, isolation);

@@ -52,6 +52,8 @@ std::vector<BadField> BadFields() {
        [](C& c) { c.pipeline.isolation.min_surround_sides = 5; }, pipeline},
       {"pipeline.isolation.surfaces.normal_window_px",
        [](C& c) { c.pipeline.isolation.surfaces.normal_window_px = 0; }, pipeline},
+      {"pipeline.large_objects.min_extent_m",
+       [](C& c) { c.pipeline.large_objects.min_extent_m = 0; }, pipeline},
       {"learner.k", [](C& c) { c.learner.k = 0; }, learner},
       {"learner.similarity_config.icp_error_scale_m",
        [](C& c) { c.learner.similarity_config.icp_error_scale_m = 0; }, learner},

@@ -7,3 +7,7 @@ affordance_add_test(crop_osd_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/crop_osd_t
 # Surface split of organized crops: synthetic patches and rendered furniture rooms.
 affordance_add_test(surface_split_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/surface_split_test.cc
                     LIBS affordance_core)
+# The large-object profile's gate: rendered furniture rooms and table-top scenes, mOSD objects.
+affordance_add_test(large_object_profile_test
+                    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/large_object_profile_test.cc
+                    LIBS affordance_core)
