@@ -5,10 +5,14 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "config/config_loader.h"
 #include "config/manifest.h"
+#include "core/eval/crop_evaluation.h"
 #include "core/io/cloud_reader.h"
+#include "core/virtual_sensor/furniture_room.h"
 #include "engine/describe_timed.h"
 #include "server/cloud_decode.h"
 #include "server/status_mapping.h"
@@ -306,16 +310,31 @@ TEST(CloudDecode, FilesWithoutPointsAreInvalid) {
 // ---- timed description ----------------------------------------------------------------------
 
 // Reference: core::Describe on the same cloud. The two-stage timed path must give the same
-// representation (so the daemon answers as the offline pipeline does).
+// representation (so the daemon answers as the offline pipeline does): mOSD objects, and a
+// furniture box crop (organized, large: the large-object profile and its surface split).
 TEST(DescribeTimed, EqualsCoreDescribe) {
   core::PipelineConfig config;
+  std::vector<std::pair<std::string, core::Cloud>> clouds;
   for (const char* name : {"learn8_obj2.pcd", "learn38_obj2.pcd", "learn9_obj1.pcd"}) {
     auto cloud =
         core::ReadCloudFile(std::string(TEST_DATA_DIR) + "/osd_sample/" + std::string(name));
     ASSERT_TRUE(cloud.ok()) << cloud.status().message();
-    auto reference = core::Describe(*cloud, config);
+    clouds.emplace_back(name, *cloud);
+  }
+  const auto room = core::GenerateFurnitureRoom({}, 1);
+  ASSERT_TRUE(room.ok());
+  const std::uint32_t piece = core::kWallInstance + 1;
+  const auto pose = core::InstanceViews(*room, piece, 1, core::ViewSamplingConfig{}.furniture, 5);
+  ASSERT_TRUE(pose.ok());
+  const auto view = core::RenderRoomView(*room, pose->front(), core::DepthSensorConfig{}, 5);
+  ASSERT_TRUE(view.ok());
+  clouds.emplace_back("furniture crop", core::CropAroundObject(*view, piece, 0.1f, 1).image);
+  ASSERT_TRUE(clouds.back().second.organized());
+  ASSERT_TRUE(core::TakesLargeObjectProfile(clouds.back().second, config.large_objects));
+  for (const auto& [name, cloud] : clouds) {
+    auto reference = core::Describe(cloud, config);
     engine::DescribeTiming timing;
-    auto timed = engine::DescribeTimed(*cloud, config, &timing);
+    auto timed = engine::DescribeTimed(cloud, config, &timing);
     ASSERT_TRUE(reference.ok() && timed.ok()) << name;
     EXPECT_EQ(timed->cloud, reference->cloud) << name;
     EXPECT_EQ(timed->descriptor, reference->descriptor) << name;
