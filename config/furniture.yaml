@@ -1,8 +1,9 @@
 # Furniture profile for affordanced: only the keys that differ from the defaults (every absent key
 # keeps its default, see config/affordanced.yaml). Chosen on the furniture LEARN rooms
-# (docs/EVALUATION.md "Furniture across sensors (SYNTHETIC)"); the defaults stay tuned for mOSD
-# table-top crops, which these keys would not serve. Teach with context: the pieces' box crops as
-# organized image patches, cut as the asked crops are (the surface split serves only then).
+# (docs/EVALUATION.md "Furniture across sensors (SYNTHETIC)"). The defaults apply these keys to
+# clouds of furniture size only (pipeline.large_objects); this file applies them to every cloud,
+# for a robot that sees only furniture. Teach with context: the pieces' box crops as organized
+# image patches, cut as the asked crops are (the surface split serves only then).
 pipeline:
   preprocess:
     voxel_leaf_m: 0.02        # one point per occupied voxel for the Kinect and the ToF camera
