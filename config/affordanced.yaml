@@ -126,7 +126,7 @@ pipeline:
     min_extent_m: 0.40
     voxel_leaf_m: 0.02        # preprocess.voxel_leaf_m
     max_background_planes: 2  # isolation.max_background_planes: the floor and the wall
-    absolute_size: false      # descriptor.absolute_size: a box crop's extents are its box's
+    absolute_size: true       # descriptor.absolute_size (kept: chosen on the learn rooms)
     surface_split: true       # isolation.surfaces.enabled (organized crops only)
 
 learner:                      # Section 3.1

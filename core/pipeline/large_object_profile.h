@@ -17,8 +17,10 @@ struct LargeObjectProfile {
   // What a large cloud is described with instead of the configured values.
   float voxel_leaf_m = 0.02f;     // one point per voxel for a Kinect's and a ToF camera's spacing
   int max_background_planes = 2;  // the floor and the wall behind the piece
-  bool absolute_size = false;     // a box crop's extents are its box's, not the piece's
-  bool surface_split = true;      // organized crops: the surfaces that leave the box are dropped
+  // Kept: with pieces taught by their crops, taught and asked extents are both a box's
+  // (docs/eval/furniture.md: off costs 6.5 points on the learn rooms).
+  bool absolute_size = true;
+  bool surface_split = true;  // organized crops: the surfaces that leave the box are dropped
 
   // InvalidArgument "large_objects.<key>: <why>" for the first key out of range.
   Status Validate() const;

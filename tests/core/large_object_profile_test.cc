@@ -176,9 +176,12 @@ TEST(LargeObjectProfileTest, ConfigForSwapsOnlyTheProfileKeysOfALargeCloud) {
   EXPECT_EQ(s.descriptor.absolute_size, given.descriptor.absolute_size);
   given.large_objects.enabled = false;
   EXPECT_FLOAT_EQ(ConfigFor(large, given).preprocess.voxel_leaf_m, given.preprocess.voxel_leaf_m);
-  // Described: the large cloud's descriptor carries no absolute size, the small one's does.
-  const auto large_rep = Describe(large, PipelineConfig{});
-  const auto small_rep = Describe(small, PipelineConfig{});
+  // Described with a profile that drops absolute size: the large cloud's descriptor carries none,
+  // the small one's does.
+  PipelineConfig no_size;
+  no_size.large_objects.absolute_size = false;
+  const auto large_rep = Describe(large, no_size);
+  const auto small_rep = Describe(small, no_size);
   ASSERT_TRUE(large_rep.ok() && small_rep.ok());
   EXPECT_EQ(large_rep->descriptor[0], 0.f);
   EXPECT_NEAR(small_rep->descriptor[0], std::log(0.18f), 0.05f);
