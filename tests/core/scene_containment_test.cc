@@ -6,19 +6,12 @@
 #include <vector>
 
 #include "core/scene/containment_merge.h"
+#include "tests/core/segmented_points.h"
 
 namespace affordance::core::scene_internal {
 namespace {
 
-struct Scene {
-  Points points;
-  std::vector<std::vector<std::uint32_t>> segments;
-  void Add(const Point& p, std::size_t segment) {
-    if (segments.size() <= segment) segments.resize(segment + 1);
-    points.push_back(p);
-    segments[segment].push_back(static_cast<std::uint32_t>(points.size() - 1));
-  }
-};
+using Scene = SegmentedPoints;
 
 TEST(ContainmentGroups, InsideBelowTheRimJoinsAboveOrBesideStaysApart) {
   Scene s;

@@ -12,18 +12,12 @@
 #include "core/virtual_sensor/kinect_model.h"
 #include "core/virtual_sensor/primitive_meshes.h"
 #include "core/virtual_sensor/view_sampling.h"
+#include "tests/core/segmented_points.h"
 
 namespace affordance::core::scene_internal {
 namespace {
 
-struct Scene {
-  Points points;
-  std::vector<std::vector<std::uint32_t>> segments;
-  void Add(const Point& p, std::size_t segment) {
-    if (segments.size() <= segment) segments.resize(segment + 1);
-    points.push_back(p);
-    segments[segment].push_back(static_cast<std::uint32_t>(points.size() - 1));
-  }
+struct Scene : SegmentedPoints {
   // Half a cylinder wall of `radius` about (cx, cy) from angle a0 to a0 + pi, heights z0..z1.
   void AddHalfWall(float cx, float cy, float radius, float a0, float z0, float z1,
                    std::size_t segment) {
