@@ -21,6 +21,7 @@
 #include "config/config_loader.h"
 #include "core/eval/evaluation.h"
 #include "core/eval/scene_evaluation.h"
+#include "core/eval/self_views.h"
 #include "core/eval/view_fusion_evaluation.h"
 #include "core/learning/learner_config_check.h"
 #include "core/similarity/similarity_memo.h"
@@ -54,6 +55,7 @@ struct EvalArgs {
   bool study_primgeom = false;
   int max_primitives = -1;
   int mesh_views = 12;
+  core::SelfViewOptions self_views;
   float mesh_scale = 1.f;
   bool mesh_y_up = false;
   CropEvalArgs crops;
@@ -155,6 +157,7 @@ nlohmann::json ToJson(const EvalReport& r) {
                              {"rejected", o.rejected},
                              {"nearest_right", o.nearest_right},
                              {"novelty_ratio", o.novelty_ratio},
+                             {"surface_ratio", o.surface_ratio},
                              {"agreement", o.agreement}});
   return j;
 }
@@ -434,6 +437,13 @@ int Run(EvalArgs args) {
   meshes.load.y_up = args.mesh_y_up;
   if (const core::Status st = meshes.render.Validate(); !st.ok()) return fail(st);
   std::vector<core::Sample> train = DescribeEntries(*train_entries, options, meshes, &skipped);
+  if (args.self_views.views > 0) {
+    // Each object and its own views are one group (held-out probes leave them out together).
+    for (core::Sample& s : train)
+      if (s.group.empty()) s.group = s.path;
+    for (core::Sample& s : core::DescribeSelfViews(*train_entries, args.self_views, options))
+      train.push_back(std::move(s));
+  }
   std::vector<core::Sample> test;
   if (!args.test.empty()) {
     auto test_entries = core::ReadManifest(args.test);
@@ -593,6 +603,15 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
   eval->add_option("--mesh-scale", args->mesh_scale, "Mesh file units to metres (0.001: mm)")
       ->capture_default_str()
       ->check(Positive());
+  eval->add_option("--self-views", args->self_views.views,
+                   "Also teach each --train object's own partial views (SYNTHETIC: hidden points "
+                   "removed from viewpoints turned about it), never tested")
+      ->capture_default_str()
+      ->check(Between(0, 8, true));
+  eval->add_option("--self-view-angle", args->self_views.angle_deg,
+                   "With --self-views: the viewpoints' turn, degrees")
+      ->capture_default_str()
+      ->check(Between(1, 80));
   eval->add_flag("--mesh-y-up", args->mesh_y_up, "Mesh files have +y up (glTF); +z otherwise");
   eval->add_option("--crops", args->crops.index,
                    "Detector-style box crops of the labelled objects of mOSD frames (learn/"

@@ -17,7 +17,9 @@
 //
 // Shapes and fixtures are split between the two manifests: tune.csv (sphere, cone, pyramid; car,
 // person, office) may be used to choose thresholds, holdout.csv (torus, bracket, ellipsoid;
-// bunny, five_people, table scene, room scan, template) never is.
+// bunny, five_people, table scene, room scan, template) never is. third.csv holds a third family
+// of generated shapes neither uses (superquadrics, capsules, wedges; single views only), for
+// tuning second tests on foreign objects unlike the tuning set's.
 //
 // usage: foreign_views OUT_DIR FIXTURES_DIR [--views N] [--seed S]
 #include <Eigen/Geometry>
@@ -139,6 +141,70 @@ Points Ellipsoid(Rng& rng, int count) {
   return out;
 }
 
+// A third family, used by neither the tuning nor the held-out set (third.csv): shapes the data
+// lacks, generated to tune second tests on foreign objects unlike both (SYNTHETIC).
+// A superquadric (|x/a|^(2/e) + |y/b|^(2/e) + |z/c|^(2/e) = 1, one exponent for every axis):
+// e < 1 a rounded box, e = 1 an ellipsoid, e > 1 a pinched blob.
+Points Superquadric(Rng& rng, int count) {
+  const Point axes(Uniform(rng, 0.03f, 0.09f), Uniform(rng, 0.03f, 0.08f),
+                   Uniform(rng, 0.025f, 0.07f));
+  const float e = Uniform(rng, 0.4f, 1.8f);
+  auto signed_power = [](float v, float power) {
+    return std::copysign(std::pow(std::abs(v), power), v);
+  };
+  Points out;
+  std::normal_distribution<float> n(0, 1);
+  for (int i = 0; i < count; ++i) {
+    const Point d = Point(n(rng), n(rng), n(rng)).normalized();
+    // The surface point along direction d: scale so that the implicit function is 1.
+    const Point u(signed_power(d.x(), e), signed_power(d.y(), e), signed_power(d.z(), e));
+    out.push_back(u.cwiseProduct(axes) + Point(0, 0, axes.z()));
+  }
+  return out;
+}
+
+// A cylinder with hemispherical ends, its axis horizontal (a pill lying down).
+Points Capsule(Rng& rng, int count) {
+  const float r = Uniform(rng, 0.02f, 0.05f), len = Uniform(rng, 0.04f, 0.14f);
+  const float side = 2 * kPi * r * len, caps = 4 * kPi * r * r;
+  Points out;
+  std::normal_distribution<float> n(0, 1);
+  for (int i = 0; i < count; ++i) {
+    if (Uniform(rng, 0, side + caps) < side) {
+      const float a = Uniform(rng, 0, 2 * kPi);
+      out.emplace_back(Uniform(rng, -len / 2, len / 2), r * std::cos(a), r + r * std::sin(a));
+    } else {
+      const Point d = Point(n(rng), n(rng), n(rng)).normalized() * r;
+      out.emplace_back(d.x() + std::copysign(len / 2, d.x()), d.y(), r + d.z());
+    }
+  }
+  return out;
+}
+
+// A triangular prism (a door wedge): a right triangle of run x rise, `width` deep.
+Points Wedge(Rng& rng, int count) {
+  const float run = Uniform(rng, 0.08f, 0.20f), rise = Uniform(rng, 0.03f, 0.10f);
+  const float width = Uniform(rng, 0.04f, 0.10f), slope = std::hypot(run, rise);
+  const float faces[5] = {run * width, rise * width, slope * width, run * rise / 2, run * rise / 2};
+  const float total = faces[0] + faces[1] + faces[2] + faces[3] + faces[4];
+  Points out;
+  for (int i = 0; i < count; ++i) {
+    float pick = Uniform(rng, 0, total);
+    int face = 0;
+    while (face < 4 && pick > faces[face]) pick -= faces[face++];
+    const float y = Uniform(rng, 0, width);
+    float u = Uniform(rng, 0, 1), v = Uniform(rng, 0, 1);
+    if (face == 0) out.emplace_back(u * run, y, 0.f);             // bottom
+    if (face == 1) out.emplace_back(0.f, y, v * rise);            // back
+    if (face == 2) out.emplace_back(u * run, y, (1 - u) * rise);  // slope
+    if (face >= 3) {                                              // the two triangles
+      if (u + v > 1) u = 1 - u, v = 1 - v;
+      out.emplace_back(u * run, face == 3 ? 0.f : width, v * rise);
+    }
+  }
+  return out;
+}
+
 // Camera frame (x right, y down, z forward) of a camera looking at `target` from `distance`,
 // `elevation` above the table plane, `azimuth` around the vertical.
 Eigen::Isometry3f CameraFromWorld(const Point& target, float distance, float elevation,
@@ -254,12 +320,13 @@ int main(int argc, char** argv) {
     if (flag == "--seed") seed = static_cast<unsigned>(std::atoi(argv[i + 1]));
   }
   std::filesystem::create_directories(out_dir / "clouds");
-  Split tune, holdout, tune_crops, holdout_crops;
+  Split tune, holdout, tune_crops, holdout_crops, third;
   tune.manifest.open(out_dir / "tune.csv");
   holdout.manifest.open(out_dir / "holdout.csv");
   tune_crops.manifest.open(out_dir / "crops_tune.csv");
   holdout_crops.manifest.open(out_dir / "crops_holdout.csv");
-  for (Split* split : {&tune, &holdout, &tune_crops, &holdout_crops})
+  third.manifest.open(out_dir / "third.csv");
+  for (Split* split : {&tune, &holdout, &tune_crops, &holdout_crops, &third})
     split->manifest << "file,label\n";
 
   struct Shape {
@@ -299,6 +366,34 @@ int main(int argc, char** argv) {
     }
   }
 
+  // The third family after the others, from its own random stream: the two sets stay as they
+  // were. Single views only (no crops).
+  struct ThirdShape {
+    const char* name;
+    ShapeSampler sample;
+  };
+  const ThirdShape third_shapes[] = {
+      {"superquadric", Superquadric}, {"capsule", Capsule}, {"wedge", Wedge}};
+  Rng third_rng(seed + 2000);
+  for (const ThirdShape& shape : third_shapes) {
+    for (int v = 0; v < views; ++v) {
+      Points surface = shape.sample(third_rng, 400000);
+      Eigen::Matrix3f turn =
+          Eigen::AngleAxisf(Uniform(third_rng, 0, 2 * kPi), Eigen::Vector3f::UnitZ())
+              .toRotationMatrix();
+      if (v % 3 == 2) turn = turn * Eigen::AngleAxisf(kPi / 2, Eigen::Vector3f::UnitX());
+      float lowest = std::numeric_limits<float>::infinity();
+      for (Point& p : surface) p = turn * p, lowest = std::min(lowest, p.z());
+      for (Point& p : surface) p.z() -= lowest;
+      const auto camera =
+          CameraFromWorld(Point(0, 0, 0.05f), Uniform(third_rng, 0.8f, 1.3f),
+                          Uniform(third_rng, 0.52f, 0.96f), Uniform(third_rng, 0, 2 * kPi));
+      const std::string file = "clouds/" + std::string(shape.name) + std::to_string(v) + ".pcd";
+      if (!Write((out_dir / file).string(), SingleView(surface, camera, third_rng))) return 1;
+      third.Add(file);
+    }
+  }
+
   struct Fixture {
     const char* file;
     Split* split;
@@ -325,7 +420,7 @@ int main(int argc, char** argv) {
     }
     if (cloud->organized()) f.split->Add((fixtures / f.file).string());
   }
-  std::printf("foreign_views: %d tuning, %d held-out clouds in %s\n", tune.rows, holdout.rows,
-              out_dir.c_str());
+  std::printf("foreign_views: %d tuning, %d held-out, %d third-family clouds in %s\n", tune.rows,
+              holdout.rows, third.rows, out_dir.c_str());
   return 0;
 }

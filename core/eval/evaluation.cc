@@ -182,6 +182,7 @@ EvalReport EvaluateSplit(const std::vector<const Sample*>& train,
       outcome.confidence = answer.confidence;
       outcome.rejected = answer.rejected;
       outcome.novelty_ratio = answer.novelty_ratio;
+      outcome.surface_ratio = answer.surface_ratio;
       outcome.agreement = c->labels.empty() ? 0.0 : c->labels.front().score;
       outcome.nearest_right = !outcome.foreign && PredictedLabels(*c) == s->labels;
     }
@@ -246,8 +247,12 @@ StatusOr<EvalReport> CrossValidate(const std::vector<Sample>& samples, int folds
   report.folds = folds;
   for (int f = 0; f < folds; ++f) {
     std::vector<const Sample*> train, test;
-    for (std::size_t i = 0; i < samples.size(); ++i)
-      (fold_of[i] == f ? test : train).push_back(&samples[i]);
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      if (fold_of[i] != f)
+        train.push_back(&samples[i]);
+      else if (!samples[i].taught_only)
+        test.push_back(&samples[i]);
+    }
     EvalOptions fold_options = options;
     fold_options.seed = options.seed + static_cast<unsigned>(f);
     Merge(report, EvaluateSplit(train, test, fold_options));

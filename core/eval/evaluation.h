@@ -65,6 +65,9 @@ struct Sample {
   // Samples that are views of one object (a mesh's renders) share it; "" for none
   // (core/learning/calibration.h: held-out probes leave out the whole group).
   std::string group = {};
+  // An extra view made for teaching (core/eval/self_views.h): taught with its group's fold's
+  // training objects, never tested.
+  bool taught_only = false;
 };
 
 // Reads and describes every entry (in parallel); entries that fail are reported in `skipped`.

@@ -20,6 +20,9 @@ struct OpenSetOutcome {
   double novelty_ratio = 0;    // nearest similarity / novelty threshold (OpenSetAnswer)
   double agreement = 0;        // vote share of the best label
   std::string path;
+  // Nearest surface distance / its threshold (OpenSetAnswer); 0: not tested (surface test off,
+  // or the novelty test passed).
+  double surface_ratio = 0;
 };
 
 struct OpenSetMetrics {
