@@ -57,4 +57,33 @@ double MedianMs(int repeats, const std::function<void()>& fn) {
   return Median(ms);
 }
 
+InterleavedTimes InterleavedMs(int rounds, const std::vector<std::function<void()>>& calls) {
+  const std::size_t n = calls.size();
+  std::vector<int> batch(n, 1);
+  for (std::size_t c = 0; c < n; ++c) {
+    calls[c]();  // the first call warms the caches (and, for ours, nothing is kept across calls)
+    const double start = NowMs();
+    calls[c]();
+    const double ms = ElapsedMs(start);
+    batch[c] =
+        ms >= kMinSampleMs
+            ? 1
+            : static_cast<int>(std::min(1000.0, std::ceil(kMinSampleMs / std::max(ms, 1e-3))));
+  }
+  std::vector<std::vector<double>> samples(n);
+  for (int round = 0; round < rounds; ++round)
+    for (std::size_t step = 0; step < n; ++step) {
+      const std::size_t c = (step + static_cast<std::size_t>(round)) % n;
+      const double start = NowMs();
+      for (int i = 0; i < batch[c]; ++i) calls[c]();
+      samples[c].push_back(ElapsedMs(start) / batch[c]);
+    }
+  InterleavedTimes times;
+  for (const std::vector<double>& s : samples) {
+    times.min_ms.push_back(s.empty() ? 0 : *std::min_element(s.begin(), s.end()));
+    times.median_ms.push_back(Median(s));
+  }
+  return times;
+}
+
 }  // namespace affordance::bench

@@ -31,6 +31,17 @@ struct CaseResult {
 // so its time is then what it costs, whatever else the machine runs).
 double MedianMs(int repeats, const std::function<void()>& fn);
 void UseThreadCpuTime(bool on);
+
+// Ours and its peers timed side by side on the same input, by one rule for every side: `rounds`
+// rounds, each taking one sample of every call (a batch lasting at least 10 ms, its size fixed
+// per call by two warm-up calls), the order rotated by one each round so that no call always
+// runs first or after the same other call. Per call, in ms per call: the minimum over the rounds
+// (the sample least disturbed by other work on the machine: with --cpu-time only cache and
+// frequency effects remain, and they only add) and the median.
+struct InterleavedTimes {
+  std::vector<double> min_ms, median_ms;
+};
+InterleavedTimes InterleavedMs(int rounds, const std::vector<std::function<void()>>& calls);
 double Median(std::vector<double> values);
 
 // Each case appends its rows, or a note when its input or module is absent.

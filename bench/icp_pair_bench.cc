@@ -8,6 +8,9 @@
 // RegistrationICP (point-to-point and point-to-plane) run on the same inputs with stock PCL's
 // settings (identity start, every pair within range, 50 iterations), scored by the same function;
 // each peer has its rows, `ratio` its time over ours and `mse_ratio` our error over its.
+// Ours, stock PCL and every peer are timed in interleaved rounds on the same pair (InterleavedMs):
+// a time is the minimum over the rounds, the median is kept beside it (`*_median_ms`,
+// `*_by_medians`), so a ratio is not one side's bad moment on a shared machine.
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
@@ -51,14 +54,16 @@ double AlignmentMse(const PclCloud::Ptr& target, const core::Points& source,
 }
 
 // One peer's time and error on a pair (stock PCL is the first, "pcl").
+// ms is the minimum over the interleaved rounds, median_ms their median.
 struct PeerFigures {
   std::string baseline, variant;
-  double ms = 0, mse = 0;
+  double ms = 0, mse = 0, median_ms = 0;
 };
 
 struct PairFigures {
   std::size_t source_points = 0, target_points = 0;
   double ours_ms = 0, pcl_ms = 0, ours_mse = 0, pcl_mse = 0;
+  double ours_median_ms = 0, pcl_median_ms = 0;
   int ours_iterations = 0;
   float ours_reported_mse = 0;
   std::vector<PeerFigures> peers;  // the peers beside stock PCL, when built in
@@ -80,9 +85,10 @@ double Extent(const core::Points& a, const core::Points& b) {
 }
 #endif
 
-// Both ICPs on one pair of raw clouds, voxelised to 1 cm; repeats timings of each.
+// Both ICPs (and the peers) on one pair of raw clouds, voxelised to 1 cm; timed side by side by
+// InterleavedMs over `rounds` rounds: the minimum per side is the figure, the median is kept.
 PairFigures MeasurePair(const core::Points& source_raw, const core::Points& target_raw,
-                        int repeats) {
+                        int rounds) {
   const core::Points source = PclVoxelized(source_raw, 0.01f);
   const core::Points target = PclVoxelized(target_raw, 0.01f);
   const PclCloud::Ptr pcl_source = ToPcl(source), pcl_target = ToPcl(target);
@@ -91,32 +97,44 @@ PairFigures MeasurePair(const core::Points& source_raw, const core::Points& targ
   f.target_points = target.size();
   const core::IcpConfig config;
   core::IcpResult ours;
-  f.ours_ms = MedianMs(repeats, [&] {
-    const core::KdTree tree(target);  // the tree build (and its normals) is part of our time
-    ours = core::AlignIcpRobust(tree, source, config);
-  });
   Eigen::Matrix4f pcl_T = Eigen::Matrix4f::Identity();
-  f.pcl_ms = MedianMs(repeats, [&] {
-    pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-    icp.setMaximumIterations(50);
-    icp.setInputSource(pcl_source);
-    icp.setInputTarget(pcl_target);
-    PclCloud aligned;
-    icp.align(aligned);
-    pcl_T = icp.getFinalTransformation();
-  });
+  std::vector<std::function<void()>> calls{
+      [&] {
+        const core::KdTree tree(target);  // the tree build (and its normals) is part of our time
+        ours = core::AlignIcpRobust(tree, source, config);
+      },
+      [&] {
+        pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+        icp.setMaximumIterations(50);
+        icp.setInputSource(pcl_source);
+        icp.setInputTarget(pcl_target);
+        PclCloud aligned;
+        icp.align(aligned);
+        pcl_T = icp.getFinalTransformation();
+      }};
+#ifdef AFFORDANCE_BENCH_HAVE_PEERS
+  peers::IcpSettings settings;
+  settings.max_correspondence_m = Extent(source, target);
+  const std::vector<peers::IcpPeer> icp_peers = peers::IcpPeers(source, target, settings);
+  std::vector<Eigen::Matrix4f> peer_T(icp_peers.size(), Eigen::Matrix4f::Identity());
+  for (std::size_t i = 0; i < icp_peers.size(); ++i)
+    calls.push_back([&, i] { peer_T[i] = icp_peers[i].align(); });
+#endif
+  const InterleavedTimes times = InterleavedMs(rounds, calls);
+  f.ours_ms = times.min_ms[0];
+  f.ours_median_ms = times.median_ms[0];
+  f.pcl_ms = times.min_ms[1];
+  f.pcl_median_ms = times.median_ms[1];
   f.ours_mse = AlignmentMse(pcl_target, source, ours.T_target_source);
   f.pcl_mse = AlignmentMse(pcl_target, source, pcl_T);
   f.ours_iterations = ours.iterations;
   f.ours_reported_mse = ours.mean_squared_error_m2;
 #ifdef AFFORDANCE_BENCH_HAVE_PEERS
-  peers::IcpSettings settings;
-  settings.max_correspondence_m = Extent(source, target);
-  for (const peers::IcpPeer& peer : peers::IcpPeers(source, target, settings)) {
-    Eigen::Matrix4f T = Eigen::Matrix4f::Identity();
-    PeerFigures p{peer.baseline, peer.variant};
-    p.ms = MedianMs(repeats, [&] { T = peer.align(); });
-    p.mse = AlignmentMse(pcl_target, source, T);
+  for (std::size_t i = 0; i < icp_peers.size(); ++i) {
+    PeerFigures p{icp_peers[i].baseline, icp_peers[i].variant};
+    p.ms = times.min_ms[2 + i];
+    p.median_ms = times.median_ms[2 + i];
+    p.mse = AlignmentMse(pcl_target, source, peer_T[i]);
     f.peers.push_back(p);
   }
 #endif
@@ -133,7 +151,9 @@ CaseResult PeerRow(const std::string& name, const PairFigures& f, const PeerFigu
                {"variant", peer.variant},
                {"ours_mse", f.ours_mse},
                {"baseline_mse", peer.mse},
-               {"mse_ratio", peer.mse > 0 ? f.ours_mse / peer.mse : 0.0}};
+               {"mse_ratio", peer.mse > 0 ? f.ours_mse / peer.mse : 0.0},
+               {"ours_median_ms", f.ours_median_ms},
+               {"baseline_median_ms", peer.median_ms}};
   return row;
 }
 
@@ -173,7 +193,9 @@ void IcpPairCase(const Options& options, std::vector<CaseResult>* results,
                  {"baseline_mse", f.pcl_mse},
                  {"mse_ratio", f.mse_ratio()},
                  {"ours_iterations", f.ours_iterations},
-                 {"ours_reported_mse", f.ours_reported_mse}};
+                 {"ours_reported_mse", f.ours_reported_mse},
+                 {"ours_median_ms", f.ours_median_ms},
+                 {"baseline_median_ms", f.pcl_median_ms}};
     row.extra["baseline"] = "pcl";
     results->push_back(row);
     for (const PeerFigures& peer : f.peers) results->push_back(PeerRow(row.name, f, peer));
@@ -212,6 +234,7 @@ void IcpPairSampleCase(const Options& options, std::vector<CaseResult>* results,
   struct Against {
     std::string baseline, variant;
     std::vector<double> ours_ms, baseline_ms, speedups, error_ratios;
+    std::vector<double> median_speedups;  // the same from the medians of the rounds
     nlohmann::json misses = nlohmann::json::array();
   };
   std::vector<Against> against;
@@ -219,8 +242,10 @@ void IcpPairSampleCase(const Options& options, std::vector<CaseResult>* results,
     const std::size_t a = pick(rng);
     std::size_t b = pick(rng);
     while (b == a) b = pick(rng);
-    const PairFigures f = MeasurePair(LoadPcdPoints(files[a]), LoadPcdPoints(files[b]), 3);
-    std::vector<PeerFigures> baselines{{"pcl", "point_to_point", f.pcl_ms, f.pcl_mse}};
+    const PairFigures f =
+        MeasurePair(LoadPcdPoints(files[a]), LoadPcdPoints(files[b]), options.repeats());
+    std::vector<PeerFigures> baselines{
+        {"pcl", "point_to_point", f.pcl_ms, f.pcl_mse, f.pcl_median_ms}};
     baselines.insert(baselines.end(), f.peers.begin(), f.peers.end());
     if (against.empty())
       for (const PeerFigures& p : baselines) {
@@ -237,6 +262,7 @@ void IcpPairSampleCase(const Options& options, std::vector<CaseResult>* results,
       to.baseline_ms.push_back(baselines[i].ms);
       to.speedups.push_back(speedup);
       to.error_ratios.push_back(error_ratio);
+      to.median_speedups.push_back(baselines[i].median_ms / f.ours_median_ms);
       // A miss of the goals: 20x stock PCL, 2x a peer, either at error ratio <= 1.05.
       if (speedup < (i == 0 ? 20 : 2) || error_ratio > 1.05)
         to.misses.push_back({{"pair", std::filesystem::path(files[a]).stem().string() + "->" +
@@ -247,13 +273,16 @@ void IcpPairSampleCase(const Options& options, std::vector<CaseResult>* results,
   }
   for (const Against& to : against) {
     int within_five_percent = 0, at_least_20x = 0, at_least_2x_within = 0;
+    int at_least_20x_by_medians = 0, at_least_2x_within_by_medians = 0;
     std::vector<double> matched_speedups;
     for (std::size_t i = 0; i < to.speedups.size(); ++i) {
       if (to.speedups[i] >= 20) ++at_least_20x;
+      if (to.median_speedups[i] >= 20) ++at_least_20x_by_medians;
       if (to.error_ratios[i] > 1.05) continue;
       ++within_five_percent;
       matched_speedups.push_back(to.speedups[i]);
       if (to.speedups[i] >= 2) ++at_least_2x_within;
+      if (to.median_speedups[i] >= 2) ++at_least_2x_within_by_medians;
     }
     CaseResult row;
     row.name = "icp_pair_sample (" + std::to_string(pair_count) + " random pairs, median)";
@@ -274,6 +303,12 @@ void IcpPairSampleCase(const Options& options, std::vector<CaseResult>* results,
                  {"pairs_at_least_2x_within_5_percent", at_least_2x_within},
                  {"median_speedup_where_errors_match",
                   matched_speedups.empty() ? 0.0 : Median(matched_speedups)},
+                 {"timing", "interleaved rounds, minimum per side"},
+                 {"rounds", options.repeats()},
+                 {"median_speedup_by_medians", Quantile(to.median_speedups, 0.5)},
+                 {"min_speedup_by_medians", Quantile(to.median_speedups, 0)},
+                 {"pairs_at_least_20x_by_medians", at_least_20x_by_medians},
+                 {"pairs_at_least_2x_within_5_percent_by_medians", at_least_2x_within_by_medians},
                  {"misses", to.misses}};
     results->push_back(row);
   }
