@@ -55,8 +55,9 @@ constexpr int kCoarsePoints = 60;
 constexpr int kCoarseIterations = 3;
 constexpr int kSmallSourceCoarseIterations = 5;
 // Starts refined fully: those whose coarse error is within this factor of the best, at most
-// kMaxFullRuns.
-constexpr float kRunnerUpRatio = 1.5f;
+// kMaxFullRuns. 1.3 (was 1.5) left every error of the bench's 40 sampled pairs of learn objects
+// unchanged (icp_pair_sample) and refines fewer runner-ups; 1.2 raised two pairs' errors by 25%.
+constexpr float kRunnerUpRatio = 1.3f;
 constexpr int kMaxFullRuns = 2;
 // Besl & McKay's (1992) accelerated ICP, simplified: when a point-to-point update points the same
 // way as the one before (cosine of their twists above this), the step is taken twice; a step
