@@ -119,6 +119,8 @@ pipeline:
       jump_sigmas: 3          # depth edge: a jump of this many sigmas (sigma = a z^2)
       axial_sigma_at_1m_m: 0.0015
       border_px: 1            # a surface this close to the patch's edge leaves the box
+      box_margin_m: 0         # >0: the crop is a detector's box grown by this; what is kept
+                              #   outside that box (camera x, y) is dropped too
       min_object_points: 30   # fewer kept: every valid pixel is kept
   # A cloud whose largest extent (5th-95th percentile along its principal axes) reaches
   # min_extent_m is furniture (a drawer, a door, a bed or its box crop; table-top objects and
@@ -131,6 +133,7 @@ pipeline:
     max_background_planes: 2  # isolation.max_background_planes: the floor and the wall
     absolute_size: true       # descriptor.absolute_size (kept: chosen on the learn rooms)
     surface_split: true       # isolation.surfaces.enabled (organized crops only)
+    crop_box_margin_m: 0      # isolation.surfaces.box_margin_m (the crop box prior)
 
 learner:                      # Section 3.1
   learner: knn                # ib1 | ib2 | ib3 | knn

@@ -216,6 +216,7 @@ void ReadSurfaceSplit(MapReader m, core::SurfaceSplitConfig* c) {
   m.Float("jump_sigmas", &c->jump_sigmas);
   m.Float("axial_sigma_at_1m_m", &c->axial_sigma_at_1m_m);
   m.Int("border_px", &c->border_px);
+  m.Float("box_margin_m", &c->box_margin_m);
   m.Size("min_object_points", &c->min_object_points);
   m.Finish();
 }
@@ -260,6 +261,7 @@ void ReadLargeObjects(MapReader m, core::LargeObjectProfile* l) {
   m.Int("max_background_planes", &l->max_background_planes);
   m.Bool("absolute_size", &l->absolute_size);
   m.Bool("surface_split", &l->surface_split);
+  m.Float("crop_box_margin_m", &l->crop_box_margin_m);
   m.Finish();
 }
 

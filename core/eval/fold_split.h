@@ -18,10 +18,13 @@ struct FoldSplitResult {
 };
 
 // fold_of[i] in [0, folds) for every i; taught and asked hold the same objects in the same order.
+// extra_taught[k] (fold extra_fold_of[k]) is taught too by every fold but its own, never asked.
 inline FoldSplitResult EvaluateAcrossFolds(const std::vector<int>& fold_of, int folds,
                                            const std::vector<Sample>& taught,
                                            const std::vector<Sample>& asked,
-                                           const EvalOptions& options) {
+                                           const EvalOptions& options,
+                                           const std::vector<int>& extra_fold_of = {},
+                                           const std::vector<Sample>& extra_taught = {}) {
   FoldSplitResult result;
   for (int f = 0; f < folds; ++f) {
     std::vector<const Sample*> train, test;
@@ -31,6 +34,8 @@ inline FoldSplitResult EvaluateAcrossFolds(const std::vector<int>& fold_of, int 
       else
         train.push_back(&taught[i]);
     }
+    for (std::size_t k = 0; k < extra_fold_of.size() && k < extra_taught.size(); ++k)
+      if (extra_fold_of[k] != f) train.push_back(&extra_taught[k]);
     if (test.empty()) continue;
     EvalOptions fold_options = options;
     fold_options.seed = options.seed + static_cast<unsigned>(f);

@@ -9,6 +9,7 @@
 #include "core/eval/crop_evaluation.h"
 #include "core/eval/describe_variants.h"
 #include "core/eval/fold_split.h"
+#include "core/eval/sensor_model.h"
 #include "core/util/parallel_for.h"
 
 namespace affordance::core {
@@ -22,6 +23,7 @@ struct Piece {
   std::uint32_t id = 0;
   Cloud taught, crop_a, crop_b, clean_b;  // the crops as their image patches (organized)
   Cloud taught_crop;                      // the first teaching view's crop (with context)
+  std::vector<Cloud> taught_views;        // partial views synthesised from the fused scan
   Crop labelled_crop_b;                   // crop_b with its ground truth
   double share_a = 0, share_b = 0;
 };
@@ -84,6 +86,19 @@ Status RenderRoom(const std::string& set_name, const FurnitureRoomSet& set, int 
     if (piece.taught_crop.size() < o.min_points) piece.taught_crop = piece.taught;
     for (Cloud* c : {&piece.taught, &piece.clean_b})
       c->width = static_cast<std::uint32_t>(c->points.size());
+    // The views a sensor would see of the fused scan from the first teaching camera turned about
+    // the vertical (image up) axis through its centroid (hidden point removal, sensor_model.h).
+    Point centroid = Point::Zero();
+    for (const Point& p : piece.taught.points) centroid += p;
+    centroid /= static_cast<float>(piece.taught.size());
+    for (const float degrees : o.synthesised_view_angles_deg) {
+      const float turn = degrees * static_cast<float>(M_PI) / 180.f;
+      const Point viewpoint = centroid + Eigen::AngleAxisf(turn, Point::UnitY()) * (-centroid);
+      Cloud view;
+      view.points = VisibleFrom(piece.taught.points, viewpoint);
+      view.width = static_cast<std::uint32_t>(view.points.size());
+      if (view.size() >= o.min_points) piece.taught_views.push_back(std::move(view));
+    }
     piece.crop_a = crop_a.image;
     piece.crop_b = crop_b.image;
     piece.labelled_crop_b = crop_b;
@@ -108,6 +123,9 @@ enum Asked { kTaught, kCropA, kCropB, kTaughtCrop, kCleanB, kAskedKinds };
 struct Described {
   // [variant][asked], one Sample per usable piece (same order in all).
   std::vector<Sample> samples[kVariants][kAskedKinds];
+  // The synthesised views (isolation on), each with the index of its piece's sample.
+  std::vector<Sample> views;
+  std::vector<int> view_of;
   std::vector<int> room_of;  // per sample
   int pieces = 0, failed = 0;
 };
@@ -125,6 +143,7 @@ Described DescribePieces(const std::vector<Piece>& pieces, const FurnitureEvalOp
                          std::vector<std::string>* errors) {
   std::vector<std::optional<Representation>> out(pieces.size() * kVariants * kAskedKinds);
   std::vector<std::string> error(pieces.size());
+  std::vector<std::vector<std::optional<Representation>>> views(pieces.size());
   static const char* const kNames[] = {"taught", "crop A", "crop B", "taught crop", "clean B"};
   ParallelFor(pieces.size(), o.eval.threads, [&](std::size_t i) {
     const Piece& p = pieces[i];
@@ -135,6 +154,13 @@ Described DescribePieces(const std::vector<Piece>& pieces, const FurnitureEvalOp
       error[i] = DescribeVariants(p.path, clouds, kNames, VariantPipeline(o, v),
                                   &out[(i * kVariants + v) * kAskedKinds]);
     }
+    if (!error[i].empty()) return;
+    std::vector<const Cloud*> clouds;
+    for (const Cloud& view : p.taught_views) clouds.push_back(&view);
+    std::vector<const char*> names(clouds.size(), "synthesised view");
+    views[i].resize(clouds.size());
+    error[i] = DescribeVariants(p.path, clouds, names.data(), VariantPipeline(o, kIsolationOn),
+                                views[i].data());
   });
   Described d;
   for (std::size_t i = 0; i < pieces.size(); ++i) {
@@ -144,6 +170,10 @@ Described DescribePieces(const std::vector<Piece>& pieces, const FurnitureEvalOp
       continue;
     }
     ++d.pieces;
+    for (const auto& view : views[i]) {
+      d.views.push_back(Sample{pieces[i].path, pieces[i].labels, *view, pieces[i].path});
+      d.view_of.push_back(static_cast<int>(d.room_of.size()));
+    }
     d.room_of.push_back(pieces[i].room);
     for (int v = 0; v < kVariants; ++v)
       for (int a = 0; a < kAskedKinds; ++a) {
@@ -205,6 +235,20 @@ void RunRows(const Described& d, const std::vector<int>& folds_of, int folds,
             report->wrong.push_back(truth + " -> " + label + " x" + std::to_string(count));
   }
   row("product", "A->B", "clean", false, run(kIsolationOff, kCleanB, o.eval));
+  // Taught the fused scans and the views synthesised from them (of the taught pieces only).
+  std::vector<int> view_folds;
+  std::vector<Sample> views;
+  for (std::size_t k = 0; k < d.views.size(); ++k)
+    if (d.view_of[k] < static_cast<int>(folds_of.size())) {
+      view_folds.push_back(folds_of[d.view_of[k]]);
+      views.push_back(d.views[k]);
+    }
+  // A piece's scan and its views are one group (the open set's calibration leaves out a group).
+  std::vector<Sample> grouped = taught(kIsolationOn);
+  for (Sample& sample : grouped) sample.group = sample.path;
+  row("fused + synthesised views", "A->B", "crop", true,
+      EvaluateAcrossFolds(folds_of, folds, grouped, d.samples[kIsolationOn][kCropB], o.eval,
+                          view_folds, views));
   EvalOptions no_open_set = o.eval;
   no_open_set.open_set.enabled = false;
   row("product, open set off", "A->B", "crop", true, run(kIsolationOn, kCropB, no_open_set));

@@ -17,7 +17,8 @@
 // similarity, thesis Section 4.2.2 method 3); and the choices issue 12 asks to measure (the
 // descriptor's absolute-size block off; a voxel leaf above both sensors' point spacing; the
 // surface split of the crops' image patches, core/pipeline/surface_split.h; teaching with context:
-// taught the crop of the first teaching view, so that taught and asked clouds look alike).
+// taught the crop of the first teaching view, so that taught and asked clouds look alike; the
+// fused scans taught together with partial views synthesised from them).
 #include <cstdint>
 #include <map>
 #include <string>
@@ -49,6 +50,10 @@ struct FurnitureEvalOptions {
   int folds = 5;                      // learn set, by room
   std::size_t min_points = 150;       // a piece with fewer points in a view is not asked
   float coarse_voxel_leaf_m = 0.02f;  // the density-normalisation row
+  // The synthesised-views row: each fused scan also taught as the views (hidden point removal,
+  // core/eval/sensor_model.h) from its first teaching camera turned by these angles about the
+  // vertical axis through the scan's centroid.
+  std::vector<float> synthesised_view_angles_deg = {-30.f, 30.f};
 
   // Defaults: validation rooms from seed 1001, rooms and furniture 15% larger.
   FurnitureEvalOptions();

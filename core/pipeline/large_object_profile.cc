@@ -18,6 +18,8 @@ Status LargeObjectProfile::Validate() const {
     return InvalidArgument("large_objects.voxel_leaf_m: must be >= 0");
   if (max_background_planes < 0)
     return InvalidArgument("large_objects.max_background_planes: must be >= 0");
+  if (!(crop_box_margin_m >= 0 && crop_box_margin_m <= 1))
+    return InvalidArgument("large_objects.crop_box_margin_m: must lie in [0, 1]");
   return Status::Ok();
 }
 

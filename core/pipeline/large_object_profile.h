@@ -21,6 +21,9 @@ struct LargeObjectProfile {
   // (docs/eval/furniture.md: off costs 6.5 points on the learn rooms).
   bool absolute_size = true;
   bool surface_split = true;  // organized crops: the surfaces that leave the box are dropped
+  // isolation.surfaces.box_margin_m of a large cloud (the crop box prior, surface_split.h): the
+  // detector's box grown by this makes the crop; 0: off.
+  float crop_box_margin_m = 0.f;
 
   // InvalidArgument "large_objects.<key>: <why>" for the first key out of range.
   Status Validate() const;

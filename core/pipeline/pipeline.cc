@@ -18,6 +18,7 @@ PipelineConfig ConfigFor(const Cloud& cloud, const PipelineConfig& config) {
   resolved.preprocess.voxel_leaf_m = large.voxel_leaf_m;
   resolved.isolation.max_background_planes = large.max_background_planes;
   resolved.isolation.surfaces.enabled = large.surface_split;
+  resolved.isolation.surfaces.box_margin_m = large.crop_box_margin_m;
   resolved.descriptor.absolute_size = large.absolute_size;
   return resolved;
 }

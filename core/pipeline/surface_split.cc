@@ -54,6 +54,7 @@ Status SurfaceSplitConfig::Validate() const {
   if (!(jump_sigmas > 0)) return fail("jump_sigmas", "must be positive");
   if (!(axial_sigma_at_1m_m > 0)) return fail("axial_sigma_at_1m_m", "must be positive");
   if (border_px < 0) return fail("border_px", "must be >= 0");
+  if (!(box_margin_m >= 0 && box_margin_m <= 1)) return fail("box_margin_m", "must lie in [0, 1]");
   return {};
 }
 
@@ -140,8 +141,26 @@ StatusOr<SurfaceSplit> SplitSurfaces(const Cloud& patch, const SurfaceSplitConfi
   for (std::size_t s = 0; s + 1 < keep.size(); ++s) keep[s] = !at_border[s];
   if (central[centre_surface] > 0) keep[centre_surface] = true;
   result.dropped_surfaces = static_cast<int>(std::count(keep.begin(), keep.end() - 1, false));
+  // The crop box prior: the detector's box, the valid pixels' camera-axes bounds shrunk by
+  // box_margin_m in x and y (no bound where the margin is off).
+  Eigen::Array2f box_lo = Eigen::Array2f::Constant(-std::numeric_limits<float>::infinity());
+  Eigen::Array2f box_hi = -box_lo;
+  if (config.box_margin_m > 0) {
+    box_lo = -box_lo, box_hi = -box_hi;
+    for (const Point& p : patch.points)
+      if (p.allFinite()) {
+        box_lo = box_lo.min(p.head<2>().array());
+        box_hi = box_hi.max(p.head<2>().array());
+      }
+    box_lo += config.box_margin_m;
+    box_hi -= config.box_margin_m;
+  }
+  const auto in_box = [&](const Point& p) {
+    return (p.head<2>().array() >= box_lo).all() && (p.head<2>().array() <= box_hi).all();
+  };
   for (std::size_t p = 0; p < n; ++p)
-    if (surface[p] != kNone && keep[surface[p]]) result.points.push_back(patch.points[p]);
+    if (surface[p] != kNone && keep[surface[p]] && in_box(patch.points[p]))
+      result.points.push_back(patch.points[p]);
   if (result.points.size() < config.min_object_points) {
     result.points.clear();
     for (std::size_t p = 0; p < n; ++p)

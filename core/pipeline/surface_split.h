@@ -14,7 +14,12 @@
 // centre surface, the one with the most pixels in the patch's middle third (a detector centres its
 // box on the object; with a tight box the object itself reaches the edge). Surfaces inside the
 // patch are kept. If fewer than min_object_points would remain, every valid pixel is kept. Pure
-// function of its input. docs/EVALUATION.md "Surface split and teaching with context" measures it
+// function of its input.
+// The crop box prior (box_margin_m > 0): the patch is a detector's box grown by box_margin_m on
+// every side, and the box holds one piece, so a kept point that lies outside the valid pixels'
+// camera-axes bounds (x, y) shrunk by box_margin_m is dropped too: the part of the centre surface
+// that runs on beyond the box (a drawer front's coplanar neighbours, a door's flush frame).
+// docs/EVALUATION.md "Surface split and teaching with context" measures it
 // on furniture crops: it does not resolve coplanar drawer fronts 6 mm apart at 1.4-3 m.
 #include <cstddef>
 
@@ -30,6 +35,7 @@ struct SurfaceSplitConfig {
   float jump_sigmas = 3.f;              // depth-edge threshold, in axial noise sigmas
   float axial_sigma_at_1m_m = 0.0015f;  // sigma_z = a z^2 (m)
   int border_px = 1;
+  float box_margin_m = 0.f;  // the crop box prior: the detector's box grown by this; 0: off
   std::size_t min_object_points = 30;
 
   // InvalidArgument "surfaces.<key>: <why>" for the first key out of range.

@@ -64,6 +64,9 @@ TEST(LargeObjectProfileTest, ValidateNamesTheKey) {
   bad = {};
   bad.max_background_planes = -1;
   EXPECT_FALSE(bad.Validate().ok());
+  bad = {};
+  bad.crop_box_margin_m = -0.1f;
+  EXPECT_EQ(bad.Validate().message(), "large_objects.crop_box_margin_m: must lie in [0, 1]");
   PipelineConfig pipeline;
   pipeline.large_objects.voxel_leaf_m = std::nanf("");
   EXPECT_EQ(pipeline.Validate().message(), "pipeline.large_objects.voxel_leaf_m: must be >= 0");
@@ -169,11 +172,13 @@ TEST(LargeObjectProfileTest, ConfigForSwapsOnlyTheProfileKeysOfALargeCloud) {
   EXPECT_EQ(l.isolation.max_background_planes, given.large_objects.max_background_planes);
   EXPECT_EQ(l.isolation.surfaces.enabled, given.large_objects.surface_split);
   EXPECT_EQ(l.descriptor.absolute_size, given.large_objects.absolute_size);
+  EXPECT_FLOAT_EQ(l.isolation.surfaces.box_margin_m, given.large_objects.crop_box_margin_m);
   EXPECT_EQ(l.primgeom.cluster_tolerance_m, given.primgeom.cluster_tolerance_m);
   const PipelineConfig s = ConfigFor(small, given);
   EXPECT_FALSE(s.large_objects.enabled);
   EXPECT_FLOAT_EQ(s.preprocess.voxel_leaf_m, given.preprocess.voxel_leaf_m);
   EXPECT_EQ(s.descriptor.absolute_size, given.descriptor.absolute_size);
+  EXPECT_FLOAT_EQ(s.isolation.surfaces.box_margin_m, given.isolation.surfaces.box_margin_m);
   given.large_objects.enabled = false;
   EXPECT_FLOAT_EQ(ConfigFor(large, given).preprocess.voxel_leaf_m, given.preprocess.voxel_leaf_m);
   // Described with a profile that drops absolute size: the large cloud's descriptor carries none,

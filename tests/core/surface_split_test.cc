@@ -79,6 +79,45 @@ TEST(SurfaceSplitTest, WithoutGapsEverythingIsOneSurfaceAndStaysWhole) {
   EXPECT_EQ(split->dropped_surfaces, 0);
 }
 
+// The crop box prior: a drawer front flush with its neighbours (one plane, no gap: one surface)
+// framed by a detector's box, the crop that box grown by 5 cm on every side. The split alone keeps
+// the whole plane; with box_margin_m = 5 cm it keeps the front.
+TEST(SurfaceSplitTest, TheCropBoxPriorCutsAFlushFrontFromItsNeighbours) {
+  // 60 x 40 pixels of 5 mm at z = 2 m: the front is columns 10-49, rows 10-29 (the box); the
+  // 10 pixels around it are the neighbours' fronts in the same plane.
+  Cloud patch;
+  patch.width = 60;
+  patch.height = 40;
+  std::mt19937 rng(5);
+  std::normal_distribution<float> noise(0.f, 0.001f);
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 60; ++x) {
+      patch.points.emplace_back(0.005f * float(x - 30), 0.005f * float(y - 20), 2.f + noise(rng));
+      patch.label.push_back(x >= 10 && x < 50 && y >= 10 && y < 30 ? 4 : 3);
+    }
+  SurfaceSplitConfig config;
+  config.enabled = true;
+  config.normal_window_px = 2;
+  const auto whole = SplitSurfaces(patch, config);
+  ASSERT_TRUE(whole.ok()) << whole.status().ToString();
+  // Nearly every pixel (a few noisy corner pixels join no surface).
+  EXPECT_GE(whole->points.size(), 60u * 40u * 99 / 100);
+  config.box_margin_m = 0.05f;
+  const auto framed = SplitSurfaces(patch, config);
+  ASSERT_TRUE(framed.ok()) << framed.status().ToString();
+  EXPECT_FALSE(framed->fell_back);
+  std::size_t front = 0, other = 0;
+  for (const Point& p : framed->points) {
+    const long x = std::lround(p.x() / 0.005f) + 30, y = std::lround(p.y() / 0.005f) + 20;
+    (x >= 10 && x < 50 && y >= 10 && y < 30 ? front : other)++;
+  }
+  // The box's edge pixels lie on the shrunk bounds (rounding may take either side).
+  EXPECT_GE(front, 38u * 18u);
+  EXPECT_EQ(other, 0u);
+  config.box_margin_m = -0.01f;
+  EXPECT_FALSE(SplitSurfaces(patch, config).ok());
+}
+
 TEST(SurfaceSplitTest, RefusesUnorganizedCloudsEmptyPatchesAndBadSettings) {
   Cloud flat;
   flat.points = {Point(0, 0, 1), Point(0, 0.01f, 1)};
@@ -106,7 +145,9 @@ TEST(SurfaceSplitTest, DrawerCropsOfARenderedRoomAreReducedTowardsTheDrawer) {
   tof.kind = DepthSensorKind::kTimeOfFlight;
   SurfaceSplitConfig config;
   config.enabled = true;
-  double crop_share = 0, precision = 0, recall = 0;
+  SurfaceSplitConfig framed = config;
+  framed.box_margin_m = 0.10f;  // the crop box prior, with the crop's own margin
+  double crop_share = 0, precision = 0, recall = 0, framed_precision = 0, framed_recall = 0;
   int drawers = 0;
   for (std::uint32_t id = kWallInstance + 1; id <= room->instances.size(); ++id) {
     if (room->instances[id - 1].kind != FurnitureKind::kDrawer) continue;
@@ -119,29 +160,40 @@ TEST(SurfaceSplitTest, DrawerCropsOfARenderedRoomAreReducedTowardsTheDrawer) {
     for (std::uint32_t label : crop.label) in_crop += label == id;
     if (in_crop < 150) continue;
     ASSERT_TRUE(crop.image.organized());
-    const auto split = SplitSurfaces(crop.image, config);
-    ASSERT_TRUE(split.ok()) << split.status().ToString();
     // Labels of the kept points: the split keeps pixel order, so walk the patch alongside.
-    std::size_t kept = 0, kept_drawer = 0, k = 0;
-    for (std::size_t p = 0; p < crop.image.points.size() && k < split->points.size(); ++p) {
-      if (!crop.image.points[p].allFinite() || crop.image.points[p] != split->points[k]) continue;
-      ++k, ++kept;
-      kept_drawer += crop.image.label[p] == id;
-    }
-    ASSERT_EQ(kept, split->points.size());
+    const auto measure = [&](const SurfaceSplitConfig& c, double* precision_sum,
+                             double* recall_sum) {
+      const auto split = SplitSurfaces(crop.image, c);
+      ASSERT_TRUE(split.ok()) << split.status().ToString();
+      std::size_t kept = 0, kept_drawer = 0, k = 0;
+      for (std::size_t p = 0; p < crop.image.points.size() && k < split->points.size(); ++p) {
+        if (!crop.image.points[p].allFinite() || crop.image.points[p] != split->points[k]) continue;
+        ++k, ++kept;
+        kept_drawer += crop.image.label[p] == id;
+      }
+      ASSERT_EQ(kept, split->points.size());
+      *precision_sum += double(kept_drawer) / double(kept);
+      *recall_sum += double(kept_drawer) / double(in_crop);
+    };
+    measure(config, &precision, &recall);
+    measure(framed, &framed_precision, &framed_recall);
     crop_share += double(in_crop) / double(crop.points.size());
-    precision += double(kept_drawer) / double(kept);
-    recall += double(kept_drawer) / double(in_crop);
     ++drawers;
   }
   ASSERT_GE(drawers, 3);
   crop_share /= drawers, precision /= drawers, recall /= drawers;
-  std::printf("drawers %d: crop share %.3f, split precision %.3f, recall %.3f\n", drawers,
-              crop_share, precision, recall);
+  framed_precision /= drawers, framed_recall /= drawers;
+  std::printf(
+      "drawers %d: crop share %.3f, split precision %.3f, recall %.3f; with the crop box prior "
+      "precision %.3f, recall %.3f\n",
+      drawers, crop_share, precision, recall, framed_precision, framed_recall);
   // Coplanar neighbouring fronts 6 mm apart are beyond what the camera resolves at 1.4-3 m, so
   // the gain is the floor, the wall and the neighbours' breaks: purer, with most of the drawer.
   EXPECT_GT(precision, crop_share + 0.03);
   EXPECT_GT(recall, 0.85);
+  // The crop box prior takes off what runs on beyond the drawer's box (coplanar neighbours).
+  EXPECT_GT(framed_precision, precision + 0.10);
+  EXPECT_GT(framed_recall, 0.80);
 }
 
 }  // namespace
