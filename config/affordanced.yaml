@@ -186,6 +186,9 @@ scene:                        # ClassifyScene: a whole frame -> the objects on t
     depth_edge_sigmas: 4.0    # voxels across an image depth jump > 4 Kinect sigmas are not linked
     depth_edge_fraction: 0.5  # ... when more than this share of their pixel pairs jump
     absorb_by_colour: true    # pieces under min_segment_voxels join a neighbour of their colour
+    junction_colour_distance: 15.0  # patch junctions whose colours differ more are cut (0 = off)
+    junction_chromaticity: true     # ... compared as chromaticity (255 rgb / (r + g + b))
+    junction_colour_convex_deg: 45.0  # colour edges at convex creases sharper than this are kept
   occlusion:                  # re-join parts of an object cut by an occluder (organized clouds)
     merge: true
     occluder_margin_m: 0.02
@@ -194,6 +197,16 @@ scene:                        # ClassifyScene: a whole frame -> the objects on t
     max_gap_pixels: 120
     min_votes: 12
     max_bend_deg: 25.0        # a surface must run on straight across the occluder (0 = off)
+    support_tolerance_m: 0.0  # > 0: segments in a support contact are not joined (0 = off)
+  containment:                # the inside of an open container joined to its outside
+    merge: true
+    fraction: 0.7             # share of the smaller segment within the larger one's footprint
+    margin_m: 0.02            # footprint and top allowance
+    support_tolerance_m: 0.01 # segments resting on one another are not joined (0 = off)
+    max_bulge: 0.2            # what bulges towards the sensor more (a ball in a bowl) stays apart
+  rim:                        # a round container's inside and outside joined across their rim
+    merge: true
+    min_coverage_deg: 210.0   # the two top bands go round one circle over at least this
   reproject_unorganized: true # a Kinect frame without its image layout is put back on its pixels
   min_object_points: 300      # full-resolution input points per object
   max_object_points: 200000

@@ -115,6 +115,7 @@ const std::map<std::string, Setter>& Setters() {
       {"containment_fraction", Field(&SceneConfig::containment_fraction)},
       {"containment_margin_m", Field(&SceneConfig::containment_margin_m)},
       {"containment_support_tolerance_m", Field(&SceneConfig::containment_support_tolerance_m)},
+      {"containment_max_bulge", Field(&SceneConfig::containment_max_bulge)},
       {"min_object_points", Field(&SceneConfig::min_object_points)},
       {"reproject_unorganized", Field(&SceneConfig::reproject_unorganized)},
       {"merge_rims", Field(&SceneConfig::merge_rims)},

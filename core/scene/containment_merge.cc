@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/scene/ray_bulge.h"
 #include "core/scene/scene_threads.h"
 #include "core/scene/support_contact.h"
 #include "core/scene/support_hull.h"
@@ -31,6 +32,15 @@ std::vector<std::uint32_t> ContainmentGroups(
   ParallelFor(n, kSceneThreads, [&](std::size_t s) {
     if (segments[s].size() >= 3) footprints[s].emplace(points, segments[s], support.normal);
   });
+  // Convex segments (a ball) are never anyone's inside; judged once, when first a candidate.
+  std::vector<signed char> convex(n, -1);
+  const auto is_convex = [&](std::uint32_t b) {
+    if (convex[b] < 0) {
+      const std::optional<float> bulge = RayBulge(points, segments[b]);
+      convex[b] = bulge && *bulge > o.max_inner_bulge ? 1 : 0;
+    }
+    return convex[b] == 1;
+  };
   for (std::size_t ia = 0; ia < n; ++ia) {
     const std::uint32_t a = order[ia];
     if (group[a] != a || segments[a].size() < 3) continue;  // already inside another
@@ -46,7 +56,9 @@ std::vector<std::uint32_t> ContainmentGroups(
       for (std::size_t k = 0; k < segments[b].size(); k += stride, ++tested) {
         inside += footprint.Contains(points[segments[b][k]], o.margin_m) ? 1 : 0;
       }
-      if (static_cast<float>(inside) >= o.fraction * static_cast<float>(tested)) group[b] = a;
+      if (static_cast<float>(inside) < o.fraction * static_cast<float>(tested)) continue;
+      if (o.max_inner_bulge > 0 && is_convex(b)) continue;
+      group[b] = a;
     }
   }
   for (std::size_t s = 0; s < n; ++s) {  // B may itself hold segments merged into it

@@ -13,6 +13,11 @@
 // are never joined: a thin object lying on a larger one (a book on a book) passes the height
 // test above, and an object lying across a smaller one (a can on a box) holds the smaller one in
 // its footprint.
+//
+// With max_inner_bulge > 0, B is not joined when its surface bulges towards the sensor by more
+// than that (core/scene/ray_bulge.h): a container's inside is concave and a box's top flat, but a
+// ball resting in a bowl is convex, lies within the bowl's footprint and below its rim, and meets
+// the bowl tangentially, with no support contact.
 #include <cstdint>
 #include <vector>
 
@@ -25,6 +30,7 @@ struct ContainmentMergeOptions {
   float fraction = 0.9f;             // of B's points inside A's footprint
   float margin_m = 0.01f;            // (m) footprint growth and height allowance
   float support_tolerance_m = 0.0f;  // (m) SupportContacts tolerance; 0 = no veto
+  float max_inner_bulge = 0.0f;      // RayBulge above which B stays apart; <= 0 = no veto
 };
 
 // Returns, per segment, the id of its merged group (the index of the group's largest segment).

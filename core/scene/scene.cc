@@ -260,6 +260,7 @@ StatusOr<SceneSegmentation> SegmentScene(const Cloud& cloud, const SceneConfig& 
     options.fraction = config.containment_fraction;
     options.margin_m = config.containment_margin_m;
     options.support_tolerance_m = config.containment_support_tolerance_m;
+    options.max_inner_bulge = config.containment_max_bulge;
     MergeGroups(scene_internal::ContainmentGroups(points, segments, result.support, options),
                 &segments);
   }
@@ -311,11 +312,12 @@ Status SceneConfig::Validate() const {
     return fail("support.min_height_m", "must be >= 0 and below max_height_m");
   if (!(cluster_tolerance_m > 0)) return fail("clustering.tolerance_m", "must be positive");
   if (!(max_colour_distance >= 0)) return fail("clustering.max_colour_distance", "must be >= 0");
-  if (!(junction_colour_distance >= 0)) return fail("junction_colour_distance", "must be >= 0");
+  if (!(junction_colour_distance >= 0))
+    return fail("clustering.junction_colour_distance", "must be >= 0");
   if (!(junction_colour_convex_deg >= 0 && junction_colour_convex_deg < 180))
     return fail("clustering.junction_colour_convex_deg", "must be in [0, 180)");
   if (!(depth_edge_sigmas >= 0) || !(depth_edge_fraction >= 0 && depth_edge_fraction < 1))
-    return fail("depth_edge", "needs sigmas >= 0 and a fraction in [0, 1)");
+    return fail("clustering.depth_edge", "needs sigmas >= 0 and a fraction in [0, 1)");
   if (split_concave) {
     if (!(normal_radius_m > 0)) return fail("clustering.normal_radius_m", "must be positive");
     if (!(smooth_angle_deg > 0)) return fail("clustering.smooth_angle_deg", "must be positive");
@@ -334,8 +336,9 @@ Status SceneConfig::Validate() const {
     if (!(occlusion_support_tolerance_m >= 0))
       return fail("occlusion.support_tolerance_m", "must be >= 0");
   }
-  if (merge_contained && (!(containment_fraction > 0 && containment_fraction <= 1) ||
-                          !(containment_margin_m >= 0) || !(containment_support_tolerance_m >= 0)))
+  if (merge_contained &&
+      (!(containment_fraction > 0 && containment_fraction <= 1) || !(containment_margin_m >= 0) ||
+       !(containment_support_tolerance_m >= 0) || !std::isfinite(containment_max_bulge)))
     return fail("containment", "needs a fraction in (0, 1], a margin >= 0 and a tolerance >= 0");
   if (merge_rims && !(rim_min_coverage_deg > 0 && rim_min_coverage_deg <= 360))
     return fail("rim.min_coverage_deg", "must be in (0, 360]");

@@ -100,6 +100,12 @@ struct SceneConfig {
   // learn frames plus SYNTHETIC crowded scenes with books and lying cans (docs/EVALUATION.md
   // "Raw scenes"); occlusion_support_tolerance_m changed nothing there and stays off.
   float containment_support_tolerance_m = 0.01f;
+  // A segment whose surface bulges towards the sensor by more than this (core/scene/ray_bulge.h:
+  // depth of its centroid behind its central surface over its lateral spread; a ball about 0.6,
+  // a flat face 0, a container's inside < 0) is not joined by containment: a ball in a bowl.
+  // <= 0 = off. 0.2 chosen on learn + synthetic + the SYNTHETIC container scenes (4 of 5 folds;
+  // 0.05 to 0.2 tie on recall; docs/EVALUATION.md "Raw scenes: parameters chosen").
+  float containment_max_bulge = 0.2f;
   // An unorganized single-view Kinect frame is first put back on its 640x480 pixel grid
   // (core/scene/image_reprojection.h), so the depth edges and the occlusion merge run on it; a
   // cloud that does not re-project (other intrinsics, resampled, several views) is segmented

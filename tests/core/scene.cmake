@@ -17,6 +17,7 @@ affordance_add_test(scene_clutter_test
                             ${CMAKE_CURRENT_SOURCE_DIR}/scene_occlusion_bend_test.cc
                             ${CMAKE_CURRENT_SOURCE_DIR}/scene_support_contact_test.cc
                             ${CMAKE_CURRENT_SOURCE_DIR}/scene_rim_merge_test.cc
+                            ${CMAKE_CURRENT_SOURCE_DIR}/scene_ray_bulge_test.cc
                     LIBS affordance_core)
 # Regression guard on the 25 held-out mOSD validation frames (skipped without ../shared/data).
 affordance_add_test(scene_validation_test

@@ -1,8 +1,8 @@
 // Regression guard on the 25 held-out mOSD validation frames (../shared/data/osd/validation,
 // report-only data: nothing is tuned here). Fails when the default SceneConfig recovers fewer
 // validation objects at IoU >= 0.5 than the figure published in docs/EVALUATION.md
-// ("Raw scenes: validation": 178 of 203) or leaves more than its 12 under-segmented or 21
-// over-segmented ones.
+// ("Raw scenes: validation": 177 of 203, with the bulge veto the tuning set chose; 178 without
+// it) or leaves more than its 12 under-segmented or 21 over-segmented ones.
 // Skipped without the data.
 #include <gtest/gtest.h>
 
@@ -38,7 +38,7 @@ TEST(SceneValidation, RecallOnHeldOutFramesDoesNotDrop) {
     total.Add(EvaluateSegmentation(cloud->label, *objects));
   }
   EXPECT_EQ(total.gt_objects, 203);
-  EXPECT_GE(total.recovered, 178) << "recall@0.5 " << total.recall();
+  EXPECT_GE(total.recovered, 177) << "recall@0.5 " << total.recall();
   EXPECT_LE(total.under_segmented, 12);
   EXPECT_LE(total.over_segmented, 21);
 }

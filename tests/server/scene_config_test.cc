@@ -45,6 +45,17 @@ TEST(SceneConfig, ShippedFileStatesTheDefaults) {
   EXPECT_EQ(s.depth_edge_sigmas, d.depth_edge_sigmas);
   EXPECT_EQ(s.depth_edge_fraction, d.depth_edge_fraction);
   EXPECT_EQ(s.absorb_by_colour, d.absorb_by_colour);
+  EXPECT_EQ(s.junction_colour_distance, d.junction_colour_distance);
+  EXPECT_EQ(s.junction_chromaticity, d.junction_chromaticity);
+  EXPECT_EQ(s.junction_colour_convex_deg, d.junction_colour_convex_deg);
+  EXPECT_EQ(s.occlusion_support_tolerance_m, d.occlusion_support_tolerance_m);
+  EXPECT_EQ(s.merge_contained, d.merge_contained);
+  EXPECT_EQ(s.containment_fraction, d.containment_fraction);
+  EXPECT_EQ(s.containment_margin_m, d.containment_margin_m);
+  EXPECT_EQ(s.containment_support_tolerance_m, d.containment_support_tolerance_m);
+  EXPECT_EQ(s.containment_max_bulge, d.containment_max_bulge);
+  EXPECT_EQ(s.merge_rims, d.merge_rims);
+  EXPECT_EQ(s.rim_min_coverage_deg, d.rim_min_coverage_deg);
   EXPECT_EQ(s.reproject_unorganized, d.reproject_unorganized);
   EXPECT_EQ(s.min_object_points, d.min_object_points);
   EXPECT_EQ(s.max_object_points, d.max_object_points);
@@ -67,7 +78,9 @@ TEST(SceneConfig, ShippedFileStatesTheDefaults) {
 TEST(SceneConfig, ValuesReachTheStructs) {
   auto config = ParseDaemonConfig(
       "scene:\n  max_depth_m: 1.5\n  support: {up_hint: [0, -1, 0], iterations: 50}\n"
-      "  clustering: {split_concave: false}\n  occlusion: {merge: false}\n"
+      "  clustering: {split_concave: false, junction_colour_convex_deg: 30}\n  occlusion: {merge: "
+      "false}\n"
+      "  containment: {merge: false, margin_m: 0.03}\n  rim: {min_coverage_deg: 180}\n"
       "  min_object_points: 500\n"
       "capture:\n  enabled: false\n  frames: 3\n  intrinsics: {fx: 580}\n");
   ASSERT_TRUE(config.ok()) << config.status().message();
@@ -77,6 +90,11 @@ TEST(SceneConfig, ValuesReachTheStructs) {
   EXPECT_FALSE(config->scene.split_concave);
   EXPECT_FALSE(config->scene.merge_occluded);
   EXPECT_EQ(config->scene.min_object_points, 500);
+  EXPECT_FALSE(config->scene.merge_contained);
+  EXPECT_FLOAT_EQ(config->scene.containment_margin_m, 0.03f);
+  EXPECT_FLOAT_EQ(config->scene.rim_min_coverage_deg, 180.0f);
+  EXPECT_TRUE(config->scene.merge_rims);
+  EXPECT_FLOAT_EQ(config->scene.junction_colour_convex_deg, 30.0f);
   EXPECT_FALSE(config->capture.enabled);
   EXPECT_EQ(config->capture.frames, 3);
   EXPECT_FLOAT_EQ(config->capture.intrinsics.fx, 580.0f);
@@ -87,6 +105,7 @@ TEST(SceneConfig, ValuesReachTheStructs) {
 TEST(SceneConfig, UnknownKeysAndNonsenseAreRefused) {
   for (const char* yaml :
        {"scene:\n  max_depth: 2\n", "scene:\n  support: {distance: 1}\n", "capture:\n  fps: 30\n",
+        "scene:\n  rim: {coverage: 200}\n", "scene:\n  containment: {margin: 0.1}\n",
         "capture:\n  intrinsics: {f: 1}\n", "scene:\n  support: {up_hint: [0, 1]}\n"}) {
     EXPECT_FALSE(ParseDaemonConfig(yaml).ok()) << yaml;
   }
@@ -94,6 +113,7 @@ TEST(SceneConfig, UnknownKeysAndNonsenseAreRefused) {
        {"scene:\n  max_depth_m: 0\n", "scene:\n  clustering: {tolerance_m: -1}\n",
         "scene:\n  support: {min_height_m: 0.5, max_height_m: 0.1}\n",
         "scene:\n  min_object_points: 10\n  max_object_points: 5\n", "capture:\n  frames: 0\n",
+        "scene:\n  rim: {min_coverage_deg: 400}\n", "scene:\n  containment: {fraction: 0}\n",
         "capture:\n  frames: 40\n", "capture:\n  frame_timeout_ms: 0\n",
         "capture:\n  min_valid_fraction: 1.5\n", "capture:\n  intrinsics: {fx: 0}\n",
         "capture:\n  device_index: -1\n"}) {
