@@ -103,6 +103,7 @@ pipeline:
     min_side_share: 0.05
     min_surround_sides: 3
     interior_surround_sides: 0 # >0: sides enough when what it leaves lies inside the border
+    sensor_side_surround_sides: 0 # >0: sides enough when the object lies between it and the sensor
     min_object_to_plane: 0.35
     drop_beyond_plane: true   # also drop what lies behind / below a removed plane
     cluster_tolerance_m: 0.02 # then one Euclidean cluster is kept (only if a plane went)

@@ -232,6 +232,7 @@ void ReadIsolation(MapReader m, core::IsolationConfig* c) {
   m.Float("min_side_share", &c->min_side_share);
   m.Int("min_surround_sides", &c->min_surround_sides);
   m.Int("interior_surround_sides", &c->interior_surround_sides);
+  m.Int("sensor_side_surround_sides", &c->sensor_side_surround_sides);
   m.Float("min_object_to_plane", &c->min_object_to_plane);
   m.Bool("drop_beyond_plane", &c->drop_beyond_plane);
   m.Float("cluster_tolerance_m", &c->cluster_tolerance_m);

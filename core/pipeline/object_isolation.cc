@@ -119,10 +119,18 @@ bool Surrounds(const Points& points, const PlaneFit& fit, const Indices& object,
 // crop's border as the plane cuts it (crop_border.h): the plane runs out of the crop around an
 // object that does not, as a table seen from one side does. A face of a clean cut-out reaches
 // the same faces of the bounding box as the rest of the object, so it leaves no such piece.
+// With the object on the sensor's side of the plane (sensor_side), sensor_side_surround_sides
+// are enough: the table seen from one side of a crowded crop, where the object and its
+// neighbours hide the rest of it.
 bool IsBackground(const Points& points, const PlaneFit& fit, const Indices& off_plane,
-                  const CropBounds& box, const Point& centre, const IsolationConfig& c) {
+                  bool sensor_side, const CropBounds& box, const Point& centre,
+                  const IsolationConfig& c) {
   const Indices object = PickCluster(points, off_plane, centre, c);
   if (Surrounds(points, fit, object, c, c.min_surround_sides)) return true;
+  if (sensor_side && c.sensor_side_surround_sides > 0 &&
+      c.sensor_side_surround_sides < c.min_surround_sides &&
+      Surrounds(points, fit, object, c, c.sensor_side_surround_sides))
+    return true;
   if (c.interior_surround_sides <= 0 || c.interior_surround_sides >= c.min_surround_sides ||
       !Surrounds(points, fit, object, c, c.interior_surround_sides))
     return false;
@@ -156,6 +164,8 @@ Status IsolationConfig::Validate() const {
   if (!(min_cluster_fraction >= 0 && min_cluster_fraction <= 1))
     return fail("min_cluster_fraction", "must lie in [0, 1]");
   if (!(border_margin_m >= 0)) return fail("border_margin_m", "must be >= 0");
+  if (sensor_side_surround_sides < 0 || sensor_side_surround_sides > 4)
+    return fail("sensor_side_surround_sides", "must lie in [0, 4]");
   if (interior_surround_sides < 0 || interior_surround_sides > 4)
     return fail("interior_surround_sides", "must lie in [0, 4]");
   return surfaces.Validate();
@@ -198,7 +208,9 @@ StatusOr<IsolatedObject> IsolateObject(const Points& points, const IsolationConf
     Indices off_plane;
     for (std::uint32_t i = 0; i < n; ++i)
       if (state[i] != 1 && side * distance[i] > config.plane_distance_m) off_plane.push_back(i);
-    if (!IsBackground(points, *fit, off_plane, box, centre, config)) {
+    // The sensor (the origin) on the object's side of the plane, clear of its inlier band.
+    const bool sensor_side = side * fit->plane.offset > config.plane_distance_m;
+    if (!IsBackground(points, *fit, off_plane, sensor_side, box, centre, config)) {
       for (std::uint32_t i : fit->inliers) state[i] = 2;
       continue;
     }

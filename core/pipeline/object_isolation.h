@@ -7,7 +7,8 @@
 //      background only if it reaches beyond the footprint of the object it would leave (the
 //      cluster off the plane that step 2 would keep) on several sides: a table around what
 //      stands on it, a wall around what is in front of it. A face of the object lies within the
-//      object's own footprint, so a clean cut-out keeps its faces.
+//      object's own footprint, so a clean cut-out keeps its faces. Fewer sides are enough when
+//      the object lies between the plane and the sensor (sensor_side_surround_sides).
 //   2. If a plane was removed, the rest is split into Euclidean clusters and one is kept: the
 //      largest, or the one nearest the crop's centre (a detector centres its box on the object).
 //      Without a removed plane the rest stays whole (an occluder may cut an object in two).
@@ -47,6 +48,12 @@ struct IsolationConfig {
   // the plane cuts it (crop_border.h; a table seen from one side); 0 (the default): never fewer.
   // 2 answers more crops but takes faces off clean objects (docs/EVALUATION.md, crops).
   int interior_surround_sides = 0;
+  // Sides enough when the object the plane would leave lies on the sensor's side of it (the
+  // sensor at the origin of the points' frame, as in a crop of a camera frame): a support or a
+  // wall is seen from the side the object stands on, a face of a convex object from outside,
+  // with the object behind it. 0 (the default): never fewer than min_surround_sides. 2 answers
+  // more crops but takes faces off foreign objects (docs/EVALUATION.md, crops).
+  int sensor_side_surround_sides = 0;
   float min_object_to_plane = 0.35f;
   bool drop_beyond_plane = true;  // also drop points on a removed plane's far side
   // Clusters.

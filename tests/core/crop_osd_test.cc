@@ -101,7 +101,7 @@ TEST(CropOsd, CropAccuracyDoesNotRegress) {
     return -1.0;
   };
   EXPECT_GE(accuracy("clean", true), accuracy("clean", false));  // a clean cut-out: no worse
-  EXPECT_GE(accuracy("crop", true), 0.93);
+  EXPECT_GE(accuracy("crop", true), 0.97);                       // 34 of 35 (2026-12-17)
   EXPECT_GT(accuracy("crop", true), accuracy("crop", false));
   EXPECT_TRUE(report->skipped.empty());
 }

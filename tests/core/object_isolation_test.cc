@@ -132,6 +132,7 @@ TEST(ObjectIsolation, RemovesATableSeenFromOneSide) {
     for (float y = -0.04f; y <= 0.02f + 1e-4f; y += kStep) s.Add({x, y, 0}, false, rng);
   IsolationConfig two_sides;
   two_sides.interior_surround_sides = 2;
+  two_sides.sensor_side_surround_sides = 0;  // no sensor: the origin is inside the box
   auto result = Isolate(s, two_sides);
   ASSERT_TRUE(result.ok()) << result.status().ToString();
   EXPECT_EQ(result->planes_removed, 1);
@@ -139,9 +140,64 @@ TEST(ObjectIsolation, RemovesATableSeenFromOneSide) {
   EXPECT_GE(precision, 0.99);
   EXPECT_GE(recall, 0.95);
 
-  auto kept = Isolate(s);  // the default: 3 sides
+  IsolationConfig three_sides;
+  three_sides.sensor_side_surround_sides = 0;
+  auto kept = Isolate(s, three_sides);  // 3 sides
   ASSERT_TRUE(kept.ok());
   EXPECT_EQ(kept->planes_removed, 0);
+}
+
+// The same table seen from one side, in the frame of a sensor above, in front and to the right of
+// it (the sensor at the origin; it sees the box's top, front and right faces): the box lies between
+// the table and the sensor, so 2 sides are enough (sensor_side_surround_sides: 2). Seen
+// from below the table, the box would lie behind the plane, as the rest of an object lies behind
+// its faces, and the plane stays.
+TEST(ObjectIsolation, RemovesATableTheObjectStandsOnTowardsTheSensor) {
+  std::mt19937 rng(6);
+  Scene s;
+  AddBox(&s, rng);
+  for (float x = -0.03f; x <= 0.10f + 1e-4f; x += kStep)
+    for (float y = -0.10f; y <= -0.05f + 1e-4f; y += kStep) s.Add({x, y, 0}, false, rng);
+  for (float x = 0.06f; x <= 0.10f + 1e-4f; x += kStep)
+    for (float y = -0.04f; y <= 0.02f + 1e-4f; y += kStep) s.Add({x, y, 0}, false, rng);
+  const auto seen_from = [&](const Point& sensor) {
+    Scene moved = s;
+    for (Point& p : moved.points) p -= sensor;
+    return moved;
+  };
+  IsolationConfig sensor_side;
+  sensor_side.sensor_side_surround_sides = 2;
+  const Scene above = seen_from(Point(0.3f, -0.6f, 0.5f));
+  auto result = Isolate(above, sensor_side);
+  ASSERT_TRUE(result.ok()) << result.status().ToString();
+  EXPECT_EQ(result->planes_removed, 1);
+  const auto [precision, recall] = PrecisionRecall(above, result->points);
+  EXPECT_GE(precision, 0.99);
+  EXPECT_GE(recall, 0.95);
+
+  IsolationConfig three_sides;
+  three_sides.sensor_side_surround_sides = 0;
+  auto kept = Isolate(above, three_sides);
+  ASSERT_TRUE(kept.ok());
+  EXPECT_EQ(kept->planes_removed, 0);
+
+  auto below = Isolate(seen_from(Point(0.3f, -0.6f, -0.5f)), sensor_side);
+  ASSERT_TRUE(below.ok());
+  EXPECT_EQ(below->planes_removed, 0);
+}
+
+// A clean cut-out in its sensor's frame keeps its faces: the box lies behind each of them.
+TEST(ObjectIsolation, ACleanCutOutSeenByItsSensorStaysWhole) {
+  std::mt19937 rng(7);
+  Scene box;
+  AddBox(&box, rng);
+  for (Point& p : box.points) p -= Point(0.3f, -0.6f, 0.5f);
+  IsolationConfig sensor_side;
+  sensor_side.sensor_side_surround_sides = 2;
+  auto result = Isolate(box, sensor_side);
+  ASSERT_TRUE(result.ok()) << result.status().ToString();
+  EXPECT_EQ(result->points.size(), box.points.size());
+  EXPECT_EQ(result->planes_removed, 0);
 }
 
 // Faces and pieces on a known layout: the border cuts what reaches a face the background reaches.
@@ -227,6 +283,7 @@ TEST(ObjectIsolation, RefusesBadConfigsAndEmptyInput) {
   EXPECT_TRUE(invalid([](IsolationConfig& c) { c.cluster_tolerance_m = -1; }));
   EXPECT_TRUE(invalid([](IsolationConfig& c) { c.border_margin_m = -0.01f; }));
   EXPECT_TRUE(invalid([](IsolationConfig& c) { c.interior_surround_sides = 5; }));
+  EXPECT_TRUE(invalid([](IsolationConfig& c) { c.sensor_side_surround_sides = -1; }));
   EXPECT_TRUE(invalid([](IsolationConfig& c) { c.max_background_planes = -1; }));
   IsolationConfig named;
   named.surround_margin_m = -1;
