@@ -4,7 +4,10 @@
 // client count of --clients (e.g. 1,16: the 1-client run is the baseline of the same run) runs
 // that many concurrent clients for --seconds, each sending the --frame files round-robin (one
 // channel per client), and reports requests/s, latency p50/p99 at the client, the daemon's own
-// total and the median of every stage of the reply's profile. Table on stdout, --json FILE.
+// total and the median of every stage of the reply's profile. Table on stdout, --json FILE; the
+// JSON's "frames" of each run gives, frame by frame, the requests, objects found, latency p50 and
+// max at the client and the median of every stage (which frames make the p99, and where their
+// time goes).
 //   affordance_daemon_load --target HOST:PORT --frame F [--frame F2 ...] [--teach CSV
 //     --instances N] [--clients 1,16] [--seconds 20] [--json FILE]
 #include <grpcpp/grpcpp.h>
@@ -87,6 +90,8 @@ bool Teach(const std::string& target, const std::string& csv, int instances) {
 struct Sample {
   double client_ms = 0;
   v1::SceneProfile profile;
+  std::size_t frame = 0;  // index into --frame
+  int objects = 0;
 };
 
 struct Run {
@@ -125,7 +130,7 @@ Run Load(const std::string& target, const std::vector<std::string>& frames, int 
           }
           continue;
         }
-        per[c].push_back({ms, response.profile()});
+        per[c].push_back({ms, response.profile(), k % frames.size(), response.objects_size()});
       }
     });
   }
@@ -136,19 +141,42 @@ Run Load(const std::string& target, const std::vector<std::string>& frames, int 
   return run;
 }
 
-nlohmann::json Report(const Run& run) {
-  std::vector<double> client_ms, total_ms;
+// The median of every stage of the profiles of `samples`.
+nlohmann::json StageMedians(const std::vector<const Sample*>& samples) {
   std::map<std::string, std::vector<double>> stages;
   const auto* descriptor = v1::SceneProfile::descriptor();
   const auto* reflection = v1::SceneProfile::GetReflection();
-  for (const Sample& s : run.samples) {
-    client_ms.push_back(s.client_ms);
+  for (const Sample* s : samples) {
     for (int f = 0; f < descriptor->field_count(); ++f)
       stages[descriptor->field(f)->name()].push_back(
-          reflection->GetDouble(s.profile, descriptor->field(f)));
+          reflection->GetDouble(s->profile, descriptor->field(f)));
   }
   nlohmann::json stage_p50 = nlohmann::json::object();
   for (const auto& [name, values] : stages) stage_p50[name] = Percentile(values, 0.5);
+  return stage_p50;
+}
+
+nlohmann::json Report(const Run& run, std::size_t frame_count) {
+  std::vector<double> client_ms;
+  std::vector<const Sample*> all;
+  std::vector<std::vector<const Sample*>> by_frame(frame_count);
+  for (const Sample& s : run.samples) {
+    client_ms.push_back(s.client_ms);
+    all.push_back(&s);
+    by_frame[s.frame].push_back(&s);
+  }
+  nlohmann::json frames = nlohmann::json::array();
+  for (std::size_t f = 0; f < frame_count; ++f) {
+    std::vector<double> ms;
+    for (const Sample* s : by_frame[f]) ms.push_back(s->client_ms);
+    frames.push_back({{"frame", f},
+                      {"requests", ms.size()},
+                      {"objects", by_frame[f].empty() ? 0 : by_frame[f].front()->objects},
+                      {"p50_ms", Percentile(ms, 0.5)},
+                      {"max_ms", Percentile(ms, 1.0)},
+                      {"profile_p50_ms", StageMedians(by_frame[f])}});
+  }
+  const nlohmann::json stage_p50 = StageMedians(all);
   return {{"clients", run.clients},
           {"seconds", run.seconds},
           {"requests", run.samples.size()},
@@ -158,7 +186,8 @@ nlohmann::json Report(const Run& run) {
           {"p50_ms", Percentile(client_ms, 0.5)},
           {"p99_ms", Percentile(client_ms, 0.99)},
           {"max_ms", Percentile(client_ms, 1.0)},
-          {"profile_p50_ms", stage_p50}};
+          {"profile_p50_ms", stage_p50},
+          {"frames", frames}};
 }
 
 }  // namespace
@@ -201,7 +230,7 @@ int main(int argc, char** argv) {
               "errors");
   std::stringstream list(clients_list);
   for (std::string item; std::getline(list, item, ',');) {
-    const nlohmann::json r = Report(Load(target, frames, std::stoi(item), seconds));
+    const nlohmann::json r = Report(Load(target, frames, std::stoi(item), seconds), frames.size());
     std::printf("%8d %9.2f %9.1f %9.1f %9zu %7d\n", r["clients"].get<int>(),
                 r["requests_per_s"].get<double>(), r["p50_ms"].get<double>(),
                 r["p99_ms"].get<double>(), r["requests"].get<std::size_t>(),

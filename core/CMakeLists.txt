@@ -1,6 +1,6 @@
 # affordance_core: the algorithms. Sees Eigen and PCL only (never gRPC, Protobuf, SQLite,
 # spdlog or libfreenect). Each module lists its sources in <module>/sources.cmake.
-set(AFFORDANCE_CORE_SOURCES status.cc util/printable.cc)
+set(AFFORDANCE_CORE_SOURCES status.cc util/printable.cc util/worker_pool.cc)
 foreach(module io search geometry preprocess primgeom registration fusion descriptor similarity learning scene capture
                virtual_sensor pipeline eval)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/sources.cmake)

@@ -13,3 +13,6 @@ endforeach()
 # Status / StatusOr: checked access and the propagation macros.
 affordance_add_test(status_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/status_test.cc
                     LIBS affordance_core)
+# ParallelFor and its pool of helper threads against the serial loop.
+affordance_add_test(worker_pool_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/worker_pool_test.cc
+                    LIBS affordance_core)
