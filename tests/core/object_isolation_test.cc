@@ -44,6 +44,15 @@ void AddTable(Scene* s, float half, std::mt19937& rng) {
         s->Add({x, y, 0}, false, rng);
 }
 
+// The table z = 0 in front of the box and to its right only: a table seen from one side, which
+// surrounds the box's footprint on 2 sides.
+void AddTableInFrontAndRight(Scene* s, std::mt19937& rng) {
+  for (float x = -0.03f; x <= 0.10f + 1e-4f; x += kStep)
+    for (float y = -0.10f; y <= -0.05f + 1e-4f; y += kStep) s->Add({x, y, 0}, false, rng);
+  for (float x = 0.06f; x <= 0.10f + 1e-4f; x += kStep)
+    for (float y = -0.04f; y <= 0.02f + 1e-4f; y += kStep) s->Add({x, y, 0}, false, rng);
+}
+
 StatusOr<IsolatedObject> Isolate(const Scene& s, const IsolationConfig& config = {}) {
   return IsolateObject(s.points, config);
 }
@@ -126,10 +135,7 @@ TEST(ObjectIsolation, RemovesATableSeenFromOneSide) {
   std::mt19937 rng(6);
   Scene s;
   AddBox(&s, rng);
-  for (float x = -0.03f; x <= 0.10f + 1e-4f; x += kStep)
-    for (float y = -0.10f; y <= -0.05f + 1e-4f; y += kStep) s.Add({x, y, 0}, false, rng);
-  for (float x = 0.06f; x <= 0.10f + 1e-4f; x += kStep)
-    for (float y = -0.04f; y <= 0.02f + 1e-4f; y += kStep) s.Add({x, y, 0}, false, rng);
+  AddTableInFrontAndRight(&s, rng);
   IsolationConfig two_sides;
   two_sides.interior_surround_sides = 2;
   two_sides.sensor_side_surround_sides = 0;  // no sensor: the origin is inside the box
@@ -156,10 +162,7 @@ TEST(ObjectIsolation, RemovesATableTheObjectStandsOnTowardsTheSensor) {
   std::mt19937 rng(6);
   Scene s;
   AddBox(&s, rng);
-  for (float x = -0.03f; x <= 0.10f + 1e-4f; x += kStep)
-    for (float y = -0.10f; y <= -0.05f + 1e-4f; y += kStep) s.Add({x, y, 0}, false, rng);
-  for (float x = 0.06f; x <= 0.10f + 1e-4f; x += kStep)
-    for (float y = -0.04f; y <= 0.02f + 1e-4f; y += kStep) s.Add({x, y, 0}, false, rng);
+  AddTableInFrontAndRight(&s, rng);
   const auto seen_from = [&](const Point& sensor) {
     Scene moved = s;
     for (Point& p : moved.points) p -= sensor;

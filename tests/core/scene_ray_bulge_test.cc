@@ -9,10 +9,7 @@
 
 #include "core/scene/containment_merge.h"
 #include "core/scene/ray_bulge.h"
-#include "core/scene/segmentation_metrics.h"
-#include "core/virtual_sensor/kinect_model.h"
-#include "core/virtual_sensor/primitive_meshes.h"
-#include "core/virtual_sensor/view_sampling.h"
+#include "tests/core/virtual_table_scene.h"
 
 namespace affordance::core::scene_internal {
 namespace {
@@ -74,28 +71,17 @@ TEST(RayBulge, ABallBulgesTowardsTheSensorAFaceDoesNotABowlsInsideBulgesAway) {
 // Without the veto the containment merge joins the ball to the bowl it lies in (it is inside the
 // bowl's footprint, below its rim, with no support contact); with it both are recovered.
 TEST(RayBulge, ABallRestingInABowlStaysApartFromTheBowl) {
-  const TriangleMesh table = MakeBox({1.0f, 0.8f, 0.03f});
   const TriangleMesh bowl = MakeBowl(0.17f, 0.07f, 0.004f);
   const TriangleMesh ball = MakeSphere(0.07f);
-  Eigen::Isometry3f table_pose = Eigen::Isometry3f::Identity();
-  table_pose.translation() = Eigen::Vector3f(0, 0, -0.03f);
-  Eigen::Isometry3f bowl_pose = Eigen::Isometry3f::Identity(), ball_pose = bowl_pose;
+  Eigen::Isometry3f ball_pose = Eigen::Isometry3f::Identity();
   ball_pose.translation() = Eigen::Vector3f(0, 0, 0.004f);
-  const std::vector<PlacedMesh> placed = {
-      {&table, table_pose, 1}, {&bowl, bowl_pose, 2}, {&ball, ball_pose, 3}};
-  const KinectModelConfig sensor;
-  auto frame =
-      SimulateKinect(placed, LookAt({0.0f, -0.55f, 0.6f}, Eigen::Vector3f::Zero()), sensor, 7);
-  ASSERT_TRUE(frame.ok()) << frame.status().ToString();
-  auto cloud = SimulatedCloud(*frame, sensor);
+  auto cloud =
+      VirtualTableScene({{&bowl, Eigen::Isometry3f::Identity(), 2}, {&ball, ball_pose, 3}});
   ASSERT_TRUE(cloud.ok()) << cloud.status().ToString();
-  for (std::uint32_t& l : cloud->label) l = l < 2 ? l : 10 * l;  // the mOSD convention
   const auto score = [&](float max_bulge) {
     SceneConfig config;
     config.containment_max_bulge = max_bulge;
-    auto objects = ExtractObjects(*cloud, config);
-    EXPECT_TRUE(objects.ok()) << objects.status().ToString();
-    return EvaluateSegmentation(cloud->label, *objects);
+    return SegmentAndScore(*cloud, config);
   };
   const SegmentationMetrics with = score(SceneConfig().containment_max_bulge), without = score(0);
   ASSERT_EQ(with.gt_objects, 2);

@@ -8,11 +8,8 @@
 #include <vector>
 
 #include "core/scene/rim_merge.h"
-#include "core/scene/segmentation_metrics.h"
-#include "core/virtual_sensor/kinect_model.h"
-#include "core/virtual_sensor/primitive_meshes.h"
-#include "core/virtual_sensor/view_sampling.h"
 #include "tests/core/segmented_points.h"
+#include "tests/core/virtual_table_scene.h"
 
 namespace affordance::core::scene_internal {
 namespace {
@@ -76,29 +73,17 @@ TEST(RimGroups, NeighbouringCupsAndABoxBesideACupStayApart) {
 // A bowl and a pot on a table, seen by the virtual Kinect from 0.6 m up and 0.55 m away: each is
 // recovered whole with the rim merge, and the merge is what keeps them whole.
 TEST(RimGroups, OpenContainersInAVirtualKinectFrameAreRecoveredWhole) {
-  const TriangleMesh table = MakeBox({1.0f, 0.8f, 0.03f});
   const TriangleMesh bowl = MakeBowl(0.17f, 0.07f, 0.004f);
   const TriangleMesh pot = MakePot(0.09f, 0.10f, 0.004f);
-  Eigen::Isometry3f table_pose = Eigen::Isometry3f::Identity();
-  table_pose.translation() = Eigen::Vector3f(0, 0, -0.03f);
   Eigen::Isometry3f bowl_pose = Eigen::Isometry3f::Identity(), pot_pose = bowl_pose;
   bowl_pose.translation() = Eigen::Vector3f(-0.1f, 0, 0);
   pot_pose.translation() = Eigen::Vector3f(0.12f, 0.05f, 0);
-  const std::vector<PlacedMesh> placed = {
-      {&table, table_pose, 1}, {&bowl, bowl_pose, 2}, {&pot, pot_pose, 3}};
-  const KinectModelConfig sensor;
-  auto frame =
-      SimulateKinect(placed, LookAt({0.0f, -0.55f, 0.6f}, Eigen::Vector3f::Zero()), sensor, 7);
-  ASSERT_TRUE(frame.ok()) << frame.status().ToString();
-  auto cloud = SimulatedCloud(*frame, sensor);
+  auto cloud = VirtualTableScene({{&bowl, bowl_pose, 2}, {&pot, pot_pose, 3}});
   ASSERT_TRUE(cloud.ok()) << cloud.status().ToString();
-  for (std::uint32_t& l : cloud->label) l = l < 2 ? l : 10 * l;  // the mOSD convention
   const auto score = [&](bool merge_rims) {
     SceneConfig config;
     config.merge_rims = merge_rims;
-    auto objects = ExtractObjects(*cloud, config);
-    EXPECT_TRUE(objects.ok()) << objects.status().ToString();
-    return EvaluateSegmentation(cloud->label, *objects);
+    return SegmentAndScore(*cloud, config);
   };
   const SegmentationMetrics with = score(true), without = score(false);
   ASSERT_EQ(with.gt_objects, 2);
