@@ -35,6 +35,14 @@ Cloud BoxCloud(const Eigen::Vector3f& sides, int n, const Eigen::Isometry3f& pos
   return cloud;
 }
 
+// The points of `crop` that belong to the object labelled `id` (its ground truth).
+Points ObjectPointsOf(const Crop& crop, std::uint32_t id) {
+  Points object;
+  for (std::size_t i = 0; i < crop.points.size(); ++i)
+    if (crop.label[i] == id) object.push_back(crop.points[i]);
+  return object;
+}
+
 Cloud Unorganized(Points points) {
   Cloud cloud;
   cloud.points = std::move(points);
@@ -91,9 +99,7 @@ TEST(LargeObjectProfileTest, FurniturePiecesAndTheirCropsTakeTheProfile) {
         const auto view = RenderRoomView(*room, pose->front(), sensor, id);
         ASSERT_TRUE(view.ok());
         const Crop crop = CropAroundObject(*view, id, 0.10f, 1);
-        Points piece;
-        for (std::size_t i = 0; i < crop.points.size(); ++i)
-          if (crop.label[i] == id) piece.push_back(crop.points[i]);
+        const Points piece = ObjectPointsOf(crop, id);
         if (piece.size() < 150) continue;  // the evaluation does not ask these
         const std::string what = std::string(FurnitureKindName(room->instances[id - 1].kind)) +
                                  " " + std::to_string(id) + " of room " + std::to_string(seed);
@@ -119,9 +125,7 @@ TEST(LargeObjectProfileTest, RenderedTabletopObjectsAndCropsKeepTheConfiguration
     ASSERT_TRUE(scene.ok());
     for (std::uint32_t id = 2; id <= scene->placed.size(); ++id) {
       const Crop crop = CropAroundObject(scene->cloud, id, 0.03f, 1);
-      Points object;
-      for (std::size_t i = 0; i < crop.points.size(); ++i)
-        if (crop.label[i] == id) object.push_back(crop.points[i]);
+      const Points object = ObjectPointsOf(crop, id);
       if (object.size() < 100) continue;
       EXPECT_FALSE(TakesLargeObjectProfile(crop.image, profile)) << "scene " << seed << " " << id;
       EXPECT_FALSE(TakesLargeObjectProfile(Unorganized(object), profile));
